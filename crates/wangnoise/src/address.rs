@@ -1,0 +1,456 @@
+//! Addressing: the function from a lattice point or grid cell `(i, j)` to the integer *key* its
+//! random content is hashed from. Boundary handling is nothing but this function; noise
+//! functions are written once, generic over it (DESIGN.md §2).
+//!
+//! # Wang keys
+//! Along each axis an index is either in the *zone* of an edge line (within the band) or
+//! *inner*. With `c` cells (or lattice steps) per tile and local index `l = i mod c`:
+//! lattice noise with band `r` puts `l <= r` in the zone of the tile's own west/north edge line
+//! and `l >= c - r` in the zone of the next one (offset `d` from the line in `-r..=r`); cell
+//! noise with band `r >= 1` puts `l < r` and `l >= c - r` there (`d` in `-r..r`). Then:
+//!
+//! | x \ y | zone (offset dy) | inner (local jt) |
+//! |---|---|---|
+//! | zone (dx) | corner: `(dx mod c, dy mod c)` | vertical edge of colour k: `(dx mod c, k*c + jt)` |
+//! | inner (it) | horizontal edge of colour k: `(k*c + it, dy mod c)` | inner: `(col*c + it, row*c + jt)` |
+//!
+//! `(col, row)` is the map position of the tile whose colours the plane gives here, so inner
+//! points of the plane share keys with the same positions in the map. Edge groups live at local
+//! coordinates inner points never use, so no two groups share a key; every key lies in
+//! `[0, K^2 c)^2`. For lattice noise with band 0 this is exactly the paper's `T_PerlinW` with
+//! all offsets 0 and `o_h = o_v = c`.
+
+use crate::error::{Error, Result};
+use crate::hash::wrap;
+use crate::tiling::{TileMapping, WeiLayout};
+
+/// How far a noise reaches from a lattice point or cell, which decides the band it needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reach {
+    /// Values are interpolated from lattice points; values on an edge line depend on lattice
+    /// points up to `rows` lines away from it (Perlin: 0; better gradient noise: 1).
+    Lattice { rows: u32 },
+    /// Values in a cell depend on the cells up to `cells` away (Gabor, Worley: 1).
+    Cells { cells: u32 },
+}
+
+impl Reach {
+    pub fn min_band(&self) -> u32 {
+        match *self {
+            Reach::Lattice { rows } => rows,
+            Reach::Cells { cells } => cells,
+        }
+    }
+}
+
+/// Addressing of a 2D noise.
+pub trait Address2: Sync + Send {
+    /// The key of lattice point or cell `(i, j)`.
+    fn key(&self, i: i32, j: i32) -> [i32; 2];
+    /// Every key lies in `[0, extent)` per axis, when bounded.
+    fn key_extent(&self) -> Option<u32>;
+}
+
+/// Addressing of a 3D noise (unbounded and periodic only, until Wang cubes come).
+pub trait Address3: Sync + Send {
+    fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3];
+    fn key_extent(&self) -> Option<u32>;
+}
+
+/// Ordinary noise: the key is the index itself.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Unbounded;
+
+impl Address2 for Unbounded {
+    #[inline]
+    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+        [i, j]
+    }
+    fn key_extent(&self) -> Option<u32> {
+        None
+    }
+}
+
+impl Address3 for Unbounded {
+    #[inline]
+    fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3] {
+        [i, j, k]
+    }
+    fn key_extent(&self) -> Option<u32> {
+        None
+    }
+}
+
+/// Plain repetition with a period of `n` lattice steps or cells.
+#[derive(Debug, Clone, Copy)]
+pub struct Periodic {
+    n: u32,
+}
+
+impl Periodic {
+    pub fn new(n: u32) -> Result<Self> {
+        if !(1..=1 << 24).contains(&n) {
+            return Err(Error::invalid("period", n, "accepted: 1 to 16777216 cells"));
+        }
+        Ok(Periodic { n })
+    }
+    pub fn period(&self) -> u32 {
+        self.n
+    }
+}
+
+impl Address2 for Periodic {
+    #[inline]
+    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+        [wrap(i, self.n) as i32, wrap(j, self.n) as i32]
+    }
+    fn key_extent(&self) -> Option<u32> {
+        Some(self.n)
+    }
+}
+
+impl Address3 for Periodic {
+    #[inline]
+    fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3] {
+        [
+            wrap(i, self.n) as i32,
+            wrap(j, self.n) as i32,
+            wrap(k, self.n) as i32,
+        ]
+    }
+    fn key_extent(&self) -> Option<u32> {
+        Some(self.n)
+    }
+}
+
+/// Where edge colours come from: the map's own layout, or a tile mapping of the plane.
+pub trait EdgeColours: Sync + Send {
+    /// Colour of the vertical edge line `ex` beside tile row `ty`.
+    fn v(&self, ex: i32, ty: i32) -> u32;
+    /// Colour of the horizontal edge line `ey` above tile column `tx`.
+    fn h(&self, tx: i32, ey: i32) -> u32;
+    /// Map position of the tile at `(tx, ty)`.
+    fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
+    fn layout(&self) -> WeiLayout;
+}
+
+/// The Wang map itself: tile `(tx, ty)` of the map is the tile at map position
+/// `(tx mod K^2, ty mod K^2)`.
+#[derive(Debug, Clone)]
+pub struct MapColours {
+    layout: WeiLayout,
+    /// First colour of each pair, by Wei index: W of a column, N of a row.
+    first: Vec<u32>,
+}
+
+impl MapColours {
+    pub fn new(layout: WeiLayout) -> Self {
+        let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
+        MapColours { layout, first }
+    }
+}
+
+impl EdgeColours for MapColours {
+    #[inline]
+    fn v(&self, ex: i32, _ty: i32) -> u32 {
+        self.first[wrap(ex, self.layout.side()) as usize]
+    }
+    #[inline]
+    fn h(&self, _tx: i32, ey: i32) -> u32 {
+        self.first[wrap(ey, self.layout.side()) as usize]
+    }
+    #[inline]
+    fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
+        (wrap(tx, self.layout.side()), wrap(ty, self.layout.side()))
+    }
+    fn layout(&self) -> WeiLayout {
+        self.layout
+    }
+}
+
+/// The infinite plane, coloured by a tile mapping.
+#[derive(Debug, Clone)]
+pub struct PlaneColours {
+    layout: WeiLayout,
+    mapping: TileMapping,
+}
+
+impl PlaneColours {
+    pub fn new(mapping: TileMapping) -> Self {
+        let layout = WeiLayout::new(mapping.colours()).expect("mapping has a valid colour count");
+        PlaneColours { layout, mapping }
+    }
+    pub fn mapping(&self) -> &TileMapping {
+        &self.mapping
+    }
+}
+
+impl EdgeColours for PlaneColours {
+    #[inline]
+    fn v(&self, ex: i32, ty: i32) -> u32 {
+        self.mapping.v(ex, ty)
+    }
+    #[inline]
+    fn h(&self, tx: i32, ey: i32) -> u32 {
+        self.mapping.h(tx, ey)
+    }
+    #[inline]
+    fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
+        self.layout.position(self.mapping.tile(tx, ty))
+    }
+    fn layout(&self) -> WeiLayout {
+        self.layout
+    }
+}
+
+/// Where an index lies along one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum AxisPos {
+    /// In the zone of edge line `line`, `d` steps from it.
+    Zone { line: i32, d: i32 },
+    /// Inside tile `tile`, at local index `l`.
+    Inner { tile: i32, l: i32 },
+}
+
+/// Wang addressing: the map when `C = MapColours`, the plane when `C = PlaneColours`.
+#[derive(Debug, Clone)]
+pub struct Wang<C> {
+    c: i32,
+    /// Local indices `< lo` are in the zone of the tile's own (west/north) edge line.
+    lo: i32,
+    /// Local indices `>= c - hi` are in the zone of the next edge line.
+    hi: i32,
+    band: u32,
+    colours: C,
+}
+
+pub type WangMap = Wang<MapColours>;
+pub type WangPlane = Wang<PlaneColours>;
+
+impl<C: EdgeColours> Wang<C> {
+    /// `cells_per_tile` lattice steps or cells per tile side; `band` as in the module docs.
+    pub fn new(colours: C, cells_per_tile: u32, band: u32, reach: Reach) -> Result<Self> {
+        let c = cells_per_tile;
+        if c == 0 || c > 1 << 20 {
+            return Err(Error::invalid(
+                "cells per tile",
+                c,
+                "accepted: 1 to 1048576 (tile size / cell size)",
+            ));
+        }
+        let need = reach.min_band();
+        if band < need {
+            return Err(Error::invalid(
+                "band",
+                band,
+                format!("this noise reaches {need} cell(s) across a tile edge, so the band must be at least {need}"),
+            ));
+        }
+        let (lo, hi, width) = match reach {
+            Reach::Lattice { .. } => (band + 1, band, 2 * band + 1),
+            Reach::Cells { .. } => (band, band, 2 * band),
+        };
+        if width > c {
+            return Err(Error::invalid(
+                "band",
+                band,
+                format!(
+                    "the bands of opposite edges would overlap: a tile of {c} cells fits a band of at most {}",
+                    match reach {
+                        Reach::Lattice { .. } => (c - 1) / 2,
+                        Reach::Cells { .. } => c / 2,
+                    }
+                ),
+            ));
+        }
+        let k = colours.layout().colours();
+        let extent = k as u64 * k as u64 * c as u64;
+        if extent > i32::MAX as u64 {
+            return Err(Error::invalid(
+                "cells per tile",
+                c,
+                "accepted: K^2 * cells per tile below 2^31",
+            ));
+        }
+        Ok(Wang {
+            c: c as i32,
+            lo: lo as i32,
+            hi: hi as i32,
+            band,
+            colours,
+        })
+    }
+
+    pub fn cells_per_tile(&self) -> u32 {
+        self.c as u32
+    }
+    pub fn band(&self) -> u32 {
+        self.band
+    }
+    pub fn colours(&self) -> &C {
+        &self.colours
+    }
+
+    #[inline]
+    fn axis(&self, i: i32) -> AxisPos {
+        let tile = i.div_euclid(self.c);
+        let l = i.rem_euclid(self.c);
+        if l < self.lo {
+            AxisPos::Zone { line: tile, d: l }
+        } else if l >= self.c - self.hi {
+            AxisPos::Zone {
+                line: tile + 1,
+                d: l - self.c,
+            }
+        } else {
+            AxisPos::Inner { tile, l }
+        }
+    }
+}
+
+impl<C: EdgeColours> Address2 for Wang<C> {
+    #[inline]
+    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+        let c = self.c;
+        match (self.axis(i), self.axis(j)) {
+            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => {
+                [dx.rem_euclid(c), dy.rem_euclid(c)]
+            }
+            (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
+                let k = self.colours.v(line, tile) as i32;
+                [d.rem_euclid(c), k * c + l]
+            }
+            (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
+                let k = self.colours.h(tile, line) as i32;
+                [k * c + l, d.rem_euclid(c)]
+            }
+            (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
+                let (col, row) = self.colours.map_tile(tx, ty);
+                [col as i32 * c + it, row as i32 * c + jt]
+            }
+        }
+    }
+
+    fn key_extent(&self) -> Option<u32> {
+        Some(self.colours.layout().side() * self.c as u32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tiling::MappingSpec;
+    use std::collections::HashMap;
+
+    /// Which group a key belongs to, told from the index itself (independently of `key`).
+    fn group<C: EdgeColours>(w: &Wang<C>, i: i32, j: i32) -> String {
+        match (w.axis(i), w.axis(j)) {
+            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => format!("C{dx},{dy}"),
+            (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
+                format!("V{}:{d},{l}", w.colours.v(line, tile))
+            }
+            (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
+                format!("H{}:{d},{l}", w.colours.h(tile, line))
+            }
+            (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
+                let (col, row) = w.colours.map_tile(tx, ty);
+                format!("I{col},{row}:{it},{jt}")
+            }
+        }
+    }
+
+    /// Over the whole map lattice, distinct groups get distinct keys, equal groups equal keys,
+    /// and every key lies within the extent: for K 2..4, several c and every legal band.
+    #[test]
+    fn keys_never_collide_between_groups() {
+        for k in 2..=4 {
+            for c in [1u32, 2, 3, 5, 8, 9] {
+                for reach in [Reach::Lattice { rows: 0 }, Reach::Cells { cells: 1 }] {
+                    for band in 0..=c / 2 {
+                        let layout = WeiLayout::new(k).unwrap();
+                        let Ok(w) = Wang::new(MapColours::new(layout), c, band, reach) else {
+                            continue;
+                        };
+                        let n = (k * k * c) as i32;
+                        let ext = w.key_extent().unwrap() as i32;
+                        let mut by_key: HashMap<[i32; 2], String> = HashMap::new();
+                        for j in 0..=n {
+                            for i in 0..=n {
+                                let key = w.key(i, j);
+                                assert!(
+                                    key.iter().all(|&q| (0..ext).contains(&q)),
+                                    "key {key:?} outside extent {ext}"
+                                );
+                                let g = group(&w, i, j);
+                                if let Some(prev) = by_key.insert(key, g.clone()) {
+                                    assert_eq!(
+                                        prev, g,
+                                        "K={k} c={c} band={band} {reach:?}: key {key:?} shared"
+                                    );
+                                }
+                            }
+                        }
+                        // Every group maps to a single key (the inverse direction).
+                        let mut by_group: HashMap<String, [i32; 2]> = HashMap::new();
+                        for (key, g) in by_key {
+                            assert!(by_group.insert(g, key).is_none());
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn band_zero_is_the_papers_t_perlin_w() {
+        // T_PerlinW with c0=c1=h0=h1=v0=v1=0 and o_h = o_v = c (K = 2).
+        let c = 4;
+        let w = Wang::new(
+            MapColours::new(WeiLayout::new(2).unwrap()),
+            c as u32,
+            0,
+            Reach::Lattice { rows: 0 },
+        )
+        .unwrap();
+        let layout = WeiLayout::new(2).unwrap();
+        for j in 0..=16 {
+            for i in 0..=16 {
+                let (it, jt) = (i % c, j % c);
+                let tile = layout.tile_at(((i / c) % 4) as u32, ((j / c) % 4) as u32);
+                let want = match (it == 0, jt == 0) {
+                    (true, true) => [0, 0],
+                    (false, true) => [it + tile.n as i32 * c, 0],
+                    (true, false) => [0, jt + tile.w as i32 * c],
+                    (false, false) => [i, j],
+                };
+                assert_eq!(w.key(i, j), want, "({i},{j})");
+            }
+        }
+    }
+
+    #[test]
+    fn plane_keys_stay_in_map_key_space() {
+        let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
+        let w = Wang::new(PlaneColours::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
+        let ext = w.key_extent().unwrap() as i32;
+        for j in -100..100 {
+            for i in -100..100 {
+                assert!(w.key(i, j).iter().all(|&q| (0..ext).contains(&q)));
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_bad_bands() {
+        let mc = || MapColours::new(WeiLayout::new(2).unwrap());
+        let e = Wang::new(mc(), 4, 0, Reach::Cells { cells: 1 })
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("band 0") && e.contains("at least 1"), "{e}");
+        let e = Wang::new(mc(), 4, 2, Reach::Lattice { rows: 0 })
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("band 2") && e.contains("at most 1"), "{e}");
+        assert!(Wang::new(mc(), 4, 2, Reach::Cells { cells: 1 }).is_ok());
+    }
+}

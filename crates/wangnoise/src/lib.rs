@@ -1,0 +1,17 @@
+//! # wangnoise
+//!
+//! Procedural noise that covers the infinite plane without repeating, from a small texture: the
+//! noise functions write the complete set of `K^4` Wang tiles into one map in Wei's layout, and
+//! a tile mapping lays those tiles on the plane (Kirillov 2018, "Non-periodic Tiling of
+//! Procedural Noise Functions").
+//!
+//! Data flows one way: parameters -> [`address`] -> [`noise`] -> [`raster`] -> image buffer.
+//! This crate does no I/O.
+
+pub mod address;
+pub mod error;
+pub mod hash;
+pub mod noise;
+pub mod tiling;
+
+pub use error::{Error, Result};

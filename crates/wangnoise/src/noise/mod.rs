@@ -1,0 +1,82 @@
+//! Noise functions, each written once and generic over the addressing.
+//!
+//! A noise is evaluated at a point given as the lattice cell (or grid cell) that contains it and
+//! the offset inside that cell, in cell units: `cell = floor(x / w)`, `frac = x / w - cell` for
+//! a pixel coordinate `x` and cell size `w`. Splitting the point keeps the offset exact far from
+//! the origin, and makes a pixel of the plane and the same pixel of the map bit-identical.
+
+pub mod perlin;
+
+use crate::address::{Address2, Address3, Reach};
+
+pub use perlin::{GradientNoise, LatticeHash, PerlinTable};
+
+/// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.
+#[derive(Debug, Clone, Copy)]
+pub struct Grid {
+    /// Plane pixel coordinates of the grid's first pixel.
+    pub x0: i64,
+    pub y0: i64,
+    pub width: usize,
+    /// Cell size in pixels.
+    pub cell: u32,
+}
+
+/// Cell and in-cell offset of pixel `p`'s centre for cell size `w`.
+#[inline]
+pub fn split_pixel(p: i64, w: u32) -> (i32, f32) {
+    let w64 = w as i64;
+    let cell = p.div_euclid(w64);
+    let m = p.rem_euclid(w64);
+    (cell as i32, (m as f32 + 0.5) / w as f32)
+}
+
+/// Cell and in-cell offset of coordinate `x` (in pixels) for cell size `w`.
+#[inline]
+pub fn split_coord(x: f64, w: f64) -> (i32, f32) {
+    let u = x / w;
+    let cell = u.floor();
+    let mut f = (u - cell) as f32;
+    if f >= 1.0 {
+        // (u - cell) just below 1 can round up in f32; keep the offset inside the cell.
+        f = 1.0 - f32::EPSILON / 2.0;
+    }
+    (cell as i32, f)
+}
+
+/// A 2D noise function.
+pub trait Noise2: Sync + Send {
+    fn reach(&self) -> Reach;
+
+    /// Value at offset `frac` inside cell `cell`.
+    fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32;
+
+    /// Fill `out` (`rows = out.len() / grid.width` rows) for the grid's pixel rows starting at
+    /// plane row `y`. The default evaluates every pixel; noises override it with a fast path that
+    /// must give identical output (the "optimized" map path of the paper's §7.2).
+    fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        fill_rows_per_pixel(self, addr, grid, y, out)
+    }
+}
+
+/// The "default" path: the addressing applied at every lattice lookup of every pixel.
+pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(
+    noise: &N,
+    addr: &A,
+    grid: &Grid,
+    y: i64,
+    out: &mut [f32],
+) {
+    for (r, row) in out.chunks_mut(grid.width).enumerate() {
+        let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+        for (c, v) in row.iter_mut().enumerate() {
+            let (cx, fx) = split_pixel(grid.x0 + c as i64, grid.cell);
+            *v = noise.eval(addr, [cx, cy], [fx, fy]);
+        }
+    }
+}
+
+/// A 3D noise function (solid noise).
+pub trait Noise3: Sync + Send {
+    fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32;
+}

@@ -1,0 +1,7 @@
+//! Edge colours, Wei's layout and tile mappings.
+
+pub mod layout;
+pub mod mapping;
+
+pub use layout::{Tile, WeiLayout, MAX_COLOURS};
+pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};
