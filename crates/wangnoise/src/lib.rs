@@ -15,3 +15,9 @@ pub mod noise;
 pub mod tiling;
 
 pub use error::{Error, Result};
+pub mod field;
+pub mod raster;
+
+pub use field::{
+    Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
+};

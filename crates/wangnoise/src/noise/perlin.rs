@@ -56,7 +56,8 @@ pub const GRADIENTS: [[f32; 3]; 16] = [
 pub const MAX_TABLE: u32 = 1 << 20;
 
 /// Which permutation improved Perlin noise uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum PerlinTable {
     /// Perlin's own 256 entries: reproduces his reference implementation; period 256.
     Reference,
@@ -76,7 +77,9 @@ pub enum LatticeHash {
         pz: Vec<u32>,
         mask: u32,
     },
-    /// `bbs(bbs(bbs(z + o) + y + o) + x + o)` with `bbs(t) = t^2 mod m` (Olano).
+    /// `bbs(bbs(bbs(z + o) + y + o) + x + o)` with `bbs(t) = t^2 mod m` (Olano). The gradient
+    /// index is taken from the top of the range, `16 h / m`, as Olano resolves `fract(h / m)`:
+    /// the low bits of a square follow a short period.
     Bbs { m: u32, offset: u32 },
 }
 
@@ -175,7 +178,8 @@ impl GradientNoise {
         })
     }
 
-    /// Olano's modified noise: the BBS hash with modulus `m`; the seed sets the offset.
+    /// Olano's modified noise: the BBS hash with modulus `m`; the seed sets the offset. The
+    /// offset keeps inputs away from 0, where `t^2 mod m` does not wrap and so does not mix.
     pub fn olano(seed: u32, modulus: u32, key_extent: Option<u32>) -> Result<Self> {
         if !(2..=65535).contains(&modulus) {
             return Err(Error::invalid(
@@ -203,10 +207,20 @@ impl GradientNoise {
         &self.hash
     }
 
+    /// Index into [`GRADIENTS`] of a lattice key.
+    #[inline]
+    pub fn gradient_index(&self, x: i32, y: i32, z: i32) -> usize {
+        let h = self.hash.hash3(x, y, z);
+        match self.hash {
+            LatticeHash::Bbs { m, .. } => (h * 16 / m) as usize,
+            _ => (h & 15) as usize,
+        }
+    }
+
     /// The 2D gradient at a lattice key.
     #[inline]
     pub fn gradient2(&self, key: [i32; 2]) -> [f32; 2] {
-        let g = GRADIENTS[(self.hash.hash3(key[0], key[1], 0) & 15) as usize];
+        let g = GRADIENTS[self.gradient_index(key[0], key[1], 0)];
         [g[0], g[1]]
     }
 
@@ -218,7 +232,7 @@ impl GradientNoise {
         let (x1, y1, z1) = (x - one, y - one, z - one);
         let g = |di: i32, dj: i32, dk: i32, px: T, py: T, pz: T| {
             let k = addr.key(cell[0] + di, cell[1] + dj, cell[2] + dk);
-            let gv = GRADIENTS[(self.hash.hash3(k[0], k[1], k[2]) & 15) as usize];
+            let gv = GRADIENTS[self.gradient_index(k[0], k[1], k[2])];
             (T::from(gv[0]) * px + T::from(gv[1]) * py) + T::from(gv[2]) * pz
         };
         let (u, v, w) = (fade(x), fade(y), fade(z));

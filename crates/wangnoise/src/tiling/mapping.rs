@@ -188,7 +188,7 @@ impl TileMapping {
         match &self.kind {
             Kind::Pcg => {
                 let o = pcg3d([tx as u32, ty as u32, self.seed]);
-                (o[0] % self.k, o[1] % self.k)
+                (hash_colour(o[0], self.k), hash_colour(o[1], self.k))
             }
             _ => (self.edge(tx, ty, 0), self.edge(tx, ty, 1)),
         }
@@ -198,12 +198,18 @@ impl TileMapping {
     fn edge(&self, tx: i32, ty: i32, axis: u32) -> u32 {
         let k = self.k;
         match &self.kind {
-            Kind::Pcg => pcg3d([tx as u32, ty as u32, self.seed])[axis as usize] % k,
-            Kind::Md5 => md5_words([tx as u32, ty as u32, axis, self.seed])[0] % k,
+            Kind::Pcg => hash_colour(pcg3d([tx as u32, ty as u32, self.seed])[axis as usize], k),
+            Kind::Md5 => hash_colour(md5_words([tx as u32, ty as u32, axis, self.seed])[0], k),
             Kind::Perm { v, h } => {
-                let p = if axis == 0 { v } else { h };
-                let n = p.len() as u32;
-                p[((p[wrap(tx, n) as usize] + wrap(ty, n)) % n) as usize] % k
+                // The first lookup runs along the axis across which the tile's two edges of this
+                // orientation lie (x for W/E, y for N/S), so a tile's opposite edges come from
+                // table entries a varying distance apart, not from neighbouring entries.
+                let n = v.len() as u32;
+                if axis == 0 {
+                    v[((v[wrap(tx, n) as usize] + wrap(ty, n)) % n) as usize] % k
+                } else {
+                    h[((h[wrap(ty, n) as usize] + wrap(tx, n)) % n) as usize] % k
+                }
             }
             Kind::Bbs { offset, modulus } => {
                 // Vertical and horizontal edges interleave along x, so one 2D hash serves both.
@@ -251,6 +257,13 @@ impl TileMapping {
     }
 }
 
+/// A colour from the high 16 bits of a 32-bit hash, by multiply-shift. The low bits of pcg3d
+/// are weak (its last step is a multiply-add), so `h % K` would bias the tile frequencies.
+#[inline]
+pub fn hash_colour(h: u32, k: u32) -> u32 {
+    ((h >> 16) * k) >> 16
+}
+
 /// Cohen et al. 2003: tiles laid in scan-line order, each chosen uniformly among the tiles whose
 /// west and north edges match the already placed neighbours. With a complete set that means its
 /// east and south colours are free choices, except in the last column and row, which must also
@@ -278,6 +291,14 @@ fn stochastic_scan(width: u32, height: u32, k: u32, seed: u32) -> (Vec<u8>, Vec<
         }
     }
     (v, h)
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,538 @@
+//! What to render: a noise with its parameters, optionally summed over octaves (fBm or
+//! turbulence), under one addressing. A [`Field`] is built once from a [`NoiseSpec`] and an
+//! [`Addressing`] and then evaluated at points or filled into rows of pixels.
+//!
+//! Each octave `o` has cell size `w / lacunarity^o` and obeys the Wang rule at its own cell
+//! size, so an fBm of Wang maps is itself a Wang map with the same layout.
+
+use crate::address::MapColours;
+use crate::address::{
+    Address2, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane,
+};
+use crate::error::{Error, Result};
+use crate::hash::pcg3d;
+use crate::noise::perlin::OLANO_MODULUS;
+use crate::noise::{fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, PerlinTable};
+use crate::tiling::{TileMapping, WeiLayout};
+use serde::{Deserialize, Serialize};
+
+/// A noise function and the parameters that shape its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum NoiseKind {
+    /// Improved Perlin noise (Perlin 2002).
+    Perlin { table: PerlinTable },
+    /// Perlin noise with Kensler's xor hash (Kensler et al. 2008).
+    PerlinXor,
+    /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
+    Olano { modulus: u32 },
+}
+
+impl NoiseKind {
+    /// The names accepted on the command line.
+    pub const NAMES: &'static [&'static str] = &["perlin", "perlin-xor", "olano"];
+
+    /// The kind with default parameters, by name.
+    pub fn by_name(name: &str) -> Result<Self> {
+        Ok(match name {
+            "perlin" => NoiseKind::Perlin {
+                table: PerlinTable::Seeded,
+            },
+            "perlin-xor" => NoiseKind::PerlinXor,
+            "olano" => NoiseKind::Olano {
+                modulus: OLANO_MODULUS,
+            },
+            _ => {
+                return Err(Error::invalid(
+                    "noise",
+                    format!("'{name}'"),
+                    format!("accepted: {}", Self::NAMES.join(", ")),
+                ))
+            }
+        })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            NoiseKind::Perlin { .. } => "perlin",
+            NoiseKind::PerlinXor => "perlin-xor",
+            NoiseKind::Olano { .. } => "olano",
+        }
+    }
+
+    /// How far the noise reaches across a tile edge: the smallest legal band.
+    pub fn reach(&self) -> Reach {
+        match self {
+            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => {
+                Reach::Lattice { rows: 0 }
+            }
+        }
+    }
+
+    /// The range the values are documented to lie in (PNG encodes it to [0, 1]).
+    pub fn nominal_range(&self) -> (f32, f32) {
+        (-1.0, 1.0)
+    }
+
+    fn build(&self, seed: u32, key_extent: Option<u32>) -> Result<AnyNoise> {
+        Ok(match *self {
+            NoiseKind::Perlin { table } => {
+                AnyNoise::Gradient(GradientNoise::perlin(table, seed, key_extent)?)
+            }
+            NoiseKind::PerlinXor => {
+                AnyNoise::Gradient(GradientNoise::kensler_xor(seed, key_extent)?)
+            }
+            NoiseKind::Olano { modulus } => {
+                AnyNoise::Gradient(GradientNoise::olano(seed, modulus, key_extent)?)
+            }
+        })
+    }
+}
+
+/// One concrete noise of any kind; dispatches to the generic implementations.
+#[derive(Debug, Clone)]
+pub enum AnyNoise {
+    Gradient(GradientNoise),
+}
+
+macro_rules! with_noise {
+    ($any:expr, $n:ident => $body:expr) => {
+        match $any {
+            AnyNoise::Gradient($n) => $body,
+        }
+    };
+}
+
+impl Noise2 for AnyNoise {
+    fn reach(&self) -> Reach {
+        with_noise!(self, n => n.reach())
+    }
+    #[inline]
+    fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32 {
+        with_noise!(self, n => n.eval(addr, cell, frac))
+    }
+    fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        with_noise!(self, n => n.fill_rows(addr, grid, y, out))
+    }
+}
+
+/// How octaves combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FractalMode {
+    /// A single octave.
+    None,
+    /// Fractional Brownian motion: `sum gain^o * n_o / sum gain^o`.
+    Fbm,
+    /// Turbulence: `sum gain^o * |n_o| / sum gain^o`.
+    Turbulence,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Fractal {
+    pub mode: FractalMode,
+    pub octaves: u32,
+    /// Integer, so every octave's cell size stays a whole number of pixels.
+    pub lacunarity: u32,
+    pub gain: f32,
+}
+
+impl Default for Fractal {
+    fn default() -> Self {
+        Fractal {
+            mode: FractalMode::None,
+            octaves: 1,
+            lacunarity: 2,
+            gain: 0.5,
+        }
+    }
+}
+
+pub const MAX_OCTAVES: u32 = 16;
+
+/// Everything that shapes the values of a noise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NoiseSpec {
+    pub noise: NoiseKind,
+    /// Lattice spacing or grid cell of the first octave, in pixels.
+    pub cell_size: u32,
+    pub seed: u32,
+    pub fractal: Fractal,
+}
+
+impl NoiseSpec {
+    pub fn new(noise: NoiseKind, cell_size: u32, seed: u32) -> Self {
+        NoiseSpec {
+            noise,
+            cell_size,
+            seed,
+            fractal: Fractal::default(),
+        }
+    }
+
+    /// Cell size of every octave; refuses fractional ones.
+    pub fn octave_cells(&self) -> Result<Vec<u32>> {
+        let f = &self.fractal;
+        if self.cell_size == 0 {
+            return Err(Error::invalid(
+                "cell size",
+                0,
+                "accepted: a whole number of pixels >= 1",
+            ));
+        }
+        let octaves = if f.mode == FractalMode::None {
+            1
+        } else {
+            f.octaves
+        };
+        if !(1..=MAX_OCTAVES).contains(&octaves) {
+            return Err(Error::invalid(
+                "octave count",
+                octaves,
+                format!("accepted: 1 to {MAX_OCTAVES}"),
+            ));
+        }
+        if octaves > 1 && !(2..=16).contains(&f.lacunarity) {
+            return Err(Error::invalid(
+                "lacunarity",
+                f.lacunarity,
+                "accepted: a whole number 2 to 16",
+            ));
+        }
+        if !(f.gain > 0.0 && f.gain <= 4.0) {
+            return Err(Error::invalid(
+                "gain",
+                f.gain,
+                "accepted: greater than 0, at most 4",
+            ));
+        }
+        let mut cells = Vec::new();
+        let mut w = self.cell_size as u64;
+        for o in 0..octaves {
+            if o > 0 {
+                if w % f.lacunarity as u64 != 0 {
+                    return Err(Error::invalid(
+                        "octave count",
+                        octaves,
+                        format!(
+                            "octave {o} would have a cell size of {}/{} pixels, not a whole number; with cell size {} and lacunarity {} at most {} octaves fit",
+                            w,
+                            f.lacunarity,
+                            self.cell_size,
+                            f.lacunarity,
+                            o
+                        ),
+                    ));
+                }
+                w /= f.lacunarity as u64;
+            }
+            cells.push(w as u32);
+        }
+        Ok(cells)
+    }
+
+    fn octave_seed(&self, o: u32) -> u32 {
+        if o == 0 {
+            self.seed
+        } else {
+            pcg3d([self.seed, o, 0x6f63_7476])[0]
+        }
+    }
+}
+
+/// Colours, tile size and band of a Wang map or plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TilingSpec {
+    pub colours: u32,
+    pub tile_size: u32,
+    /// Band width in cells of each octave; `None` takes the noise's minimum.
+    pub band: Option<u32>,
+}
+
+impl TilingSpec {
+    pub fn layout(&self) -> Result<WeiLayout> {
+        WeiLayout::new(self.colours)
+    }
+    /// Side of the map in pixels: `K^2 * S`.
+    pub fn map_side(&self) -> u64 {
+        self.colours as u64 * self.colours as u64 * self.tile_size as u64
+    }
+}
+
+/// Boundary handling of a field.
+#[derive(Debug, Clone)]
+pub enum Addressing {
+    Unbounded,
+    /// Repeats every `period` pixels (each octave's cell size must divide it).
+    Periodic {
+        period: u32,
+    },
+    /// The `K^2 x K^2` tile map.
+    WangMap(TilingSpec),
+    /// The infinite plane laid by a tile mapping, evaluated directly.
+    WangPlane(TilingSpec, TileMapping),
+}
+
+/// One addressing of any kind.
+#[derive(Debug, Clone)]
+pub enum AnyAddress {
+    Unbounded(Unbounded),
+    Periodic(Periodic),
+    Map(WangMap),
+    Plane(WangPlane),
+}
+
+macro_rules! with_address {
+    ($any:expr, $a:ident => $body:expr) => {
+        match $any {
+            AnyAddress::Unbounded($a) => $body,
+            AnyAddress::Periodic($a) => $body,
+            AnyAddress::Map($a) => $body,
+            AnyAddress::Plane($a) => $body,
+        }
+    };
+}
+
+impl Address2 for AnyAddress {
+    #[inline]
+    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+        with_address!(self, a => a.key(i, j))
+    }
+    fn key_extent(&self) -> Option<u32> {
+        with_address!(self, a => a.key_extent())
+    }
+}
+
+impl Addressing {
+    fn for_octave(&self, cell: u32, reach: Reach) -> Result<AnyAddress> {
+        let cells_per = |t: &TilingSpec| -> Result<u32> {
+            if t.tile_size == 0 || t.tile_size % cell != 0 {
+                return Err(Error::invalid(
+                    "tile size",
+                    t.tile_size,
+                    format!("a tile must hold a whole number of cells: {} is not a multiple of the cell size {cell}", t.tile_size),
+                ));
+            }
+            Ok(t.tile_size / cell)
+        };
+        Ok(match self {
+            Addressing::Unbounded => AnyAddress::Unbounded(Unbounded),
+            Addressing::Periodic { period } => {
+                if *period == 0 || period % cell != 0 {
+                    return Err(Error::invalid(
+                        "period",
+                        period,
+                        format!("must be a positive multiple of every octave's cell size ({cell} pixels here)"),
+                    ));
+                }
+                AnyAddress::Periodic(Periodic::new(period / cell)?)
+            }
+            Addressing::WangMap(t) => {
+                let band = t.band.unwrap_or(reach.min_band());
+                AnyAddress::Map(Wang::new(
+                    MapColours::new(t.layout()?),
+                    cells_per(t)?,
+                    band,
+                    reach,
+                )?)
+            }
+            Addressing::WangPlane(t, mapping) => {
+                if mapping.colours() != t.colours {
+                    return Err(Error::invalid(
+                        "tile mapping colour count",
+                        mapping.colours(),
+                        format!("must equal the map's colour count {}", t.colours),
+                    ));
+                }
+                let band = t.band.unwrap_or(reach.min_band());
+                AnyAddress::Plane(Wang::new(
+                    PlaneColours::new(mapping.clone()),
+                    cells_per(t)?,
+                    band,
+                    reach,
+                )?)
+            }
+        })
+    }
+}
+
+/// Which implementation fills pixels (the paper's §7.2 "default" and "optimized").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RenderPath {
+    /// Addressing applied at every lattice lookup of every pixel.
+    Default,
+    /// Noise-specific precomputation on the regular grid (identical output).
+    #[default]
+    Optimized,
+}
+
+#[derive(Debug, Clone)]
+struct Layer {
+    noise: AnyNoise,
+    addr: AnyAddress,
+    cell: u32,
+    amp: f32,
+}
+
+/// A noise (possibly fractal) under an addressing, ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct Field {
+    layers: Vec<Layer>,
+    mode: FractalMode,
+    norm: f32,
+}
+
+impl Field {
+    pub fn new(spec: &NoiseSpec, addressing: &Addressing) -> Result<Self> {
+        let cells = spec.octave_cells()?;
+        let reach = spec.noise.reach();
+        let mut layers = Vec::with_capacity(cells.len());
+        let mut amp = 1.0f32;
+        let mut total = 0.0f32;
+        for (o, &cell) in cells.iter().enumerate() {
+            let addr = addressing.for_octave(cell, reach)?;
+            let noise = spec
+                .noise
+                .build(spec.octave_seed(o as u32), addr.key_extent())?;
+            layers.push(Layer {
+                noise,
+                addr,
+                cell,
+                amp,
+            });
+            total += amp;
+            amp *= spec.fractal.gain;
+        }
+        let mode = if cells.len() == 1 && spec.fractal.mode == FractalMode::Fbm {
+            FractalMode::None
+        } else {
+            spec.fractal.mode
+        };
+        Ok(Field {
+            layers,
+            mode,
+            norm: 1.0 / total,
+        })
+    }
+
+    #[inline]
+    fn shape(&self, v: f32) -> f32 {
+        if self.mode == FractalMode::Turbulence {
+            v.abs()
+        } else {
+            v
+        }
+    }
+
+    /// Value at plane pixel coordinates `(x, y)` (pixel centres are at `+0.5`).
+    pub fn sample(&self, x: f64, y: f64) -> f32 {
+        let mut acc = 0.0f32;
+        for l in &self.layers {
+            let (cx, fx) = split_coord(x, l.cell as f64);
+            let (cy, fy) = split_coord(y, l.cell as f64);
+            acc += l.amp * self.shape(l.noise.eval(&l.addr, [cx, cy], [fx, fy]));
+        }
+        acc * self.norm
+    }
+
+    /// Fill `out` with pixel rows `y..` of the grid whose first column is plane pixel `x0`.
+    pub fn fill_rows(&self, x0: i64, width: usize, y: i64, out: &mut [f32], path: RenderPath) {
+        let single = self.layers.len() == 1 && self.mode != FractalMode::Turbulence;
+        let mut scratch = if single {
+            Vec::new()
+        } else {
+            vec![0.0f32; out.len()]
+        };
+        if !single {
+            out.fill(0.0);
+        }
+        for l in &self.layers {
+            let grid = Grid {
+                x0,
+                y0: y,
+                width,
+                cell: l.cell,
+            };
+            let target: &mut [f32] = if single { out } else { &mut scratch };
+            with_address!(&l.addr, a => match path {
+                RenderPath::Default => fill_rows_per_pixel(&l.noise, a, &grid, y, target),
+                RenderPath::Optimized => l.noise.fill_rows(a, &grid, y, target),
+            });
+            if single {
+                // amp 1 and norm 1: the value itself (1 * v * 1 is exact).
+                return;
+            }
+            for (o, &s) in out.iter_mut().zip(scratch.iter()) {
+                *o += l.amp * self.shape(s);
+            }
+        }
+        for o in out.iter_mut() {
+            *o *= self.norm;
+        }
+    }
+
+    /// Cell sizes of the octaves, first to last.
+    pub fn octave_cells(&self) -> Vec<u32> {
+        self.layers.iter().map(|l| l.cell).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_fractional_octaves() {
+        let mut s = NoiseSpec::new(NoiseKind::PerlinXor, 16, 0);
+        s.fractal = Fractal {
+            mode: FractalMode::Fbm,
+            octaves: 5,
+            lacunarity: 2,
+            gain: 0.5,
+        };
+        assert_eq!(s.octave_cells().unwrap(), vec![16, 8, 4, 2, 1]);
+        s.fractal.octaves = 6;
+        let e = s.octave_cells().unwrap_err().to_string();
+        assert!(e.contains("octave 5") && e.contains("at most 5"), "{e}");
+    }
+
+    #[test]
+    fn refuses_tiles_that_are_not_whole_cells() {
+        let s = NoiseSpec::new(NoiseKind::PerlinXor, 12, 0);
+        let t = TilingSpec {
+            colours: 2,
+            tile_size: 128,
+            band: None,
+        };
+        let e = Field::new(&s, &Addressing::WangMap(t))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
+    }
+
+    #[test]
+    fn sample_equals_fill_rows_at_pixel_centres() {
+        let mut s = NoiseSpec::new(
+            NoiseKind::Perlin {
+                table: PerlinTable::Seeded,
+            },
+            8,
+            3,
+        );
+        s.fractal = Fractal {
+            mode: FractalMode::Turbulence,
+            octaves: 3,
+            lacunarity: 2,
+            gain: 0.5,
+        };
+        let f = Field::new(&s, &Addressing::Unbounded).unwrap();
+        let mut out = vec![0.0; 40 * 3];
+        f.fill_rows(-13, 40, 5, &mut out, RenderPath::Optimized);
+        for r in 0..3 {
+            for c in 0..40 {
+                let v = f.sample(-13.0 + c as f64 + 0.5, 5.0 + r as f64 + 0.5);
+                assert!((v - out[r * 40 + c]).abs() < 1e-6);
+            }
+        }
+    }
+}

@@ -1,0 +1,187 @@
+//! Filling image buffers: maps, regions of the plane, and planes assembled from a map through a
+//! tile mapping. Rows are filled in parallel blocks; every pixel depends only on its own
+//! coordinates, so the bytes are the same on any thread count.
+
+use crate::error::{Error, Result};
+use crate::field::{Field, RenderPath, TilingSpec};
+use crate::tiling::{TileMapping, WeiLayout};
+use rayon::prelude::*;
+
+/// Rows per parallel work item.
+const BLOCK_ROWS: usize = 32;
+
+/// Default refusal threshold for a single request (see `docs/usage.md`).
+pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
+
+/// Bytes a `width x height` render with `channels` channels needs: the f32 buffer plus the
+/// encoder's copy (at most 4 bytes a sample).
+pub fn estimate_bytes(width: u64, height: u64, channels: u64) -> u64 {
+    width
+        .saturating_mul(height)
+        .saturating_mul(channels)
+        .saturating_mul(8)
+}
+
+/// Refuse a request whose estimate exceeds `limit`, before any work starts.
+pub fn check_memory(what: &str, width: u64, height: u64, channels: u64, limit: u64) -> Result<()> {
+    let bytes = estimate_bytes(width, height, channels);
+    if bytes > limit {
+        return Err(Error::TooLarge {
+            what: format!("{what} of {width}x{height} pixels"),
+            bytes,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+/// Render `width x height` pixels whose top-left pixel is plane pixel `(x0, y0)`.
+/// `progress` is called with the number of rows just finished.
+pub fn render_region(
+    field: &Field,
+    x0: i64,
+    y0: i64,
+    width: usize,
+    height: usize,
+    path: RenderPath,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Vec<f32> {
+    let mut out = vec![0.0f32; width * height];
+    if width == 0 {
+        return out;
+    }
+    out.par_chunks_mut(width * BLOCK_ROWS)
+        .enumerate()
+        .for_each(|(b, block)| {
+            let y = y0 + (b * BLOCK_ROWS) as i64;
+            field.fill_rows(x0, width, y, block, path);
+            if let Some(p) = progress {
+                p((block.len() / width) as u64);
+            }
+        });
+    out
+}
+
+/// Render the whole Wang map (`field` built with `Addressing::WangMap(tiling)`).
+pub fn render_map(
+    field: &Field,
+    tiling: &TilingSpec,
+    path: RenderPath,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Vec<f32> {
+    let side = tiling.map_side() as usize;
+    render_region(field, 0, 0, side, side, path, progress)
+}
+
+/// Reads a Wang map through a tile mapping: the plane assembled from the map's tiles.
+#[derive(Debug, Clone)]
+pub struct WangSampler<'a> {
+    map: &'a [f32],
+    channels: usize,
+    tile: i64,
+    side: i64,
+    layout: WeiLayout,
+    mapping: &'a TileMapping,
+}
+
+impl<'a> WangSampler<'a> {
+    /// `map` is `K^2 S` pixels square with `channels` interleaved channels.
+    pub fn new(
+        map: &'a [f32],
+        channels: usize,
+        tiling: &TilingSpec,
+        mapping: &'a TileMapping,
+    ) -> Result<Self> {
+        let layout = tiling.layout()?;
+        let side = tiling.map_side() as i64;
+        if channels == 0 || map.len() as i64 != side * side * channels as i64 {
+            return Err(Error::invalid(
+                "map buffer length",
+                map.len(),
+                format!(
+                    "expected {side}x{side}x{channels} samples for {} colours and tile size {}",
+                    tiling.colours, tiling.tile_size
+                ),
+            ));
+        }
+        if mapping.colours() != tiling.colours {
+            return Err(Error::invalid(
+                "tile mapping colour count",
+                mapping.colours(),
+                format!("must equal the map's colour count {}", tiling.colours),
+            ));
+        }
+        Ok(WangSampler {
+            map,
+            channels,
+            tile: tiling.tile_size as i64,
+            side,
+            layout,
+            mapping,
+        })
+    }
+
+    /// Map pixel that plane pixel `(x, y)` reads (nearest).
+    #[inline]
+    pub fn map_pixel(&self, x: i64, y: i64) -> (i64, i64) {
+        let (tx, lx) = (x.div_euclid(self.tile), x.rem_euclid(self.tile));
+        let (ty, ly) = (y.div_euclid(self.tile), y.rem_euclid(self.tile));
+        let (col, row) = self
+            .layout
+            .position(self.mapping.tile(tx as i32, ty as i32));
+        (col as i64 * self.tile + lx, row as i64 * self.tile + ly)
+    }
+
+    /// Channel `ch` of plane pixel `(x, y)`, nearest.
+    #[inline]
+    pub fn nearest(&self, x: i64, y: i64, ch: usize) -> f32 {
+        let (mx, my) = self.map_pixel(x, y);
+        self.map[((my * self.side + mx) as usize) * self.channels + ch]
+    }
+
+    /// Channel `ch` bilinearly filtered at plane pixel coordinates `(x, y)` the way a GPU
+    /// filters inside the map: the tile and its position come from the sample point, and the
+    /// four texels are read around the mapped point with the map's wrap-around. Wei's layout
+    /// makes the texel across a tile border in the map a valid neighbour on the plane.
+    pub fn bilinear(&self, x: f64, y: f64, ch: usize) -> f32 {
+        let (tx, ty) = (
+            (x / self.tile as f64).floor() as i64,
+            (y / self.tile as f64).floor() as i64,
+        );
+        let (col, row) = self
+            .layout
+            .position(self.mapping.tile(tx as i32, ty as i32));
+        let mx = x - (tx * self.tile) as f64 + (col as i64 * self.tile) as f64 - 0.5;
+        let my = y - (ty * self.tile) as f64 + (row as i64 * self.tile) as f64 - 0.5;
+        let (x0, y0) = (mx.floor(), my.floor());
+        let (fx, fy) = ((mx - x0) as f32, (my - y0) as f32);
+        let at = |i: i64, j: i64| {
+            let (i, j) = (i.rem_euclid(self.side), j.rem_euclid(self.side));
+            self.map[((j * self.side + i) as usize) * self.channels + ch]
+        };
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
+        let bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+        top + fy * (bottom - top)
+    }
+
+    /// A `width x height` region of the plane with top-left pixel `(x0, y0)`, nearest, all
+    /// channels.
+    pub fn region(&self, x0: i64, y0: i64, width: usize, height: usize) -> Vec<f32> {
+        let ch = self.channels;
+        let mut out = vec![0.0f32; width * height * ch];
+        if width == 0 {
+            return out;
+        }
+        out.par_chunks_mut(width * ch)
+            .enumerate()
+            .for_each(|(r, row)| {
+                for c in 0..width {
+                    let (mx, my) = self.map_pixel(x0 + c as i64, y0 + r as i64);
+                    let src = ((my * self.side + mx) as usize) * ch;
+                    row[c * ch..(c + 1) * ch].copy_from_slice(&self.map[src..src + ch]);
+                }
+            });
+        out
+    }
+}
