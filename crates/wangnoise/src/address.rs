@@ -112,11 +112,7 @@ impl Address2 for Periodic {
 impl Address3 for Periodic {
     #[inline]
     fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3] {
-        [
-            wrap(i, self.n) as i32,
-            wrap(j, self.n) as i32,
-            wrap(k, self.n) as i32,
-        ]
+        [wrap(i, self.n) as i32, wrap(j, self.n) as i32, wrap(k, self.n) as i32]
     }
     fn key_extent(&self) -> Option<u32> {
         Some(self.n)
@@ -232,11 +228,7 @@ impl<C: EdgeColours> Wang<C> {
     pub fn new(colours: C, cells_per_tile: u32, band: u32, reach: Reach) -> Result<Self> {
         let c = cells_per_tile;
         if c == 0 || c > 1 << 20 {
-            return Err(Error::invalid(
-                "cells per tile",
-                c,
-                "accepted: 1 to 1048576 (tile size / cell size)",
-            ));
+            return Err(Error::invalid("cells per tile", c, "accepted: 1 to 1048576 (tile size / cell size)"));
         }
         let need = reach.min_band();
         if band < need {
@@ -266,19 +258,9 @@ impl<C: EdgeColours> Wang<C> {
         let k = colours.layout().colours();
         let extent = k as u64 * k as u64 * c as u64;
         if extent > i32::MAX as u64 {
-            return Err(Error::invalid(
-                "cells per tile",
-                c,
-                "accepted: K^2 * cells per tile below 2^31",
-            ));
+            return Err(Error::invalid("cells per tile", c, "accepted: K^2 * cells per tile below 2^31"));
         }
-        Ok(Wang {
-            c: c as i32,
-            lo: lo as i32,
-            hi: hi as i32,
-            band,
-            colours,
-        })
+        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colours })
     }
 
     pub fn cells_per_tile(&self) -> u32 {
@@ -298,10 +280,7 @@ impl<C: EdgeColours> Wang<C> {
         if l < self.lo {
             AxisPos::Zone { line: tile, d: l }
         } else if l >= self.c - self.hi {
-            AxisPos::Zone {
-                line: tile + 1,
-                d: l - self.c,
-            }
+            AxisPos::Zone { line: tile + 1, d: l - self.c }
         } else {
             AxisPos::Inner { tile, l }
         }
@@ -313,9 +292,7 @@ impl<C: EdgeColours> Address2 for Wang<C> {
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
         let c = self.c;
         match (self.axis(i), self.axis(j)) {
-            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => {
-                [dx.rem_euclid(c), dy.rem_euclid(c)]
-            }
+            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => [dx.rem_euclid(c), dy.rem_euclid(c)],
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
                 let k = self.colours.v(line, tile) as i32;
                 [d.rem_euclid(c), k * c + l]
@@ -377,16 +354,10 @@ mod tests {
                         for j in 0..=n {
                             for i in 0..=n {
                                 let key = w.key(i, j);
-                                assert!(
-                                    key.iter().all(|&q| (0..ext).contains(&q)),
-                                    "key {key:?} outside extent {ext}"
-                                );
+                                assert!(key.iter().all(|&q| (0..ext).contains(&q)), "key {key:?} outside extent {ext}");
                                 let g = group(&w, i, j);
                                 if let Some(prev) = by_key.insert(key, g.clone()) {
-                                    assert_eq!(
-                                        prev, g,
-                                        "K={k} c={c} band={band} {reach:?}: key {key:?} shared"
-                                    );
+                                    assert_eq!(prev, g, "K={k} c={c} band={band} {reach:?}: key {key:?} shared");
                                 }
                             }
                         }
@@ -405,13 +376,8 @@ mod tests {
     fn band_zero_is_the_papers_t_perlin_w() {
         // T_PerlinW with c0=c1=h0=h1=v0=v1=0 and o_h = o_v = c (K = 2).
         let c = 4;
-        let w = Wang::new(
-            MapColours::new(WeiLayout::new(2).unwrap()),
-            c as u32,
-            0,
-            Reach::Lattice { rows: 0 },
-        )
-        .unwrap();
+        let w =
+            Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), c as u32, 0, Reach::Lattice { rows: 0 }).unwrap();
         let layout = WeiLayout::new(2).unwrap();
         for j in 0..=16 {
             for i in 0..=16 {
@@ -443,13 +409,9 @@ mod tests {
     #[test]
     fn rejects_bad_bands() {
         let mc = || MapColours::new(WeiLayout::new(2).unwrap());
-        let e = Wang::new(mc(), 4, 0, Reach::Cells { cells: 1 })
-            .unwrap_err()
-            .to_string();
+        let e = Wang::new(mc(), 4, 0, Reach::Cells { cells: 1 }).unwrap_err().to_string();
         assert!(e.contains("band 0") && e.contains("at least 1"), "{e}");
-        let e = Wang::new(mc(), 4, 2, Reach::Lattice { rows: 0 })
-            .unwrap_err()
-            .to_string();
+        let e = Wang::new(mc(), 4, 2, Reach::Lattice { rows: 0 }).unwrap_err().to_string();
         assert!(e.contains("band 2") && e.contains("at most 1"), "{e}");
         assert!(Wang::new(mc(), 4, 2, Reach::Cells { cells: 1 }).is_ok());
     }

@@ -5,30 +5,14 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A parameter outside its accepted range or set.
-    InvalidParameter {
-        name: &'static str,
-        value: String,
-        accepted: String,
-    },
+    InvalidParameter { name: &'static str, value: String, accepted: String },
     /// A request whose estimated memory exceeds the configured limit.
-    TooLarge {
-        what: String,
-        bytes: u64,
-        limit: u64,
-    },
+    TooLarge { what: String, bytes: u64, limit: u64 },
 }
 
 impl Error {
-    pub fn invalid(
-        name: &'static str,
-        value: impl fmt::Display,
-        accepted: impl Into<String>,
-    ) -> Self {
-        Error::InvalidParameter {
-            name,
-            value: value.to_string(),
-            accepted: accepted.into(),
-        }
+    pub fn invalid(name: &'static str, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
+        Error::InvalidParameter { name, value: value.to_string(), accepted: accepted.into() }
     }
 }
 

@@ -6,13 +6,12 @@
 //! size, so an fBm of Wang maps is itself a Wang map with the same layout.
 
 use crate::address::MapColours;
-use crate::address::{
-    Address2, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane,
-};
+use crate::address::{Address2, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
 use crate::error::{Error, Result};
 use crate::hash::pcg3d;
 use crate::noise::perlin::OLANO_MODULUS;
 use crate::noise::{fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, PerlinTable};
+use crate::noise::{worley, BetterGradientNoise, GaborNoise, GaborParams, WorleyMetric, WorleyNoise, WorleyOutput};
 use crate::tiling::{TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
 
@@ -26,22 +25,55 @@ pub enum NoiseKind {
     PerlinXor,
     /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
     Olano { modulus: u32 },
+    /// Anisotropic Gabor noise (Lagae et al. 2009) with unit variance: kernel magnitude
+    /// `magnitude` (K, default 1), bandwidth `a` per pixel (default `None`: derived from the
+    /// cell size, which is the kernel radius; an explicit `a` must match it), frequency `f0`
+    /// in cycles per pixel (0.0625), orientation `omega0` in radians (pi/4), mean `impulses`
+    /// per kernel (64). `a` and `f0` are the first octave's; later octaves scale both with
+    /// the cell size.
+    Gabor { magnitude: f64, a: Option<f64>, f0: f64, omega0: f64, impulses: f64 },
+    /// Isotropic Gabor noise: as `Gabor`, with an orientation drawn per impulse.
+    GaborIsotropic { magnitude: f64, a: Option<f64>, f0: f64, impulses: f64 },
+    /// Worley's cellular basis (Worley 1996), distances in cell units: `points` per cell
+    /// (a Poisson mean if `poisson`, else the exact count; default Poisson, mean 2), `metric`
+    /// (euclidean), `output` (f1).
+    Worley { points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput },
+    /// Better gradient noise (Kensler et al. 2008): xor hash, radius-2 kernel over 4x4 points.
+    BetterGradient,
 }
 
 impl NoiseKind {
     /// The names accepted on the command line.
-    pub const NAMES: &'static [&'static str] = &["perlin", "perlin-xor", "olano"];
+    pub const NAMES: &'static [&'static str] =
+        &["perlin", "perlin-xor", "olano", "gabor", "gabor-isotropic", "worley", "better-gradient"];
 
     /// The kind with default parameters, by name.
     pub fn by_name(name: &str) -> Result<Self> {
         Ok(match name {
-            "perlin" => NoiseKind::Perlin {
-                table: PerlinTable::Seeded,
-            },
+            "perlin" => NoiseKind::Perlin { table: PerlinTable::Seeded },
             "perlin-xor" => NoiseKind::PerlinXor,
-            "olano" => NoiseKind::Olano {
-                modulus: OLANO_MODULUS,
+            "olano" => NoiseKind::Olano { modulus: OLANO_MODULUS },
+            "gabor" | "gabor-isotropic" => {
+                let d = GaborParams::default();
+                if name == "gabor" {
+                    NoiseKind::Gabor {
+                        magnitude: d.magnitude,
+                        a: d.a,
+                        f0: d.f0,
+                        omega0: d.omega0,
+                        impulses: d.impulses,
+                    }
+                } else {
+                    NoiseKind::GaborIsotropic { magnitude: d.magnitude, a: d.a, f0: d.f0, impulses: d.impulses }
+                }
+            }
+            "worley" => NoiseKind::Worley {
+                points: 2.0,
+                poisson: true,
+                metric: WorleyMetric::Euclidean,
+                output: WorleyOutput::F1,
             },
+            "better-gradient" => NoiseKind::BetterGradient,
             _ => {
                 return Err(Error::invalid(
                     "noise",
@@ -57,34 +89,54 @@ impl NoiseKind {
             NoiseKind::Perlin { .. } => "perlin",
             NoiseKind::PerlinXor => "perlin-xor",
             NoiseKind::Olano { .. } => "olano",
+            NoiseKind::Gabor { .. } => "gabor",
+            NoiseKind::GaborIsotropic { .. } => "gabor-isotropic",
+            NoiseKind::Worley { .. } => "worley",
+            NoiseKind::BetterGradient => "better-gradient",
         }
     }
 
     /// How far the noise reaches across a tile edge: the smallest legal band.
     pub fn reach(&self) -> Reach {
         match self {
-            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => {
-                Reach::Lattice { rows: 0 }
+            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
+            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
+                Reach::Cells { cells: 1 }
             }
+            NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         }
     }
 
-    /// The range the values are documented to lie in (PNG encodes it to [0, 1]).
+    /// The range the values are documented to lie in (PNG encodes it to [0, 1]). Gabor noise
+    /// has unit variance and no hard bound: +-3 holds 99.7 % of its values. Worley: see
+    /// [`worley::nominal_range`].
     pub fn nominal_range(&self) -> (f32, f32) {
-        (-1.0, 1.0)
+        match *self {
+            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => (-3.0, 3.0),
+            NoiseKind::Worley { points, metric, output, .. } => worley::nominal_range(output, metric, points),
+            _ => (-1.0, 1.0),
+        }
     }
 
-    fn build(&self, seed: u32, key_extent: Option<u32>) -> Result<AnyNoise> {
+    /// The noise of one octave: `cell` pixels per cell, `zoom` = the first octave's cell size
+    /// divided by this one's.
+    fn build(&self, seed: u32, key_extent: Option<u32>, cell: u32, zoom: u32) -> Result<AnyNoise> {
+        let gabor = |magnitude, a, f0, omega0, impulses, isotropic| -> Result<AnyNoise> {
+            let p = GaborParams { magnitude, a, f0, omega0, impulses, isotropic };
+            Ok(AnyNoise::Gabor(GaborNoise::new(&p, seed, key_extent, cell, zoom)?))
+        };
         Ok(match *self {
-            NoiseKind::Perlin { table } => {
-                AnyNoise::Gradient(GradientNoise::perlin(table, seed, key_extent)?)
+            NoiseKind::Perlin { table } => AnyNoise::Gradient(GradientNoise::perlin(table, seed, key_extent)?),
+            NoiseKind::PerlinXor => AnyNoise::Gradient(GradientNoise::kensler_xor(seed, key_extent)?),
+            NoiseKind::Olano { modulus } => AnyNoise::Gradient(GradientNoise::olano(seed, modulus, key_extent)?),
+            NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
+                gabor(magnitude, a, f0, omega0, impulses, false)?
             }
-            NoiseKind::PerlinXor => {
-                AnyNoise::Gradient(GradientNoise::kensler_xor(seed, key_extent)?)
+            NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => gabor(magnitude, a, f0, 0.0, impulses, true)?,
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                AnyNoise::Worley(WorleyNoise::new(points, poisson, metric, output, seed)?)
             }
-            NoiseKind::Olano { modulus } => {
-                AnyNoise::Gradient(GradientNoise::olano(seed, modulus, key_extent)?)
-            }
+            NoiseKind::BetterGradient => AnyNoise::BetterGradient(BetterGradientNoise::new(seed, key_extent)?),
         })
     }
 }
@@ -93,12 +145,18 @@ impl NoiseKind {
 #[derive(Debug, Clone)]
 pub enum AnyNoise {
     Gradient(GradientNoise),
+    Gabor(GaborNoise),
+    Worley(WorleyNoise),
+    BetterGradient(BetterGradientNoise),
 }
 
 macro_rules! with_noise {
     ($any:expr, $n:ident => $body:expr) => {
         match $any {
             AnyNoise::Gradient($n) => $body,
+            AnyNoise::Gabor($n) => $body,
+            AnyNoise::Worley($n) => $body,
+            AnyNoise::BetterGradient($n) => $body,
         }
     };
 }
@@ -139,12 +197,7 @@ pub struct Fractal {
 
 impl Default for Fractal {
     fn default() -> Self {
-        Fractal {
-            mode: FractalMode::None,
-            octaves: 1,
-            lacunarity: 2,
-            gain: 0.5,
-        }
+        Fractal { mode: FractalMode::None, octaves: 1, lacunarity: 2, gain: 0.5 }
     }
 }
 
@@ -162,49 +215,24 @@ pub struct NoiseSpec {
 
 impl NoiseSpec {
     pub fn new(noise: NoiseKind, cell_size: u32, seed: u32) -> Self {
-        NoiseSpec {
-            noise,
-            cell_size,
-            seed,
-            fractal: Fractal::default(),
-        }
+        NoiseSpec { noise, cell_size, seed, fractal: Fractal::default() }
     }
 
     /// Cell size of every octave; refuses fractional ones.
     pub fn octave_cells(&self) -> Result<Vec<u32>> {
         let f = &self.fractal;
         if self.cell_size == 0 {
-            return Err(Error::invalid(
-                "cell size",
-                0,
-                "accepted: a whole number of pixels >= 1",
-            ));
+            return Err(Error::invalid("cell size", 0, "accepted: a whole number of pixels >= 1"));
         }
-        let octaves = if f.mode == FractalMode::None {
-            1
-        } else {
-            f.octaves
-        };
+        let octaves = if f.mode == FractalMode::None { 1 } else { f.octaves };
         if !(1..=MAX_OCTAVES).contains(&octaves) {
-            return Err(Error::invalid(
-                "octave count",
-                octaves,
-                format!("accepted: 1 to {MAX_OCTAVES}"),
-            ));
+            return Err(Error::invalid("octave count", octaves, format!("accepted: 1 to {MAX_OCTAVES}")));
         }
         if octaves > 1 && !(2..=16).contains(&f.lacunarity) {
-            return Err(Error::invalid(
-                "lacunarity",
-                f.lacunarity,
-                "accepted: a whole number 2 to 16",
-            ));
+            return Err(Error::invalid("lacunarity", f.lacunarity, "accepted: a whole number 2 to 16"));
         }
         if !(f.gain > 0.0 && f.gain <= 4.0) {
-            return Err(Error::invalid(
-                "gain",
-                f.gain,
-                "accepted: greater than 0, at most 4",
-            ));
+            return Err(Error::invalid("gain", f.gain, "accepted: greater than 0, at most 4"));
         }
         let mut cells = Vec::new();
         let mut w = self.cell_size as u64;
@@ -310,7 +338,10 @@ impl Addressing {
                 return Err(Error::invalid(
                     "tile size",
                     t.tile_size,
-                    format!("a tile must hold a whole number of cells: {} is not a multiple of the cell size {cell}", t.tile_size),
+                    format!(
+                        "a tile must hold a whole number of cells: {} is not a multiple of the cell size {cell}",
+                        t.tile_size
+                    ),
                 ));
             }
             Ok(t.tile_size / cell)
@@ -329,12 +360,7 @@ impl Addressing {
             }
             Addressing::WangMap(t) => {
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Map(Wang::new(
-                    MapColours::new(t.layout()?),
-                    cells_per(t)?,
-                    band,
-                    reach,
-                )?)
+                AnyAddress::Map(Wang::new(MapColours::new(t.layout()?), cells_per(t)?, band, reach)?)
             }
             Addressing::WangPlane(t, mapping) => {
                 if mapping.colours() != t.colours {
@@ -345,12 +371,7 @@ impl Addressing {
                     ));
                 }
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Plane(Wang::new(
-                    PlaneColours::new(mapping.clone()),
-                    cells_per(t)?,
-                    band,
-                    reach,
-                )?)
+                AnyAddress::Plane(Wang::new(PlaneColours::new(mapping.clone()), cells_per(t)?, band, reach)?)
             }
         })
     }
@@ -391,15 +412,8 @@ impl Field {
         let mut total = 0.0f32;
         for (o, &cell) in cells.iter().enumerate() {
             let addr = addressing.for_octave(cell, reach)?;
-            let noise = spec
-                .noise
-                .build(spec.octave_seed(o as u32), addr.key_extent())?;
-            layers.push(Layer {
-                noise,
-                addr,
-                cell,
-                amp,
-            });
+            let noise = spec.noise.build(spec.octave_seed(o as u32), addr.key_extent(), cell, cells[0] / cell)?;
+            layers.push(Layer { noise, addr, cell, amp });
             total += amp;
             amp *= spec.fractal.gain;
         }
@@ -408,11 +422,7 @@ impl Field {
         } else {
             spec.fractal.mode
         };
-        Ok(Field {
-            layers,
-            mode,
-            norm: 1.0 / total,
-        })
+        Ok(Field { layers, mode, norm: 1.0 / total })
     }
 
     #[inline]
@@ -438,21 +448,12 @@ impl Field {
     /// Fill `out` with pixel rows `y..` of the grid whose first column is plane pixel `x0`.
     pub fn fill_rows(&self, x0: i64, width: usize, y: i64, out: &mut [f32], path: RenderPath) {
         let single = self.layers.len() == 1 && self.mode != FractalMode::Turbulence;
-        let mut scratch = if single {
-            Vec::new()
-        } else {
-            vec![0.0f32; out.len()]
-        };
+        let mut scratch = if single { Vec::new() } else { vec![0.0f32; out.len()] };
         if !single {
             out.fill(0.0);
         }
         for l in &self.layers {
-            let grid = Grid {
-                x0,
-                y0: y,
-                width,
-                cell: l.cell,
-            };
+            let grid = Grid { x0, y0: y, width, cell: l.cell };
             let target: &mut [f32] = if single { out } else { &mut scratch };
             with_address!(&l.addr, a => match path {
                 RenderPath::Default => fill_rows_per_pixel(&l.noise, a, &grid, y, target),
@@ -484,12 +485,7 @@ mod tests {
     #[test]
     fn refuses_fractional_octaves() {
         let mut s = NoiseSpec::new(NoiseKind::PerlinXor, 16, 0);
-        s.fractal = Fractal {
-            mode: FractalMode::Fbm,
-            octaves: 5,
-            lacunarity: 2,
-            gain: 0.5,
-        };
+        s.fractal = Fractal { mode: FractalMode::Fbm, octaves: 5, lacunarity: 2, gain: 0.5 };
         assert_eq!(s.octave_cells().unwrap(), vec![16, 8, 4, 2, 1]);
         s.fractal.octaves = 6;
         let e = s.octave_cells().unwrap_err().to_string();
@@ -499,32 +495,15 @@ mod tests {
     #[test]
     fn refuses_tiles_that_are_not_whole_cells() {
         let s = NoiseSpec::new(NoiseKind::PerlinXor, 12, 0);
-        let t = TilingSpec {
-            colours: 2,
-            tile_size: 128,
-            band: None,
-        };
-        let e = Field::new(&s, &Addressing::WangMap(t))
-            .unwrap_err()
-            .to_string();
+        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let e = Field::new(&s, &Addressing::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
     }
 
     #[test]
     fn sample_equals_fill_rows_at_pixel_centres() {
-        let mut s = NoiseSpec::new(
-            NoiseKind::Perlin {
-                table: PerlinTable::Seeded,
-            },
-            8,
-            3,
-        );
-        s.fractal = Fractal {
-            mode: FractalMode::Turbulence,
-            octaves: 3,
-            lacunarity: 2,
-            gain: 0.5,
-        };
+        let mut s = NoiseSpec::new(NoiseKind::Perlin { table: PerlinTable::Seeded }, 8, 3);
+        s.fractal = Fractal { mode: FractalMode::Turbulence, octaves: 3, lacunarity: 2, gain: 0.5 };
         let f = Field::new(&s, &Addressing::Unbounded).unwrap();
         let mut out = vec![0.0; 40 * 3];
         f.fill_rows(-13, 40, 5, &mut out, RenderPath::Optimized);

@@ -17,7 +17,6 @@ pub mod tiling;
 pub use error::{Error, Result};
 pub mod field;
 pub mod raster;
+pub mod solid;
 
-pub use field::{
-    Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
-};
+pub use field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};

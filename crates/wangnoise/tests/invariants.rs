@@ -3,24 +3,16 @@
 mod common;
 
 use common::*;
-use wangnoise::field::{
-    Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
-};
+use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::noise::PerlinTable;
 use wangnoise::raster::{render_region, WangSampler};
-use wangnoise::tiling::pattern::{
-    chi_square_quantile, chi_square_uniform, measure_period, repeats_with, tile_counts,
-};
+use wangnoise::tiling::pattern::{chi_square_quantile, chi_square_uniform, measure_period, repeats_with, tile_counts};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
 
 fn perlin_family() -> Vec<NoiseKind> {
     vec![
-        NoiseKind::Perlin {
-            table: PerlinTable::Seeded,
-        },
-        NoiseKind::Perlin {
-            table: PerlinTable::Reference,
-        },
+        NoiseKind::Perlin { table: PerlinTable::Seeded },
+        NoiseKind::Perlin { table: PerlinTable::Reference },
         NoiseKind::PerlinXor,
         NoiseKind::Olano { modulus: 59989 },
     ]
@@ -29,12 +21,7 @@ fn perlin_family() -> Vec<NoiseKind> {
 fn spec(kind: &NoiseKind, cell: u32, seed: u32, octaves: u32) -> NoiseSpec {
     let mut s = NoiseSpec::new(kind.clone(), cell, seed);
     if octaves > 1 {
-        s.fractal = Fractal {
-            mode: FractalMode::Fbm,
-            octaves,
-            lacunarity: 2,
-            gain: 0.5,
-        };
+        s.fractal = Fractal { mode: FractalMode::Fbm, octaves, lacunarity: 2, gain: 0.5 };
     }
     s
 }
@@ -49,23 +36,12 @@ fn map_equals_plane() {
             for mapping in mappings(k) {
                 for (band, octaves) in [(0, 1), (1, 2)] {
                     case += 1;
-                    let t = TilingSpec {
-                        colours: k,
-                        tile_size: 32,
-                        band: Some(band),
-                    };
+                    let t = TilingSpec { colours: k, tile_size: 32, band: Some(band) };
                     let s = spec(&kind, 8, case * 7919, octaves);
                     let m = TileMapping::new(&mapping, k, case).unwrap();
-                    let path = if case % 2 == 0 {
-                        RenderPath::Default
-                    } else {
-                        RenderPath::Optimized
-                    };
+                    let path = if case % 2 == 0 { RenderPath::Default } else { RenderPath::Optimized };
                     let (assembled, direct) = plane_both(&s, &t, &m, (-3, -2, 5, 4), path);
-                    assert!(
-                        assembled == direct,
-                        "{kind:?} K={k} {mapping} band={band} octaves={octaves}"
-                    );
+                    assert!(assembled == direct, "{kind:?} K={k} {mapping} band={band} octaves={octaves}");
                 }
             }
         }
@@ -78,11 +54,7 @@ fn map_equals_plane() {
 fn seamless_and_a_broken_map_is_caught() {
     for kind in perlin_family() {
         for k in [2u32, 3] {
-            let t = TilingSpec {
-                colours: k,
-                tile_size: 32,
-                band: None,
-            };
+            let t = TilingSpec { colours: k, tile_size: 32, band: None };
             let s = spec(&kind, 8, 11, 1);
             let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
             let m = map(&s, &t);
@@ -98,10 +70,7 @@ fn seamless_and_a_broken_map_is_caught() {
             let broken = render_region(&f, 0, 0, side, side, RenderPath::Optimized, None);
             let sampler = WangSampler::new(&broken, 1, &t, &mapping).unwrap();
             let st = seam_stats(&sampler.region(0, 0, w, h), w, h, 32);
-            assert!(
-                !seamless(&st),
-                "{kind:?} K={k}: broken map passed the seam test: {st:?}"
-            );
+            assert!(!seamless(&st), "{kind:?} K={k}: broken map passed the seam test: {st:?}");
         }
     }
 }
@@ -115,11 +84,7 @@ fn band_identity() {
         for k in [2u32, 3] {
             for band in [1u32, 2] {
                 let (w, c) = (4u32, 8u32);
-                let t = TilingSpec {
-                    colours: k,
-                    tile_size: w * c,
-                    band: Some(band),
-                };
+                let t = TilingSpec { colours: k, tile_size: w * c, band: Some(band) };
                 let s = spec(&kind, w, 3, 1);
                 let m = map(&s, &t);
                 let layout = WeiLayout::new(k).unwrap();
@@ -127,8 +92,7 @@ fn band_identity() {
                 let ts = t.tile_size as usize;
                 let r = band as usize * w as usize;
                 // Along-edge pixel range whose lattice rows are inner: cells band+1 ..= c-band-2.
-                let along =
-                    (band as usize + 1) * w as usize..(c as usize - band as usize - 1) * w as usize;
+                let along = (band as usize + 1) * w as usize..(c as usize - band as usize - 1) * w as usize;
                 assert!(!along.is_empty());
                 // For each edge side, a function giving (colour, strip pixel values) of a tile.
                 let strip = |col: u32, row: u32, edge: usize| -> (u32, Vec<f32>) {
@@ -155,17 +119,11 @@ fn band_identity() {
                         let (colour, v) = strip(col, row, edge);
                         match &first[colour as usize] {
                             None => first[colour as usize] = Some(v),
-                            Some(f) => assert!(
-                                f == &v,
-                                "{kind:?} K={k} band={band} edge {edge} colour {colour}"
-                            ),
+                            Some(f) => assert!(f == &v, "{kind:?} K={k} band={band} edge {edge} colour {colour}"),
                         }
                     }
                     // Non-trivial: different colours give different strips.
-                    assert!(
-                        first[0] != first[1],
-                        "{kind:?} K={k} band={band} edge {edge}: colours 0 and 1 alike"
-                    );
+                    assert!(first[0] != first[1], "{kind:?} K={k} band={band} edge {edge}: colours 0 and 1 alike");
                 }
             }
         }
@@ -199,10 +157,7 @@ fn tiles_are_uniform_for_every_mapping() {
                 // 201 are not uniform. Record it rather than hide it (docs/design.md).
                 eprintln!("bbs K={k}: chi-square {chi:.1} vs limit {limit:.1} (df {df})");
             } else {
-                assert!(
-                    chi < limit,
-                    "{spec} K={k}: chi-square {chi:.1} >= {limit:.1}"
-                );
+                assert!(chi < limit, "{spec} K={k}: chi-square {chi:.1} >= {limit:.1}");
             }
         }
     }
@@ -224,10 +179,7 @@ fn permutation_mapping_bias_is_as_predicted() {
         }
         let measured = same as f64 / (n * n) as f64;
         let predicted = (n / k - 1) as f64 / (n - 1) as f64;
-        assert!(
-            (measured - predicted).abs() < 0.03,
-            "perm:{n} K={k}: P(W=E) {measured:.4}, predicted {predicted:.4}"
-        );
+        assert!((measured - predicted).abs() < 0.03, "perm:{n} K={k}: P(W=E) {measured:.4}, predicted {predicted:.4}");
         assert!(measured < 1.0 / k as f64, "perm:{n} K={k}: {measured}");
     }
 }
@@ -242,25 +194,14 @@ fn periods_are_measured() {
         let bbs = TileMapping::new(&bbs_for(k), k, 1).unwrap();
         let p = bbs.period().unwrap().0 as u32;
         assert_eq!(measure_period(&bbs, 210, 24), (Some(p), Some(p)));
-        let st = TileMapping::new(
-            &MappingSpec::Stochastic {
-                width: 9,
-                height: 7,
-            },
-            k,
-            1,
-        )
-        .unwrap();
+        let st = TileMapping::new(&MappingSpec::Stochastic { width: 9, height: 7 }, k, 1).unwrap();
         assert_eq!(measure_period(&st, 20, 30), (Some(9), Some(7)));
         for spec in [MappingSpec::Pcg, MappingSpec::Md5] {
             let m = TileMapping::new(&spec, k, 1).unwrap();
             assert_eq!(measure_period(&m, 300, 16), (None, None), "{spec}");
             // No diagonal symmetry either, over a sample of shifts.
             for d in 1..64 {
-                assert!(
-                    !repeats_with(&m, d, d, 16) && !repeats_with(&m, d, -d, 16),
-                    "{spec} shift {d}"
-                );
+                assert!(!repeats_with(&m, d, d, 16) && !repeats_with(&m, d, -d, 16), "{spec} shift {d}");
             }
         }
     }
@@ -269,11 +210,7 @@ fn periods_are_measured() {
 /// Invariant 7: the same bytes on one thread and on many, for maps and planes.
 #[test]
 fn deterministic_across_thread_counts() {
-    let t = TilingSpec {
-        colours: 2,
-        tile_size: 64,
-        band: Some(1),
-    };
+    let t = TilingSpec { colours: 2, tile_size: 64, band: Some(1) };
     let s = spec(&NoiseKind::PerlinXor, 16, 9, 3);
     let mapping = TileMapping::new(&MappingSpec::Md5, 2, 3).unwrap();
     let run = || {
@@ -282,38 +219,21 @@ fn deterministic_across_thread_counts() {
         let b = render_region(&f, -100, 37, 300, 200, RenderPath::Optimized, None);
         (a, b)
     };
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(run);
-    let many = rayon::ThreadPoolBuilder::new()
-        .num_threads(4)
-        .build()
-        .unwrap()
-        .install(run);
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
+    let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap().install(run);
     assert!(one == many);
 }
 
 /// The default and the optimized map paths give identical output under every addressing.
 #[test]
 fn default_and_optimized_paths_agree() {
-    let t = TilingSpec {
-        colours: 3,
-        tile_size: 24,
-        band: Some(1),
-    };
+    let t = TilingSpec { colours: 3, tile_size: 24, band: Some(1) };
     // Cell sizes 8, 4, 2: 3, 6 and 12 cells per tile, each fitting the band.
     let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 2).unwrap();
     for kind in perlin_family() {
         for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {
             let mut s = spec(&kind, 8, 4, 1);
-            s.fractal = Fractal {
-                mode,
-                octaves: 3,
-                lacunarity: 2,
-                gain: 0.6,
-            };
+            s.fractal = Fractal { mode, octaves: 3, lacunarity: 2, gain: 0.6 };
             for a in [
                 Addressing::Unbounded,
                 Addressing::Periodic { period: 48 },
@@ -332,24 +252,13 @@ fn default_and_optimized_paths_agree() {
 /// A periodic texture repeats at its period and the Wang map wraps seamlessly onto itself.
 #[test]
 fn periodic_texture_and_map_wrap() {
-    let s = spec(
-        &NoiseKind::Perlin {
-            table: PerlinTable::Seeded,
-        },
-        8,
-        2,
-        2,
-    );
+    let s = spec(&NoiseKind::Perlin { table: PerlinTable::Seeded }, 8, 2, 2);
     let f = Field::new(&s, &Addressing::Periodic { period: 64 }).unwrap();
     let a = render_region(&f, 0, 0, 64, 64, RenderPath::Optimized, None);
     let b = render_region(&f, 64, -128, 64, 64, RenderPath::Optimized, None);
     assert!(a == b);
     // The map tiled 3x3 onto itself (torus) is seamless: Wei's layout matches across the wrap.
-    let t = TilingSpec {
-        colours: 2,
-        tile_size: 32,
-        band: None,
-    };
+    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
     let m = map(&s, &t);
     let side = t.map_side() as usize;
     let big: Vec<f32> = (0..3 * side)

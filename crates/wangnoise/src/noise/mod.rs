@@ -5,11 +5,17 @@
 //! a pixel coordinate `x` and cell size `w`. Splitting the point keeps the offset exact far from
 //! the origin, and makes a pixel of the plane and the same pixel of the map bit-identical.
 
+pub mod better_gradient;
+pub mod gabor;
 pub mod perlin;
+pub mod worley;
 
 use crate::address::{Address2, Address3, Reach};
 
+pub use better_gradient::BetterGradientNoise;
+pub use gabor::{GaborNoise, GaborParams};
 pub use perlin::{GradientNoise, LatticeHash, PerlinTable};
+pub use worley::{WorleyMetric, WorleyNoise, WorleyOutput};
 
 /// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.
 #[derive(Debug, Clone, Copy)]
@@ -60,13 +66,7 @@ pub trait Noise2: Sync + Send {
 }
 
 /// The "default" path: the addressing applied at every lattice lookup of every pixel.
-pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(
-    noise: &N,
-    addr: &A,
-    grid: &Grid,
-    y: i64,
-    out: &mut [f32],
-) {
+pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(noise: &N, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
     for (r, row) in out.chunks_mut(grid.width).enumerate() {
         let (cy, fy) = split_pixel(y + r as i64, grid.cell);
         for (c, v) in row.iter_mut().enumerate() {

@@ -15,19 +15,17 @@ use std::ops::{Add, Mul, Sub};
 
 /// Perlin's reference permutation (Perlin 2002, "Improving Noise").
 pub const PERLIN_PERMUTATION: [u8; 256] = [
-    151, 160, 137, 91, 90, 15, 131, 13, 201, 95, 96, 53, 194, 233, 7, 225, 140, 36, 103, 30, 69,
-    142, 8, 99, 37, 240, 21, 10, 23, 190, 6, 148, 247, 120, 234, 75, 0, 26, 197, 62, 94, 252, 219,
-    203, 117, 35, 11, 32, 57, 177, 33, 88, 237, 149, 56, 87, 174, 20, 125, 136, 171, 168, 68, 175,
-    74, 165, 71, 134, 139, 48, 27, 166, 77, 146, 158, 231, 83, 111, 229, 122, 60, 211, 133, 230,
-    220, 105, 92, 41, 55, 46, 245, 40, 244, 102, 143, 54, 65, 25, 63, 161, 1, 216, 80, 73, 209, 76,
-    132, 187, 208, 89, 18, 169, 200, 196, 135, 130, 116, 188, 159, 86, 164, 100, 109, 198, 173,
-    186, 3, 64, 52, 217, 226, 250, 124, 123, 5, 202, 38, 147, 118, 126, 255, 82, 85, 212, 207, 206,
-    59, 227, 47, 16, 58, 17, 182, 189, 28, 42, 223, 183, 170, 213, 119, 248, 152, 2, 44, 154, 163,
-    70, 221, 153, 101, 155, 167, 43, 172, 9, 129, 22, 39, 253, 19, 98, 108, 110, 79, 113, 224, 232,
-    178, 185, 112, 104, 218, 246, 97, 228, 251, 34, 242, 193, 238, 210, 144, 12, 191, 179, 162,
-    241, 81, 51, 145, 235, 249, 14, 239, 107, 49, 192, 214, 31, 181, 199, 106, 157, 184, 84, 204,
-    176, 115, 121, 50, 45, 127, 4, 150, 254, 138, 236, 205, 93, 222, 114, 67, 29, 24, 72, 243, 141,
-    128, 195, 78, 66, 215, 61, 156, 180,
+    151, 160, 137, 91, 90, 15, 131, 13, 201, 95, 96, 53, 194, 233, 7, 225, 140, 36, 103, 30, 69, 142, 8, 99, 37, 240,
+    21, 10, 23, 190, 6, 148, 247, 120, 234, 75, 0, 26, 197, 62, 94, 252, 219, 203, 117, 35, 11, 32, 57, 177, 33, 88,
+    237, 149, 56, 87, 174, 20, 125, 136, 171, 168, 68, 175, 74, 165, 71, 134, 139, 48, 27, 166, 77, 146, 158, 231, 83,
+    111, 229, 122, 60, 211, 133, 230, 220, 105, 92, 41, 55, 46, 245, 40, 244, 102, 143, 54, 65, 25, 63, 161, 1, 216,
+    80, 73, 209, 76, 132, 187, 208, 89, 18, 169, 200, 196, 135, 130, 116, 188, 159, 86, 164, 100, 109, 198, 173, 186,
+    3, 64, 52, 217, 226, 250, 124, 123, 5, 202, 38, 147, 118, 126, 255, 82, 85, 212, 207, 206, 59, 227, 47, 16, 58, 17,
+    182, 189, 28, 42, 223, 183, 170, 213, 119, 248, 152, 2, 44, 154, 163, 70, 221, 153, 101, 155, 167, 43, 172, 9, 129,
+    22, 39, 253, 19, 98, 108, 110, 79, 113, 224, 232, 178, 185, 112, 104, 218, 246, 97, 228, 251, 34, 242, 193, 238,
+    210, 144, 12, 191, 179, 162, 241, 81, 51, 145, 235, 249, 14, 239, 107, 49, 192, 214, 31, 181, 199, 106, 157, 184,
+    84, 204, 176, 115, 121, 50, 45, 127, 4, 150, 254, 138, 236, 205, 93, 222, 114, 67, 29, 24, 72, 243, 141, 128, 195,
+    78, 66, 215, 61, 156, 180,
 ];
 
 /// Perlin's 2002 gradient rule as vectors: `hash & 15` picks one of the 12 cube-edge directions
@@ -71,12 +69,7 @@ pub enum LatticeHash {
     /// `P[(P[(P[x] + y) & m] + z) & m]` (Perlin).
     Perm { p: Vec<u32>, mask: u32 },
     /// `Px[x] ^ Py[y] ^ Pz[z]` (Kensler et al.).
-    Xor {
-        px: Vec<u32>,
-        py: Vec<u32>,
-        pz: Vec<u32>,
-        mask: u32,
-    },
+    Xor { px: Vec<u32>, py: Vec<u32>, pz: Vec<u32>, mask: u32 },
     /// `bbs(bbs(bbs(z + o) + y + o) + x + o)` with `bbs(t) = t^2 mod m` (Olano). The gradient
     /// index is taken from the top of the range, `16 h / m`, as Olano resolves `fract(h / m)`:
     /// the low bits of a square follow a short period.
@@ -95,9 +88,7 @@ impl LatticeHash {
             }
             LatticeHash::Xor { px, py, pz, mask } => {
                 let m = *mask;
-                px[(x as u32 & m) as usize]
-                    ^ py[(y as u32 & m) as usize]
-                    ^ pz[(z as u32 & m) as usize]
+                px[(x as u32 & m) as usize] ^ py[(y as u32 & m) as usize] ^ pz[(z as u32 & m) as usize]
             }
             LatticeHash::Bbs { m, offset } => {
                 let (m, o) = (*m, *offset);
@@ -160,9 +151,7 @@ impl GradientNoise {
                 (permutation(size, seed, 1), size)
             }
         };
-        Ok(GradientNoise {
-            hash: LatticeHash::Perm { p, mask: size - 1 },
-        })
+        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: size - 1 } })
     }
 
     /// Perlin noise with Kensler's xor hash: three independent seeded permutations.
@@ -195,12 +184,7 @@ impl GradientNoise {
                 format!("Olano's hash repeats every {modulus} lattice points (its modulus); use a larger modulus"),
             ));
         }
-        Ok(GradientNoise {
-            hash: LatticeHash::Bbs {
-                m: modulus,
-                offset: seed % modulus,
-            },
-        })
+        Ok(GradientNoise { hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus } })
     }
 
     pub fn hash(&self) -> &LatticeHash {
@@ -256,18 +240,11 @@ impl GradientNoise {
 pub fn perlin_reference(x: f64, y: f64, z: f64) -> f64 {
     let noise = GradientNoise::perlin(PerlinTable::Reference, 0, None).expect("reference table");
     let (fx, fy, fz) = (x.floor(), y.floor(), z.floor());
-    noise.eval3_real(
-        &crate::address::Unbounded,
-        [fx as i32, fy as i32, fz as i32],
-        [x - fx, y - fy, z - fz],
-    )
+    noise.eval3_real(&crate::address::Unbounded, [fx as i32, fy as i32, fz as i32], [x - fx, y - fy, z - fz])
 }
 
 /// The arithmetic the noise needs, so one implementation serves f32 and f64.
-pub trait Real:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + From<f32>
-{
-}
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + From<f32> {}
 impl Real for f32 {}
 impl Real for f64 {}
 
@@ -342,12 +319,7 @@ impl Noise2 for GradientNoise {
             let base = (cy - cy0) as usize * lw;
             for (o, &(cx, fx, u)) in row.iter_mut().zip(&cols) {
                 let at = base + (cx - cx0) as usize;
-                let g = [
-                    lattice[at],
-                    lattice[at + 1],
-                    lattice[at + lw],
-                    lattice[at + lw + 1],
-                ];
+                let g = [lattice[at], lattice[at + 1], lattice[at + lw], lattice[at + lw + 1]];
                 *o = interpolate(g, fx, fy, u, v);
             }
         }
@@ -380,10 +352,7 @@ mod tests {
         for _ in 0..20000 {
             let c = [rng.below(1000) as i32 - 500, rng.below(1000) as i32 - 500];
             assert_eq!(n.eval(&Unbounded, c, [0.0, 0.0]), 0.0);
-            let f = [
-                (rng.below(1 << 20) as f32) / (1 << 20) as f32,
-                (rng.below(1 << 20) as f32) / (1 << 20) as f32,
-            ];
+            let f = [(rng.below(1 << 20) as f32) / (1 << 20) as f32, (rng.below(1 << 20) as f32) / (1 << 20) as f32];
             let v = n.eval(&Unbounded, c, f);
             assert!(v.abs() <= 1.0001, "{v}");
         }
@@ -399,10 +368,7 @@ mod tests {
         ] {
             for _ in 0..5000 {
                 let c = [rng.below(600) as i32 - 300, rng.below(600) as i32 - 300];
-                let f = [
-                    rng.below(1000) as f32 / 1000.0,
-                    rng.below(1000) as f32 / 1000.0,
-                ];
+                let f = [rng.below(1000) as f32 / 1000.0, rng.below(1000) as f32 / 1000.0];
                 let a = noise.eval(&Unbounded, c, f);
                 let b = noise.eval3(&Unbounded, [c[0], c[1], 0], [f[0], f[1], 0.0]);
                 assert_eq!(a, b);
@@ -418,9 +384,7 @@ mod tests {
         for (x, y) in [(3, 5), (-7, 100), (511, 2)] {
             assert_eq!(n.hash().hash3(x, y, 0), n.hash().hash3(x + p, y - p, 0));
         }
-        let e = GradientNoise::perlin(PerlinTable::Reference, 0, Some(512))
-            .unwrap_err()
-            .to_string();
+        let e = GradientNoise::perlin(PerlinTable::Reference, 0, Some(512)).unwrap_err().to_string();
         assert!(e.contains("512") && e.contains("256"), "{e}");
         assert!(GradientNoise::olano(0, 61, Some(62)).is_err());
     }
@@ -430,10 +394,7 @@ mod tests {
         let n = GradientNoise::perlin(PerlinTable::Seeded, 5, Some(12)).unwrap();
         let a = Periodic::new(12).unwrap();
         for i in -20..20 {
-            assert_eq!(
-                n.eval(&a, [i, 3], [0.3, 0.7]),
-                n.eval(&a, [i + 12, 3 - 24], [0.3, 0.7])
-            );
+            assert_eq!(n.eval(&a, [i, 3], [0.3, 0.7]), n.eval(&a, [i + 12, 3 - 24], [0.3, 0.7]));
         }
     }
 }

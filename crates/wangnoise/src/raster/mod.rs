@@ -16,21 +16,14 @@ pub const DEFAULT_MEMORY_LIMIT: u64 = 4 << 30;
 /// Bytes a `width x height` render with `channels` channels needs: the f32 buffer plus the
 /// encoder's copy (at most 4 bytes a sample).
 pub fn estimate_bytes(width: u64, height: u64, channels: u64) -> u64 {
-    width
-        .saturating_mul(height)
-        .saturating_mul(channels)
-        .saturating_mul(8)
+    width.saturating_mul(height).saturating_mul(channels).saturating_mul(8)
 }
 
 /// Refuse a request whose estimate exceeds `limit`, before any work starts.
 pub fn check_memory(what: &str, width: u64, height: u64, channels: u64, limit: u64) -> Result<()> {
     let bytes = estimate_bytes(width, height, channels);
     if bytes > limit {
-        return Err(Error::TooLarge {
-            what: format!("{what} of {width}x{height} pixels"),
-            bytes,
-            limit,
-        });
+        return Err(Error::TooLarge { what: format!("{what} of {width}x{height} pixels"), bytes, limit });
     }
     Ok(())
 }
@@ -50,15 +43,13 @@ pub fn render_region(
     if width == 0 {
         return out;
     }
-    out.par_chunks_mut(width * BLOCK_ROWS)
-        .enumerate()
-        .for_each(|(b, block)| {
-            let y = y0 + (b * BLOCK_ROWS) as i64;
-            field.fill_rows(x0, width, y, block, path);
-            if let Some(p) = progress {
-                p((block.len() / width) as u64);
-            }
-        });
+    out.par_chunks_mut(width * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
+        let y = y0 + (b * BLOCK_ROWS) as i64;
+        field.fill_rows(x0, width, y, block, path);
+        if let Some(p) = progress {
+            p((block.len() / width) as u64);
+        }
+    });
     out
 }
 
@@ -86,12 +77,7 @@ pub struct WangSampler<'a> {
 
 impl<'a> WangSampler<'a> {
     /// `map` is `K^2 S` pixels square with `channels` interleaved channels.
-    pub fn new(
-        map: &'a [f32],
-        channels: usize,
-        tiling: &TilingSpec,
-        mapping: &'a TileMapping,
-    ) -> Result<Self> {
+    pub fn new(map: &'a [f32], channels: usize, tiling: &TilingSpec, mapping: &'a TileMapping) -> Result<Self> {
         let layout = tiling.layout()?;
         let side = tiling.map_side() as i64;
         if channels == 0 || map.len() as i64 != side * side * channels as i64 {
@@ -111,14 +97,7 @@ impl<'a> WangSampler<'a> {
                 format!("must equal the map's colour count {}", tiling.colours),
             ));
         }
-        Ok(WangSampler {
-            map,
-            channels,
-            tile: tiling.tile_size as i64,
-            side,
-            layout,
-            mapping,
-        })
+        Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, side, layout, mapping })
     }
 
     /// Map pixel that plane pixel `(x, y)` reads (nearest).
@@ -126,9 +105,7 @@ impl<'a> WangSampler<'a> {
     pub fn map_pixel(&self, x: i64, y: i64) -> (i64, i64) {
         let (tx, lx) = (x.div_euclid(self.tile), x.rem_euclid(self.tile));
         let (ty, ly) = (y.div_euclid(self.tile), y.rem_euclid(self.tile));
-        let (col, row) = self
-            .layout
-            .position(self.mapping.tile(tx as i32, ty as i32));
+        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
         (col as i64 * self.tile + lx, row as i64 * self.tile + ly)
     }
 
@@ -144,13 +121,8 @@ impl<'a> WangSampler<'a> {
     /// four texels are read around the mapped point with the map's wrap-around. Wei's layout
     /// makes the texel across a tile border in the map a valid neighbour on the plane.
     pub fn bilinear(&self, x: f64, y: f64, ch: usize) -> f32 {
-        let (tx, ty) = (
-            (x / self.tile as f64).floor() as i64,
-            (y / self.tile as f64).floor() as i64,
-        );
-        let (col, row) = self
-            .layout
-            .position(self.mapping.tile(tx as i32, ty as i32));
+        let (tx, ty) = ((x / self.tile as f64).floor() as i64, (y / self.tile as f64).floor() as i64);
+        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
         let mx = x - (tx * self.tile) as f64 + (col as i64 * self.tile) as f64 - 0.5;
         let my = y - (ty * self.tile) as f64 + (row as i64 * self.tile) as f64 - 0.5;
         let (x0, y0) = (mx.floor(), my.floor());
@@ -173,15 +145,13 @@ impl<'a> WangSampler<'a> {
         if width == 0 {
             return out;
         }
-        out.par_chunks_mut(width * ch)
-            .enumerate()
-            .for_each(|(r, row)| {
-                for c in 0..width {
-                    let (mx, my) = self.map_pixel(x0 + c as i64, y0 + r as i64);
-                    let src = ((my * self.side + mx) as usize) * ch;
-                    row[c * ch..(c + 1) * ch].copy_from_slice(&self.map[src..src + ch]);
-                }
-            });
+        out.par_chunks_mut(width * ch).enumerate().for_each(|(r, row)| {
+            for c in 0..width {
+                let (mx, my) = self.map_pixel(x0 + c as i64, y0 + r as i64);
+                let src = ((my * self.side + mx) as usize) * ch;
+                row[c * ch..(c + 1) * ch].copy_from_slice(&self.map[src..src + ch]);
+            }
+        });
         out
     }
 }

@@ -27,11 +27,7 @@ pub struct WeiLayout {
 impl WeiLayout {
     pub fn new(colours: u32) -> Result<Self> {
         if !(2..=MAX_COLOURS).contains(&colours) {
-            return Err(Error::invalid(
-                "colour count",
-                colours,
-                format!("accepted: 2 to {MAX_COLOURS} edge colours"),
-            ));
+            return Err(Error::invalid("colour count", colours, format!("accepted: 2 to {MAX_COLOURS} edge colours")));
         }
         Ok(WeiLayout { k: colours })
     }
@@ -164,10 +160,7 @@ mod tests {
 
     #[test]
     fn rejects_bad_colour_counts() {
-        assert!(WeiLayout::new(1)
-            .unwrap_err()
-            .to_string()
-            .contains("colour count 1"));
+        assert!(WeiLayout::new(1).unwrap_err().to_string().contains("colour count 1"));
         assert!(WeiLayout::new(17).is_err());
     }
 }

@@ -27,8 +27,7 @@ pub enum MappingSpec {
     Stochastic { width: u32, height: u32 },
 }
 
-pub const MAPPING_HELP: &str =
-    "accepted: pcg, md5, perm:N (N a multiple of the colour count, 2..=65536), \
+pub const MAPPING_HELP: &str = "accepted: pcg, md5, perm:N (N a multiple of the colour count, 2..=65536), \
      bbs[:OFFSET:MODULUS] (modulus 2..=65535), stochastic[:WxH] (each 1..=4096)";
 
 impl Default for MappingSpec {
@@ -60,24 +59,12 @@ impl FromStr for MappingSpec {
             ["md5"] => MappingSpec::Md5,
             ["perm", n] => MappingSpec::Perm { n: num(n)? },
             ["perm"] => MappingSpec::Perm { n: 64 },
-            ["bbs"] => MappingSpec::Bbs {
-                offset: 3,
-                modulus: 201,
-            },
-            ["bbs", o, m] => MappingSpec::Bbs {
-                offset: num(o)?,
-                modulus: num(m)?,
-            },
-            ["stochastic"] => MappingSpec::Stochastic {
-                width: 256,
-                height: 256,
-            },
+            ["bbs"] => MappingSpec::Bbs { offset: 3, modulus: 201 },
+            ["bbs", o, m] => MappingSpec::Bbs { offset: num(o)?, modulus: num(m)? },
+            ["stochastic"] => MappingSpec::Stochastic { width: 256, height: 256 },
             ["stochastic", wh] => {
                 let (w, h) = wh.split_once('x').ok_or_else(bad)?;
-                MappingSpec::Stochastic {
-                    width: num(w)?,
-                    height: num(h)?,
-                }
+                MappingSpec::Stochastic { width: num(w)?, height: num(h)? }
             }
             _ => return Err(bad()),
         };
@@ -95,22 +82,11 @@ pub struct TileMapping {
 
 #[derive(Debug, Clone)]
 enum Kind {
-    Perm {
-        v: Arc<Vec<u32>>,
-        h: Arc<Vec<u32>>,
-    },
-    Bbs {
-        offset: u32,
-        modulus: u32,
-    },
+    Perm { v: Arc<Vec<u32>>, h: Arc<Vec<u32>> },
+    Bbs { offset: u32, modulus: u32 },
     Md5,
     Pcg,
-    Stochastic {
-        width: u32,
-        height: u32,
-        v: Arc<Vec<u8>>,
-        h: Arc<Vec<u8>>,
-    },
+    Stochastic { width: u32, height: u32, v: Arc<Vec<u8>>, h: Arc<Vec<u8>> },
 }
 
 impl TileMapping {
@@ -126,10 +102,7 @@ impl TileMapping {
                         format!("accepted: 2..=65536 and a multiple of the colour count {k}, so every colour is equally frequent"),
                     ));
                 }
-                Kind::Perm {
-                    v: Arc::new(permutation(n, seed, 101)),
-                    h: Arc::new(permutation(n, seed, 102)),
-                }
+                Kind::Perm { v: Arc::new(permutation(n, seed, 101)), h: Arc::new(permutation(n, seed, 102)) }
             }
             MappingSpec::Bbs { offset, modulus } => {
                 if !(2..=65535).contains(&modulus) {
@@ -139,10 +112,15 @@ impl TileMapping {
                         "accepted: 2..=65535 (its square must fit in 32 bits)",
                     ));
                 }
-                Kind::Bbs {
-                    offset: offset % modulus,
-                    modulus,
+                let g = gcd(modulus, k);
+                if g != 1 {
+                    return Err(Error::invalid(
+                        "bbs modulus",
+                        modulus,
+                        format!("it shares the factor {g} with the colour count {k}, so colours would depend only on the coordinates modulo {g}; choose a modulus coprime to {k} (e.g. 209 = 11*19)"),
+                    ));
                 }
+                Kind::Bbs { offset: offset % modulus, modulus }
             }
             MappingSpec::Md5 => Kind::Md5,
             MappingSpec::Pcg => Kind::Pcg,
@@ -155,12 +133,7 @@ impl TileMapping {
                     ));
                 }
                 let (v, h) = stochastic_scan(width, height, k, seed);
-                Kind::Stochastic {
-                    width,
-                    height,
-                    v: Arc::new(v),
-                    h: Arc::new(h),
-                }
+                Kind::Stochastic { width, height, v: Arc::new(v), h: Arc::new(h) }
             }
         };
         Ok(TileMapping { k, seed, kind })
@@ -218,12 +191,7 @@ impl TileMapping {
                 let y = (wrap(ty, m) + offset) % m;
                 bbs((bbs(x, m) + y) % m, m) % k
             }
-            Kind::Stochastic {
-                width,
-                height,
-                v,
-                h,
-            } => {
+            Kind::Stochastic { width, height, v, h } => {
                 let i = (wrap(ty, *height) * width + wrap(tx, *width)) as usize;
                 (if axis == 0 { v[i] } else { h[i] }) as u32
             }
@@ -234,12 +202,7 @@ impl TileMapping {
     #[inline]
     pub fn tile(&self, tx: i32, ty: i32) -> Tile {
         let (w, n) = self.edges(tx, ty);
-        Tile {
-            w,
-            e: self.v(tx.wrapping_add(1), ty),
-            n,
-            s: self.h(tx, ty.wrapping_add(1)),
-        }
+        Tile { w, e: self.v(tx.wrapping_add(1), ty), n, s: self.h(tx, ty.wrapping_add(1)) }
     }
 
     /// The period of the pattern in tiles along x and y, where it has one below 2^32.
@@ -310,41 +273,24 @@ mod tests {
         for s in ["pcg", "md5", "perm:32", "bbs:3:201", "stochastic:16x8"] {
             assert_eq!(s.parse::<MappingSpec>().unwrap().to_string(), s);
         }
-        assert_eq!(
-            "bbs".parse::<MappingSpec>().unwrap(),
-            MappingSpec::Bbs {
-                offset: 3,
-                modulus: 201
-            }
-        );
+        assert_eq!("bbs".parse::<MappingSpec>().unwrap(), MappingSpec::Bbs { offset: 3, modulus: 201 });
         let e = "foo:1".parse::<MappingSpec>().unwrap_err().to_string();
         assert!(e.contains("'foo:1'") && e.contains("perm:N"), "{e}");
     }
 
     #[test]
+    fn bbs_modulus_must_be_coprime_to_colours() {
+        let e = TileMapping::new(&MappingSpec::Bbs { offset: 3, modulus: 201 }, 3, 0).unwrap_err().to_string();
+        assert!(e.contains("201") && e.contains("factor 3"), "{e}");
+        assert!(TileMapping::new(&MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 0).is_ok());
+    }
+
+    #[test]
     fn rejects_bad_parameters() {
-        let e = TileMapping::new(&MappingSpec::Perm { n: 32 }, 3, 0)
-            .unwrap_err()
-            .to_string();
+        let e = TileMapping::new(&MappingSpec::Perm { n: 32 }, 3, 0).unwrap_err().to_string();
         assert!(e.contains("32") && e.contains("multiple"), "{e}");
-        assert!(TileMapping::new(
-            &MappingSpec::Bbs {
-                offset: 0,
-                modulus: 70000
-            },
-            2,
-            0
-        )
-        .is_err());
-        assert!(TileMapping::new(
-            &MappingSpec::Stochastic {
-                width: 0,
-                height: 3
-            },
-            2,
-            0
-        )
-        .is_err());
+        assert!(TileMapping::new(&MappingSpec::Bbs { offset: 0, modulus: 70000 }, 2, 0).is_err());
+        assert!(TileMapping::new(&MappingSpec::Stochastic { width: 0, height: 3 }, 2, 0).is_err());
     }
 
     #[test]

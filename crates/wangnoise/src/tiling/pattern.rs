@@ -22,10 +22,7 @@ pub fn tile_counts(mapping: &TileMapping, x0: i32, y0: i32, width: u32, height: 
 pub fn chi_square_uniform(counts: &[u64]) -> f64 {
     let total: u64 = counts.iter().sum();
     let expected = total as f64 / counts.len() as f64;
-    counts
-        .iter()
-        .map(|&c| (c as f64 - expected).powi(2) / expected)
-        .sum()
+    counts.iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum()
 }
 
 /// Upper quantile of the chi-square distribution with `df` degrees of freedom for the standard

@@ -12,19 +12,13 @@ pub fn mappings(k: u32) -> Vec<MappingSpec> {
         MappingSpec::Md5,
         MappingSpec::Perm { n: 64 * k },
         bbs_for(k),
-        MappingSpec::Stochastic {
-            width: 61,
-            height: 47,
-        },
+        MappingSpec::Stochastic { width: 61, height: 47 },
     ]
 }
 
 /// The paper's BBS constants where they are legal (201 = 3 * 67 is not coprime to K = 3).
 pub fn bbs_for(k: u32) -> MappingSpec {
-    MappingSpec::Bbs {
-        offset: 3,
-        modulus: if k % 3 == 0 { 209 } else { 201 },
-    }
+    MappingSpec::Bbs { offset: 3, modulus: if k % 3 == 0 { 209 } else { 201 } }
 }
 
 pub fn map(spec: &NoiseSpec, t: &TilingSpec) -> Vec<f32> {
@@ -43,12 +37,7 @@ pub fn plane_both(
 ) -> (Vec<f32>, Vec<f32>) {
     let m = map(spec, t);
     let s = t.tile_size as i64;
-    let (x0, y0, w, h) = (
-        tiles.0 * s,
-        tiles.1 * s,
-        tiles.2 * s as usize,
-        tiles.3 * s as usize,
-    );
+    let (x0, y0, w, h) = (tiles.0 * s, tiles.1 * s, tiles.2 * s as usize, tiles.3 * s as usize);
     let sampler = WangSampler::new(&m, 1, t, mapping).expect("sampler");
     let assembled = sampler.region(x0, y0, w, h);
     let f = Field::new(spec, &Addressing::WangPlane(*t, mapping.clone())).expect("plane field");
@@ -83,25 +72,14 @@ pub fn seam_stats(img: &[f32], width: usize, height: usize, tile: usize) -> Seam
         for x in 0..width {
             let v = img[y * width + x] as f64;
             if x + 1 < width {
-                add(
-                    (x + 1) % tile == 0,
-                    (img[y * width + x + 1] as f64 - v).abs(),
-                );
+                add((x + 1) % tile == 0, (img[y * width + x + 1] as f64 - v).abs());
             }
             if y + 1 < height {
-                add(
-                    (y + 1) % tile == 0,
-                    (img[(y + 1) * width + x] as f64 - v).abs(),
-                );
+                add((y + 1) % tile == 0, (img[(y + 1) * width + x] as f64 - v).abs());
             }
         }
     }
-    Seams {
-        seam_mean: s_sum / s_n as f64,
-        seam_max: s_max,
-        inner_mean: i_sum / i_n as f64,
-        inner_max: i_max,
-    }
+    Seams { seam_mean: s_sum / s_n as f64, seam_max: s_max, inner_mean: i_sum / i_n as f64, inner_max: i_max }
 }
 
 /// The seam test of invariant 2: jumps across seams are distributed like jumps inside tiles.

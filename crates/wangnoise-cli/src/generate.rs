@@ -1,0 +1,68 @@
+//! `wangnoise generate`: a Wang map and its sidecar.
+
+use crate::args::{LimitArgs, NoiseArgs, TilingArgs};
+use crate::output::{format_for, value_range, write_map_files, RangeArg};
+use crate::{progress, CliError};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use wangnoise::field::{Addressing, Field, RenderPath};
+use wangnoise::raster::{check_memory, render_map};
+use wangnoise_io::Format;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PathArg {
+    /// Precompute the lattice on the regular pixel grid (identical output, faster).
+    Optimized,
+    /// Apply the addressing at every lattice lookup of every pixel.
+    Default,
+}
+
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:
+  wangnoise generate perlin -o perlin.png                 # 512x512 map, 16 tiles of 128 px
+  wangnoise generate olano --colors 3 --tile-size 64 --cell-size 8 -o olano.exr
+  wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured")]
+pub struct GenerateArgs {
+    /// Noise: perlin, perlin-xor, olano.
+    pub noise: String,
+    #[command(flatten)]
+    pub noise_args: NoiseArgs,
+    #[command(flatten)]
+    pub tiling: TilingArgs,
+    /// Output image (.png, .exr, .npy); the sidecar goes beside it as .json.
+    #[arg(short, long, default_value = "map.png")]
+    pub output: PathBuf,
+    /// Image format (default: from the extension; .png is 16-bit).
+    #[arg(long)]
+    pub format: Option<Format>,
+    /// PNG value range.
+    #[arg(long, value_enum, default_value_t = RangeArg::Nominal)]
+    pub range: RangeArg,
+    /// Which implementation fills the map (both give identical output).
+    #[arg(long, value_enum, default_value_t = PathArg::Optimized)]
+    pub path: PathArg,
+    #[command(flatten)]
+    pub limit: LimitArgs,
+}
+
+pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
+    let spec = a.noise_args.spec(&a.noise)?;
+    let tiling = a.tiling.spec()?;
+    let format = format_for(&a.output, a.format)?;
+    let side = tiling.map_side();
+    check_memory("a Wang map", side, side, 1, a.limit.bytes())?;
+    let field = Field::new(&spec, &Addressing::WangMap(tiling))?;
+    let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
+    let bar = progress::rows(side, "generate");
+    let tick = |n: u64| bar.inc(n);
+    let path = match a.path {
+        PathArg::Optimized => RenderPath::Optimized,
+        PathArg::Default => RenderPath::Default,
+    };
+    let data = render_map(&field, &tiling, path, Some(&tick));
+    bar.finish_and_clear();
+    let range = value_range(&spec, &data, a.range)?;
+    let sidecar = write_map_files(&a.output, data, &spec, &tiling, band, format, range)?;
+    println!("wrote {} and {}", a.output.display(), sidecar.display());
+    Ok(())
+}

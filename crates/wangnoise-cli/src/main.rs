@@ -1,0 +1,87 @@
+//! `wangnoise`: Wang tile maps of procedural noise, planes laid from them, samples, and the demo
+//! gallery. A thin layer over the `wangnoise` library and its file formats.
+
+mod args;
+mod demo;
+mod generate;
+mod output;
+mod plane;
+mod progress;
+mod sample;
+
+use clap::{Parser, Subcommand};
+use std::fmt;
+use std::process::ExitCode;
+
+/// Exit code for every refused request: bad input, unreadable files, too large.
+const EXIT_BAD_INPUT: u8 = 2;
+
+#[derive(Debug)]
+pub struct CliError(pub String);
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<wangnoise::Error> for CliError {
+    fn from(e: wangnoise::Error) -> Self {
+        CliError(e.to_string())
+    }
+}
+
+impl From<wangnoise_io::IoError> for CliError {
+    fn from(e: wangnoise_io::IoError) -> Self {
+        CliError(e.to_string())
+    }
+}
+
+const ABOUT: &str = "Non-periodic procedural noise from Wang tile maps (Kirillov 2018).
+
+Noise functions write the complete set of K^4 Wang tiles into one texture in Wei's layout;
+a tile mapping lays them on the infinite plane without repetition.";
+
+const EXAMPLES: &str = "Examples:
+  wangnoise generate perlin -o maps/perlin.png
+  wangnoise generate perlin-xor --fractal fbm --octaves 4 --cell-size 32 --colors 3 -o fbm.exr
+  wangnoise plane --from maps/perlin.json --tiles 16x8 --mapping md5 -o plane.png
+  wangnoise plane perlin --tiles 8x8 --show-edges -o direct.png
+  wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
+  wangnoise demo -o demo-out";
+
+#[derive(Debug, Parser)]
+#[command(name = "wangnoise", version, about = ABOUT, after_help = EXAMPLES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Write a Wang map (all K^4 tiles in Wei's layout) and its JSON sidecar.
+    Generate(generate::GenerateArgs),
+    /// Render a region of the infinite plane, from a map or by direct evaluation.
+    Plane(plane::PlaneArgs),
+    /// Evaluate a noise at points given as arguments or on stdin (`x,y[,z]` a line).
+    Sample(sample::SampleArgs),
+    /// The main job: maps, planes and comparisons for every noise, and an index.html gallery.
+    Demo(demo::DemoArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Generate(a) => generate::run(&a),
+        Command::Plane(a) => plane::run(&a),
+        Command::Sample(a) => sample::run(&a),
+        Command::Demo(a) => demo::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}

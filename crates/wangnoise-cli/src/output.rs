@@ -1,0 +1,157 @@
+//! Turning rendered buffers into files: maps with sidecars, plain images, edge overlays.
+
+use crate::CliError;
+use std::path::{Path, PathBuf};
+use wangnoise::field::{NoiseSpec, TilingSpec};
+use wangnoise::tiling::Tile;
+use wangnoise_io::{Format, MapImage, Sidecar, ValueRange};
+
+/// How PNG maps values to [0, 1].
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum RangeArg {
+    /// The noise's documented range (e.g. [-1, 1] for the Perlin family).
+    Nominal,
+    /// The measured min and max of the image.
+    Measured,
+}
+
+pub fn format_for(path: &Path, format: Option<Format>) -> Result<Format, CliError> {
+    match format {
+        Some(f) => {
+            let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if ext != f.extension() {
+                return Err(CliError(format!(
+                    "output {} does not end in .{} as --format {} writes",
+                    path.display(),
+                    f.extension(),
+                    f.name()
+                )));
+            }
+            Ok(f)
+        }
+        None => Ok(Format::from_path(path)?),
+    }
+}
+
+pub fn value_range(spec: &NoiseSpec, data: &[f32], arg: RangeArg) -> Result<ValueRange, CliError> {
+    Ok(match arg {
+        RangeArg::Nominal => {
+            let (lo, hi) = spec.noise.nominal_range();
+            ValueRange::new(lo as f64, hi as f64)?
+        }
+        RangeArg::Measured => ValueRange::measure(data)?,
+    })
+}
+
+/// The sidecar's `noise` object: the kind with its parameters and the fractal settings.
+pub fn noise_json(spec: &NoiseSpec) -> serde_json::Value {
+    let mut v = serde_json::to_value(&spec.noise).expect("noise kinds serialise");
+    if let serde_json::Value::Object(m) = &mut v {
+        m.insert("fractal".into(), serde_json::to_value(spec.fractal).expect("fractal serialises"));
+    }
+    v
+}
+
+/// Reconstruct the noise spec from a sidecar (for checks and for `plane --from`).
+pub fn spec_from_sidecar(s: &Sidecar, path: &Path) -> Result<NoiseSpec, CliError> {
+    let bad = |what: &str| CliError(format!("{}: field noise: {what}", path.display()));
+    let kind = serde_json::from_value(s.noise.clone()).map_err(|e| bad(&format!("not a known noise: {e}")))?;
+    let fractal = s.noise.get("fractal").cloned().ok_or_else(|| bad("missing \"fractal\""))?;
+    let fractal = serde_json::from_value(fractal).map_err(|e| bad(&format!("bad \"fractal\": {e}")))?;
+    Ok(NoiseSpec { noise: kind, cell_size: s.cell_size, seed: s.seed, fractal })
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn write_map_files(
+    path: &Path,
+    data: Vec<f32>,
+    spec: &NoiseSpec,
+    tiling: &TilingSpec,
+    band: u32,
+    format: Format,
+    range: ValueRange,
+) -> Result<PathBuf, CliError> {
+    let side = tiling.map_side() as usize;
+    let img = MapImage::grey(side, side, data)?;
+    let sidecar = Sidecar::new(
+        noise_json(spec),
+        spec.seed,
+        tiling.colours,
+        tiling.tile_size,
+        spec.cell_size,
+        band,
+        side as u32,
+        side as u32,
+        format,
+        range,
+    )?;
+    wangnoise_io::write_map(path, &img, &sidecar, format)?;
+    Ok(wangnoise_io::sidecar_path_for(path))
+}
+
+/// Palette for edge colours in overlays (up to 16 colours).
+pub const EDGE_PALETTE: [[u8; 3]; 16] = [
+    [230, 80, 40],
+    [40, 170, 230],
+    [250, 200, 30],
+    [120, 200, 60],
+    [190, 80, 220],
+    [240, 240, 240],
+    [20, 20, 20],
+    [255, 130, 170],
+    [0, 120, 110],
+    [150, 100, 40],
+    [90, 90, 200],
+    [200, 200, 90],
+    [255, 90, 0],
+    [0, 200, 200],
+    [130, 0, 60],
+    [100, 255, 160],
+];
+
+/// Grey RGB image of a single-channel buffer over `range`.
+pub fn grey_rgb(data: &[f32], range: &ValueRange) -> Vec<u8> {
+    data.iter()
+        .flat_map(|&v| {
+            let g = (range.to_unit(v) * 255.0).round() as u8;
+            [g, g, g]
+        })
+        .collect()
+}
+
+/// Draw the edge colours of a region whose top-left pixel is `(x0, y0)` as strips inside each
+/// tile along its edges; `tile_at` gives the tile at tile coordinates.
+pub fn draw_edges(
+    rgb: &mut [u8],
+    width: usize,
+    height: usize,
+    x0: i64,
+    y0: i64,
+    tile: u32,
+    tile_at: &dyn Fn(i32, i32) -> Tile,
+) {
+    let s = tile as i64;
+    let strip = (s / 32).clamp(1, 4);
+    for y in 0..height {
+        for x in 0..width {
+            let (px, py) = (x0 + x as i64, y0 + y as i64);
+            let (lx, ly) = (px.rem_euclid(s), py.rem_euclid(s));
+            let near = lx < strip || lx >= s - strip || ly < strip || ly >= s - strip;
+            if !near {
+                continue;
+            }
+            let t = tile_at(px.div_euclid(s) as i32, py.div_euclid(s) as i32);
+            let colour = if lx < strip {
+                t.w
+            } else if lx >= s - strip {
+                t.e
+            } else if ly < strip {
+                t.n
+            } else {
+                t.s
+            };
+            let i = (y * width + x) * 3;
+            rgb[i..i + 3].copy_from_slice(&EDGE_PALETTE[colour as usize % 16]);
+        }
+    }
+}

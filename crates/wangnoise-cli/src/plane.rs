@@ -1,0 +1,141 @@
+//! `wangnoise plane`: a region of the infinite plane, read from a map through a tile mapping
+//! or evaluated directly with Wang-plane addressing.
+
+use crate::args::{LimitArgs, MappingArgs, NoiseArgs, TilingArgs};
+use crate::output::{draw_edges, format_for, grey_rgb, spec_from_sidecar, value_range, RangeArg};
+use crate::{progress, CliError};
+use clap::Args;
+use std::path::PathBuf;
+use wangnoise::field::{Addressing, Field, RenderPath, TilingSpec};
+use wangnoise::raster::{check_memory, render_region, WangSampler};
+use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
+
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:
+  wangnoise plane --from perlin.json --tiles 16x8 -o plane.png
+  wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
+  wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr")]
+pub struct PlaneArgs {
+    /// Noise to evaluate directly (perlin, perlin-xor, olano); omit with --from.
+    pub noise: Option<String>,
+    /// Read this map (its .json sidecar or its image) instead of evaluating the noise.
+    #[arg(long, conflicts_with = "noise")]
+    pub from: Option<PathBuf>,
+    #[command(flatten)]
+    pub noise_args: NoiseArgs,
+    #[command(flatten)]
+    pub tiling: TilingArgs,
+    #[command(flatten)]
+    pub mapping: MappingArgs,
+    /// Region size in tiles, WxH.
+    #[arg(long, default_value = "8x8")]
+    pub tiles: String,
+    /// Tile coordinates of the region's top-left tile, TX,TY (may be negative).
+    #[arg(long, default_value = "0,0", allow_hyphen_values = true)]
+    pub origin: String,
+    /// Draw each tile's edge colours over the image (writes an 8-bit RGB PNG).
+    #[arg(long)]
+    pub show_edges: bool,
+    /// Output image (.png, .exr, .npy).
+    #[arg(short, long, default_value = "plane.png")]
+    pub output: PathBuf,
+    #[arg(long)]
+    pub format: Option<Format>,
+    /// PNG value range (with --from, the map's own range is used).
+    #[arg(long, value_enum, default_value_t = RangeArg::Nominal)]
+    pub range: RangeArg,
+    #[command(flatten)]
+    pub limit: LimitArgs,
+}
+
+fn parse_pair<T: std::str::FromStr>(
+    s: &str,
+    sep: char,
+    what: &'static str,
+    accepted: &str,
+) -> Result<(T, T), CliError> {
+    let bad = || CliError(format!("invalid {what} '{s}': {accepted}"));
+    let (a, b) = s.split_once(sep).ok_or_else(bad)?;
+    Ok((a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?))
+}
+
+pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
+    let (tw, th): (u32, u32) =
+        parse_pair(&a.tiles, 'x', "--tiles", "expected WxH, two whole numbers of tiles >= 1, e.g. 16x8")?;
+    if tw == 0 || th == 0 {
+        return Err(CliError(format!("invalid --tiles '{}': width and height must be at least 1", a.tiles)));
+    }
+    let (ox, oy): (i32, i32) = parse_pair(&a.origin, ',', "--origin", "expected TX,TY, two integers, e.g. -4,2")?;
+    let format = if a.show_edges {
+        let f = format_for(&a.output, a.format)?;
+        if !matches!(f, Format::Png8 | Format::Png16) {
+            return Err(CliError(format!("--show-edges writes an RGB PNG; {} is not a .png", a.output.display())));
+        }
+        f
+    } else {
+        format_for(&a.output, a.format)?
+    };
+
+    let (data, tiling, range, mapping) = match (&a.from, &a.noise) {
+        (Some(from), _) => {
+            let map = wangnoise_io::read_map(from)?;
+            let s = &map.sidecar;
+            if map.image.channels != 1 {
+                return Err(CliError(format!(
+                    "{}: plane reads single-channel maps; this one has {} channels",
+                    from.display(),
+                    map.image.channels
+                )));
+            }
+            let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+            check_memory("a plane", w, h, 1, a.limit.bytes())?;
+            let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
+            let sampler = WangSampler::new(&map.image.data, 1, &tiling, &mapping)?;
+            let t = s.tile_size as i64;
+            let data = sampler.region(ox as i64 * t, oy as i64 * t, w as usize, h as usize);
+            let range = ValueRange::new(s.value.min, s.value.max)?;
+            // A sanity check that the sidecar describes a noise we know (for the record).
+            let _ = spec_from_sidecar(s, from);
+            (data, tiling, range, mapping)
+        }
+        (None, Some(noise)) => {
+            let spec = a.noise_args.spec(noise)?;
+            let tiling = a.tiling.spec()?;
+            let (w, h) = (tw as u64 * tiling.tile_size as u64, th as u64 * tiling.tile_size as u64);
+            check_memory("a plane", w, h, 1, a.limit.bytes())?;
+            let (_, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
+            let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping.clone()))?;
+            let bar = progress::rows(h, "plane");
+            let tick = |n: u64| bar.inc(n);
+            let t = tiling.tile_size as i64;
+            let data = render_region(
+                &field,
+                ox as i64 * t,
+                oy as i64 * t,
+                w as usize,
+                h as usize,
+                RenderPath::Optimized,
+                Some(&tick),
+            );
+            bar.finish_and_clear();
+            let range = value_range(&spec, &data, a.range)?;
+            (data, tiling, range, mapping)
+        }
+        (None, None) => {
+            return Err(CliError("plane needs a noise to evaluate (e.g. `plane perlin`) or --from MAP.json".into()))
+        }
+    };
+
+    let (w, h) = (tw as usize * tiling.tile_size as usize, th as usize * tiling.tile_size as usize);
+    if a.show_edges {
+        let mut rgb = grey_rgb(&data, &range);
+        let t = tiling.tile_size as i64;
+        draw_edges(&mut rgb, w, h, ox as i64 * t, oy as i64 * t, tiling.tile_size, &|x, y| mapping.tile(x, y));
+        write_png_rgb8(&a.output, w, h, &rgb)?;
+    } else {
+        write_image(&a.output, &MapImage::grey(w, h, data)?, format, range)?;
+    }
+    println!("wrote {} ({w}x{h} pixels, {tw}x{th} tiles)", a.output.display());
+    Ok(())
+}

@@ -1,0 +1,42 @@
+//! # wangnoise-io
+//!
+//! File formats of wangnoise maps (DESIGN.md §5): an image (8/16-bit PNG quantised over a
+//! value range, or raw float32 OpenEXR / NumPy `.npy`) plus a JSON sidecar with the same stem
+//! that tells a consumer everything needed to use the map without this program.
+//!
+//! Every file is written atomically (temporary file in the same directory, then rename), and
+//! every read is checked against the sidecar; errors name the file and what is wrong.
+//!
+//! ```no_run
+//! use wangnoise_io::{read_map, write_map, Format, MapImage, Sidecar, ValueRange};
+//! # fn main() -> wangnoise_io::Result<()> {
+//! let img = MapImage::grey(512, 512, vec![0.0; 512 * 512])?;
+//! let range = ValueRange::new(-1.0, 1.0)?; // the noise's nominal range
+//! let noise = serde_json::json!({"kind": "perlin"});
+//! let sidecar = Sidecar::new(noise, 7, 2, 128, 16, 0, 512, 512, Format::Png16, range)?;
+//! write_map("perlin.png", &img, &sidecar, Format::Png16)?; // perlin.png + perlin.json
+//! let map = read_map("perlin.json")?;
+//! # Ok(()) }
+//! ```
+
+mod atomic;
+mod error;
+mod format;
+mod image;
+mod map;
+mod npy;
+mod openexr;
+mod png;
+mod sidecar;
+mod value;
+
+pub use atomic::{write_bytes_atomic, write_text_atomic};
+pub use error::{IoError, Result};
+pub use format::{Format, FORMAT_NAMES};
+pub use image::MapImage;
+pub use map::{read_image, read_map, read_sidecar, sidecar_path_for, write_image, write_map, LoadedMap};
+pub use png::{write_png_grey8, write_png_rgb8};
+pub use sidecar::{
+    tile_entries, Sidecar, TileEntry, ValueInfo, LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,
+};
+pub use value::ValueRange;

@@ -1,0 +1,84 @@
+//! OpenEXR: raw 32-bit float values, channel "Y" for grey and "R", "G", "B" for colour.
+//! (Named `openexr` so the module does not shadow the `exr` crate.)
+
+use std::io::{Cursor, Seek, Write};
+use std::path::Path;
+
+use exr::prelude::*;
+
+use crate::error::{IoError, Result};
+use crate::image::MapImage;
+
+/// ZIP over 16 scan lines: lossless, read by every EXR reader, and written in increasing line
+/// order so the bytes do not depend on thread timing.
+const ENCODING: Encoding = Encoding::SMALL_LOSSLESS;
+
+pub(crate) fn encode(w: impl Write + Seek, path: &Path, img: &MapImage) -> Result<()> {
+    img.check()?;
+    let names: &[&str] = if img.channels == 1 { &["Y"] } else { &["R", "G", "B"] };
+    let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = names
+        .iter()
+        .enumerate()
+        .map(|(c, name)| {
+            // EXR stores channels planar: pick every `channels`-th value.
+            let plane = img.data.iter().skip(c).step_by(img.channels).copied().collect();
+            AnyChannel::new(*name, FlatSamples::F32(plane))
+        })
+        .collect();
+    let layer = Layer::new((img.width, img.height), LayerAttributes::default(), ENCODING, AnyChannels::sort(channels));
+    Image::from_layer(layer)
+        .write()
+        .to_buffered(w)
+        .map_err(|e| IoError::bad_file(path, format!("cannot encode EXR: {e}")))
+}
+
+pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(Cursor::new(bytes))
+        .map_err(|e| IoError::bad_file(path, format!("not a readable EXR: {e}")))?;
+    let layer = image.layer_data;
+    let list = &layer.channel_data.list;
+    let find = |name: &str| list.iter().find(|c| c.name.eq(name));
+    let planes: Vec<&AnyChannel<FlatSamples>> = match (find("R"), find("G"), find("B"), find("Y")) {
+        (Some(r), Some(g), Some(b), _) => vec![r, g, b],
+        (_, _, _, Some(y)) => vec![y],
+        _ => {
+            let names: Vec<String> = list.iter().map(|c| c.name.to_string()).collect();
+            return Err(IoError::bad_file(
+                path,
+                format!("EXR has channels [{}]; accepted: \"Y\" (grey) or \"R\", \"G\", \"B\"", names.join(", ")),
+            ));
+        }
+    };
+    let (width, height) = (layer.size.width(), layer.size.height());
+    let mut data = vec![0.0f32; width * height * planes.len()];
+    for (c, ch) in planes.iter().enumerate() {
+        let FlatSamples::F32(values) = &ch.sample_data else {
+            return Err(IoError::bad_file(
+                path,
+                format!(
+                    "EXR channel \"{}\" holds {} samples; accepted: 32-bit float",
+                    ch.name,
+                    sample_kind(&ch.sample_data)
+                ),
+            ));
+        };
+        for (d, &v) in data.iter_mut().skip(c).step_by(planes.len()).zip(values) {
+            *d = v;
+        }
+    }
+    MapImage::new(width, height, planes.len(), data)
+}
+
+fn sample_kind(s: &FlatSamples) -> &'static str {
+    match s {
+        FlatSamples::F16(_) => "16-bit float",
+        FlatSamples::F32(_) => "32-bit float",
+        FlatSamples::U32(_) => "32-bit integer",
+    }
+}

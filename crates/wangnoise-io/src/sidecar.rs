@@ -1,0 +1,559 @@
+//! The JSON sidecar of DESIGN.md §5: everything a consumer needs to use a map without this
+//! program. The field names are fixed by the design; callers may add fields through `extra`.
+
+use std::fmt;
+use std::io;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use wangnoise::tiling::{WeiLayout, MAX_COLOURS};
+
+use crate::error::{IoError, Result};
+use crate::format::Format;
+use crate::value::ValueRange;
+
+/// `format` of every sidecar.
+pub const SIDECAR_FORMAT: &str = "wangnoise-map";
+/// The one `version` this crate writes and reads.
+pub const SIDECAR_VERSION: u32 = 1;
+/// `layout` of every map: Wei's (2004) arrangement of the complete tile set.
+pub const LAYOUT_WEI2004: &str = "wei2004";
+/// The fields the design fixes (and `image`); `extra` must not repeat them.
+pub const STANDARD_FIELDS: [&str; 14] = [
+    "format",
+    "version",
+    "image",
+    "noise",
+    "seed",
+    "colors",
+    "tile_size",
+    "cell_size",
+    "band",
+    "layout",
+    "width",
+    "height",
+    "value",
+    "tiles",
+];
+
+/// How stored numbers map back to noise values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValueInfo {
+    /// "png8", "png16" (quantised over `[min, max]`), "exr-f32" or "npy-f32" (identity).
+    pub encoding: String,
+    /// For PNG the range quantised; for float formats informative (the range of the values).
+    pub min: f64,
+    pub max: f64,
+}
+
+impl ValueInfo {
+    pub fn format(&self) -> Result<Format> {
+        Format::from_encoding(&self.encoding)
+    }
+
+    pub fn range(&self) -> Result<ValueRange> {
+        ValueRange::new(self.min, self.max)
+    }
+}
+
+/// One tile of the map: its place (column, row) and its edge colours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TileEntry {
+    pub col: u32,
+    pub row: u32,
+    pub w: u32,
+    pub e: u32,
+    pub n: u32,
+    pub s: u32,
+}
+
+impl fmt::Display for TileEntry {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{{col {}, row {}, w {}, e {}, n {}, s {}}}", self.col, self.row, self.w, self.e, self.n, self.s)
+    }
+}
+
+/// Every tile of the complete set at its place in Wei's layout, row by row.
+pub fn tile_entries(layout: &WeiLayout) -> Vec<TileEntry> {
+    layout.tiles().into_iter().map(|(col, row, t)| TileEntry { col, row, w: t.w, e: t.e, n: t.n, s: t.s }).collect()
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sidecar {
+    pub format: String,
+    pub version: u32,
+    /// The image file's name, relative to the sidecar; absent means "same stem".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image: Option<String>,
+    /// Every parameter that shaped the values (an object, filled by the caller).
+    pub noise: Value,
+    pub seed: u32,
+    pub colors: u32,
+    pub tile_size: u32,
+    pub cell_size: u32,
+    pub band: u32,
+    pub layout: String,
+    pub width: u32,
+    pub height: u32,
+    pub value: ValueInfo,
+    /// Other fields callers add ("fractal", "octaves", "channels"...); written before `tiles`
+    /// so the long list comes last.
+    #[serde(flatten)]
+    pub extra: Map<String, Value>,
+    pub tiles: Vec<TileEntry>,
+}
+
+impl Sidecar {
+    /// A sidecar for a map with these parameters; fills `tiles`, `layout`, `format` and
+    /// `version`, and validates the result.
+    #[allow(clippy::too_many_arguments)] // the design's fields, one by one
+    pub fn new(
+        noise: Value,
+        seed: u32,
+        colors: u32,
+        tile_size: u32,
+        cell_size: u32,
+        band: u32,
+        width: u32,
+        height: u32,
+        encoding: Format,
+        range: ValueRange,
+    ) -> Result<Sidecar> {
+        let layout = wei_layout(colors)?;
+        let sidecar = Sidecar {
+            format: SIDECAR_FORMAT.into(),
+            version: SIDECAR_VERSION,
+            image: None,
+            noise,
+            seed,
+            colors,
+            tile_size,
+            cell_size,
+            band,
+            layout: LAYOUT_WEI2004.into(),
+            width,
+            height,
+            value: ValueInfo { encoding: encoding.encoding().into(), min: range.min(), max: range.max() },
+            extra: Map::new(),
+            tiles: tile_entries(&layout),
+        };
+        sidecar.validate()?;
+        Ok(sidecar)
+    }
+
+    /// Check every fact a consumer relies on. Errors name the field, its value and what is
+    /// expected.
+    pub fn validate(&self) -> Result<()> {
+        if self.format != SIDECAR_FORMAT {
+            return Err(IoError::field("format", format!("{:?}", self.format), format!("{SIDECAR_FORMAT:?}")));
+        }
+        if self.version != SIDECAR_VERSION {
+            return Err(IoError::field(
+                "version",
+                self.version,
+                format!("{SIDECAR_VERSION} (the only version this program knows)"),
+            ));
+        }
+        if self.layout != LAYOUT_WEI2004 {
+            return Err(IoError::field("layout", format!("{:?}", self.layout), format!("{LAYOUT_WEI2004:?}")));
+        }
+        let layout = wei_layout(self.colors)?;
+        if !self.noise.is_object() {
+            return Err(IoError::field(
+                "noise",
+                short_json(&self.noise),
+                "an object of the parameters that shaped the values",
+            ));
+        }
+        if self.tile_size == 0 {
+            return Err(IoError::field("tile_size", 0, "at least 1 pixel"));
+        }
+        if self.tile_size.checked_rem(self.cell_size) != Some(0) {
+            return Err(IoError::field(
+                "cell_size",
+                self.cell_size,
+                format!("a divisor of tile_size {}", self.tile_size),
+            ));
+        }
+        let cells = self.tile_size / self.cell_size;
+        if self.band as u64 * 2 > cells as u64 {
+            return Err(IoError::field(
+                "band",
+                self.band,
+                format!(
+                    "at most {} cells: the bands of opposite edges of a {cells}-cell tile must not overlap",
+                    cells / 2
+                ),
+            ));
+        }
+        let side = self.colors as u64 * self.colors as u64 * self.tile_size as u64;
+        for (name, v) in [("width", self.width), ("height", self.height)] {
+            if v as u64 != side {
+                return Err(IoError::field(
+                    name,
+                    v,
+                    format!("colors^2 * tile_size = {}^2 * {} = {side}", self.colors, self.tile_size),
+                ));
+            }
+        }
+        if Format::from_encoding(&self.value.encoding).is_err() {
+            return Err(IoError::field(
+                "value.encoding",
+                format!("{:?}", self.value.encoding),
+                "one of \"png8\", \"png16\", \"exr-f32\", \"npy-f32\"",
+            ));
+        }
+        for (name, v) in [("value.min", self.value.min), ("value.max", self.value.max)] {
+            if !v.is_finite() {
+                return Err(IoError::field(name, v, "a finite number"));
+            }
+        }
+        if self.value.min > self.value.max {
+            return Err(IoError::field("value.max", self.value.max, format!("at least value.min {}", self.value.min)));
+        }
+        if let Some(name) = &self.image {
+            if name.is_empty() || Path::new(name).is_absolute() {
+                return Err(IoError::field("image", format!("{name:?}"), "a file name relative to the sidecar"));
+            }
+        }
+        if let Some(key) = self.extra.keys().find(|k| STANDARD_FIELDS.contains(&k.as_str())) {
+            return Err(IoError::field(key.clone(), "given twice (also in `extra`)", "each standard field once"));
+        }
+        self.validate_tiles(&layout)
+    }
+
+    fn validate_tiles(&self, layout: &WeiLayout) -> Result<()> {
+        let side = layout.side();
+        let count = (side * side) as usize;
+        if self.tiles.len() != count {
+            return Err(IoError::field(
+                "tiles",
+                format!("a list of {} entries", self.tiles.len()),
+                format!("{count} entries, one per tile of the complete set of {}^4", self.colors),
+            ));
+        }
+        let mut seen = vec![false; count];
+        for (i, t) in self.tiles.iter().enumerate() {
+            let name = format!("tiles[{i}]");
+            if t.col >= side || t.row >= side {
+                return Err(IoError::field(
+                    name,
+                    t,
+                    format!("col and row below {side} (the map is {side}x{side} tiles)"),
+                ));
+            }
+            let want = layout.tile_at(t.col, t.row);
+            if (t.w, t.e, t.n, t.s) != (want.w, want.e, want.n, want.s) {
+                return Err(IoError::field(
+                    name,
+                    t,
+                    format!(
+                        "w {} e {} n {} s {} at col {} row {} (Wei 2004)",
+                        want.w, want.e, want.n, want.s, t.col, t.row
+                    ),
+                ));
+            }
+            let slot = &mut seen[(t.row * side + t.col) as usize];
+            if *slot {
+                return Err(IoError::field(name, t, "each map place listed once"));
+            }
+            *slot = true;
+        }
+        Ok(())
+    }
+
+    /// The sidecar as JSON text: one top-level field per line, one tile per line.
+    pub fn to_json_string(&self) -> Result<String> {
+        let mut ser = serde_json::Serializer::with_formatter(Vec::new(), SidecarFormatter::default());
+        self.serialize(&mut ser)
+            .map_err(|e| IoError::invalid("sidecar", "(in memory)", format!("cannot be written as JSON: {e}")))?;
+        let mut text = String::from_utf8(ser.into_inner())
+            .map_err(|e| IoError::invalid("sidecar", "(in memory)", format!("not UTF-8: {e}")))?;
+        text.push('\n');
+        Ok(text)
+    }
+
+    /// Parse sidecar text. Checks the JSON shape field by field (so an error names the field)
+    /// but not the facts; call [`validate`](Self::validate) for those.
+    pub fn from_json_str(text: &str) -> Result<Sidecar> {
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| IoError::invalid("sidecar text", "(not JSON)", format!("expected JSON: {e}")))?;
+        Sidecar::from_json_value(v)
+    }
+
+    pub fn from_json_value(v: Value) -> Result<Sidecar> {
+        check_shape(&v)?;
+        serde_json::from_value(v).map_err(|e| IoError::field("(sidecar)", e, "the fields of DESIGN.md §5"))
+    }
+}
+
+fn wei_layout(colors: u32) -> Result<WeiLayout> {
+    WeiLayout::new(colors).map_err(|_| IoError::field("colors", colors, format!("2 to {MAX_COLOURS} edge colours")))
+}
+
+/// A JSON value, shortened for an error message.
+fn short_json(v: &Value) -> String {
+    let s = v.to_string();
+    if s.chars().count() > 60 {
+        format!("{}...", s.chars().take(57).collect::<String>())
+    } else {
+        s
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Kind {
+    Str,
+    U32,
+    Num,
+    Obj,
+    Arr,
+}
+
+impl Kind {
+    fn matches(self, v: &Value) -> bool {
+        match self {
+            Kind::Str => v.is_string(),
+            Kind::U32 => v.as_u64().is_some_and(|n| n <= u32::MAX as u64),
+            Kind::Num => v.is_number(),
+            Kind::Obj => v.is_object(),
+            Kind::Arr => v.is_array(),
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Kind::Str => "a string",
+            Kind::U32 => "an integer from 0 to 4294967295",
+            Kind::Num => "a number",
+            Kind::Obj => "an object",
+            Kind::Arr => "a list",
+        }
+    }
+}
+
+fn check_fields(obj: &Map<String, Value>, prefix: &str, fields: &[(&str, Kind)]) -> Result<()> {
+    for &(name, kind) in fields {
+        let full = format!("{prefix}{name}");
+        match obj.get(name) {
+            None => return Err(IoError::field(full, "missing", kind.describe())),
+            Some(v) if !kind.matches(v) => return Err(IoError::field(full, short_json(v), kind.describe())),
+            Some(_) => {}
+        }
+    }
+    Ok(())
+}
+
+/// Field-by-field type check, so a wrong type is reported by field name (serde's own messages
+/// give only a position).
+fn check_shape(v: &Value) -> Result<()> {
+    use Kind::*;
+    let obj = v.as_object().ok_or_else(|| IoError::field("(top level)", short_json(v), "a JSON object"))?;
+    // Format and version first: a file of another kind or version fails on that, not on
+    // whatever field it happens to lack.
+    check_fields(obj, "", &[("format", Str), ("version", U32)])?;
+    if obj["format"] != SIDECAR_FORMAT {
+        return Err(IoError::field("format", &obj["format"], format!("{SIDECAR_FORMAT:?}")));
+    }
+    if obj["version"] != SIDECAR_VERSION {
+        return Err(IoError::field(
+            "version",
+            &obj["version"],
+            format!("{SIDECAR_VERSION} (the only version this program knows)"),
+        ));
+    }
+    check_fields(
+        obj,
+        "",
+        &[
+            ("noise", Obj),
+            ("seed", U32),
+            ("colors", U32),
+            ("tile_size", U32),
+            ("cell_size", U32),
+            ("band", U32),
+            ("layout", Str),
+            ("width", U32),
+            ("height", U32),
+            ("value", Obj),
+            ("tiles", Arr),
+        ],
+    )?;
+    if let Some(img) = obj.get("image") {
+        if !img.is_string() {
+            return Err(IoError::field("image", short_json(img), Str.describe()));
+        }
+    }
+    if let Some(value) = obj["value"].as_object() {
+        check_fields(value, "value.", &[("encoding", Str), ("min", Num), ("max", Num)])?;
+    }
+    if let Some(tiles) = obj["tiles"].as_array() {
+        for (i, t) in tiles.iter().enumerate() {
+            let t =
+                t.as_object().ok_or_else(|| IoError::field(format!("tiles[{i}]"), short_json(t), Obj.describe()))?;
+            let fields = ["col", "row", "w", "e", "n", "s"].map(|f| (f, U32));
+            check_fields(t, &format!("tiles[{i}]."), &fields)?;
+        }
+    }
+    Ok(())
+}
+
+/// serde_json formatter that breaks lines only in the two outer levels: the top-level fields,
+/// and the entries of `tiles`, `noise` and `value`. Deeper values stay on one line.
+#[derive(Default)]
+struct SidecarFormatter {
+    depth: usize,
+    has_value: bool,
+}
+
+const PRETTY_DEPTH: usize = 2;
+
+impl SidecarFormatter {
+    fn newline<W: ?Sized + io::Write>(&self, w: &mut W) -> io::Result<()> {
+        w.write_all(b"\n")?;
+        for _ in 0..self.depth {
+            w.write_all(b"  ")?;
+        }
+        Ok(())
+    }
+
+    fn open<W: ?Sized + io::Write>(&mut self, w: &mut W, c: &[u8]) -> io::Result<()> {
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(c)
+    }
+
+    fn close<W: ?Sized + io::Write>(&mut self, w: &mut W, c: &[u8]) -> io::Result<()> {
+        let pretty = self.depth <= PRETTY_DEPTH;
+        self.depth -= 1;
+        if pretty && self.has_value {
+            self.newline(w)?;
+        }
+        w.write_all(c)
+    }
+
+    fn item<W: ?Sized + io::Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        if self.depth <= PRETTY_DEPTH {
+            if !first {
+                w.write_all(b",")?;
+            }
+            self.newline(w)
+        } else if !first {
+            w.write_all(b", ")
+        } else {
+            Ok(())
+        }
+    }
+}
+
+impl serde_json::ser::Formatter for SidecarFormatter {
+    fn begin_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open(w, b"[")
+    }
+    fn end_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.close(w, b"]")
+    }
+    fn begin_array_value<W: ?Sized + io::Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        self.item(w, first)
+    }
+    fn end_array_value<W: ?Sized + io::Write>(&mut self, _w: &mut W) -> io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+    fn begin_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open(w, b"{")
+    }
+    fn end_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.close(w, b"}")
+    }
+    fn begin_object_key<W: ?Sized + io::Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        self.item(w, first)
+    }
+    fn begin_object_value<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        w.write_all(b": ")
+    }
+    fn end_object_value<W: ?Sized + io::Write>(&mut self, _w: &mut W) -> io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn sample() -> Sidecar {
+        Sidecar::new(
+            json!({"kind": "perlin", "octaves": [1, 2]}),
+            7,
+            2,
+            128,
+            16,
+            0,
+            512,
+            512,
+            Format::Png16,
+            ValueRange::new(-1.0, 1.0).unwrap(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn json_round_trips_and_reads_well() {
+        let mut s = sample();
+        s.extra.insert("fractal".into(), json!("fbm"));
+        let text = s.to_json_string().unwrap();
+        assert_eq!(Sidecar::from_json_str(&text).unwrap(), s);
+        // One field per line, tiles one per line, nested values on one line.
+        assert!(text.starts_with("{\n  \"format\": \"wangnoise-map\",\n  \"version\": 1,\n"), "{text}");
+        assert!(text.contains("\n    {\"col\": 0, \"row\": 0, \"w\": 0, \"e\": 0, \"n\": 0, \"s\": 0},\n"), "{text}");
+        assert!(text.contains("\"octaves\": [1, 2]"), "{text}");
+        assert!(text.contains("\"min\": -1.0"), "{text}");
+        assert!(text.ends_with("\n  ]\n}\n"), "{text}");
+        // The extra field comes before the long tile list.
+        assert!(text.find("\"fractal\"").unwrap() < text.find("\"tiles\"").unwrap());
+        // Empty containers stay compact.
+        s.noise = json!({});
+        let text = s.to_json_string().unwrap();
+        assert!(text.contains("\"noise\": {},"), "{text}");
+    }
+
+    #[test]
+    fn tiles_are_weis_layout() {
+        let s = sample();
+        assert_eq!(s.tiles.len(), 16);
+        // K = 2: pair order 00, 01, 11, 10; column P(W, E), row P(N, S).
+        assert_eq!(s.tiles[1], TileEntry { col: 1, row: 0, w: 0, e: 1, n: 0, s: 0 });
+        assert_eq!(s.tiles[4 * 3 + 2], TileEntry { col: 2, row: 3, w: 1, e: 1, n: 1, s: 0 });
+    }
+
+    #[test]
+    fn shape_errors_name_the_field() {
+        let good: Value = serde_json::from_str(&sample().to_json_string().unwrap()).unwrap();
+        let with = |f: &dyn Fn(&mut Value)| {
+            let mut v = good.clone();
+            f(&mut v);
+            Sidecar::from_json_value(v).unwrap_err().to_string()
+        };
+        let e = with(&|v| v["seed"] = json!("7"));
+        assert!(e.contains("`seed`") && e.contains("\"7\"") && e.contains("integer"), "{e}");
+        let e = with(&|v| {
+            v.as_object_mut().unwrap().remove("tiles");
+        });
+        assert!(e.contains("`tiles` is missing"), "{e}");
+        let e = with(&|v| v["tiles"][3]["n"] = json!(-1));
+        assert!(e.contains("`tiles[3].n` is -1"), "{e}");
+        let e = with(&|v| v["value"]["min"] = json!("low"));
+        assert!(e.contains("`value.min`"), "{e}");
+        let e = with(&|v| v["version"] = json!(2));
+        assert!(e.contains("`version` is 2"), "{e}");
+        let e = with(&|v| v["format"] = json!("png"));
+        assert!(e.contains("`format`") && e.contains("wangnoise-map"), "{e}");
+        let e = Sidecar::from_json_str("[1]").unwrap_err().to_string();
+        assert!(e.contains("JSON object"), "{e}");
+        let e = Sidecar::from_json_str("{nope").unwrap_err().to_string();
+        assert!(e.contains("JSON"), "{e}");
+    }
+}

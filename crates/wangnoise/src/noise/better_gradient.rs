@@ -1,0 +1,282 @@
+//! Better gradient noise (Kensler, Knoll & Shirley 2008): gradient noise with Kensler's xor
+//! hash `Px[x] ^ Py[y] (^ Pz[z])` over independent seeded permutations, and a radially
+//! symmetric kernel of radius 2 summed over the 4x4 (4x4x4) nearest lattice points:
+//! `value = sum w(t) (g . d)` with `d` the offset from the lattice point, `t = 1 - |d|^2 / 4`
+//! and `w(t) = 4t^5 - 3t^4 = t^4 (4t - 3)` for `|d| < 2`, else 0.
+//!
+//! **The kernel.** Being a polynomial in `t`, i.e. in `r^2`, `w` is smooth at `r = 0`. It
+//! must weigh 1 at the lattice point, `w(t = 1) = 4 - 3 = 1`, and meet zero smoothly at the
+//! edge of its support, `r = 2` (`t = 0`): `dw/dr = w'(t) dt/dr = -(r/2) w'(t)`, so value and
+//! first derivative vanish at `r = 2` exactly when `w(0) = w'(0) = 0`. `t^4 (4t - 3)` has a
+//! fourfold root at `t = 0`, so its derivatives up to the third vanish there too (C3 at the
+//! support's edge). It changes sign at `t = 3/4` (`r = 1`): the negative lobe for
+//! `1 < r < 2` is what makes the kernel approximate the "global higher-order differencing
+//! operator" of the report, removing energy above the lattice frequency.
+//!
+//! **Gradients.** 2D: 256 unit vectors at angles `2 pi (k + 1/2) / 256`; 3D: 256 unit vectors
+//! on a Fibonacci sphere; the low 8 bits of the hash pick one. (The report's own table is a
+//! set of random unit vectors; evenly spread ones serve the same purpose without a second
+//! random table.) The 2D noise is a genuine 2D noise over 4x4 points, not a slice of the 3D
+//! one. Values are scaled by [`SCALE2`] / [`SCALE3`] so that `|value| <= 1` holds as a hard
+//! bound: with unit gradients `|g . d| <= |d|`, and `sum |w(r)| r` over the support is at
+//! most 1.2042 in 2D and 1.9700 in 3D (maximised numerically over the cell).
+//!
+//! **Wang addressing.** On a tile edge line (`frac = 0` on that axis) the points at offset
+//! `+-2` from the line sit at `r >= 2` and weigh 0, so the value there depends on the lattice
+//! lines at offsets -1, 0 and +1: `Reach::Lattice { rows: 1 }`, band 1 at least. That is the
+//! paper's "two rows instead of one" (§3.3): each tile holds two rows of edge-keyed lattice
+//! points along each edge (the edge line itself and the row inside it along its west/north
+//! edges, the last row inside and the shared line along its east/south edges), where Perlin
+//! noise needs only the edge line.
+//!
+//! The permutation tables are sized like those of the Perlin family: a power of two covering
+//! the addressing's key range (at least 256), so keys never alias.
+
+use super::perlin::MAX_TABLE;
+use super::{split_pixel, Grid, Noise2, Noise3};
+use crate::address::{Address2, Address3, Reach};
+use crate::error::{Error, Result};
+use crate::hash::permutation;
+
+/// Scale of the 2D values: `1 / 1.2042`, rounded down (unscaled, 9 * 10^6 samples reach 1.115).
+pub const SCALE2: f32 = 0.83;
+/// Scale of the 3D values: `1 / 1.9700`, rounded down.
+pub const SCALE3: f32 = 0.5;
+
+/// The kernel weight at squared distance `d2` from a lattice point.
+#[inline]
+pub fn kernel(d2: f32) -> f32 {
+    if d2 < 4.0 {
+        let t = 1.0 - 0.25 * d2;
+        let t2 = t * t;
+        t2 * t2 * (4.0 * t - 3.0)
+    } else {
+        0.0
+    }
+}
+
+/// Better gradient noise, 2D and 3D.
+#[derive(Debug, Clone)]
+pub struct BetterGradientNoise {
+    px: Vec<u32>,
+    py: Vec<u32>,
+    pz: Vec<u32>,
+    mask: u32,
+    g2: Vec<[f32; 2]>,
+    g3: Vec<[f32; 3]>,
+}
+
+impl BetterGradientNoise {
+    /// `key_extent` is that of the addressing it will be used with.
+    pub fn new(seed: u32, key_extent: Option<u32>) -> Result<Self> {
+        let need = key_extent.unwrap_or(256).max(256);
+        if need > MAX_TABLE {
+            return Err(Error::invalid(
+                "key range",
+                need,
+                format!("a permutation table covers at most {MAX_TABLE} lattice points per axis; use fewer colours or cells per tile"),
+            ));
+        }
+        let size = need.next_power_of_two();
+        // Computed in f64 and rounded once, so the tables do not depend on f32 libm details.
+        let g2 = (0..256)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (k as f64 + 0.5) / 256.0;
+                [a.cos() as f32, a.sin() as f32]
+            })
+            .collect();
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let g3 = (0..256)
+            .map(|k| {
+                let z = 1.0 - (2 * k + 1) as f64 / 256.0;
+                let r = (1.0 - z * z).sqrt();
+                let a = golden * k as f64;
+                [(r * a.cos()) as f32, (r * a.sin()) as f32, z as f32]
+            })
+            .collect();
+        Ok(BetterGradientNoise {
+            px: permutation(size, seed, 21),
+            py: permutation(size, seed, 22),
+            pz: permutation(size, seed, 23),
+            mask: size - 1,
+            g2,
+            g3,
+        })
+    }
+
+    /// The key range per axis within which keys never alias.
+    pub fn period(&self) -> u32 {
+        self.mask + 1
+    }
+
+    #[inline]
+    fn hash2(&self, k: [i32; 2]) -> u32 {
+        let m = self.mask;
+        self.px[(k[0] as u32 & m) as usize] ^ self.py[(k[1] as u32 & m) as usize]
+    }
+
+    /// The 2D gradient at a lattice key.
+    #[inline]
+    pub fn gradient2(&self, key: [i32; 2]) -> [f32; 2] {
+        self.g2[(self.hash2(key) & 255) as usize]
+    }
+
+    #[inline]
+    fn gradient3(&self, k: [i32; 3]) -> [f32; 3] {
+        let m = self.mask;
+        let h = self.px[(k[0] as u32 & m) as usize]
+            ^ self.py[(k[1] as u32 & m) as usize]
+            ^ self.pz[(k[2] as u32 & m) as usize];
+        self.g3[(h & 255) as usize]
+    }
+}
+
+/// One lattice point's term; shared by both 2D paths so they agree bit for bit.
+#[inline]
+fn term(g: [f32; 2], dx: f32, dy: f32) -> f32 {
+    kernel(dx * dx + dy * dy) * (g[0] * dx + g[1] * dy)
+}
+
+impl Noise2 for BetterGradientNoise {
+    fn reach(&self) -> Reach {
+        Reach::Lattice { rows: 1 }
+    }
+
+    fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32 {
+        let mut acc = 0.0f32;
+        for dj in -1..=2 {
+            let dy = frac[1] - dj as f32;
+            for di in -1..=2 {
+                let g = self.gradient2(addr.key(cell[0] + di, cell[1] + dj));
+                acc += term(g, frac[0] - di as f32, dy);
+            }
+        }
+        acc * SCALE2
+    }
+
+    /// Precomputes the gradients of the lattice under the rows (one point before, two after
+    /// each covered cell), then sums in `eval`'s order: identical output.
+    fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        let rows = out.len() / grid.width;
+        if rows == 0 {
+            return;
+        }
+        let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let cx0 = cols[0].0 - 1;
+        let lw = (cols[grid.width - 1].0 + 2 - cx0 + 1) as usize;
+        let cy0 = split_pixel(y, grid.cell).0 - 1;
+        let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0 + 2;
+        let lh = (cy1 - cy0 + 1) as usize;
+        let mut lattice = Vec::with_capacity(lw * lh);
+        for j in 0..lh as i32 {
+            for i in 0..lw as i32 {
+                lattice.push(self.gradient2(addr.key(cx0 + i, cy0 + j)));
+            }
+        }
+        for (r, row) in out.chunks_mut(grid.width).enumerate() {
+            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+            let base = (cy - 1 - cy0) as usize * lw;
+            for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
+                let at = base + (cx - 1 - cx0) as usize;
+                let mut acc = 0.0f32;
+                for dj in 0..4 {
+                    let dy = fy - (dj as f32 - 1.0);
+                    let line = &lattice[at + dj * lw..at + dj * lw + 4];
+                    for (di, &g) in line.iter().enumerate() {
+                        acc += term(g, fx - (di as f32 - 1.0), dy);
+                    }
+                }
+                *o = acc * SCALE2;
+            }
+        }
+    }
+}
+
+impl Noise3 for BetterGradientNoise {
+    fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
+        let mut acc = 0.0f32;
+        for dk in -1..=2 {
+            let dz = frac[2] - dk as f32;
+            for dj in -1..=2 {
+                let dy = frac[1] - dj as f32;
+                for di in -1..=2 {
+                    let dx = frac[0] - di as f32;
+                    let d2 = dx * dx + dy * dy + dz * dz;
+                    if d2 < 4.0 {
+                        let g = self.gradient3(addr.key(cell[0] + di, cell[1] + dj, cell[2] + dk));
+                        acc += kernel(d2) * (g[0] * dx + g[1] * dy + g[2] * dz);
+                    }
+                }
+            }
+        }
+        acc * SCALE3
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::address::{Periodic, Unbounded};
+    use crate::hash::SplitMix64;
+
+    /// `w` as a function of the distance `r`.
+    fn w(r: f64) -> f64 {
+        kernel((r * r) as f32) as f64
+    }
+
+    #[test]
+    fn kernel_weighs_one_at_zero_and_meets_zero_smoothly_at_two() {
+        assert_eq!(w(0.0), 1.0);
+        assert_eq!(w(2.0), 0.0);
+        assert_eq!(w(2.5), 0.0);
+        // dw/dr at r = 0 and r = 2 (one-sided differences): both vanish.
+        let h = 1e-3;
+        assert!(((w(h) - w(0.0)) / h).abs() < 0.01);
+        assert!(((w(2.0) - w(2.0 - h)) / h).abs() < 1e-6);
+        // Exact polynomial check in f64: w(0) = w'(0) = 0, w(1) = 1.
+        let p = |t: f64| 4.0 * t.powi(5) - 3.0 * t.powi(4);
+        let dp = |t: f64| 20.0 * t.powi(4) - 12.0 * t.powi(3);
+        assert_eq!((p(0.0), dp(0.0), p(1.0)), (0.0, 0.0, 1.0));
+        // Sign change at r = 1 (t = 3/4): the negative lobe.
+        assert!(w(0.99) > 0.0 && w(1.01) < 0.0);
+    }
+
+    #[test]
+    fn lattice_points_on_the_line_dominate_and_values_are_bounded() {
+        let n = BetterGradientNoise::new(3, None).unwrap();
+        let mut rng = SplitMix64::new(2);
+        let mut max = 0.0f32;
+        for _ in 0..20000 {
+            let c = [rng.below(1000) as i32 - 500, rng.below(1000) as i32 - 500];
+            let f = [rng.below(1 << 20) as f32 / (1 << 20) as f32, rng.below(1 << 20) as f32 / (1 << 20) as f32];
+            max = max.max(n.eval(&Unbounded, c, f).abs());
+        }
+        assert!(max <= 1.0, "{max}");
+        assert!(max > 0.3, "{max}");
+    }
+
+    #[test]
+    fn three_d_is_bounded_and_periodic() {
+        let n = BetterGradientNoise::new(5, Some(16)).unwrap();
+        let a = Periodic::new(16).unwrap();
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..2000 {
+            let c = [rng.below(64) as i32 - 32, rng.below(64) as i32 - 32, rng.below(64) as i32 - 32];
+            let f = [rng.below(1000) as f32 / 1000.0, rng.below(1000) as f32 / 1000.0, rng.below(1000) as f32 / 1000.0];
+            let v = n.eval3(&a, c, f);
+            assert!(v.abs() <= 1.0, "{v}");
+            assert_eq!(v, n.eval3(&a, [c[0] + 16, c[1] - 32, c[2] + 48], f));
+        }
+    }
+
+    #[test]
+    fn tables_cover_the_key_range() {
+        assert_eq!(BetterGradientNoise::new(1, None).unwrap().period(), 256);
+        assert_eq!(BetterGradientNoise::new(1, Some(300)).unwrap().period(), 512);
+        assert!(BetterGradientNoise::new(1, Some(MAX_TABLE + 1)).is_err());
+        for g in BetterGradientNoise::new(1, None).unwrap().g3 {
+            let l = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+            assert!((l - 1.0).abs() < 1e-6);
+        }
+    }
+}

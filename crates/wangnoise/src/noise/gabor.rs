@@ -1,0 +1,445 @@
+//! Gabor noise (Lagae, Lefebvre, Drettakis & Dutré 2009): sparse convolution of Gabor kernels
+//! `g(x, y) = K exp(-pi a^2 (x^2 + y^2)) cos(2 pi F0 (x cos w0 + y sin w0))`, anisotropic
+//! (one orientation `w0`) or isotropic (an orientation drawn per impulse).
+//!
+//! The kernel is truncated where its envelope falls to 5 %, at radius
+//! `r = sqrt(-ln 0.05 / pi) / a`, and the plane is cut into cells of side `r`: a point reads
+//! the impulses of its cell and the 8 around it (`Reach::Cells { cells: 1 }`). Each cell's
+//! impulses come from a generator seeded by its *key* (`morton(key) + offset`, 0 replaced by
+//! 1, then the multiplicative LCG `x *= 3039177861 mod 2^32` with uniforms `x / 2^32`, as in
+//! the reference): Poisson count of mean `lambda r^2` by Knuth's product method, where
+//! `lambda = impulses / (pi r^2)`; then per impulse position `(u, v)` uniform in the cell,
+//! weight uniform in `[-1, 1]` and, isotropic only, orientation uniform in `[0, 2 pi)`.
+//! Values are divided by the analytic standard deviation,
+//! `sigma^2 = lambda / 3 * K^2 / (4 a^2) * (1 + exp(-2 pi F0^2 / a^2))`, so they have unit
+//! variance (truncation removes about 0.25 % of it).
+//!
+//! **Cell size and `a`.** The grid cell must be a whole number of pixels that divides the tile
+//! (`w_t = n_c * w_c * K^2` for the whole map), so the cell size in pixels is the single source
+//! of truth: by default `a = sqrt(-ln 0.05 / pi) / cell_size`. A user who gives `a` must give
+//! one whose radius is the cell size within 1e-9 pixels; otherwise the error names the
+//! `a` that fits the cell size and the nearest whole cell size for the `a` given. (The
+//! reference's `a = 0.05` has `r = 19.53` pixels; cell size 20 gives `a = 0.0488`.)
+//!
+//! **Keys.** Morton codes interleave 16 bits per axis into 32, so keys alias beyond 65536
+//! cells per axis: Wang and periodic key ranges must fit (checked), and unbounded noise repeats
+//! every 65536 cells (negative keys wrap as `i32 as u32`). The offset is a hash of the seed
+//! rather than the seed itself, so that nearby seeds are not shifted copies of each other.
+
+use super::{split_pixel, Grid, Noise2};
+use crate::address::{Address2, Reach};
+use crate::error::{Error, Result};
+use crate::hash::pcg3d;
+use std::f64::consts::PI;
+
+/// The envelope value at the truncation radius.
+pub const ENVELOPE_CUTOFF: f64 = 0.05;
+
+/// Morton codes hold 16 bits per axis.
+pub const MAX_KEY_EXTENT: u32 = 1 << 16;
+
+/// Largest mean impulse count per kernel accepted.
+pub const MAX_IMPULSES: f64 = 1000.0;
+
+/// Kernel radius in pixels for bandwidth `a` (per pixel).
+pub fn radius_for(a: f64) -> f64 {
+    (-ENVELOPE_CUTOFF.ln() / PI).sqrt() / a
+}
+
+/// The bandwidth `a` whose kernel radius is `cell` pixels.
+pub fn a_for_cell(cell: f64) -> f64 {
+    (-ENVELOPE_CUTOFF.ln() / PI).sqrt() / cell
+}
+
+/// The parameters of Gabor noise, in pixel units, for the first octave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaborParams {
+    /// Kernel magnitude `K` (cancels out of the normalised value; kept for fidelity).
+    pub magnitude: f64,
+    /// Bandwidth per pixel; `None` derives it from the cell size.
+    pub a: Option<f64>,
+    /// Frequency in cycles per pixel.
+    pub f0: f64,
+    /// Orientation in radians (anisotropic only).
+    pub omega0: f64,
+    /// Mean number of impulses per kernel area `pi r^2`.
+    pub impulses: f64,
+    pub isotropic: bool,
+}
+
+impl Default for GaborParams {
+    /// The reference's defaults (with `a` taken from the cell size).
+    fn default() -> Self {
+        GaborParams { magnitude: 1.0, a: None, f0: 0.0625, omega0: PI / 4.0, impulses: 64.0, isotropic: false }
+    }
+}
+
+/// One impulse, in the cell units of the cell that holds it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Impulse {
+    x: f32,
+    y: f32,
+    weight: f32,
+    /// Angular frequency vector in radians per cell unit.
+    fx: f32,
+    fy: f32,
+}
+
+/// Gabor noise on a grid of `cell`-pixel cells.
+#[derive(Debug, Clone)]
+pub struct GaborNoise {
+    cell: u32,
+    /// Knuth's threshold `exp(-mean)` for the per-cell Poisson count.
+    exp_neg_mean: f64,
+    /// `pi a^2 cell^2`: the envelope exponent per squared cell unit.
+    env: f32,
+    /// Orientation frequency vector (anisotropic), radians per cell unit.
+    freq: [f32; 2],
+    /// `2 pi F0 cell` (isotropic impulses turn it by their own angle).
+    freq_norm: f64,
+    isotropic: bool,
+    offset: u32,
+    /// `K / sigma`.
+    scale: f32,
+}
+
+/// The multiplicative LCG of the reference.
+struct Lcg(u32);
+
+impl Lcg {
+    #[inline]
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(3039177861);
+        self.0 as f64 / 4294967296.0
+    }
+}
+
+/// Interleaves the low 16 bits of `x` (even bits) and `y` (odd bits).
+pub fn morton(x: u32, y: u32) -> u32 {
+    fn spread(v: u32) -> u32 {
+        let mut v = v & 0xffff;
+        v = (v | (v << 8)) & 0x00ff_00ff;
+        v = (v | (v << 4)) & 0x0f0f_0f0f;
+        v = (v | (v << 2)) & 0x3333_3333;
+        (v | (v << 1)) & 0x5555_5555
+    }
+    spread(x) | (spread(y) << 1)
+}
+
+/// Knuth's product method; the cap only guards against a degenerate generator.
+#[inline]
+fn poisson(rng: &mut Lcg, exp_neg_mean: f64) -> u32 {
+    let mut n = 0;
+    let mut t = rng.uniform();
+    while t > exp_neg_mean && n < 4096 {
+        n += 1;
+        t *= rng.uniform();
+    }
+    n
+}
+
+impl GaborNoise {
+    /// Gabor noise for one octave: `cell` pixels per cell, `zoom` = first octave's cell size /
+    /// this one's (frequencies and `a` scale with it), keys within `key_extent`.
+    pub fn new(p: &GaborParams, seed: u32, key_extent: Option<u32>, cell: u32, zoom: u32) -> Result<Self> {
+        let finite_pos = |v: f64| v.is_finite() && v > 0.0;
+        if !finite_pos(p.magnitude) {
+            return Err(Error::invalid("gabor magnitude", p.magnitude, "accepted: a finite number > 0"));
+        }
+        if !(p.f0.is_finite() && p.f0 >= 0.0) {
+            return Err(Error::invalid(
+                "gabor frequency f0",
+                p.f0,
+                "accepted: a finite number of cycles per pixel >= 0",
+            ));
+        }
+        if !p.omega0.is_finite() {
+            return Err(Error::invalid("gabor orientation omega0", p.omega0, "accepted: a finite angle in radians"));
+        }
+        if !(finite_pos(p.impulses) && p.impulses <= MAX_IMPULSES) {
+            return Err(Error::invalid(
+                "gabor impulses per kernel",
+                p.impulses,
+                format!("accepted: greater than 0, at most {MAX_IMPULSES}"),
+            ));
+        }
+        if cell == 0 || zoom == 0 {
+            return Err(Error::invalid("cell size", cell, "accepted: a whole number of pixels >= 1"));
+        }
+        if let Some(e) = key_extent.filter(|&e| e > MAX_KEY_EXTENT) {
+            return Err(Error::invalid(
+                "key range",
+                e,
+                format!("Gabor cells are keyed by 32-bit Morton codes, which repeat every {MAX_KEY_EXTENT} cells per axis; use fewer colours or cells per tile"),
+            ));
+        }
+        let zoom = zoom as f64;
+        let w = cell as f64;
+        let a = match p.a {
+            None => a_for_cell(w),
+            Some(a0) => {
+                if !finite_pos(a0) {
+                    return Err(Error::invalid("gabor bandwidth a", a0, "accepted: a finite number > 0 (per pixel)"));
+                }
+                let a = a0 * zoom;
+                let r = radius_for(a);
+                if (r - w).abs() > 1e-9 {
+                    let w0 = w * zoom;
+                    let r0 = radius_for(a0);
+                    let near = r0.round().max(1.0);
+                    return Err(Error::invalid(
+                        "gabor bandwidth a",
+                        a0,
+                        format!(
+                            "its kernel radius sqrt(-ln 0.05 / pi) / a = {r0:.6} pixels must equal the cell size ({w0} pixels), a whole number of pixels that divides the tile (w_t = n_c * w_c * K^2): use a = {} for cell size {w0}, or cell size {near} with a = {}; or leave a out to derive it from the cell size",
+                            a_for_cell(w0),
+                            a_for_cell(near)
+                        ),
+                    ));
+                }
+                a
+            }
+        };
+        let f0 = p.f0 * zoom;
+        // Poisson mean per cell: lambda r^2 with lambda = impulses / (pi r^2).
+        let mean = p.impulses / PI;
+        let lambda = p.impulses / (PI * w * w);
+        let variance =
+            lambda / 3.0 * p.magnitude * p.magnitude / (4.0 * a * a) * (1.0 + (-2.0 * PI * f0 * f0 / (a * a)).exp());
+        let freq_norm = 2.0 * PI * f0 * w;
+        Ok(GaborNoise {
+            cell,
+            exp_neg_mean: (-mean).exp(),
+            env: (PI * a * a * w * w) as f32,
+            freq: [(freq_norm * p.omega0.cos()) as f32, (freq_norm * p.omega0.sin()) as f32],
+            freq_norm,
+            isotropic: p.isotropic,
+            offset: pcg3d([seed, 0x6761_626f, 0x7221])[0],
+            scale: (p.magnitude / variance.sqrt()) as f32,
+        })
+    }
+
+    pub fn cell_size(&self) -> u32 {
+        self.cell
+    }
+
+    /// Calls `f` with each impulse of the cell with this key, in generation order.
+    #[inline]
+    pub(super) fn impulses(&self, key: [i32; 2], mut f: impl FnMut(Impulse)) {
+        let mut s = morton(key[0] as u32, key[1] as u32).wrapping_add(self.offset);
+        if s == 0 {
+            s = 1;
+        }
+        let mut rng = Lcg(s);
+        let n = poisson(&mut rng, self.exp_neg_mean);
+        for _ in 0..n {
+            let x = rng.uniform() as f32;
+            let y = rng.uniform() as f32;
+            let weight = (rng.uniform() * 2.0 - 1.0) as f32;
+            let [fx, fy] = if self.isotropic {
+                let w = rng.uniform() * 2.0 * PI;
+                [(self.freq_norm * w.cos()) as f32, (self.freq_norm * w.sin()) as f32]
+            } else {
+                self.freq
+            };
+            f(Impulse { x, y, weight, fx, fy });
+        }
+    }
+
+    /// One impulse's contribution at `(x, y)` in its cell's units; zero beyond the radius.
+    #[inline]
+    fn kernel(&self, imp: &Impulse, x: f32, y: f32) -> f32 {
+        let dx = x - imp.x;
+        let dy = y - imp.y;
+        let d2 = dx * dx + dy * dy;
+        if d2 < 1.0 {
+            imp.weight * (-self.env * d2).exp() * (imp.fx * dx + imp.fy * dy).cos()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The 3x3 neighbours in evaluation order (shared by both paths, so sums agree bit for bit).
+pub(super) const NEIGHBOURS: [(i32, i32); 9] =
+    [(-1, -1), (0, -1), (1, -1), (-1, 0), (0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)];
+
+/// Per-cell item lists for a rectangle of cells, generated once for a block of rows.
+#[derive(Debug)]
+pub(super) struct CellBlock<T> {
+    i0: i32,
+    j0: i32,
+    w: usize,
+    start: Vec<u32>,
+    items: Vec<T>,
+}
+
+impl<T> CellBlock<T> {
+    /// Cells `i0 .. i0 + w` by `j0 .. j0 + h`; `gen(i, j, out)` appends cell `(i, j)`'s items.
+    pub(super) fn new(i0: i32, j0: i32, w: usize, h: usize, mut gen: impl FnMut(i32, i32, &mut Vec<T>)) -> Self {
+        let mut start = Vec::with_capacity(w * h + 1);
+        let mut items = Vec::new();
+        for j in 0..h as i32 {
+            for i in 0..w as i32 {
+                start.push(items.len() as u32);
+                gen(i0 + i, j0 + j, &mut items);
+            }
+        }
+        start.push(items.len() as u32);
+        CellBlock { i0, j0, w, start, items }
+    }
+
+    /// The cells under `rows` pixel rows of `grid` from row `y`, with a ring of `ring` cells.
+    pub(super) fn for_rows(
+        grid: &Grid,
+        y: i64,
+        rows: usize,
+        ring: i32,
+        gen: impl FnMut(i32, i32, &mut Vec<T>),
+    ) -> Self {
+        let cx0 = split_pixel(grid.x0, grid.cell).0;
+        let cx1 = split_pixel(grid.x0 + grid.width as i64 - 1, grid.cell).0;
+        let cy0 = split_pixel(y, grid.cell).0;
+        let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0;
+        let w = (cx1 - cx0 + 1 + 2 * ring) as usize;
+        let h = (cy1 - cy0 + 1 + 2 * ring) as usize;
+        CellBlock::new(cx0 - ring, cy0 - ring, w, h, gen)
+    }
+
+    #[inline]
+    pub(super) fn cell(&self, i: i32, j: i32) -> &[T] {
+        let at = (j - self.j0) as usize * self.w + (i - self.i0) as usize;
+        &self.items[self.start[at] as usize..self.start[at + 1] as usize]
+    }
+}
+
+impl Noise2 for GaborNoise {
+    fn reach(&self) -> Reach {
+        Reach::Cells { cells: 1 }
+    }
+
+    fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32 {
+        let mut acc = 0.0f32;
+        for (di, dj) in NEIGHBOURS {
+            let key = addr.key(cell[0] + di, cell[1] + dj);
+            let (x, y) = (frac[0] - di as f32, frac[1] - dj as f32);
+            self.impulses(key, |imp| acc += self.kernel(&imp, x, y));
+        }
+        acc * self.scale
+    }
+
+    /// Generates each cell's impulses once for the block (its cells and a ring of one), then
+    /// sums them per pixel in the same order as `eval`: identical output.
+    fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        let rows = out.len() / grid.width;
+        if rows == 0 {
+            return;
+        }
+        let block = CellBlock::for_rows(grid, y, rows, 1, |i, j, v| self.impulses(addr.key(i, j), |imp| v.push(imp)));
+        let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        for (r, row) in out.chunks_mut(grid.width).enumerate() {
+            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+            for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
+                let mut acc = 0.0f32;
+                for (di, dj) in NEIGHBOURS {
+                    let (x, y) = (fx - di as f32, fy - dj as f32);
+                    for imp in block.cell(cx + di, cy + dj) {
+                        acc += self.kernel(imp, x, y);
+                    }
+                }
+                *o = acc * self.scale;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::address::Unbounded;
+
+    #[test]
+    fn morton_interleaves_bits() {
+        assert_eq!(morton(0, 0), 0);
+        assert_eq!(morton(1, 0), 1);
+        assert_eq!(morton(0, 1), 2);
+        assert_eq!(morton(3, 0), 5);
+        assert_eq!(morton(0xffff, 0xffff), u32::MAX);
+        // 16 bits per axis: period 65536, negative keys wrap.
+        assert_eq!(morton(-1i32 as u32, 5), morton(0xffff, 5));
+        assert_eq!(morton(70000, 3), morton(70000 - 65536, 3));
+    }
+
+    #[test]
+    fn lcg_is_the_reference_step() {
+        let mut r = Lcg(1);
+        assert_eq!(r.uniform(), 3039177861.0 / 4294967296.0);
+        let x2 = 3039177861u32.wrapping_mul(3039177861);
+        assert_eq!(r.uniform(), x2 as f64 / 4294967296.0);
+    }
+
+    #[test]
+    fn poisson_counts_have_the_mean() {
+        let g = GaborNoise::new(&GaborParams::default(), 3, None, 16, 1).unwrap();
+        let mut total = 0u64;
+        let n = 20000;
+        for i in 0..n {
+            g.impulses([i % 200, i / 200], |_| total += 1);
+        }
+        let mean = total as f64 / n as f64;
+        let want = 64.0 / PI;
+        assert!((mean - want).abs() < 0.1, "{mean} vs {want}");
+    }
+
+    #[test]
+    fn radius_and_a_are_consistent() {
+        assert!((radius_for(0.05) - 19.5302).abs() < 1e-3);
+        assert!((radius_for(a_for_cell(16.0)) - 16.0).abs() < 1e-12);
+        let g = GaborNoise::new(&GaborParams::default(), 0, None, 16, 1).unwrap();
+        // pi a^2 r^2 = -ln 0.05: the envelope is 5 % at the radius.
+        assert!((g.env as f64 + ENVELOPE_CUTOFF.ln()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn explicit_a_must_fit_the_cell() {
+        let p = GaborParams { a: Some(0.05), ..GaborParams::default() };
+        let e = GaborNoise::new(&p, 0, None, 16, 1).unwrap_err().to_string();
+        assert!(e.contains("19.53") && e.contains("cell size 20") && e.contains("w_t = n_c * w_c * K^2"), "{e}");
+        // The suggested a round-trips to the cell size.
+        let a = a_for_cell(16.0);
+        let p = GaborParams { a: Some(a), ..GaborParams::default() };
+        let g = GaborNoise::new(&p, 0, None, 16, 1).unwrap();
+        let d = GaborNoise::new(&GaborParams::default(), 0, None, 16, 1).unwrap();
+        assert_eq!(g.env, d.env);
+        // Octaves scale a with the cell: octave 2 of cell 16 is cell 4, zoom 4.
+        assert!(GaborNoise::new(&p, 0, None, 4, 4).is_ok());
+        assert!(GaborNoise::new(&p, 0, None, 4, 2).is_err());
+    }
+
+    #[test]
+    fn refuses_aliasing_keys() {
+        let p = GaborParams::default();
+        assert!(GaborNoise::new(&p, 0, Some(65536), 8, 1).is_ok());
+        let e = GaborNoise::new(&p, 0, Some(65537), 8, 1).unwrap_err().to_string();
+        assert!(e.contains("65536"), "{e}");
+    }
+
+    #[test]
+    fn kernel_is_truncated_at_the_radius() {
+        // A lone impulse at a cell's centre: its contribution vanishes one cell unit away.
+        let g = GaborNoise::new(&GaborParams::default(), 0, None, 16, 1).unwrap();
+        let imp = Impulse { x: 0.5, y: 0.5, weight: 1.0, fx: g.freq[0], fy: g.freq[1] };
+        assert_eq!(g.kernel(&imp, 0.5, 0.5), 1.0);
+        assert_eq!(g.kernel(&imp, 1.5, 0.5), 0.0);
+        let near = g.kernel(&imp, 0.5, 1.4999);
+        assert!(near.abs() <= 0.0501, "{near}");
+    }
+
+    #[test]
+    fn values_are_deterministic_and_vary() {
+        let g = GaborNoise::new(&GaborParams::default(), 5, None, 16, 1).unwrap();
+        let a = g.eval(&Unbounded, [3, -4], [0.25, 0.75]);
+        assert_eq!(a, g.eval(&Unbounded, [3, -4], [0.25, 0.75]));
+        assert_ne!(a, g.eval(&Unbounded, [4, -4], [0.25, 0.75]));
+    }
+}

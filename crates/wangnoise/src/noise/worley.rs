@@ -1,0 +1,368 @@
+//! Worley's cellular texture basis (Worley 1996): feature points scattered over a grid of
+//! cells, and `F_n`, the distance to the `n`-th nearest one.
+//!
+//! Each cell holds a Poisson number of points of a given mean (Knuth's product method) or a
+//! fixed count, uniformly placed in the cell. A cell's points come from a small generator
+//! (an LCG step with PCG's RXS-M-XS output, Jarzynski & Olano 2020) seeded with
+//! `pcg3d(key.x, key.y, seed)`, so they follow the cell's *key* and Wang addressing applies
+//! unchanged (`Reach::Cells { cells: 1 }`, the paper's §3.3).
+//!
+//! Distances are in cell units. The search covers the standard 3x3 cells around the point:
+//! with low densities the true `F_n` can lie outside it (a point two cells away can be
+//! nearer than every point found), and where fewer than `n` points are found `F_n` is the
+//! largest distance the search region can hold (`2 sqrt 2`, 4 or 2 by metric), which keeps
+//! `F1 <= F2 <= F3 <= F4`. The cell id output is a hash of the nearest point's cell key and
+//! index within the cell, as a value in `[0, 1)` (0 where no point is found).
+
+use super::gabor::{CellBlock, NEIGHBOURS};
+use super::{split_pixel, Grid, Noise2};
+use crate::address::{Address2, Reach};
+use crate::error::{Error, Result};
+use crate::hash::{pcg2d, pcg3d};
+use serde::{Deserialize, Serialize};
+
+/// Distance between a point and a feature point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WorleyMetric {
+    Euclidean,
+    Manhattan,
+    Chebyshev,
+}
+
+/// What the noise returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WorleyOutput {
+    F1,
+    F2,
+    F3,
+    F4,
+    #[serde(rename = "f2-f1")]
+    F2MinusF1,
+    CellId,
+}
+
+impl WorleyMetric {
+    pub const NAMES: &'static [&'static str] = &["euclidean", "manhattan", "chebyshev"];
+
+    pub fn by_name(name: &str) -> Result<Self> {
+        Ok(match name {
+            "euclidean" => WorleyMetric::Euclidean,
+            "manhattan" => WorleyMetric::Manhattan,
+            "chebyshev" => WorleyMetric::Chebyshev,
+            _ => {
+                return Err(Error::invalid(
+                    "worley metric",
+                    format!("'{name}'"),
+                    format!("accepted: {}", Self::NAMES.join(", ")),
+                ))
+            }
+        })
+    }
+
+    #[inline]
+    fn dist(self, dx: f32, dy: f32) -> f32 {
+        match self {
+            WorleyMetric::Euclidean => (dx * dx + dy * dy).sqrt(),
+            WorleyMetric::Manhattan => dx.abs() + dy.abs(),
+            WorleyMetric::Chebyshev => dx.abs().max(dy.abs()),
+        }
+    }
+
+    /// The largest distance from a point of the centre cell to one in the 3x3 region.
+    pub fn search_limit(self) -> f32 {
+        match self {
+            WorleyMetric::Euclidean => 8f32.sqrt(),
+            WorleyMetric::Manhattan => 4.0,
+            WorleyMetric::Chebyshev => 2.0,
+        }
+    }
+}
+
+impl WorleyOutput {
+    pub const NAMES: &'static [&'static str] = &["f1", "f2", "f3", "f4", "f2-f1", "cell-id"];
+
+    pub fn by_name(name: &str) -> Result<Self> {
+        Ok(match name {
+            "f1" => WorleyOutput::F1,
+            "f2" => WorleyOutput::F2,
+            "f3" => WorleyOutput::F3,
+            "f4" => WorleyOutput::F4,
+            "f2-f1" => WorleyOutput::F2MinusF1,
+            "cell-id" => WorleyOutput::CellId,
+            _ => {
+                return Err(Error::invalid(
+                    "worley output",
+                    format!("'{name}'"),
+                    format!("accepted: {}", Self::NAMES.join(", ")),
+                ))
+            }
+        })
+    }
+}
+
+/// Documented value range of an output (for encoding). At the default Poisson mean of 2
+/// points per cell, 10^6 Euclidean samples have 99.9 % quantiles F1 1.05, F2 1.23, F3 1.38,
+/// F4 1.53, F2-F1 0.84, and F1 at most 1.51; the ranges below cover those with headroom,
+/// scale by `sqrt(2 / points)` (distances scale with the inverse square root of the density)
+/// and are capped by the search limit (where missing `F_n` sit).
+pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64) -> (f32, f32) {
+    let base = match output {
+        WorleyOutput::CellId => return (0.0, 1.0),
+        WorleyOutput::F1 => 1.5,
+        WorleyOutput::F2 => 1.75,
+        WorleyOutput::F3 => 2.0,
+        WorleyOutput::F4 => 2.25,
+        WorleyOutput::F2MinusF1 => 1.5,
+    };
+    // Manhattan distances run up to sqrt 2 times the Euclidean ones; Chebyshev never above.
+    let m = match metric {
+        WorleyMetric::Manhattan => std::f32::consts::SQRT_2,
+        _ => 1.0,
+    };
+    let s = (2.0 / points.max(1e-3)).sqrt() as f32;
+    (0.0, (base * m * s).min(metric.search_limit()))
+}
+
+/// Largest mean or fixed number of points per cell.
+pub const MAX_POINTS: f64 = 64.0;
+
+/// One feature point in its cell's units, with its id.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Feature {
+    x: f32,
+    y: f32,
+    id: f32,
+}
+
+/// The point generator: LCG state, PCG RXS-M-XS output.
+struct Pcg(u32);
+
+impl Pcg {
+    #[inline]
+    fn next(&mut self) -> u32 {
+        self.0 = self.0.wrapping_mul(747796405).wrapping_add(2891336453);
+        let s = self.0;
+        let word = ((s >> ((s >> 28) + 4)) ^ s).wrapping_mul(277803737);
+        (word >> 22) ^ word
+    }
+    /// Uniform in `[0, 1)`, 24 bits, exact in f32.
+    #[inline]
+    fn uniform(&mut self) -> f32 {
+        (self.next() >> 8) as f32 * (1.0 / 16777216.0)
+    }
+}
+
+/// Worley noise on a grid of `cell`-pixel cells.
+#[derive(Debug, Clone)]
+pub struct WorleyNoise {
+    /// Poisson threshold `exp(-mean)`, or `None` for a fixed count.
+    exp_neg_mean: Option<f64>,
+    count: u32,
+    metric: WorleyMetric,
+    output: WorleyOutput,
+    seed: u32,
+}
+
+impl WorleyNoise {
+    /// `points` per cell: the Poisson mean when `poisson`, else the exact count (whole).
+    pub fn new(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput, seed: u32) -> Result<Self> {
+        if !(points.is_finite() && points > 0.0 && points <= MAX_POINTS) {
+            return Err(Error::invalid(
+                "worley points per cell",
+                points,
+                format!("accepted: greater than 0, at most {MAX_POINTS}"),
+            ));
+        }
+        if !poisson && points.fract() != 0.0 {
+            return Err(Error::invalid(
+                "worley points per cell",
+                points,
+                "a fixed count must be a whole number (or use a Poisson mean)",
+            ));
+        }
+        Ok(WorleyNoise { exp_neg_mean: poisson.then(|| (-points).exp()), count: points as u32, metric, output, seed })
+    }
+
+    /// Appends the feature points of the cell with this key.
+    #[inline]
+    fn features(&self, key: [i32; 2], out: &mut Vec<Feature>) {
+        let h = pcg3d([key[0] as u32, key[1] as u32, self.seed]);
+        let mut rng = Pcg(h[0]);
+        let n = match self.exp_neg_mean {
+            None => self.count,
+            Some(g) => {
+                let mut n = 0;
+                let mut t = rng.next() as f64 / 4294967296.0;
+                while t > g && n < 1024 {
+                    n += 1;
+                    t *= rng.next() as f64 / 4294967296.0;
+                }
+                n
+            }
+        };
+        for k in 0..n {
+            let x = rng.uniform();
+            let y = rng.uniform();
+            let id = (pcg2d([h[1], k])[0] >> 8) as f32 * (1.0 / 16777216.0);
+            out.push(Feature { x, y, id });
+        }
+    }
+
+    /// Folds one point at `(x, y)` in its cell's units into the four nearest so far.
+    #[inline]
+    fn insert(&self, best: &mut Nearest, f: &Feature, x: f32, y: f32) {
+        let d = self.metric.dist(x - f.x, y - f.y);
+        if d < best.d[3] {
+            let mut i = 3;
+            while i > 0 && d < best.d[i - 1] {
+                best.d[i] = best.d[i - 1];
+                i -= 1;
+            }
+            best.d[i] = d;
+            if i == 0 {
+                best.id = f.id;
+            }
+        }
+    }
+
+    #[inline]
+    fn value(&self, best: &Nearest) -> f32 {
+        let d = best.d;
+        match self.output {
+            WorleyOutput::F1 => d[0],
+            WorleyOutput::F2 => d[1],
+            WorleyOutput::F3 => d[2],
+            WorleyOutput::F4 => d[3],
+            WorleyOutput::F2MinusF1 => d[1] - d[0],
+            WorleyOutput::CellId => best.id,
+        }
+    }
+
+    fn start(&self) -> Nearest {
+        Nearest { d: [self.metric.search_limit(); 4], id: 0.0 }
+    }
+}
+
+/// The four smallest distances so far, ascending, and the nearest point's id.
+struct Nearest {
+    d: [f32; 4],
+    id: f32,
+}
+
+impl Noise2 for WorleyNoise {
+    fn reach(&self) -> Reach {
+        Reach::Cells { cells: 1 }
+    }
+
+    fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32 {
+        let mut best = self.start();
+        let mut pts = Vec::with_capacity(16);
+        for (di, dj) in NEIGHBOURS {
+            pts.clear();
+            self.features(addr.key(cell[0] + di, cell[1] + dj), &mut pts);
+            let (x, y) = (frac[0] - di as f32, frac[1] - dj as f32);
+            for f in &pts {
+                self.insert(&mut best, f, x, y);
+            }
+        }
+        self.value(&best)
+    }
+
+    /// Generates each cell's points once for the block (its cells and a ring of one), then
+    /// searches them per pixel in the same order as `eval`: identical output.
+    fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        let rows = out.len() / grid.width;
+        if rows == 0 {
+            return;
+        }
+        let block = CellBlock::for_rows(grid, y, rows, 1, |i, j, v| self.features(addr.key(i, j), v));
+        let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        for (r, row) in out.chunks_mut(grid.width).enumerate() {
+            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+            for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
+                let mut best = self.start();
+                for (di, dj) in NEIGHBOURS {
+                    let (x, y) = (fx - di as f32, fy - dj as f32);
+                    for f in block.cell(cx + di, cy + dj) {
+                        self.insert(&mut best, f, x, y);
+                    }
+                }
+                *o = self.value(&best);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::address::Unbounded;
+    use crate::hash::SplitMix64;
+
+    /// F1 by brute force over a 7x7 region, against the 3x3 search at high density (where the
+    /// nearest point is always within the 3x3 cells).
+    #[test]
+    fn f1_matches_brute_force_at_high_density() {
+        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
+            let n = WorleyNoise::new(8.0, true, metric, WorleyOutput::F1, 4).unwrap();
+            let mut rng = SplitMix64::new(1);
+            for _ in 0..2000 {
+                let c = [rng.below(100) as i32 - 50, rng.below(100) as i32 - 50];
+                let f = [rng.below(1 << 20) as f32 / (1 << 20) as f32, rng.below(1 << 20) as f32 / (1 << 20) as f32];
+                let mut best = f32::INFINITY;
+                let mut pts = Vec::new();
+                for dj in -3..=3 {
+                    for di in -3..=3 {
+                        pts.clear();
+                        n.features([c[0] + di, c[1] + dj], &mut pts);
+                        for p in &pts {
+                            let d = metric.dist(f[0] - di as f32 - p.x, f[1] - dj as f32 - p.y);
+                            best = best.min(d);
+                        }
+                    }
+                }
+                assert_eq!(n.eval(&Unbounded, c, f), best, "{metric:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn poisson_and_fixed_counts() {
+        let n = WorleyNoise::new(2.0, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).unwrap();
+        let mut pts = Vec::new();
+        for i in 0..20000 {
+            n.features([i % 100, i / 100], &mut pts);
+        }
+        let mean = pts.len() as f64 / 20000.0;
+        assert!((mean - 2.0).abs() < 0.05, "{mean}");
+        let n = WorleyNoise::new(3.0, false, WorleyMetric::Euclidean, WorleyOutput::F1, 1).unwrap();
+        pts.clear();
+        n.features([7, -9], &mut pts);
+        assert_eq!(pts.len(), 3);
+        assert!(pts.iter().all(|p| (0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y)));
+        assert!(WorleyNoise::new(2.5, false, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
+        assert!(WorleyNoise::new(0.0, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
+    }
+
+    #[test]
+    fn empty_neighbourhood_gives_the_search_limit() {
+        // A tiny density: almost every 3x3 region is empty.
+        let n = WorleyNoise::new(0.001, true, WorleyMetric::Chebyshev, WorleyOutput::F4, 1).unwrap();
+        assert_eq!(n.eval(&Unbounded, [0, 0], [0.5, 0.5]), 2.0);
+        let id = WorleyNoise::new(0.001, true, WorleyMetric::Chebyshev, WorleyOutput::CellId, 1).unwrap();
+        assert_eq!(id.eval(&Unbounded, [0, 0], [0.5, 0.5]), 0.0);
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for &m in WorleyMetric::NAMES {
+            assert!(WorleyMetric::by_name(m).is_ok());
+        }
+        for &o in WorleyOutput::NAMES {
+            assert!(WorleyOutput::by_name(o).is_ok());
+        }
+        assert!(WorleyOutput::by_name("f5").is_err());
+    }
+}
