@@ -53,16 +53,19 @@ fn map_equals_plane() {
 #[test]
 fn seamless_and_a_broken_map_is_caught() {
     for kind in perlin_family() {
-        for k in [2u32, 3] {
+        for k in 2..=4u32 {
             let t = TilingSpec { colours: k, tile_size: 32, band: None };
-            let s = spec(&kind, 8, 11, 1);
-            let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
+            let s = spec(&kind, 4, 11, 1);
             let m = map(&s, &t);
-            let sampler = WangSampler::new(&m, 1, &t, &mapping).unwrap();
             let (w, h) = (32 * 12, 32 * 10);
-            let plane = sampler.region(0, 0, w, h);
-            let st = seam_stats(&plane, w, h, 32);
-            assert!(seamless(&st), "{kind:?} K={k}: {st:?}");
+            for spec in mappings(k) {
+                let mapping = TileMapping::new(&spec, k, 5).unwrap();
+                let sampler = WangSampler::new(&m, 1, &t, &mapping).unwrap();
+                let plane = sampler.region(-64, 32, w, h);
+                let st = seam_stats(&plane, w, h, 32);
+                assert!(seamless(&st), "{kind:?} K={k} {spec}: {st:?}");
+            }
+            let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
 
             // Mutation: the same noise rendered as an ordinary (unbounded) texture of map size.
             let f = Field::new(&s, &Addressing::Unbounded).unwrap();
@@ -207,21 +210,25 @@ fn periods_are_measured() {
     }
 }
 
-/// Invariant 7: the same bytes on one thread and on many, for maps and planes.
+/// Invariant 7: the same bytes on one thread and on many, for maps and planes, every variant.
 #[test]
 fn deterministic_across_thread_counts() {
-    let t = TilingSpec { colours: 2, tile_size: 64, band: Some(1) };
-    let s = spec(&NoiseKind::PerlinXor, 16, 9, 3);
-    let mapping = TileMapping::new(&MappingSpec::Md5, 2, 3).unwrap();
-    let run = || {
-        let a = map(&s, &t);
-        let f = Field::new(&s, &Addressing::WangPlane(t, mapping.clone())).unwrap();
-        let b = render_region(&f, -100, 37, 300, 200, RenderPath::Optimized, None);
-        (a, b)
-    };
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
-    let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap().install(run);
-    assert!(one == many);
+    for kind in perlin_family() {
+        for k in [2u32, 4] {
+            let t = TilingSpec { colours: k, tile_size: 64, band: Some(1) };
+            let s = spec(&kind, 16, 9, 3);
+            let mapping = TileMapping::new(&MappingSpec::Md5, k, 3).unwrap();
+            let run = || {
+                let a = map(&s, &t);
+                let f = Field::new(&s, &Addressing::WangPlane(t, mapping.clone())).unwrap();
+                let b = render_region(&f, -100, 37, 300, 200, RenderPath::Optimized, None);
+                (a, b)
+            };
+            let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
+            let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap().install(run);
+            assert!(one == many, "{kind:?} K={k}");
+        }
+    }
 }
 
 /// The default and the optimized map paths give identical output under every addressing.
