@@ -17,6 +17,7 @@ pub mod tiling;
 pub use error::{Error, Result};
 pub mod field;
 pub mod raster;
+pub mod simd;
 pub mod solid;
 
 pub use field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};

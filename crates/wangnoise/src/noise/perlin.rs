@@ -289,21 +289,16 @@ impl Noise2 for GradientNoise {
     }
 
     /// Precomputes the lattice gradients under the rows and the per-column offsets and fades,
-    /// then interpolates: the addressing and the hash run once per lattice point, not four
-    /// times per pixel.
+    /// then interpolates cell run by cell run: the addressing and the hash run once per lattice
+    /// point, not four times per pixel, and the inner loop over a run vectorizes.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
-        let cols: Vec<(i32, f32, f32)> = (0..grid.width)
-            .map(|c| {
-                let (cx, fx) = split_pixel(grid.x0 + c as i64, grid.cell);
-                (cx, fx, fade(fx))
-            })
-            .collect();
-        let cx0 = cols[0].0;
-        let lw = (cols[grid.width - 1].0 - cx0 + 2) as usize;
+        let cols = Columns::new(grid);
+        let cx0 = cols.cells[0];
+        let lw = (cols.cells[grid.width - 1] - cx0 + 2) as usize;
         let cy0 = split_pixel(y, grid.cell).0;
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0;
         let lh = (cy1 - cy0 + 2) as usize;
@@ -313,18 +308,71 @@ impl Noise2 for GradientNoise {
                 lattice.push(self.gradient2(addr.key(cx0 + i, cy0 + j)));
             }
         }
+        let level = crate::simd::level();
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             let v = fade(fy);
             let base = (cy - cy0) as usize * lw;
-            for (o, &(cx, fx, u)) in row.iter_mut().zip(&cols) {
+            for &(cx, start, end) in &cols.runs {
                 let at = base + (cx - cx0) as usize;
                 let g = [lattice[at], lattice[at + 1], lattice[at + lw], lattice[at + lw + 1]];
-                *o = interpolate(g, fx, fy, u, v);
+                let (fx, fx1, u) = (&cols.fx[start..end], &cols.fx1[start..end], &cols.u[start..end]);
+                interpolate_run(level, &mut row[start..end], g, fx, fx1, u, fy, v);
             }
         }
     }
 }
+
+/// Per-column facts of a regular grid: cell index, offset, offset - 1, fade; and the runs of
+/// columns that share a cell.
+struct Columns {
+    cells: Vec<i32>,
+    fx: Vec<f32>,
+    fx1: Vec<f32>,
+    u: Vec<f32>,
+    runs: Vec<(i32, usize, usize)>,
+}
+
+impl Columns {
+    fn new(grid: &Grid) -> Self {
+        let mut c = Columns { cells: vec![], fx: vec![], fx1: vec![], u: vec![], runs: vec![] };
+        for i in 0..grid.width {
+            let (cx, fx) = split_pixel(grid.x0 + i as i64, grid.cell);
+            c.cells.push(cx);
+            c.fx.push(fx);
+            c.fx1.push(fx - 1.0);
+            c.u.push(fade(fx));
+            match c.runs.last_mut() {
+                Some(run) if run.0 == cx => run.2 = i + 1,
+                _ => c.runs.push((cx, i, i + 1)),
+            }
+        }
+        c
+    }
+}
+
+/// [`interpolate`] over a run of pixels in one cell and one row, with the row's terms hoisted:
+/// the same float operations in the same order, so the results are identical.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn interpolate_run_kernel(out: &mut [f32], g: [[f32; 2]; 4], fx: &[f32], fx1: &[f32], u: &[f32], fy: f32, v: f32) {
+    let y1 = fy - 1.0;
+    let (c00, c10, c01, c11) = (g[0][1] * fy, g[1][1] * fy, g[2][1] * y1, g[3][1] * y1);
+    let (a00, a10, a01, a11) = (g[0][0], g[1][0], g[2][0], g[3][0]);
+    for (((o, &x), &x1), &u) in out.iter_mut().zip(fx).zip(fx1).zip(u) {
+        let n00 = a00 * x + c00;
+        let n10 = a10 * x1 + c10;
+        let n01 = a01 * x + c01;
+        let n11 = a11 * x1 + c11;
+        let a = n00 + u * (n10 - n00);
+        let b = n01 + u * (n11 - n01);
+        *o = a + v * (b - a);
+    }
+}
+
+crate::multiversion!(fn interpolate_run => interpolate_run_kernel(
+    out: &mut [f32], g: [[f32; 2]; 4], fx: &[f32], fx1: &[f32], u: &[f32], fy: f32, v: f32,
+));
 
 impl Noise3 for GradientNoise {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
@@ -387,6 +435,37 @@ mod tests {
         let e = GradientNoise::perlin(PerlinTable::Reference, 0, Some(512)).unwrap_err().to_string();
         assert!(e.contains("512") && e.contains("256"), "{e}");
         assert!(GradientNoise::olano(0, 61, Some(62)).is_err());
+    }
+
+    #[test]
+    fn every_simd_level_matches_the_per_pixel_path() {
+        use crate::noise::{fill_rows_per_pixel, Grid};
+        let n = GradientNoise::perlin(PerlinTable::Seeded, 8, None).unwrap();
+        let grid = Grid { x0: -37, y0: 0, width: 301, cell: 13 };
+        let mut want = vec![0.0; 301 * 3];
+        fill_rows_per_pixel(&n, &Unbounded, &grid, 5, &mut want);
+        let cols = Columns::new(&grid);
+        for level in crate::simd::available() {
+            let mut got = vec![0.0; 301 * 3];
+            for r in 0..3 {
+                let (cy, fy) = split_pixel(5 + r as i64, 13);
+                for &(cx, s, e) in &cols.runs {
+                    let g = [[cx, cy], [cx + 1, cy], [cx, cy + 1], [cx + 1, cy + 1]].map(|k| n.gradient2(k));
+                    let row = &mut got[r * 301..(r + 1) * 301];
+                    interpolate_run(
+                        level,
+                        &mut row[s..e],
+                        g,
+                        &cols.fx[s..e],
+                        &cols.fx1[s..e],
+                        &cols.u[s..e],
+                        fy,
+                        fade(fy),
+                    );
+                }
+            }
+            assert!(got == want, "{level:?}");
+        }
     }
 
     #[test]

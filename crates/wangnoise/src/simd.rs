@@ -1,0 +1,83 @@
+//! Runtime CPU-feature dispatch for the hot loops.
+//!
+//! Kernels are written once as plain Rust loops that the compiler vectorizes; `dispatch!` calls
+//! the widest instantiation this CPU supports (AVX-512, AVX2, else the baseline SSE2 build). Only
+//! IEEE add, sub and mul are used and the compiler never fuses them into FMAs, so every level
+//! gives bit-identical results (tested).
+
+use std::sync::OnceLock;
+
+/// Instruction-set level of a kernel instantiation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Level {
+    Baseline,
+    Avx2,
+    Avx512,
+}
+
+impl Level {
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Baseline => "baseline (SSE2)",
+            Level::Avx2 => "AVX2",
+            Level::Avx512 => "AVX-512",
+        }
+    }
+}
+
+/// The widest level this CPU supports (detected once). `WANGNOISE_SIMD=baseline|avx2` caps it.
+pub fn level() -> Level {
+    static LEVEL: OnceLock<Level> = OnceLock::new();
+    *LEVEL.get_or_init(|| {
+        let detected = detect();
+        match std::env::var("WANGNOISE_SIMD").as_deref() {
+            Ok("baseline") => Level::Baseline,
+            Ok("avx2") => detected.min(Level::Avx2),
+            _ => detected,
+        }
+    })
+}
+
+/// Every level this CPU can run, for tests that compare them.
+pub fn available() -> Vec<Level> {
+    let d = detect();
+    [Level::Baseline, Level::Avx2, Level::Avx512].into_iter().filter(|&l| l <= d).collect()
+}
+
+fn detect() -> Level {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Level::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Level::Avx2;
+        }
+    }
+    Level::Baseline
+}
+
+/// Define `$name(level, args...)` that runs the `#[inline(always)]` kernel `$kernel` compiled
+/// for the given level.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! multiversion {
+    ($vis:vis fn $name:ident => $kernel:ident ( $($arg:ident : $ty:ty),* $(,)? )) => {
+        $vis fn $name(level: $crate::simd::Level, $($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f,avx2")]
+                unsafe fn avx512($($arg: $ty),*) { $kernel($($arg),*) }
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2($($arg: $ty),*) { $kernel($($arg),*) }
+                match level {
+                    // SAFETY: `level` never exceeds what `simd::detect` found on this CPU.
+                    $crate::simd::Level::Avx512 => return unsafe { avx512($($arg),*) },
+                    $crate::simd::Level::Avx2 => return unsafe { avx2($($arg),*) },
+                    $crate::simd::Level::Baseline => {}
+                }
+            }
+            $kernel($($arg),*)
+        }
+    };
+}
