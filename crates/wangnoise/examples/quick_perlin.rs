@@ -1,7 +1,7 @@
 //! Rough timing of the Perlin map paths (for development; the benchmark suite is benches/maps.rs).
 use std::time::Instant;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
-use wangnoise::raster::render_region;
+use wangnoise::raster::render_region_into;
 
 fn main() {
     let t = TilingSpec { colours: 2, tile_size: 512, band: None };
@@ -12,11 +12,12 @@ fn main() {
             for threads in [1, 2] {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
                 let mut best = f64::MAX;
+                let mut buf = vec![0.0f32; 2048 * 2048];
                 for _ in 0..5 {
                     let t0 = Instant::now();
-                    let v = pool.install(|| render_region(&f, 0, 0, 2048, 2048, path, None));
+                    pool.install(|| render_region_into(&f, 0, 0, 2048, &mut buf, path, None));
                     best = best.min(t0.elapsed().as_secs_f64());
-                    std::hint::black_box(v);
+                    std::hint::black_box(&buf);
                 }
                 println!(
                     "{name:10} {path:?} {threads}t: {:.3} ns/sample ({:?})",

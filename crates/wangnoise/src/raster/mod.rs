@@ -40,8 +40,23 @@ pub fn render_region(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Vec<f32> {
     let mut out = vec![0.0f32; width * height];
+    render_region_into(field, x0, y0, width, &mut out, path, progress);
+    out
+}
+
+/// [`render_region`] into a caller's buffer of `width * rows` samples (a reused buffer skips
+/// the page faults of fresh memory, which cost more than the noise on this machine).
+pub fn render_region_into(
+    field: &Field,
+    x0: i64,
+    y0: i64,
+    width: usize,
+    out: &mut [f32],
+    path: RenderPath,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) {
     if width == 0 {
-        return out;
+        return;
     }
     out.par_chunks_mut(width * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
         let y = y0 + (b * BLOCK_ROWS) as i64;
@@ -50,7 +65,6 @@ pub fn render_region(
             p((block.len() / width) as u64);
         }
     });
-    out
 }
 
 /// Render the whole Wang map (`field` built with `Addressing::WangMap(tiling)`).
