@@ -279,6 +279,9 @@ impl Noise2 for WorleyNoise {
         }
         let block = CellBlock::for_rows(grid, y, rows, 1, |i, j, v| self.features(addr.key(i, j), v));
         let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        if self.output == WorleyOutput::F1 {
+            return self.fill_f1(&block, &cols, grid, y, out);
+        }
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
@@ -294,6 +297,83 @@ impl Noise2 for WorleyNoise {
         }
     }
 }
+
+impl WorleyNoise {
+    /// F1 over runs of pixels that share a cell: each neighbour point is compared against the
+    /// whole run at once (a loop that vectorizes), with the same offsets as `eval`
+    /// (`(fx - di) - px`). Euclidean keeps the least squared distance and takes one square root:
+    /// `sqrt` is monotonic and correctly rounded, so `sqrt(min d^2) == min sqrt(d^2)` exactly.
+    fn fill_f1(&self, block: &CellBlock<Feature>, cols: &[(i32, f32)], grid: &Grid, y: i64, out: &mut [f32]) {
+        let mut runs: Vec<(i32, usize, usize)> = Vec::new();
+        for (i, &(cx, _)) in cols.iter().enumerate() {
+            match runs.last_mut() {
+                Some(run) if run.0 == cx => run.2 = i + 1,
+                _ => runs.push((cx, i, i + 1)),
+            }
+        }
+        // fx - di for di = -1, 0, 1, per column.
+        let shifted: [Vec<f32>; 3] = [-1.0f32, 0.0, 1.0].map(|d| cols.iter().map(|&(_, fx)| fx - d).collect());
+        let limit = self.metric.search_limit();
+        let level = crate::simd::level();
+        let mut best = vec![0.0f32; grid.width];
+        for (r, row) in out.chunks_mut(grid.width).enumerate() {
+            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+            for &(cx, start, end) in &runs {
+                let acc = &mut best[start..end];
+                acc.fill(f32::INFINITY);
+                let mut any = false;
+                for (di, dj) in NEIGHBOURS {
+                    let xs = &shifted[(di + 1) as usize][start..end];
+                    let yd = fy - dj as f32;
+                    for f in block.cell(cx + di, cy + dj) {
+                        any = true;
+                        let dy = yd - f.y;
+                        min_distance_run(level, acc, xs, f.x, dy, self.metric);
+                    }
+                }
+                let o = &mut row[start..end];
+                if !any {
+                    o.fill(limit);
+                    continue;
+                }
+                for (o, &m) in o.iter_mut().zip(acc.iter()) {
+                    let d = if self.metric == WorleyMetric::Euclidean { m.sqrt() } else { m };
+                    *o = d.min(limit);
+                }
+            }
+        }
+    }
+}
+
+/// `acc[i] = min(acc[i], d(xs[i] - px, dy))`, squared for Euclidean.
+#[inline(always)]
+fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric: WorleyMetric) {
+    match metric {
+        WorleyMetric::Euclidean => {
+            let dy2 = dy * dy;
+            for (a, &x) in acc.iter_mut().zip(xs) {
+                let dx = x - px;
+                *a = a.min(dx * dx + dy2);
+            }
+        }
+        WorleyMetric::Manhattan => {
+            let ady = dy.abs();
+            for (a, &x) in acc.iter_mut().zip(xs) {
+                *a = a.min((x - px).abs() + ady);
+            }
+        }
+        WorleyMetric::Chebyshev => {
+            let ady = dy.abs();
+            for (a, &x) in acc.iter_mut().zip(xs) {
+                *a = a.min((x - px).abs().max(ady));
+            }
+        }
+    }
+}
+
+crate::multiversion!(fn min_distance_run => min_distance_run_kernel(
+    acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric: WorleyMetric,
+));
 
 #[cfg(test)]
 mod tests {
@@ -353,6 +433,21 @@ mod tests {
         assert_eq!(n.eval(&Unbounded, [0, 0], [0.5, 0.5]), 2.0);
         let id = WorleyNoise::new(0.001, true, WorleyMetric::Chebyshev, WorleyOutput::CellId, 1).unwrap();
         assert_eq!(id.eval(&Unbounded, [0, 0], [0.5, 0.5]), 0.0);
+    }
+
+    #[test]
+    fn f1_fast_path_equals_per_pixel_for_every_metric() {
+        use crate::noise::{fill_rows_per_pixel, Grid};
+        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
+            for (points, poisson) in [(0.3, true), (2.0, true), (3.0, false)] {
+                let n = WorleyNoise::new(points, poisson, metric, WorleyOutput::F1, 4).unwrap();
+                let grid = Grid { x0: -45, y0: 0, width: 197, cell: 11 };
+                let (mut a, mut b) = (vec![0.0; 197 * 20], vec![0.0; 197 * 20]);
+                fill_rows_per_pixel(&n, &Unbounded, &grid, -7, &mut a);
+                n.fill_rows(&Unbounded, &grid, -7, &mut b);
+                assert!(a == b, "{metric:?} {points} {poisson}");
+            }
+        }
     }
 
     #[test]
