@@ -12,6 +12,16 @@ if ! need cargo; then
   exit 1
 fi
 
+# GPU tests (crates/wangnoise-gpu) run on Mesa's lavapipe (software Vulkan); shader exports are
+# checked with glslangValidator. Installed when missing (CI runs as root).
+if ! dpkg -s mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 || ! need glslangValidator || ! need spirv-val; then
+  echo "== installing lavapipe, glslang, spirv-tools"
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+    mesa-vulkan-drivers libvulkan1 vulkan-tools glslang-tools spirv-tools >/dev/null
+fi
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+
 echo "== cargo fmt --check"
 if need rustfmt; then cargo fmt --all -- --check; else echo "(rustfmt missing, skipped)"; fi
 
@@ -21,4 +31,5 @@ cargo test --workspace --locked 2>&1
 echo "== demo smoke run"
 cargo run --release --locked -q -p wangnoise-cli -- demo -o target/demo-ci
 test -s target/demo-ci/index.html
+
 echo "all tests passed"

@@ -1,8 +1,16 @@
 //! Argument groups shared by the subcommands.
+//!
+//! Every parameter of every noise has a flag named as its field in the sidecar's `noise`
+//! object (`--magnitude`, `--a`, `--f0`, `--omega0`, `--impulses`, `--points`, `--poisson`,
+//! `--metric`), except Worley's `output`, which is `--worley-output` because `-o/--output`
+//! names the output file. A flag given for a noise that does not have that parameter is
+//! refused rather than ignored; values are checked by the library, and its messages are
+//! reported with the flag's name.
 
+use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
-use wangnoise::field::{Fractal, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise::noise::PerlinTable;
+use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
+use wangnoise::noise::{PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
 use crate::CliError;
@@ -22,10 +30,14 @@ pub enum TableArg {
     Reference,
 }
 
+/// Help heading of the per-noise parameters.
+const NOISE_PARAMS: &str = "Noise parameters (each applies to the noises named; refused for others)";
+
 /// The noise and every parameter that shapes its values.
 #[derive(Debug, Clone, Args)]
 pub struct NoiseArgs {
-    /// Lattice spacing / grid cell of the first octave, in pixels.
+    /// Lattice spacing / grid cell of the first octave, in pixels (gabor: the kernel radius;
+    /// worley: the cell that holds --points feature points).
     #[arg(long, default_value_t = 16)]
     pub cell_size: u32,
     /// Seed of the noise (u32).
@@ -43,22 +55,134 @@ pub struct NoiseArgs {
     /// Amplitude ratio between octaves.
     #[arg(long, default_value_t = 0.5)]
     pub gain: f32,
-    /// perlin: permutation table.
-    #[arg(long, value_enum, default_value_t = TableArg::Seeded)]
-    pub table: TableArg,
-    /// olano: modulus of the Blum Blum Shub hash (2..=65535).
-    #[arg(long)]
+    /// perlin: permutation table [default: seeded].
+    #[arg(long, value_enum, help_heading = NOISE_PARAMS)]
+    pub table: Option<TableArg>,
+    /// olano: modulus M of the Blum Blum Shub hash x^2 mod M, 2..=65535, at least the key range
+    /// [default: 59989 = 251 * 239].
+    #[arg(long, help_heading = NOISE_PARAMS)]
     pub modulus: Option<u32>,
+    /// gabor, gabor-isotropic: kernel magnitude K, > 0 [default: 1]. Values are normalised to
+    /// unit variance, so K cancels out of them.
+    #[arg(long, value_name = "K", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub magnitude: Option<f64>,
+    /// gabor, gabor-isotropic: bandwidth a per pixel [default: derived from the cell size,
+    /// a = sqrt(-ln 0.05 / pi) / cell size, so that the kernel radius is the cell size]. An
+    /// explicit a must give that radius (e.g. a = 0.0488 for --cell-size 20).
+    #[arg(long = "a", value_name = "A", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub a: Option<f64>,
+    /// gabor, gabor-isotropic: frequency F0 in cycles per pixel, >= 0 [default: 0.0625].
+    #[arg(long, value_name = "F0", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub f0: Option<f64>,
+    /// gabor: orientation omega0 in radians, any finite angle [default: pi/4 = 0.7853981633974483].
+    #[arg(long, value_name = "RADIANS", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub omega0: Option<f64>,
+    /// gabor, gabor-isotropic: mean number of impulses per kernel area pi r^2, greater than 0,
+    /// at most 1000 [default: 64].
+    #[arg(long, value_name = "N", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub impulses: Option<f64>,
+    /// worley: feature points per cell, greater than 0, at most 64: the Poisson mean, or the
+    /// exact (whole) count with --poisson false [default: 2].
+    #[arg(long = "points", id = "worley_points", value_name = "N", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
+    pub points: Option<f64>,
+    /// worley: Poisson-distributed point counts (true) or exactly --points per cell (false)
+    /// [default: true].
+    #[arg(long, value_name = "BOOL", help_heading = NOISE_PARAMS)]
+    pub poisson: Option<bool>,
+    /// worley: the same as --poisson false.
+    #[arg(long, conflicts_with = "poisson", help_heading = NOISE_PARAMS)]
+    pub fixed_count: bool,
+    /// worley: distance metric [default: euclidean].
+    #[arg(long, value_parser = PossibleValuesParser::new(WorleyMetric::NAMES), help_heading = NOISE_PARAMS)]
+    pub metric: Option<String>,
+    /// worley: what the noise returns, the sidecar's "output": F1..F4 (distance to the n-th
+    /// nearest feature point, in cell units), F2 - F1, or a hash of the nearest point in [0, 1)
+    /// [default: f1].
+    #[arg(long, value_parser = PossibleValuesParser::new(WorleyOutput::NAMES), help_heading = NOISE_PARAMS)]
+    pub worley_output: Option<String>,
+}
+
+/// The flag of a noise parameter and the noises that have it.
+struct ParamFlag {
+    flag: &'static str,
+    noises: &'static [&'static str],
+    given: bool,
+}
+
+const GABORS: &[&str] = &["gabor", "gabor-isotropic"];
+
+/// The flag that sets the library parameter with this (error) name.
+fn flag_of(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "gabor magnitude" => "--magnitude",
+        "gabor bandwidth a" => "--a",
+        "gabor frequency f0" => "--f0",
+        "gabor orientation omega0" => "--omega0",
+        "gabor impulses per kernel" => "--impulses",
+        "worley points per cell" => "--points",
+        "olano modulus" => "--modulus",
+        "octave count" => "--octaves",
+        "lacunarity" => "--lacunarity",
+        "gain" => "--gain",
+        "cell size" => "--cell-size",
+        _ => return None,
+    })
+}
+
+/// A library error, with the flag that set the offending value where there is one.
+pub fn with_flag(e: wangnoise::Error) -> CliError {
+    match &e {
+        wangnoise::Error::InvalidParameter { name, value, accepted } => match flag_of(name) {
+            Some(flag) => CliError(format!("invalid {name} {value} ({flag}): {accepted}")),
+            None => e.into(),
+        },
+        _ => e.into(),
+    }
 }
 
 impl NoiseArgs {
+    fn param_flags(&self) -> Vec<ParamFlag> {
+        let p = |flag, noises, given| ParamFlag { flag, noises, given };
+        vec![
+            p("--table", &["perlin"], self.table.is_some()),
+            p("--modulus", &["olano"], self.modulus.is_some()),
+            p("--magnitude", GABORS, self.magnitude.is_some()),
+            p("--a", GABORS, self.a.is_some()),
+            p("--f0", GABORS, self.f0.is_some()),
+            p("--omega0", &["gabor"], self.omega0.is_some()),
+            p("--impulses", GABORS, self.impulses.is_some()),
+            p("--points", &["worley"], self.points.is_some()),
+            p("--poisson", &["worley"], self.poisson.is_some()),
+            p("--fixed-count", &["worley"], self.fixed_count),
+            p("--metric", &["worley"], self.metric.is_some()),
+            p("--worley-output", &["worley"], self.worley_output.is_some()),
+        ]
+    }
+
+    /// The noise-parameter flags given on the command line.
+    pub fn given_noise_flags(&self) -> Vec<&'static str> {
+        self.param_flags().iter().filter(|f| f.given).map(|f| f.flag).collect()
+    }
+
     pub fn spec(&self, name: &str) -> Result<NoiseSpec, CliError> {
         let mut kind = NoiseKind::by_name(name)?;
+        for f in self.param_flags() {
+            if f.given && !f.noises.contains(&name) {
+                return Err(CliError(format!(
+                    "{} is a parameter of {}, not of {name}; parameters of {name}: {}",
+                    f.flag,
+                    f.noises.join(", "),
+                    params_of(name)
+                )));
+            }
+        }
         match &mut kind {
             NoiseKind::Perlin { table } => {
-                *table = match self.table {
-                    TableArg::Seeded => PerlinTable::Seeded,
-                    TableArg::Reference => PerlinTable::Reference,
+                if let Some(t) = self.table {
+                    *table = match t {
+                        TableArg::Seeded => PerlinTable::Seeded,
+                        TableArg::Reference => PerlinTable::Reference,
+                    }
                 }
             }
             NoiseKind::Olano { modulus } => {
@@ -66,7 +190,33 @@ impl NoiseArgs {
                     *modulus = m;
                 }
             }
-            _ => {}
+            NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
+                set(magnitude, self.magnitude);
+                *a = self.a.or(*a);
+                set(f0, self.f0);
+                set(omega0, self.omega0);
+                set(impulses, self.impulses);
+            }
+            NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => {
+                set(magnitude, self.magnitude);
+                *a = self.a.or(*a);
+                set(f0, self.f0);
+                set(impulses, self.impulses);
+            }
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                set(points, self.points);
+                set(poisson, self.poisson);
+                if self.fixed_count {
+                    *poisson = false;
+                }
+                if let Some(m) = &self.metric {
+                    *metric = WorleyMetric::by_name(m)?;
+                }
+                if let Some(o) = &self.worley_output {
+                    *output = WorleyOutput::by_name(o)?;
+                }
+            }
+            NoiseKind::PerlinXor | NoiseKind::BetterGradient => {}
         }
         let mode = match self.fractal {
             FractalArg::None => FractalMode::None,
@@ -80,8 +230,28 @@ impl NoiseArgs {
             lacunarity: self.lacunarity,
             gain: self.gain,
         };
-        spec.octave_cells()?;
+        // Builds the noise once without tiling (cheap), so bad parameter values are reported
+        // with their flags before any tiling checks or work.
+        Field::new(&spec, &Addressing::Unbounded).map_err(with_flag)?;
         Ok(spec)
+    }
+}
+
+fn set<T: Copy>(field: &mut T, v: Option<T>) {
+    if let Some(v) = v {
+        *field = v;
+    }
+}
+
+/// The parameter flags a noise takes, for messages.
+fn params_of(name: &str) -> &'static str {
+    match name {
+        "perlin" => "--table",
+        "olano" => "--modulus",
+        "gabor" => "--magnitude, --a, --f0, --omega0, --impulses",
+        "gabor-isotropic" => "--magnitude, --a, --f0, --impulses",
+        "worley" => "--points, --poisson (or --fixed-count), --metric, --worley-output",
+        _ => "none besides --cell-size, --seed and the fractal flags",
     }
 }
 

@@ -1,17 +1,18 @@
 //! `wangnoise demo`: the main job on an embedded default. Writes maps and planes for every
-//! noise, the paper's Fig. 8 comparison at equal memory, tile patterns of every mapping, and an
+//! noise, the paper's Tables 1-2 and Figs. 6-8 (`demo/paper.rs`), and an
 //! `index.html` gallery that shows them with their parameters and measured numbers.
 
+mod cells;
 mod gallery;
+mod paper;
 
-use crate::output::{draw_edges, grey_rgb, noise_json, write_map_files, EDGE_PALETTE};
+use crate::output::{draw_edges, grey_rgb, noise_json, write_map_files};
 use crate::CliError;
 use clap::Args;
 use gallery::{Gallery, Section};
 use std::path::PathBuf;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
-use wangnoise::tiling::pattern::{chi_square_uniform, measure_period, tile_counts};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
 use wangnoise_io::{write_png_rgb8, Format, ValueRange};
 
@@ -28,6 +29,8 @@ const TILING: TilingSpec = TilingSpec { colours: 2, tile_size: 128, band: None }
 struct Ctx {
     dir: PathBuf,
     gallery: Gallery,
+    /// Every number the paper steps measure: figure, quantity, value, note.
+    numbers: Vec<[String; 4]>,
 }
 
 impl Ctx {
@@ -41,13 +44,21 @@ impl Ctx {
 }
 
 pub fn run(a: &DemoArgs) -> Result<(), CliError> {
-    for sub in ["", "maps", "planes", "fig8", "patterns"] {
+    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures"] {
         let d = a.output.join(sub);
         std::fs::create_dir_all(&d).map_err(|e| CliError(format!("cannot create {}: {e}", d.display())))?;
     }
-    let mut ctx = Ctx { dir: a.output.clone(), gallery: Gallery::new("wangnoise demo") };
-    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 4] =
-        [("noises", noises), ("fBm and turbulence", fractals), ("Fig. 8", fig8), ("tile patterns", patterns)];
+    let mut ctx = Ctx { dir: a.output.clone(), gallery: Gallery::new("wangnoise demo"), numbers: Vec::new() };
+    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 8] = [
+        ("noises", noises),
+        ("Fig. 5e", cells::worley_separated),
+        ("fBm and turbulence", fractals),
+        ("Tables 1-2", paper::tables),
+        ("Fig. 6", paper::fig6),
+        ("Fig. 7", paper::fig7),
+        ("Fig. 8", paper::fig8),
+        ("every number", paper::numbers),
+    ];
     let bar = indicatif::ProgressBar::new(steps.len() as u64);
     bar.set_style(indicatif::ProgressStyle::with_template("{msg:>20} [{bar:30}] {pos}/{len}").expect("template"));
     for (name, step) in steps {
@@ -75,8 +86,13 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     let map = render_map(&field, &t, RenderPath::Optimized, None);
     let side = t.map_side() as usize;
     let range = nominal(spec)?;
-    // Pictures use the map's measured range (full contrast); the map file keeps the nominal one.
-    let shown = ValueRange::measure(&map)?;
+    // Pictures use the map's measured range (full contrast), except Gabor noise, whose rare
+    // extremes (beyond 4 sigma) would grey it out: it is shown over its nominal +-3 sigma (values
+    // beyond clip). The map file keeps the nominal range.
+    let shown = match spec.noise {
+        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => range,
+        _ => ValueRange::measure(&map)?,
+    };
     let band = t.band.unwrap_or(spec.noise.reach().min_band());
     let map_rel = format!("maps/{name}.png");
     write_map_files(&ctx.path(&map_rel), map.clone(), spec, &t, band, Format::Png16, range)?;
@@ -166,9 +182,15 @@ fn noises(ctx: &mut Ctx) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Cell size the demo uses for a noise (its grid must divide the 128-pixel tile).
-fn default_cell(_kind: &NoiseKind) -> u32 {
-    16
+/// Cell size the demo uses for a noise (its grid must divide the 128-pixel tile). Gabor's cell
+/// is its kernel radius: 16 px (a = 0.061) is the nearest divisor of the tile to the reference's
+/// a = 0.05 (radius 19.5 px). Worley at 32 px and 2 points per cell spaces its features about
+/// 23 px apart, as in the paper's figures; at 16 px they crowd into dots.
+fn default_cell(kind: &NoiseKind) -> u32 {
+    match kind {
+        NoiseKind::Worley { .. } => 32,
+        _ => 16,
+    }
 }
 
 fn fractals(ctx: &mut Ctx) -> Result<(), CliError> {
@@ -181,83 +203,6 @@ fn fractals(ctx: &mut Ctx) -> Result<(), CliError> {
         let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 32, 3);
         spec.fractal = Fractal { mode, octaves: 5, lacunarity: 2, gain: 0.5 };
         map_and_plane(ctx, name, &spec, &mut sec)?;
-    }
-    ctx.gallery.push(sec);
-    Ok(())
-}
-
-/// The paper's Fig. 8: a 1024^2 periodic texture tiled plainly beside a 512^2 map of 16 tiles
-/// laid by the hash, over the same 2048 x 1024 area; the map needs a quarter of the memory.
-fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
-    let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 11);
-    spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 4, lacunarity: 2, gain: 0.5 };
-    let range = nominal(&spec)?;
-    let (w, h) = (2048usize, 1024usize);
-
-    let periodic = Field::new(&spec, &Addressing::Periodic { period: 1024 })?;
-    let texture = render_region(&periodic, 0, 0, 1024, 1024, RenderPath::Optimized, None);
-    let tiled: Vec<f32> =
-        (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| texture[(y % 1024) * 1024 + x % 1024]).collect();
-    let shown = ValueRange::measure(&texture)?;
-    let periodic_rel = ctx.png_rgb("fig8/periodic-tiled.png", w, h, &grey_rgb(&tiled, &shown))?;
-
-    let t = TILING;
-    let field = Field::new(&spec, &Addressing::WangMap(t))?;
-    let map = render_map(&field, &t, RenderPath::Optimized, None);
-    write_map_files(&ctx.path("fig8/wang-map.png"), map.clone(), &spec, &t, 0, Format::Png16, range)?;
-    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, 1)?;
-    let plane = WangSampler::new(&map, 1, &t, &mapping)?.region(0, 0, w, h);
-    let wang_rel = ctx.png_rgb("fig8/wang-plane.png", w, h, &grey_rgb(&plane, &shown))?;
-
-    let mut sec = Section::new(
-        "Fig. 8: equal area, a quarter of the memory",
-        "Top: a 1024x1024 periodic fBm texture (4 MiB as float32) repeated plainly; the repetition every 1024 pixels \
-         is visible. Bottom: a 512x512 Wang map (1 MiB) of 16 tiles of 128x128 laid by the pcg hash: no period.",
-    );
-    sec.wide_figure(&periodic_rel, "plain tiling of a 1024x1024 periodic texture (period 1024 px)");
-    sec.wide_figure(&wang_rel, "Wang tiling of a 512x512 map (fig8/wang-map.png, 16 tiles, pcg mapping)");
-    sec.table_header(&["surface", "texture memory (float32)", "period"]);
-    sec.row(&["plain tiling".into(), "4 MiB (1024x1024)".into(), "1024 px".into()]);
-    sec.row(&["Wang tiling".into(), "1 MiB (512x512)".into(), "none measured within 300 tiles".into()]);
-    ctx.gallery.push(sec);
-    Ok(())
-}
-
-/// Tile patterns of every mapping (the paper's Fig. 6): 128 x 64 tiles, each tile coloured by
-/// its place in the map; with each mapping's tile-frequency chi-square and measured period.
-fn patterns(ctx: &mut Ctx) -> Result<(), CliError> {
-    let mut sec = Section::new(
-        "Tile patterns (Fig. 6)",
-        "128 x 64 tiles per mapping, each drawn as 4x4 pixels coloured by its map position (16 tiles, 16 colours). \
-         Chi-square of tile frequencies over the window (15 degrees of freedom; p = 0.001 at 37.7) and the period \
-         measured by searching for the smallest shift that maps the pattern onto itself.",
-    );
-    sec.table_header(&["mapping", "chi-square (128x64 tiles)", "measured period (x, y)"]);
-    let layout = WeiLayout::new(2)?;
-    let (tw, th, px) = (128usize, 64usize, 4usize);
-    for spec in ["stochastic", "perm:32", "perm:64", "bbs", "md5", "pcg"] {
-        let mspec: MappingSpec = spec.parse()?;
-        let m = TileMapping::new(&mspec, 2, 1)?;
-        let mut rgb = vec![0u8; tw * px * th * px * 3];
-        for ty in 0..th {
-            for tx in 0..tw {
-                let (col, row) = layout.position(m.tile(tx as i32, ty as i32));
-                let c = EDGE_PALETTE[(row * 4 + col) as usize];
-                for dy in 0..px {
-                    for dx in 0..px {
-                        let i = ((ty * px + dy) * tw * px + tx * px + dx) * 3;
-                        rgb[i..i + 3].copy_from_slice(&c);
-                    }
-                }
-            }
-        }
-        let file = format!("patterns/{}.png", spec.replace(':', "-"));
-        let rel = ctx.png_rgb(&file, tw * px, th * px, &rgb)?;
-        let chi = chi_square_uniform(&tile_counts(&m, 0, 0, tw as u32, th as u32));
-        let (pxm, pym) = measure_period(&m, 300, 16);
-        let show = |p: Option<u32>| p.map_or("none up to 300".to_string(), |v| v.to_string());
-        sec.figure(&rel, &format!("{} ({})", spec, mspec));
-        sec.row(&[mspec.to_string(), format!("{chi:.1}"), format!("{}, {}", show(pxm), show(pym))]);
     }
     ctx.gallery.push(sec);
     Ok(())

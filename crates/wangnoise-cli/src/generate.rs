@@ -3,9 +3,10 @@
 use crate::args::{LimitArgs, NoiseArgs, TilingArgs};
 use crate::output::{format_for, value_range, write_map_files, RangeArg};
 use crate::{progress, CliError};
+use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
-use wangnoise::field::{Addressing, Field, RenderPath};
+use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath};
 use wangnoise::raster::{check_memory, render_map};
 use wangnoise_io::Format;
 
@@ -21,10 +22,16 @@ pub enum PathArg {
 #[command(after_help = "Examples:
   wangnoise generate perlin -o perlin.png                 # 512x512 map, 16 tiles of 128 px
   wangnoise generate olano --colors 3 --tile-size 64 --cell-size 8 -o olano.exr
-  wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured")]
+  wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured
+  wangnoise generate --recipe recipes/marble.toml -o marble.png   # an RGB map composed of several")]
 pub struct GenerateArgs {
-    /// Noise: perlin, perlin-xor, olano.
-    pub noise: String,
+    /// The noise (parameters: see "Noise parameters" below).
+    #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES), required_unless_present = "recipe")]
+    pub noise: Option<String>,
+    /// Compose the map from a recipe (TOML, see docs/recipes.md) instead of one noise: the
+    /// recipe fixes the noises, colours and tile size.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band", "cell_size", "seed", "fractal", "octaves", "lacunarity", "gain"])]
+    pub recipe: Option<PathBuf>,
     #[command(flatten)]
     pub noise_args: NoiseArgs,
     #[command(flatten)]
@@ -46,7 +53,11 @@ pub struct GenerateArgs {
 }
 
 pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
-    let spec = a.noise_args.spec(&a.noise)?;
+    if let Some(recipe) = &a.recipe {
+        return crate::recipe::generate(recipe, a);
+    }
+    let noise = a.noise.as_deref().ok_or_else(|| CliError("generate needs a noise or --recipe FILE".into()))?;
+    let spec = a.noise_args.spec(noise)?;
     let tiling = a.tiling.spec()?;
     let format = format_for(&a.output, a.format)?;
     let side = tiling.map_side();

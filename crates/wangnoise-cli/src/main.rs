@@ -1,13 +1,17 @@
 //! `wangnoise`: Wang tile maps of procedural noise, planes laid from them, samples, and the demo
 //! gallery. A thin layer over the `wangnoise` library and its file formats.
 
+mod analyze;
 mod args;
 mod demo;
 mod generate;
 mod output;
 mod plane;
+mod plot;
 mod progress;
+mod recipe;
 mod sample;
+mod shader;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -48,6 +52,8 @@ const EXAMPLES: &str = "Examples:
   wangnoise plane --from maps/perlin.json --tiles 16x8 --mapping md5 -o plane.png
   wangnoise plane perlin --tiles 8x8 --show-edges -o direct.png
   wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
+  wangnoise analyze maps/perlin.json --against perlin-unbounded.npy -o perlin-analysis
+  wangnoise generate --recipe recipes/marble.toml -o marble.png
   wangnoise demo -o demo-out";
 
 #[derive(Debug, Parser)]
@@ -65,8 +71,13 @@ enum Command {
     Plane(plane::PlaneArgs),
     /// Evaluate a noise at points given as arguments or on stdin (`x,y[,z]` a line).
     Sample(sample::SampleArgs),
+    /// Periodogram, radial spectrum, histogram, seams and repetition index of a map or plane,
+    /// and its differences against a second image (the paper's Tables 1 and 2).
+    Analyze(analyze::AnalyzeArgs),
     /// The main job: maps, planes and comparisons for every noise, and an index.html gallery.
     Demo(demo::DemoArgs),
+    /// Print the shader library (wgsl, glsl, glsl-es, hlsl, msl) with a map's constants baked in.
+    Shader(shader::ShaderArgs),
 }
 
 fn main() -> ExitCode {
@@ -75,7 +86,9 @@ fn main() -> ExitCode {
         Command::Generate(a) => generate::run(&a),
         Command::Plane(a) => plane::run(&a),
         Command::Sample(a) => sample::run(&a),
+        Command::Analyze(a) => analyze::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Shader(a) => shader::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

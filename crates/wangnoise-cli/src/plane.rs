@@ -4,9 +4,10 @@
 use crate::args::{LimitArgs, MappingArgs, NoiseArgs, TilingArgs};
 use crate::output::{draw_edges, format_for, grey_rgb, spec_from_sidecar, value_range, RangeArg};
 use crate::{progress, CliError};
+use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::path::PathBuf;
-use wangnoise::field::{Addressing, Field, RenderPath, TilingSpec};
+use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath, TilingSpec};
 use wangnoise::raster::{check_memory, render_region, WangSampler};
 use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
@@ -16,7 +17,8 @@ use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
   wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
   wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr")]
 pub struct PlaneArgs {
-    /// Noise to evaluate directly (perlin, perlin-xor, olano); omit with --from.
+    /// Noise to evaluate directly (parameters: see "Noise parameters" below); omit with --from.
+    #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: Option<String>,
     /// Read this map (its .json sidecar or its image) instead of evaluating the noise.
     #[arg(long, conflicts_with = "noise")]
@@ -78,6 +80,13 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
 
     let (data, tiling, range, mapping) = match (&a.from, &a.noise) {
         (Some(from), _) => {
+            let given = a.noise_args.given_noise_flags();
+            if !given.is_empty() {
+                return Err(CliError(format!(
+                    "{} cannot be used with --from: the map's sidecar fixes the noise and its parameters",
+                    given.join(", ")
+                )));
+            }
             let map = wangnoise_io::read_map(from)?;
             let s = &map.sidecar;
             if map.image.channels != 1 {

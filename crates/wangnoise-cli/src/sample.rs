@@ -2,9 +2,10 @@
 
 use crate::args::{MappingArgs, NoiseArgs, TilingArgs};
 use crate::CliError;
+use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::io::{BufRead, Write};
-use wangnoise::field::{Addressing, Field};
+use wangnoise::field::{Addressing, Field, NoiseKind};
 use wangnoise::solid::{Addressing3, Field3};
 
 #[derive(Debug, Args)]
@@ -16,7 +17,9 @@ Examples:
   wangnoise sample perlin --addressing wang-map --tile-size 64 --cell-size 16 10.5,3.5
   printf '0.5,0.5\\n1000.5,-20.5\\n' | wangnoise sample olano --addressing wang-plane --mapping md5")]
 pub struct SampleArgs {
-    /// Noise: perlin, perlin-xor, olano.
+    /// The noise (parameters: see "Noise parameters" below). 3D points: perlin, perlin-xor,
+    /// olano and better-gradient.
+    #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: String,
     /// Points `x,y` or `x,y,z`; read from stdin (one a line) when none are given.
     #[arg(allow_hyphen_values = true)]

@@ -24,6 +24,7 @@ mod error;
 mod format;
 mod image;
 mod map;
+mod noise_spec;
 mod npy;
 mod openexr;
 mod png;
@@ -35,6 +36,7 @@ pub use error::{IoError, Result};
 pub use format::{Format, FORMAT_NAMES};
 pub use image::MapImage;
 pub use map::{read_image, read_map, read_sidecar, sidecar_path_for, write_image, write_map, LoadedMap};
+pub use noise_spec::{noise_json, spec_from_json, spec_from_sidecar};
 pub use png::{write_png_grey8, write_png_rgb8};
 pub use sidecar::{
     tile_entries, Sidecar, TileEntry, ValueInfo, LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,

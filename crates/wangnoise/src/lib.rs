@@ -9,6 +9,8 @@
 //! This crate does no I/O.
 
 pub mod address;
+pub mod analysis;
+pub mod compose;
 pub mod error;
 pub mod hash;
 pub mod noise;

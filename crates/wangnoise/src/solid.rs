@@ -1,11 +1,13 @@
-//! Solid (3D) noise at arbitrary points: the Perlin family with unbounded or periodic
-//! addressing, optionally fractal. Wang cubes are not built yet, so Wang addressing is 2D only.
+//! Solid (3D) noise at arbitrary points: the Perlin family and better gradient noise, with
+//! unbounded or periodic addressing, optionally fractal. Wang cubes are not built yet, so Wang
+//! addressing is 2D only; Gabor and Worley noise are 2D only.
 
+use crate::address::Address3;
 use crate::address::{Periodic, Unbounded};
 use crate::error::{Error, Result};
 use crate::field::{FractalMode, NoiseKind, NoiseSpec};
 use crate::hash::pcg3d;
-use crate::noise::{split_coord, GradientNoise, Noise3};
+use crate::noise::{split_coord, BetterGradientNoise, GradientNoise, Noise3};
 
 /// 3D boundary handling.
 #[derive(Debug, Clone, Copy)]
@@ -23,10 +25,30 @@ enum Address3Any {
     Periodic(Periodic),
 }
 
+/// The noises that have a 3D form.
+#[derive(Debug, Clone)]
+enum Noise3Any {
+    Gradient(GradientNoise),
+    BetterGradient(BetterGradientNoise),
+}
+
+impl Noise3Any {
+    #[inline]
+    fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
+        match self {
+            Noise3Any::Gradient(n) => n.eval3(addr, cell, frac),
+            Noise3Any::BetterGradient(n) => n.eval3(addr, cell, frac),
+        }
+    }
+}
+
+/// The noise names that [`Field3`] accepts.
+pub const NAMES_3D: &[&str] = &["perlin", "perlin-xor", "olano", "better-gradient"];
+
 /// A 3D noise field, evaluated at points in pixel units.
 #[derive(Debug, Clone)]
 pub struct Field3 {
-    layers: Vec<(GradientNoise, Address3Any, u32, f32)>,
+    layers: Vec<(Noise3Any, Address3Any, u32, f32)>,
     turbulence: bool,
     norm: f32,
 }
@@ -56,15 +78,15 @@ impl Field3 {
             };
             let seed = if o == 0 { spec.seed } else { pcg3d([spec.seed, o as u32, 0x6f63_7476])[0] };
             let noise = match spec.noise {
-                NoiseKind::Perlin { table } => GradientNoise::perlin(table, seed, extent)?,
-                NoiseKind::PerlinXor => GradientNoise::kensler_xor(seed, extent)?,
-                NoiseKind::Olano { modulus } => GradientNoise::olano(seed, modulus, extent)?,
-                #[allow(unreachable_patterns)]
-                _ => {
+                NoiseKind::Perlin { table } => Noise3Any::Gradient(GradientNoise::perlin(table, seed, extent)?),
+                NoiseKind::PerlinXor => Noise3Any::Gradient(GradientNoise::kensler_xor(seed, extent)?),
+                NoiseKind::Olano { modulus } => Noise3Any::Gradient(GradientNoise::olano(seed, modulus, extent)?),
+                NoiseKind::BetterGradient => Noise3Any::BetterGradient(BetterGradientNoise::new(seed, extent)?),
+                NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
                     return Err(Error::invalid(
                         "noise",
-                        spec.noise.name(),
-                        "3D points are available for perlin, perlin-xor and olano",
+                        format!("{} for 3D points", spec.noise.name()),
+                        format!("3D points are available for {}", NAMES_3D.join(", ")),
                     ))
                 }
             };
@@ -88,5 +110,27 @@ impl Field3 {
             acc += amp * if self.turbulence { v.abs() } else { v };
         }
         acc * self.norm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn better_gradient_has_a_3d_form() {
+        let spec = NoiseSpec::new(NoiseKind::BetterGradient, 8, 3);
+        let f = Field3::new(&spec, Addressing3::Periodic { period: 64 }).unwrap();
+        let n = BetterGradientNoise::new(3, Some(8)).unwrap();
+        let p = Periodic::new(8).unwrap();
+        let (x, y, z) = (13.25, -7.5, 100.125);
+        let ((cx, fx), (cy, fy), (cz, fz)) = (split_coord(x, 8.0), split_coord(y, 8.0), split_coord(z, 8.0));
+        assert_eq!(f.sample(x, y, z), n.eval3(&p, [cx, cy, cz], [fx, fy, fz]));
+        assert_eq!(f.sample(x, y, z), f.sample(x + 64.0, y - 128.0, z + 64.0));
+        assert_ne!(f.sample(x, y, z), f.sample(x, y, z + 3.0));
+        for kind in ["gabor", "worley"] {
+            let e = Field3::new(&NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 8, 0), Addressing3::Unbounded);
+            assert!(e.unwrap_err().to_string().contains("better-gradient"));
+        }
     }
 }

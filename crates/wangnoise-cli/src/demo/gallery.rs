@@ -34,6 +34,11 @@ impl Section {
             esc(caption)
         ));
     }
+    /// Raw HTML (inline SVG plots, image grids), trusted: written by the demo itself.
+    pub fn html(&mut self, raw: &str) {
+        self.body.push_str(raw);
+        self.body.push('\n');
+    }
     pub fn params(&mut self, json: &str) {
         self.body.push_str(&format!("<details><summary>parameters</summary><pre>{}</pre></details>\n", esc(json)));
     }

@@ -1,0 +1,105 @@
+//! Recipes on the command line: reading the TOML file, `generate --recipe`, and the sidecar of
+//! a composed map.
+
+use crate::generate::GenerateArgs;
+use crate::output::{format_for, noise_json};
+use crate::CliError;
+use std::path::Path;
+use wangnoise::compose::{Composed, Composer, Recipe, Target};
+use wangnoise::raster::check_memory;
+use wangnoise_io::{Format, MapImage, Sidecar, ValueRange};
+
+/// Parse recipe text (`what` names it in messages).
+pub fn parse(text: &str, what: &str) -> Result<Composer, CliError> {
+    let recipe: Recipe = toml::from_str(text).map_err(|e| CliError(format!("{what}: not a valid recipe: {e}")))?;
+    Composer::new(&recipe).map_err(|e| CliError(format!("{what}: {e}")))
+}
+
+/// Read and check a recipe file.
+pub fn load(path: &Path) -> Result<Composer, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
+    parse(&text, &path.display().to_string())
+}
+
+/// The sidecar's `noise` object of a composed map: `kind` "recipe", the recipe as written, and
+/// every noise it renders with all of its parameters.
+pub fn noise_object(c: &Composer) -> serde_json::Value {
+    let layers: serde_json::Map<String, serde_json::Value> = c
+        .noise_specs()
+        .map(|(name, spec, band)| {
+            let t = c.tiling();
+            let band = band.unwrap_or(spec.noise.reach().min_band());
+            let v = serde_json::json!({
+                "noise": noise_json(spec), "seed": spec.seed, "cell_size": spec.cell_size, "band": band,
+                "tile_size": t.tile_size, "colors": t.colours,
+            });
+            (name.clone(), v)
+        })
+        .collect();
+    serde_json::json!({
+        "kind": "recipe",
+        "name": c.recipe().name,
+        "recipe": serde_json::to_value(c.recipe()).expect("recipes serialise"),
+        "layers": layers,
+    })
+}
+
+/// The sidecar of a composed map in `format` with value range `range`. `cell_size` is the
+/// common divisor of the noises' cells and `band` 0: each layer's own is in `noise.layers`.
+pub fn sidecar(c: &Composer, format: Format, range: ValueRange) -> Result<Sidecar, CliError> {
+    let t = c.tiling();
+    let side = t.map_side() as u32;
+    let mut s = Sidecar::new(
+        noise_object(c),
+        c.recipe().seed,
+        t.colours,
+        t.tile_size,
+        c.common_cell(),
+        0,
+        side,
+        side,
+        format,
+        range,
+    )?;
+    s.extra.insert("recipe".into(), serde_json::Value::from(c.recipe().name.clone()));
+    Ok(s)
+}
+
+/// Write a composed map and its sidecar.
+pub fn write(path: &Path, c: &Composer, map: Composed, format: Format, range: ValueRange) -> Result<(), CliError> {
+    let img = MapImage::new(map.width, map.height, map.channels, map.data)?;
+    wangnoise_io::write_map(path, &img, &sidecar(c, format, range)?, format)?;
+    Ok(())
+}
+
+/// `wangnoise generate --recipe FILE`.
+pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
+    let given = a.noise_args.given_noise_flags();
+    if !given.is_empty() {
+        return Err(CliError(format!(
+            "{} cannot be used with --recipe: the recipe sets each noise's parameters",
+            given.join(", ")
+        )));
+    }
+    let c = load(file)?;
+    let format = format_for(&a.output, a.format)?;
+    let side = c.tiling().map_side();
+    check_memory("a composed Wang map", side, side, c.channels() as u64 * 4, a.limit.bytes())?;
+    let map = c.evaluate(Target::Map)?;
+    let range = match a.range {
+        crate::output::RangeArg::Nominal => {
+            let (lo, hi) = c.range();
+            ValueRange::new(lo, hi)?
+        }
+        crate::output::RangeArg::Measured => ValueRange::measure(&map.data)?,
+    };
+    write(&a.output, &c, map, format, range)?;
+    let channels = if c.channels() == 3 { "RGB" } else { "grey" };
+    println!(
+        "wrote {} ({channels}, recipe {}) and {}",
+        a.output.display(),
+        c.recipe().name,
+        wangnoise_io::sidecar_path_for(&a.output).display()
+    );
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! Every export validates: naga's validator (inside `export`), glslangValidator for GLSL,
+//! GLSL ES and (as a smoke test) HLSL, each included in a small shader that calls the whole
+//! API; and the WGSL include, pasted into a user's compute shader, gives the CPU's plane.
+
+mod common;
+use common::gpu;
+use std::path::PathBuf;
+use std::process::Command;
+use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use wangnoise::raster::render_region;
+use wangnoise::tiling::MappingSpec;
+use wangnoise_shaders::{export_plane, Lang, MappingParams};
+
+fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> String {
+    export_plane(lang, spec, t, m, &m.spec.to_string(), "a test").unwrap()
+}
+
+fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
+    let mut spec = NoiseSpec::new(NoiseKind::PerlinXor, 16, 7);
+    spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
+    (spec, TilingSpec { colours: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+}
+
+/// glslangValidator, or a clear failure (unless WANGNOISE_GPU_TESTS=skip).
+fn glslang() -> Option<&'static str> {
+    if Command::new("glslangValidator").arg("--version").output().is_ok() {
+        return Some("glslangValidator");
+    }
+    if std::env::var("WANGNOISE_GPU_TESTS").as_deref() == Ok("skip") {
+        eprintln!("glslangValidator not found: shader export checks skipped (WANGNOISE_GPU_TESTS=skip)");
+        return None;
+    }
+    panic!("glslangValidator not found: apt-get install glslang-tools (scripts/test.sh does), or set WANGNOISE_GPU_TESTS=skip");
+}
+
+fn out_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("shader-export");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Compiles `src` with glslangValidator and `args`; panics with its output on failure.
+pub fn glslang_check(name: &str, src: &str, args: &[&str]) {
+    let Some(tool) = glslang() else { return };
+    let path = out_dir().join(name);
+    std::fs::write(&path, src).unwrap();
+    let out = Command::new(tool).args(args).arg(&path).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{name} does not compile:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+const GLSL_MAIN: &str = "
+uniform sampler2D wn_map;
+out vec4 colour;
+void main() {
+    vec2 p = gl_FragCoord.xy;
+    float n = wn_noise(p) + wn_noise_pixel(ivec2(p));
+    vec2 uv = p / float(WN_MAP_SIDE);
+    uvec4 t = wn_plane_tile(ivec2(p) / int(WN_TILE_SIZE));
+    colour = vec4(n) + wn_texture(wn_map, uv) + wn_texture_lod(wn_map, uv, 0.0)
+        + wn_texture_grad(wn_map, uv, dFdx(uv), dFdy(uv)) + vec4(wn_map_uv(uv), float(t.x), 1.0);
+}
+";
+
+#[test]
+fn glsl_compiles() {
+    let (spec, t, m) = default_case();
+    let src = format!("#version 330 core\n{}{GLSL_MAIN}", include(Lang::Glsl, &spec, t, &m));
+    glslang_check("wangnoise_glsl.frag", &src, &[]);
+    // A vertex shader can include it too, without the derivative-based function.
+    let vs = format!(
+        "#version 330 core\n#define WN_NO_DERIVATIVES\n{}\nvoid main() {{ gl_Position = vec4(wn_noise(vec2(float(gl_VertexID))), 0.0, 0.0, 1.0); }}\n",
+        include(Lang::Glsl, &spec, t, &m)
+    );
+    glslang_check("wangnoise_glsl.vert", &vs, &[]);
+}
+
+#[test]
+fn glsl_es_compiles() {
+    let (spec, t, m) = default_case();
+    let src = format!(
+        "#version 300 es\nprecision highp float;\nprecision highp int;\n{}{}",
+        include(Lang::GlslEs, &spec, t, &m),
+        GLSL_MAIN.replace("uniform sampler2D", "uniform highp sampler2D")
+    );
+    glslang_check("wangnoise_es.frag", &src, &[]);
+}
+
+#[test]
+fn hlsl_compiles_as_a_smoke_test() {
+    let (spec, t, m) = default_case();
+    let src = format!(
+        "{}
+Texture2D<float4> wn_map : register(t0);
+SamplerState wn_sampler : register(s0);
+float4 main(float4 pos : SV_Position) : SV_Target {{
+    float2 uv = pos.xy / float(WN_MAP_SIDE);
+    uint4 t = wn_plane_tile(int2(pos.xy) / int(WN_TILE_SIZE));
+    return wn_noise(pos.xy) + wn_noise_pixel(int2(pos.xy)) + wn_sample(wn_map, wn_sampler, uv)
+        + wn_sample_level(wn_map, wn_sampler, uv, 0.0) + wn_sample_grad(wn_map, wn_sampler, uv, ddx(uv), ddy(uv))
+        + float4(wn_map_uv(uv), float(t.x), 1.0);
+}}
+",
+        include(Lang::Hlsl, &spec, t, &m)
+    );
+    let spv = out_dir().join("wangnoise_hlsl.spv");
+    glslang_check("wangnoise.hlsl", &src, &["-D", "-V", "-S", "frag", "-e", "main", "-o", spv.to_str().unwrap()]);
+}
+
+#[test]
+fn msl_and_wgsl_export_through_naga() {
+    let (spec, t, m) = default_case();
+    let msl = include(Lang::Msl, &spec, t, &m);
+    assert!(msl.contains("#include <metal_stdlib>") && msl.contains("wn_sample("));
+    let wgsl = include(Lang::Wgsl, &spec, t, &m);
+    // The WGSL include keeps the library's comments.
+    assert!(wgsl.contains("// hash.wgsl: the integer hashes"));
+}
+
+/// The WGSL include pasted into a user's compute shader renders the CPU's plane (what
+/// `wangnoise plane` writes), for several noises, mappings and colour counts.
+#[test]
+fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
+    let Some(g) = gpu() else { return };
+    let cases = [
+        // Noises whose blobs are small: lavapipe compiles a WGSL `var<private>` array of a few
+        // hundred words (the permutation-table noises) slowly (docs/shaders.md).
+        {
+            let mut spec = NoiseSpec::new(NoiseKind::by_name("olano").unwrap(), 16, 7);
+            spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
+            (spec, TilingSpec { colours: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+        },
+        (
+            NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
+            TilingSpec { colours: 3, tile_size: 32, band: None },
+            MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
+        ),
+        (
+            NoiseSpec::new(NoiseKind::by_name("gabor").unwrap(), 16, 5),
+            TilingSpec { colours: 2, tile_size: 32, band: Some(1) },
+            MappingParams::new(MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 2),
+        ),
+    ];
+    for (spec, t, m) in cases {
+        let t0 = std::time::Instant::now();
+        let (x0, y0, w, h) = (-77i32, 130i32, 64u32, 48u32);
+        let src = format!(
+            "{}
+@group(0) @binding(0) var<storage, read_write> out: array<u32>;
+@compute @workgroup_size(8, 8)
+fn user_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    if id.x < {w}u && id.y < {h}u {{
+        out[id.y * {w}u + id.x] = bitcast<u32>(wn_noise_pixel(vec2<i32>({x0} + i32(id.x), {y0} + i32(id.y))));
+    }}
+}}
+",
+            include(Lang::Wgsl, &spec, t, &m)
+        );
+        let got = g.run_custom(&src, "user_main", (w * h) as usize, [w / 8, h / 8, 1]);
+        let field = Field::new(&spec, &Addressing::WangPlane(t, m.build().unwrap())).unwrap();
+        let want = render_region(&field, x0 as i64, y0 as i64, w as usize, h as usize, RenderPath::Optimized, None);
+        let worst = got.iter().zip(&want).map(|(a, b)| (f32::from_bits(*a) - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst <= 1e-5, "{:?}: include differs from the CPU plane by {worst}", spec.noise);
+        eprintln!("{:?}: {:?}", spec.noise, t0.elapsed());
+    }
+}

@@ -1,0 +1,192 @@
+//! DESIGN.md §3 invariant 8, values: every noise, under every addressing, and fBm, evaluated on
+//! the GPU equals the CPU within 1e-5 (f32) at random points; the GPU map equals the CPU map;
+//! a region of the plane evaluated directly on the GPU equals the CPU's.
+
+mod common;
+use common::{gpu, Rng};
+use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use wangnoise::noise::{PerlinTable, WorleyMetric, WorleyOutput};
+use wangnoise::raster::{render_map, render_region};
+use wangnoise::tiling::MappingSpec;
+use wangnoise_gpu::{build_blob, GpuAddressing, MappingParams};
+
+const TOL: f32 = 1e-5;
+
+fn kinds() -> Vec<(&'static str, NoiseKind)> {
+    let worley = |points, poisson, metric, output| NoiseKind::Worley { points, poisson, metric, output };
+    vec![
+        ("perlin", NoiseKind::Perlin { table: PerlinTable::Seeded }),
+        ("perlin-xor", NoiseKind::PerlinXor),
+        ("olano", NoiseKind::by_name("olano").unwrap()),
+        ("better-gradient", NoiseKind::BetterGradient),
+        ("gabor", NoiseKind::by_name("gabor").unwrap()),
+        ("gabor-isotropic", NoiseKind::by_name("gabor-isotropic").unwrap()),
+        ("worley", NoiseKind::by_name("worley").unwrap()),
+        ("worley manhattan f2", worley(3.0, true, WorleyMetric::Manhattan, WorleyOutput::F2)),
+        ("worley chebyshev f2-f1 fixed", worley(2.0, false, WorleyMetric::Chebyshev, WorleyOutput::F2MinusF1)),
+        ("worley f4", worley(1.5, true, WorleyMetric::Euclidean, WorleyOutput::F4)),
+    ]
+}
+
+fn tiling() -> TilingSpec {
+    TilingSpec { colours: 2, tile_size: 64, band: None }
+}
+
+fn addressings() -> Vec<(&'static str, GpuAddressing)> {
+    vec![
+        ("unbounded", GpuAddressing::Unbounded),
+        ("periodic 256", GpuAddressing::Periodic { period: 256 }),
+        ("wang map", GpuAddressing::WangMap(tiling())),
+        ("wang plane", GpuAddressing::WangPlane(tiling())),
+    ]
+}
+
+/// Largest |GPU - CPU| of the field at `n` random points within `r` pixels of the origin.
+fn max_error(spec: &NoiseSpec, a: &GpuAddressing, m: &MappingParams, n: usize, r: f32, seed: u64) -> (f32, usize) {
+    let g = gpu().unwrap();
+    let blob = build_blob(spec, a, m).unwrap();
+    let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
+    let mut rng = Rng(seed);
+    let pts: Vec<[f32; 2]> = (0..n).map(|_| [(rng.unit() * 2.0 - 1.0) * r, (rng.unit() * 2.0 - 1.0) * r]).collect();
+    let got = g.points(&blob, &pts);
+    let mut worst = (0.0f32, 0);
+    for (i, p) in pts.iter().enumerate() {
+        let want = field.sample(p[0] as f64, p[1] as f64);
+        let e = (got[i] - want).abs();
+        if !(e <= worst.0) {
+            worst = (e, i);
+        }
+    }
+    (worst.0, worst.1)
+}
+
+#[test]
+fn every_noise_under_every_addressing_at_random_points() {
+    if gpu().is_none() {
+        return;
+    }
+    let mut rng = Rng(77);
+    let mut report = Vec::new();
+    for (name, kind) in kinds() {
+        for (aname, a) in addressings() {
+            let seed = rng.u32();
+            let spec = NoiseSpec::new(kind.clone(), 16, seed);
+            let mapping = MappingParams::new(MappingSpec::Pcg, 2, rng.u32());
+            let (e, at) = max_error(&spec, &a, &mapping, 4000, 3000.0, rng.next_u64());
+            report.push(format!("{name:30} {aname:12} max |GPU - CPU| = {e:.2e} (point {at})"));
+            assert!(e <= TOL, "{name}, {aname}, seed {seed}: max |GPU - CPU| = {e} > {TOL}");
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+}
+
+#[test]
+fn cell_ids_agree_except_at_ties() {
+    if gpu().is_none() {
+        return;
+    }
+    // A discontinuous output: a tie between two nearest points may resolve either way under
+    // f32 rounding, so a handful of points may differ; the rest agree exactly.
+    let kind =
+        NoiseKind::Worley { points: 2.0, poisson: true, metric: WorleyMetric::Euclidean, output: WorleyOutput::CellId };
+    let spec = NoiseSpec::new(kind, 16, 5);
+    let m = MappingParams::new(MappingSpec::Md5, 2, 3);
+    let a = GpuAddressing::WangPlane(tiling());
+    let g = gpu().unwrap();
+    let blob = build_blob(&spec, &a, &m).unwrap();
+    let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+    let mut rng = Rng(8);
+    let pts: Vec<[f32; 2]> = (0..20000).map(|_| [(rng.unit() - 0.5) * 4000.0, (rng.unit() - 0.5) * 4000.0]).collect();
+    let got = g.points(&blob, &pts);
+    let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
+    assert!(bad <= 4, "{bad} of 20000 cell ids differ");
+}
+
+#[test]
+fn every_mapping_and_colour_count_on_the_plane() {
+    if gpu().is_none() {
+        return;
+    }
+    let mappings = [
+        MappingSpec::Pcg,
+        MappingSpec::Md5,
+        MappingSpec::Perm { n: 48 },
+        MappingSpec::Bbs { offset: 3, modulus: 209 },
+        MappingSpec::Stochastic { width: 9, height: 7 },
+    ];
+    let mut rng = Rng(5);
+    for (i, ms) in mappings.into_iter().enumerate() {
+        for (k, kind) in
+            [(3, NoiseKind::PerlinXor), (4, NoiseKind::BetterGradient), (2, NoiseKind::by_name("worley").unwrap())]
+        {
+            let t = TilingSpec { colours: k, tile_size: 64, band: Some(1 + (i as u32 % 2)) };
+            let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
+            let m = MappingParams::new(ms.clone(), k, rng.u32());
+            let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 2000.0, rng.next_u64());
+            assert!(e <= TOL, "{ms} K={k} {kind:?}: {e}");
+        }
+    }
+}
+
+#[test]
+fn fbm_and_turbulence() {
+    if gpu().is_none() {
+        return;
+    }
+    let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+    for (mode, kind, cell) in [
+        (FractalMode::Fbm, NoiseKind::Perlin { table: PerlinTable::Seeded }, 32),
+        (FractalMode::Turbulence, NoiseKind::PerlinXor, 32),
+        (FractalMode::Fbm, NoiseKind::by_name("gabor").unwrap(), 32),
+        (FractalMode::Fbm, NoiseKind::BetterGradient, 16),
+    ] {
+        let mut spec = NoiseSpec::new(kind.clone(), cell, 9);
+        spec.fractal = Fractal { mode, octaves: 3, lacunarity: 2, gain: 0.6 };
+        for a in [GpuAddressing::Unbounded, GpuAddressing::WangPlane(t)] {
+            let m = MappingParams::new(MappingSpec::Pcg, 2, 1);
+            let (e, _) = max_error(&spec, &a, &m, 3000, 2000.0, 3);
+            assert!(e <= TOL, "{mode:?} {kind:?} {a:?}: {e}");
+        }
+    }
+}
+
+/// Cell sizes that are not powers of two: the GPU splits coordinates in f32, the CPU in f64.
+#[test]
+fn non_power_of_two_cells_within_tolerance() {
+    if gpu().is_none() {
+        return;
+    }
+    let t = TilingSpec { colours: 2, tile_size: 96, band: None };
+    for kind in [NoiseKind::PerlinXor, NoiseKind::BetterGradient] {
+        let spec = NoiseSpec::new(kind.clone(), 12, 4);
+        let m = MappingParams::new(MappingSpec::Pcg, 2, 1);
+        let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 1000.0, 4);
+        assert!(e <= TOL, "{kind:?}: {e}");
+    }
+}
+
+/// The GPU map (compute shader) equals the CPU map; a plane region evaluated directly on the
+/// GPU equals the CPU's.
+#[test]
+fn gpu_map_and_plane_region_equal_the_cpu() {
+    let Some(g) = gpu() else { return };
+    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
+    for (name, kind) in kinds() {
+        let spec = NoiseSpec::new(kind, 8, 42);
+        let m = MappingParams::new(MappingSpec::Pcg, 2, 42);
+        let a = GpuAddressing::WangMap(t);
+        let cpu = render_map(&Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap(), &t, RenderPath::Optimized, None);
+        let gpu_map = g.generate_map(&build_blob(&spec, &a, &m).unwrap());
+        let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert_eq!(cpu.len(), gpu_map.len());
+        assert!(e <= TOL, "{name}: map differs by {e}");
+
+        let a = GpuAddressing::WangPlane(t);
+        let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+        let (x0, y0, w, h) = (-150, 77, 96, 64);
+        let cpu = render_region(&field, x0, y0, w, h, RenderPath::Optimized, None);
+        let gpu_plane = g.region(&build_blob(&spec, &a, &m).unwrap(), x0 as i32, y0 as i32, w as u32, h as u32);
+        let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(e <= TOL, "{name}: plane region differs by {e}");
+    }
+}

@@ -1,0 +1,146 @@
+//! The plane rendered by a fragment shader that reads the Wang map through the tile mapping
+//! (nearest and bilinear) equals the CPU's `WangSampler`; the explicit plane-uv gradients give
+//! every fragment the mip level of its true footprint, at tile borders too; direct evaluation
+//! in a fragment shader equals the CPU's plane.
+
+mod common;
+use common::gpu;
+use wangnoise::field::{Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use wangnoise::raster::{render_map, render_region, WangSampler};
+use wangnoise::tiling::MappingSpec;
+use wangnoise_gpu::{build_blob, downsample, Filter, Fragment, GpuAddressing, MappingParams, View};
+
+struct Case {
+    tiling: TilingSpec,
+    mapping: MappingParams,
+    map: Vec<f32>,
+    blob: Vec<u32>,
+}
+
+fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
+    let tiling = TilingSpec { colours: k, tile_size: tile, band: None };
+    let spec = NoiseSpec::new(NoiseKind::PerlinXor, 8, seed);
+    let mapping = MappingParams::new(mapping, k, seed ^ 0x55);
+    let a = GpuAddressing::WangMap(tiling);
+    let field = Field::new(&spec, &a.cpu(&mapping.build().unwrap())).unwrap();
+    let map = render_map(&field, &tiling, RenderPath::Optimized, None);
+    let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+    Case { tiling, mapping, map, blob }
+}
+
+#[test]
+fn nearest_plane_equals_the_cpu_for_every_mapping() {
+    let Some(g) = gpu() else { return };
+    for (k, tile, m) in [
+        (2, 32, MappingSpec::Pcg),
+        (2, 32, MappingSpec::Md5),
+        (2, 16, MappingSpec::Perm { n: 16 }),
+        (2, 16, MappingSpec::Bbs { offset: 3, modulus: 201 }),
+        (2, 16, MappingSpec::Stochastic { width: 5, height: 3 }),
+        (3, 16, MappingSpec::Pcg),
+    ] {
+        let c = case(k, tile, m.clone(), 3);
+        let side = c.tiling.map_side() as u32;
+        let tex = g.map_texture(&c.map, side, 1);
+        let (x0, y0) = (-5 * tile as i32 - 7, 3 * tile as i32 + 5);
+        let view = View {
+            origin: [x0 as f32, y0 as f32],
+            scale: 1.0,
+            width: 160,
+            height: 96,
+            filter: Filter::Nearest,
+            samples: 1,
+        };
+        let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+        let cpu_mapping = c.mapping.build().unwrap();
+        let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
+        let want = s.region(x0 as i64, y0 as i64, 160, 96);
+        let bad = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+        assert_eq!(bad, 0, "{m} K={k}: {bad} of {} pixels differ", want.len());
+    }
+}
+
+#[test]
+fn bilinear_plane_equals_the_cpu() {
+    let Some(g) = gpu() else { return };
+    assert!(g.filterable_f32(), "adapter {} cannot filter R32Float", g.adapter_name());
+    let c = case(2, 32, MappingSpec::Pcg, 11);
+    let side = c.tiling.map_side() as u32;
+    let tex = g.map_texture(&c.map, side, 1);
+    // Quarter-pixel offsets: the filter weights 1/4 and 3/4 are exact at any filter precision.
+    let (x0, y0) = (-100.25f32, 37.75f32);
+    let (w, h) = (192u32, 128u32);
+    let view = View { origin: [x0, y0], scale: 1.0, width: w, height: h, filter: Filter::Bilinear, samples: 1 };
+    let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+    let cpu_mapping = c.mapping.build().unwrap();
+    let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
+    let mut worst = 0.0f32;
+    for j in 0..h {
+        for i in 0..w {
+            let want = s.bilinear(x0 as f64 + i as f64 + 0.5, y0 as f64 + j as f64 + 0.5, 0);
+            worst = worst.max((got[(j * w + i) as usize] - want).abs());
+        }
+    }
+    assert!(worst <= 1e-5, "bilinear plane differs by {worst}");
+}
+
+/// At 2 plane pixels per screen pixel every fragment must read mip level 1, including the
+/// 2x2 quads that straddle a tile border (where the map uv jumps): proof that the sampler
+/// hands the hardware the plane's derivatives.
+#[test]
+fn explicit_gradients_select_the_true_mip_level_at_tile_borders() {
+    let Some(g) = gpu() else { return };
+    let c = case(2, 32, MappingSpec::Md5, 5);
+    let side = c.tiling.map_side() as u32;
+    let levels = side.trailing_zeros() + 1;
+    let tex = g.map_texture(&c.map, side, levels);
+    let (x0, y0) = (-64i64, 96i64);
+    let (w, h) = (96u32, 80u32);
+    let view =
+        View { origin: [x0 as f32, y0 as f32], scale: 2.0, width: w, height: h, filter: Filter::Nearest, samples: 1 };
+    let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+    let mip1 = downsample(&c.map, side as usize);
+    let cpu_mapping = c.mapping.build().unwrap();
+    let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
+    let half = side as i64 / 2;
+    let mut bad = 0;
+    for j in 0..h as i64 {
+        for i in 0..w as i64 {
+            // The fragment samples plane coordinate x0 + 2i + 1: the border of plane pixels 2i
+            // and 2i + 1, inside one texel of level 1.
+            let (mx, my) = s.map_pixel(x0 + 2 * i + 1, y0 + 2 * j + 1);
+            let want = mip1[((my / 2) * half + mx / 2) as usize];
+            if got[(j as u32 * w + i as u32) as usize] != want {
+                bad += 1;
+            }
+        }
+    }
+    assert_eq!(bad, 0, "{bad} fragments read another mip level than the footprint's");
+}
+
+#[test]
+fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
+    let Some(g) = gpu() else { return };
+    let c = case(2, 32, MappingSpec::Pcg, 8);
+    let side = c.tiling.map_side() as u32;
+    let tex = g.map_texture(&c.map, side, 1);
+    let (x0, y0) = (-40, 200);
+    let view = View {
+        origin: [x0 as f32, y0 as f32],
+        scale: 1.0,
+        width: 128,
+        height: 64,
+        filter: Filter::Nearest,
+        samples: 1,
+    };
+    let got = g.render_plane(Fragment::Noise, &c.blob, &tex, side, &view);
+    let spec = NoiseSpec::new(NoiseKind::PerlinXor, 8, 8);
+    let field = Field::new(&spec, &GpuAddressing::WangPlane(c.tiling).cpu(&c.mapping.build().unwrap())).unwrap();
+    let want = render_region(&field, x0, y0, 128, 64, RenderPath::Optimized, None);
+    let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    assert!(worst <= 1e-5, "{worst}");
+    // And the map read through the mapping gives the same plane (DESIGN.md §3 invariant 1).
+    let through_map = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+    let worst = through_map.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    assert!(worst <= 1e-5, "map through the mapping vs direct: {worst}");
+}

@@ -1,0 +1,397 @@
+//! Export: one self-contained include per shading language, with a map's constants baked in.
+//!
+//! WGSL is the library's own source (comments kept) with the blob as a constant array; the
+//! other languages are translated by naga from the same module and stripped of the dummy entry
+//! point naga needs to write GLSL, then given the Wang sampler in their own syntax (textures
+//! cannot pass through naga's GLSL functions). Every export is checked by naga's validator
+//! here, and by glslangValidator in the tests of `wangnoise-gpu`.
+
+use crate::{build_blob, concat, library_without_textures, GpuAddressing, MappingParams, LIBRARY};
+use naga::back::{glsl, hlsl, msl};
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+use std::fmt;
+use std::fmt::Write as _;
+use wangnoise::field::{NoiseSpec, TilingSpec};
+
+/// A target shading language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lang {
+    Wgsl,
+    /// Desktop GLSL 3.30 core.
+    Glsl,
+    /// GLSL ES 3.00 (WebGL2, three.js; Godot's shading language is close to it).
+    GlslEs,
+    /// HLSL shader model 5.0 (Unity, Unreal, D3D11/12).
+    Hlsl,
+    /// Metal Shading Language 2.0.
+    Msl,
+}
+
+impl Lang {
+    pub const NAMES: &'static [&'static str] = &["wgsl", "glsl", "glsl-es", "hlsl", "msl"];
+
+    pub fn by_name(s: &str) -> Result<Lang, String> {
+        Ok(match s {
+            "wgsl" => Lang::Wgsl,
+            "glsl" => Lang::Glsl,
+            "glsl-es" => Lang::GlslEs,
+            "hlsl" => Lang::Hlsl,
+            "msl" => Lang::Msl,
+            _ => return Err(format!("unknown shading language '{s}'; accepted: {}", Lang::NAMES.join(", "))),
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Lang::Wgsl => "wgsl",
+            Lang::Glsl => "glsl",
+            Lang::GlslEs => "glsl-es",
+            Lang::Hlsl => "hlsl",
+            Lang::Msl => "msl",
+        }
+    }
+}
+
+impl fmt::Display for Lang {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What an export bakes in.
+#[derive(Debug, Clone)]
+pub struct ExportOptions {
+    /// The parameter blob (see [`crate::blob`]).
+    pub blob: Vec<u32>,
+    /// Lines describing where the constants came from (written as comments).
+    pub description: Vec<String>,
+    /// Named `u32` constants (colours, tile size, map side...), as `WN_NAME`.
+    pub constants: Vec<(String, u32)>,
+}
+
+/// Parses and validates a WGSL module with naga.
+pub fn validate_wgsl(src: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), String> {
+    let module = naga::front::wgsl::parse_str(src).map_err(|e| e.emit_to_string(src))?;
+    let info = Validator::new(ValidationFlags::all(), Capabilities::all())
+        .validate(&module)
+        .map_err(|e| e.emit_to_string(src))?;
+    Ok((module, info))
+}
+
+/// The blob module: the words as an array read by `wn_u32`: a `const` array for translation
+/// (GLSL `const`, HLSL `static const`, MSL `constant`), a `var<private>` one for WGSL (naga and
+/// drivers copy a dynamically indexed WGSL `const` array to a local at every use).
+fn data_module(opts: &ExportOptions, private: bool) -> String {
+    let mut s = String::new();
+    s.push_str("// ===== baked constants =====\n");
+    for (name, v) in &opts.constants {
+        let _ = writeln!(s, "const WN_{name}: u32 = {v}u;");
+    }
+    let _ = writeln!(s, "// The parameter blob: every number the library reads (layouts: shaders/*.wgsl).");
+    if private {
+        let _ = writeln!(
+            s,
+            "var<private> WN_BLOB: array<u32, {}> = array<u32, {}>(",
+            opts.blob.len().max(1),
+            opts.blob.len().max(1)
+        );
+    } else {
+        let _ = writeln!(s, "const WN_BLOB = array<u32, {}>(", opts.blob.len().max(1));
+    }
+    let words: Vec<String> = opts.blob.iter().map(|w| format!("{w}u")).collect();
+    for chunk in words.chunks(12) {
+        let _ = writeln!(s, "    {},", chunk.join(", "));
+    }
+    if opts.blob.is_empty() {
+        s.push_str("    0u,\n");
+    }
+    s.push_str(");\n\nfn wn_u32(i: u32) -> u32 {\n    return WN_BLOB[i];\n}\n");
+    s
+}
+
+const API: &str = "\
+API (plane pixel coordinates: tile (tx, ty) covers [tx S, (tx+1) S) x [ty S, (ty+1) S); pixel
+centres at +0.5; rows grow downward):
+  wn_noise(p: vec2 float) -> float        the baked noise at plane pixel coordinates p, evaluated
+                                          directly (Wang-plane addressing: the same non-repeating
+                                          plane the CLI renders with `wangnoise plane`)
+  wn_noise_pixel(px: vec2 int) -> float   the same at the centre of pixel px (bit-exact keys)
+  wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map widths) -> uv in the Wang map texture
+  wn_plane_tile(t: vec2 int) -> uvec4     edge colours (W, E, N, S) of plane tile t
+Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
+the plane uv's derivatives so mip selection and anisotropic filtering see the true footprint):";
+
+fn sampler_api(lang: Lang) -> &'static str {
+    match lang {
+        Lang::Wgsl => {
+            "  wn_texture_sample(t, s, uv)            in place of textureSample(t, s, uv)
+  wn_texture_sample_grad(t, s, uv, ddx, ddy), wn_texture_sample_level(t, s, uv, level)"
+        }
+        Lang::Glsl | Lang::GlslEs => {
+            "  wn_texture(map, uv)                    in place of texture(map, uv)
+  wn_texture_grad(map, uv, ddx, ddy), wn_texture_lod(map, uv, lod)
+  (#define WN_NO_DERIVATIVES before the include in stages without dFdx: vertex, compute)"
+        }
+        Lang::Hlsl => {
+            "  wn_sample(tex, samp, uv)               in place of tex.Sample(samp, uv)
+  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)"
+        }
+        Lang::Msl => {
+            "  wn_sample(tex, samp, uv)               in place of tex.sample(samp, uv)
+  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)"
+        }
+    }
+}
+
+fn header(lang: Lang, opts: &ExportOptions) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "wangnoise shader library ({lang}): non-periodic Wang-tile noise (Kirillov 2018).");
+    s.push_str("Generated by `wangnoise shader`");
+    if lang != Lang::Wgsl {
+        s.push_str(", translated from the WGSL sources in shaders/ by naga 30");
+    }
+    s.push_str(". Self-contained: paste or include it.\n");
+    for d in &opts.description {
+        let _ = writeln!(s, "  {d}");
+    }
+    s.push_str(API);
+    s.push('\n');
+    s.push_str(sampler_api(lang));
+    s.push('\n');
+    let mut out = String::new();
+    for line in s.lines() {
+        if line.is_empty() {
+            out.push_str("//\n");
+        } else {
+            let _ = writeln!(out, "// {line}");
+        }
+    }
+    out.push('\n');
+    out
+}
+
+const GLSL_SAMPLER: &str = "
+// ---- Wang map sampler: the same call shape as texture(map, uv) ----
+vec4 wn_texture_grad(sampler2D map, vec2 uv, vec2 ddx, vec2 ddy) {
+    return textureGrad(map, wn_map_uv(uv), ddx, ddy);
+}
+vec4 wn_texture_lod(sampler2D map, vec2 uv, float lod) {
+    return textureLod(map, wn_map_uv(uv), lod);
+}
+#ifndef WN_NO_DERIVATIVES
+vec4 wn_texture(sampler2D map, vec2 uv) {
+    vec2 ddx = dFdx(uv);
+    vec2 ddy = dFdy(uv);
+    return textureGrad(map, wn_map_uv(uv), ddx, ddy);
+}
+#endif
+";
+
+const HLSL_SAMPLER: &str = "
+// ---- Wang map sampler: the same call shape as tex.Sample(samp, uv) ----
+float4 wn_sample_grad(Texture2D<float4> tex, SamplerState samp, float2 uv, float2 dx, float2 dy) {
+    return tex.SampleGrad(samp, wn_map_uv(uv), dx, dy);
+}
+float4 wn_sample_level(Texture2D<float4> tex, SamplerState samp, float2 uv, float lod) {
+    return tex.SampleLevel(samp, wn_map_uv(uv), lod);
+}
+float4 wn_sample(Texture2D<float4> tex, SamplerState samp, float2 uv) {
+    return tex.SampleGrad(samp, wn_map_uv(uv), ddx(uv), ddy(uv));
+}
+";
+
+const MSL_SAMPLER: &str = "
+// ---- Wang map sampler: the same call shape as tex.sample(samp, uv) ----
+float4 wn_sample_grad(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
+    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(dx, dy));
+}
+float4 wn_sample_level(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, float lod) {
+    return tex.sample(samp, wn_map_uv(uv), metal::level(lod));
+}
+float4 wn_sample(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv) {
+    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(metal::dfdx(uv), metal::dfdy(uv)));
+}
+";
+
+const ENTRY: &str = "wn_export_entry";
+
+/// The include for the Wang plane of `spec` on `tiling` under `mapping`: what
+/// `wangnoise shader` prints. `source` says where the parameters came from (a comment).
+pub fn export_plane(
+    lang: Lang,
+    spec: &NoiseSpec,
+    tiling: TilingSpec,
+    mapping: &MappingParams,
+    mapping_name: &str,
+    source: &str,
+) -> Result<String, String> {
+    let blob = build_blob(spec, &GpuAddressing::WangPlane(tiling), mapping).map_err(|e| e.to_string())?;
+    let side = tiling.map_side() as u32;
+    let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
+    let octaves = spec.octave_cells().map_err(|e| e.to_string())?.len();
+    let description = vec![
+        format!("Baked from {source}:"),
+        format!(
+            "  noise {}, seed {}, cell size {} px, {octaves} octave(s); K = {} colours, tile size S = {} px, band {band}, map {side} x {side} px",
+            spec.noise.name(),
+            spec.seed,
+            spec.cell_size,
+            tiling.colours,
+            tiling.tile_size,
+        ),
+        format!("  tile mapping {mapping_name}, seed {}", mapping.seed),
+        "Sample the map image with Repeat addressing; plane uv is in map widths (uv = pixel / WN_MAP_SIDE).".into(),
+    ];
+    let constants = vec![
+        ("COLOURS".to_string(), tiling.colours),
+        ("TILE_SIZE".to_string(), tiling.tile_size),
+        ("MAP_SIDE".to_string(), side),
+        ("CELL_SIZE".to_string(), spec.cell_size),
+        ("SEED".to_string(), spec.seed),
+        ("MAPPING_SEED".to_string(), mapping.seed),
+    ];
+    export(lang, &ExportOptions { blob, description, constants })
+}
+
+/// The include for `lang` with `opts` baked in.
+pub fn export(lang: Lang, opts: &ExportOptions) -> Result<String, String> {
+    let data = data_module(opts, lang == Lang::Wgsl);
+    if lang == Lang::Wgsl {
+        let body = format!("{data}\n{}", concat(LIBRARY.iter()));
+        validate_wgsl(&body)?;
+        return Ok(format!("{}{body}", header(lang, opts)));
+    }
+    let mut src = format!("{data}\n{}", concat(library_without_textures()));
+    // GLSL needs an entry point to write anything; it is cut out again below.
+    let _ = write!(src, "\n@fragment\nfn {ENTRY}() -> @location(0) vec4<f32> {{\n    return vec4<f32>(0.0);\n}}\n");
+    let (module, info) = validate_wgsl(&src)?;
+    let text = match lang {
+        Lang::Glsl | Lang::GlslEs => {
+            let version = if lang == Lang::Glsl {
+                glsl::Version::Desktop(330)
+            } else {
+                glsl::Version::Embedded { version: 300, is_webgl: true }
+            };
+            let options = glsl::Options { version, writer_flags: glsl::WriterFlags::empty(), ..Default::default() };
+            let pipeline = glsl::PipelineOptions {
+                shader_stage: naga::ShaderStage::Fragment,
+                entry_point: ENTRY.into(),
+                multiview: None,
+            };
+            let mut out = String::new();
+            let mut w = glsl::Writer::new(&mut out, &module, &info, &options, &pipeline, Default::default())
+                .map_err(|e| format!("GLSL: {e}"))?;
+            w.write().map_err(|e| format!("GLSL: {e}"))?;
+            strip_glsl(&out)? + GLSL_SAMPLER
+        }
+        Lang::Hlsl => {
+            let options = hlsl::Options {
+                shader_model: hlsl::ShaderModel::V5_0,
+                force_loop_bounding: false,
+                ..Default::default()
+            };
+            let pipeline = hlsl::PipelineOptions { entry_point: None };
+            let mut out = String::new();
+            let mut w = hlsl::Writer::new(&mut out, &options, &pipeline);
+            w.write(&module, &info, None).map_err(|e| format!("HLSL: {e}"))?;
+            hlsl_plain_array(&strip_after(&out, &format!("float4 {ENTRY}("), "HLSL")?) + HLSL_SAMPLER
+        }
+        Lang::Msl => {
+            let options = msl::Options { lang_version: (2, 0), force_loop_bounding: false, ..Default::default() };
+            let pipeline = msl::PipelineOptions { entry_point: None, ..Default::default() };
+            let (out, _) = msl::write_string(&module, &info, &options, &pipeline).map_err(|e| format!("MSL: {e}"))?;
+            strip_msl(&out)? + MSL_SAMPLER
+        }
+        Lang::Wgsl => unreachable!(),
+    };
+    Ok(format!("{}{text}", header(lang, opts)))
+}
+
+/// Removes the `#version` and precision lines, the entry point's output and `main`.
+fn strip_glsl(s: &str) -> Result<String, String> {
+    let body = strip_after(s, "void main()", "GLSL")?;
+    Ok(body
+        .lines()
+        .filter(|l| !l.starts_with("#version") && !l.starts_with("precision ") && !l.contains("_fs2p_location0"))
+        .map(|l| format!("{l}\n"))
+        .collect())
+}
+
+/// naga writes the blob as `static const uint WN_BLOB[N] = ConstructarrayN_uint_(...)` with a
+/// helper function of N arguments; an initializer list is plain HLSL that every front end
+/// accepts (glslang's rejects the helper), so the helper goes.
+fn hlsl_plain_array(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut helper: Option<String> = None;
+    let mut skipping = false;
+    for line in s.lines() {
+        if line.starts_with("static const uint WN_BLOB[") {
+            if let (Some(a), Some(b)) = (line.find("= Construct"), line.find('(')) {
+                helper = Some(line[a + 2..b].to_string());
+                let args = &line[b + 1..line.rfind(')').unwrap_or(line.len())];
+                out.push_str(&format!("{} = {{ {args} }};\n", &line[..a - 1]));
+                continue;
+            }
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    let Some(h) = helper else { return out };
+    // Drop the helper's typedef and definition.
+    let mut kept = String::with_capacity(out.len());
+    for line in out.lines() {
+        if line.starts_with(&format!("typedef uint ret_{h}[")) {
+            continue;
+        }
+        if line.starts_with(&format!("ret_{h} {h}(")) {
+            skipping = true;
+            continue;
+        }
+        if skipping {
+            if line == "}" {
+                skipping = false;
+            }
+            continue;
+        }
+        kept.push_str(line);
+        kept.push('\n');
+    }
+    kept
+}
+
+fn strip_msl(s: &str) -> Result<String, String> {
+    // The entry point's output struct and function come last.
+    let cut = s.find(&format!("struct {ENTRY}Output")).ok_or("MSL: entry point not found")?;
+    Ok(s[..cut].trim_end().to_string() + "\n")
+}
+
+fn strip_after(s: &str, marker: &str, what: &str) -> Result<String, String> {
+    let cut = s.rfind(marker).ok_or_else(|| format!("{what}: entry point not found"))?;
+    Ok(s[..cut].trim_end().to_string() + "\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn opts() -> ExportOptions {
+        ExportOptions {
+            blob: vec![4, 4, 2, 128],
+            description: vec!["test".into()],
+            constants: vec![("COLOURS".into(), 2)],
+        }
+    }
+
+    #[test]
+    fn every_language_exports_without_its_entry_point() {
+        for &name in Lang::NAMES {
+            let lang = Lang::by_name(name).unwrap();
+            let s = export(lang, &opts()).unwrap();
+            assert!(s.starts_with("// wangnoise shader library"), "{name}");
+            assert!(!s.contains(ENTRY) || lang == Lang::Wgsl, "{name}: entry point left in");
+            assert!(s.contains("wn_noise") && s.contains("wn_map_uv"), "{name}");
+            assert!(!s.contains("#version"), "{name}");
+        }
+        assert!(Lang::by_name("cg").unwrap_err().contains("glsl-es"));
+    }
+}

@@ -1,0 +1,267 @@
+//! The expression language of recipes: arithmetic on named maps, evaluated pixel by pixel.
+//!
+//! ```text
+//! expr  := term (('+' | '-') term)*
+//! term  := unary (('*' | '/') unary)*
+//! unary := '-' unary | atom
+//! atom  := NUMBER | '#rrggbb' | NAME | NAME '(' expr (',' expr)* ')' | '(' expr ')'
+//! ```
+//!
+//! A value is a scalar or a colour (three channels); arithmetic between a scalar and a colour
+//! applies the scalar to every channel. Functions: `sin cos abs sqrt floor fract` (per
+//! channel), `min max pow` (two arguments), `clamp(x, lo, hi)`, `mix(a, b, t)`,
+//! `smoothstep(e0, e1, x)`, `rgb(r, g, b)`, `luma(colour)`, and every colour ramp of the
+//! recipe, called with a scalar. Every function is pointwise: no expression can read another
+//! pixel or the pixel's position, which is why a recipe's result keeps the Wang map's layout.
+
+use crate::error::{Error, Result};
+
+/// A parsed expression.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Expr {
+    Num(f32),
+    Colour([f32; 3]),
+    Name(String),
+    Neg(Box<Expr>),
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+    Call(String, Vec<Expr>),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+/// The built-in functions and their argument counts.
+pub const FUNCTIONS: &[(&str, usize)] = &[
+    ("sin", 1),
+    ("cos", 1),
+    ("abs", 1),
+    ("sqrt", 1),
+    ("floor", 1),
+    ("fract", 1),
+    ("min", 2),
+    ("max", 2),
+    ("pow", 2),
+    ("clamp", 3),
+    ("mix", 3),
+    ("smoothstep", 3),
+    ("rgb", 3),
+    ("luma", 1),
+];
+
+#[derive(Debug, Clone, PartialEq)]
+enum Tok {
+    Num(f32),
+    Colour([f32; 3]),
+    Name(String),
+    Op(char),
+}
+
+fn bad(src: &str, what: impl Into<String>) -> Error {
+    Error::invalid("recipe expression", format!("\"{src}\""), what)
+}
+
+fn lex(src: &str) -> Result<Vec<Tok>> {
+    let b = src.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i] as char;
+        if c.is_ascii_whitespace() {
+            i += 1;
+        } else if c.is_ascii_digit() || c == '.' {
+            let s = i;
+            while i < b.len() && ((b[i] as char).is_ascii_digit() || b[i] == b'.') {
+                i += 1;
+            }
+            if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+                i += 1;
+                if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
+                    i += 1;
+                }
+                while i < b.len() && (b[i] as char).is_ascii_digit() {
+                    i += 1;
+                }
+            }
+            let t = &src[s..i];
+            let v: f32 = t.parse().map_err(|_| bad(src, format!("'{t}' is not a number")))?;
+            out.push(Tok::Num(v));
+        } else if c == '#' {
+            let hex = src.get(i + 1..i + 7).unwrap_or("");
+            out.push(Tok::Colour(
+                parse_hex(hex).ok_or_else(|| bad(src, "a colour is # and six hex digits, e.g. #ff8800"))?,
+            ));
+            i += 7;
+        } else if c.is_ascii_alphabetic() || c == '_' {
+            let s = i;
+            while i < b.len() && ((b[i] as char).is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            out.push(Tok::Name(src[s..i].to_string()));
+        } else if "+-*/(),".contains(c) {
+            out.push(Tok::Op(c));
+            i += 1;
+        } else {
+            return Err(bad(src, format!("unexpected character '{c}'")));
+        }
+    }
+    Ok(out)
+}
+
+/// `rrggbb` (no '#') as channel values in `[0, 1]`.
+pub fn parse_hex(hex: &str) -> Option<[f32; 3]> {
+    if hex.len() != 6 || !hex.bytes().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let ch = |k: usize| u8::from_str_radix(&hex[2 * k..2 * k + 2], 16).ok().map(|v| v as f32 / 255.0);
+    Some([ch(0)?, ch(1)?, ch(2)?])
+}
+
+struct Parser<'a> {
+    src: &'a str,
+    toks: Vec<Tok>,
+    pos: usize,
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> Option<&Tok> {
+        self.toks.get(self.pos)
+    }
+    fn eat(&mut self, c: char) -> bool {
+        if self.peek() == Some(&Tok::Op(c)) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn expr(&mut self) -> Result<Expr> {
+        let mut e = self.term()?;
+        loop {
+            let op = if self.eat('+') {
+                BinOp::Add
+            } else if self.eat('-') {
+                BinOp::Sub
+            } else {
+                return Ok(e);
+            };
+            e = Expr::Bin(op, Box::new(e), Box::new(self.term()?));
+        }
+    }
+    fn term(&mut self) -> Result<Expr> {
+        let mut e = self.unary()?;
+        loop {
+            let op = if self.eat('*') {
+                BinOp::Mul
+            } else if self.eat('/') {
+                BinOp::Div
+            } else {
+                return Ok(e);
+            };
+            e = Expr::Bin(op, Box::new(e), Box::new(self.unary()?));
+        }
+    }
+    fn unary(&mut self) -> Result<Expr> {
+        if self.eat('-') {
+            return Ok(Expr::Neg(Box::new(self.unary()?)));
+        }
+        self.atom()
+    }
+    fn atom(&mut self) -> Result<Expr> {
+        let t = self.peek().cloned().ok_or_else(|| bad(self.src, "ends where a value was expected"))?;
+        self.pos += 1;
+        match t {
+            Tok::Num(v) => Ok(Expr::Num(v)),
+            Tok::Colour(c) => Ok(Expr::Colour(c)),
+            Tok::Op('(') => {
+                let e = self.expr()?;
+                if !self.eat(')') {
+                    return Err(bad(self.src, "a '(' is not closed"));
+                }
+                Ok(e)
+            }
+            Tok::Name(n) => {
+                if !self.eat('(') {
+                    return Ok(Expr::Name(n));
+                }
+                let mut args = vec![self.expr()?];
+                while self.eat(',') {
+                    args.push(self.expr()?);
+                }
+                if !self.eat(')') {
+                    return Err(bad(self.src, format!("the call of {n}( is not closed")));
+                }
+                Ok(Expr::Call(n, args))
+            }
+            Tok::Op(c) => Err(bad(self.src, format!("unexpected '{c}'"))),
+        }
+    }
+}
+
+impl Expr {
+    pub fn parse(src: &str) -> Result<Expr> {
+        let mut p = Parser { src, toks: lex(src)?, pos: 0 };
+        let e = p.expr()?;
+        if p.pos != p.toks.len() {
+            return Err(bad(src, "has text left over after a complete expression (a missing operator?)"));
+        }
+        Ok(e)
+    }
+
+    /// Every name the expression reads (maps, values) and calls (functions, ramps).
+    pub fn names(&self, out: &mut Vec<String>) {
+        match self {
+            Expr::Num(_) | Expr::Colour(_) => {}
+            Expr::Name(n) => out.push(n.clone()),
+            Expr::Neg(e) => e.names(out),
+            Expr::Bin(_, a, b) => {
+                a.names(out);
+                b.names(out);
+            }
+            Expr::Call(f, args) => {
+                out.push(f.clone());
+                for a in args {
+                    a.names(out);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_with_precedence() {
+        let e = Expr::parse("1 + 2 * -x").unwrap();
+        let want = Expr::Bin(
+            BinOp::Add,
+            Box::new(Expr::Num(1.0)),
+            Box::new(Expr::Bin(
+                BinOp::Mul,
+                Box::new(Expr::Num(2.0)),
+                Box::new(Expr::Neg(Box::new(Expr::Name("x".into())))),
+            )),
+        );
+        assert_eq!(e, want);
+        let e = Expr::parse("mix(#ff0000, #0000ff, abs(sin(3 + 1e1 * t)))").unwrap();
+        let mut n = vec![];
+        e.names(&mut n);
+        assert_eq!(n, vec!["mix", "abs", "sin", "t"]);
+    }
+
+    #[test]
+    fn errors_name_the_expression() {
+        for (src, needle) in
+            [("1 +", "ends"), ("(1", "not closed"), ("1 2", "left over"), ("#12", "six hex"), ("a $ b", "'$'")]
+        {
+            let e = Expr::parse(src).unwrap_err().to_string();
+            assert!(e.contains(src) && e.contains(needle), "{src}: {e}");
+        }
+    }
+}

@@ -1,0 +1,678 @@
+//! Recipes: textures composed of maps that share one Wang layout (the paper's §6 and Fig. 7).
+//!
+//! A recipe names noises (each with its own kind, cell size, fractal sum and parameters),
+//! periodic patterns, colour ramps and intermediate values, and gives the result as an
+//! expression of them ([`super::expr`]). Every noise is rendered with the recipe's colours and
+//! tile size, every pattern's period divides the tile size, and every operation is pointwise,
+//! so the result is itself a Wang map with the same layout: read through a tile mapping it
+//! equals the recipe evaluated directly on the plane (invariant 1), and it is seamless
+//! (invariant 2). The file format (TOML) is described in `docs/recipes.md`; this module takes the
+//! parsed structure.
+
+use super::expr::{parse_hex, BinOp, Expr, FUNCTIONS};
+use super::pattern::Pattern;
+use crate::error::{Error, Result};
+use crate::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use crate::hash::pcg3d;
+use crate::noise::{PerlinTable, WorleyMetric, WorleyOutput};
+use crate::raster::render_region;
+use crate::tiling::TileMapping;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
+
+/// A recipe as written in its file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Recipe {
+    pub name: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Seed of the whole recipe; each noise's seed derives from it.
+    #[serde(default)]
+    pub seed: u32,
+    /// The result: an expression giving a scalar (a grey map) or a colour (an RGB map).
+    pub output: String,
+    /// The value range a PNG stores, `[min, max]` (default `[0, 1]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range: Option<[f64; 2]>,
+    #[serde(default)]
+    pub tiling: RecipeTiling,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub noises: BTreeMap<String, NoiseLayer>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub patterns: BTreeMap<String, Pattern>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub ramps: BTreeMap<String, Ramp>,
+    /// Named intermediate expressions.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub values: BTreeMap<String, String>,
+}
+
+/// The tile set every map of the recipe shares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecipeTiling {
+    #[serde(default = "default_colors")]
+    pub colors: u32,
+    #[serde(default = "default_tile")]
+    pub tile_size: u32,
+}
+
+fn default_colors() -> u32 {
+    2
+}
+fn default_tile() -> u32 {
+    128
+}
+
+impl Default for RecipeTiling {
+    fn default() -> Self {
+        RecipeTiling { colors: 2, tile_size: 128 }
+    }
+}
+
+/// One noise of a recipe: the kind, its cell size and optional parameters (each refused for a
+/// kind that lacks it; absent ones take the kind's defaults).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseLayer {
+    pub noise: String,
+    pub cell_size: u32,
+    /// Mixed with the recipe's seed (default: a hash of the layer's name).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fractal: Option<FractalMode>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub octaves: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lacunarity: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain: Option<f32>,
+    /// Band in cells (default: the least the noise needs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<PerlinTable>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modulus: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub magnitude: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f0: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega0: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulses: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metric: Option<WorleyMetric>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<WorleyOutput>,
+}
+
+/// A colour ramp: piecewise-linear between stops, constant beyond the first and last.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ramp {
+    pub stops: Vec<Stop>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stop {
+    pub at: f64,
+    /// `#rrggbb`.
+    pub color: String,
+}
+
+fn fnv1a(s: &str) -> u32 {
+    s.bytes().fold(0x811c_9dc5u32, |h, b| (h ^ b as u32).wrapping_mul(0x0100_0193))
+}
+
+fn recipe_err(what: &'static str, name: &str, msg: impl Into<String>) -> Error {
+    Error::invalid(what, format!("'{name}'"), msg)
+}
+
+impl NoiseLayer {
+    /// The noise spec of this layer in a recipe with seed `recipe_seed`.
+    pub fn spec(&self, name: &str, recipe_seed: u32) -> Result<NoiseSpec> {
+        let mut kind = NoiseKind::by_name(&self.noise).map_err(|e| recipe_err("recipe noise", name, format!("{e}")))?;
+        let mut used = 0;
+        macro_rules! set {
+            ($field:ident => $target:expr) => {
+                if let Some(v) = self.$field {
+                    *$target = v;
+                    used += 1;
+                }
+            };
+        }
+        match &mut kind {
+            NoiseKind::Perlin { table } => set!(table => table),
+            NoiseKind::Olano { modulus } => set!(modulus => modulus),
+            NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
+                set!(magnitude => magnitude);
+                if let Some(v) = self.a {
+                    *a = Some(v);
+                    used += 1;
+                }
+                set!(f0 => f0);
+                set!(omega0 => omega0);
+                set!(impulses => impulses);
+            }
+            NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => {
+                set!(magnitude => magnitude);
+                if let Some(v) = self.a {
+                    *a = Some(v);
+                    used += 1;
+                }
+                set!(f0 => f0);
+                set!(impulses => impulses);
+            }
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                set!(points => points);
+                set!(poisson => poisson);
+                set!(metric => metric);
+                set!(output => output);
+            }
+            NoiseKind::PerlinXor | NoiseKind::BetterGradient => {}
+        }
+        let given = [
+            self.table.is_some(),
+            self.modulus.is_some(),
+            self.magnitude.is_some(),
+            self.a.is_some(),
+            self.f0.is_some(),
+            self.omega0.is_some(),
+            self.impulses.is_some(),
+            self.points.is_some(),
+            self.poisson.is_some(),
+            self.metric.is_some(),
+            self.output.is_some(),
+        ]
+        .iter()
+        .filter(|&&g| g)
+        .count();
+        if given != used {
+            return Err(recipe_err(
+                "recipe noise",
+                name,
+                format!("sets a parameter that {} does not have (see docs/recipes.md for each kind's)", self.noise),
+            ));
+        }
+        let mode = self.fractal.unwrap_or(FractalMode::None);
+        if mode == FractalMode::None && (self.octaves.is_some() || self.lacunarity.is_some() || self.gain.is_some()) {
+            return Err(recipe_err(
+                "recipe noise",
+                name,
+                "octaves, lacunarity and gain need fractal = \"fbm\" or \"turbulence\"",
+            ));
+        }
+        let d = Fractal::default();
+        let fractal = Fractal {
+            mode,
+            octaves: if mode == FractalMode::None { 1 } else { self.octaves.unwrap_or(4) },
+            lacunarity: self.lacunarity.unwrap_or(d.lacunarity),
+            gain: self.gain.unwrap_or(d.gain),
+        };
+        let seed = pcg3d([recipe_seed, self.seed.unwrap_or_else(|| fnv1a(name)), 0x7265_6369])[0];
+        let mut spec = NoiseSpec::new(kind, self.cell_size, seed);
+        spec.fractal = fractal;
+        spec.octave_cells().map_err(|e| recipe_err("recipe noise", name, e.to_string()))?;
+        Ok(spec)
+    }
+}
+
+/// A ramp ready to apply.
+#[derive(Debug, Clone)]
+struct CompiledRamp {
+    at: Vec<f32>,
+    colour: Vec<[f32; 3]>,
+}
+
+impl CompiledRamp {
+    fn new(name: &str, r: &Ramp) -> Result<Self> {
+        if r.stops.is_empty() {
+            return Err(recipe_err("recipe ramp", name, "needs at least one stop"));
+        }
+        let mut at = Vec::new();
+        let mut colour = Vec::new();
+        for s in &r.stops {
+            if !s.at.is_finite() || at.last().is_some_and(|&p| (s.at as f32) < p) {
+                return Err(recipe_err("recipe ramp", name, "stop positions must be finite and in increasing order"));
+            }
+            let c = s
+                .color
+                .strip_prefix('#')
+                .and_then(parse_hex)
+                .ok_or_else(|| recipe_err("recipe ramp", name, format!("colour \"{}\" is not #rrggbb", s.color)))?;
+            at.push(s.at as f32);
+            colour.push(c);
+        }
+        Ok(CompiledRamp { at, colour })
+    }
+
+    fn apply(&self, t: f32) -> [f32; 3] {
+        let n = self.at.len();
+        if t.is_nan() || t <= self.at[0] {
+            return self.colour[0];
+        }
+        if t >= self.at[n - 1] {
+            return self.colour[n - 1];
+        }
+        let i = self.at.partition_point(|&p| p <= t).clamp(1, n - 1);
+        let (a, b) = (self.at[i - 1], self.at[i]);
+        let f = if b > a { (t - a) / (b - a) } else { 1.0 };
+        let (c0, c1) = (self.colour[i - 1], self.colour[i]);
+        [c0[0] + (c1[0] - c0[0]) * f, c0[1] + (c1[1] - c0[1]) * f, c0[2] + (c1[2] - c0[2]) * f]
+    }
+}
+
+/// Where a recipe is evaluated.
+#[derive(Debug, Clone, Copy)]
+pub enum Target<'a> {
+    /// The `K^2 S` square Wang map.
+    Map,
+    /// A region of the plane, every noise evaluated with Wang-plane addressing under `mapping`.
+    Plane { mapping: &'a TileMapping, x0: i64, y0: i64, width: usize, height: usize },
+    /// A region of the same texture without tiling (every noise unbounded).
+    Unbounded { x0: i64, y0: i64, width: usize, height: usize },
+}
+
+/// An evaluated recipe: `channels` (1 or 3) interleaved values a pixel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Composed {
+    pub width: usize,
+    pub height: usize,
+    pub channels: usize,
+    pub data: Vec<f32>,
+}
+
+/// Values during evaluation: `n` pixels (1 = a constant) of `ch` channels (1 or 3).
+#[derive(Debug, Clone)]
+struct Val {
+    n: usize,
+    ch: usize,
+    d: Vec<f32>,
+}
+
+impl Val {
+    fn constant(v: &[f32]) -> Val {
+        Val { n: 1, ch: v.len(), d: v.to_vec() }
+    }
+    #[inline]
+    fn get(&self, i: usize, c: usize) -> f32 {
+        let i = if self.n == 1 { 0 } else { i };
+        let c = if self.ch == 1 { 0 } else { c };
+        self.d[i * self.ch + c]
+    }
+    fn map(&self, f: impl Fn(f32) -> f32) -> Val {
+        Val { n: self.n, ch: self.ch, d: self.d.iter().map(|&v| f(v)).collect() }
+    }
+    fn zip(args: &[&Val], f: impl Fn(&[f32]) -> f32) -> Val {
+        let n = args.iter().map(|a| a.n).max().unwrap_or(1);
+        let ch = args.iter().map(|a| a.ch).max().unwrap_or(1);
+        let mut d = Vec::with_capacity(n * ch);
+        let mut buf = vec![0.0; args.len()];
+        for i in 0..n {
+            for c in 0..ch {
+                for (b, a) in buf.iter_mut().zip(args) {
+                    *b = a.get(i, c);
+                }
+                d.push(f(&buf));
+            }
+        }
+        Val { n, ch, d }
+    }
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    if e1 == e0 {
+        return if x < e0 { 0.0 } else { 1.0 };
+    }
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Whether a value has one channel or three.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ty {
+    Scalar,
+    Colour,
+}
+
+/// A recipe checked and ready to evaluate.
+#[derive(Debug, Clone)]
+pub struct Composer {
+    recipe: Recipe,
+    tiling: TilingSpec,
+    noises: BTreeMap<String, (NoiseSpec, Option<u32>)>,
+    ramps: HashMap<String, CompiledRamp>,
+    values: HashMap<String, Expr>,
+    output: Expr,
+    channels: usize,
+}
+
+fn valid_name(n: &str) -> bool {
+    let mut c = n.chars();
+    c.next().is_some_and(|f| f.is_ascii_alphabetic() || f == '_') && c.all(|f| f.is_ascii_alphanumeric() || f == '_')
+}
+
+impl Composer {
+    /// Check every part of the recipe: names, noises (against the tiling), patterns (their
+    /// periods divide the tile size), ramps, and the expressions' names and types.
+    pub fn new(recipe: &Recipe) -> Result<Composer> {
+        let t = recipe.tiling;
+        let tiling = TilingSpec { colours: t.colors, tile_size: t.tile_size, band: None };
+        tiling.layout()?;
+        if t.tile_size == 0 {
+            return Err(Error::invalid("recipe tile size", 0, "accepted: at least 1 pixel"));
+        }
+        let mut seen: HashMap<&str, &str> = HashMap::new();
+        let groups: [(&str, Vec<&String>); 4] = [
+            ("noise", recipe.noises.keys().collect()),
+            ("pattern", recipe.patterns.keys().collect()),
+            ("ramp", recipe.ramps.keys().collect()),
+            ("value", recipe.values.keys().collect()),
+        ];
+        for (group, names) in &groups {
+            for n in names {
+                if !valid_name(n) {
+                    return Err(recipe_err(
+                        "recipe name",
+                        n,
+                        "names are letters, digits and _, not starting with a digit",
+                    ));
+                }
+                if FUNCTIONS.iter().any(|(f, _)| f == n) {
+                    return Err(recipe_err("recipe name", n, "is a built-in function"));
+                }
+                if let Some(other) = seen.insert(n.as_str(), group) {
+                    return Err(recipe_err("recipe name", n, format!("names both a {other} and a {group}")));
+                }
+            }
+        }
+        let mut noises = BTreeMap::new();
+        for (name, layer) in &recipe.noises {
+            let spec = layer.spec(name, recipe.seed)?;
+            // Building the map field checks the cell sizes against the tile and the band.
+            let t = TilingSpec { band: layer.band, ..tiling };
+            Field::new(&spec, &Addressing::WangMap(t)).map_err(|e| recipe_err("recipe noise", name, e.to_string()))?;
+            noises.insert(name.clone(), (spec, layer.band));
+        }
+        for (name, p) in &recipe.patterns {
+            p.check(name, t.tile_size)?;
+        }
+        let mut ramps = HashMap::new();
+        for (name, r) in &recipe.ramps {
+            ramps.insert(name.clone(), CompiledRamp::new(name, r)?);
+        }
+        let mut values = HashMap::new();
+        for (name, src) in &recipe.values {
+            values.insert(name.clone(), Expr::parse(src).map_err(|e| recipe_err("recipe value", name, e.to_string()))?);
+        }
+        if let Some(r) = recipe.range {
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                return Err(Error::invalid(
+                    "recipe range",
+                    format!("{r:?}"),
+                    "accepted: [min, max], finite, min <= max",
+                ));
+            }
+        }
+        let output = Expr::parse(&recipe.output)?;
+        let mut c = Composer { recipe: recipe.clone(), tiling, noises, ramps, values, output, channels: 1 };
+        let mut stack = Vec::new();
+        for name in recipe.values.keys() {
+            c.ty_of_name(name, &mut stack)?;
+        }
+        let out = c.output.clone();
+        c.channels = match c.ty(&out, &mut stack)? {
+            Ty::Scalar => 1,
+            Ty::Colour => 3,
+        };
+        Ok(c)
+    }
+
+    fn ty_of_name(&self, n: &str, stack: &mut Vec<String>) -> Result<Ty> {
+        if self.noises.contains_key(n) || self.recipe.patterns.contains_key(n) {
+            return Ok(Ty::Scalar);
+        }
+        if self.ramps.contains_key(n) {
+            return Err(recipe_err("recipe expression", n, "is a ramp: call it with a scalar, e.g. ramp(t)"));
+        }
+        let e = self
+            .values
+            .get(n)
+            .ok_or_else(|| recipe_err("recipe expression", n, "is not a noise, pattern or value of this recipe"))?;
+        if stack.iter().any(|s| s == n) {
+            return Err(recipe_err("recipe value", n, format!("depends on itself ({} -> {n})", stack.join(" -> "))));
+        }
+        stack.push(n.to_string());
+        let t = self.ty(e, stack);
+        stack.pop();
+        t
+    }
+
+    fn ty(&self, e: &Expr, stack: &mut Vec<String>) -> Result<Ty> {
+        let join = |a: Ty, b: Ty| if a == Ty::Colour || b == Ty::Colour { Ty::Colour } else { Ty::Scalar };
+        Ok(match e {
+            Expr::Num(_) => Ty::Scalar,
+            Expr::Colour(_) => Ty::Colour,
+            Expr::Name(n) => self.ty_of_name(n, stack)?,
+            Expr::Neg(a) => self.ty(a, stack)?,
+            Expr::Bin(_, a, b) => join(self.ty(a, stack)?, self.ty(b, stack)?),
+            Expr::Call(f, args) => {
+                let tys = args.iter().map(|a| self.ty(a, stack)).collect::<Result<Vec<_>>>()?;
+                let arity = |n: usize| -> Result<()> {
+                    if args.len() != n {
+                        return Err(recipe_err(
+                            "recipe expression",
+                            f,
+                            format!("takes {n} argument(s), not {}", args.len()),
+                        ));
+                    }
+                    Ok(())
+                };
+                if self.ramps.contains_key(f) {
+                    arity(1)?;
+                    if tys[0] != Ty::Scalar {
+                        return Err(recipe_err("recipe expression", f, "a ramp maps a scalar, not a colour"));
+                    }
+                    return Ok(Ty::Colour);
+                }
+                let Some(&(_, n)) = FUNCTIONS.iter().find(|(name, _)| name == f) else {
+                    return Err(recipe_err(
+                        "recipe expression",
+                        f,
+                        format!(
+                            "is not a function: built-ins are {}, plus the recipe's ramps",
+                            FUNCTIONS.iter().map(|f| f.0).collect::<Vec<_>>().join(", ")
+                        ),
+                    ));
+                };
+                arity(n)?;
+                match f.as_str() {
+                    "rgb" => {
+                        if tys.iter().any(|&t| t != Ty::Scalar) {
+                            return Err(recipe_err("recipe expression", f, "takes three scalars"));
+                        }
+                        Ty::Colour
+                    }
+                    "luma" => {
+                        if tys[0] != Ty::Colour {
+                            return Err(recipe_err("recipe expression", f, "takes a colour"));
+                        }
+                        Ty::Scalar
+                    }
+                    _ => tys.into_iter().fold(Ty::Scalar, join),
+                }
+            }
+        })
+    }
+
+    pub fn recipe(&self) -> &Recipe {
+        &self.recipe
+    }
+    /// The recipe's tile set (band: each noise's own).
+    pub fn tiling(&self) -> TilingSpec {
+        self.tiling
+    }
+    /// 1 for a scalar result, 3 for a colour.
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+    /// The noises with their specs and bands, by name.
+    pub fn noise_specs(&self) -> impl Iterator<Item = (&String, &NoiseSpec, Option<u32>)> {
+        self.noises.iter().map(|(n, (s, b))| (n, s, *b))
+    }
+    /// The range a PNG of the result stores.
+    pub fn range(&self) -> (f64, f64) {
+        self.recipe.range.map_or((0.0, 1.0), |r| (r[0], r[1]))
+    }
+    /// The greatest common divisor of the noises' cell sizes (the tile size without noises):
+    /// a lattice every layer's cells align to.
+    pub fn common_cell(&self) -> u32 {
+        fn gcd(a: u32, b: u32) -> u32 {
+            if b == 0 {
+                a
+            } else {
+                gcd(b, a % b)
+            }
+        }
+        match self.noises.values().map(|(s, _)| s.cell_size).fold(0, gcd) {
+            0 => self.tiling.tile_size,
+            g => g,
+        }
+    }
+
+    /// Evaluate the recipe over a target.
+    pub fn evaluate(&self, target: Target<'_>) -> Result<Composed> {
+        let (x0, y0, w, h) = match target {
+            Target::Map => {
+                let s = self.tiling.map_side() as usize;
+                (0, 0, s, s)
+            }
+            Target::Plane { x0, y0, width, height, .. } | Target::Unbounded { x0, y0, width, height } => {
+                (x0, y0, width, height)
+            }
+        };
+        let mut ev = Eval { c: self, target, x0, y0, w, h, memo: HashMap::new() };
+        let v = ev.eval(&self.output)?;
+        let n = w * h;
+        let mut data = Vec::with_capacity(n * self.channels);
+        for i in 0..n {
+            for c in 0..self.channels {
+                data.push(v.get(i, c));
+            }
+        }
+        Ok(Composed { width: w, height: h, channels: self.channels, data })
+    }
+}
+
+struct Eval<'a> {
+    c: &'a Composer,
+    target: Target<'a>,
+    x0: i64,
+    y0: i64,
+    w: usize,
+    h: usize,
+    memo: HashMap<String, Val>,
+}
+
+impl Eval<'_> {
+    fn name(&mut self, n: &str) -> Result<Val> {
+        if let Some(v) = self.memo.get(n) {
+            return Ok(v.clone());
+        }
+        let v = if let Some((spec, band)) = self.c.noises.get(n) {
+            let t = TilingSpec { band: *band, ..self.c.tiling };
+            let addressing = match self.target {
+                Target::Map => Addressing::WangMap(t),
+                Target::Plane { mapping, .. } => Addressing::WangPlane(t, mapping.clone()),
+                Target::Unbounded { .. } => Addressing::Unbounded,
+            };
+            let field = Field::new(spec, &addressing)?;
+            let d = render_region(&field, self.x0, self.y0, self.w, self.h, RenderPath::Optimized, None);
+            Val { n: self.w * self.h, ch: 1, d }
+        } else if let Some(p) = self.c.recipe.patterns.get(n) {
+            let mut d = Vec::with_capacity(self.w * self.h);
+            for y in 0..self.h as i64 {
+                for x in 0..self.w as i64 {
+                    d.push(p.value(self.x0 + x, self.y0 + y));
+                }
+            }
+            Val { n: self.w * self.h, ch: 1, d }
+        } else {
+            let e = self.c.values[n].clone();
+            self.eval(&e)?
+        };
+        self.memo.insert(n.to_string(), v.clone());
+        Ok(v)
+    }
+
+    fn eval(&mut self, e: &Expr) -> Result<Val> {
+        Ok(match e {
+            Expr::Num(v) => Val::constant(&[*v]),
+            Expr::Colour(c) => Val::constant(c),
+            Expr::Name(n) => self.name(n)?,
+            Expr::Neg(a) => self.eval(a)?.map(|v| -v),
+            Expr::Bin(op, a, b) => {
+                let (a, b) = (self.eval(a)?, self.eval(b)?);
+                match op {
+                    BinOp::Add => Val::zip(&[&a, &b], |x| x[0] + x[1]),
+                    BinOp::Sub => Val::zip(&[&a, &b], |x| x[0] - x[1]),
+                    BinOp::Mul => Val::zip(&[&a, &b], |x| x[0] * x[1]),
+                    BinOp::Div => Val::zip(&[&a, &b], |x| x[0] / x[1]),
+                }
+            }
+            Expr::Call(f, args) => {
+                let vals = args.iter().map(|a| self.eval(a)).collect::<Result<Vec<_>>>()?;
+                let v: Vec<&Val> = vals.iter().collect();
+                if let Some(r) = self.c.ramps.get(f) {
+                    let s = v[0];
+                    let mut d = Vec::with_capacity(s.n * 3);
+                    for i in 0..s.n {
+                        d.extend_from_slice(&r.apply(s.get(i, 0)));
+                    }
+                    return Ok(Val { n: s.n, ch: 3, d });
+                }
+                match f.as_str() {
+                    "sin" => v[0].map(f32::sin),
+                    "cos" => v[0].map(f32::cos),
+                    "abs" => v[0].map(f32::abs),
+                    "sqrt" => v[0].map(|x| x.max(0.0).sqrt()),
+                    "floor" => v[0].map(f32::floor),
+                    "fract" => v[0].map(|x| x - x.floor()),
+                    "min" => Val::zip(&v, |x| x[0].min(x[1])),
+                    "max" => Val::zip(&v, |x| x[0].max(x[1])),
+                    "pow" => Val::zip(&v, |x| x[0].max(0.0).powf(x[1])),
+                    "clamp" => Val::zip(&v, |x| x[0].max(x[1]).min(x[2])),
+                    "mix" => Val::zip(&v, |x| x[0] + (x[1] - x[0]) * x[2]),
+                    "smoothstep" => Val::zip(&v, |x| smoothstep(x[0], x[1], x[2])),
+                    "rgb" => {
+                        let n = v.iter().map(|a| a.n).max().unwrap_or(1);
+                        let mut d = Vec::with_capacity(n * 3);
+                        for i in 0..n {
+                            d.extend([v[0].get(i, 0), v[1].get(i, 0), v[2].get(i, 0)]);
+                        }
+                        Val { n, ch: 3, d }
+                    }
+                    "luma" => {
+                        let a = v[0];
+                        let d = (0..a.n)
+                            .map(|i| 0.2126 * a.get(i, 0) + 0.7152 * a.get(i, 1) + 0.0722 * a.get(i, 2))
+                            .collect();
+                        Val { n: a.n, ch: 1, d }
+                    }
+                    _ => unreachable!("checked by Composer::new"),
+                }
+            }
+        })
+    }
+}

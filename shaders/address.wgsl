@@ -1,0 +1,98 @@
+// ---------------------------------------------------------------------------------------------
+// address.wgsl: the addressing of crates/wangnoise/src/address.rs, the function from a lattice
+// point or grid cell (i, j) to the integer key its random content is hashed from.
+//
+// An addressing occupies 6 words of the blob:
+//   [0] kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane
+//   [1] periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
+//   [2] Wang: lo (local indices < lo are in the zone of the tile's own west/north edge line)
+//   [3] Wang: hi (local indices >= c - hi are in the zone of the next edge line)
+//   [4] Wang: K, colours per edge
+//   [5] Wang plane: blob offset of the tile mapping
+// For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
+// ---------------------------------------------------------------------------------------------
+
+struct WnAddr {
+    kind: u32,
+    n: u32,
+    lo: i32,
+    hi: i32,
+    k: u32,
+    mo: u32,
+}
+
+const WN_ADDR_UNBOUNDED: u32 = 0u;
+const WN_ADDR_PERIODIC: u32 = 1u;
+const WN_ADDR_WANG_MAP: u32 = 2u;
+const WN_ADDR_WANG_PLANE: u32 = 3u;
+
+fn wn_addr_load(o: u32) -> WnAddr {
+    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u));
+}
+
+// Colour of the vertical edge line ex beside tile row ty.
+fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
+    if a.kind == WN_ADDR_WANG_MAP {
+        return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
+    }
+    return wn_edge(a.mo, ex, ty, 0u);
+}
+
+// Colour of the horizontal edge line ey above tile column tx.
+fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
+    if a.kind == WN_ADDR_WANG_MAP {
+        return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
+    }
+    return wn_edge(a.mo, tx, ey, 1u);
+}
+
+// Map position of the tile whose colours the map or the plane gives at (tx, ty).
+fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
+    if a.kind == WN_ADDR_WANG_MAP {
+        let side = a.k * a.k;
+        return vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+    }
+    return wn_tile_position(wn_tile(a.mo, tx, ty));
+}
+
+// The key of lattice point or cell (i, j).
+//
+// Wang keys (see address.rs): along each axis an index is in the zone of an edge line (offset
+// d from it) or inner (local index l in tile t). Corner: (d_x mod c, d_y mod c); vertical edge
+// of colour k: (d_x mod c, k c + l_y); horizontal edge: (k c + l_x, d_y mod c); inner: the key
+// of the same position in the map tile with the plane's colours.
+fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
+    if a.kind == WN_ADDR_UNBOUNDED {
+        return vec2<i32>(i, j);
+    }
+    if a.kind == WN_ADDR_PERIODIC {
+        return vec2<i32>(i32(wn_wrap(i, a.n)), i32(wn_wrap(j, a.n)));
+    }
+    let c = i32(a.n);
+    let ti = wn_floor_div(i, c);
+    let li = i - ti * c;
+    let tj = wn_floor_div(j, c);
+    let lj = j - tj * c;
+    // Zone or inner, per axis: line and offset d for zones.
+    let zi = li < a.lo || li >= c - a.hi;
+    let zj = lj < a.lo || lj >= c - a.hi;
+    let line_i = select(ti + 1, ti, li < a.lo);
+    let line_j = select(tj + 1, tj, lj < a.lo);
+    let di = select(li - c, li, li < a.lo);
+    let dj = select(lj - c, lj, lj < a.lo);
+    let mi = select(di, di + c, di < 0);
+    let mj = select(dj, dj + c, dj < 0);
+    if zi && zj {
+        return vec2<i32>(mi, mj);
+    }
+    if zi {
+        let k = i32(wn_addr_v(a, line_i, tj));
+        return vec2<i32>(mi, k * c + lj);
+    }
+    if zj {
+        let k = i32(wn_addr_h(a, ti, line_j));
+        return vec2<i32>(k * c + li, mj);
+    }
+    let p = wn_addr_map_tile(a, ti, tj);
+    return vec2<i32>(i32(p.x) * c + li, i32(p.y) * c + lj);
+}

@@ -1,0 +1,80 @@
+// ---------------------------------------------------------------------------------------------
+// render.wgsl: render-pass entry points of the runner: a full-screen triangle, the plane read
+// from a Wang map (or the plain texture repeated), and direct evaluation per fragment.
+// ---------------------------------------------------------------------------------------------
+
+struct WnView {
+    // Plane pixel coordinates of the target's top-left corner.
+    origin: vec2<f32>,
+    // Plane pixels per target pixel.
+    scale: f32,
+    // 1 / map side in pixels: plane pixels to plane uv.
+    inv_side: f32,
+    // Texture reads per fragment (performance runs).
+    samples: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+@group(0) @binding(1) var<uniform> wn_view: WnView;
+@group(0) @binding(2) var wn_map_texture: texture_2d<f32>;
+@group(0) @binding(3) var wn_map_sampler: sampler;
+
+@vertex
+fn wn_fullscreen_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let x = f32((i << 1u) & 2u);
+    let y = f32(i & 2u);
+    return vec4<f32>(x * 2.0 - 1.0, 1.0 - y * 2.0, 0.0, 1.0);
+}
+
+fn wn_view_uv(pos: vec4<f32>) -> vec2<f32> {
+    return (wn_view.origin + pos.xy * wn_view.scale) * wn_view.inv_side;
+}
+
+// The plane through the Wang sampler.
+@fragment
+fn wn_wang_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    return wn_texture_sample(wn_map_texture, wn_map_sampler, uv);
+}
+
+// The plain texture, repeated.
+@fragment
+fn wn_plain_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    return textureSample(wn_map_texture, wn_map_sampler, uv);
+}
+
+// `samples` reads per fragment at small offsets: the Wang sampler.
+@fragment
+fn wn_wang_multi_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    let ddx = dpdx(uv);
+    let ddy = dpdy(uv);
+    var acc = vec4<f32>(0.0);
+    for (var i = 0u; i < wn_view.samples; i++) {
+        let o = vec2<f32>(f32(i & 3u), f32(i >> 2u)) * (wn_view.inv_side * 3.0);
+        acc += wn_texture_sample_grad(wn_map_texture, wn_map_sampler, uv + o, ddx, ddy);
+    }
+    return acc;
+}
+
+// `samples` reads per fragment at small offsets: the plain texture.
+@fragment
+fn wn_plain_multi_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    var acc = vec4<f32>(0.0);
+    for (var i = 0u; i < wn_view.samples; i++) {
+        let o = vec2<f32>(f32(i & 3u), f32(i >> 2u)) * (wn_view.inv_side * 3.0);
+        acc += textureSample(wn_map_texture, wn_map_sampler, uv + o);
+    }
+    return acc;
+}
+
+// Direct evaluation of the baked field at the fragment's plane pixel.
+@fragment
+fn wn_noise_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(floor(wn_view.origin + pos.xy * wn_view.scale));
+    return vec4<f32>(wn_noise_pixel(p), 0.0, 0.0, 1.0);
+}
