@@ -32,4 +32,16 @@ echo "== demo smoke run"
 cargo run --release --locked -q -p wangnoise-cli -- demo -o target/demo-ci
 test -s target/demo-ci/index.html
 
+echo "== python package (pytest)"
+# pip builds the package with maturin (from the registry) over the same core, in release, in the
+# root's target dir (it reuses most of the CLI's compiled crates). The CLI-equality tests run the
+# CLI built above.
+if ! need python3; then
+  echo "error: python3 not found; install Python >= 3.9 (with venv) first" >&2
+  exit 1
+fi
+cargo build --release --locked -q -p wangnoise-cli
+python3 -m venv target/pyenv
+CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q ./python numpy pytest
+(cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
 echo "all tests passed"

@@ -1,0 +1,82 @@
+"""The type stubs describe the runtime: the same functions and the same keyword arguments."""
+
+from __future__ import annotations
+
+import ast
+import pathlib
+
+import numpy as np
+import pytest
+
+import wangnoise
+
+STUB = pathlib.Path(wangnoise.__file__).with_name("__init__.pyi")
+
+
+def stub_functions() -> dict[str, list[ast.FunctionDef]]:
+    out: dict[str, list[ast.FunctionDef]] = {}
+    for node in ast.parse(STUB.read_text()).body:
+        if isinstance(node, ast.FunctionDef):
+            out.setdefault(node.name, []).append(node)
+    return out
+
+
+def test_stub_lists_every_public_function():
+    assert (STUB.parent / "py.typed").exists()
+    funcs = stub_functions()
+    public = {n for n in wangnoise.__all__ if callable(getattr(wangnoise, n))}
+    assert set(funcs) == public
+    for name in public:
+        assert getattr(wangnoise, name).__doc__, name
+
+
+def accepted(call) -> bool:
+    """Whether the runtime knows a keyword (given a value it cannot use)."""
+    try:
+        call()
+    except TypeError as e:
+        return "unexpected keyword argument" not in str(e)
+    except ValueError:
+        return True
+    return True
+
+
+CALLS = {
+    "generate": lambda kw: wangnoise.generate("perlin", **kw),
+    "plane": lambda kw: wangnoise.plane("perlin", **kw),
+    "render": lambda kw: wangnoise.render("perlin", 8, **kw),
+    "sample": lambda kw: wangnoise.sample("perlin", [0.5, 0.5], **kw),
+    "tile_edges": lambda kw: wangnoise.tile_edges(**kw),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CALLS))
+def test_stub_keywords_are_the_runtime_keywords(name):
+    (first, *_), call = stub_functions()[name], CALLS[name]
+    keywords = [a.arg for a in first.args.kwonlyargs]
+    assert keywords
+    for kw in keywords:
+        assert accepted(lambda: call({kw: object()})), f"{name}() does not take {kw}, but its stub says it does"
+    # Every noise parameter of the core is in the stubs of the functions that take noises.
+    if name != "tile_edges":
+        for noise in wangnoise.NOISES:
+            for param in wangnoise.noise_defaults(noise):
+                assert param in keywords, f"stub of {name}() lacks {noise}'s parameter {param}"
+    assert not accepted(lambda: call({"no_such_keyword": 1}))
+
+
+def test_stub_defaults_are_the_runtime_defaults():
+    (gen,) = stub_functions()["generate"]
+    defaults = {a.arg: d for a, d in zip(gen.args.kwonlyargs, gen.args.kw_defaults)}
+    given = {}
+    for noise in wangnoise.NOISES:
+        for key, value in wangnoise.noise_defaults(noise).items():
+            d = defaults[key]
+            if not (isinstance(d, ast.Constant) and d.value is Ellipsis):
+                assert ast.literal_eval(d) == value, (noise, key)
+    for key in ("cell_size", "seed", "fractal", "octaves", "lacunarity", "gain", "colors", "tile_size", "band"):
+        given[key] = ast.literal_eval(defaults[key])
+    a, meta = wangnoise.generate("perlin", **given)
+    b, meta_b = wangnoise.generate("perlin")
+    np.testing.assert_array_equal(a, b)
+    assert meta == meta_b
