@@ -14,8 +14,7 @@ use wangnoise::address::Reach;
 use wangnoise::field::{Addressing, Field, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::hash::{pcg3d, permutation};
 use wangnoise::noise::gabor::{a_for_cell, GaborNoise, GaborParams};
-use wangnoise::noise::perlin::MAX_TABLE;
-use wangnoise::noise::{GradientNoise, LatticeHash, WorleyMetric, WorleyNoise, WorleyOutput};
+use wangnoise::noise::{BetterGradientNoise, GradientNoise, LatticeHash, WorleyMetric, WorleyNoise, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 use wangnoise::{Error, Result};
 
@@ -218,25 +217,13 @@ fn noise_words(
         NoiseKind::PerlinXor => gradient_words(w, &GradientNoise::kensler_xor(seed, extent)?),
         NoiseKind::Olano { modulus } => gradient_words(w, &GradientNoise::olano(seed, modulus, extent)?),
         NoiseKind::BetterGradient => {
-            let need = extent.unwrap_or(256).max(256);
-            if need > MAX_TABLE {
-                return Err(Error::invalid(
-                    "key range",
-                    need,
-                    "a permutation table covers at most 2^20 lattice points",
-                ));
-            }
-            let size = need.next_power_of_two();
-            let px = w.table(&permutation(size, seed, 21));
-            let py = w.table(&permutation(size, seed, 22));
-            let g: Vec<u32> = (0..256)
-                .flat_map(|k| {
-                    let a = std::f64::consts::TAU * (k as f64 + 0.5) / 256.0;
-                    [(a.cos() as f32).to_bits(), (a.sin() as f32).to_bits()]
-                })
-                .collect();
+            // The CPU noise's own tables, so the shader hashes exactly as it does.
+            let n = BetterGradientNoise::new(seed, extent)?;
+            let (px, py, g2) = n.tables2();
+            let (px, py) = (w.table(px), w.table(py));
+            let g: Vec<u32> = g2.iter().flat_map(|g| [g[0].to_bits(), g[1].to_bits()]).collect();
             let g = w.table(&g);
-            vec![5, size - 1, px, py, g]
+            vec![5, n.period() - 1, px, py, g]
         }
         NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => gabor_words(
             &GaborParams { magnitude, a, f0, omega0, impulses, isotropic: false },

@@ -14,7 +14,7 @@
 //! operator" of the report, removing energy above the lattice frequency.
 //!
 //! **Gradients.** 2D: 256 unit vectors at angles `2 pi (k + 1/2) / 256`; 3D: 256 unit vectors
-//! on a Fibonacci sphere; the low 8 bits of the hash pick one. (The report's own table is a
+//! on a Fibonacci sphere; both in a seeded order; the low 8 bits of the hash pick one. (The report's own table is a
 //! set of random unit vectors; evenly spread ones serve the same purpose without a second
 //! random table.) The 2D noise is a genuine 2D noise over 4x4 points, not a slice of the 3D
 //! one. Values are scaled by [`SCALE2`] / [`SCALE3`] so that `|value| <= 1` holds as a hard
@@ -79,14 +79,18 @@ impl BetterGradientNoise {
         }
         let size = need.next_power_of_two();
         // Computed in f64 and rounded once, so the tables do not depend on f32 libm details.
-        let g2 = (0..256)
+        // The angles are evenly spread, but in a seeded order: with the xor hash, neighbouring
+        // hash values share high bits, and gradients in angle order would correlate with them.
+        let g2 = permutation(256, seed, 24)
+            .into_iter()
             .map(|k| {
                 let a = std::f64::consts::TAU * (k as f64 + 0.5) / 256.0;
                 [a.cos() as f32, a.sin() as f32]
             })
             .collect();
         let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-        let g3 = (0..256)
+        let g3 = permutation(256, seed, 25)
+            .into_iter()
             .map(|k| {
                 let z = 1.0 - (2 * k + 1) as f64 / 256.0;
                 let r = (1.0 - z * z).sqrt();
@@ -107,6 +111,11 @@ impl BetterGradientNoise {
     /// The key range per axis within which keys never alias.
     pub fn period(&self) -> u32 {
         self.mask + 1
+    }
+
+    /// The 2D noise's tables, `(Px, Py, gradients)`, for shaders that must hash the same way.
+    pub fn tables2(&self) -> (&[u32], &[u32], &[[f32; 2]]) {
+        (&self.px, &self.py, &self.g2)
     }
 
     #[inline]
