@@ -4,6 +4,7 @@ use crate::CliError;
 use std::path::{Path, PathBuf};
 use wangnoise::field::{NoiseSpec, TilingSpec};
 use wangnoise::tiling::Tile;
+pub use wangnoise_io::noise_json;
 use wangnoise_io::{Format, MapImage, Sidecar, ValueRange};
 
 /// How PNG maps values to [0, 1].
@@ -43,22 +44,9 @@ pub fn value_range(spec: &NoiseSpec, data: &[f32], arg: RangeArg) -> Result<Valu
     })
 }
 
-/// The sidecar's `noise` object: the kind with its parameters and the fractal settings.
-pub fn noise_json(spec: &NoiseSpec) -> serde_json::Value {
-    let mut v = serde_json::to_value(&spec.noise).expect("noise kinds serialise");
-    if let serde_json::Value::Object(m) = &mut v {
-        m.insert("fractal".into(), serde_json::to_value(spec.fractal).expect("fractal serialises"));
-    }
-    v
-}
-
-/// Reconstruct the noise spec from a sidecar (for checks and for `plane --from`).
+/// The noise spec a sidecar records, with the file named in the error.
 pub fn spec_from_sidecar(s: &Sidecar, path: &Path) -> Result<NoiseSpec, CliError> {
-    let bad = |what: &str| CliError(format!("{}: field noise: {what}", path.display()));
-    let kind = serde_json::from_value(s.noise.clone()).map_err(|e| bad(&format!("not a known noise: {e}")))?;
-    let fractal = s.noise.get("fractal").cloned().ok_or_else(|| bad("missing \"fractal\""))?;
-    let fractal = serde_json::from_value(fractal).map_err(|e| bad(&format!("bad \"fractal\": {e}")))?;
-    Ok(NoiseSpec { noise: kind, cell_size: s.cell_size, seed: s.seed, fractal })
+    wangnoise_io::spec_from_sidecar(s).map_err(|e| CliError(format!("{}: {e}", path.display())))
 }
 
 #[allow(clippy::too_many_arguments)]
