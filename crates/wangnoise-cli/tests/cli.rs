@@ -1,43 +1,8 @@
 //! End-to-end tests: run the built `wangnoise` binary on real files and read its outputs back.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wangnoise"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("wangnoise-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run wangnoise")
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout).unwrap()
-}
-
-/// Runs a request that must be refused: exit code 2, a message containing `needle`.
-fn refused(args: &[&str], needle: &str) {
-    let o = run(args);
-    assert_eq!(o.status.code(), Some(2), "{args:?} should exit 2; stderr: {}", String::from_utf8_lossy(&o.stderr));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains(needle), "{args:?}: stderr lacks {needle:?}: {err}");
-}
-
-fn files_in(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> =
-        std::fs::read_dir(d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    v.sort();
-    v
-}
+use common::*;
 
 #[test]
 fn generate_writes_map_and_sidecar_with_the_design_fields() {
@@ -179,12 +144,12 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
     let d = tmp("bad");
     let o = d.join("x.png");
     let o = o.to_str().unwrap();
-    refused(&["generate", "perlin", "--tile-size", "100", "--cell-size", "16", "-o", o], "tile size 100");
-    refused(&["generate", "perlin", "--colors", "1", "-o", o], "colour count 1");
-    refused(&["generate", "nope", "-o", o], "'nope'");
-    refused(&["generate", "perlin", "--fractal", "fbm", "--octaves", "6", "--cell-size", "16", "-o", o], "octave 5");
-    refused(&["generate", "perlin", "--tile-size", "65536", "--cell-size", "16", "-o", o], "MiB");
-    refused(&["generate", "perlin", "--band", "9", "--tile-size", "64", "-o", o], "band 9");
+    refused(&["generate", "perlin", "--tile-size", "100", "--cell-size", "16", "-o", o], &["tile size 100"]);
+    refused(&["generate", "perlin", "--colors", "1", "-o", o], &["colour count 1"]);
+    refused(&["generate", "nope", "-o", o], &["'nope'"]);
+    refused(&["generate", "perlin", "--fractal", "fbm", "--octaves", "6", "--cell-size", "16", "-o", o], &["octave 5"]);
+    refused(&["generate", "perlin", "--tile-size", "65536", "--cell-size", "16", "-o", o], &["MiB"]);
+    refused(&["generate", "perlin", "--band", "9", "--tile-size", "64", "-o", o], &["band 9"]);
     refused(
         &[
             "generate",
@@ -200,17 +165,17 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
             "-o",
             o,
         ],
-        "256",
+        &["256"],
     );
-    refused(&["plane", "perlin", "--mapping", "perm:33", "-o", o], "multiple of the colour count");
-    refused(&["plane", "perlin", "--mapping", "zigzag", "-o", o], "'zigzag'");
-    refused(&["plane", "--from", d.join("missing.json").to_str().unwrap(), "-o", o], "missing.json");
-    refused(&["plane", "perlin", "--tiles", "0x3", "-o", o], "--tiles");
-    refused(&["sample", "perlin", "1,2,3,4"], "invalid point");
-    refused(&["sample", "perlin", "--addressing", "wang-map", "1,2,3"], "3D points");
+    refused(&["plane", "perlin", "--mapping", "perm:33", "-o", o], &["multiple of the colour count"]);
+    refused(&["plane", "perlin", "--mapping", "zigzag", "-o", o], &["'zigzag'"]);
+    refused(&["plane", "--from", d.join("missing.json").to_str().unwrap(), "-o", o], &["missing.json"]);
+    refused(&["plane", "perlin", "--tiles", "0x3", "-o", o], &["--tiles"]);
+    refused(&["sample", "perlin", "1,2,3,4"], &["invalid point"]);
+    refused(&["sample", "perlin", "--addressing", "wang-map", "1,2,3"], &["3D points"]);
     // A corrupt sidecar and an image that does not match its sidecar.
     std::fs::write(d.join("bad.json"), "{not json").unwrap();
-    refused(&["plane", "--from", d.join("bad.json").to_str().unwrap(), "-o", o], "bad.json");
+    refused(&["plane", "--from", d.join("bad.json").to_str().unwrap(), "-o", o], &["bad.json"]);
     assert!(files_in(&d).iter().all(|f| f == "bad.json"), "refused requests left files: {:?}", files_in(&d));
 }
 

@@ -1,31 +1,10 @@
 //! End-to-end tests of `analyze`, `generate --recipe` and the paper's part of the demo page.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("wangnoise-cli-analysis-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::*;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wangnoise")).args(args).output().expect("run wangnoise")
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn refused(args: &[&str], needle: &str) {
-    let o = run(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{args:?} should exit 2; stderr: {err}");
-    assert!(err.contains(needle), "{args:?}: stderr lacks {needle:?}: {err}");
-}
+use std::path::Path;
 
 fn json(p: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
@@ -101,10 +80,10 @@ fn analyze_refuses_what_it_cannot_compare() {
     let (a, b) = (d.join("a.npy"), d.join("b.npy"));
     ok(&["generate", "perlin", "-o", s(&a)]);
     ok(&["generate", "perlin", "--tile-size", "64", "-o", s(&b)]);
-    refused(&["analyze", s(&a), "--against", s(&b), "-o", s(&d.join("x"))], "comparisons need equal sizes");
-    refused(&["analyze", s(&a), "--range", "1", "-o", s(&d.join("x"))], "--range");
-    refused(&["analyze", s(&a), "--plane-tiles", "0x3", "-o", s(&d.join("x"))], "--plane-tiles");
-    refused(&["analyze", s(&d.join("missing.json")), "-o", s(&d.join("x"))], "missing.json");
+    refused(&["analyze", s(&a), "--against", s(&b), "-o", s(&d.join("x"))], &["comparisons need equal sizes"]);
+    refused(&["analyze", s(&a), "--range", "1", "-o", s(&d.join("x"))], &["--range"]);
+    refused(&["analyze", s(&a), "--plane-tiles", "0x3", "-o", s(&d.join("x"))], &["--plane-tiles"]);
+    refused(&["analyze", s(&d.join("missing.json")), "-o", s(&d.join("x"))], &["missing.json"]);
 }
 
 #[test]
@@ -134,18 +113,21 @@ fn generate_a_recipe_writes_an_rgb_wang_map_with_its_sidecar() {
 #[test]
 fn generate_recipe_refusals() {
     let d = tmp("recipe-bad");
-    refused(&["generate", "perlin", "--recipe", &recipe("marble"), "-o", s(&d.join("x.png"))], "cannot be used with");
+    refused(
+        &["generate", "perlin", "--recipe", &recipe("marble"), "-o", s(&d.join("x.png"))],
+        &["cannot be used with"],
+    );
     refused(
         &["generate", "--recipe", &recipe("marble"), "--tile-size", "64", "-o", s(&d.join("x.png"))],
-        "cannot be used with",
+        &["cannot be used with"],
     );
-    refused(&["generate", "-o", s(&d.join("x.png"))], "required");
+    refused(&["generate", "-o", s(&d.join("x.png"))], &["required"]);
     let bad = d.join("bad.toml");
     std::fs::write(&bad, "name = \"x\"\noutput = \"q\"\n").unwrap();
-    refused(&["generate", "--recipe", s(&bad), "-o", s(&d.join("x.png"))], "bad.toml");
+    refused(&["generate", "--recipe", s(&bad), "-o", s(&d.join("x.png"))], &["bad.toml"]);
     std::fs::write(&bad, "name = \"x\"\noutput = \"p\"\n[patterns.p]\nkind = \"checker\"\nsize = 48\n").unwrap();
-    refused(&["generate", "--recipe", s(&bad), "-o", s(&d.join("x.png"))], "does not divide the tile size 128");
-    refused(&["generate", "--recipe", s(&d.join("none.toml")), "-o", s(&d.join("x.png"))], "none.toml");
+    refused(&["generate", "--recipe", s(&bad), "-o", s(&d.join("x.png"))], &["does not divide the tile size 128"]);
+    refused(&["generate", "--recipe", s(&d.join("none.toml")), "-o", s(&d.join("x.png"))], &["none.toml"]);
 }
 
 /// Every `src="..."` and `href="..."` of the page.

@@ -2,48 +2,12 @@
 //! parameters, the sidecar's `noise` object, `plane --from` against direct evaluation, `sample`,
 //! and refusals of bad parameter values.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::*;
+
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise_io::{read_image, read_map, Format, ValueRange};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wangnoise"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("wangnoise-cli-noises-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run wangnoise")
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout).unwrap()
-}
-
-/// Runs a request that must be refused: exit code 2, a message containing every needle.
-fn refused(args: &[&str], needles: &[&str]) {
-    let o = run(args);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{args:?} should exit 2; stderr: {err}");
-    for needle in needles {
-        assert!(err.contains(needle), "{args:?}: stderr lacks {needle:?}: {err}");
-    }
-}
-
-fn files_in(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> =
-        std::fs::read_dir(d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    v.sort();
-    v
-}
 
 /// The bandwidth whose kernel radius is 8 pixels, written to full precision.
 const A_FOR_8: &str = "0.12206371280964806";
