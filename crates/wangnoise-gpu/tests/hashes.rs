@@ -14,7 +14,7 @@ const N: usize = 1 << 20;
 /// Random words, with 0, 1, 2^31, u32::MAX and their neighbours mixed in.
 fn words(seed: u64, n: usize) -> Vec<[u32; 4]> {
     let special = [0u32, 1, 2, 0x7fff_ffff, 0x8000_0000, 0x8000_0001, u32::MAX, u32::MAX - 1];
-    let mut r = Rng(seed);
+    let mut r = Rng::new(seed);
     (0..n)
         .map(|i| {
             let mut w = [r.u32(), r.u32(), r.u32(), r.u32()];
@@ -71,7 +71,7 @@ fn md5_bit_exact() {
 #[test]
 fn bbs_wrap_and_colour_bit_exact() {
     let Some(g) = gpu() else { return };
-    let mut r = Rng(3);
+    let mut r = Rng::new(3);
     // bbs moduli below 2^16; wrap moduli up to 2^24 (periods) and small ones; colours 2..=16.
     let input: Vec<[u32; 4]> = words(3, N)
         .into_iter()
@@ -161,7 +161,7 @@ fn tile_mappings_bit_exact() {
     for (i, (spec, k, seed)) in cases.into_iter().enumerate() {
         // A million for the two hashes the plane uses most; a quarter million for the others.
         let n = if i == 0 || i == 1 { N } else { N / 4 };
-        let mut r = Rng(10 + i as u64);
+        let mut r = Rng::new(10 + i as u64);
         let input: Vec<[u32; 4]> = (0..n)
             .map(|j| {
                 let (tx, ty) = if j % 2 == 0 {

@@ -46,7 +46,7 @@ fn max_error(spec: &NoiseSpec, a: &GpuAddressing, m: &MappingParams, n: usize, r
     let g = gpu().unwrap();
     let blob = build_blob(spec, a, m).unwrap();
     let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let pts: Vec<[f32; 2]> = (0..n).map(|_| [(rng.unit() * 2.0 - 1.0) * r, (rng.unit() * 2.0 - 1.0) * r]).collect();
     let got = g.points(&blob, &pts);
     let mut worst = (0.0f32, 0);
@@ -65,7 +65,7 @@ fn every_noise_under_every_addressing_at_random_points() {
     if gpu().is_none() {
         return;
     }
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     let mut report = Vec::new();
     for (name, kind) in kinds() {
         for (aname, a) in addressings() {
@@ -95,7 +95,7 @@ fn cell_ids_agree_except_at_ties() {
     let g = gpu().unwrap();
     let blob = build_blob(&spec, &a, &m).unwrap();
     let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     let pts: Vec<[f32; 2]> = (0..20000).map(|_| [(rng.unit() - 0.5) * 4000.0, (rng.unit() - 0.5) * 4000.0]).collect();
     let got = g.points(&blob, &pts);
     let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
@@ -114,7 +114,7 @@ fn every_mapping_and_colour_count_on_the_plane() {
         MappingSpec::Bbs { offset: 3, modulus: 209 },
         MappingSpec::Stochastic { width: 9, height: 7 },
     ];
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for (i, ms) in mappings.into_iter().enumerate() {
         for (k, kind) in
             [(3, NoiseKind::PerlinXor), (4, NoiseKind::BetterGradient), (2, NoiseKind::by_name("worley").unwrap())]

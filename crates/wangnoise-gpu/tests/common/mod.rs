@@ -23,22 +23,21 @@ pub fn gpu() -> Option<&'static Gpu> {
     }
 }
 
-/// A small deterministic generator for test inputs.
-pub struct Rng(pub u64);
+/// A small deterministic generator for test inputs: the core's SplitMix64 plus test helpers.
+pub struct Rng(wangnoise::hash::SplitMix64);
 
 impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(wangnoise::hash::SplitMix64::new(seed))
+    }
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     pub fn u32(&mut self) -> u32 {
         (self.next_u64() >> 32) as u32
     }
     pub fn below(&mut self, n: u32) -> u32 {
-        ((self.next_u64() >> 32) * n as u64 >> 32) as u32
+        self.0.below(n)
     }
     /// Uniform in [lo, hi).
     pub fn range(&mut self, lo: i32, hi: i32) -> i32 {
