@@ -445,6 +445,22 @@ impl Field {
         acc * self.norm
     }
 
+    /// Values at many points: `out[i] = self.sample(xs[i], ys[i])`, bit for bit, on this thread
+    /// (callers split large batches across threads; see `raster::sample_points`).
+    pub fn sample_many(&self, xs: &[f64], ys: &[f64], out: &mut [f32]) -> Result<()> {
+        if xs.len() != ys.len() || xs.len() != out.len() {
+            return Err(Error::invalid(
+                "point batch lengths",
+                format!("x {}, y {}, out {}", xs.len(), ys.len(), out.len()),
+                "x, y and output slices of equal length",
+            ));
+        }
+        for ((o, &x), &y) in out.iter_mut().zip(xs).zip(ys) {
+            *o = self.sample(x, y);
+        }
+        Ok(())
+    }
+
     /// Fill `out` with pixel rows `y..` of the grid whose first column is plane pixel `x0`.
     pub fn fill_rows(&self, x0: i64, width: usize, y: i64, out: &mut [f32], path: RenderPath) {
         let single = self.layers.len() == 1 && self.mode != FractalMode::Turbulence;

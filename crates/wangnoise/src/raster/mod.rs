@@ -67,6 +67,21 @@ pub fn render_region_into(
     });
 }
 
+/// Points per parallel work item of [`sample_points`].
+const POINT_CHUNK: usize = 4096;
+
+/// [`Field::sample_many`] over all threads: `out[i]` is the value at `(xs[i], ys[i])`.
+pub fn sample_points(field: &Field, xs: &[f64], ys: &[f64], out: &mut [f32]) -> Result<()> {
+    if xs.len() != ys.len() || xs.len() != out.len() {
+        // Same check and message as the per-thread call.
+        return field.sample_many(xs, ys, out);
+    }
+    out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
+        let at = c * POINT_CHUNK;
+        field.sample_many(&xs[at..at + o.len()], &ys[at..at + o.len()], o)
+    })
+}
+
 /// Render the whole Wang map (`field` built with `Addressing::WangMap(tiling)`).
 pub fn render_map(
     field: &Field,
