@@ -4,8 +4,9 @@
 //! permutation per axis, combined by xor) and Olano's modified noise (Olano 2005: the Blum Blum
 //! Shub step `x^2 mod M` as the hash, here in integer arithmetic).
 //!
-//! 2D noise is the `z = 0` slice of the 3D noise (bit for bit, up to the sign of zero), the
-//! usual way Perlin's 2002 noise is used in the plane.
+//! 2D noise is the `z = 0` slice of the 3D noise (the same value up to float rounding: the 2D
+//! interpolation is factored for a regular grid), the usual way Perlin's 2002 noise is used in
+//! the plane.
 
 use super::{split_pixel, Grid, Noise2, Noise3};
 use crate::address::{Address2, Address3, Reach};
@@ -259,16 +260,41 @@ fn lerp<T: Real>(t: T, a: T, b: T) -> T {
     a + t * (b - a)
 }
 
-/// The interpolation of four corner gradients; shared by the per-pixel and the precomputed
-/// paths so that both perform the same float operations.
+/// The interpolation of four corner gradients `g = [g00, g10, g01, g11]` at offset `(x, y)` with
+/// fades `(u, v)`, factored for a regular grid: [`column_terms`] depends on the column only and
+/// [`combine_rows`] finishes with the row. The per-pixel and the precomputed paths both call
+/// these two, so they perform the same float operations and give identical values.
 #[inline]
 fn interpolate(g: [[f32; 2]; 4], x: f32, y: f32, u: f32, v: f32) -> f32 {
-    let (x1, y1) = (x - 1.0, y - 1.0);
-    let n00 = g[0][0] * x + g[0][1] * y;
-    let n10 = g[1][0] * x1 + g[1][1] * y;
-    let n01 = g[2][0] * x + g[2][1] * y1;
-    let n11 = g[3][0] * x1 + g[3][1] * y1;
-    lerp(v, lerp(u, n00, n10), lerp(u, n01, n11))
+    let [gx, gy] = split_gradients(g);
+    combine_rows(column_terms(gx, gy, x, u), y, v)
+}
+
+#[inline(always)]
+fn split_gradients(g: [[f32; 2]; 4]) -> [[f32; 4]; 2] {
+    [[g[0][0], g[1][0], g[2][0], g[3][0]], [g[0][1], g[1][1], g[2][1], g[3][1]]]
+}
+
+/// Bilinear Perlin interpolation as a function of `y` along one column: with
+/// `n00 = g00.(x, y)`, `n10 = g10.(x-1, y)`, `n01 = g01.(x, y-1)`, `n11 = g11.(x-1, y-1)`,
+/// the bottom edge `lerp(u, n00, n10) = pb + qb y` and the top edge `lerp(u, n01, n11) = pt + qt y`.
+/// Returns `[pb, qb, pt - pb, qt - qb]`.
+#[inline(always)]
+fn column_terms(gx: [f32; 4], gy: [f32; 4], x: f32, u: f32) -> [f32; 4] {
+    let x1 = x - 1.0;
+    let (b0, b1) = (gx[0] * x, gx[1] * x1);
+    let (t0, t1) = (gx[2] * x - gy[2], gx[3] * x1 - gy[3]);
+    let pb = b0 + u * (b1 - b0);
+    let qb = gy[0] + u * (gy[1] - gy[0]);
+    let pt = t0 + u * (t1 - t0);
+    let qt = gy[2] + u * (gy[3] - gy[2]);
+    [pb, qb, pt - pb, qt - qb]
+}
+
+/// `lerp(v, bottom, top)` at row offset `y` from [`column_terms`].
+#[inline(always)]
+fn combine_rows(c: [f32; 4], y: f32, v: f32) -> f32 {
+    (c[0] + c[1] * y) + v * (c[2] + c[3] * y)
 }
 
 impl Noise2 for GradientNoise {
@@ -288,91 +314,139 @@ impl Noise2 for GradientNoise {
         interpolate(g, frac[0], frac[1], fade(frac[0]), fade(frac[1]))
     }
 
-    /// Precomputes the lattice gradients under the rows and the per-column offsets and fades,
-    /// then interpolates cell run by cell run: the addressing and the hash run once per lattice
-    /// point, not four times per pixel, and the inner loop over a run vectorizes.
+    /// The regular grid's structure: gradients are looked up once per lattice point of the block,
+    /// the four column terms once per column and lattice row, and each pixel is then two products
+    /// and three sums ([`combine_rows`]) in a loop over the row that vectorizes at full width.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
-        let cols = Columns::new(grid);
-        let cx0 = cols.cells[0];
-        let lw = (cols.cells[grid.width - 1] - cx0 + 2) as usize;
+        let runs = CellRuns::new(grid);
         let cy0 = split_pixel(y, grid.cell).0;
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0;
-        let lh = (cy1 - cy0 + 2) as usize;
-        let mut lattice = Vec::with_capacity(lw * lh);
-        for j in 0..lh as i32 {
-            for i in 0..lw as i32 {
-                lattice.push(self.gradient2(addr.key(cx0 + i, cy0 + j)));
-            }
-        }
+        let lattice = BlockLattice::new(self, addr, runs.first_cell, runs.cells + 1, cy0, (cy1 - cy0 + 2) as usize);
+        let mut terms = ColumnTerms::with_width(grid.width);
         let level = crate::simd::level();
-        for (r, row) in out.chunks_mut(grid.width).enumerate() {
-            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
-            let v = fade(fy);
-            let base = (cy - cy0) as usize * lw;
-            for &(cx, start, end) in &cols.runs {
-                let at = base + (cx - cx0) as usize;
-                let g = [lattice[at], lattice[at + 1], lattice[at + lw], lattice[at + lw + 1]];
-                let (fx, fx1, u) = (&cols.fx[start..end], &cols.fx1[start..end], &cols.u[start..end]);
-                interpolate_run(level, &mut row[start..end], g, fx, fx1, u, fy, v);
+        let mut r = 0;
+        while r < rows {
+            // Rows r..band_end share lattice row cy.
+            let (cy, _) = split_pixel(y + r as i64, grid.cell);
+            let mut band_end = r + 1;
+            while band_end < rows && split_pixel(y + band_end as i64, grid.cell).0 == cy {
+                band_end += 1;
             }
+            let j = (cy - cy0) as usize;
+            fill_column_terms(level, &mut terms, &lattice, j, &runs);
+            for rr in r..band_end {
+                let (_, fy) = split_pixel(y + rr as i64, grid.cell);
+                combine_row(level, &mut out[rr * grid.width..(rr + 1) * grid.width], &terms, fy, fade(fy));
+            }
+            r = band_end;
         }
     }
 }
 
-/// Per-column facts of a regular grid: cell index, offset, offset - 1, fade; and the runs of
-/// columns that share a cell.
-struct Columns {
-    cells: Vec<i32>,
+/// The columns of a regular grid as runs that share a lattice cell, with the per-cell offsets
+/// and fades (a cell of `w` pixels has only `w` distinct ones).
+struct CellRuns {
+    first_cell: i32,
+    /// Number of lattice cells the grid's columns touch.
+    cells: usize,
+    /// `(cell - first_cell, first column, first in-cell pixel, length)`.
+    runs: Vec<(usize, usize, usize, usize)>,
     fx: Vec<f32>,
-    fx1: Vec<f32>,
     u: Vec<f32>,
-    runs: Vec<(i32, usize, usize)>,
 }
 
-impl Columns {
+impl CellRuns {
     fn new(grid: &Grid) -> Self {
-        let mut c = Columns { cells: vec![], fx: vec![], fx1: vec![], u: vec![], runs: vec![] };
-        for i in 0..grid.width {
-            let (cx, fx) = split_pixel(grid.x0 + i as i64, grid.cell);
-            c.cells.push(cx);
-            c.fx.push(fx);
-            c.fx1.push(fx - 1.0);
-            c.u.push(fade(fx));
-            match c.runs.last_mut() {
-                Some(run) if run.0 == cx => run.2 = i + 1,
-                _ => c.runs.push((cx, i, i + 1)),
+        let w = grid.cell as usize;
+        let (first_cell, _) = split_pixel(grid.x0, grid.cell);
+        let mut runs = Vec::with_capacity(grid.width / w + 2);
+        let mut col = 0;
+        while col < grid.width {
+            let (cx, _) = split_pixel(grid.x0 + col as i64, grid.cell);
+            let m = (grid.x0 + col as i64).rem_euclid(w as i64) as usize;
+            let len = (w - m).min(grid.width - col);
+            runs.push(((cx - first_cell) as usize, col, m, len));
+            col += len;
+        }
+        let fx: Vec<f32> = (0..w).map(|m| split_pixel(m as i64, grid.cell).1).collect();
+        let u = fx.iter().map(|&f| fade(f)).collect();
+        CellRuns { first_cell, cells: runs.len(), runs, fx, u }
+    }
+}
+
+/// Gradients of the lattice points under a block of rows, x and y components apart.
+struct BlockLattice {
+    gx: Vec<f32>,
+    gy: Vec<f32>,
+    width: usize,
+}
+
+impl BlockLattice {
+    fn new<A: Address2>(n: &GradientNoise, addr: &A, i0: i32, width: usize, j0: i32, height: usize) -> Self {
+        let mut l = BlockLattice { gx: Vec::with_capacity(width * height), gy: Vec::with_capacity(width * height), width };
+        for j in 0..height as i32 {
+            for i in 0..width as i32 {
+                let g = n.gradient2(addr.key(i0 + i, j0 + j));
+                l.gx.push(g[0]);
+                l.gy.push(g[1]);
             }
         }
-        c
+        l
+    }
+
+    /// `[g00, g10, g01, g11]` components of cell `i` of lattice row `j`.
+    #[inline(always)]
+    fn cell(&self, i: usize, j: usize) -> [[f32; 4]; 2] {
+        let (a, b) = (j * self.width + i, (j + 1) * self.width + i);
+        [[self.gx[a], self.gx[a + 1], self.gx[b], self.gx[b + 1]], [self.gy[a], self.gy[a + 1], self.gy[b], self.gy[b + 1]]]
     }
 }
 
-/// [`interpolate`] over a run of pixels in one cell and one row, with the row's terms hoisted:
-/// the same float operations in the same order, so the results are identical.
+/// [`column_terms`] of every column of a row band, one array per term.
+struct ColumnTerms {
+    t: [Vec<f32>; 4],
+}
+
+impl ColumnTerms {
+    fn with_width(width: usize) -> Self {
+        ColumnTerms { t: std::array::from_fn(|_| vec![0.0; width]) }
+    }
+}
+
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn interpolate_run_kernel(out: &mut [f32], g: [[f32; 2]; 4], fx: &[f32], fx1: &[f32], u: &[f32], fy: f32, v: f32) {
-    let y1 = fy - 1.0;
-    let (c00, c10, c01, c11) = (g[0][1] * fy, g[1][1] * fy, g[2][1] * y1, g[3][1] * y1);
-    let (a00, a10, a01, a11) = (g[0][0], g[1][0], g[2][0], g[3][0]);
-    for (((o, &x), &x1), &u) in out.iter_mut().zip(fx).zip(fx1).zip(u) {
-        let n00 = a00 * x + c00;
-        let n10 = a10 * x1 + c10;
-        let n01 = a01 * x + c01;
-        let n11 = a11 * x1 + c11;
-        let a = n00 + u * (n10 - n00);
-        let b = n01 + u * (n11 - n01);
-        *o = a + v * (b - a);
+fn fill_column_terms_kernel(terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns) {
+    let [t0, t1, t2, t3] = &mut terms.t;
+    for &(cell, col, m, len) in &runs.runs {
+        let [gx, gy] = lattice.cell(cell, j);
+        let (fx, u) = (&runs.fx[m..m + len], &runs.u[m..m + len]);
+        let (t0, t1, t2, t3) =
+            (&mut t0[col..col + len], &mut t1[col..col + len], &mut t2[col..col + len], &mut t3[col..col + len]);
+        for k in 0..len {
+            let c = column_terms(gx, gy, fx[k], u[k]);
+            (t0[k], t1[k], t2[k], t3[k]) = (c[0], c[1], c[2], c[3]);
+        }
     }
 }
 
-crate::multiversion!(fn interpolate_run => interpolate_run_kernel(
-    out: &mut [f32], g: [[f32; 2]; 4], fx: &[f32], fx1: &[f32], u: &[f32], fy: f32, v: f32,
+crate::multiversion!(fn fill_column_terms => fill_column_terms_kernel(
+    terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns,
 ));
+
+#[inline(always)]
+fn combine_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32) {
+    let [t0, t1, t2, t3] = &terms.t;
+    let n = out.len();
+    let (t0, t1, t2, t3) = (&t0[..n], &t1[..n], &t2[..n], &t3[..n]);
+    for k in 0..n {
+        out[k] = combine_rows([t0[k], t1[k], t2[k], t3[k]], fy, v);
+    }
+}
+
+crate::multiversion!(fn combine_row => combine_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32));
 
 impl Noise3 for GradientNoise {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
@@ -419,7 +493,9 @@ mod tests {
                 let f = [rng.below(1000) as f32 / 1000.0, rng.below(1000) as f32 / 1000.0];
                 let a = noise.eval(&Unbounded, c, f);
                 let b = noise.eval3(&Unbounded, [c[0], c[1], 0], [f[0], f[1], 0.0]);
-                assert_eq!(a, b);
+                // The 2D interpolation is factored for the grid (column terms, then rows): the
+                // same value up to float rounding.
+                assert!((a - b).abs() <= 1e-6, "{a} vs {b}");
             }
         }
     }
@@ -441,30 +517,25 @@ mod tests {
     fn every_simd_level_matches_the_per_pixel_path() {
         use crate::noise::{fill_rows_per_pixel, Grid};
         let n = GradientNoise::perlin(PerlinTable::Seeded, 8, None).unwrap();
+        // Cell 13: runs of every length, a grid starting inside a cell, rows across two lattice rows.
         let grid = Grid { x0: -37, y0: 0, width: 301, cell: 13 };
-        let mut want = vec![0.0; 301 * 3];
-        fill_rows_per_pixel(&n, &Unbounded, &grid, 5, &mut want);
-        let cols = Columns::new(&grid);
+        let (y, rows) = (5, 12);
+        let mut want = vec![0.0; 301 * rows];
+        fill_rows_per_pixel(&n, &Unbounded, &grid, y, &mut want);
+        let runs = CellRuns::new(&grid);
+        let lattice = BlockLattice::new(&n, &Unbounded, runs.first_cell, runs.cells + 1, 0, 3);
         for level in crate::simd::available() {
-            let mut got = vec![0.0; 301 * 3];
-            for r in 0..3 {
-                let (cy, fy) = split_pixel(5 + r as i64, 13);
-                for &(cx, s, e) in &cols.runs {
-                    let g = [[cx, cy], [cx + 1, cy], [cx, cy + 1], [cx + 1, cy + 1]].map(|k| n.gradient2(k));
-                    let row = &mut got[r * 301..(r + 1) * 301];
-                    interpolate_run(
-                        level,
-                        &mut row[s..e],
-                        g,
-                        &cols.fx[s..e],
-                        &cols.fx1[s..e],
-                        &cols.u[s..e],
-                        fy,
-                        fade(fy),
-                    );
-                }
+            let mut got = vec![0.0; 301 * rows];
+            let mut terms = ColumnTerms::with_width(301);
+            for r in 0..rows {
+                let (cy, fy) = split_pixel(y + r as i64, 13);
+                fill_column_terms(level, &mut terms, &lattice, cy as usize, &runs);
+                combine_row(level, &mut got[r * 301..(r + 1) * 301], &terms, fy, fade(fy));
             }
             assert!(got == want, "{level:?}");
+            let mut fast = vec![0.0; 301 * rows];
+            n.fill_rows(&Unbounded, &grid, y, &mut fast);
+            assert!(fast == want);
         }
     }
 

@@ -39,10 +39,37 @@ pub fn render_region(
     path: RenderPath,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Vec<f32> {
-    let mut out = vec![0.0f32; width * height];
+    let mut out = alloc_output(width * height);
     render_region_into(field, x0, y0, width, &mut out, path, progress);
     out
 }
+
+/// A zeroed buffer of `len` samples for an image about to be filled in parallel. Large ones are
+/// advised to the kernel as transparent huge pages before their first touch: a fresh 16 MiB
+/// image otherwise takes 4096 page faults, which cost more than rendering Perlin noise into it.
+pub fn alloc_output(len: usize) -> Vec<f32> {
+    // Calloc'd memory of this size is fresh, untouched zero pages from mmap.
+    let mut out = vec![0.0f32; len];
+    advise_huge_pages(&mut out);
+    out
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(buf: &mut [f32]) {
+    const HUGE: usize = 2 << 20;
+    let start = buf.as_mut_ptr() as usize;
+    let end = start + std::mem::size_of_val(buf);
+    let first = start.next_multiple_of(HUGE);
+    if end >= first + HUGE {
+        let len = (end - first) / HUGE * HUGE;
+        // SAFETY: the range lies inside `buf`'s allocation; MADV_HUGEPAGE changes only how the
+        // kernel backs it, never its contents. A refusal (THP disabled) is harmless.
+        unsafe { libc::madvise(first as *mut libc::c_void, len, libc::MADV_HUGEPAGE) };
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge_pages(_buf: &mut [f32]) {}
 
 /// [`render_region`] into a caller's buffer of `width * rows` samples (a reused buffer skips
 /// the page faults of fresh memory, which cost more than the noise on this machine).
