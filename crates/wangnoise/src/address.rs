@@ -49,6 +49,18 @@ pub trait Address2: Sync + Send {
     fn key(&self, i: i32, j: i32) -> [i32; 2];
     /// Every key lies in `[0, extent)` per axis, when bounded.
     fn key_extent(&self) -> Option<u32>;
+
+    /// Calls `f(a, b, key(i0 + a, j0 + b))` for the `width x height` block of lattice points or
+    /// cells, row by row: the same keys as [`Address2::key`], for precomputation on regular grids
+    /// (an addressing may classify each column and row once instead of at every point).
+    #[inline]
+    fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
+        for b in 0..height {
+            for a in 0..width {
+                f(a, b, self.key(i0 + a as i32, j0 + b as i32));
+            }
+        }
+    }
 }
 
 /// Addressing of a 3D noise (unbounded and periodic only, until Wang cubes come).
@@ -287,29 +299,114 @@ impl<C: EdgeColours> Wang<C> {
     }
 }
 
-impl<C: EdgeColours> Address2 for Wang<C> {
+/// Edge colours and tile positions, looked up through `C` (the per-point path) or through a
+/// [`ColourMemo`] of the last answers (blocks of points, where neighbours share tiles).
+trait Colours {
+    fn v(&mut self, ex: i32, ty: i32) -> u32;
+    fn h(&mut self, tx: i32, ey: i32) -> u32;
+    fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32);
+}
+
+struct Direct<'a, C>(&'a C);
+
+impl<C: EdgeColours> Colours for Direct<'_, C> {
     #[inline]
-    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+    fn v(&mut self, ex: i32, ty: i32) -> u32 {
+        self.0.v(ex, ty)
+    }
+    #[inline]
+    fn h(&mut self, tx: i32, ey: i32) -> u32 {
+        self.0.h(tx, ey)
+    }
+    #[inline]
+    fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32) {
+        self.0.map_tile(tx, ty)
+    }
+}
+
+/// The last answer of each lookup: along a row of lattice points, runs of points share their
+/// tile and edge line, so most lookups (hashes or integer divisions) are skipped.
+struct ColourMemo<'a, C> {
+    colours: &'a C,
+    v: Option<((i32, i32), u32)>,
+    h: Option<((i32, i32), u32)>,
+    tile: Option<((i32, i32), (u32, u32))>,
+}
+
+#[inline]
+fn memo<K: PartialEq + Copy, V: Copy>(slot: &mut Option<(K, V)>, key: K, f: impl FnOnce() -> V) -> V {
+    match *slot {
+        Some((k, v)) if k == key => v,
+        _ => {
+            let v = f();
+            *slot = Some((key, v));
+            v
+        }
+    }
+}
+
+impl<C: EdgeColours> Colours for ColourMemo<'_, C> {
+    #[inline]
+    fn v(&mut self, ex: i32, ty: i32) -> u32 {
+        let c = self.colours;
+        memo(&mut self.v, (ex, ty), || c.v(ex, ty))
+    }
+    #[inline]
+    fn h(&mut self, tx: i32, ey: i32) -> u32 {
+        let c = self.colours;
+        memo(&mut self.h, (tx, ey), || c.h(tx, ey))
+    }
+    #[inline]
+    fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32) {
+        let c = self.colours;
+        memo(&mut self.tile, (tx, ty), || c.map_tile(tx, ty))
+    }
+}
+
+impl<C: EdgeColours> Wang<C> {
+    /// The key of the point whose axes are classified as `x` and `y` (see [`Wang::axis`]).
+    #[inline]
+    fn key_of(&self, x: AxisPos, y: AxisPos, colours: &mut impl Colours) -> [i32; 2] {
         let c = self.c;
-        match (self.axis(i), self.axis(j)) {
+        match (x, y) {
             (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => [dx.rem_euclid(c), dy.rem_euclid(c)],
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
-                let k = self.colours.v(line, tile) as i32;
+                let k = colours.v(line, tile) as i32;
                 [d.rem_euclid(c), k * c + l]
             }
             (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
-                let k = self.colours.h(tile, line) as i32;
+                let k = colours.h(tile, line) as i32;
                 [k * c + l, d.rem_euclid(c)]
             }
             (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
-                let (col, row) = self.colours.map_tile(tx, ty);
+                let (col, row) = colours.map_tile(tx, ty);
                 [col as i32 * c + it, row as i32 * c + jt]
             }
         }
     }
+}
+
+impl<C: EdgeColours> Address2 for Wang<C> {
+    #[inline]
+    fn key(&self, i: i32, j: i32) -> [i32; 2] {
+        self.key_of(self.axis(i), self.axis(j), &mut Direct(&self.colours))
+    }
 
     fn key_extent(&self) -> Option<u32> {
         Some(self.colours.layout().side() * self.c as u32)
+    }
+
+    /// Classifies each column and each row once (two integer divisions each), not every point,
+    /// and reuses colour lookups between neighbours.
+    fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
+        let xs: Vec<AxisPos> = (0..width).map(|a| self.axis(i0 + a as i32)).collect();
+        let mut colours = ColourMemo { colours: &self.colours, v: None, h: None, tile: None };
+        for b in 0..height {
+            let y = self.axis(j0 + b as i32);
+            for (a, &x) in xs.iter().enumerate() {
+                f(a, b, self.key_of(x, y, &mut colours));
+            }
+        }
     }
 }
 
@@ -370,6 +467,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn for_each_key_gives_the_keys_of_key() {
+        let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
+        let plane = Wang::new(PlaneColours::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
+        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 5, 0, Reach::Lattice { rows: 0 }).unwrap();
+        let check = |a: &dyn Fn(i32, i32) -> [i32; 2], block: &dyn Fn(&mut dyn FnMut(usize, usize, [i32; 2]))| {
+            let mut n = 0;
+            block(&mut |x, y, k| {
+                assert_eq!(k, a(-23 + x as i32, 7 - 40 + y as i32), "({x},{y})");
+                n += 1;
+            });
+            assert_eq!(n, 61 * 37);
+        };
+        check(&|i, j| plane.key(i, j), &|f| plane.for_each_key(-23, 61, -33, 37, f));
+        check(&|i, j| map.key(i, j), &|f| map.for_each_key(-23, 61, -33, 37, f));
     }
 
     #[test]

@@ -10,7 +10,9 @@ use crate::address::{Address2, Periodic, PlaneColours, Reach, Unbounded, Wang, W
 use crate::error::{Error, Result};
 use crate::hash::pcg3d;
 use crate::noise::perlin::OLANO_MODULUS;
-use crate::noise::{fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, PerlinTable};
+use crate::noise::{
+    accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, Octave, PerlinTable,
+};
 use crate::noise::{worley, BetterGradientNoise, GaborNoise, GaborParams, WorleyMetric, WorleyNoise, WorleyOutput};
 use crate::tiling::{TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
@@ -172,6 +174,17 @@ impl Noise2 for AnyNoise {
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         with_noise!(self, n => n.fill_rows(addr, grid, y, out))
     }
+    fn add_octave_rows<A: Address2>(
+        &self,
+        addr: &A,
+        grid: &Grid,
+        y: i64,
+        out: &mut [f32],
+        scratch: &mut [f32],
+        step: Octave,
+    ) {
+        with_noise!(self, n => n.add_octave_rows(addr, grid, y, out, scratch, step))
+    }
 }
 
 /// How octaves combine.
@@ -326,6 +339,9 @@ impl Address2 for AnyAddress {
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
         with_address!(self, a => a.key(i, j))
     }
+    fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, f: impl FnMut(usize, usize, [i32; 2])) {
+        with_address!(self, a => a.for_each_key(i0, width, j0, height, f))
+    }
     fn key_extent(&self) -> Option<u32> {
         with_address!(self, a => a.key_extent())
     }
@@ -463,29 +479,40 @@ impl Field {
 
     /// Fill `out` with pixel rows `y..` of the grid whose first column is plane pixel `x0`.
     pub fn fill_rows(&self, x0: i64, width: usize, y: i64, out: &mut [f32], path: RenderPath) {
-        let single = self.layers.len() == 1 && self.mode != FractalMode::Turbulence;
-        let mut scratch = if single { Vec::new() } else { vec![0.0f32; out.len()] };
-        if !single {
-            out.fill(0.0);
-        }
-        for l in &self.layers {
+        let render = |l: &Layer, target: &mut [f32]| {
             let grid = Grid { x0, y0: y, width, cell: l.cell };
-            let target: &mut [f32] = if single { out } else { &mut scratch };
             with_address!(&l.addr, a => match path {
                 RenderPath::Default => fill_rows_per_pixel(&l.noise, a, &grid, y, target),
                 RenderPath::Optimized => l.noise.fill_rows(a, &grid, y, target),
             });
-            if single {
-                // amp 1 and norm 1: the value itself (1 * v * 1 is exact).
-                return;
-            }
-            for (o, &s) in out.iter_mut().zip(scratch.iter()) {
-                *o += l.amp * self.shape(s);
-            }
+        };
+        if self.layers.len() == 1 && self.mode != FractalMode::Turbulence {
+            // amp 1 and norm 1: the value itself (0 + 1 * v, times 1, is v up to the sign of zero).
+            return render(&self.layers[0], out);
         }
-        for o in out.iter_mut() {
-            *o *= self.norm;
-        }
+        // One scratch block per thread, reused: a fresh one per call costs page faults.
+        thread_local!(static SCRATCH: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) });
+        SCRATCH.with_borrow_mut(|scratch| {
+            scratch.resize(out.len(), 0.0);
+            let scratch = &mut scratch[..out.len()];
+            let last = self.layers.len() - 1;
+            for (o, l) in self.layers.iter().enumerate() {
+                let step = Octave {
+                    amp: l.amp,
+                    abs: self.mode == FractalMode::Turbulence,
+                    first: o == 0,
+                    norm: (o == last).then_some(self.norm),
+                };
+                let grid = Grid { x0, y0: y, width, cell: l.cell };
+                with_address!(&l.addr, a => match path {
+                    RenderPath::Default => {
+                        fill_rows_per_pixel(&l.noise, a, &grid, y, scratch);
+                        accumulate_octave(crate::simd::level(), out, scratch, step);
+                    }
+                    RenderPath::Optimized => l.noise.add_octave_rows(a, &grid, y, out, scratch, step),
+                });
+            }
+        });
     }
 
     /// Cell sizes of the octaves, first to last.

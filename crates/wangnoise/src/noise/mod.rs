@@ -63,7 +63,56 @@ pub trait Noise2: Sync + Send {
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         fill_rows_per_pixel(self, addr, grid, y, out)
     }
+
+    /// Add this noise as one octave of a fractal sum to `out` ([`Octave`]); `scratch` is as long
+    /// as `out`. Noises whose fast path can add in place override it to skip the scratch pass.
+    fn add_octave_rows<A: Address2>(
+        &self,
+        addr: &A,
+        grid: &Grid,
+        y: i64,
+        out: &mut [f32],
+        scratch: &mut [f32],
+        step: Octave,
+    ) {
+        self.fill_rows(addr, grid, y, scratch);
+        accumulate_octave(crate::simd::level(), out, scratch, step);
+    }
 }
+
+/// How one octave enters a fractal sum: `out = (prev + amp * shape(v)) [* norm]`, the operations
+/// of `Field::sample`, in its order.
+#[derive(Debug, Clone, Copy)]
+pub struct Octave {
+    pub amp: f32,
+    /// Turbulence: the octave's absolute value.
+    pub abs: bool,
+    /// The first octave starts the sum from 0.
+    pub first: bool,
+    /// The last octave multiplies the sum by the normalisation.
+    pub norm: Option<f32>,
+}
+
+impl Octave {
+    #[inline(always)]
+    pub fn apply(self, prev: f32, v: f32) -> f32 {
+        let shaped = if self.abs { v.abs() } else { v };
+        let sum = if self.first { 0.0 } else { prev } + self.amp * shaped;
+        match self.norm {
+            Some(n) => sum * n,
+            None => sum,
+        }
+    }
+}
+
+#[inline(always)]
+fn accumulate_octave_kernel(out: &mut [f32], octave: &[f32], step: Octave) {
+    for (o, &v) in out.iter_mut().zip(octave) {
+        *o = step.apply(*o, v);
+    }
+}
+
+crate::multiversion!(pub fn accumulate_octave => accumulate_octave_kernel(out: &mut [f32], octave: &[f32], step: Octave));
 
 /// The "default" path: the addressing applied at every lattice lookup of every pixel.
 pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(noise: &N, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {

@@ -8,7 +8,7 @@
 //! interpolation is factored for a regular grid), the usual way Perlin's 2002 noise is used in
 //! the plane.
 
-use super::{split_pixel, Grid, Noise2, Noise3};
+use super::{split_pixel, Grid, Noise2, Noise3, Octave};
 use crate::address::{Address2, Address3, Reach};
 use crate::error::{Error, Result};
 use crate::hash::{bbs, permutation, wrap};
@@ -318,6 +318,26 @@ impl Noise2 for GradientNoise {
     /// the four column terms once per column and lattice row, and each pixel is then two products
     /// and three sums ([`combine_rows`]) in a loop over the row that vectorizes at full width.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        self.rows_on_grid(addr, grid, y, out, None)
+    }
+
+    /// Adds the octave in the pixel loop itself: no scratch image, no second pass.
+    fn add_octave_rows<A: Address2>(
+        &self,
+        addr: &A,
+        grid: &Grid,
+        y: i64,
+        out: &mut [f32],
+        _: &mut [f32],
+        step: Octave,
+    ) {
+        self.rows_on_grid(addr, grid, y, out, Some(step))
+    }
+}
+
+impl GradientNoise {
+    /// [`Noise2::fill_rows`] (`step` None) or [`Noise2::add_octave_rows`].
+    fn rows_on_grid<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32], step: Option<Octave>) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
@@ -337,10 +357,19 @@ impl Noise2 for GradientNoise {
                 band_end += 1;
             }
             let j = (cy - cy0) as usize;
-            fill_column_terms(level, &mut terms, &lattice, j, &runs);
+            match runs.small_cells() {
+                Some(2) => fill_column_terms_2(level, &mut terms, &lattice, j, &runs),
+                Some(4) => fill_column_terms_4(level, &mut terms, &lattice, j, &runs),
+                Some(8) => fill_column_terms_8(level, &mut terms, &lattice, j, &runs),
+                _ => fill_column_terms(level, &mut terms, &lattice, j, &runs),
+            }
             for rr in r..band_end {
                 let (_, fy) = split_pixel(y + rr as i64, grid.cell);
-                combine_row(level, &mut out[rr * grid.width..(rr + 1) * grid.width], &terms, fy, fade(fy));
+                let row = &mut out[rr * grid.width..(rr + 1) * grid.width];
+                match step {
+                    None => combine_row(level, row, &terms, fy, fade(fy)),
+                    Some(step) => add_combined_row(level, row, &terms, fy, fade(fy), step),
+                }
             }
             r = band_end;
         }
@@ -364,17 +393,24 @@ impl CellRuns {
         let w = grid.cell as usize;
         let (first_cell, _) = split_pixel(grid.x0, grid.cell);
         let mut runs = Vec::with_capacity(grid.width / w + 2);
-        let mut col = 0;
+        // The first run starts inside its cell; the others start cells.
+        let (mut col, mut m) = (0, grid.x0.rem_euclid(w as i64) as usize);
         while col < grid.width {
-            let (cx, _) = split_pixel(grid.x0 + col as i64, grid.cell);
-            let m = (grid.x0 + col as i64).rem_euclid(w as i64) as usize;
             let len = (w - m).min(grid.width - col);
-            runs.push(((cx - first_cell) as usize, col, m, len));
-            col += len;
+            runs.push((runs.len(), col, m, len));
+            (col, m) = (col + len, 0);
         }
         let fx: Vec<f32> = (0..w).map(|m| split_pixel(m as i64, grid.cell).1).collect();
         let u = fx.iter().map(|&f| fade(f)).collect();
         CellRuns { first_cell, cells: runs.len(), runs, fx, u }
+    }
+
+    /// The cell size when it is 2, 4 or 8 pixels and every run is a whole cell: then the column
+    /// terms are computed across cells, `w` columns at a time, instead of run by run.
+    fn small_cells(&self) -> Option<usize> {
+        let w = self.fx.len();
+        let whole = self.runs.iter().all(|r| r.2 == 0 && r.3 == w);
+        (matches!(w, 2 | 4 | 8) && whole).then_some(w)
     }
 }
 
@@ -387,14 +423,13 @@ struct BlockLattice {
 
 impl BlockLattice {
     fn new<A: Address2>(n: &GradientNoise, addr: &A, i0: i32, width: usize, j0: i32, height: usize) -> Self {
-        let mut l = BlockLattice { gx: Vec::with_capacity(width * height), gy: Vec::with_capacity(width * height), width };
-        for j in 0..height as i32 {
-            for i in 0..width as i32 {
-                let g = n.gradient2(addr.key(i0 + i, j0 + j));
-                l.gx.push(g[0]);
-                l.gy.push(g[1]);
-            }
-        }
+        let mut l =
+            BlockLattice { gx: Vec::with_capacity(width * height), gy: Vec::with_capacity(width * height), width };
+        addr.for_each_key(i0, width, j0, height, |_, _, key| {
+            let g = n.gradient2(key);
+            l.gx.push(g[0]);
+            l.gy.push(g[1]);
+        });
         l
     }
 
@@ -402,7 +437,10 @@ impl BlockLattice {
     #[inline(always)]
     fn cell(&self, i: usize, j: usize) -> [[f32; 4]; 2] {
         let (a, b) = (j * self.width + i, (j + 1) * self.width + i);
-        [[self.gx[a], self.gx[a + 1], self.gx[b], self.gx[b + 1]], [self.gy[a], self.gy[a + 1], self.gy[b], self.gy[b + 1]]]
+        [
+            [self.gx[a], self.gx[a + 1], self.gx[b], self.gx[b + 1]],
+            [self.gy[a], self.gy[a + 1], self.gy[b], self.gy[b + 1]],
+        ]
     }
 }
 
@@ -436,6 +474,47 @@ crate::multiversion!(fn fill_column_terms => fill_column_terms_kernel(
     terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns,
 ));
 
+/// [`fill_column_terms_kernel`] for runs of exactly `W` whole cells: the loop runs over cells,
+/// with the `W` offsets and fades constant, so it vectorizes across cells.
+#[inline(always)]
+fn fill_column_terms_fixed<const W: usize>(terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns) {
+    let cells = runs.cells;
+    let fx: [f32; W] = std::array::from_fn(|m| runs.fx[m]);
+    let u: [f32; W] = std::array::from_fn(|m| runs.u[m]);
+    let lw = lattice.width;
+    let (gx0, gx1) = (&lattice.gx[j * lw..j * lw + cells + 1], &lattice.gx[(j + 1) * lw..(j + 1) * lw + cells + 1]);
+    let (gy0, gy1) = (&lattice.gy[j * lw..j * lw + cells + 1], &lattice.gy[(j + 1) * lw..(j + 1) * lw + cells + 1]);
+    let [t0, t1, t2, t3] = &mut terms.t;
+    let n = cells * W;
+    let (t0, t1, t2, t3) = (&mut t0[..n], &mut t1[..n], &mut t2[..n], &mut t3[..n]);
+    for c in 0..cells {
+        let gx = [gx0[c], gx0[c + 1], gx1[c], gx1[c + 1]];
+        let gy = [gy0[c], gy0[c + 1], gy1[c], gy1[c + 1]];
+        for m in 0..W {
+            let k = column_terms(gx, gy, fx[m], u[m]);
+            (t0[c * W + m], t1[c * W + m], t2[c * W + m], t3[c * W + m]) = (k[0], k[1], k[2], k[3]);
+        }
+    }
+}
+
+macro_rules! fixed_width_terms {
+    ($($name:ident, $kernel:ident, $w:literal;)*) => {$(
+        #[inline(always)]
+        fn $kernel(terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns) {
+            fill_column_terms_fixed::<$w>(terms, lattice, j, runs)
+        }
+        crate::multiversion!(fn $name => $kernel(
+            terms: &mut ColumnTerms, lattice: &BlockLattice, j: usize, runs: &CellRuns,
+        ));
+    )*};
+}
+
+fixed_width_terms! {
+    fill_column_terms_2, fill_column_terms_2_kernel, 2;
+    fill_column_terms_4, fill_column_terms_4_kernel, 4;
+    fill_column_terms_8, fill_column_terms_8_kernel, 8;
+}
+
 #[inline(always)]
 fn combine_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32) {
     let [t0, t1, t2, t3] = &terms.t;
@@ -447,6 +526,20 @@ fn combine_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32) {
 }
 
 crate::multiversion!(fn combine_row => combine_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32));
+
+#[inline(always)]
+fn add_combined_row_kernel(out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32, step: Octave) {
+    let [t0, t1, t2, t3] = &terms.t;
+    let n = out.len();
+    let (t0, t1, t2, t3) = (&t0[..n], &t1[..n], &t2[..n], &t3[..n]);
+    for k in 0..n {
+        out[k] = step.apply(out[k], combine_rows([t0[k], t1[k], t2[k], t3[k]], fy, v));
+    }
+}
+
+crate::multiversion!(fn add_combined_row => add_combined_row_kernel(
+    out: &mut [f32], terms: &ColumnTerms, fy: f32, v: f32, step: Octave,
+));
 
 impl Noise3 for GradientNoise {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
