@@ -61,6 +61,35 @@ pub trait Address2: Sync + Send {
             }
         }
     }
+
+    /// The keys of the lattice points or cells at `offsets` from each point `(i[k], j[k])`
+    /// ([`BatchKeys`]); the same keys as [`Address2::key`]. Offsets within the noise's reach.
+    fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+        let n = i.len();
+        out.resize(n * offsets.len());
+        for (o, d) in offsets.iter().enumerate() {
+            for k in 0..n {
+                let key = self.key(i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
+                (out.x[o * n + k], out.y[o * n + k]) = (key[0], key[1]);
+            }
+        }
+    }
+}
+
+/// The keys around a batch of points: `out.x[o * n + k], out.y[o * n + k]` is the key of
+/// `(i[k] + offsets[o][0], j[k] + offsets[o][1])`, `n` points. Structure of arrays, so noises
+/// evaluate many points at once in vector registers.
+#[derive(Debug, Default, Clone)]
+pub struct BatchKeys {
+    pub x: Vec<i32>,
+    pub y: Vec<i32>,
+}
+
+impl BatchKeys {
+    fn resize(&mut self, len: usize) {
+        self.x.resize(len, 0);
+        self.y.resize(len, 0);
+    }
 }
 
 /// Addressing of a 3D noise (unbounded and periodic only, until Wang cubes come).
@@ -80,6 +109,16 @@ impl Address2 for Unbounded {
     }
     fn key_extent(&self) -> Option<u32> {
         None
+    }
+    fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+        let n = i.len();
+        out.resize(n * offsets.len());
+        for (o, d) in offsets.iter().enumerate() {
+            let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
+            for k in 0..n {
+                (x[k], y[k]) = (i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
+            }
+        }
     }
 }
 
@@ -140,6 +179,13 @@ pub trait EdgeColours: Sync + Send {
     /// Map position of the tile at `(tx, ty)`.
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
     fn layout(&self) -> WeiLayout;
+
+    /// Everything keys near tile `(tx, ty)` need: `[W, E, N, S, map column, map row]`.
+    fn tile_context(&self, tx: i32, ty: i32) -> [i32; 6] {
+        let (col, row) = self.map_tile(tx, ty);
+        [self.v(tx, ty), self.v(tx.wrapping_add(1), ty), self.h(tx, ty), self.h(tx, ty.wrapping_add(1)), col, row]
+            .map(|c| c as i32)
+    }
 }
 
 /// The Wang map itself: tile `(tx, ty)` of the map is the tile at map position
@@ -208,6 +254,11 @@ impl EdgeColours for PlaneColours {
     }
     fn layout(&self) -> WeiLayout {
         self.layout
+    }
+    fn tile_context(&self, tx: i32, ty: i32) -> [i32; 6] {
+        let t = self.mapping.tile(tx, ty);
+        let (col, row) = self.layout.position(t);
+        [t.w, t.e, t.n, t.s, col, row].map(|c| c as i32)
     }
 }
 
@@ -363,6 +414,30 @@ impl<C: EdgeColours> Colours for ColourMemo<'_, C> {
     }
 }
 
+/// A direct-mapped cache of [`EdgeColours::tile_context`]: a batch of points touches few tiles.
+struct TileCache {
+    slots: [(i32, i32, [i32; 6]); 64],
+    filled: u64,
+}
+
+impl TileCache {
+    fn new() -> Self {
+        TileCache { slots: [(0, 0, [0; 6]); 64], filled: 0 }
+    }
+
+    #[inline]
+    fn get<C: EdgeColours>(&mut self, tx: i32, ty: i32, colours: &C) -> [i32; 6] {
+        let s = ((tx as u32).wrapping_mul(0x9e37_79b1) ^ (ty as u32).wrapping_mul(0x85eb_ca77)) >> 26;
+        let slot = &mut self.slots[s as usize];
+        if self.filled >> s & 1 == 1 && slot.0 == tx && slot.1 == ty {
+            return slot.2;
+        }
+        *slot = (tx, ty, colours.tile_context(tx, ty));
+        self.filled |= 1 << s;
+        slot.2
+    }
+}
+
 impl<C: EdgeColours> Wang<C> {
     /// The key of the point whose axes are classified as `x` and `y` (see [`Wang::axis`]).
     #[inline]
@@ -394,6 +469,67 @@ impl<C: EdgeColours> Address2 for Wang<C> {
 
     fn key_extent(&self) -> Option<u32> {
         Some(self.colours.layout().side() * self.c as u32)
+    }
+
+    /// Each point's tile is found once, its edge colours and map position come from a small
+    /// cache of tiles, and every key is then a few branch-free integer operations relative to
+    /// the tile, which vectorize across points. Points whose offsets reach past the band (which
+    /// no noise asks for) take the per-point path.
+    fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+        let (lo, hi, c) = (self.lo, self.hi, self.c);
+        if offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
+            let n = i.len();
+            out.resize(n * offsets.len());
+            for (o, d) in offsets.iter().enumerate() {
+                for k in 0..n {
+                    let key = self.key(i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
+                    (out.x[o * n + k], out.y[o * n + k]) = (key[0], key[1]);
+                }
+            }
+            return;
+        }
+        let n = i.len();
+        out.resize(n * offsets.len());
+        let mut local = vec![[0i32; 2]; n];
+        let mut ctx = vec![[0i32; 6]; n];
+        let mut cache = TileCache::new();
+        let cf = c as f64;
+        for k in 0..n {
+            // Exact floor division: |i| < 2^31 and c <= 2^20, so the quotient never rounds
+            // across an integer.
+            let (tx, ty) = ((i[k] as f64 / cf).floor() as i32, (j[k] as f64 / cf).floor() as i32);
+            local[k] = [i[k] - tx * c, j[k] - ty * c];
+            ctx[k] = cache.get(tx, ty, &self.colours);
+        }
+        for (o, d) in offsets.iter().enumerate() {
+            let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
+            for k in 0..n {
+                let (lx, ly) = (local[k][0] + d[0], local[k][1] + d[1]);
+                let [w, e, nn, s, col, row] = ctx[k];
+                // Zone of the tile's own edge line (far = 0) or of the next one (far = 1).
+                let (zx, fx) = (lx < lo || lx >= c - hi, lx >= c - hi);
+                let (zy, fy) = (ly < lo || ly >= c - hi, ly >= c - hi);
+                let (dx, dy) = (if fx { lx - c } else { lx }, if fy { ly - c } else { ly });
+                let (mx, my) = (if dx < 0 { dx + c } else { dx }, if dy < 0 { dy + c } else { dy });
+                let vcol = if fx { e } else { w };
+                let hcol = if fy { s } else { nn };
+                let kx = if zx {
+                    mx
+                } else if zy {
+                    hcol * c + lx
+                } else {
+                    col * c + lx
+                };
+                let ky = if zy {
+                    my
+                } else if zx {
+                    vcol * c + ly
+                } else {
+                    row * c + ly
+                };
+                (x[k], y[k]) = (kx, ky);
+            }
+        }
     }
 
     /// Classifies each column and each row once (two integer divisions each), not every point,
@@ -484,6 +620,59 @@ mod tests {
         };
         check(&|i, j| plane.key(i, j), &|f| plane.for_each_key(-23, 61, -33, 37, f));
         check(&|i, j| map.key(i, j), &|f| map.for_each_key(-23, 61, -33, 37, f));
+    }
+
+    /// The batch path gives [`Address2::key`]'s keys around random points of the plane and the
+    /// map, for lattice and cell reaches, every legal band and the offsets each noise uses.
+    #[test]
+    fn keys_around_gives_the_keys_of_key() {
+        let mut rng = crate::hash::SplitMix64::new(3);
+        let offsets: Vec<[i32; 2]> = (-1..=2).flat_map(|a| (-1..=2).map(move |b| [a, b])).collect();
+        for k in 2..=3 {
+            for c in [3u32, 4, 7] {
+                for reach in [Reach::Lattice { rows: 0 }, Reach::Lattice { rows: 1 }, Reach::Cells { cells: 1 }] {
+                    for band in reach.min_band()..=c / 2 {
+                        let m = TileMapping::new(&MappingSpec::Pcg, k, 9).unwrap();
+                        let Ok(plane) = Wang::new(PlaneColours::new(m), c, band, reach) else { continue };
+                        let map = Wang::new(MapColours::new(WeiLayout::new(k).unwrap()), c, band, reach).unwrap();
+                        let n = 300;
+                        let i: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
+                        let j: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
+                        // Lattice noise reaches offsets -1..=2 with band >= 1; cells -1..=1.
+                        let offs: Vec<[i32; 2]> = match reach {
+                            Reach::Lattice { rows: 0 } => vec![[0, 0], [1, 0], [0, 1], [1, 1]],
+                            Reach::Lattice { .. } => offsets.clone(),
+                            Reach::Cells { .. } => offsets.iter().copied().filter(|d| d[0] < 2 && d[1] < 2).collect(),
+                        };
+                        let mut got = BatchKeys::default();
+                        for w in [&plane as &dyn Address2Dyn, &map] {
+                            w.keys_around_dyn(&i, &j, &offs, &mut got);
+                            for (o, d) in offs.iter().enumerate() {
+                                for p in 0..n {
+                                    let want = w.key_dyn(i[p] + d[0], j[p] + d[1]);
+                                    assert_eq!([got.x[o * n + p], got.y[o * n + p]], want, "K={k} c={c} band={band}");
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Object-safe view for the test above.
+    trait Address2Dyn {
+        fn key_dyn(&self, i: i32, j: i32) -> [i32; 2];
+        fn keys_around_dyn(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys);
+    }
+
+    impl<T: Address2> Address2Dyn for T {
+        fn key_dyn(&self, i: i32, j: i32) -> [i32; 2] {
+            self.key(i, j)
+        }
+        fn keys_around_dyn(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+            self.keys_around(i, j, offsets, out)
+        }
     }
 
     #[test]

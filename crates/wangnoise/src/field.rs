@@ -6,14 +6,16 @@
 //! size, so an fBm of Wang maps is itself a Wang map with the same layout.
 
 use crate::address::MapColours;
-use crate::address::{Address2, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
+use crate::address::{Address2, BatchKeys, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
 use crate::error::{Error, Result};
 use crate::hash::pcg3d;
 use crate::noise::perlin::OLANO_MODULUS;
 use crate::noise::{
     accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, Octave, PerlinTable,
 };
-use crate::noise::{worley, BetterGradientNoise, GaborNoise, GaborParams, WorleyMetric, WorleyNoise, WorleyOutput};
+use crate::noise::{
+    worley, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise, WorleyOutput,
+};
 use crate::tiling::{TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
 
@@ -342,6 +344,9 @@ impl Address2 for AnyAddress {
     fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, f: impl FnMut(usize, usize, [i32; 2])) {
         with_address!(self, a => a.for_each_key(i0, width, j0, height, f))
     }
+    fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+        with_address!(self, a => a.keys_around(i, j, offsets, out))
+    }
     fn key_extent(&self) -> Option<u32> {
         with_address!(self, a => a.key_extent())
     }
@@ -471,8 +476,27 @@ impl Field {
                 "x, y and output slices of equal length",
             ));
         }
-        for ((o, &x), &y) in out.iter_mut().zip(xs).zip(ys) {
-            *o = self.sample(x, y);
+        // Batches of points: split once per octave, evaluated together, summed in `sample`'s
+        // order (Octave::apply), so every value equals `sample`'s bit for bit.
+        const BATCH: usize = 256;
+        let mut points = Points::default();
+        let mut values = [0.0f32; BATCH];
+        let last = self.layers.len() - 1;
+        for ((out, xs), ys) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)) {
+            for (o, l) in self.layers.iter().enumerate() {
+                points.split(xs, ys, l.cell as f64);
+                let values = &mut values[..out.len()];
+                with_address!(&l.addr, a => l.noise.eval_many(a, &points, values));
+                let step = Octave {
+                    amp: l.amp,
+                    abs: self.mode == FractalMode::Turbulence,
+                    first: o == 0,
+                    norm: (o == last).then_some(self.norm),
+                };
+                for (o, &v) in out.iter_mut().zip(values.iter()) {
+                    *o = step.apply(*o, v);
+                }
+            }
         }
         Ok(())
     }
@@ -541,6 +565,54 @@ mod tests {
         let t = TilingSpec { colours: 2, tile_size: 128, band: None };
         let e = Field::new(&s, &Addressing::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
+    }
+
+    #[test]
+    fn sample_many_equals_sample_bit_for_bit() {
+        use crate::tiling::{MappingSpec, TileMapping};
+        let mut rng = crate::hash::SplitMix64::new(11);
+        let n = 700;
+        // Points anywhere, some on cell and tile borders, some far out.
+        let xs: Vec<f64> = (0..n)
+            .map(|k| match k % 3 {
+                0 => rng.below(4096) as f64 - 2048.0,
+                1 => (rng.below(1 << 24) as f64 - 8e6) / 64.0,
+                _ => rng.below(1 << 20) as f64 / 977.0 - 500.0,
+            })
+            .collect();
+        let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
+        let tiling = TilingSpec { colours: 3, tile_size: 48, band: None };
+        let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
+        for name in NoiseKind::NAMES {
+            for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {
+                let mut s = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 4);
+                s.fractal = Fractal { mode, octaves: 3, lacunarity: 2, gain: 0.5 };
+                for addressing in [
+                    Addressing::Unbounded,
+                    Addressing::Periodic { period: 96 },
+                    Addressing::WangMap(tiling),
+                    Addressing::WangPlane(tiling, mapping.clone()),
+                ] {
+                    let f = Field::new(&s, &addressing).unwrap();
+                    let mut got = vec![0.0; n];
+                    f.sample_many(&xs, &ys, &mut got).unwrap();
+                    for k in 0..n {
+                        let want = f.sample(xs[k], ys[k]);
+                        assert_eq!(
+                            got[k].to_bits(),
+                            want.to_bits(),
+                            "{name} {mode:?} {addressing:?} at ({}, {})",
+                            xs[k],
+                            ys[k]
+                        );
+                    }
+                }
+            }
+        }
+        let f =
+            Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 4), &Addressing::Unbounded).unwrap();
+        let e = f.sample_many(&xs, &ys[..3], &mut vec![0.0; n]).unwrap_err().to_string();
+        assert!(e.contains("x 700, y 3"), "{e}");
     }
 
     #[test]

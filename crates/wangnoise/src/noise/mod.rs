@@ -64,6 +64,14 @@ pub trait Noise2: Sync + Send {
         fill_rows_per_pixel(self, addr, grid, y, out)
     }
 
+    /// `out[k] = eval(addr, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]])` for every point of the
+    /// batch, bit for bit. Noises override it with code that evaluates many points at once.
+    fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.eval(addr, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+        }
+    }
+
     /// Add this noise as one octave of a fractal sum to `out` ([`Octave`]); `scratch` is as long
     /// as `out`. Noises whose fast path can add in place override it to skip the scratch pass.
     fn add_octave_rows<A: Address2>(
@@ -77,6 +85,38 @@ pub trait Noise2: Sync + Send {
     ) {
         self.fill_rows(addr, grid, y, scratch);
         accumulate_octave(crate::simd::level(), out, scratch, step);
+    }
+}
+
+/// A batch of points in split form ([`split_coord`]), structure of arrays.
+#[derive(Debug, Default, Clone)]
+pub struct Points {
+    pub cx: Vec<i32>,
+    pub cy: Vec<i32>,
+    pub fx: Vec<f32>,
+    pub fy: Vec<f32>,
+}
+
+impl Points {
+    /// Split plane coordinates for cell size `w`, exactly as [`split_coord`] does.
+    pub fn split(&mut self, xs: &[f64], ys: &[f64], w: f64) {
+        let n = xs.len();
+        self.cx.resize(n, 0);
+        self.cy.resize(n, 0);
+        self.fx.resize(n, 0.0);
+        self.fy.resize(n, 0.0);
+        for k in 0..n {
+            (self.cx[k], self.fx[k]) = split_coord(xs[k], w);
+            (self.cy[k], self.fy[k]) = split_coord(ys[k], w);
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.cx.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.cx.is_empty()
     }
 }
 
