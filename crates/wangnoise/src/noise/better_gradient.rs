@@ -33,8 +33,8 @@
 //! the addressing's key range (at least 256), so keys never alias.
 
 use super::perlin::MAX_TABLE;
-use super::{split_pixel, Grid, Noise2, Noise3};
-use crate::address::{Address2, Address3, Reach};
+use super::{split_pixel, Grid, Noise2, Noise3, Points};
+use crate::address::{Address2, Address3, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::permutation;
 
@@ -140,6 +140,22 @@ impl BetterGradientNoise {
     }
 }
 
+/// The 4x4 lattice points around a point's cell in `eval`'s order (rows `dj`, then `di`).
+const OFFSETS: [[i32; 2]; 16] = {
+    let mut o = [[0; 2]; 16];
+    let mut k = 0;
+    while k < 16 {
+        o[k] = [(k % 4) as i32 - 1, (k / 4) as i32 - 1];
+        k += 1;
+    }
+    o
+};
+
+/// Points per pass of `eval_many` (its scratch stays in L1).
+const CHUNK: usize = 256;
+
+thread_local!(static KEYS: std::cell::RefCell<BatchKeys> = std::cell::RefCell::new(BatchKeys::default()));
+
 /// One lattice point's term; shared by both 2D paths so they agree bit for bit.
 #[inline]
 fn term(g: [f32; 2], dx: f32, dy: f32) -> f32 {
@@ -161,6 +177,12 @@ impl Noise2 for BetterGradientNoise {
             }
         }
         acc * SCALE2
+    }
+
+    /// The 16 keys of every point from [`Address2::keys_around`], then one lane loop per lattice
+    /// offset (hash, gradient, kernel term, added in `eval`'s order): identical output.
+    fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        self.eval_many_at(crate::simd::level(), addr, p, out)
     }
 
     /// Precomputes the gradients of the lattice under the rows (one point before, two after
@@ -200,6 +222,67 @@ impl Noise2 for BetterGradientNoise {
         }
     }
 }
+
+impl BetterGradientNoise {
+    /// [`Noise2::eval_many`] with its kernel compiled for `level`.
+    fn eval_many_at<A: Address2>(&self, level: crate::simd::Level, addr: &A, p: &Points, out: &mut [f32]) {
+        let g: &[[f32; 2]; 256] = self.g2.as_slice().try_into().expect("256 gradients");
+        KEYS.with_borrow_mut(|keys| {
+            for (c, out) in out.chunks_mut(CHUNK).enumerate() {
+                let r = c * CHUNK..c * CHUNK + out.len();
+                addr.keys_around(&p.cx[r.clone()], &p.cy[r.clone()], &OFFSETS, keys);
+                points(level, [&self.px, &self.py], self.mask, g, &keys.x, &keys.y, &p.fx[r.clone()], &p.fy[r], out);
+            }
+        })
+    }
+}
+
+/// `out[k]` = the 2D noise at point `k` (offsets `fx, fy`), lattice point `o`'s key at `o * n + k`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn points_kernel(
+    pxy: [&Vec<u32>; 2],
+    mask: u32,
+    g: &[[f32; 2]; 256],
+    kx: &[i32],
+    ky: &[i32],
+    fx: &[f32],
+    fy: &[f32],
+    out: &mut [f32],
+) {
+    let n = out.len();
+    let (px, py) = (pxy[0].as_slice(), pxy[1].as_slice());
+    // The tables hold `mask + 1` entries, so every masked index below is in bounds.
+    assert!(px.len() > mask as usize && py.len() > mask as usize);
+    let (fx, fy) = (&fx[..n], &fy[..n]);
+    out.fill(0.0);
+    for (o, d) in OFFSETS.iter().enumerate() {
+        let (kx, ky) = (&kx[o * n..(o + 1) * n], &ky[o * n..(o + 1) * n]);
+        let (ox, oy) = (d[0] as f32, d[1] as f32);
+        for k in 0..n {
+            // SAFETY: indices are masked to `mask`, below both tables' lengths (asserted).
+            let h = unsafe {
+                px.get_unchecked((kx[k] as u32 & mask) as usize) ^ py.get_unchecked((ky[k] as u32 & mask) as usize)
+            };
+            let gr = g[(h & 255) as usize];
+            let (dx, dy) = (fx[k] - ox, fy[k] - oy);
+            // `term` with the kernel's branch as a select (same operations, same bits).
+            let d2 = dx * dx + dy * dy;
+            let t = 1.0 - 0.25 * d2;
+            let t2 = t * t;
+            let w = t2 * t2 * (4.0 * t - 3.0);
+            let w = if d2 < 4.0 { w } else { 0.0 };
+            out[k] += w * (gr[0] * dx + gr[1] * dy);
+        }
+    }
+    for o in out.iter_mut() {
+        *o *= SCALE2;
+    }
+}
+
+crate::multiversion!(fn points => points_kernel(
+    pxy: [&Vec<u32>; 2], mask: u32, g: &[[f32; 2]; 256], kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32],
+));
 
 impl Noise3 for BetterGradientNoise {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
@@ -275,6 +358,43 @@ mod tests {
             let v = n.eval3(&a, c, f);
             assert!(v.abs() <= 1.0, "{v}");
             assert_eq!(v, n.eval3(&a, [c[0] + 16, c[1] - 32, c[2] + 48], f));
+        }
+    }
+
+    /// `eval_many` equals `eval` bit for bit at every SIMD level, unbounded, periodic and on
+    /// the Wang plane and map (points on cell and tile borders included).
+    #[test]
+    fn eval_many_equals_eval_at_every_level() {
+        use crate::address::{MapColours, PlaneColours, Wang};
+        use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
+        let mut rng = SplitMix64::new(9);
+        let n = 700;
+        let mut p = Points::default();
+        let xs: Vec<f64> =
+            (0..n).map(|k| (rng.below(1 << 20) as f64 - 5e5) / if k % 3 == 0 { 1.0 } else { 512.0 }).collect();
+        let ys: Vec<f64> =
+            (0..n).map(|k| (rng.below(1 << 20) as f64 - 5e5) / if k % 5 == 0 { 2.0 } else { 256.0 }).collect();
+        p.split(&xs, &ys, 1.0);
+        let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
+        let plane = Wang::new(PlaneColours::new(m), 7, 1, Reach::Lattice { rows: 1 }).unwrap();
+        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Lattice { rows: 1 }).unwrap();
+        let periodic = Periodic::new(40).unwrap();
+        fn check<A: Address2>(noise: &BetterGradientNoise, a: &A, p: &Points) {
+            for level in crate::simd::available() {
+                let mut got = vec![0.0; p.len()];
+                noise.eval_many_at(level, a, p, &mut got);
+                for k in 0..p.len() {
+                    let want = noise.eval(a, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+                    assert_eq!(got[k].to_bits(), want.to_bits(), "{level:?} point {k}");
+                }
+            }
+        }
+        for seed in [0, 7] {
+            let u = BetterGradientNoise::new(seed, None).unwrap();
+            check(&u, &Unbounded, &p);
+            check(&BetterGradientNoise::new(seed, Some(40)).unwrap(), &periodic, &p);
+            check(&BetterGradientNoise::new(seed, plane.key_extent()).unwrap(), &plane, &p);
+            check(&BetterGradientNoise::new(seed, map.key_extent()).unwrap(), &map, &p);
         }
     }
 
