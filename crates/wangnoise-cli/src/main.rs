@@ -3,6 +3,7 @@
 
 mod analyze;
 mod args;
+mod bench;
 mod demo;
 mod generate;
 mod output;
@@ -19,6 +20,9 @@ use std::process::ExitCode;
 
 /// Exit code for every refused request: bad input, unreadable files, too large.
 const EXIT_BAD_INPUT: u8 = 2;
+
+/// Exit code of `wangnoise bench` when a consistency check of its run failed.
+const EXIT_CHECKS_FAILED: u8 = 1;
 
 #[derive(Debug)]
 pub struct CliError(pub String);
@@ -54,7 +58,8 @@ const EXAMPLES: &str = "Examples:
   wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
   wangnoise analyze maps/perlin.json --against perlin-unbounded.npy -o perlin-analysis
   wangnoise generate --recipe recipes/marble.toml -o marble.png
-  wangnoise demo -o demo-out";
+  wangnoise demo -o demo-out
+  wangnoise bench --size 256 --reps 1 --warmup 0";
 
 #[derive(Debug, Parser)]
 #[command(name = "wangnoise", version, about = ABOUT, after_help = EXAMPLES)]
@@ -78,6 +83,9 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Print the shader library (wgsl, glsl, glsl-es, hlsl, msl) with a map's constants baked in.
     Shader(shader::ShaderArgs),
+    /// Run the benchmark suite: ns/sample, Msamples/s and ratios against peer libraries, with
+    /// the machine's CPU features in the header (text or --json).
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -89,6 +97,11 @@ fn main() -> ExitCode {
         Command::Analyze(a) => analyze::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Shader(a) => shader::run(&a),
+        Command::Bench(a) => match bench::run(&a) {
+            // The report is printed; a failed consistency check is not a refused request.
+            Ok(false) => return ExitCode::from(EXIT_CHECKS_FAILED),
+            other => other.map(|_| ()),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
