@@ -15,8 +15,8 @@
 //! index within the cell, as a value in `[0, 1)` (0 where no point is found).
 
 use super::gabor::{CellBlock, NEIGHBOURS};
-use super::{split_pixel, Grid, Noise2};
-use crate::address::{Address2, Reach};
+use super::{split_pixel, Grid, Noise2, Points};
+use crate::address::{Address2, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::{pcg2d, pcg3d};
 use serde::{Deserialize, Serialize};
@@ -139,18 +139,36 @@ pub(super) struct Feature {
 /// The point generator: LCG state, PCG RXS-M-XS output.
 struct Pcg(u32);
 
+/// The generator's state step.
+#[inline(always)]
+fn lcg(s: u32) -> u32 {
+    s.wrapping_mul(747796405).wrapping_add(2891336453)
+}
+
+/// The generator's output for state `s`.
+#[inline(always)]
+fn rxs_m_xs(s: u32) -> u32 {
+    let word = ((s >> ((s >> 28) + 4)) ^ s).wrapping_mul(277803737);
+    (word >> 22) ^ word
+}
+
+/// `[0, 1)` from an output word, 24 bits, exact in f32.
+#[inline(always)]
+fn unit24(word: u32) -> f32 {
+    // Below 2^24, so the signed conversion (one instruction in vectors) gives the same value.
+    ((word >> 8) as i32) as f32 * (1.0 / 16777216.0)
+}
+
 impl Pcg {
     #[inline]
     fn next(&mut self) -> u32 {
-        self.0 = self.0.wrapping_mul(747796405).wrapping_add(2891336453);
-        let s = self.0;
-        let word = ((s >> ((s >> 28) + 4)) ^ s).wrapping_mul(277803737);
-        (word >> 22) ^ word
+        self.0 = lcg(self.0);
+        rxs_m_xs(self.0)
     }
     /// Uniform in `[0, 1)`, 24 bits, exact in f32.
     #[inline]
     fn uniform(&mut self) -> f32 {
-        (self.next() >> 8) as f32 * (1.0 / 16777216.0)
+        unit24(self.next())
     }
 }
 
@@ -270,6 +288,13 @@ impl Noise2 for WorleyNoise {
         self.value(&best)
     }
 
+    /// F1 (every metric): the 9 keys of every point from [`Address2::keys_around`], then lane
+    /// loops over the points per neighbour cell (hash, Poisson count, feature points, least
+    /// distance) that vectorize; other outputs evaluate per point. Identical to `eval`.
+    fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        self.eval_many_at(crate::simd::level(), addr, p, out)
+    }
+
     /// Generates each cell's points once for the block (its cells and a ring of one), then
     /// searches them per pixel in the same order as `eval`: identical output.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
@@ -298,7 +323,82 @@ impl Noise2 for WorleyNoise {
     }
 }
 
+/// The 3x3 neighbour cells as offsets, in `eval`'s order.
+const OFFSETS: [[i32; 2]; 9] = {
+    let mut o = [[0; 2]; 9];
+    let mut k = 0;
+    while k < 9 {
+        o[k] = [NEIGHBOURS[k].0, NEIGHBOURS[k].1];
+        k += 1;
+    }
+    o
+};
+
+/// Points per pass of `eval_many` (its scratch stays in L1).
+const CHUNK: usize = 256;
+
+/// Per-thread scratch of `eval_many`, reused between calls.
+#[derive(Default)]
+struct Scratch {
+    keys: BatchKeys,
+    /// The chunk's points padded to whole groups of [`LANES`].
+    cx: Vec<i32>,
+    cy: Vec<i32>,
+    fx: Vec<f32>,
+    fy: Vec<f32>,
+    out: Vec<f32>,
+}
+
+thread_local!(static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default()));
+
+/// What the batch kernel needs of the noise.
+#[derive(Debug, Clone, Copy)]
+struct BatchParams {
+    seed: u32,
+    exp_neg_mean: Option<f64>,
+    count: u32,
+    metric: WorleyMetric,
+    limit: f32,
+}
+
 impl WorleyNoise {
+    /// [`Noise2::eval_many`] with its kernels compiled for `level`.
+    fn eval_many_at<A: Address2>(&self, level: crate::simd::Level, addr: &A, p: &Points, out: &mut [f32]) {
+        if self.output != WorleyOutput::F1 {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = self.eval(addr, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+            }
+            return;
+        }
+        let params = BatchParams {
+            seed: self.seed,
+            exp_neg_mean: self.exp_neg_mean,
+            count: self.count,
+            metric: self.metric,
+            limit: self.metric.search_limit(),
+        };
+        SCRATCH.with_borrow_mut(|s| {
+            for (c, out) in out.chunks_mut(CHUNK).enumerate() {
+                let r = c * CHUNK..c * CHUNK + out.len();
+                // Pad to whole groups with copies of the last point.
+                let len = out.len().div_ceil(LANES) * LANES;
+                fn pad<T: Copy>(v: &mut Vec<T>, src: &[T], len: usize) {
+                    v.clear();
+                    v.extend_from_slice(src);
+                    v.resize(len, src[src.len() - 1]);
+                }
+                pad(&mut s.cx, &p.cx[r.clone()], len);
+                pad(&mut s.cy, &p.cy[r.clone()], len);
+                pad(&mut s.fx, &p.fx[r.clone()], len);
+                pad(&mut s.fy, &p.fy[r], len);
+                s.out.resize(len, 0.0);
+                addr.keys_around(&s.cx, &s.cy, &OFFSETS, &mut s.keys);
+                f1_points(level, &s.keys.x, &s.keys.y, &s.fx, &s.fy, params, &mut s.out);
+                out.copy_from_slice(&s.out[..out.len()]);
+            }
+        })
+    }
+
     /// F1 over runs of pixels that share a cell: each neighbour point is compared against the
     /// whole run at once (a loop that vectorizes), with the same offsets as `eval`
     /// (`(fx - di) - px`). Euclidean keeps the least squared distance and takes one square root:
@@ -370,6 +470,117 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
         }
     }
 }
+
+/// Lanes of the batch kernel: points evaluated together, in vector registers.
+const LANES: usize = 16;
+
+/// F1 of every point `k` (offsets `fx, fy`; neighbour `o`'s cell key at `o * n + k`), as
+/// `eval` computes it, for groups of [`LANES`] points at a time held in registers: for each
+/// neighbour, the cell generators of the group run in lockstep (lanes whose Poisson loop has
+/// ended keep their state), then feature point `m` of every cell is compared at once, masked
+/// where a cell has fewer points. Rounds stop at the group's own largest count, so the work
+/// follows the group, not the whole batch. The least distance (squared for Euclidean: `sqrt`
+/// is monotonic and correctly rounded) capped at the search limit is `eval`'s `F1` exactly.
+#[inline(always)]
+fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, out: &mut [f32]) {
+    // `n` is a whole number of groups (the caller pads the batch).
+    let n = fx.len();
+    assert!(n % LANES == 0 && fy.len() == n && out.len() == n && kx.len() >= 9 * n && ky.len() >= 9 * n);
+    for g0 in (0..n).step_by(LANES) {
+        let group = |v: &[f32]| -> [f32; LANES] { v[g0..g0 + LANES].try_into().unwrap() };
+        let (gx, gy) = (group(fx), group(fy));
+        let mut acc = [f32::INFINITY; LANES];
+        for (o, d) in OFFSETS.iter().enumerate() {
+            let (kx, ky) = (&kx[o * n + g0..o * n + g0 + LANES], &ky[o * n + g0..o * n + g0 + LANES]);
+            let mut state = [0u32; LANES];
+            for l in 0..LANES {
+                state[l] = pcg3d([kx[l] as u32, ky[l] as u32, p.seed])[0];
+            }
+            let (count, most) = match p.exp_neg_mean {
+                None => ([p.count; LANES], p.count),
+                Some(g) => poisson_counts(&mut state, g),
+            };
+            let (ox, oy) = (d[0] as f32, d[1] as f32);
+            match p.metric {
+                WorleyMetric::Euclidean => nearest::<0>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
+                WorleyMetric::Manhattan => nearest::<1>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
+                WorleyMetric::Chebyshev => nearest::<2>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
+            }
+        }
+        let euclidean = p.metric == WorleyMetric::Euclidean;
+        for (o, &a) in out[g0..g0 + LANES].iter_mut().zip(&acc) {
+            let d = if euclidean { a.sqrt() } else { a };
+            *o = d.min(p.limit);
+        }
+    }
+}
+
+/// Knuth's Poisson loop of [`WorleyNoise::features`] in every lane at once: each round takes
+/// one more draw in the lanes whose product is still above `g`. Returns the counts and the
+/// largest of them.
+#[inline(always)]
+fn poisson_counts(state: &mut [u32; LANES], g: f64) -> ([u32; LANES], u32) {
+    let mut product = [0.0f64; LANES];
+    let mut count = [0u32; LANES];
+    let mut any = 0u32;
+    for l in 0..LANES {
+        let s = lcg(state[l]);
+        state[l] = s;
+        product[l] = rxs_m_xs(s) as f64 / 4294967296.0;
+        any |= (product[l] > g) as u32;
+    }
+    while any != 0 {
+        any = 0;
+        for l in 0..LANES {
+            let go = (product[l] > g) & (count[l] < 1024);
+            let s = lcg(state[l]);
+            let t = product[l] * (rxs_m_xs(s) as f64 / 4294967296.0);
+            state[l] = if go { s } else { state[l] };
+            product[l] = if go { t } else { product[l] };
+            count[l] += go as u32;
+            any |= ((product[l] > g) & (count[l] < 1024)) as u32;
+        }
+    }
+    let most = count.iter().fold(0, |m, &c| m.max(c));
+    (count, most)
+}
+
+/// Feature points `0..most` of every lane's cell against the lane's point, `acc = min(acc, d)`
+/// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn nearest<const METRIC: u8>(
+    state: &mut [u32; LANES],
+    count: &[u32; LANES],
+    most: u32,
+    fx: &[f32; LANES],
+    fy: &[f32; LANES],
+    ox: f32,
+    oy: f32,
+    acc: &mut [f32; LANES],
+) {
+    for m in 0..most {
+        for l in 0..LANES {
+            let sx = lcg(state[l]);
+            let sy = lcg(sx);
+            state[l] = sy;
+            // `eval`'s offsets: (frac - o) - feature.
+            let dx = (fx[l] - ox) - unit24(rxs_m_xs(sx));
+            let dy = (fy[l] - oy) - unit24(rxs_m_xs(sy));
+            let d = match METRIC {
+                0 => dx * dx + dy * dy,
+                1 => dx.abs() + dy.abs(),
+                _ => dx.abs().max(dy.abs()),
+            };
+            let d = if m < count[l] { d } else { f32::INFINITY };
+            acc[l] = acc[l].min(d);
+        }
+    }
+}
+
+crate::multiversion!(fn f1_points => f1_points_kernel(
+    kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, out: &mut [f32],
+));
 
 crate::multiversion!(fn min_distance_run => min_distance_run_kernel(
     acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric: WorleyMetric,
@@ -446,6 +657,45 @@ mod tests {
                 fill_rows_per_pixel(&n, &Unbounded, &grid, -7, &mut a);
                 n.fill_rows(&Unbounded, &grid, -7, &mut b);
                 assert!(a == b, "{metric:?} {points} {poisson}");
+            }
+        }
+    }
+
+    /// `eval_many` equals `eval` bit for bit at every SIMD level: every metric and output,
+    /// Poisson and fixed counts, unbounded and on the Wang plane and map.
+    #[test]
+    fn eval_many_equals_eval_at_every_level() {
+        use crate::address::{MapColours, PlaneColours, Wang};
+        use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
+        let mut rng = SplitMix64::new(8);
+        let n = 600;
+        let xs: Vec<f64> =
+            (0..n).map(|k| (rng.below(1 << 20) as f64 - 5e5) / if k % 3 == 0 { 1.0 } else { 64.0 }).collect();
+        let ys: Vec<f64> =
+            (0..n).map(|k| (rng.below(1 << 20) as f64 - 5e5) / if k % 5 == 0 { 2.0 } else { 32.0 }).collect();
+        let mut p = Points::default();
+        p.split(&xs, &ys, 1.0);
+        let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
+        let plane = Wang::new(PlaneColours::new(m), 7, 1, Reach::Cells { cells: 1 }).unwrap();
+        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Cells { cells: 1 }).unwrap();
+        fn check<A: Address2>(noise: &WorleyNoise, a: &A, p: &Points) {
+            for level in crate::simd::available() {
+                let mut got = vec![0.0; p.len()];
+                noise.eval_many_at(level, a, p, &mut got);
+                for k in 0..p.len() {
+                    let want = noise.eval(a, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+                    assert_eq!(got[k].to_bits(), want.to_bits(), "{noise:?} {level:?} point {k}");
+                }
+            }
+        }
+        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
+            for output in [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::F2MinusF1, WorleyOutput::CellId] {
+                for (points, poisson) in [(0.05, true), (2.0, true), (9.0, true), (1.0, false), (3.0, false)] {
+                    let noise = WorleyNoise::new(points, poisson, metric, output, 5).unwrap();
+                    check(&noise, &Unbounded, &p);
+                    check(&noise, &plane, &p);
+                    check(&noise, &map, &p);
+                }
             }
         }
     }
