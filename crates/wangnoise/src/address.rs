@@ -414,27 +414,136 @@ impl<C: EdgeColours> Colours for ColourMemo<'_, C> {
     }
 }
 
+/// Per-thread buffers of [`Wang::keys_around`]: each point's tile, its local index, and the
+/// tile's context packed in one word ([`pack_context`]).
+#[derive(Default)]
+struct TileScratch {
+    tx: Vec<i32>,
+    ty: Vec<i32>,
+    lx: Vec<i32>,
+    ly: Vec<i32>,
+    packed: Vec<u32>,
+}
+
+impl TileScratch {
+    fn resize(&mut self, n: usize) {
+        for v in [&mut self.tx, &mut self.ty, &mut self.lx, &mut self.ly] {
+            v.resize(n, 0);
+        }
+        self.packed.resize(n, 0);
+    }
+}
+
+/// `[W, E, N, S, map column, map row]` in one word: colours below 16 take 4 bits each, map
+/// positions below 256 (`K^2`, K <= 16) 8 bits each.
+fn pack_context(ctx: [i32; 6]) -> u32 {
+    let [w, e, n, s, col, row] = ctx.map(|v| v as u32);
+    w | e << 4 | n << 8 | s << 12 | col << 16 | row << 24
+}
+
+/// Tile and local index of each point along both axes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn split_tiles_kernel(i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32]) {
+    let n = i.len();
+    let (j, tx, ty, lx, ly) = (&j[..n], &mut tx[..n], &mut ty[..n], &mut lx[..n], &mut ly[..n]);
+    let inv = 1.0 / c as f64;
+    // Floor division by a reciprocal, then an exact integer correction of at most one step.
+    let floor_div = |v: i32| {
+        // The estimate is within one of the quotient, so far inside i32's range.
+        // SAFETY: |v / c| < 2^31 and the estimate's error is below 1.
+        let t = unsafe { (v as f64 * inv).floor().to_int_unchecked::<i32>() };
+        let l = v.wrapping_sub(t.wrapping_mul(c));
+        if l < 0 {
+            (t - 1, l + c)
+        } else if l >= c {
+            (t + 1, l - c)
+        } else {
+            (t, l)
+        }
+    };
+    for k in 0..n {
+        let ((a, la), (b, lb)) = (floor_div(i[k]), floor_div(j[k]));
+        (tx[k], ty[k], lx[k], ly[k]) = (a, b, la, lb);
+    }
+}
+
+crate::multiversion!(fn split_tiles => split_tiles_kernel(
+    i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32],
+));
+
+/// Keys at offset `d` from points at tile-local indices `(lx, ly)` of tiles with context
+/// `packed` ([`pack_context`]); `band = [c, lo, hi]` of the Wang addressing. Branch-free, so it
+/// vectorizes across points.
+#[inline(always)]
+fn tile_relative_keys_kernel(
+    lx: &[i32],
+    ly: &[i32],
+    packed: &[u32],
+    d: [i32; 2],
+    band: [i32; 3],
+    x: &mut [i32],
+    y: &mut [i32],
+) {
+    let [c, lo, hi] = band;
+    let n = x.len();
+    let (lx, ly, packed, y) = (&lx[..n], &ly[..n], &packed[..n], &mut y[..n]);
+    for k in 0..n {
+        let p = packed[k];
+        let field = |shift: u32, bits: u32| (p >> shift & ((1 << bits) - 1)) as i32;
+        let (w, e, nn, s, col, row) = (field(0, 4), field(4, 4), field(8, 4), field(12, 4), field(16, 8), field(24, 8));
+        let (lx, ly) = (lx[k] + d[0], ly[k] + d[1]);
+        // Zone of the tile's own edge line, or of the next one (far).
+        let (far_x, far_y) = (lx >= c - hi, ly >= c - hi);
+        let (zx, zy) = (lx < lo || far_x, ly < lo || far_y);
+        let (dx, dy) = (if far_x { lx - c } else { lx }, if far_y { ly - c } else { ly });
+        let (mx, my) = (if dx < 0 { dx + c } else { dx }, if dy < 0 { dy + c } else { dy });
+        let vcol = if far_x { e } else { w };
+        let hcol = if far_y { s } else { nn };
+        x[k] = if zx {
+            mx
+        } else if zy {
+            hcol * c + lx
+        } else {
+            col * c + lx
+        };
+        y[k] = if zy {
+            my
+        } else if zx {
+            vcol * c + ly
+        } else {
+            row * c + ly
+        };
+    }
+}
+
+crate::multiversion!(fn tile_relative_keys => tile_relative_keys_kernel(
+    lx: &[i32], ly: &[i32], packed: &[u32], d: [i32; 2], band: [i32; 3], x: &mut [i32], y: &mut [i32],
+));
+
 /// A direct-mapped cache of [`EdgeColours::tile_context`]: a batch of points touches few tiles.
 struct TileCache {
-    slots: [(i32, i32, [i32; 6]); 64],
+    tags: [(i32, i32); 64],
+    packed: [u32; 64],
     filled: u64,
 }
 
 impl TileCache {
     fn new() -> Self {
-        TileCache { slots: [(0, 0, [0; 6]); 64], filled: 0 }
+        TileCache { tags: [(0, 0); 64], packed: [0; 64], filled: 0 }
     }
 
+    /// [`pack_context`] of tile `(tx, ty)`.
     #[inline]
-    fn get<C: EdgeColours>(&mut self, tx: i32, ty: i32, colours: &C) -> [i32; 6] {
+    fn get<C: EdgeColours>(&mut self, tx: i32, ty: i32, colours: &C) -> u32 {
         let s = ((tx as u32).wrapping_mul(0x9e37_79b1) ^ (ty as u32).wrapping_mul(0x85eb_ca77)) >> 26;
-        let slot = &mut self.slots[s as usize];
-        if self.filled >> s & 1 == 1 && slot.0 == tx && slot.1 == ty {
-            return slot.2;
+        let s = s as usize;
+        if self.filled >> s & 1 == 0 || self.tags[s] != (tx, ty) {
+            self.tags[s] = (tx, ty);
+            self.packed[s] = pack_context(colours.tile_context(tx, ty));
+            self.filled |= 1 << s;
         }
-        *slot = (tx, ty, colours.tile_context(tx, ty));
-        self.filled |= 1 << s;
-        slot.2
+        self.packed[s]
     }
 }
 
@@ -490,46 +599,21 @@ impl<C: EdgeColours> Address2 for Wang<C> {
         }
         let n = i.len();
         out.resize(n * offsets.len());
-        let mut local = vec![[0i32; 2]; n];
-        let mut ctx = vec![[0i32; 6]; n];
-        let mut cache = TileCache::new();
-        let cf = c as f64;
-        for k in 0..n {
-            // Exact floor division: |i| < 2^31 and c <= 2^20, so the quotient never rounds
-            // across an integer.
-            let (tx, ty) = ((i[k] as f64 / cf).floor() as i32, (j[k] as f64 / cf).floor() as i32);
-            local[k] = [i[k] - tx * c, j[k] - ty * c];
-            ctx[k] = cache.get(tx, ty, &self.colours);
-        }
-        for (o, d) in offsets.iter().enumerate() {
-            let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
+        thread_local!(static SCRATCH: std::cell::RefCell<TileScratch> = std::cell::RefCell::new(TileScratch::default()));
+        SCRATCH.with_borrow_mut(|t| {
+            t.resize(n);
+            let level = crate::simd::level();
+            split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
+            let mut cache = TileCache::new();
             for k in 0..n {
-                let (lx, ly) = (local[k][0] + d[0], local[k][1] + d[1]);
-                let [w, e, nn, s, col, row] = ctx[k];
-                // Zone of the tile's own edge line (far = 0) or of the next one (far = 1).
-                let (zx, fx) = (lx < lo || lx >= c - hi, lx >= c - hi);
-                let (zy, fy) = (ly < lo || ly >= c - hi, ly >= c - hi);
-                let (dx, dy) = (if fx { lx - c } else { lx }, if fy { ly - c } else { ly });
-                let (mx, my) = (if dx < 0 { dx + c } else { dx }, if dy < 0 { dy + c } else { dy });
-                let vcol = if fx { e } else { w };
-                let hcol = if fy { s } else { nn };
-                let kx = if zx {
-                    mx
-                } else if zy {
-                    hcol * c + lx
-                } else {
-                    col * c + lx
-                };
-                let ky = if zy {
-                    my
-                } else if zx {
-                    vcol * c + ly
-                } else {
-                    row * c + ly
-                };
-                (x[k], y[k]) = (kx, ky);
+                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colours);
             }
-        }
+            let band = [c, lo, hi];
+            for (o, &d) in offsets.iter().enumerate() {
+                let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
+                tile_relative_keys(level, &t.lx, &t.ly, &t.packed, d, band, x, y);
+            }
+        });
     }
 
     /// Classifies each column and each row once (two integer divisions each), not every point,

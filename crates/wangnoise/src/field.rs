@@ -187,6 +187,9 @@ impl Noise2 for AnyNoise {
     ) {
         with_noise!(self, n => n.add_octave_rows(addr, grid, y, out, scratch, step))
     }
+    fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        with_noise!(self, n => n.eval_many(addr, p, out))
+    }
 }
 
 /// How octaves combine.

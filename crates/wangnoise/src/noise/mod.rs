@@ -105,10 +105,9 @@ impl Points {
         self.cy.resize(n, 0);
         self.fx.resize(n, 0.0);
         self.fy.resize(n, 0.0);
-        for k in 0..n {
-            (self.cx[k], self.fx[k]) = split_coord(xs[k], w);
-            (self.cy[k], self.fy[k]) = split_coord(ys[k], w);
-        }
+        let level = crate::simd::level();
+        split_coords(level, xs, w, &mut self.cx, &mut self.fx);
+        split_coords(level, ys, w, &mut self.cy, &mut self.fy);
     }
 
     pub fn len(&self) -> usize {
@@ -119,6 +118,30 @@ impl Points {
         self.cx.is_empty()
     }
 }
+
+/// [`split_coord`] over many coordinates, written so that it vectorizes: the same operations,
+/// with the float-to-int conversion's saturation spelled out.
+#[inline(always)]
+fn split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]) {
+    let n = v.len();
+    let (cell, frac) = (&mut cell[..n], &mut frac[..n]);
+    // Dividing by a power of two is multiplying by its exact inverse: same result, much faster.
+    let inv = 1.0 / w;
+    let exact_inverse = inv * w == 1.0 && (w.to_bits() & ((1u64 << 52) - 1)) == 0;
+    for k in 0..n {
+        let u = if exact_inverse { v[k] * inv } else { v[k] / w };
+        let c = u.floor();
+        let f = (u - c) as f32;
+        frac[k] = if f >= 1.0 { 1.0 - f32::EPSILON / 2.0 } else { f };
+        // `as i32` semantics: NaN to 0, out of range to the nearest bound.
+        let clamped = if c.is_nan() { 0.0 } else { c.clamp(i32::MIN as f64, i32::MAX as f64) };
+        // SAFETY: `clamped` is an integer-valued f64 within i32's range.
+        cell[k] = unsafe { clamped.to_int_unchecked::<i32>() };
+    }
+}
+
+// Floor needs SSE4.1 to be an instruction: the baseline build calls libm per coordinate.
+crate::multiversion!(fn split_coords => split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]));
 
 /// How one octave enters a fractal sum: `out = (prev + amp * shape(v)) [* norm]`, the operations
 /// of `Field::sample`, in its order.
@@ -168,4 +191,39 @@ pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(noise: &N, addr: &A,
 /// A 3D noise function (solid noise).
 pub trait Noise3: Sync + Send {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_coords_equals_split_coord_at_every_simd_level() {
+        let mut rng = crate::hash::SplitMix64::new(1);
+        let mut v: Vec<f64> = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e300,
+            -1e300,
+            3e10,
+            -3e10,
+            -1e-300,
+            -(2f64.powi(-60)),
+            31.999999999999996,
+        ];
+        v.extend((0..3000).map(|_| (rng.next_u64() as i64 as f64) / 2f64.powi(rng.below(60) as i32)));
+        for w in [1.0, 3.0, 16.0, 32.0, 100.0] {
+            for level in crate::simd::available() {
+                let (mut cell, mut frac) = (vec![0; v.len()], vec![0.0; v.len()]);
+                split_coords(level, &v, w, &mut cell, &mut frac);
+                for k in 0..v.len() {
+                    let (c, f) = split_coord(v[k], w);
+                    assert_eq!((cell[k], frac[k].to_bits()), (c, f.to_bits()), "{level:?} w={w} x={}", v[k]);
+                }
+            }
+        }
+    }
 }

@@ -8,7 +8,8 @@
 //! interpolation is factored for a regular grid), the usual way Perlin's 2002 noise is used in
 //! the plane.
 
-use super::{split_pixel, Grid, Noise2, Noise3, Octave};
+use super::{split_pixel, Grid, Noise2, Noise3, Octave, Points};
+use crate::address::BatchKeys;
 use crate::address::{Address2, Address3, Reach};
 use crate::error::{Error, Result};
 use crate::hash::{bbs, permutation, wrap};
@@ -126,6 +127,9 @@ fn table_size(extent: Option<u32>) -> Result<u32> {
 #[derive(Debug, Clone)]
 pub struct GradientNoise {
     hash: LatticeHash,
+    /// Perlin's hash only: `P[P[t] & m] & 15`, the gradient index a key reaches once its
+    /// second lookup lands at `t`; merges two table lookups into one for batches of points.
+    last_lookups: Vec<u32>,
 }
 
 /// Default modulus of the integer Olano hash: 251 * 239, a Blum integer (both primes are
@@ -152,7 +156,9 @@ impl GradientNoise {
                 (permutation(size, seed, 1), size)
             }
         };
-        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: size - 1 } })
+        let m = size - 1;
+        let last_lookups = (0..size as usize).map(|t| p[(p[t] & m) as usize] & 15).collect();
+        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: m }, last_lookups })
     }
 
     /// Perlin noise with Kensler's xor hash: three independent seeded permutations.
@@ -165,6 +171,7 @@ impl GradientNoise {
                 pz: permutation(size, seed, 13),
                 mask: size - 1,
             },
+            last_lookups: Vec::new(),
         })
     }
 
@@ -185,7 +192,7 @@ impl GradientNoise {
                 format!("Olano's hash repeats every {modulus} lattice points (its modulus); use a larger modulus"),
             ));
         }
-        Ok(GradientNoise { hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus } })
+        Ok(GradientNoise { hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus }, last_lookups: Vec::new() })
     }
 
     pub fn hash(&self) -> &LatticeHash {
@@ -321,6 +328,33 @@ impl Noise2 for GradientNoise {
         self.rows_on_grid(addr, grid, y, out, None)
     }
 
+    /// Keys of all four corners of every point at once, gradients by vectorized table lookups
+    /// (gathers), then [`interpolate`] across points.
+    fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        thread_local!(static SCRATCH: std::cell::RefCell<(BatchKeys, Vec<f32>, Vec<f32>)> = Default::default());
+        SCRATCH.with_borrow_mut(|(keys, gx, gy)| {
+            addr.keys_around(&p.cx, &p.cy, &CORNERS, keys);
+            let m = keys.x.len();
+            gx.resize(m, 0.0);
+            gy.resize(m, 0.0);
+            let level = crate::simd::level();
+            match &self.hash {
+                LatticeHash::Perm { p, mask } => {
+                    perm_gradients(level, [p, &self.last_lookups], *mask, &keys.x, &keys.y, gx, gy)
+                }
+                LatticeHash::Xor { px, py, pz, mask } => {
+                    xor_gradients(level, [px, py], pz[0], *mask, &keys.x, &keys.y, gx, gy)
+                }
+                LatticeHash::Bbs { .. } => {
+                    for k in 0..m {
+                        [gx[k], gy[k]] = self.gradient2([keys.x[k], keys.y[k]]);
+                    }
+                }
+            }
+            interpolate_points(level, &p.fx, &p.fy, gx, gy, out);
+        });
+    }
+
     /// Adds the octave in the pixel loop itself: no scratch image, no second pass.
     fn add_octave_rows<A: Address2>(
         &self,
@@ -375,6 +409,91 @@ impl GradientNoise {
         }
     }
 }
+
+/// A cell's corners in the order [`interpolate`] takes them.
+const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
+
+/// [`GRADIENTS`]' x and y components plus one, two bits per index, so a vector of indices
+/// becomes gradients by shifts instead of table lookups.
+const GRADIENT_BITS: [u32; 2] = {
+    let mut bits = [0u32; 2];
+    let mut k = 0;
+    while k < 16 {
+        bits[0] |= ((GRADIENTS[k][0] as i32 + 1) as u32) << (2 * k);
+        bits[1] |= ((GRADIENTS[k][1] as i32 + 1) as u32) << (2 * k);
+        k += 1;
+    }
+    bits
+};
+
+/// The 2D gradient of index `h` (< 16), exactly `GRADIENTS[h]`'s first two components.
+#[inline(always)]
+fn gradient_from_bits(h: u32) -> (f32, f32) {
+    let gx = (GRADIENT_BITS[0] >> (2 * h) & 3) as i32 - 1;
+    let gy = (GRADIENT_BITS[1] >> (2 * h) & 3) as i32 - 1;
+    (gx as f32, gy as f32)
+}
+
+/// [`GradientNoise::gradient2`] with Perlin's hash (`z = 0`) at every key: `tables` are the
+/// permutation and [`GradientNoise::last_lookups`].
+#[inline(always)]
+fn perm_gradients_kernel(tables: [&Vec<u32>; 2], mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32]) {
+    let n = kx.len();
+    let (p, last) = (&tables[0][..=mask as usize], &tables[1][..=mask as usize]);
+    let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
+    for k in 0..n {
+        let a = p[(kx[k] as u32 & mask) as usize];
+        let h = last[(a.wrapping_add(ky[k] as u32) & mask) as usize] & 15;
+        (gx[k], gy[k]) = gradient_from_bits(h);
+    }
+}
+
+crate::multiversion!(fn perm_gradients => perm_gradients_kernel(
+    tables: [&Vec<u32>; 2], mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+));
+
+/// [`GradientNoise::gradient2`] with Kensler's hash (`z = 0`, so `Pz[0]`) at every key.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn xor_gradients_kernel(
+    pxy: [&Vec<u32>; 2],
+    pz0: u32,
+    mask: u32,
+    kx: &[i32],
+    ky: &[i32],
+    gx: &mut [f32],
+    gy: &mut [f32],
+) {
+    let n = kx.len();
+    let (px, py) = (&pxy[0][..=mask as usize], &pxy[1][..=mask as usize]);
+    let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
+    for k in 0..n {
+        let h = (px[(kx[k] as u32 & mask) as usize] ^ py[(ky[k] as u32 & mask) as usize] ^ pz0) & 15;
+        (gx[k], gy[k]) = gradient_from_bits(h);
+    }
+}
+
+crate::multiversion!(fn xor_gradients => xor_gradients_kernel(
+    pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+));
+
+/// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
+#[inline(always)]
+fn interpolate_points_kernel(fx: &[f32], fy: &[f32], gx: &[f32], gy: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let (fx, fy) = (&fx[..n], &fy[..n]);
+    let (gx, gy) = (&gx[..4 * n], &gy[..4 * n]);
+    let (gx0, gx1, gx2, gx3) = (&gx[..n], &gx[n..2 * n], &gx[2 * n..3 * n], &gx[3 * n..4 * n]);
+    let (gy0, gy1, gy2, gy3) = (&gy[..n], &gy[n..2 * n], &gy[2 * n..3 * n], &gy[3 * n..4 * n]);
+    for k in 0..n {
+        let g = [[gx0[k], gy0[k]], [gx1[k], gy1[k]], [gx2[k], gy2[k]], [gx3[k], gy3[k]]];
+        out[k] = interpolate(g, fx[k], fy[k], fade(fx[k]), fade(fy[k]));
+    }
+}
+
+crate::multiversion!(fn interpolate_points => interpolate_points_kernel(
+    fx: &[f32], fy: &[f32], gx: &[f32], gy: &[f32], out: &mut [f32],
+));
 
 /// The columns of a regular grid as runs that share a lattice cell, with the per-cell offsets
 /// and fades (a cell of `w` pixels has only `w` distinct ones).
@@ -629,6 +748,58 @@ mod tests {
             let mut fast = vec![0.0; 301 * rows];
             n.fill_rows(&Unbounded, &grid, y, &mut fast);
             assert!(fast == want);
+        }
+    }
+
+    #[test]
+    fn gradient_bits_are_the_gradient_table() {
+        for h in 0..16u32 {
+            let (gx, gy) = gradient_from_bits(h);
+            assert_eq!([gx, gy], [GRADIENTS[h as usize][0], GRADIENTS[h as usize][1]], "index {h}");
+        }
+    }
+
+    /// The batch path at every SIMD level equals `eval` bit for bit, for each hash.
+    #[test]
+    fn eval_many_equals_eval_at_every_simd_level() {
+        let mut rng = SplitMix64::new(21);
+        let n = 333;
+        let p = Points {
+            cx: (0..n).map(|_| rng.below(4000) as i32 - 2000).collect(),
+            cy: (0..n).map(|_| rng.below(4000) as i32 - 2000).collect(),
+            fx: (0..n).map(|_| rng.below(1 << 24) as f32 / (1 << 24) as f32).collect(),
+            fy: (0..n).map(|_| rng.below(1 << 24) as f32 / (1 << 24) as f32).collect(),
+        };
+        for noise in [
+            GradientNoise::perlin(PerlinTable::Seeded, 3, Some(1 << 12)).unwrap(),
+            GradientNoise::perlin(PerlinTable::Reference, 0, None).unwrap(),
+            GradientNoise::kensler_xor(4, None).unwrap(),
+            GradientNoise::olano(4, OLANO_MODULUS, None).unwrap(),
+        ] {
+            let mut got = vec![0.0; n];
+            noise.eval_many(&Unbounded, &p, &mut got);
+            for k in 0..n {
+                let want = noise.eval(&Unbounded, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+                assert_eq!(got[k].to_bits(), want.to_bits(), "{:?}", noise.hash());
+            }
+            // The kernels themselves at each level.
+            let mut keys = BatchKeys::default();
+            Unbounded.keys_around(&p.cx, &p.cy, &CORNERS, &mut keys);
+            let (mut gx, mut gy) = (vec![0.0; 4 * n], vec![0.0; 4 * n]);
+            for level in crate::simd::available() {
+                match noise.hash() {
+                    LatticeHash::Perm { p, mask } => {
+                        perm_gradients(level, [p, &noise.last_lookups], *mask, &keys.x, &keys.y, &mut gx, &mut gy)
+                    }
+                    LatticeHash::Xor { px, py, pz, mask } => {
+                        xor_gradients(level, [px, py], pz[0], *mask, &keys.x, &keys.y, &mut gx, &mut gy)
+                    }
+                    LatticeHash::Bbs { .. } => continue,
+                }
+                let mut out = vec![0.0; n];
+                interpolate_points(level, &p.fx, &p.fy, &gx, &gy, &mut out);
+                assert!(out.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()), "{level:?}");
+            }
         }
     }
 
