@@ -347,6 +347,7 @@ struct Scratch {
     fx: Vec<f32>,
     fy: Vec<f32>,
     out: Vec<f32>,
+    lanes: Lanes,
 }
 
 thread_local!(static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default()));
@@ -393,7 +394,7 @@ impl WorleyNoise {
                 pad(&mut s.fy, &p.fy[r], len);
                 s.out.resize(len, 0.0);
                 addr.keys_around(&s.cx, &s.cy, &OFFSETS, &mut s.keys);
-                f1_points(level, &s.keys.x, &s.keys.y, &s.fx, &s.fy, params, &mut s.out);
+                f1_points(level, &s.keys.x, &s.keys.y, &s.fx, &s.fy, params, &mut s.lanes, &mut s.out);
                 out.copy_from_slice(&s.out[..out.len()]);
             }
         })
@@ -471,115 +472,156 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
     }
 }
 
-/// Lanes of the batch kernel: points evaluated together, in vector registers.
+/// Lanes of a group in the batch kernel: cells whose generators run in lockstep.
 const LANES: usize = 16;
 
-/// F1 of every point `k` (offsets `fx, fy`; neighbour `o`'s cell key at `o * n + k`), as
-/// `eval` computes it, for groups of [`LANES`] points at a time held in registers: for each
-/// neighbour, the cell generators of the group run in lockstep (lanes whose Poisson loop has
-/// ended keep their state), then feature point `m` of every cell is compared at once, masked
-/// where a cell has fewer points. Rounds stop at the group's own largest count, so the work
-/// follows the group, not the whole batch. The least distance (squared for Euclidean: `sqrt`
-/// is monotonic and correctly rounded) capped at the search limit is `eval`'s `F1` exactly.
+/// Per-lane and per-group state of the batch kernel, reused.
+#[derive(Debug, Default)]
+struct Lanes {
+    state: Vec<u32>,
+    product: Vec<f64>,
+    count: Vec<u32>,
+    /// Largest count of each group.
+    most: Vec<u32>,
+    active: Vec<u32>,
+    next: Vec<u32>,
+}
+
 #[inline(always)]
-fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, out: &mut [f32]) {
-    // `n` is a whole number of groups (the caller pads the batch).
+fn group<T>(v: &mut [T], g: usize) -> &mut [T; LANES] {
+    (&mut v[g * LANES..(g + 1) * LANES]).try_into().unwrap()
+}
+
+/// F1 of every point `k` (offsets `fx, fy`; neighbour `o`'s cell key at `o * n + k`; `n` a
+/// whole number of groups of [`LANES`]), as `eval` computes it. Lane `o * n + k` is the cell
+/// of neighbour `o` of point `k`; groups of [`LANES`] lanes run their cell generators in
+/// lockstep: each round of Knuth's Poisson loop takes one more draw in the lanes whose product
+/// is still above the threshold (the others keep their state), and visits only the groups with
+/// such lanes, so the work follows each group's largest count, not the batch's, and the groups
+/// of a round are independent (no chain of latencies). Then feature point `m` of every cell of
+/// the groups that have one is compared at once, masked where a cell has fewer points. The
+/// least distance (squared for Euclidean: `sqrt` is monotonic and correctly rounded) capped at
+/// the search limit is `eval`'s `F1` exactly.
+#[inline(always)]
+fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes, out: &mut [f32]) {
     let n = fx.len();
     assert!(n % LANES == 0 && fy.len() == n && out.len() == n && kx.len() >= 9 * n && ky.len() >= 9 * n);
-    for g0 in (0..n).step_by(LANES) {
-        let group = |v: &[f32]| -> [f32; LANES] { v[g0..g0 + LANES].try_into().unwrap() };
-        let (gx, gy) = (group(fx), group(fy));
-        let mut acc = [f32::INFINITY; LANES];
-        for (o, d) in OFFSETS.iter().enumerate() {
-            let (kx, ky) = (&kx[o * n + g0..o * n + g0 + LANES], &ky[o * n + g0..o * n + g0 + LANES]);
-            let mut state = [0u32; LANES];
+    let (total, groups) = (9 * n, 9 * n / LANES);
+    s.state.resize(total, 0);
+    s.product.resize(total, 0.0);
+    s.count.resize(total, 0);
+    s.most.resize(groups, 0);
+    let (kx, ky, state) = (&kx[..total], &ky[..total], &mut s.state[..total]);
+    for i in 0..total {
+        state[i] = pcg3d([kx[i] as u32, ky[i] as u32, p.seed])[0];
+    }
+    match p.exp_neg_mean {
+        None => {
+            s.count.fill(p.count);
+            s.most.fill(p.count);
+        }
+        Some(g) => {
+            let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
+            for i in 0..total {
+                let st = lcg(state[i]);
+                state[i] = st;
+                product[i] = rxs_m_xs(st) as f64 / 4294967296.0;
+                count[i] = 0;
+            }
+            s.active.clear();
+            for gi in 0..groups {
+                let pr = group(product, gi);
+                if pr.iter().fold(false, |a, &t| a | (t > g)) {
+                    s.active.push(gi as u32);
+                }
+            }
+            while !s.active.is_empty() {
+                // Branch-free appends: whether a group goes on is data, not a branch to mispredict.
+                s.next.resize(s.active.len(), 0);
+                let mut len = 0;
+                for &gi in &s.active {
+                    let (st, pr, ct) =
+                        (group(state, gi as usize), group(product, gi as usize), group(count, gi as usize));
+                    let mut any = false;
+                    for l in 0..LANES {
+                        let go = (pr[l] > g) & (ct[l] < 1024);
+                        let s1 = lcg(st[l]);
+                        let t = pr[l] * (rxs_m_xs(s1) as f64 / 4294967296.0);
+                        st[l] = if go { s1 } else { st[l] };
+                        pr[l] = if go { t } else { pr[l] };
+                        ct[l] += go as u32;
+                        any |= (pr[l] > g) & (ct[l] < 1024);
+                    }
+                    s.next[len] = gi;
+                    len += any as usize;
+                }
+                s.next.truncate(len);
+                std::mem::swap(&mut s.active, &mut s.next);
+            }
+            for gi in 0..groups {
+                s.most[gi] = group(count, gi).iter().fold(0, |m, &c| m.max(c));
+            }
+        }
+    }
+    out.fill(f32::INFINITY);
+    match p.metric {
+        WorleyMetric::Euclidean => nearest::<0>(s, n, fx, fy, out),
+        WorleyMetric::Manhattan => nearest::<1>(s, n, fx, fy, out),
+        WorleyMetric::Chebyshev => nearest::<2>(s, n, fx, fy, out),
+    }
+    let euclidean = p.metric == WorleyMetric::Euclidean;
+    for o in out.iter_mut() {
+        let d = if euclidean { o.sqrt() } else { *o };
+        *o = d.min(p.limit);
+    }
+}
+
+/// Feature point `m` of every lane's cell against the lane's point, `acc = min(acc, d)`
+/// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count, for
+/// every `m` below the group's largest count.
+#[inline(always)]
+fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, fx: &[f32], fy: &[f32], acc: &mut [f32]) {
+    let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
+    let point_groups = n / LANES;
+    s.active.clear();
+    s.active.extend((0..s.most.len() as u32).filter(|&gi| s.most[gi as usize] > 0));
+    let mut m = 0;
+    while !s.active.is_empty() {
+        s.next.resize(s.active.len(), 0);
+        let mut len = 0;
+        for &gi in &s.active {
+            let gi = gi as usize;
+            let (o, pg) = (gi / point_groups, gi % point_groups);
+            let (ox, oy) = (OFFSETS[o][0] as f32, OFFSETS[o][1] as f32);
+            let (st, ct) = (group(&mut s.state, gi), group(&mut s.count, gi));
+            let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
+            let a = group(acc, pg);
             for l in 0..LANES {
-                state[l] = pcg3d([kx[l] as u32, ky[l] as u32, p.seed])[0];
+                let sx = lcg(st[l]);
+                let sy = lcg(sx);
+                st[l] = sy;
+                // `eval`'s offsets: (frac - o) - feature.
+                let dx = (gx[l] - ox) - unit24(rxs_m_xs(sx));
+                let dy = (gy[l] - oy) - unit24(rxs_m_xs(sy));
+                let d = match METRIC {
+                    0 => dx * dx + dy * dy,
+                    1 => dx.abs() + dy.abs(),
+                    _ => dx.abs().max(dy.abs()),
+                };
+                let d = if m < ct[l] { d } else { f32::INFINITY };
+                a[l] = a[l].min(d);
             }
-            let (count, most) = match p.exp_neg_mean {
-                None => ([p.count; LANES], p.count),
-                Some(g) => poisson_counts(&mut state, g),
-            };
-            let (ox, oy) = (d[0] as f32, d[1] as f32);
-            match p.metric {
-                WorleyMetric::Euclidean => nearest::<0>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
-                WorleyMetric::Manhattan => nearest::<1>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
-                WorleyMetric::Chebyshev => nearest::<2>(&mut state, &count, most, &gx, &gy, ox, oy, &mut acc),
-            }
+            s.next[len] = gi as u32;
+            len += (s.most[gi] > m + 1) as usize;
         }
-        let euclidean = p.metric == WorleyMetric::Euclidean;
-        for (o, &a) in out[g0..g0 + LANES].iter_mut().zip(&acc) {
-            let d = if euclidean { a.sqrt() } else { a };
-            *o = d.min(p.limit);
-        }
-    }
-}
-
-/// Knuth's Poisson loop of [`WorleyNoise::features`] in every lane at once: each round takes
-/// one more draw in the lanes whose product is still above `g`. Returns the counts and the
-/// largest of them.
-#[inline(always)]
-fn poisson_counts(state: &mut [u32; LANES], g: f64) -> ([u32; LANES], u32) {
-    let mut product = [0.0f64; LANES];
-    let mut count = [0u32; LANES];
-    let mut any = 0u32;
-    for l in 0..LANES {
-        let s = lcg(state[l]);
-        state[l] = s;
-        product[l] = rxs_m_xs(s) as f64 / 4294967296.0;
-        any |= (product[l] > g) as u32;
-    }
-    while any != 0 {
-        any = 0;
-        for l in 0..LANES {
-            let go = (product[l] > g) & (count[l] < 1024);
-            let s = lcg(state[l]);
-            let t = product[l] * (rxs_m_xs(s) as f64 / 4294967296.0);
-            state[l] = if go { s } else { state[l] };
-            product[l] = if go { t } else { product[l] };
-            count[l] += go as u32;
-            any |= ((product[l] > g) & (count[l] < 1024)) as u32;
-        }
-    }
-    let most = count.iter().fold(0, |m, &c| m.max(c));
-    (count, most)
-}
-
-/// Feature points `0..most` of every lane's cell against the lane's point, `acc = min(acc, d)`
-/// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn nearest<const METRIC: u8>(
-    state: &mut [u32; LANES],
-    count: &[u32; LANES],
-    most: u32,
-    fx: &[f32; LANES],
-    fy: &[f32; LANES],
-    ox: f32,
-    oy: f32,
-    acc: &mut [f32; LANES],
-) {
-    for m in 0..most {
-        for l in 0..LANES {
-            let sx = lcg(state[l]);
-            let sy = lcg(sx);
-            state[l] = sy;
-            // `eval`'s offsets: (frac - o) - feature.
-            let dx = (fx[l] - ox) - unit24(rxs_m_xs(sx));
-            let dy = (fy[l] - oy) - unit24(rxs_m_xs(sy));
-            let d = match METRIC {
-                0 => dx * dx + dy * dy,
-                1 => dx.abs() + dy.abs(),
-                _ => dx.abs().max(dy.abs()),
-            };
-            let d = if m < count[l] { d } else { f32::INFINITY };
-            acc[l] = acc[l].min(d);
-        }
+        s.next.truncate(len);
+        std::mem::swap(&mut s.active, &mut s.next);
+        m += 1;
     }
 }
 
 crate::multiversion!(fn f1_points => f1_points_kernel(
-    kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, out: &mut [f32],
+    kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes, out: &mut [f32],
 ));
 
 crate::multiversion!(fn min_distance_run => min_distance_run_kernel(
