@@ -21,7 +21,7 @@
 //! all offsets 0 and `o_h = o_v = c`.
 
 use crate::error::{Error, Result};
-use crate::hash::wrap;
+use crate::hash::Divisor;
 use crate::tiling::{TileMapping, WeiLayout};
 
 /// How far a noise reaches from a lattice point or cell, which decides the band it needs.
@@ -136,6 +136,7 @@ impl Address3 for Unbounded {
 #[derive(Debug, Clone, Copy)]
 pub struct Periodic {
     n: u32,
+    div: Divisor,
 }
 
 impl Periodic {
@@ -143,7 +144,7 @@ impl Periodic {
         if !(1..=1 << 24).contains(&n) {
             return Err(Error::invalid("period", n, "accepted: 1 to 16777216 cells"));
         }
-        Ok(Periodic { n })
+        Ok(Periodic { n, div: Divisor::new(n) })
     }
     pub fn period(&self) -> u32 {
         self.n
@@ -153,7 +154,7 @@ impl Periodic {
 impl Address2 for Periodic {
     #[inline]
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
-        [wrap(i, self.n) as i32, wrap(j, self.n) as i32]
+        [self.div.div_rem(i).1, self.div.div_rem(j).1]
     }
     fn key_extent(&self) -> Option<u32> {
         Some(self.n)
@@ -163,7 +164,7 @@ impl Address2 for Periodic {
 impl Address3 for Periodic {
     #[inline]
     fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3] {
-        [wrap(i, self.n) as i32, wrap(j, self.n) as i32, wrap(k, self.n) as i32]
+        [self.div.div_rem(i).1, self.div.div_rem(j).1, self.div.div_rem(k).1]
     }
     fn key_extent(&self) -> Option<u32> {
         Some(self.n)
@@ -195,27 +196,34 @@ pub struct MapColours {
     layout: WeiLayout,
     /// First colour of each pair, by Wei index: W of a column, N of a row.
     first: Vec<u32>,
+    /// Division by the map's side in tiles.
+    side: Divisor,
 }
 
 impl MapColours {
     pub fn new(layout: WeiLayout) -> Self {
         let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
-        MapColours { layout, first }
+        MapColours { layout, first, side: Divisor::new(layout.side()) }
+    }
+
+    #[inline]
+    fn wrap(&self, t: i32) -> u32 {
+        self.side.div_rem(t).1 as u32
     }
 }
 
 impl EdgeColours for MapColours {
     #[inline]
     fn v(&self, ex: i32, _ty: i32) -> u32 {
-        self.first[wrap(ex, self.layout.side()) as usize]
+        self.first[self.wrap(ex) as usize]
     }
     #[inline]
     fn h(&self, _tx: i32, ey: i32) -> u32 {
-        self.first[wrap(ey, self.layout.side()) as usize]
+        self.first[self.wrap(ey) as usize]
     }
     #[inline]
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
-        (wrap(tx, self.layout.side()), wrap(ty, self.layout.side()))
+        (self.wrap(tx), self.wrap(ty))
     }
     fn layout(&self) -> WeiLayout {
         self.layout
@@ -281,6 +289,8 @@ pub struct Wang<C> {
     hi: i32,
     band: u32,
     colours: C,
+    /// Division by `c`.
+    div: Divisor,
 }
 
 pub type WangMap = Wang<MapColours>;
@@ -323,7 +333,7 @@ impl<C: EdgeColours> Wang<C> {
         if extent > i32::MAX as u64 {
             return Err(Error::invalid("cells per tile", c, "accepted: K^2 * cells per tile below 2^31"));
         }
-        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colours })
+        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colours, div: Divisor::new(c) })
     }
 
     pub fn cells_per_tile(&self) -> u32 {
@@ -338,8 +348,7 @@ impl<C: EdgeColours> Wang<C> {
 
     #[inline]
     fn axis(&self, i: i32) -> AxisPos {
-        let tile = i.div_euclid(self.c);
-        let l = i.rem_euclid(self.c);
+        let (tile, l) = self.div.div_rem(i);
         if l < self.lo {
             AxisPos::Zone { line: tile, d: l }
         } else if l >= self.c - self.hi {
@@ -447,23 +456,9 @@ fn pack_context(ctx: [i32; 6]) -> u32 {
 fn split_tiles_kernel(i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32]) {
     let n = i.len();
     let (j, tx, ty, lx, ly) = (&j[..n], &mut tx[..n], &mut ty[..n], &mut lx[..n], &mut ly[..n]);
-    let inv = 1.0 / c as f64;
-    // Floor division by a reciprocal, then an exact integer correction of at most one step.
-    let floor_div = |v: i32| {
-        // The estimate is within one of the quotient, so far inside i32's range.
-        // SAFETY: |v / c| < 2^31 and the estimate's error is below 1.
-        let t = unsafe { (v as f64 * inv).floor().to_int_unchecked::<i32>() };
-        let l = v.wrapping_sub(t.wrapping_mul(c));
-        if l < 0 {
-            (t - 1, l + c)
-        } else if l >= c {
-            (t + 1, l - c)
-        } else {
-            (t, l)
-        }
-    };
+    let div = Divisor::new(c as u32);
     for k in 0..n {
-        let ((a, la), (b, lb)) = (floor_div(i[k]), floor_div(j[k]));
+        let ((a, la), (b, lb)) = (div.div_rem(i[k]), div.div_rem(j[k]));
         (tx[k], ty[k], lx[k], ly[k]) = (a, b, la, lb);
     }
 }

@@ -50,6 +50,40 @@ pub fn wrap(x: i32, m: u32) -> u32 {
     x.rem_euclid(m as i32) as u32
 }
 
+/// Euclidean division by a fixed positive divisor without a division instruction (which costs
+/// tens of cycles and does not vectorize): a truncated reciprocal estimate, within one of the
+/// quotient, then one exact integer correction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Divisor {
+    d: i32,
+    inv: f64,
+}
+
+impl Divisor {
+    /// `d` in `1..=i32::MAX`.
+    pub fn new(d: u32) -> Self {
+        assert!(d >= 1 && d <= i32::MAX as u32, "divisor {d} out of range");
+        Divisor { d: d as i32, inv: 1.0 / d as f64 }
+    }
+
+    /// `(v.div_euclid(d), v.rem_euclid(d))`.
+    #[inline(always)]
+    pub fn div_rem(self, v: i32) -> (i32, i32) {
+        // |v / d| <= 2^31 and the product's relative error is below 2^-52, so the estimate
+        // converts exactly and lies within one of the floor of the quotient.
+        // SAFETY: the value, truncated toward zero, lies in [-2^31, 2^31).
+        let t = unsafe { (v as f64 * self.inv).to_int_unchecked::<i32>() };
+        let l = v.wrapping_sub(t.wrapping_mul(self.d));
+        if l < 0 {
+            (t - 1, l + self.d)
+        } else if l >= self.d {
+            (t + 1, l - self.d)
+        } else {
+            (t, l)
+        }
+    }
+}
+
 const MD5_S: [u32; 64] = [
     7, 12, 17, 22, 7, 12, 17, 22, 7, 12, 17, 22, 7, 12, 17, 22, 5, 9, 14, 20, 5, 9, 14, 20, 5, 9, 14, 20, 5, 9, 14, 20,
     4, 11, 16, 23, 4, 11, 16, 23, 4, 11, 16, 23, 4, 11, 16, 23, 6, 10, 15, 21, 6, 10, 15, 21, 6, 10, 15, 21, 6, 10, 15,
@@ -172,6 +206,25 @@ mod tests {
         assert_eq!(p, permutation(300, 5, 0));
         assert_ne!(p, permutation(300, 6, 0));
         assert_ne!(p, permutation(300, 5, 1));
+    }
+
+    #[test]
+    fn divisor_is_euclidean_division() {
+        let mut rng = SplitMix64::new(2);
+        let mut values: Vec<i32> = vec![0, 1, -1, i32::MIN, i32::MAX, i32::MIN + 1, i32::MAX - 1];
+        values.extend((0..20000).map(|_| rng.next_u64() as i32));
+        values.extend((0..20000).map(|_| (rng.next_u64() as i32) >> rng.below(31)));
+        for d in [1u32, 2, 3, 7, 16, 81, 256, 1000, 65536, 1 << 20, 12345677, i32::MAX as u32] {
+            let div = Divisor::new(d);
+            for &v in &values {
+                // Multiples of d and their neighbours are where a reciprocal goes wrong.
+                for v in
+                    [v, v.wrapping_sub(v.rem_euclid(d as i32)), v.wrapping_sub(v.rem_euclid(d as i32)).wrapping_sub(1)]
+                {
+                    assert_eq!(div.div_rem(v), (v.div_euclid(d as i32), v.rem_euclid(d as i32)), "{v} / {d}");
+                }
+            }
+        }
     }
 
     #[test]
