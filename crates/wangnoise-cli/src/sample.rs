@@ -37,6 +37,33 @@ pub struct SampleArgs {
 
 const ADDRESSING_HELP: &str = "accepted: unbounded, periodic:P (P a period in pixels), wang-map, wang-plane";
 
+fn write_error(e: std::io::Error) -> CliError {
+    CliError(format!("writing to stdout: {e}"))
+}
+
+/// 2D points awaiting evaluation.
+#[derive(Default)]
+struct Batch {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+}
+
+impl Batch {
+    const MAX: usize = 1 << 16;
+
+    fn flush(&mut self, field: &Field, out: &mut impl Write) -> Result<(), CliError> {
+        let mut values = vec![0.0f32; self.xs.len()];
+        wangnoise::raster::sample_points(field, &self.xs, &self.ys, &mut values)?;
+        for v in values {
+            writeln!(out, "{v}").map_err(write_error)?;
+        }
+        out.flush().map_err(write_error)?;
+        self.xs.clear();
+        self.ys.clear();
+        Ok(())
+    }
+}
+
 fn parse_point(s: &str) -> Result<Vec<f64>, CliError> {
     let v: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
     match v {
@@ -63,33 +90,67 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let field = Field::new(&spec, &addressing)?;
     let mut field3: Option<Field3> = None;
     let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    let mut emit = |line: &str| -> Result<(), CliError> {
-        let p = parse_point(line)?;
-        let v = if p.len() == 2 {
-            field.sample(p[0], p[1])
-        } else {
-            if field3.is_none() {
-                let a3 = addressing3.ok_or_else(|| {
-                    CliError(format!("3D points need unbounded or periodic addressing, not {}", a.addressing))
-                })?;
-                field3 = Some(Field3::new(&spec, a3)?);
-            }
-            field3.as_ref().expect("built above").sample(p[0], p[1], p[2])
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    // 2D points wait in a batch (evaluated together on all threads); a 3D point, a full batch,
+    // the end of the input or stdin running dry (an interactive caller awaits the answers)
+    // flushes it, so values come out in input order.
+    let mut batch = Batch::default();
+    let mut emit = |line: Option<&str>, dry: bool| -> Result<(), CliError> {
+        let p = match line {
+            Some(line) => match parse_point(line) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    batch.flush(&field, &mut out)?;
+                    return Err(e);
+                }
+            },
+            None => None,
         };
-        writeln!(out, "{v}").map_err(|e| CliError(format!("writing to stdout: {e}")))
+        match p {
+            Some(p) if p.len() == 2 => {
+                batch.xs.push(p[0]);
+                batch.ys.push(p[1]);
+                if batch.xs.len() >= Batch::MAX || dry {
+                    batch.flush(&field, &mut out)?;
+                }
+            }
+            Some(p) => {
+                batch.flush(&field, &mut out)?;
+                if field3.is_none() {
+                    let a3 = addressing3.clone().ok_or_else(|| {
+                        CliError(format!("3D points need unbounded or periodic addressing, not {}", a.addressing))
+                    })?;
+                    field3 = Some(Field3::new(&spec, a3)?);
+                }
+                let v = field3.as_ref().expect("built above").sample(p[0], p[1], p[2]);
+                writeln!(out, "{v}").map_err(write_error)?;
+                if dry {
+                    out.flush().map_err(write_error)?;
+                }
+            }
+            None => batch.flush(&field, &mut out)?,
+        }
+        Ok(())
     };
     if a.points.is_empty() {
-        for line in std::io::stdin().lock().lines() {
-            let line = line.map_err(|e| CliError(format!("reading stdin: {e}")))?;
+        let mut stdin = std::io::stdin().lock();
+        let mut line = String::new();
+        loop {
+            line.clear();
+            let n = stdin.read_line(&mut line).map_err(|e| CliError(format!("reading stdin: {e}")))?;
+            if n == 0 {
+                break;
+            }
             if !line.trim().is_empty() {
-                emit(line.trim())?;
+                let dry = stdin.fill_buf().map(|b| b.is_empty()).unwrap_or(true);
+                emit(Some(line.trim()), dry)?;
             }
         }
     } else {
         for p in &a.points {
-            emit(p)?;
+            emit(Some(p), false)?;
         }
     }
+    emit(None, true)?;
     Ok(())
 }

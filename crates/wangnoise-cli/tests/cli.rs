@@ -110,6 +110,43 @@ fn plane_from_map_equals_direct_plane() {
     assert!(e.exists());
 }
 
+/// Points on stdin are evaluated in batches: more than one batch, with 3D points between 2D
+/// ones, gives one value a line, in order, equal to the points given one at a time.
+#[test]
+fn sample_batches_keep_input_order() {
+    let n = 70_000;
+    let mut input = String::new();
+    for k in 0..n {
+        if k % 25_000 == 7 {
+            input.push_str(&format!("{}.25,-3.5,{}\n", k, k % 5));
+        } else {
+            input.push_str(&format!("{}.5,{}.125\n", k * 37 % 9001, k % 1234));
+        }
+    }
+    let mut child = bin()
+        .args(["sample", "perlin", "--cell-size", "16"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()).unwrap());
+    let o = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    assert!(o.status.success());
+    let lines: Vec<String> = String::from_utf8(o.stdout).unwrap().lines().map(String::from).collect();
+    assert_eq!(lines.len(), n);
+    for k in [0, 6, 7, 8, 25_006, 25_007, 32_768, 65_535, 65_536, 69_999] {
+        let p = if k % 25_000 == 7 {
+            format!("{}.25,-3.5,{}", k, k % 5)
+        } else {
+            format!("{}.5,{}.125", k * 37 % 9001, k % 1234)
+        };
+        assert_eq!(ok(&["sample", "perlin", "--cell-size", "16", &p]).trim(), lines[k], "line {k}: {p}");
+    }
+}
+
 #[test]
 fn sample_reproduces_perlins_reference_and_matches_maps() {
     let out = ok(&["sample", "perlin", "--table", "reference", "--cell-size", "1", "3.14,42,7", "-4.2,10,6"]);
