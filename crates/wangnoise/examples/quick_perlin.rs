@@ -1,4 +1,4 @@
-//! Rough timing of the Perlin map paths (for development; the benchmark suite is benches/maps.rs).
+//! Rough timing of the Perlin map paths (for development; the benchmark suite is `wangnoise bench`).
 use std::time::Instant;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::render_region_into;

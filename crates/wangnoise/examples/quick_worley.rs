@@ -1,4 +1,4 @@
-//! Rough timing of the Worley F1 map paths (development aid; the suite is benches/maps.rs).
+//! Rough timing of the Worley F1 map paths (development aid; the suite is `wangnoise bench`).
 use std::time::Instant;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::render_region_into;
