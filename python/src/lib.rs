@@ -849,6 +849,8 @@ fn sample<'py>(
                 for (a, o) in off.iter_mut().enumerate().take(reader.dims) {
                     *o = (0..nd).map(|d| idx[d] as isize * reader.strides[a][d]).sum();
                 }
+                // 2D points are gathered and evaluated as one batch (Field::sample_many).
+                let (mut xs, mut ys) = (Vec::with_capacity(chunk.len()), Vec::with_capacity(chunk.len()));
                 for (i, v) in chunk.iter_mut().enumerate() {
                     let (px, py_) = (reader.get(0, off[0]), reader.get(1, off[1]));
                     *v = match &field3 {
@@ -863,7 +865,9 @@ fn sample<'py>(
                             if !(px.is_finite() && py_.is_finite()) {
                                 return Some(k0 + i);
                             }
-                            field.sample(px, py_)
+                            xs.push(px);
+                            ys.push(py_);
+                            0.0
                         }
                     };
                     // Next index (the last step of the last point may run off the end: unused).
@@ -882,6 +886,9 @@ fn sample<'py>(
                         }
                         idx[d] = 0;
                     }
+                }
+                if field3.is_none() {
+                    field.sample_many(&xs, &ys, chunk).expect("one coordinate pair per output");
                 }
                 None
             })
