@@ -17,11 +17,14 @@ fn main() {
     for (name, addr) in [("unbounded", Addressing::Unbounded), ("wang", Addressing::WangMap(t))] {
         let f = Field::new(&s, &addr).unwrap();
         pool.install(|| {
-            let mut buf = vec![0.0f32; n * n];
+            // Several buffers in turn, so each render writes memory that is no longer cached (as
+            // when an application renders many textures).
+            let mut bufs: Vec<Vec<f32>> = (0..6).map(|_| vec![0.0f32; n * n]).collect();
             let mut best = f64::MAX;
-            for i in 0..8 {
+            for i in 0..12 {
+                let buf = &mut bufs[i % 6];
                 let t0 = Instant::now();
-                wangnoise::raster::render_region_into(&f, 0, 0, n, &mut buf, RenderPath::Optimized, None);
+                wangnoise::raster::render_region_into(&f, 0, 0, n, buf, RenderPath::Optimized, None);
                 if i >= 2 {
                     best = best.min(t0.elapsed().as_secs_f64());
                 }

@@ -85,13 +85,53 @@ pub fn render_region_into(
     if width == 0 {
         return;
     }
+    // Large images leave the cache anyway: render each block into a per-thread buffer that stays
+    // in L2, then write it out with streaming stores, which skip reading the destination's
+    // cache lines first (half the memory traffic). Same values either way.
+    let stream = std::mem::size_of_val(out) >= STREAM_BYTES;
     out.par_chunks_mut(width * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
         let y = y0 + (b * BLOCK_ROWS) as i64;
-        field.fill_rows(x0, width, y, block, path);
+        if stream {
+            thread_local!(static BLOCK: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) });
+            BLOCK.with_borrow_mut(|scratch| {
+                scratch.resize(block.len(), 0.0);
+                field.fill_rows(x0, width, y, scratch, path);
+                stream_copy(block, scratch);
+            });
+        } else {
+            field.fill_rows(x0, width, y, block, path);
+        }
         if let Some(p) = progress {
             p((block.len() / width) as u64);
         }
     });
+}
+
+/// Images from this size on are written with streaming stores (see [`render_region_into`]).
+const STREAM_BYTES: usize = 8 << 20;
+
+/// `dst.copy_from_slice(src)` with non-temporal stores where the CPU has them.
+fn stream_copy(dst: &mut [f32], src: &[f32]) {
+    assert_eq!(dst.len(), src.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_loadu_ps, _mm_sfence, _mm_stream_ps};
+        // Unaligned head and tail by plain stores, the 16-byte aligned middle streamed.
+        let head = dst.as_ptr().align_offset(16).min(dst.len());
+        let body = (dst.len() - head) / 4 * 4;
+        dst[..head].copy_from_slice(&src[..head]);
+        for k in (head..head + body).step_by(4) {
+            // SAFETY: `k + 4 <= dst.len() == src.len()`, `dst[k]` is 16-byte aligned, and SSE
+            // is part of the x86_64 baseline.
+            unsafe { _mm_stream_ps(dst.as_mut_ptr().add(k), _mm_loadu_ps(src.as_ptr().add(k))) };
+        }
+        dst[head + body..].copy_from_slice(&src[head + body..]);
+        // Streaming stores are weakly ordered: fence before another thread may read the block.
+        // SAFETY: a plain store fence.
+        unsafe { _mm_sfence() };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    dst.copy_from_slice(src);
 }
 
 /// Points per parallel work item of [`sample_points`].
@@ -209,5 +249,43 @@ impl<'a> WangSampler<'a> {
             }
         });
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::{Addressing, NoiseKind, NoiseSpec};
+
+    /// A region large enough for streaming stores (and a width that leaves unaligned heads and
+    /// tails in every row block) equals the same region rendered in strips small enough not to.
+    #[test]
+    fn streamed_regions_equal_cached_ones() {
+        let t = TilingSpec { colours: 2, tile_size: 64, band: None };
+        let f =
+            Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3), &Addressing::WangMap(t)).unwrap();
+        let (w, h) = (1537, 1400);
+        assert!(w * h * 4 >= STREAM_BYTES);
+        let whole = render_region(&f, -5, 3, w, h, RenderPath::Optimized, None);
+        let strips = 4;
+        for s in 0..strips {
+            let (r0, r1) = (s * h / strips, (s + 1) * h / strips);
+            assert!((r1 - r0) * w * 4 < STREAM_BYTES);
+            let part = render_region(&f, -5, 3 + r0 as i64, w, r1 - r0, RenderPath::Optimized, None);
+            assert!(part.iter().zip(&whole[r0 * w..r1 * w]).all(|(a, b)| a.to_bits() == b.to_bits()), "strip {s}");
+        }
+    }
+
+    #[test]
+    fn stream_copy_copies_every_length_and_offset() {
+        let src: Vec<f32> = (0..100).map(|k| k as f32 * 0.5 - 7.0).collect();
+        for start in 0..5 {
+            for len in 0..40 {
+                let mut dst = vec![f32::NAN; 100];
+                stream_copy(&mut dst[start..start + len], &src[start..start + len]);
+                assert_eq!(&dst[start..start + len], &src[start..start + len]);
+                assert!(dst[..start].iter().chain(&dst[start + len..]).all(|v| v.is_nan()));
+            }
+        }
     }
 }
