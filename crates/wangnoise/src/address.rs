@@ -346,7 +346,7 @@ impl<C: EdgeColours> Wang<C> {
         &self.colours
     }
 
-    #[inline]
+    #[inline(always)]
     fn axis(&self, i: i32) -> AxisPos {
         let (tile, l) = self.div.div_rem(i);
         if l < self.lo {
@@ -542,20 +542,31 @@ impl TileCache {
     }
 }
 
+/// `d.rem_euclid(c)` for a zone offset `d` in `-c..c`, without a division.
+#[inline(always)]
+fn wrap_offset(d: i32, c: i32) -> i32 {
+    debug_assert!(-c <= d && d < c);
+    if d < 0 {
+        d + c
+    } else {
+        d
+    }
+}
+
 impl<C: EdgeColours> Wang<C> {
     /// The key of the point whose axes are classified as `x` and `y` (see [`Wang::axis`]).
-    #[inline]
+    #[inline(always)]
     fn key_of(&self, x: AxisPos, y: AxisPos, colours: &mut impl Colours) -> [i32; 2] {
         let c = self.c;
         match (x, y) {
-            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => [dx.rem_euclid(c), dy.rem_euclid(c)],
+            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => [wrap_offset(dx, c), wrap_offset(dy, c)],
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
                 let k = colours.v(line, tile) as i32;
-                [d.rem_euclid(c), k * c + l]
+                [wrap_offset(d, c), k * c + l]
             }
             (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
                 let k = colours.h(tile, line) as i32;
-                [k * c + l, d.rem_euclid(c)]
+                [k * c + l, wrap_offset(d, c)]
             }
             (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
                 let (col, row) = colours.map_tile(tx, ty);
@@ -566,7 +577,7 @@ impl<C: EdgeColours> Wang<C> {
 }
 
 impl<C: EdgeColours> Address2 for Wang<C> {
-    #[inline]
+    #[inline(always)]
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
         self.key_of(self.axis(i), self.axis(j), &mut Direct(&self.colours))
     }
