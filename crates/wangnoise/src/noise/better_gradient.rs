@@ -199,11 +199,7 @@ impl Noise2 for BetterGradientNoise {
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0 + 2;
         let lh = (cy1 - cy0 + 1) as usize;
         let mut lattice = Vec::with_capacity(lw * lh);
-        for j in 0..lh as i32 {
-            for i in 0..lw as i32 {
-                lattice.push(self.gradient2(addr.key(cx0 + i, cy0 + j)));
-            }
-        }
+        addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             let base = (cy - 1 - cy0) as usize * lw;

@@ -275,27 +275,34 @@ pub(super) struct CellBlock<T> {
 }
 
 impl<T> CellBlock<T> {
-    /// Cells `i0 .. i0 + w` by `j0 .. j0 + h`; `gen(i, j, out)` appends cell `(i, j)`'s items.
-    pub(super) fn new(i0: i32, j0: i32, w: usize, h: usize, mut gen: impl FnMut(i32, i32, &mut Vec<T>)) -> Self {
+    /// Cells `i0 .. i0 + w` by `j0 .. j0 + h` under `addr`; `gen(key, out)` appends the items of
+    /// the cell with that key (keys from [`Address2::for_each_key`], row by row).
+    pub(super) fn new<A: Address2>(
+        addr: &A,
+        i0: i32,
+        j0: i32,
+        w: usize,
+        h: usize,
+        mut gen: impl FnMut([i32; 2], &mut Vec<T>),
+    ) -> Self {
         let mut start = Vec::with_capacity(w * h + 1);
         let mut items = Vec::new();
-        for j in 0..h as i32 {
-            for i in 0..w as i32 {
-                start.push(items.len() as u32);
-                gen(i0 + i, j0 + j, &mut items);
-            }
-        }
+        addr.for_each_key(i0, w, j0, h, |_, _, key| {
+            start.push(items.len() as u32);
+            gen(key, &mut items);
+        });
         start.push(items.len() as u32);
         CellBlock { i0, j0, w, start, items }
     }
 
     /// The cells under `rows` pixel rows of `grid` from row `y`, with a ring of `ring` cells.
-    pub(super) fn for_rows(
+    pub(super) fn for_rows<A: Address2>(
+        addr: &A,
         grid: &Grid,
         y: i64,
         rows: usize,
         ring: i32,
-        gen: impl FnMut(i32, i32, &mut Vec<T>),
+        gen: impl FnMut([i32; 2], &mut Vec<T>),
     ) -> Self {
         let cx0 = split_pixel(grid.x0, grid.cell).0;
         let cx1 = split_pixel(grid.x0 + grid.width as i64 - 1, grid.cell).0;
@@ -303,7 +310,7 @@ impl<T> CellBlock<T> {
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0;
         let w = (cx1 - cx0 + 1 + 2 * ring) as usize;
         let h = (cy1 - cy0 + 1 + 2 * ring) as usize;
-        CellBlock::new(cx0 - ring, cy0 - ring, w, h, gen)
+        CellBlock::new(addr, cx0 - ring, cy0 - ring, w, h, gen)
     }
 
     #[inline]
@@ -335,7 +342,7 @@ impl Noise2 for GaborNoise {
         if rows == 0 {
             return;
         }
-        let block = CellBlock::for_rows(grid, y, rows, 1, |i, j, v| self.impulses(addr.key(i, j), |imp| v.push(imp)));
+        let block = CellBlock::for_rows(addr, grid, y, rows, 1, |key, v| self.impulses(key, |imp| v.push(imp)));
         let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);

@@ -302,7 +302,7 @@ impl Noise2 for WorleyNoise {
         if rows == 0 {
             return;
         }
-        let block = CellBlock::for_rows(grid, y, rows, 1, |i, j, v| self.features(addr.key(i, j), v));
+        let block = CellBlock::for_rows(addr, grid, y, rows, 1, |key, v| self.features(key, v));
         let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
         if self.output == WorleyOutput::F1 {
             return self.fill_f1(&block, &cols, grid, y, out);
