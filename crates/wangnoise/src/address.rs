@@ -65,13 +65,18 @@ pub trait Address2: Sync + Send {
     /// The keys of the lattice points or cells at `offsets` from each point `(i[k], j[k])`
     /// ([`BatchKeys`]); the same keys as [`Address2::key`]. Offsets within the noise's reach.
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
-        let n = i.len();
-        out.resize(n * offsets.len());
-        for (o, d) in offsets.iter().enumerate() {
-            for k in 0..n {
-                let key = self.key(i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
-                (out.x[o * n + k], out.y[o * n + k]) = (key[0], key[1]);
-            }
+        keys_around_per_point(self, i, j, offsets, out)
+    }
+}
+
+/// [`Address2::keys_around`] by [`Address2::key`] at every point and offset.
+fn keys_around_per_point<A: Address2 + ?Sized>(a: &A, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+    let n = i.len();
+    out.resize(n * offsets.len());
+    for (o, d) in offsets.iter().enumerate() {
+        for k in 0..n {
+            let key = a.key(i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
+            (out.x[o * n + k], out.y[o * n + k]) = (key[0], key[1]);
         }
     }
 }
@@ -593,15 +598,7 @@ impl<C: EdgeColours> Address2 for Wang<C> {
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         let (lo, hi, c) = (self.lo, self.hi, self.c);
         if offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
-            let n = i.len();
-            out.resize(n * offsets.len());
-            for (o, d) in offsets.iter().enumerate() {
-                for k in 0..n {
-                    let key = self.key(i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
-                    (out.x[o * n + k], out.y[o * n + k]) = (key[0], key[1]);
-                }
-            }
-            return;
+            return keys_around_per_point(self, i, j, offsets, out);
         }
         let n = i.len();
         out.resize(n * offsets.len());
@@ -734,6 +731,9 @@ mod tests {
                             Reach::Lattice { .. } => offsets.clone(),
                             Reach::Cells { .. } => offsets.iter().copied().filter(|d| d[0] < 2 && d[1] < 2).collect(),
                         };
+                        // Offsets beyond the band take the per-point path: still key()'s keys.
+                        let mut offs = offs;
+                        offs.push([3, -(band as i32) - 2]);
                         let mut got = BatchKeys::default();
                         for w in [&plane as &dyn Address2Dyn, &map] {
                             w.keys_around_dyn(&i, &j, &offs, &mut got);
