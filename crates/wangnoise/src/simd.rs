@@ -63,6 +63,8 @@ fn detect() -> Level {
 #[doc(hidden)]
 macro_rules! multiversion {
     ($vis:vis fn $name:ident => $kernel:ident ( $($arg:ident : $ty:ty),* $(,)? )) => {
+        // The kernel's arguments plus the level: as many as the kernel needs.
+        #[allow(clippy::too_many_arguments)]
         $vis fn $name(level: $crate::simd::Level, $($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             {
