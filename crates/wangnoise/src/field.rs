@@ -449,24 +449,26 @@ impl Field {
         Ok(Field { layers, mode, norm: 1.0 / total })
     }
 
-    #[inline]
-    fn shape(&self, v: f32) -> f32 {
-        if self.mode == FractalMode::Turbulence {
-            v.abs()
-        } else {
-            v
+    /// How octave `o` enters the sum: one definition of the order of operations for
+    /// [`Field::sample`], [`Field::sample_many`] and [`Field::fill_rows`].
+    fn octave(&self, o: usize) -> Octave {
+        Octave {
+            amp: self.layers[o].amp,
+            abs: self.mode == FractalMode::Turbulence,
+            first: o == 0,
+            norm: (o == self.layers.len() - 1).then_some(self.norm),
         }
     }
 
     /// Value at plane pixel coordinates `(x, y)` (pixel centres are at `+0.5`).
     pub fn sample(&self, x: f64, y: f64) -> f32 {
         let mut acc = 0.0f32;
-        for l in &self.layers {
+        for (o, l) in self.layers.iter().enumerate() {
             let (cx, fx) = split_coord(x, l.cell as f64);
             let (cy, fy) = split_coord(y, l.cell as f64);
-            acc += l.amp * self.shape(l.noise.eval(&l.addr, [cx, cy], [fx, fy]));
+            acc = self.octave(o).apply(acc, l.noise.eval(&l.addr, [cx, cy], [fx, fy]));
         }
-        acc * self.norm
+        acc
     }
 
     /// Values at many points: `out[i] = self.sample(xs[i], ys[i])`, bit for bit, on this thread
@@ -484,21 +486,12 @@ impl Field {
         const BATCH: usize = 256;
         let mut points = Points::default();
         let mut values = [0.0f32; BATCH];
-        let last = self.layers.len() - 1;
         for ((out, xs), ys) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)) {
             for (o, l) in self.layers.iter().enumerate() {
                 points.split(xs, ys, l.cell as f64);
                 let values = &mut values[..out.len()];
                 with_address!(&l.addr, a => l.noise.eval_many(a, &points, values));
-                let step = Octave {
-                    amp: l.amp,
-                    abs: self.mode == FractalMode::Turbulence,
-                    first: o == 0,
-                    norm: (o == last).then_some(self.norm),
-                };
-                for (o, &v) in out.iter_mut().zip(values.iter()) {
-                    *o = step.apply(*o, v);
-                }
+                accumulate_octave(crate::simd::level(), out, values, self.octave(o));
             }
         }
         Ok(())
@@ -522,14 +515,8 @@ impl Field {
         SCRATCH.with_borrow_mut(|scratch| {
             scratch.resize(out.len(), 0.0);
             let scratch = &mut scratch[..out.len()];
-            let last = self.layers.len() - 1;
             for (o, l) in self.layers.iter().enumerate() {
-                let step = Octave {
-                    amp: l.amp,
-                    abs: self.mode == FractalMode::Turbulence,
-                    first: o == 0,
-                    norm: (o == last).then_some(self.norm),
-                };
+                let step = self.octave(o);
                 let grid = Grid { x0, y0: y, width, cell: l.cell };
                 with_address!(&l.addr, a => match path {
                     RenderPath::Default => {
