@@ -300,6 +300,43 @@ impl Gpu {
         })
     }
 
+    /// The compute kernels' bindings for one job: blob, job, input and an output buffer of
+    /// `out_bytes` (storage, plus `extra` usages); returns the output and the bind group (which
+    /// keeps the other buffers alive).
+    fn job_bindings(
+        &self,
+        job: Job,
+        blob: &[u32],
+        input: &[u32],
+        out_bytes: u64,
+        extra: wgpu::BufferUsages,
+    ) -> (wgpu::Buffer, wgpu::BindGroup) {
+        let blob_buf = self.storage("blob", blob);
+        let input_buf = self.storage("input", input);
+        let job_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("job"),
+            contents: bytemuck::bytes_of(&job),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let out = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("output"),
+            size: out_bytes,
+            usage: wgpu::BufferUsages::STORAGE | extra,
+            mapped_at_creation: false,
+        });
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &self.compute().layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: blob_buf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: job_buf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: input_buf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: out.as_entire_binding() },
+            ],
+        });
+        (out, bind)
+    }
+
     /// Runs one compute dispatch and reads back `out_words` words.
     fn run_kernel(
         &self,
@@ -310,31 +347,8 @@ impl Gpu {
         groups: [u32; 2],
         out_words: usize,
     ) -> Vec<u32> {
-        let c = self.compute();
-        let blob_buf = self.storage("blob", blob);
-        let input_buf = self.storage("input", input);
-        let job_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("job"),
-            contents: bytemuck::bytes_of(&job),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
         let size = (out_words.max(1) * 4) as u64;
-        let out = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("output"),
-            size,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &c.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: blob_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: job_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: input_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: out.as_entire_binding() },
-            ],
-        });
+        let (out, bind) = self.job_bindings(job, blob, input, size, wgpu::BufferUsages::COPY_SRC);
         let mut enc = self.device.create_command_encoder(&Default::default());
         {
             let mut pass = enc.begin_compute_pass(&Default::default());
@@ -725,31 +739,8 @@ impl Gpu {
 
     /// Median wall time of one dispatch of the region kernel (`width x height` pixels).
     pub fn time_region(&self, blob: &[u32], width: u32, height: u32, warmup: u32, runs: u32) -> Duration {
-        let c = self.compute();
         let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
-        let blob_buf = self.storage("blob", blob);
-        let input_buf = self.storage("input", &[0]);
-        let job_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("job"),
-            contents: bytemuck::bytes_of(&job),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let out = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("output"),
-            size: (width * height * 4) as u64,
-            usage: wgpu::BufferUsages::STORAGE,
-            mapped_at_creation: false,
-        });
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &c.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: blob_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: job_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: input_buf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: out.as_entire_binding() },
-            ],
-        });
+        let (_out, bind) = self.job_bindings(job, blob, &[0], (width * height * 4) as u64, wgpu::BufferUsages::empty());
         let mut times = Vec::new();
         for i in 0..warmup + runs {
             let mut enc = self.device.create_command_encoder(&Default::default());
