@@ -3,10 +3,12 @@
 // of the 3D noise): improved Perlin noise (Perlin 2002, permutation hash), Perlin noise with
 // Kensler's xor hash, Olano's modified noise (Blum Blum Shub hash).
 //
-// A noise occupies words of the blob from offset `no`; word [0] is the noise kind:
-//   0 perlin:     [1] mask (table size - 1)  [2] offset of the permutation table
-//   1 perlin-xor: [1] mask  [2] [3] [4] offsets of the x, y, z tables
-//   2 olano:      [1] modulus m  [2] offset (the seed mod m)
+// A noise occupies words of the blob from offset `no`; word [0] is the noise kind, [1] the offset
+// of its 2D gradient table (16 x components, then 16 y components, f32 bits: the isotropic or
+// the cube set, docs/noises.md):
+//   0 perlin:     [2] mask (table size - 1)  [3] offset of the permutation table
+//   1 perlin-xor: [2] mask  [3] [4] [5] offsets of the x, y, z tables
+//   2 olano:      [2] modulus m  [3] offset (from the mixed seed, mod m)
 // ---------------------------------------------------------------------------------------------
 
 const WN_NOISE_PERLIN: u32 = 0u;
@@ -16,33 +18,26 @@ const WN_NOISE_GABOR: u32 = 3u;
 const WN_NOISE_WORLEY: u32 = 4u;
 const WN_NOISE_BETTER_GRADIENT: u32 = 5u;
 
-// Perlin's 12 cube-edge gradients (the last four repeat four of them), x and y components,
-// packed as 2-bit fields holding component + 1, entry h at bits 2h (no constant arrays: some
-// HLSL front ends mishandle them):
-//   x: 1 -1 1 -1  1 -1 1 -1  0 0 0 0  1 0 -1 0     y: 1 1 -1 -1  0 0 0 0  1 -1 1 -1  1 -1 1 -1
-const WN_GRAD2_X: u32 = 0x46552222u;
-const WN_GRAD2_Y: u32 = 0x2222550au;
-
 // Index into the gradient table of the lattice key (x, y, 0).
 fn wn_gradient_index(no: u32, key: vec2<i32>) -> u32 {
     let kind = wn_u32(no);
     let x = bitcast<u32>(key.x);
     let y = bitcast<u32>(key.y);
     if kind == WN_NOISE_PERLIN {
-        let m = wn_u32(no + 1u);
-        let p = wn_u32(no + 2u);
+        let m = wn_u32(no + 2u);
+        let p = wn_u32(no + 3u);
         let a = wn_u32(p + (x & m));
         let b = wn_u32(p + ((a + y) & m));
         return wn_u32(p + (b & m)) & 15u;
     }
     if kind == WN_NOISE_PERLIN_XOR {
-        let m = wn_u32(no + 1u);
-        let h = wn_u32(wn_u32(no + 2u) + (x & m)) ^ wn_u32(wn_u32(no + 3u) + (y & m)) ^ wn_u32(wn_u32(no + 4u));
+        let m = wn_u32(no + 2u);
+        let h = wn_u32(wn_u32(no + 3u) + (x & m)) ^ wn_u32(wn_u32(no + 4u) + (y & m)) ^ wn_u32(wn_u32(no + 5u));
         return h & 15u;
     }
     // Olano: bbs(bbs(bbs(z + o) + y + o) + x + o), z = 0; the index from the top of the range.
-    let m = wn_u32(no + 1u);
-    let o = wn_u32(no + 2u);
+    let m = wn_u32(no + 2u);
+    let o = wn_u32(no + 3u);
     let a = wn_bbs(o % m, m);
     let b = wn_bbs((a + wn_wrap(key.y, m) + o) % m, m);
     let h = wn_bbs((b + wn_wrap(key.x, m) + o) % m, m);
@@ -50,8 +45,8 @@ fn wn_gradient_index(no: u32, key: vec2<i32>) -> u32 {
 }
 
 fn wn_gradient2(no: u32, key: vec2<i32>) -> vec2<f32> {
-    let h = 2u * wn_gradient_index(no, key);
-    return vec2<f32>(f32(i32((WN_GRAD2_X >> h) & 3u) - 1), f32(i32((WN_GRAD2_Y >> h) & 3u) - 1));
+    let t = wn_u32(no + 1u) + wn_gradient_index(no, key);
+    return vec2<f32>(wn_f32(t), wn_f32(t + 16u));
 }
 
 // Perlin's quintic fade 6t^5 - 15t^4 + 10t^3, in his operation order.

@@ -273,6 +273,7 @@ fn param_json(o: &Opts<'_>, key: &str, v: &Bound<'_, PyAny>, default: &Value) ->
 fn noise_kind(noise: &str, o: &Opts<'_>) -> PyResult<NoiseKind> {
     let kind = NoiseKind::by_name(noise).map_err(core_err)?;
     let mut obj = default_object(noise).expect("known noise");
+    let gradients_given = o.has("gradients")?;
     for key in noise_fields(noise) {
         let Some(v) = o.take(&key)? else { continue };
         let value = param_json(o, &key, &v, &obj[&key])?;
@@ -291,7 +292,15 @@ fn noise_kind(noise: &str, o: &Opts<'_>) -> PyResult<NoiseKind> {
         }
         obj = trial;
     }
-    serde_json::from_value(Value::Object(obj)).map_err(|e| value_err(format!("invalid {noise} parameters: {e}")))
+    let mut kind: NoiseKind =
+        serde_json::from_value(Value::Object(obj)).map_err(|e| value_err(format!("invalid {noise} parameters: {e}")))?;
+    // As the CLI: Perlin's own table brings his own gradients unless others are named.
+    if let NoiseKind::Perlin { table, gradients } = &mut kind {
+        if !gradients_given {
+            *gradients = table.default_gradients();
+        }
+    }
+    Ok(kind)
 }
 
 /// The CLI's `NoiseArgs::spec`: noise, cell size, seed and fractal settings.

@@ -10,7 +10,7 @@
 use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise::noise::{PerlinTable, WorleyMetric, WorleyOutput};
+use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
 use crate::CliError;
@@ -28,6 +28,14 @@ pub enum TableArg {
     Seeded,
     /// Perlin's own 256-entry table (period 256; reproduces his reference implementation).
     Reference,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GradientsArg {
+    /// 16 directions evenly spread: no preferred direction.
+    Isotropic,
+    /// The z = 0 slice of Perlin's 12 cube-edge directions (10 of 16 along an axis: bars).
+    Cube,
 }
 
 /// Help heading of the per-noise parameters.
@@ -58,6 +66,11 @@ pub struct NoiseArgs {
     /// perlin: permutation table [default: seeded].
     #[arg(long, value_enum, help_heading = NOISE_PARAMS)]
     pub table: Option<TableArg>,
+    /// perlin, perlin-xor, olano: the 2D gradient set [default: isotropic; cube with
+    /// --table reference, so that 2D reference noise is the z = 0 slice of Perlin's]. 3D points
+    /// always use Perlin's cube set.
+    #[arg(long, value_enum, help_heading = NOISE_PARAMS)]
+    pub gradients: Option<GradientsArg>,
     /// olano: modulus M of the Blum Blum Shub hash x^2 mod M, 2..=65535, at least the key range
     /// [default: 59989 = 251 * 239].
     #[arg(long, help_heading = NOISE_PARAMS)]
@@ -110,6 +123,7 @@ struct ParamFlag {
 }
 
 const GABORS: &[&str] = &["gabor", "gabor-isotropic"];
+const PERLIN_FAMILY: &[&str] = &["perlin", "perlin-xor", "olano"];
 
 /// The flag that sets the library parameter with this (error) name.
 fn flag_of(name: &str) -> Option<&'static str> {
@@ -145,6 +159,7 @@ impl NoiseArgs {
         let p = |flag, noises, given| ParamFlag { flag, noises, given };
         vec![
             p("--table", &["perlin"], self.table.is_some()),
+            p("--gradients", PERLIN_FAMILY, self.gradients.is_some()),
             p("--modulus", &["olano"], self.modulus.is_some()),
             p("--magnitude", GABORS, self.magnitude.is_some()),
             p("--a", GABORS, self.a.is_some()),
@@ -176,19 +191,26 @@ impl NoiseArgs {
                 )));
             }
         }
+        let named_gradients = self.gradients.map(|g| match g {
+            GradientsArg::Isotropic => Gradients2::Isotropic,
+            GradientsArg::Cube => Gradients2::Cube,
+        });
         match &mut kind {
-            NoiseKind::Perlin { table } => {
+            NoiseKind::Perlin { table, gradients } => {
                 if let Some(t) = self.table {
                     *table = match t {
                         TableArg::Seeded => PerlinTable::Seeded,
                         TableArg::Reference => PerlinTable::Reference,
                     }
                 }
+                *gradients = named_gradients.unwrap_or(table.default_gradients());
             }
-            NoiseKind::Olano { modulus } => {
+            NoiseKind::PerlinXor { gradients } => set(gradients, named_gradients),
+            NoiseKind::Olano { modulus, gradients } => {
                 if let Some(m) = self.modulus {
                     *modulus = m;
                 }
+                set(gradients, named_gradients);
             }
             NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
                 set(magnitude, self.magnitude);
@@ -216,7 +238,7 @@ impl NoiseArgs {
                     *output = WorleyOutput::by_name(o)?;
                 }
             }
-            NoiseKind::PerlinXor | NoiseKind::BetterGradient => {}
+            NoiseKind::BetterGradient => {}
         }
         let mode = match self.fractal {
             FractalArg::None => FractalMode::None,
@@ -246,8 +268,9 @@ fn set<T: Copy>(field: &mut T, v: Option<T>) {
 /// The parameter flags a noise takes, for messages.
 fn params_of(name: &str) -> &'static str {
     match name {
-        "perlin" => "--table",
-        "olano" => "--modulus",
+        "perlin" => "--table, --gradients",
+        "perlin-xor" => "--gradients",
+        "olano" => "--modulus, --gradients",
         "gabor" => "--magnitude, --a, --f0, --omega0, --impulses",
         "gabor-isotropic" => "--magnitude, --a, --f0, --impulses",
         "worley" => "--points, --poisson (or --fixed-count), --metric, --worley-output",

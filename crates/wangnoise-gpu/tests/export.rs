@@ -16,7 +16,7 @@ fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> St
 }
 
 fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
-    let mut spec = NoiseSpec::new(NoiseKind::PerlinXor, 16, 7);
+    let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 7);
     spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
     (spec, TilingSpec { colours: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
 }

@@ -27,7 +27,7 @@ fn words(seed: u64, n: usize) -> Vec<[u32; 4]> {
 }
 
 fn blob(mapping: MappingParams) -> Vec<u32> {
-    let spec = NoiseSpec::new(NoiseKind::PerlinXor, 16, 0);
+    let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 0);
     build_blob(&spec, &GpuAddressing::Unbounded, &mapping).unwrap()
 }
 

@@ -5,7 +5,7 @@
 mod common;
 use common::{gpu, Rng};
 use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
-use wangnoise::noise::{PerlinTable, WorleyMetric, WorleyOutput};
+use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
 use wangnoise_gpu::{build_blob, GpuAddressing, MappingParams};
@@ -15,8 +15,9 @@ const TOL: f32 = 1e-5;
 fn kinds() -> Vec<(&'static str, NoiseKind)> {
     let worley = |points, poisson, metric, output| NoiseKind::Worley { points, poisson, metric, output };
     vec![
-        ("perlin", NoiseKind::Perlin { table: PerlinTable::Seeded }),
-        ("perlin-xor", NoiseKind::PerlinXor),
+        ("perlin", NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Isotropic }),
+        ("perlin-cube", NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Cube }),
+        ("perlin-xor", NoiseKind::by_name("perlin-xor").unwrap()),
         ("olano", NoiseKind::by_name("olano").unwrap()),
         ("better-gradient", NoiseKind::BetterGradient),
         ("gabor", NoiseKind::by_name("gabor").unwrap()),
@@ -116,9 +117,11 @@ fn every_mapping_and_colour_count_on_the_plane() {
     ];
     let mut rng = Rng::new(5);
     for (i, ms) in mappings.into_iter().enumerate() {
-        for (k, kind) in
-            [(3, NoiseKind::PerlinXor), (4, NoiseKind::BetterGradient), (2, NoiseKind::by_name("worley").unwrap())]
-        {
+        for (k, kind) in [
+            (3, NoiseKind::by_name("perlin-xor").unwrap()),
+            (4, NoiseKind::BetterGradient),
+            (2, NoiseKind::by_name("worley").unwrap()),
+        ] {
             let t = TilingSpec { colours: k, tile_size: 64, band: Some(1 + (i as u32 % 2)) };
             let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
             let m = MappingParams::new(ms.clone(), k, rng.u32());
@@ -135,8 +138,8 @@ fn fbm_and_turbulence() {
     }
     let t = TilingSpec { colours: 2, tile_size: 128, band: None };
     for (mode, kind, cell) in [
-        (FractalMode::Fbm, NoiseKind::Perlin { table: PerlinTable::Seeded }, 32),
-        (FractalMode::Turbulence, NoiseKind::PerlinXor, 32),
+        (FractalMode::Fbm, NoiseKind::by_name("perlin").unwrap(), 32),
+        (FractalMode::Turbulence, NoiseKind::by_name("perlin-xor").unwrap(), 32),
         (FractalMode::Fbm, NoiseKind::by_name("gabor").unwrap(), 32),
         (FractalMode::Fbm, NoiseKind::BetterGradient, 16),
     ] {
@@ -157,7 +160,7 @@ fn non_power_of_two_cells_within_tolerance() {
         return;
     }
     let t = TilingSpec { colours: 2, tile_size: 96, band: None };
-    for kind in [NoiseKind::PerlinXor, NoiseKind::BetterGradient] {
+    for kind in [NoiseKind::by_name("perlin-xor").unwrap(), NoiseKind::BetterGradient] {
         let spec = NoiseSpec::new(kind.clone(), 12, 4);
         let m = MappingParams::new(MappingSpec::Pcg, 2, 1);
         let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 1000.0, 4);

@@ -19,7 +19,7 @@ struct Case {
 
 fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
     let tiling = TilingSpec { colours: k, tile_size: tile, band: None };
-    let spec = NoiseSpec::new(NoiseKind::PerlinXor, 8, seed);
+    let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, seed);
     let mapping = MappingParams::new(mapping, k, seed ^ 0x55);
     let a = GpuAddressing::WangMap(tiling);
     let field = Field::new(&spec, &a.cpu(&mapping.build().unwrap())).unwrap();
@@ -134,7 +134,7 @@ fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
         samples: 1,
     };
     let got = g.render_plane(Fragment::Noise, &c.blob, &tex, side, &view);
-    let spec = NoiseSpec::new(NoiseKind::PerlinXor, 8, 8);
+    let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 8);
     let field = Field::new(&spec, &GpuAddressing::WangPlane(c.tiling).cpu(&c.mapping.build().unwrap())).unwrap();
     let want = render_region(&field, x0, y0, 128, 64, RenderPath::Optimized, None);
     let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);

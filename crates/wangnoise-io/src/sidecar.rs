@@ -15,8 +15,14 @@ use crate::value::ValueRange;
 
 /// `format` of every sidecar.
 pub const SIDECAR_FORMAT: &str = "wangnoise-map";
-/// The one `version` this crate writes and reads.
-pub const SIDECAR_VERSION: u32 = 1;
+/// The one `version` this crate writes and reads. Version 2: seeds enter every hash through a
+/// mixer and the Perlin family names its 2D gradient set, so a version-1 sidecar's parameters
+/// no longer reproduce its image.
+pub const SIDECAR_VERSION: u32 = 2;
+
+/// What a reader accepts as `version`, for messages.
+const VERSION_ACCEPTED: &str = "2, the only version this program knows (a version-1 map was made by an \
+     older wangnoise whose noise values for the same seed differ: generate it again)";
 /// `layout` of every map: Wei's (2004) arrangement of the complete tile set.
 pub const LAYOUT_WEI2004: &str = "wei2004";
 /// The fields the design fixes (and `image`); `extra` must not repeat them.
@@ -149,11 +155,7 @@ impl Sidecar {
             return Err(IoError::field("format", format!("{:?}", self.format), format!("{SIDECAR_FORMAT:?}")));
         }
         if self.version != SIDECAR_VERSION {
-            return Err(IoError::field(
-                "version",
-                self.version,
-                format!("{SIDECAR_VERSION} (the only version this program knows)"),
-            ));
+            return Err(IoError::field("version", self.version, VERSION_ACCEPTED));
         }
         if self.layout != LAYOUT_WEI2004 {
             return Err(IoError::field("layout", format!("{:?}", self.layout), format!("{LAYOUT_WEI2004:?}")));
@@ -357,11 +359,7 @@ fn check_shape(v: &Value) -> Result<()> {
         return Err(IoError::field("format", &obj["format"], format!("{SIDECAR_FORMAT:?}")));
     }
     if obj["version"] != SIDECAR_VERSION {
-        return Err(IoError::field(
-            "version",
-            &obj["version"],
-            format!("{SIDECAR_VERSION} (the only version this program knows)"),
-        ));
+        return Err(IoError::field("version", &obj["version"], VERSION_ACCEPTED));
     }
     check_fields(
         obj,
@@ -507,7 +505,7 @@ mod tests {
         let text = s.to_json_string().unwrap();
         assert_eq!(Sidecar::from_json_str(&text).unwrap(), s);
         // One field per line, tiles one per line, nested values on one line.
-        assert!(text.starts_with("{\n  \"format\": \"wangnoise-map\",\n  \"version\": 1,\n"), "{text}");
+        assert!(text.starts_with("{\n  \"format\": \"wangnoise-map\",\n  \"version\": 2,\n"), "{text}");
         assert!(text.contains("\n    {\"col\": 0, \"row\": 0, \"w\": 0, \"e\": 0, \"n\": 0, \"s\": 0},\n"), "{text}");
         assert!(text.contains("\"octaves\": [1, 2]"), "{text}");
         assert!(text.contains("\"min\": -1.0"), "{text}");
@@ -547,8 +545,8 @@ mod tests {
         assert!(e.contains("`tiles[3].n` is -1"), "{e}");
         let e = with(&|v| v["value"]["min"] = json!("low"));
         assert!(e.contains("`value.min`"), "{e}");
-        let e = with(&|v| v["version"] = json!(2));
-        assert!(e.contains("`version` is 2"), "{e}");
+        let e = with(&|v| v["version"] = json!(1));
+        assert!(e.contains("`version` is 1") && e.contains("generate it again"), "{e}");
         let e = with(&|v| v["format"] = json!("png"));
         assert!(e.contains("`format`") && e.contains("wangnoise-map"), "{e}");
         let e = Sidecar::from_json_str("[1]").unwrap_err().to_string();

@@ -12,7 +12,7 @@
 use std::f64::consts::PI;
 use wangnoise::address::Reach;
 use wangnoise::field::{Addressing, Field, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise::hash::{pcg3d, permutation};
+use wangnoise::hash::pcg3d;
 use wangnoise::noise::gabor::{a_for_cell, GaborNoise, GaborParams};
 use wangnoise::noise::{BetterGradientNoise, GradientNoise, LatticeHash, WorleyMetric, WorleyNoise, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
@@ -114,7 +114,10 @@ fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
     let (kind, a, b, tv, th) = match m.spec {
         MappingSpec::Pcg => (0, 0, 0, None, None),
         MappingSpec::Md5 => (1, 0, 0, None, None),
-        MappingSpec::Perm { n } => (2, n, 0, Some(permutation(n, m.seed, 101)), Some(permutation(n, m.seed, 102))),
+        MappingSpec::Perm { n } => {
+            let (v, h) = cpu.perm_tables().expect("a perm mapping has tables");
+            (2, n, 0, Some(v.to_vec()), Some(h.to_vec()))
+        }
         MappingSpec::Bbs { offset, modulus } => (3, offset % modulus, modulus, None, None),
         MappingSpec::Stochastic { width, height } => {
             let mut v = Vec::with_capacity((width * height) as usize);
@@ -131,18 +134,10 @@ fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
     let ov = tv.map(|t| w.table(&t)).unwrap_or(0);
     let oh = th.map(|t| w.table(&t)).unwrap_or(0);
     let at = w.at();
-    for x in [kind, m.colours, m.seed, a, b, ov, oh] {
+    for x in [kind, m.colours, cpu.hash_seed(), a, b, ov, oh] {
         w.push(x);
     }
     at
-}
-
-fn octave_seed(seed: u32, o: u32) -> u32 {
-    if o == 0 {
-        seed
-    } else {
-        pcg3d([seed, o, 0x6f63_7476])[0]
-    }
 }
 
 fn write_field(w: &mut Words, spec: &NoiseSpec, addressing: &GpuAddressing, mapping_at: u32) -> Result<u32> {
@@ -153,7 +148,7 @@ fn write_field(w: &mut Words, spec: &NoiseSpec, addressing: &GpuAddressing, mapp
     let mut total = 0.0f32;
     for (o, &cell) in cells.iter().enumerate() {
         // Tables first (they are referenced by offset), then the layer words.
-        let seed = octave_seed(spec.seed, o as u32);
+        let seed = spec.octave_seed(o as u32);
         let (addr, extent) = address_words(addressing, cell, reach, mapping_at);
         let noise = noise_words(w, &spec.noise, seed, extent, cell, cells[0] / cell)?;
         let at = w.at();
@@ -213,9 +208,9 @@ fn noise_words(
     zoom: u32,
 ) -> Result<Vec<u32>> {
     Ok(match *kind {
-        NoiseKind::Perlin { table } => gradient_words(w, &GradientNoise::perlin(table, seed, extent)?),
-        NoiseKind::PerlinXor => gradient_words(w, &GradientNoise::kensler_xor(seed, extent)?),
-        NoiseKind::Olano { modulus } => gradient_words(w, &GradientNoise::olano(seed, modulus, extent)?),
+        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+            gradient_words(w, &kind.gradient_noise(seed, extent)?)
+        }
         NoiseKind::BetterGradient => {
             // The CPU noise's own tables, so the shader hashes exactly as it does.
             let n = BetterGradientNoise::new(seed, extent)?;
@@ -272,16 +267,19 @@ fn noise_words(
 }
 
 fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
+    // The 2D gradient table, 16 x components then 16 y components, as f32 bits.
+    let grads: Vec<u32> = n.gradient_table().iter().flatten().map(|g| g.to_bits()).collect();
+    let g = w.table(&grads);
     match n.hash() {
         LatticeHash::Perm { p, mask } => {
             let t = w.table(p);
-            vec![0, *mask, t]
+            vec![0, g, *mask, t]
         }
         LatticeHash::Xor { px, py, pz, mask } => {
             let (x, y, z) = (w.table(px), w.table(py), w.table(pz));
-            vec![1, *mask, x, y, z]
+            vec![1, g, *mask, x, y, z]
         }
-        LatticeHash::Bbs { m, offset } => vec![2, *m, *offset],
+        LatticeHash::Bbs { m, offset } => vec![2, g, *m, *offset],
     }
 }
 
@@ -341,6 +339,11 @@ mod tests {
         let e = build_blob(&spec, &GpuAddressing::WangMap(t), &m).unwrap_err().to_string();
         assert!(e.contains("tile size 128"), "{e}");
         let m3 = MappingParams::new(MappingSpec::Pcg, 3, 5);
-        assert!(build_blob(&NoiseSpec::new(NoiseKind::PerlinXor, 16, 0), &GpuAddressing::WangPlane(t), &m3).is_err());
+        assert!(build_blob(
+            &NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 0),
+            &GpuAddressing::WangPlane(t),
+            &m3
+        )
+        .is_err());
     }
 }

@@ -8,10 +8,10 @@
 use crate::address::MapColours;
 use crate::address::{Address2, BatchKeys, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
 use crate::error::{Error, Result};
-use crate::hash::pcg3d;
+use crate::hash::{mix_seed, pcg3d};
 use crate::noise::perlin::OLANO_MODULUS;
 use crate::noise::{
-    accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, Octave, PerlinTable,
+    accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Gradients2, Grid, Noise2, Octave, PerlinTable,
 };
 use crate::noise::{
     worley, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise, WorleyOutput,
@@ -23,12 +23,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum NoiseKind {
-    /// Improved Perlin noise (Perlin 2002).
-    Perlin { table: PerlinTable },
+    /// Improved Perlin noise (Perlin 2002) with this permutation table; `gradients` is the 2D
+    /// gradient set (3D noise always uses Perlin's cube set).
+    Perlin { table: PerlinTable, gradients: Gradients2 },
     /// Perlin noise with Kensler's xor hash (Kensler et al. 2008).
-    PerlinXor,
+    PerlinXor { gradients: Gradients2 },
     /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
-    Olano { modulus: u32 },
+    Olano { modulus: u32, gradients: Gradients2 },
     /// Anisotropic Gabor noise (Lagae et al. 2009) with unit variance: kernel magnitude
     /// `magnitude` (K, default 1), bandwidth `a` per pixel (default `None`: derived from the
     /// cell size, which is the kernel radius; an explicit `a` must match it), frequency `f0`
@@ -54,9 +55,9 @@ impl NoiseKind {
     /// The kind with default parameters, by name.
     pub fn by_name(name: &str) -> Result<Self> {
         Ok(match name {
-            "perlin" => NoiseKind::Perlin { table: PerlinTable::Seeded },
-            "perlin-xor" => NoiseKind::PerlinXor,
-            "olano" => NoiseKind::Olano { modulus: OLANO_MODULUS },
+            "perlin" => NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Isotropic },
+            "perlin-xor" => NoiseKind::PerlinXor { gradients: Gradients2::Isotropic },
+            "olano" => NoiseKind::Olano { modulus: OLANO_MODULUS, gradients: Gradients2::Isotropic },
             "gabor" | "gabor-isotropic" => {
                 let d = GaborParams::default();
                 if name == "gabor" {
@@ -91,7 +92,7 @@ impl NoiseKind {
     pub fn name(&self) -> &'static str {
         match self {
             NoiseKind::Perlin { .. } => "perlin",
-            NoiseKind::PerlinXor => "perlin-xor",
+            NoiseKind::PerlinXor { .. } => "perlin-xor",
             NoiseKind::Olano { .. } => "olano",
             NoiseKind::Gabor { .. } => "gabor",
             NoiseKind::GaborIsotropic { .. } => "gabor-isotropic",
@@ -100,10 +101,22 @@ impl NoiseKind {
         }
     }
 
+    /// The Perlin family's noise of these parameters (2D and 3D share it), or `None`.
+    pub fn gradient_noise(&self, seed: u32, key_extent: Option<u32>) -> Result<GradientNoise> {
+        match *self {
+            NoiseKind::Perlin { table, gradients } => GradientNoise::perlin(table, gradients, seed, key_extent),
+            NoiseKind::PerlinXor { gradients } => GradientNoise::kensler_xor(gradients, seed, key_extent),
+            NoiseKind::Olano { modulus, gradients } => GradientNoise::olano(gradients, seed, modulus, key_extent),
+            _ => Err(Error::invalid("noise", self.name(), "not of the Perlin family")),
+        }
+    }
+
     /// How far the noise reaches across a tile edge: the smallest legal band.
     pub fn reach(&self) -> Reach {
         match self {
-            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
+            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+                Reach::Lattice { rows: 0 }
+            }
             NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
                 Reach::Cells { cells: 1 }
             }
@@ -130,9 +143,9 @@ impl NoiseKind {
             Ok(AnyNoise::Gabor(GaborNoise::new(&p, seed, key_extent, cell, zoom)?))
         };
         Ok(match *self {
-            NoiseKind::Perlin { table } => AnyNoise::Gradient(GradientNoise::perlin(table, seed, key_extent)?),
-            NoiseKind::PerlinXor => AnyNoise::Gradient(GradientNoise::kensler_xor(seed, key_extent)?),
-            NoiseKind::Olano { modulus } => AnyNoise::Gradient(GradientNoise::olano(seed, modulus, key_extent)?),
+            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+                AnyNoise::Gradient(self.gradient_noise(seed, key_extent)?)
+            }
             NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
                 gabor(magnitude, a, f0, omega0, impulses, false)?
             }
@@ -277,12 +290,10 @@ impl NoiseSpec {
         Ok(cells)
     }
 
-    fn octave_seed(&self, o: u32) -> u32 {
-        if o == 0 {
-            self.seed
-        } else {
-            pcg3d([self.seed, o, 0x6f63_7476])[0]
-        }
+    /// The seed octave `o`'s noise is built with: the user seed through [`mix_seed`] (so that no
+    /// seed is special), each octave its own. The shader blob and 3D points take it from here.
+    pub fn octave_seed(&self, o: u32) -> u32 {
+        mix_seed(pcg3d([self.seed, o, 0x6f63_7476])[0] ^ self.seed)
     }
 }
 
@@ -541,7 +552,7 @@ mod tests {
 
     #[test]
     fn refuses_fractional_octaves() {
-        let mut s = NoiseSpec::new(NoiseKind::PerlinXor, 16, 0);
+        let mut s = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 0);
         s.fractal = Fractal { mode: FractalMode::Fbm, octaves: 5, lacunarity: 2, gain: 0.5 };
         assert_eq!(s.octave_cells().unwrap(), vec![16, 8, 4, 2, 1]);
         s.fractal.octaves = 6;
@@ -551,7 +562,7 @@ mod tests {
 
     #[test]
     fn refuses_tiles_that_are_not_whole_cells() {
-        let s = NoiseSpec::new(NoiseKind::PerlinXor, 12, 0);
+        let s = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 12, 0);
         let t = TilingSpec { colours: 2, tile_size: 128, band: None };
         let e = Field::new(&s, &Addressing::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
@@ -607,7 +618,7 @@ mod tests {
 
     #[test]
     fn sample_equals_fill_rows_at_pixel_centres() {
-        let mut s = NoiseSpec::new(NoiseKind::Perlin { table: PerlinTable::Seeded }, 8, 3);
+        let mut s = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 8, 3);
         s.fractal = Fractal { mode: FractalMode::Turbulence, octaves: 3, lacunarity: 2, gain: 0.5 };
         let f = Field::new(&s, &Addressing::Unbounded).unwrap();
         let mut out = vec![0.0; 40 * 3];

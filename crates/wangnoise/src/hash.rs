@@ -37,6 +37,21 @@ pub fn pcg2d(v: [u32; 2]) -> [u32; 2] {
     [x, y]
 }
 
+/// Full-avalanche mixer for user seeds: a constant added (so that seed 0 does not stay 0), then
+/// MurmurHash3's 32-bit finalizer (xor-shift, multiply, twice, then xor-shift). Every output bit depends on every input bit, so neighbouring seeds
+/// (0, 1, 2...) give unrelated values. A bijection of `u32`: distinct seeds stay distinct.
+/// Every hash that takes a user seed takes it through this first; a seed entering a hash as a
+/// plain offset made small seeds of Olano's noise striped (docs/design.md, "Seeds").
+#[inline]
+pub fn mix_seed(seed: u32) -> u32 {
+    let mut h = seed.wrapping_add(0x9e37_79b9);
+    h ^= h >> 16;
+    h = h.wrapping_mul(0x85eb_ca6b);
+    h ^= h >> 13;
+    h = h.wrapping_mul(0xc2b2_ae35);
+    h ^ (h >> 16)
+}
+
 /// One step of Blum Blum Shub, `x^2 mod m`, for `m < 2^16` so the square fits in 32 bits.
 #[inline]
 pub fn bbs(x: u32, m: u32) -> u32 {
@@ -225,6 +240,36 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn mix_seed_avalanches() {
+        // Flipping any one input bit flips each output bit with probability about 1/2.
+        let mut rng = SplitMix64::new(3);
+        let mut flips = [[0u32; 32]; 32];
+        let n = 4000;
+        for _ in 0..n {
+            let s = rng.next_u64() as u32;
+            for (i, row) in flips.iter_mut().enumerate() {
+                let d = mix_seed(s) ^ mix_seed(s ^ (1 << i));
+                for (j, f) in row.iter_mut().enumerate() {
+                    *f += d >> j & 1;
+                }
+            }
+        }
+        for row in &flips {
+            for &f in row {
+                let p = f as f64 / n as f64;
+                assert!((p - 0.5).abs() < 0.05, "flip probability {p}");
+            }
+        }
+        // Small seeds spread over the whole range: each quarter holds a fair share of 0..64.
+        let mut quarters = [0; 4];
+        for s in 0..64 {
+            quarters[(mix_seed(s) >> 30) as usize] += 1;
+        }
+        assert!(quarters.iter().all(|&q| (6..=26).contains(&q)), "{quarters:?}");
+        assert_ne!(mix_seed(0), 0);
     }
 
     #[test]

@@ -6,7 +6,6 @@ use crate::address::Address3;
 use crate::address::{Periodic, Unbounded};
 use crate::error::{Error, Result};
 use crate::field::{FractalMode, NoiseKind, NoiseSpec};
-use crate::hash::pcg3d;
 use crate::noise::{split_coord, BetterGradientNoise, GradientNoise, Noise3};
 
 /// 3D boundary handling.
@@ -76,11 +75,11 @@ impl Field3 {
                 Address3Any::Periodic(p) => Some(p.period()),
                 Address3Any::Unbounded(_) => None,
             };
-            let seed = if o == 0 { spec.seed } else { pcg3d([spec.seed, o as u32, 0x6f63_7476])[0] };
+            let seed = spec.octave_seed(o as u32);
             let noise = match spec.noise {
-                NoiseKind::Perlin { table } => Noise3Any::Gradient(GradientNoise::perlin(table, seed, extent)?),
-                NoiseKind::PerlinXor => Noise3Any::Gradient(GradientNoise::kensler_xor(seed, extent)?),
-                NoiseKind::Olano { modulus } => Noise3Any::Gradient(GradientNoise::olano(seed, modulus, extent)?),
+                NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+                    Noise3Any::Gradient(spec.noise.gradient_noise(seed, extent)?)
+                }
                 NoiseKind::BetterGradient => Noise3Any::BetterGradient(BetterGradientNoise::new(seed, extent)?),
                 NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
                     return Err(Error::invalid(
@@ -121,7 +120,7 @@ mod tests {
     fn better_gradient_has_a_3d_form() {
         let spec = NoiseSpec::new(NoiseKind::BetterGradient, 8, 3);
         let f = Field3::new(&spec, Addressing3::Periodic { period: 64 }).unwrap();
-        let n = BetterGradientNoise::new(3, Some(8)).unwrap();
+        let n = BetterGradientNoise::new(spec.octave_seed(0), Some(8)).unwrap();
         let p = Periodic::new(8).unwrap();
         let (x, y, z) = (13.25, -7.5, 100.125);
         let ((cx, fx), (cy, fy), (cz, fz)) = (split_coord(x, 8.0), split_coord(y, 8.0), split_coord(z, 8.0));

@@ -6,7 +6,7 @@ use wangnoise::address::{Address2, EdgeColours, MapColours, Wang};
 use wangnoise::analysis::*;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::hash::SplitMix64;
-use wangnoise::noise::{BetterGradientNoise, GaborNoise, GaborParams, GradientNoise, Grid, Noise2, WorleyNoise};
+use wangnoise::noise::{BetterGradientNoise, GaborNoise, GaborParams, Grid, Noise2, WorleyNoise};
 use wangnoise::raster::{render_map, render_region, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
 
@@ -283,9 +283,9 @@ fn wrong_tile_map(kind: &NoiseKind, seed: u32) -> Vec<f32> {
         GaborNoise::new(&GaborParams { magnitude, a, f0, omega0, impulses, isotropic }, seed, e, CELL, 1).unwrap()
     };
     match kind.clone() {
-        NoiseKind::Perlin { table } => GradientNoise::perlin(table, seed, e).unwrap().fill_rows(&w, &g, 0, &mut out),
-        NoiseKind::PerlinXor => GradientNoise::kensler_xor(seed, e).unwrap().fill_rows(&w, &g, 0, &mut out),
-        NoiseKind::Olano { modulus } => GradientNoise::olano(seed, modulus, e).unwrap().fill_rows(&w, &g, 0, &mut out),
+        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+            kind.gradient_noise(seed, e).unwrap().fill_rows(&w, &g, 0, &mut out)
+        }
         NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
             gabor(magnitude, a, f0, omega0, impulses, false).fill_rows(&w, &g, 0, &mut out)
         }

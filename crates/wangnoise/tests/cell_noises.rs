@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use wangnoise::address::{Address2, MapColours, Reach, Wang};
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::noise::{
-    BetterGradientNoise, GaborNoise, GaborParams, Grid, Noise2, PerlinTable, WorleyMetric, WorleyNoise, WorleyOutput,
+    BetterGradientNoise, GaborNoise, GaborParams, Grid, Noise2, WorleyMetric, WorleyNoise, WorleyOutput,
 };
 use wangnoise::raster::{render_region, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
@@ -313,8 +313,8 @@ fn better_gradient_is_better_band_limited_than_perlin() {
     for (fc, factor) in [(0.75, 0.8), (1.0, 0.5)] {
         let fc = fc / cell as f64;
         let bgn = frac(NoiseKind::BetterGradient, fc);
-        let perlin = frac(NoiseKind::Perlin { table: PerlinTable::Seeded }, fc);
-        let xor = frac(NoiseKind::PerlinXor, fc);
+        let perlin = frac(NoiseKind::by_name("perlin").unwrap(), fc);
+        let xor = frac(NoiseKind::by_name("perlin-xor").unwrap(), fc);
         eprintln!("energy above {fc:.4} cycles/px: better gradient {bgn:.5}, perlin {perlin:.5}, perlin-xor {xor:.5}");
         assert!(bgn < factor * perlin && bgn < factor * xor, "{bgn} vs {perlin} / {xor}");
     }

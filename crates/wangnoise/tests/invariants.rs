@@ -4,17 +4,18 @@ mod common;
 
 use common::*;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
-use wangnoise::noise::PerlinTable;
+use wangnoise::noise::{Gradients2, PerlinTable};
 use wangnoise::raster::{render_region, WangSampler};
 use wangnoise::tiling::pattern::{chi_square_quantile, chi_square_uniform, measure_period, repeats_with, tile_counts};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
 
 fn perlin_family() -> Vec<NoiseKind> {
     vec![
-        NoiseKind::Perlin { table: PerlinTable::Seeded },
-        NoiseKind::Perlin { table: PerlinTable::Reference },
-        NoiseKind::PerlinXor,
-        NoiseKind::Olano { modulus: 59989 },
+        NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Isotropic },
+        NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Cube },
+        NoiseKind::Perlin { table: PerlinTable::Reference, gradients: Gradients2::Cube },
+        NoiseKind::PerlinXor { gradients: Gradients2::Isotropic },
+        NoiseKind::Olano { modulus: 59989, gradients: Gradients2::Isotropic },
     ]
 }
 
@@ -259,7 +260,7 @@ fn default_and_optimized_paths_agree() {
 /// A periodic texture repeats at its period and the Wang map wraps seamlessly onto itself.
 #[test]
 fn periodic_texture_and_map_wrap() {
-    let s = spec(&NoiseKind::Perlin { table: PerlinTable::Seeded }, 8, 2, 2);
+    let s = spec(&NoiseKind::by_name("perlin").unwrap(), 8, 2, 2);
     let f = Field::new(&s, &Addressing::Periodic { period: 64 }).unwrap();
     let a = render_region(&f, 0, 0, 64, 64, RenderPath::Optimized, None);
     let b = render_region(&f, 64, -128, 64, 64, RenderPath::Optimized, None);

@@ -14,6 +14,8 @@ FORMATS: Tuple[str, ...]
 Noise = Literal["perlin", "perlin-xor", "olano", "gabor", "gabor-isotropic", "worley", "better-gradient"]
 Fractal = Literal["none", "fbm", "turbulence"]
 Table = Literal["seeded", "reference"]
+# The Perlin family's 2D gradient set; "cube" is the default with table="reference".
+Gradients = Literal["isotropic", "cube"]
 Metric = Literal["euclidean", "manhattan", "chebyshev"]
 Output = Literal["f1", "f2", "f3", "f4", "f2-f1", "cell-id"]
 Format = Literal["png8", "png16", "exr", "npy"]
@@ -32,6 +34,7 @@ def generate(
     lacunarity: int = 2,
     gain: float = 0.5,
     table: Table = "seeded",
+    gradients: Gradients = "isotropic",
     modulus: int = ...,
     magnitude: float = 1.0,
     a: Optional[float] = None,
@@ -67,6 +70,7 @@ def plane(
     lacunarity: int = 2,
     gain: float = 0.5,
     table: Table = "seeded",
+    gradients: Gradients = "isotropic",
     modulus: int = ...,
     magnitude: float = 1.0,
     a: Optional[float] = None,
@@ -105,6 +109,7 @@ def render(
     lacunarity: int = 2,
     gain: float = 0.5,
     table: Table = "seeded",
+    gradients: Gradients = "isotropic",
     modulus: int = ...,
     magnitude: float = 1.0,
     a: Optional[float] = None,
@@ -134,6 +139,7 @@ def sample(
     lacunarity: int = 2,
     gain: float = 0.5,
     table: Table = "seeded",
+    gradients: Gradients = "isotropic",
     modulus: int = ...,
     magnitude: float = 1.0,
     a: Optional[float] = None,

@@ -14,7 +14,7 @@ use super::pattern::Pattern;
 use crate::error::{Error, Result};
 use crate::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use crate::hash::pcg3d;
-use crate::noise::{PerlinTable, WorleyMetric, WorleyOutput};
+use crate::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use crate::raster::render_region;
 use crate::tiling::TileMapping;
 use serde::{Deserialize, Serialize};
@@ -94,6 +94,9 @@ pub struct NoiseLayer {
     pub band: Option<u32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<PerlinTable>,
+    /// perlin, perlin-xor, olano: the 2D gradient set (default as [`PerlinTable::default_gradients`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gradients: Option<Gradients2>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modulus: Option<u32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -153,8 +156,16 @@ impl NoiseLayer {
             };
         }
         match &mut kind {
-            NoiseKind::Perlin { table } => set!(table => table),
-            NoiseKind::Olano { modulus } => set!(modulus => modulus),
+            NoiseKind::Perlin { table, gradients } => {
+                set!(table => table);
+                *gradients = table.default_gradients();
+                set!(gradients => gradients);
+            }
+            NoiseKind::PerlinXor { gradients } => set!(gradients => gradients),
+            NoiseKind::Olano { modulus, gradients } => {
+                set!(modulus => modulus);
+                set!(gradients => gradients);
+            }
             NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
                 set!(magnitude => magnitude);
                 if let Some(v) = self.a {
@@ -180,10 +191,11 @@ impl NoiseLayer {
                 set!(metric => metric);
                 set!(output => output);
             }
-            NoiseKind::PerlinXor | NoiseKind::BetterGradient => {}
+            NoiseKind::BetterGradient => {}
         }
         let given = [
             self.table.is_some(),
+            self.gradients.is_some(),
             self.modulus.is_some(),
             self.magnitude.is_some(),
             self.a.is_some(),

@@ -14,7 +14,7 @@ use crate::address::{Address2, Address3, Reach};
 
 pub use better_gradient::BetterGradientNoise;
 pub use gabor::{GaborNoise, GaborParams};
-pub use perlin::{GradientNoise, LatticeHash, PerlinTable};
+pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable};
 pub use worley::{WorleyMetric, WorleyNoise, WorleyOutput};
 
 /// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.

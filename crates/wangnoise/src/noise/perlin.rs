@@ -52,6 +52,70 @@ pub const GRADIENTS: [[f32; 3]; 16] = [
     [0., -1., -1.],
 ];
 
+/// The isotropic 2D set: 16 directions evenly spread, at angles `(2h + 1) pi / 16` (none along
+/// an axis), of length `sqrt(2)` like the cube set's 2D diagonals, so values stay within
+/// [-1, 1]. The literals are the f32 nearest to `sqrt(2) (cos, sin)` (tested); shaders read the
+/// same bits from the blob.
+pub const ISOTROPIC_GRADIENTS: [[f32; 2]; 16] = [
+    [1.3870399, 0.27589938],
+    [1.1758755, 0.78569496],
+    [0.78569496, 1.1758755],
+    [0.27589938, 1.3870399],
+    [-0.27589938, 1.3870399],
+    [-0.78569496, 1.1758755],
+    [-1.1758755, 0.78569496],
+    [-1.3870399, 0.27589938],
+    [-1.3870399, -0.27589938],
+    [-1.1758755, -0.78569496],
+    [-0.78569496, -1.1758755],
+    [-0.27589938, -1.3870399],
+    [0.27589938, -1.3870399],
+    [0.78569496, -1.1758755],
+    [1.1758755, -0.78569496],
+    [1.3870399, -0.27589938],
+];
+
+/// Which gradients 2D noise of the Perlin family uses. 3D noise always uses Perlin's cube set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Gradients2 {
+    /// [`ISOTROPIC_GRADIENTS`]: no preferred direction; the default for 2D noise.
+    #[default]
+    Isotropic,
+    /// The `z = 0` slice of Perlin's 12 cube-edge directions ([`GRADIENTS`]): 10 of the 16
+    /// entries point along an axis, so maps show horizontal and vertical bars. 2D noise with
+    /// these is exactly the `z = 0` slice of his 3D noise.
+    Cube,
+}
+
+impl Gradients2 {
+    /// The names accepted on the command line.
+    pub const NAMES: &'static [&'static str] = &["isotropic", "cube"];
+
+    /// The 16 gradients, indexed by the lattice hash.
+    pub fn table(self) -> [[f32; 2]; 16] {
+        match self {
+            Gradients2::Isotropic => ISOTROPIC_GRADIENTS,
+            Gradients2::Cube => GRADIENTS.map(|g| [g[0], g[1]]),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Gradients2::Isotropic => "isotropic",
+            Gradients2::Cube => "cube",
+        }
+    }
+
+    pub fn by_name(name: &str) -> Result<Self> {
+        match name {
+            "isotropic" => Ok(Gradients2::Isotropic),
+            "cube" => Ok(Gradients2::Cube),
+            _ => Err(Error::invalid("gradients", format!("'{name}'"), "accepted: isotropic, cube")),
+        }
+    }
+}
+
 /// Largest seeded permutation table (the hash period grows with the key range it must cover).
 pub const MAX_TABLE: u32 = 1 << 20;
 
@@ -63,6 +127,17 @@ pub enum PerlinTable {
     Reference,
     /// A permutation drawn from the seed, as large as the key range needs (at least 256).
     Seeded,
+}
+
+impl PerlinTable {
+    /// The 2D gradients used when none are named: Perlin's own (cube) with his table, so that
+    /// `--table reference` reproduces his noise in 2D too; isotropic otherwise.
+    pub fn default_gradients(self) -> Gradients2 {
+        match self {
+            PerlinTable::Reference => Gradients2::Cube,
+            PerlinTable::Seeded => Gradients2::Isotropic,
+        }
+    }
 }
 
 /// The integer hash from a lattice key to a gradient index.
@@ -127,6 +202,8 @@ fn table_size(extent: Option<u32>) -> Result<u32> {
 #[derive(Debug, Clone)]
 pub struct GradientNoise {
     hash: LatticeHash,
+    /// The 2D gradient table as x and y components ([`Gradients2::table`]).
+    grad2: [[f32; 16]; 2],
     /// Perlin's hash only: `P[P[t] & m] & 15`, the gradient index a key reaches once its
     /// second lookup lands at `t`; merges two table lookups into one for batches of points.
     last_lookups: Vec<u32>,
@@ -139,7 +216,7 @@ pub const OLANO_MODULUS: u32 = 59989;
 impl GradientNoise {
     /// Improved Perlin noise. `key_extent` is the key range of the addressing it will be used
     /// with (`Address2::key_extent`): keys must not alias through the table's period.
-    pub fn perlin(table: PerlinTable, seed: u32, key_extent: Option<u32>) -> Result<Self> {
+    pub fn perlin(table: PerlinTable, gradients: Gradients2, seed: u32, key_extent: Option<u32>) -> Result<Self> {
         let (p, size) = match table {
             PerlinTable::Reference => {
                 if let Some(e) = key_extent.filter(|&e| e > 256) {
@@ -158,11 +235,11 @@ impl GradientNoise {
         };
         let m = size - 1;
         let last_lookups = (0..size as usize).map(|t| p[(p[t] & m) as usize] & 15).collect();
-        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: m }, last_lookups })
+        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: m }, grad2: split_table(gradients), last_lookups })
     }
 
     /// Perlin noise with Kensler's xor hash: three independent seeded permutations.
-    pub fn kensler_xor(seed: u32, key_extent: Option<u32>) -> Result<Self> {
+    pub fn kensler_xor(gradients: Gradients2, seed: u32, key_extent: Option<u32>) -> Result<Self> {
         let size = table_size(key_extent)?;
         Ok(GradientNoise {
             hash: LatticeHash::Xor {
@@ -171,13 +248,14 @@ impl GradientNoise {
                 pz: permutation(size, seed, 13),
                 mask: size - 1,
             },
+            grad2: split_table(gradients),
             last_lookups: Vec::new(),
         })
     }
 
     /// Olano's modified noise: the BBS hash with modulus `m`; the seed sets the offset. The
     /// offset keeps inputs away from 0, where `t^2 mod m` does not wrap and so does not mix.
-    pub fn olano(seed: u32, modulus: u32, key_extent: Option<u32>) -> Result<Self> {
+    pub fn olano(gradients: Gradients2, seed: u32, modulus: u32, key_extent: Option<u32>) -> Result<Self> {
         if !(2..=65535).contains(&modulus) {
             return Err(Error::invalid(
                 "olano modulus",
@@ -192,14 +270,23 @@ impl GradientNoise {
                 format!("Olano's hash repeats every {modulus} lattice points (its modulus); use a larger modulus"),
             ));
         }
-        Ok(GradientNoise { hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus }, last_lookups: Vec::new() })
+        Ok(GradientNoise {
+            hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus },
+            grad2: split_table(gradients),
+            last_lookups: Vec::new(),
+        })
     }
 
     pub fn hash(&self) -> &LatticeHash {
         &self.hash
     }
 
-    /// Index into [`GRADIENTS`] of a lattice key.
+    /// The 2D gradient table, x components then y components (shaders read it from the blob).
+    pub fn gradient_table(&self) -> &[[f32; 16]; 2] {
+        &self.grad2
+    }
+
+    /// Index into the gradient tables ([`GRADIENTS`], [`Gradients2::table`]) of a lattice key.
     #[inline]
     pub fn gradient_index(&self, x: i32, y: i32, z: i32) -> usize {
         let h = self.hash.hash3(x, y, z);
@@ -212,8 +299,8 @@ impl GradientNoise {
     /// The 2D gradient at a lattice key.
     #[inline]
     pub fn gradient2(&self, key: [i32; 2]) -> [f32; 2] {
-        let g = GRADIENTS[self.gradient_index(key[0], key[1], 0)];
-        [g[0], g[1]]
+        let h = self.gradient_index(key[0], key[1], 0);
+        [self.grad2[0][h], self.grad2[1][h]]
     }
 
     /// 3D evaluation in any float type: f64 with the reference table reproduces Perlin's Java
@@ -246,7 +333,7 @@ impl GradientNoise {
 
 /// Perlin's reference implementation: improved noise at `(x, y, z)` with his table, in f64.
 pub fn perlin_reference(x: f64, y: f64, z: f64) -> f64 {
-    let noise = GradientNoise::perlin(PerlinTable::Reference, 0, None).expect("reference table");
+    let noise = GradientNoise::perlin(PerlinTable::Reference, Gradients2::Cube, 0, None).expect("reference table");
     let (fx, fy, fz) = (x.floor(), y.floor(), z.floor());
     noise.eval3_real(&crate::address::Unbounded, [fx as i32, fy as i32, fz as i32], [x - fx, y - fy, z - fz])
 }
@@ -340,10 +427,10 @@ impl Noise2 for GradientNoise {
             let level = crate::simd::level();
             match &self.hash {
                 LatticeHash::Perm { p, mask } => {
-                    perm_gradients(level, [p, &self.last_lookups], *mask, &keys.x, &keys.y, gx, gy)
+                    perm_gradients(level, [p, &self.last_lookups], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
                 }
                 LatticeHash::Xor { px, py, pz, mask } => {
-                    xor_gradients(level, [px, py], pz[0], *mask, &keys.x, &keys.y, gx, gy)
+                    xor_gradients(level, [px, py], pz[0], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
                 }
                 LatticeHash::Bbs { .. } => {
                     for k in 0..m {
@@ -413,43 +500,37 @@ impl GradientNoise {
 /// A cell's corners in the order [`interpolate`] takes them.
 const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
 
-/// [`GRADIENTS`]' x and y components plus one, two bits per index, so a vector of indices
-/// becomes gradients by shifts instead of table lookups.
-const GRADIENT_BITS: [u32; 2] = {
-    let mut bits = [0u32; 2];
-    let mut k = 0;
-    while k < 16 {
-        bits[0] |= ((GRADIENTS[k][0] as i32 + 1) as u32) << (2 * k);
-        bits[1] |= ((GRADIENTS[k][1] as i32 + 1) as u32) << (2 * k);
-        k += 1;
-    }
-    bits
-};
-
-/// The 2D gradient of index `h` (< 16), exactly `GRADIENTS[h]`'s first two components.
-#[inline(always)]
-fn gradient_from_bits(h: u32) -> (f32, f32) {
-    let gx = (GRADIENT_BITS[0] >> (2 * h) & 3) as i32 - 1;
-    let gy = (GRADIENT_BITS[1] >> (2 * h) & 3) as i32 - 1;
-    (gx as f32, gy as f32)
+/// A gradient table as its x and y components, the form the lane loops index.
+fn split_table(g: Gradients2) -> [[f32; 16]; 2] {
+    let t = g.table();
+    [t.map(|v| v[0]), t.map(|v| v[1])]
 }
 
 /// [`GradientNoise::gradient2`] with Perlin's hash (`z = 0`) at every key: `tables` are the
 /// permutation and [`GradientNoise::last_lookups`].
 #[inline(always)]
-fn perm_gradients_kernel(tables: [&Vec<u32>; 2], mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32]) {
+#[allow(clippy::too_many_arguments)]
+fn perm_gradients_kernel(
+    tables: [&Vec<u32>; 2],
+    mask: u32,
+    grad: &[[f32; 16]; 2],
+    kx: &[i32],
+    ky: &[i32],
+    gx: &mut [f32],
+    gy: &mut [f32],
+) {
     let n = kx.len();
     let (p, last) = (&tables[0][..=mask as usize], &tables[1][..=mask as usize]);
     let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
     for k in 0..n {
         let a = p[(kx[k] as u32 & mask) as usize];
-        let h = last[(a.wrapping_add(ky[k] as u32) & mask) as usize] & 15;
-        (gx[k], gy[k]) = gradient_from_bits(h);
+        let h = (last[(a.wrapping_add(ky[k] as u32) & mask) as usize] & 15) as usize;
+        (gx[k], gy[k]) = (grad[0][h], grad[1][h]);
     }
 }
 
 crate::multiversion!(fn perm_gradients => perm_gradients_kernel(
-    tables: [&Vec<u32>; 2], mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+    tables: [&Vec<u32>; 2], mask: u32, grad: &[[f32; 16]; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
 /// [`GradientNoise::gradient2`] with Kensler's hash (`z = 0`, so `Pz[0]`) at every key.
@@ -459,6 +540,7 @@ fn xor_gradients_kernel(
     pxy: [&Vec<u32>; 2],
     pz0: u32,
     mask: u32,
+    grad: &[[f32; 16]; 2],
     kx: &[i32],
     ky: &[i32],
     gx: &mut [f32],
@@ -468,13 +550,13 @@ fn xor_gradients_kernel(
     let (px, py) = (&pxy[0][..=mask as usize], &pxy[1][..=mask as usize]);
     let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
     for k in 0..n {
-        let h = (px[(kx[k] as u32 & mask) as usize] ^ py[(ky[k] as u32 & mask) as usize] ^ pz0) & 15;
-        (gx[k], gy[k]) = gradient_from_bits(h);
+        let h = ((px[(kx[k] as u32 & mask) as usize] ^ py[(ky[k] as u32 & mask) as usize] ^ pz0) & 15) as usize;
+        (gx[k], gy[k]) = (grad[0][h], grad[1][h]);
     }
 }
 
 crate::multiversion!(fn xor_gradients => xor_gradients_kernel(
-    pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+    pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, grad: &[[f32; 16]; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
@@ -681,14 +763,17 @@ mod tests {
 
     #[test]
     fn lattice_points_are_zero_and_range_is_bounded() {
-        let n = GradientNoise::perlin(PerlinTable::Seeded, 3, None).unwrap();
-        let mut rng = SplitMix64::new(2);
-        for _ in 0..20000 {
-            let c = [rng.below(1000) as i32 - 500, rng.below(1000) as i32 - 500];
-            assert_eq!(n.eval(&Unbounded, c, [0.0, 0.0]), 0.0);
-            let f = [(rng.below(1 << 20) as f32) / (1 << 20) as f32, (rng.below(1 << 20) as f32) / (1 << 20) as f32];
-            let v = n.eval(&Unbounded, c, f);
-            assert!(v.abs() <= 1.0001, "{v}");
+        for g in [Gradients2::Isotropic, Gradients2::Cube] {
+            let n = GradientNoise::perlin(PerlinTable::Seeded, g, 3, None).unwrap();
+            let mut rng = SplitMix64::new(2);
+            for _ in 0..20000 {
+                let c = [rng.below(1000) as i32 - 500, rng.below(1000) as i32 - 500];
+                assert_eq!(n.eval(&Unbounded, c, [0.0, 0.0]), 0.0);
+                let f =
+                    [(rng.below(1 << 20) as f32) / (1 << 20) as f32, (rng.below(1 << 20) as f32) / (1 << 20) as f32];
+                let v = n.eval(&Unbounded, c, f);
+                assert!(v.abs() <= 1.0001, "{v}");
+            }
         }
     }
 
@@ -696,9 +781,9 @@ mod tests {
     fn two_d_is_the_z0_slice_of_three_d() {
         let mut rng = SplitMix64::new(9);
         for noise in [
-            GradientNoise::perlin(PerlinTable::Reference, 0, None).unwrap(),
-            GradientNoise::kensler_xor(4, None).unwrap(),
-            GradientNoise::olano(4, OLANO_MODULUS, None).unwrap(),
+            GradientNoise::perlin(PerlinTable::Reference, Gradients2::Cube, 0, None).unwrap(),
+            GradientNoise::kensler_xor(Gradients2::Cube, 4, None).unwrap(),
+            GradientNoise::olano(Gradients2::Cube, 4, OLANO_MODULUS, None).unwrap(),
         ] {
             for _ in 0..5000 {
                 let c = [rng.below(600) as i32 - 300, rng.below(600) as i32 - 300];
@@ -714,21 +799,21 @@ mod tests {
 
     #[test]
     fn hash_periods_are_what_they_say() {
-        let n = GradientNoise::kensler_xor(1, Some(300)).unwrap();
+        let n = GradientNoise::kensler_xor(Gradients2::Isotropic, 1, Some(300)).unwrap();
         assert_eq!(n.hash().period(), 512);
         let p = n.hash().period() as i32;
         for (x, y) in [(3, 5), (-7, 100), (511, 2)] {
             assert_eq!(n.hash().hash3(x, y, 0), n.hash().hash3(x + p, y - p, 0));
         }
-        let e = GradientNoise::perlin(PerlinTable::Reference, 0, Some(512)).unwrap_err().to_string();
+        let e = GradientNoise::perlin(PerlinTable::Reference, Gradients2::Cube, 0, Some(512)).unwrap_err().to_string();
         assert!(e.contains("512") && e.contains("256"), "{e}");
-        assert!(GradientNoise::olano(0, 61, Some(62)).is_err());
+        assert!(GradientNoise::olano(Gradients2::Isotropic, 0, 61, Some(62)).is_err());
     }
 
     #[test]
     fn every_simd_level_matches_the_per_pixel_path() {
         use crate::noise::{fill_rows_per_pixel, Grid};
-        let n = GradientNoise::perlin(PerlinTable::Seeded, 8, None).unwrap();
+        let n = GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 8, None).unwrap();
         // Cell 13: runs of every length, a grid starting inside a cell, rows across two lattice rows.
         let grid = Grid { x0: -37, y0: 0, width: 301, cell: 13 };
         let (y, rows) = (5, 12);
@@ -752,11 +837,18 @@ mod tests {
     }
 
     #[test]
-    fn gradient_bits_are_the_gradient_table() {
-        for h in 0..16u32 {
-            let (gx, gy) = gradient_from_bits(h);
-            assert_eq!([gx, gy], [GRADIENTS[h as usize][0], GRADIENTS[h as usize][1]], "index {h}");
+    fn isotropic_gradients_are_evenly_spread_at_the_cube_diagonals_length() {
+        for (h, g) in ISOTROPIC_GRADIENTS.iter().enumerate() {
+            let a = (2 * h + 1) as f64 * std::f64::consts::PI / 16.0;
+            let want = [2f64.sqrt() * a.cos(), 2f64.sqrt() * a.sin()];
+            for c in 0..2 {
+                assert_eq!(g[c], want[c] as f32, "entry {h}");
+            }
         }
+        // The cube set's 2D part: 10 of 16 entries along an axis (what made the bars).
+        let axis = Gradients2::Cube.table().iter().filter(|g| g[0] == 0.0 || g[1] == 0.0).count();
+        assert_eq!(axis, 10);
+        assert!(Gradients2::Isotropic.table().iter().all(|g| g[0] != 0.0 && g[1] != 0.0));
     }
 
     /// The batch path at every SIMD level equals `eval` bit for bit, for each hash.
@@ -771,10 +863,12 @@ mod tests {
             fy: (0..n).map(|_| rng.below(1 << 24) as f32 / (1 << 24) as f32).collect(),
         };
         for noise in [
-            GradientNoise::perlin(PerlinTable::Seeded, 3, Some(1 << 12)).unwrap(),
-            GradientNoise::perlin(PerlinTable::Reference, 0, None).unwrap(),
-            GradientNoise::kensler_xor(4, None).unwrap(),
-            GradientNoise::olano(4, OLANO_MODULUS, None).unwrap(),
+            GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 3, Some(1 << 12)).unwrap(),
+            GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Cube, 3, Some(1 << 12)).unwrap(),
+            GradientNoise::perlin(PerlinTable::Reference, Gradients2::Cube, 0, None).unwrap(),
+            GradientNoise::kensler_xor(Gradients2::Isotropic, 4, None).unwrap(),
+            GradientNoise::kensler_xor(Gradients2::Cube, 4, None).unwrap(),
+            GradientNoise::olano(Gradients2::Isotropic, 4, OLANO_MODULUS, None).unwrap(),
         ] {
             let mut got = vec![0.0; n];
             noise.eval_many(&Unbounded, &p, &mut got);
@@ -788,11 +882,18 @@ mod tests {
             let (mut gx, mut gy) = (vec![0.0; 4 * n], vec![0.0; 4 * n]);
             for level in crate::simd::available() {
                 match noise.hash() {
-                    LatticeHash::Perm { p, mask } => {
-                        perm_gradients(level, [p, &noise.last_lookups], *mask, &keys.x, &keys.y, &mut gx, &mut gy)
-                    }
+                    LatticeHash::Perm { p, mask } => perm_gradients(
+                        level,
+                        [p, &noise.last_lookups],
+                        *mask,
+                        &noise.grad2,
+                        &keys.x,
+                        &keys.y,
+                        &mut gx,
+                        &mut gy,
+                    ),
                     LatticeHash::Xor { px, py, pz, mask } => {
-                        xor_gradients(level, [px, py], pz[0], *mask, &keys.x, &keys.y, &mut gx, &mut gy)
+                        xor_gradients(level, [px, py], pz[0], *mask, &noise.grad2, &keys.x, &keys.y, &mut gx, &mut gy)
                     }
                     LatticeHash::Bbs { .. } => continue,
                 }
@@ -805,7 +906,7 @@ mod tests {
 
     #[test]
     fn periodic_addressing_repeats() {
-        let n = GradientNoise::perlin(PerlinTable::Seeded, 5, Some(12)).unwrap();
+        let n = GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 5, Some(12)).unwrap();
         let a = Periodic::new(12).unwrap();
         for i in -20..20 {
             assert_eq!(n.eval(&a, [i, 3], [0.3, 0.7]), n.eval(&a, [i + 12, 3 - 24], [0.3, 0.7]));

@@ -7,7 +7,7 @@
 
 use super::layout::{Tile, WeiLayout};
 use crate::error::{Error, Result};
-use crate::hash::{bbs, md5_words, pcg3d, permutation, wrap, SplitMix64};
+use crate::hash::{bbs, md5_words, mix_seed, pcg3d, permutation, wrap, SplitMix64};
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
@@ -93,6 +93,8 @@ impl TileMapping {
     pub fn new(spec: &MappingSpec, colours: u32, seed: u32) -> Result<Self> {
         WeiLayout::new(colours)?;
         let k = colours;
+        // Every hash below takes the mixed seed, so that no user seed is special.
+        let seed = mix_seed(seed);
         let kind = match *spec {
             MappingSpec::Perm { n } => {
                 if !(2..=65536).contains(&n) || n % k != 0 {
@@ -137,6 +139,19 @@ impl TileMapping {
             }
         };
         Ok(TileMapping { k, seed, kind })
+    }
+
+    /// The seed the hashes take: the user seed through [`mix_seed`] (shaders get this one).
+    pub fn hash_seed(&self) -> u32 {
+        self.seed
+    }
+
+    /// The vertical- and horizontal-edge tables of a `perm:N` mapping.
+    pub fn perm_tables(&self) -> Option<(&[u32], &[u32])> {
+        match &self.kind {
+            Kind::Perm { v, h } => Some((v, h)),
+            _ => None,
+        }
     }
 
     pub fn colours(&self) -> u32 {
