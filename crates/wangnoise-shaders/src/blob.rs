@@ -267,19 +267,21 @@ fn noise_words(
 }
 
 fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
-    // The 2D gradient table, 16 x components then 16 y components, as f32 bits.
-    let grads: Vec<u32> = n.gradient_table().iter().flatten().map(|g| g.to_bits()).collect();
+    // The 2D gradient table, entry h's x and y at 2h and 2h + 1, as f32 bits.
+    let [tx, ty] = n.gradient_table();
+    let grads: Vec<u32> = tx.iter().zip(ty).flat_map(|(x, y)| [x.to_bits(), y.to_bits()]).collect();
     let g = w.table(&grads);
+    let gm = tx.len() as u32 - 1;
     match n.hash() {
         LatticeHash::Perm { p, mask } => {
             let t = w.table(p);
-            vec![0, g, *mask, t]
+            vec![0, g, gm, *mask, t]
         }
         LatticeHash::Xor { px, py, pz, mask } => {
             let (x, y, z) = (w.table(px), w.table(py), w.table(pz));
-            vec![1, g, *mask, x, y, z]
+            vec![1, g, gm, *mask, x, y, z]
         }
-        LatticeHash::Bbs { m, offset } => vec![2, g, *m, *offset],
+        LatticeHash::Bbs { m, offset } => vec![2, g, gm, *m, *offset],
     }
 }
 

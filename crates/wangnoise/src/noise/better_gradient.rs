@@ -78,16 +78,9 @@ impl BetterGradientNoise {
             ));
         }
         let size = need.next_power_of_two();
-        // Computed in f64 and rounded once, so the tables do not depend on f32 libm details.
         // The angles are evenly spread, but in a seeded order: with the xor hash, neighbouring
         // hash values share high bits, and gradients in angle order would correlate with them.
-        let g2 = permutation(256, seed, 24)
-            .into_iter()
-            .map(|k| {
-                let a = std::f64::consts::TAU * (k as f64 + 0.5) / 256.0;
-                [a.cos() as f32, a.sin() as f32]
-            })
-            .collect();
+        let g2 = super::circle_gradients(permutation(256, seed, 24), 1.0);
         let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
         let g3 = permutation(256, seed, 25)
             .into_iter()

@@ -13,6 +13,20 @@ pub mod worley;
 use crate::address::{Address2, Address3, Reach};
 
 pub use better_gradient::BetterGradientNoise;
+
+/// 2D gradients of length `radius` at the evenly spread angles `(2k + 1) pi / n` (`n` =
+/// `order.len()`), in the given order of `k`. Computed in f64 and rounded once, so the tables do
+/// not depend on f32 libm details.
+pub(crate) fn circle_gradients(order: Vec<u32>, radius: f64) -> Vec<[f32; 2]> {
+    let n = order.len() as f64;
+    order
+        .into_iter()
+        .map(|k| {
+            let a = std::f64::consts::PI * (2 * k + 1) as f64 / n;
+            [(radius * a.cos()) as f32, (radius * a.sin()) as f32]
+        })
+        .collect()
+}
 pub use gabor::{GaborNoise, GaborParams};
 pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable};
 pub use worley::{WorleyMetric, WorleyNoise, WorleyOutput};

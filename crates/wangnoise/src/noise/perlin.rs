@@ -8,6 +8,7 @@
 //! interpolation is factored for a regular grid), the usual way Perlin's 2002 noise is used in
 //! the plane.
 
+use super::circle_gradients;
 use super::{split_pixel, Grid, Noise2, Noise3, Octave, Points};
 use crate::address::BatchKeys;
 use crate::address::{Address2, Address3, Reach};
@@ -52,34 +53,16 @@ pub const GRADIENTS: [[f32; 3]; 16] = [
     [0., -1., -1.],
 ];
 
-/// The isotropic 2D set: 16 directions evenly spread, at angles `(2h + 1) pi / 16` (none along
-/// an axis), of length `sqrt(2)` like the cube set's 2D diagonals, so values stay within
-/// [-1, 1]. The literals are the f32 nearest to `sqrt(2) (cos, sin)` (tested); shaders read the
-/// same bits from the blob.
-pub const ISOTROPIC_GRADIENTS: [[f32; 2]; 16] = [
-    [1.3870399, 0.27589938],
-    [1.1758755, 0.78569496],
-    [0.78569496, 1.1758755],
-    [0.27589938, 1.3870399],
-    [-0.27589938, 1.3870399],
-    [-0.78569496, 1.1758755],
-    [-1.1758755, 0.78569496],
-    [-1.3870399, 0.27589938],
-    [-1.3870399, -0.27589938],
-    [-1.1758755, -0.78569496],
-    [-0.78569496, -1.1758755],
-    [-0.27589938, -1.3870399],
-    [0.27589938, -1.3870399],
-    [0.78569496, -1.1758755],
-    [1.1758755, -0.78569496],
-    [1.3870399, -0.27589938],
-];
-
 /// Which gradients 2D noise of the Perlin family uses. 3D noise always uses Perlin's cube set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Gradients2 {
-    /// [`ISOTROPIC_GRADIENTS`]: no preferred direction; the default for 2D noise.
+    /// 256 directions evenly spread, at angles `(2k + 1) pi / 256` (none along an axis), of
+    /// length `sqrt(2)` like the cube set's 2D diagonals (so values stay within [-1, 1]), in an
+    /// order drawn from the seed; the hash's low 8 bits (Olano: `256 h / m`) pick one. Measured
+    /// (tests/quality.rs): 16 directions in angle order left Kensler's xor hash, whose rows are
+    /// xor-translates of one pattern, with streaks, and Perlin's hash more seed-to-seed spread of
+    /// the axis/diagonal power ratio than 256 in a seeded order. The default for 2D noise.
     #[default]
     Isotropic,
     /// The `z = 0` slice of Perlin's 12 cube-edge directions ([`GRADIENTS`]): 10 of the 16
@@ -92,12 +75,14 @@ impl Gradients2 {
     /// The names accepted on the command line.
     pub const NAMES: &'static [&'static str] = &["isotropic", "cube"];
 
-    /// The 16 gradients, indexed by the lattice hash.
-    pub fn table(self) -> [[f32; 2]; 16] {
-        match self {
-            Gradients2::Isotropic => ISOTROPIC_GRADIENTS,
-            Gradients2::Cube => GRADIENTS.map(|g| [g[0], g[1]]),
-        }
+    /// The table, as x and y components: Perlin's 16 entries, or 256 evenly spread directions in
+    /// the order drawn from `seed`.
+    fn table(self, seed: u32) -> [Vec<f32>; 2] {
+        let t: Vec<[f32; 2]> = match self {
+            Gradients2::Cube => GRADIENTS.iter().map(|g| [g[0], g[1]]).collect(),
+            Gradients2::Isotropic => circle_gradients(permutation(256, seed, 14), std::f64::consts::SQRT_2),
+        };
+        [t.iter().map(|g| g[0]).collect(), t.iter().map(|g| g[1]).collect()]
     }
 
     pub fn name(self) -> &'static str {
@@ -202,8 +187,8 @@ fn table_size(extent: Option<u32>) -> Result<u32> {
 #[derive(Debug, Clone)]
 pub struct GradientNoise {
     hash: LatticeHash,
-    /// The 2D gradient table as x and y components ([`Gradients2::table`]).
-    grad2: [[f32; 16]; 2],
+    /// The 2D gradient table as x and y components (16 or 256 entries, [`Gradients2`]).
+    grad2: [Vec<f32>; 2],
     /// Perlin's hash only: `P[P[t] & m] & 15`, the gradient index a key reaches once its
     /// second lookup lands at `t`; merges two table lookups into one for batches of points.
     last_lookups: Vec<u32>,
@@ -234,8 +219,10 @@ impl GradientNoise {
             }
         };
         let m = size - 1;
-        let last_lookups = (0..size as usize).map(|t| p[(p[t] & m) as usize] & 15).collect();
-        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: m }, grad2: split_table(gradients), last_lookups })
+        let grad2 = gradients.table(seed);
+        let g = grad2[0].len() as u32 - 1;
+        let last_lookups = (0..size as usize).map(|t| p[(p[t] & m) as usize] & g).collect();
+        Ok(GradientNoise { hash: LatticeHash::Perm { p, mask: m }, grad2, last_lookups })
     }
 
     /// Perlin noise with Kensler's xor hash: three independent seeded permutations.
@@ -248,7 +235,7 @@ impl GradientNoise {
                 pz: permutation(size, seed, 13),
                 mask: size - 1,
             },
-            grad2: split_table(gradients),
+            grad2: gradients.table(seed),
             last_lookups: Vec::new(),
         })
     }
@@ -272,7 +259,7 @@ impl GradientNoise {
         }
         Ok(GradientNoise {
             hash: LatticeHash::Bbs { m: modulus, offset: seed % modulus },
-            grad2: split_table(gradients),
+            grad2: gradients.table(seed),
             last_lookups: Vec::new(),
         })
     }
@@ -281,25 +268,31 @@ impl GradientNoise {
         &self.hash
     }
 
-    /// The 2D gradient table, x components then y components (shaders read it from the blob).
-    pub fn gradient_table(&self) -> &[[f32; 16]; 2] {
+    /// The 2D gradient table, x components and y components (shaders read it from the blob).
+    pub fn gradient_table(&self) -> &[Vec<f32>; 2] {
         &self.grad2
     }
 
     /// Index into the gradient tables ([`GRADIENTS`], [`Gradients2::table`]) of a lattice key.
     #[inline]
     pub fn gradient_index(&self, x: i32, y: i32, z: i32) -> usize {
+        self.index_into(x, y, z, 16)
+    }
+
+    /// Index of a lattice key into a table of `n` entries (a power of two at most 256).
+    #[inline]
+    fn index_into(&self, x: i32, y: i32, z: i32, n: u32) -> usize {
         let h = self.hash.hash3(x, y, z);
         match self.hash {
-            LatticeHash::Bbs { m, .. } => (h * 16 / m) as usize,
-            _ => (h & 15) as usize,
+            LatticeHash::Bbs { m, .. } => (h * n / m) as usize,
+            _ => (h & (n - 1)) as usize,
         }
     }
 
     /// The 2D gradient at a lattice key.
     #[inline]
     pub fn gradient2(&self, key: [i32; 2]) -> [f32; 2] {
-        let h = self.gradient_index(key[0], key[1], 0);
+        let h = self.index_into(key[0], key[1], 0, self.grad2[0].len() as u32);
         [self.grad2[0][h], self.grad2[1][h]]
     }
 
@@ -500,12 +493,6 @@ impl GradientNoise {
 /// A cell's corners in the order [`interpolate`] takes them.
 const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
 
-/// A gradient table as its x and y components, the form the lane loops index.
-fn split_table(g: Gradients2) -> [[f32; 16]; 2] {
-    let t = g.table();
-    [t.map(|v| v[0]), t.map(|v| v[1])]
-}
-
 /// [`GradientNoise::gradient2`] with Perlin's hash (`z = 0`) at every key: `tables` are the
 /// permutation and [`GradientNoise::last_lookups`].
 #[inline(always)]
@@ -513,24 +500,26 @@ fn split_table(g: Gradients2) -> [[f32; 16]; 2] {
 fn perm_gradients_kernel(
     tables: [&Vec<u32>; 2],
     mask: u32,
-    grad: &[[f32; 16]; 2],
+    grad: &[Vec<f32>; 2],
     kx: &[i32],
     ky: &[i32],
     gx: &mut [f32],
     gy: &mut [f32],
 ) {
     let n = kx.len();
+    let gm = grad[0].len() - 1;
+    let (tx, ty) = (&grad[0][..=gm], &grad[1][..=gm]);
     let (p, last) = (&tables[0][..=mask as usize], &tables[1][..=mask as usize]);
     let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
     for k in 0..n {
         let a = p[(kx[k] as u32 & mask) as usize];
-        let h = (last[(a.wrapping_add(ky[k] as u32) & mask) as usize] & 15) as usize;
-        (gx[k], gy[k]) = (grad[0][h], grad[1][h]);
+        let h = last[(a.wrapping_add(ky[k] as u32) & mask) as usize] as usize & gm;
+        (gx[k], gy[k]) = (tx[h], ty[h]);
     }
 }
 
 crate::multiversion!(fn perm_gradients => perm_gradients_kernel(
-    tables: [&Vec<u32>; 2], mask: u32, grad: &[[f32; 16]; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+    tables: [&Vec<u32>; 2], mask: u32, grad: &[Vec<f32>; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
 /// [`GradientNoise::gradient2`] with Kensler's hash (`z = 0`, so `Pz[0]`) at every key.
@@ -540,23 +529,25 @@ fn xor_gradients_kernel(
     pxy: [&Vec<u32>; 2],
     pz0: u32,
     mask: u32,
-    grad: &[[f32; 16]; 2],
+    grad: &[Vec<f32>; 2],
     kx: &[i32],
     ky: &[i32],
     gx: &mut [f32],
     gy: &mut [f32],
 ) {
     let n = kx.len();
+    let gm = grad[0].len() - 1;
+    let (tx, ty) = (&grad[0][..=gm], &grad[1][..=gm]);
     let (px, py) = (&pxy[0][..=mask as usize], &pxy[1][..=mask as usize]);
     let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
     for k in 0..n {
-        let h = ((px[(kx[k] as u32 & mask) as usize] ^ py[(ky[k] as u32 & mask) as usize] ^ pz0) & 15) as usize;
-        (gx[k], gy[k]) = (grad[0][h], grad[1][h]);
+        let h = (px[(kx[k] as u32 & mask) as usize] ^ py[(ky[k] as u32 & mask) as usize] ^ pz0) as usize & gm;
+        (gx[k], gy[k]) = (tx[h], ty[h]);
     }
 }
 
 crate::multiversion!(fn xor_gradients => xor_gradients_kernel(
-    pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, grad: &[[f32; 16]; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+    pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, grad: &[Vec<f32>; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
@@ -838,17 +829,33 @@ mod tests {
 
     #[test]
     fn isotropic_gradients_are_evenly_spread_at_the_cube_diagonals_length() {
-        for (h, g) in ISOTROPIC_GRADIENTS.iter().enumerate() {
-            let a = (2 * h + 1) as f64 * std::f64::consts::PI / 16.0;
-            let want = [2f64.sqrt() * a.cos(), 2f64.sqrt() * a.sin()];
-            for c in 0..2 {
-                assert_eq!(g[c], want[c] as f32, "entry {h}");
-            }
+        let angles = |t: &[Vec<f32>; 2]| -> Vec<f64> {
+            let mut a: Vec<f64> = (0..t[0].len())
+                .map(|h| {
+                    let (x, y) = (t[0][h] as f64, t[1][h] as f64);
+                    assert!(((x * x + y * y).sqrt() - 2f64.sqrt()).abs() < 1e-6, "length of entry {h}");
+                    y.atan2(x).rem_euclid(std::f64::consts::TAU)
+                })
+                .collect();
+            a.sort_by(f64::total_cmp);
+            a
+        };
+        let t = Gradients2::Isotropic.table(7);
+        for (k, a) in angles(&t).iter().enumerate() {
+            assert!((a - (2 * k + 1) as f64 * std::f64::consts::PI / 256.0).abs() < 1e-6);
         }
+        // In a seeded order, the same for every hash.
+        for n in [
+            GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 1, None).unwrap(),
+            GradientNoise::kensler_xor(Gradients2::Isotropic, 1, None).unwrap(),
+            GradientNoise::olano(Gradients2::Isotropic, 1, OLANO_MODULUS, None).unwrap(),
+        ] {
+            assert_eq!(n.grad2, Gradients2::Isotropic.table(1));
+        }
+        assert_ne!(Gradients2::Isotropic.table(1), Gradients2::Isotropic.table(2));
         // The cube set's 2D part: 10 of 16 entries along an axis (what made the bars).
-        let axis = Gradients2::Cube.table().iter().filter(|g| g[0] == 0.0 || g[1] == 0.0).count();
-        assert_eq!(axis, 10);
-        assert!(Gradients2::Isotropic.table().iter().all(|g| g[0] != 0.0 && g[1] != 0.0));
+        let cube = Gradients2::Cube.table(0);
+        assert_eq!((0..16).filter(|&h| cube[0][h] == 0.0 || cube[1][h] == 0.0).count(), 10);
     }
 
     /// The batch path at every SIMD level equals `eval` bit for bit, for each hash.
