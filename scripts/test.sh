@@ -1,47 +1,85 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a bare machine: installs what the tests need, then runs them.
 # Usage: ./scripts/test.sh
+#
+# Everything is built once, in the release profile: the tests, the demo's binary and the Python
+# extension share target/release (build and test times: README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need() { command -v "$1" >/dev/null 2>&1; }
+step() { echo "== [$((SECONDS / 60))m$((SECONDS % 60))s] $*"; }
 
-# Rust toolchain: present on CI machines (rustup); formatting check needs rustfmt.
-if ! need cargo; then
-  echo "error: cargo not found; install Rust (https://rustup.rs) first" >&2
+# --- Prerequisites, all checked before anything is built ------------------------------------
+# Toolchains must be there already (Rust, Python 3, a C compiler for linking); system packages
+# are installed with apt-get, which needs root or sudo.
+missing=()
+need cargo || missing+=("cargo: install Rust >= 1.80 (https://rustup.rs)")
+need cc || missing+=("cc: a C compiler and linker (e.g. apt-get install gcc)")
+need python3 || missing+=("python3: Python >= 3.9")
+
+apt_pkgs=()
+dpkg -s mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 || apt_pkgs+=(mesa-vulkan-drivers libvulkan1 vulkan-tools)
+need glslangValidator || apt_pkgs+=(glslang-tools)
+need spirv-val || apt_pkgs+=(spirv-tools)
+# Debian's python3 comes without venv/ensurepip; python3-venv provides them.
+if need python3 && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
+  apt_pkgs+=(python3-venv)
+fi
+
+sudo=()
+if [ ${#apt_pkgs[@]} -gt 0 ]; then
+  if ! need apt-get; then
+    missing+=("apt-get, to install ${apt_pkgs[*]} (or install them by hand)")
+  elif [ "$(id -u)" -ne 0 ]; then
+    if need sudo && sudo -n true 2>/dev/null; then
+      sudo=(sudo)
+    else
+      missing+=("root or passwordless sudo, to run: apt-get install ${apt_pkgs[*]}")
+    fi
+  fi
+fi
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "error: ./scripts/test.sh needs:" >&2
+  printf '  - %s\n' "${missing[@]}" >&2
   exit 1
 fi
 
-# GPU tests (crates/wangnoise-gpu) run on Mesa's lavapipe (software Vulkan); shader exports are
-# checked with glslangValidator. Installed when missing (CI runs as root).
-if ! dpkg -s mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 || ! need glslangValidator || ! need spirv-val; then
-  echo "== installing lavapipe, glslang, spirv-tools"
-  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-    mesa-vulkan-drivers libvulkan1 vulkan-tools glslang-tools spirv-tools >/dev/null
+if [ ${#apt_pkgs[@]} -gt 0 ]; then
+  # GPU tests (crates/wangnoise-gpu) run on Mesa's lavapipe (software Vulkan); shader exports
+  # are checked with glslangValidator and spirv-val.
+  step "installing ${apt_pkgs[*]}"
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${apt_pkgs[@]}" >/dev/null
 fi
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 
-echo "== cargo fmt --check"
+# --- Rust -------------------------------------------------------------------------------------
+step "cargo fmt --check"
 if need rustfmt; then cargo fmt --all -- --check; else echo "(rustfmt missing, skipped)"; fi
 
-echo "== cargo test (workspace)"
-cargo test --workspace --locked 2>&1
+# The bench feature is on so `wangnoise bench` is tested; the CLI binary this builds in
+# target/release is the one the demo and the Python tests run.
+step "cargo test --release (workspace, CLI with --features bench)"
+cargo test --release --locked --workspace --features wangnoise-cli/bench 2>&1
 
-echo "== demo smoke run"
-cargo run --release --locked -q -p wangnoise-cli -- demo -o target/demo-ci
+# Metadata-only checks of the feature sets the test run does not build.
+step "cargo check: the core with default-features = false, the CLI without bench"
+cargo check --release --locked -q -p wangnoise --no-default-features --all-targets
+cargo check --release --locked -q -p wangnoise-cli
+
+step "demo smoke run"
+target/release/wangnoise demo -o target/demo-ci
 test -s target/demo-ci/index.html
 
-echo "== python package (pytest)"
-# pip builds the package with maturin (from the registry) over the same core, in release, in the
-# root's target dir (it reuses most of the CLI's compiled crates). The CLI-equality tests run the
-# CLI built above.
-if ! need python3; then
-  echo "error: python3 not found; install Python >= 3.9 (with venv) first" >&2
-  exit 1
-fi
-cargo build --release --locked -q -p wangnoise-cli
+# --- Python -------------------------------------------------------------------------------------
+# pip builds the package with maturin (fetched from the registry) in release, in the root's
+# target dir, where the test run compiled the shared crates already. The CLI-equality tests run
+# the CLI built above.
+step "python package (pip install, pytest)"
 python3 -m venv target/pyenv
 CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q ./python numpy pytest
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
-echo "all tests passed"
+step "all tests passed"

@@ -3,6 +3,7 @@
 
 mod analyze;
 mod args;
+#[cfg(feature = "bench")]
 mod bench;
 mod demo;
 mod generate;
@@ -22,6 +23,7 @@ use std::process::ExitCode;
 const EXIT_BAD_INPUT: u8 = 2;
 
 /// Exit code of `wangnoise bench` when a consistency check of its run failed.
+#[cfg(feature = "bench")]
 const EXIT_CHECKS_FAILED: u8 = 1;
 
 #[derive(Debug)]
@@ -85,8 +87,21 @@ enum Command {
     Shader(shader::ShaderArgs),
     /// Run the benchmark suite: ns/sample, Msamples/s and ratios against peer libraries, with
     /// the machine's CPU features in the header (text or --json).
+    #[cfg(feature = "bench")]
     Bench(bench::BenchArgs),
+    /// Run the benchmark suite (not in this build: it needs `--features bench`).
+    #[cfg(not(feature = "bench"))]
+    Bench {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<std::ffi::OsString>,
+    },
 }
+
+/// Why `wangnoise bench` is missing from a build without the `bench` feature, and how to get it.
+#[cfg(not(feature = "bench"))]
+const NO_BENCH: &str = "this wangnoise was built without the benchmark suite (it links the peer \
+libraries only when asked): run it with `cargo run --release -p wangnoise-cli --features bench -- bench`, \
+or install with `cargo install --path crates/wangnoise-cli --locked --features bench`";
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -97,11 +112,14 @@ fn main() -> ExitCode {
         Command::Analyze(a) => analyze::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Shader(a) => shader::run(&a),
+        #[cfg(feature = "bench")]
         Command::Bench(a) => match bench::run(&a) {
             // The report is printed; a failed consistency check is not a refused request.
             Ok(false) => return ExitCode::from(EXIT_CHECKS_FAILED),
             other => other.map(|_| ()),
         },
+        #[cfg(not(feature = "bench"))]
+        Command::Bench { .. } => Err(CliError(NO_BENCH.into())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,6 +14,7 @@ pub fn rows(total: u64, what: &str) -> ProgressBar {
 }
 
 /// A bar over steps whose label changes (the benchmark's groups).
+#[cfg(feature = "bench")]
 pub fn steps(what: &str) -> ProgressBar {
     let bar = ProgressBar::new(1);
     bar.set_style(

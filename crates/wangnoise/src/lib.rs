@@ -9,7 +9,9 @@
 //! This crate does no I/O.
 
 pub mod address;
+#[cfg(feature = "analysis")]
 pub mod analysis;
+#[cfg(feature = "recipes")]
 pub mod compose;
 pub mod error;
 pub mod hash;
