@@ -27,8 +27,10 @@ pub enum WindowArg {
 
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
+  wangnoise generate perlin -o maps/perlin.png        # a map to analyse
+  wangnoise plane perlin --tiles 4x4 -o plane.exr     # 512x512 of the plane, the map's size
   wangnoise analyze maps/perlin.json -o perlin-analysis
-  wangnoise analyze maps/perlin.json --against perlin-unbounded.npy --window hann -o cmp
+  wangnoise analyze maps/perlin.json --against plane.exr --window hann -o cmp
   wangnoise analyze plane.exr --tile-size 128 --feature 32 -o plane-analysis
 
 Writes into the output folder: periodogram.png (log scale, DC in the middle) and

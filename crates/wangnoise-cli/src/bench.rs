@@ -12,13 +12,13 @@ use wangnoise_bench::{Options, RssRun, Step, RSS_SIZE, SCALING_MAX};
 noise, Gabor noise at ~0 and 64 impulses beside a per-pixel Lagae implementation, Worley F1
 beside the peers' cellular noises, and point evaluation (Perlin, Worley F1, better gradient).
 Every case runs on 1 thread and on --threads; ratios and consistency checks in the same run.
-Timings need a release build: cargo run --release -p wangnoise-cli -- bench
+Needs a release build with the bench feature: cargo run --release -p wangnoise-cli --features bench -- bench
 
 Examples:
   wangnoise bench                                # the whole suite at 2048^2 (minutes)
   wangnoise bench --size 256 --reps 1 --warmup 0 # a smoke run (seconds)
-  wangnoise bench --filter perlin --json -o perlin.json
-  wangnoise bench --filter gabor --scaling --rss")]
+  wangnoise bench --filter perlin --size 512 --json -o perlin.json
+  wangnoise bench --filter gabor --size 256 --reps 1 --scaling --scaling-max 1024 --rss --rss-size 2048")]
 pub struct BenchArgs {
     /// Print the report as JSON instead of text (schema: docs/PERFORMANCE.md).
     #[arg(long)]
@@ -97,8 +97,8 @@ pub fn run(a: &BenchArgs) -> Result<bool, CliError> {
     bar.finish_and_clear();
     let json = serde_json::to_string_pretty(&report).map_err(|e| CliError(format!("JSON report: {e}")))?;
     if let Some(path) = &a.output {
-        std::fs::write(path, format!("{json}\n"))
-            .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
+        crate::output::create_parent(path)?;
+        wangnoise_io::write_text_atomic(path, &format!("{json}\n"))?;
     }
     if a.json {
         println!("{json}");

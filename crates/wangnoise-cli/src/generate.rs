@@ -23,14 +23,15 @@ pub enum PathArg {
   wangnoise generate perlin -o perlin.png                 # 512x512 map, 16 tiles of 128 px
   wangnoise generate olano --colors 3 --tile-size 64 --cell-size 8 -o olano.exr
   wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured
-  wangnoise generate --recipe recipes/marble.toml -o marble.png   # an RGB map composed of several")]
+  wangnoise generate --recipe marble -o marble.png   # an RGB map composed of several noises")]
 pub struct GenerateArgs {
     /// The noise (parameters: see "Noise parameters" below).
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES), required_unless_present = "recipe")]
     pub noise: Option<String>,
-    /// Compose the map from a recipe (TOML, see docs/recipes.md) instead of one noise: the
-    /// recipe fixes the noises, colours and tile size.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band", "cell_size", "seed", "fractal", "octaves", "lacunarity", "gain"])]
+    /// Compose the map from a recipe instead of one noise: a built-in one by name (marble,
+    /// bricks, cobblestone) or a TOML file (docs/recipes.md). The recipe fixes the noises,
+    /// colours and tile size.
+    #[arg(long, value_name = "NAME|FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band", "cell_size", "seed", "fractal", "octaves", "lacunarity", "gain"])]
     pub recipe: Option<PathBuf>,
     #[command(flatten)]
     pub noise_args: NoiseArgs,
@@ -56,7 +57,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     if let Some(recipe) = &a.recipe {
         return crate::recipe::generate(recipe, a);
     }
-    let noise = a.noise.as_deref().ok_or_else(|| CliError("generate needs a noise or --recipe FILE".into()))?;
+    let noise = a.noise.as_deref().ok_or_else(|| CliError("generate needs a noise or --recipe NAME|FILE".into()))?;
     let spec = a.noise_args.spec(noise)?;
     let tiling = a.tiling.spec()?;
     let format = format_for(&a.output, a.format)?;

@@ -57,11 +57,14 @@ const EXAMPLES: &str = "Examples:
   wangnoise generate perlin-xor --fractal fbm --octaves 4 --cell-size 32 --colors 3 -o fbm.exr
   wangnoise plane --from maps/perlin.json --tiles 16x8 --mapping md5 -o plane.png
   wangnoise plane perlin --tiles 8x8 --show-edges -o direct.png
+  wangnoise plane perlin --tiles 4x4 -o maps/perlin-plane.npy
   wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
-  wangnoise analyze maps/perlin.json --against perlin-unbounded.npy -o perlin-analysis
-  wangnoise generate --recipe recipes/marble.toml -o marble.png
+  wangnoise analyze maps/perlin.json --against maps/perlin-plane.npy -o perlin-analysis
+  wangnoise generate --recipe marble -o marble.png
   wangnoise demo -o demo-out
-  wangnoise bench --size 256 --reps 1 --warmup 0";
+  wangnoise bench --size 256 --reps 1 --warmup 0   # in a build with --features bench
+
+Output folders are created as needed.";
 
 #[derive(Debug, Parser)]
 #[command(name = "wangnoise", version, about = ABOUT, after_help = EXAMPLES)]

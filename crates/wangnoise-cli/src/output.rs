@@ -49,6 +49,16 @@ pub fn spec_from_sidecar(s: &Sidecar, path: &Path) -> Result<NoiseSpec, CliError
     wangnoise_io::spec_from_sidecar(s).map_err(|e| CliError(format!("{}: {e}", path.display())))
 }
 
+/// Create the folder an output file goes into (`-o maps/perlin.png` in an empty folder). Called
+/// just before writing, so a refused request leaves no empty folder behind.
+pub fn create_parent(path: &Path) -> Result<(), CliError> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
+            .map_err(|e| CliError(format!("cannot create folder {} for {}: {e}", dir.display(), path.display()))),
+        _ => Ok(()),
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn write_map_files(
     path: &Path,
@@ -73,6 +83,7 @@ pub fn write_map_files(
         format,
         range,
     )?;
+    create_parent(path)?;
     wangnoise_io::write_map(path, &img, &sidecar, format)?;
     Ok(wangnoise_io::sidecar_path_for(path))
 }

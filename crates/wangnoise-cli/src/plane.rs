@@ -2,7 +2,7 @@
 //! or evaluated directly with Wang-plane addressing.
 
 use crate::args::{LimitArgs, MappingArgs, NoiseArgs, TilingArgs};
-use crate::output::{draw_edges, format_for, grey_rgb, spec_from_sidecar, value_range, RangeArg};
+use crate::output::{create_parent, draw_edges, format_for, grey_rgb, spec_from_sidecar, value_range, RangeArg};
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
@@ -13,6 +13,7 @@ use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
+  wangnoise generate perlin -o perlin.png        # the map that --from reads
   wangnoise plane --from perlin.json --tiles 16x8 -o plane.png
   wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
   wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr")]
@@ -137,6 +138,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     };
 
     let (w, h) = (tw as usize * tiling.tile_size as usize, th as usize * tiling.tile_size as usize);
+    create_parent(&a.output)?;
     if a.show_edges {
         let mut rgb = grey_rgb(&data, &range);
         let t = tiling.tile_size as i64;

@@ -2,7 +2,7 @@
 //! a composed map.
 
 use crate::generate::GenerateArgs;
-use crate::output::{format_for, noise_json};
+use crate::output::{create_parent, format_for, noise_json};
 use crate::CliError;
 use std::path::Path;
 use wangnoise::compose::{Composed, Composer, Recipe, Target};
@@ -15,10 +15,33 @@ pub fn parse(text: &str, what: &str) -> Result<Composer, CliError> {
     Composer::new(&recipe).map_err(|e| CliError(format!("{what}: {e}")))
 }
 
-/// Read and check a recipe file.
-pub fn load(path: &Path) -> Result<Composer, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError(format!("cannot read {}: {e}", path.display())))?;
-    parse(&text, &path.display().to_string())
+/// The recipes of `recipes/`, shipped inside the binary so `--recipe marble` works from any
+/// folder.
+pub const BUILTIN: [(&str, &str); 3] = [
+    ("marble", include_str!("../../../recipes/marble.toml")),
+    ("bricks", include_str!("../../../recipes/bricks.toml")),
+    ("cobblestone", include_str!("../../../recipes/cobblestone.toml")),
+];
+
+/// The text of a built-in recipe.
+pub fn builtin(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+}
+
+/// Read and check a recipe: a built-in one by name (`marble`), else a TOML file.
+pub fn load(arg: &Path) -> Result<Composer, CliError> {
+    if let Some(text) = arg.to_str().and_then(builtin) {
+        return parse(text, &format!("built-in recipe {}", arg.display()));
+    }
+    let text = std::fs::read_to_string(arg).map_err(|e| {
+        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+        CliError(format!(
+            "--recipe {}: cannot read it as a file ({e}); accepted: a recipe file (TOML) or a built-in recipe: {}",
+            arg.display(),
+            names.join(", ")
+        ))
+    })?;
+    parse(&text, &arg.display().to_string())
 }
 
 /// The sidecar's `noise` object of a composed map: `kind` "recipe", the recipe as written, and
@@ -68,6 +91,7 @@ pub fn sidecar(c: &Composer, format: Format, range: ValueRange) -> Result<Sideca
 /// Write a composed map and its sidecar.
 pub fn write(path: &Path, c: &Composer, map: Composed, format: Format, range: ValueRange) -> Result<(), CliError> {
     let img = MapImage::new(map.width, map.height, map.channels, map.data)?;
+    create_parent(path)?;
     wangnoise_io::write_map(path, &img, &sidecar(c, format, range)?, format)?;
     Ok(())
 }

@@ -12,6 +12,7 @@ use wangnoise_shaders::{export_plane, Lang, MappingParams};
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
   wangnoise shader --lang wgsl > wangnoise.wgsl                     # defaults of `generate perlin`
+  wangnoise generate perlin --seed 7 -o maps/perlin.png              # a map whose constants to bake in
   wangnoise shader --lang hlsl --from maps/perlin.json -o wangnoise.hlsl
   wangnoise shader --lang glsl-es --from maps/perlin.json --mapping md5 -o wangnoise.glsl
 See docs/shaders.md for engine snippets (Unity, Unreal, Godot, Bevy/wgpu, three.js).")]
@@ -51,6 +52,7 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source).map_err(CliError)?;
     match &a.output {
         Some(p) => {
+            crate::output::create_parent(p)?;
             wangnoise_io::write_text_atomic(p, &text)?;
             println!("wrote {} ({lang}, {} lines)", p.display(), text.lines().count());
         }

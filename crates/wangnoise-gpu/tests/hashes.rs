@@ -1,4 +1,4 @@
-//! DESIGN.md §3 invariant 8, integers: the shaders compute the CPU's hashes bit for bit, over at
+//! Invariant 8 (docs/design.md), integers: the shaders compute the CPU's hashes bit for bit, over at
 //! least a million inputs each (random words plus the edge cases).
 
 mod common;

@@ -1,4 +1,4 @@
-//! DESIGN.md §3 invariant 8, values: every noise, under every addressing, and fBm, evaluated on
+//! Invariant 8 (docs/design.md), values: every noise, under every addressing, and fBm, evaluated on
 //! the GPU equals the CPU within 1e-5 (f32) at random points; the GPU map equals the CPU map;
 //! a region of the plane evaluated directly on the GPU equals the CPU's.
 

@@ -139,7 +139,7 @@ fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
     let want = render_region(&field, x0, y0, 128, 64, RenderPath::Optimized, None);
     let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
     assert!(worst <= 1e-5, "{worst}");
-    // And the map read through the mapping gives the same plane (DESIGN.md §3 invariant 1).
+    // And the map read through the mapping gives the same plane (invariant 1, docs/design.md).
     let through_map = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
     let worst = through_map.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
     assert!(worst <= 1e-5, "map through the mapping vs direct: {worst}");

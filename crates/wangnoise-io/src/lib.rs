@@ -1,6 +1,6 @@
 //! # wangnoise-io
 //!
-//! File formats of wangnoise maps (DESIGN.md §5): an image (8/16-bit PNG quantised over a
+//! File formats of wangnoise maps (docs/formats.md): an image (8/16-bit PNG quantised over a
 //! value range, or raw float32 OpenEXR / NumPy `.npy`) plus a JSON sidecar with the same stem
 //! that tells a consumer everything needed to use the map without this program.
 //!

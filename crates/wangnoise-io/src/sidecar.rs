@@ -1,4 +1,4 @@
-//! The JSON sidecar of DESIGN.md §5: everything a consumer needs to use a map without this
+//! The JSON sidecar (docs/formats.md): everything a consumer needs to use a map without this
 //! program. The field names are fixed by the design; callers may add fields through `extra`.
 
 use std::fmt;
@@ -284,7 +284,7 @@ impl Sidecar {
 
     pub fn from_json_value(v: Value) -> Result<Sidecar> {
         check_shape(&v)?;
-        serde_json::from_value(v).map_err(|e| IoError::field("(sidecar)", e, "the fields of DESIGN.md §5"))
+        serde_json::from_value(v).map_err(|e| IoError::field("(sidecar)", e, "the fields of docs/formats.md"))
     }
 }
 

@@ -1,6 +1,6 @@
 //! Addressing: the function from a lattice point or grid cell `(i, j)` to the integer *key* its
 //! random content is hashed from. Boundary handling is nothing but this function; noise
-//! functions are written once, generic over it (DESIGN.md §2).
+//! functions are written once, generic over it (docs/design.md, "The key scheme").
 //!
 //! # Wang keys
 //! Along each axis an index is either in the *zone* of an edge line (within the band) or

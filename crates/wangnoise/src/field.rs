@@ -16,7 +16,7 @@ use crate::noise::{
 use crate::noise::{
     worley, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise, WorleyOutput,
 };
-use crate::tiling::{TileMapping, WeiLayout};
+use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
 
 /// A noise function and the parameters that shape its values.
@@ -295,6 +295,13 @@ pub struct TilingSpec {
     pub band: Option<u32>,
 }
 
+/// The command's defaults: 2 colours (16 tiles), tiles of 128 pixels, the noise's minimum band.
+impl Default for TilingSpec {
+    fn default() -> Self {
+        TilingSpec { colours: 2, tile_size: 128, band: None }
+    }
+}
+
 impl TilingSpec {
     pub fn layout(&self) -> Result<WeiLayout> {
         WeiLayout::new(self.colours)
@@ -317,6 +324,14 @@ pub enum Addressing {
     WangMap(TilingSpec),
     /// The infinite plane laid by a tile mapping, evaluated directly.
     WangPlane(TilingSpec, TileMapping),
+}
+
+impl Addressing {
+    /// The infinite plane of `tiling`'s tiles laid by `mapping` (seeded with `seed`): the colour
+    /// count is taken from the tiling, so it is given once.
+    pub fn wang_plane(tiling: TilingSpec, mapping: &MappingSpec, seed: u32) -> Result<Self> {
+        Ok(Addressing::WangPlane(tiling, TileMapping::new(mapping, tiling.colours, seed)?))
+    }
 }
 
 /// One addressing of any kind.

@@ -1,5 +1,5 @@
-//! The analysis module on constructed cases, the repetition index, and invariant 6 (DESIGN.md
-//! §3): the Wang map keeps the spectrum and the histogram of the unbounded noise, within
+//! The analysis module on constructed cases, the repetition index, and invariant 6 (docs/design.md,
+//! "Invariants"): the Wang map keeps the spectrum and the histogram of the unbounded noise, within
 //! thresholds derived in `docs/analysis.md`, and a wrong addressing fails the same check.
 
 use wangnoise::address::{Address2, EdgeColours, MapColours, Wang};

@@ -1,5 +1,5 @@
 //! Gabor, Worley and better gradient noise: their own statistics, the default and optimized
-//! paths, and the DESIGN.md §3 invariants 1, 2, 3 and 7 for each.
+//! paths, and the invariants (docs/design.md) 1, 2, 3 and 7 for each.
 
 mod common;
 

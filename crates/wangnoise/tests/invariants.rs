@@ -1,4 +1,4 @@
-//! DESIGN.md §3 invariants for the Perlin family, every mapping and K in {2, 3, 4}.
+//! The invariants of docs/design.md for the Perlin family, every mapping and K in {2, 3, 4}.
 
 mod common;
 

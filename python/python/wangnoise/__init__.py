@@ -13,7 +13,7 @@ A non-repeating texture in three lines:
 >>> texture.shape, texture.dtype
 ((512, 1024), dtype('float32'))
 
-Conventions (as in the CLI and DESIGN.md): coordinates are in pixels, ``(x, y)`` with ``y``
+Conventions (as in the CLI and docs/design.md): coordinates are in pixels, ``(x, y)`` with ``y``
 growing downward, and pixel ``(px, py)`` samples the noise at ``(px + 0.5, py + 0.5)``; pairs
 such as ``tiles``, ``size`` and ``origin`` are ``(x, y)`` / ``(width, height)``; returned images
 are indexed ``[y, x]``. Parameters have the CLI's names with ``_`` for ``-`` (``cell_size`` for

@@ -301,11 +301,9 @@ pub(super) fn fig6(ctx: &mut Ctx) -> Result<(), CliError> {
     Ok(())
 }
 
-const RECIPES: [(&str, &str, &str); 3] = [
-    ("marble", "(a) marble", include_str!("../../../../recipes/marble.toml")),
-    ("bricks", "(b) brick wall", include_str!("../../../../recipes/bricks.toml")),
-    ("cobblestone", "(c) cobblestone", include_str!("../../../../recipes/cobblestone.toml")),
-];
+/// The built-in recipes (`crate::recipe::BUILTIN`) and their captions.
+const RECIPES: [(&str, &str); 3] =
+    [("marble", "(a) marble"), ("bricks", "(b) brick wall"), ("cobblestone", "(c) cobblestone")];
 
 /// An RGB buffer in `[0, 1]` as 8-bit.
 fn rgb8(data: &[f32]) -> Vec<u8> {
@@ -325,7 +323,8 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
          over 4x3 tiles) and invariant 2 (seams of the plane's luma).",
     );
     sec.table_header(&["texture", "max |map via mapping - direct plane|", "seams: mean / max jump ratio", "noises"]);
-    for (name, label, text) in RECIPES {
+    for (name, label) in RECIPES {
+        let text = crate::recipe::builtin(name).ok_or_else(|| CliError(format!("no built-in recipe {name}")))?;
         let c = crate::recipe::parse(text, &format!("recipes/{name}.toml"))?;
         let t = c.tiling();
         let side = t.map_side() as usize;

@@ -1,4 +1,4 @@
-//! Analysis of rendered maps and planes (DESIGN.md invariants 2 and 6, the paper's §7.1):
+//! Analysis of rendered maps and planes (invariants 2 and 6 of docs/design.md, the paper's §7.1):
 //! periodograms and radially averaged spectra ([`spectrum`]), value histograms
 //! ([`histogram`]), seam statistics ([`seams`]) and the repetition index of a surface
 //! ([`repetition`]), plus pictures of them ([`picture`]). Definitions: `docs/analysis.md`.

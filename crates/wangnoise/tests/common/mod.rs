@@ -1,4 +1,4 @@
-//! Helpers shared by the invariant tests (DESIGN.md §3).
+//! Helpers shared by the invariant tests (docs/design.md, "Invariants").
 #![allow(dead_code)]
 
 use wangnoise::field::{Addressing, Field, NoiseSpec, RenderPath, TilingSpec};
