@@ -13,26 +13,23 @@ use std::process::Command;
 const NOT_RUN: [(&str, &str); 1] =
     [("wangnoise bench", "the whole suite at 2048^2 takes minutes; tests/cli_bench.rs runs it small")];
 
+/// The indented lines under a heading such as "Commands:" or "Examples:".
+fn section<'a>(help: &'a str, heading: &'a str) -> impl Iterator<Item = &'a str> {
+    help.lines().skip_while(move |l| l.trim() != heading).skip(1).take_while(|l| l.starts_with("  "))
+}
+
 /// The subcommands listed under "Commands:" in `wangnoise --help`.
 fn subcommands(help: &str) -> Vec<String> {
-    help.lines()
-        .skip_while(|l| l.trim() != "Commands:")
-        .skip(1)
-        .take_while(|l| l.starts_with("  "))
+    section(help, "Commands:")
         .filter_map(|l| l.split_whitespace().next())
         .filter(|name| *name != "help")
         .map(str::to_string)
         .collect()
 }
 
-/// The indented lines after "Examples:".
+/// The example lines under "Examples:".
 fn examples(help: &str) -> Vec<String> {
-    help.lines()
-        .skip_while(|l| l.trim() != "Examples:")
-        .skip(1)
-        .take_while(|l| l.starts_with("  "))
-        .map(|l| l.trim().to_string())
-        .collect()
+    section(help, "Examples:").map(|l| l.trim().to_string()).collect()
 }
 
 /// The command of an example line, without its trailing comment.
