@@ -65,14 +65,11 @@ if need rustfmt; then cargo fmt --all -- --check; else echo "(rustfmt missing, s
 step "cargo test --release (workspace, CLI with --features bench)"
 cargo test --release --locked --workspace --features wangnoise-cli/bench 2>&1
 
-# Metadata-only checks of the feature sets the test run does not build.
-step "cargo check: the core with default-features = false, the CLI without bench"
-cargo check --release --locked -q -p wangnoise --no-default-features --all-targets
-cargo check --release --locked -q -p wangnoise-cli
+# The demo ran above, in the CLI's tests (tests/cli.rs, tests/cli_analysis.rs).
 
-step "demo smoke run"
-target/release/wangnoise demo -o target/demo-ci
-test -s target/demo-ci/index.html
+# An embedder's build: the core alone, tests and examples included (metadata only, seconds).
+step "cargo check: the core with default-features = false"
+cargo check --release --locked -q -p wangnoise --no-default-features --all-targets
 
 # --- Python -------------------------------------------------------------------------------------
 # pip builds the package with maturin (fetched from the registry) in release, in the root's

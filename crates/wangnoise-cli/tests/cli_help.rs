@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Examples too long for a test, each with the reason; their parts run elsewhere.
-const NOT_RUN: [(&str, &str); 1] =
-    [("wangnoise bench", "the whole suite at 2048^2 takes minutes; tests/cli_bench.rs runs it small")];
+const NOT_RUN: [(&str, &str); 2] = [
+    ("wangnoise bench", "the whole suite at 2048^2 takes minutes; tests/cli_bench.rs runs it small"),
+    ("wangnoise demo -o demo-out", "tests/cli.rs and tests/cli_analysis.rs run the demo and check its page"),
+];
 
 /// The indented lines under a heading such as "Commands:" or "Examples:".
 fn section<'a>(help: &'a str, heading: &'a str) -> impl Iterator<Item = &'a str> {
@@ -104,7 +106,8 @@ fn every_help_example_runs_as_written_in_an_empty_folder() {
         std::iter::once(main).chain(subs.iter().map(|s| help_of(&[s.as_str()]))).flat_map(|h| examples(&h)).collect();
     for (skip, why) in NOT_RUN {
         let present = all.iter().any(|e| command_part(e) == skip);
-        assert!(present || !cfg!(feature = "bench"), "NOT_RUN lists `{skip}` ({why}), which no help page shows");
+        let bench_absent = !cfg!(feature = "bench") && skip.starts_with("wangnoise bench");
+        assert!(present || bench_absent, "NOT_RUN lists `{skip}` ({why}), which no help page shows");
     }
 }
 
