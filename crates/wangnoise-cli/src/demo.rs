@@ -5,16 +5,19 @@
 mod cells;
 mod gallery;
 mod paper;
+mod picture;
+mod showcase;
 
 use crate::output::{draw_edges, grey_rgb, noise_json, write_map_files};
 use crate::CliError;
 use clap::Args;
 use gallery::{Gallery, Section};
+use picture::Shown;
 use std::path::PathBuf;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
-use wangnoise_io::{write_png_rgb8, Format, ValueRange};
+use wangnoise_io::{write_png_grey8, write_png_rgb8, Format, ValueRange};
 
 #[derive(Debug, Args)]
 pub struct DemoArgs {
@@ -37,6 +40,10 @@ impl Ctx {
     fn path(&self, rel: &str) -> PathBuf {
         self.dir.join(rel)
     }
+    fn png_grey(&self, rel: &str, w: usize, h: usize, grey: &[u8]) -> Result<String, CliError> {
+        write_png_grey8(self.path(rel), w, h, grey)?;
+        Ok(rel.to_string())
+    }
     fn png_rgb(&self, rel: &str, w: usize, h: usize, rgb: &[u8]) -> Result<String, CliError> {
         write_png_rgb8(self.path(rel), w, h, rgb)?;
         Ok(rel.to_string())
@@ -44,18 +51,19 @@ impl Ctx {
 }
 
 pub fn run(a: &DemoArgs) -> Result<(), CliError> {
-    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures"] {
+    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures", "showcase", "readme"] {
         let d = a.output.join(sub);
         std::fs::create_dir_all(&d).map_err(|e| CliError(format!("cannot create {}: {e}", d.display())))?;
     }
     let mut ctx = Ctx { dir: a.output.clone(), gallery: Gallery::new("wangnoise demo"), numbers: Vec::new() };
-    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 8] = [
+    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 9] = [
+        ("plane at a glance", showcase::showcase),
+        ("Fig. 7", paper::fig7),
         ("noises", noises),
         ("Fig. 5e", cells::worley_separated),
         ("fBm and turbulence", fractals),
         ("Tables 1-2", paper::tables),
         ("Fig. 6", paper::fig6),
-        ("Fig. 7", paper::fig7),
         ("Fig. 8", paper::fig8),
         ("every number", paper::numbers),
     ];
@@ -73,6 +81,11 @@ pub fn run(a: &DemoArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Record one number for the closing table of every number.
+fn note(ctx: &mut Ctx, figure: &str, quantity: &str, value: String, remark: &str) {
+    ctx.numbers.push([figure.to_string(), quantity.to_string(), value, remark.to_string()]);
+}
+
 fn nominal(spec: &NoiseSpec) -> Result<ValueRange, CliError> {
     let (lo, hi) = spec.noise.nominal_range();
     Ok(ValueRange::new(lo as f64, hi as f64)?)
@@ -86,19 +99,15 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     let map = render_map(&field, &t, RenderPath::Optimized, None);
     let side = t.map_side() as usize;
     let range = nominal(spec)?;
-    // Pictures use the map's measured range (full contrast), except Gabor noise, whose rare
-    // extremes (beyond 4 sigma) would grey it out: it is shown over its nominal +-3 sigma (values
-    // beyond clip). The map file keeps the nominal range.
-    let shown = match spec.noise {
-        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => range,
-        _ => ValueRange::measure(&map)?,
-    };
     let band = t.band.unwrap_or(spec.noise.reach().min_band());
     let map_rel = format!("maps/{name}.png");
     write_map_files(&ctx.path(&map_rel), map.clone(), spec, &t, band, Format::Png16, range)?;
 
+    // Every picture is drawn over its own range (the map file keeps the nominal one).
+    let shown = Shown::of(spec, &map)?;
+    let preview_rel = ctx.png_grey(&format!("maps/{name}-preview.png"), side, side, &shown.grey8(&map))?;
     let layout = WeiLayout::new(t.colours)?;
-    let mut rgb = grey_rgb(&map, &shown);
+    let mut rgb = grey_rgb(&map, &shown.range);
     draw_edges(&mut rgb, side, side, 0, 0, t.tile_size, &|x, y| {
         layout.tile_at(x as u32 % layout.side(), y as u32 % layout.side())
     });
@@ -107,7 +116,8 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     // The same noise without tiling (the paper's Fig. 3 beside Fig. 5).
     let plain = Field::new(spec, &Addressing::Unbounded)?;
     let unb = render_region(&plain, 0, 0, side, side, RenderPath::Optimized, None);
-    let unb_rel = ctx.png_rgb(&format!("maps/{name}-unbounded.png"), side, side, &grey_rgb(&unb, &shown))?;
+    let unb_shown = Shown::of(spec, &unb)?;
+    let unb_rel = ctx.png_grey(&format!("maps/{name}-unbounded.png"), side, side, &unb_shown.grey8(&unb))?;
 
     // A plane of 12 x 6 tiles laid by the default mapping, and its edge colours.
     let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, spec.seed)?;
@@ -115,8 +125,9 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     let (pw, ph) = (12 * t.tile_size as usize, 6 * t.tile_size as usize);
     let plane = sampler.region(0, 0, pw, ph);
     let seams = seam_ratio(&plane, pw, ph, t.tile_size as usize);
-    let mut prgb = grey_rgb(&plane, &shown);
-    let plane_rel = ctx.png_rgb(&format!("planes/{name}.png"), pw, ph, &prgb)?;
+    let plane_shown = Shown::of(spec, &plane)?;
+    let plane_rel = ctx.png_grey(&format!("planes/{name}.png"), pw, ph, &plane_shown.grey8(&plane))?;
+    let mut prgb = grey_rgb(&plane, &plane_shown.range);
     draw_edges(&mut prgb, pw, ph, 0, 0, t.tile_size, &|x, y| mapping.tile(x, y));
     let edges_rel = ctx.png_rgb(&format!("planes/{name}-edges.png"), pw, ph, &prgb)?;
 
@@ -125,10 +136,23 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
         "colors": t.colours, "tile_size": t.tile_size, "band": band, "mapping": "pcg",
     }))
     .expect("json");
-    section.figure(&unb_rel, &format!("{name}: unbounded, {side}x{side}"));
-    section.figure(&map_rel, &format!("{name}: Wang map, 16 tiles of {} px (sidecar: maps/{name}.json)", t.tile_size));
+    let (lo, hi) = (range.min(), range.max());
+    section.figure(&unb_rel, &format!("{name}: unbounded, {side}x{side}; {}", unb_shown.note()));
+    section.figure_link(
+        &preview_rel,
+        &map_rel,
+        &format!(
+            "{name}: Wang map, 16 tiles of {} px; {} (the linked map file, 16-bit with sidecar maps/{name}.json, \
+             stores {lo}..{hi})",
+            t.tile_size,
+            shown.note()
+        ),
+    );
     section.figure(&tiles_rel, &format!("{name}: the map's tiles with their edge colours"));
-    section.wide_figure(&plane_rel, &format!("{name}: 12x6 tiles of the plane laid from the map by pcg"));
+    section.wide_figure(
+        &plane_rel,
+        &format!("{name}: 12x6 tiles of the plane laid from the map by pcg; {}", plane_shown.note()),
+    );
     section.wide_figure(&edges_rel, &format!("{name}: the same plane with each tile's edge colours"));
     section.params(&params);
     section.row(&[
@@ -200,10 +224,17 @@ fn fractals(ctx: &mut Ctx) -> Result<(), CliError> {
     );
     sec.table_header(&["texture", "mean jump across seams", "mean jump inside tiles", "ratio"]);
     for (name, mode) in [("perlin-fbm", FractalMode::Fbm), ("perlin-turbulence", FractalMode::Turbulence)] {
-        let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 32, 3);
-        spec.fractal = Fractal { mode, octaves: 5, lacunarity: 2, gain: 0.5 };
+        let spec = perlin_fractal(mode)?;
         map_and_plane(ctx, name, &spec, &mut sec)?;
     }
     ctx.gallery.push(sec);
     Ok(())
+}
+
+/// The demo's Perlin fBm and turbulence: five octaves from 32 px, so that each 128 px tile holds
+/// 4 x 4 cells of the first octave.
+fn perlin_fractal(mode: FractalMode) -> Result<NoiseSpec, CliError> {
+    let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 32, 3);
+    spec.fractal = Fractal { mode, octaves: 5, lacunarity: 2, gain: 0.5 };
+    Ok(spec)
 }

@@ -16,23 +16,37 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
+fn figure_html(class: &str, src: &str, href: &str, caption: &str) -> String {
+    let class = if class.is_empty() { String::new() } else { format!(" class=\"{class}\"") };
+    format!(
+        "<figure{class}><a href=\"{}\"><img src=\"{}\" loading=\"lazy\"></a><figcaption>{}</figcaption></figure>\n",
+        esc(href),
+        esc(src),
+        esc(caption)
+    )
+}
+
 impl Section {
     pub fn new(title: &str, intro: &str) -> Self {
         Section { title: title.into(), intro: intro.into(), body: String::new(), table: Vec::new() }
     }
     pub fn figure(&mut self, src: &str, caption: &str) {
-        self.body.push_str(&format!(
-            "<figure><a href=\"{0}\"><img src=\"{0}\" loading=\"lazy\"></a><figcaption>{1}</figcaption></figure>\n",
-            esc(src),
-            esc(caption)
-        ));
+        self.figure_link(src, src, caption);
+    }
+    /// A figure whose picture links to another file (e.g. a 16-bit map behind its preview).
+    pub fn figure_link(&mut self, src: &str, href: &str, caption: &str) {
+        self.body.push_str(&figure_html("", src, href, caption));
     }
     pub fn wide_figure(&mut self, src: &str, caption: &str) {
-        self.body.push_str(&format!(
-            "<figure class=\"wide\"><a href=\"{0}\"><img src=\"{0}\" loading=\"lazy\"></a><figcaption>{1}</figcaption></figure>\n",
-            esc(src),
-            esc(caption)
-        ));
+        self.body.push_str(&figure_html("wide", src, src, caption));
+    }
+    /// Figures side by side, sharing the page's width: `(src, caption)` each.
+    pub fn side_by_side(&mut self, figures: &[(&str, &str)]) {
+        self.body.push_str("<div class=\"row\">");
+        for (src, caption) in figures {
+            self.body.push_str(&figure_html("", src, src, caption));
+        }
+        self.body.push_str("</div>\n");
     }
     /// Raw HTML (inline SVG plots, image grids), trusted: written by the demo itself.
     pub fn html(&mut self, raw: &str) {
@@ -64,6 +78,7 @@ impl Gallery {
              figure{{display:inline-block;margin:0 1em 1em 0;vertical-align:top;max-width:420px}}\
              figure img{{width:100%;image-rendering:pixelated;border:1px solid #ccc}}\
              figure.wide{{display:block;max-width:100%}}\
+             .row{{display:flex;gap:1em}}.row figure{{flex:1;max-width:none;margin:0 0 1em 0}}\
              figcaption{{font-size:0.85em;color:#555}}\
              table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:0.3em 0.7em;text-align:right}}\
              th{{background:#f3f3f3}}pre{{background:#f7f7f7;padding:0.5em}}</style></head><body>\

@@ -5,9 +5,11 @@
 //! every number on the page. Definitions: `docs/analysis.md`.
 
 use super::gallery::Section;
-use super::{nominal, Ctx, TILING};
+use super::picture::{crop, side_by_side, Shown};
+use super::showcase::tile_plainly;
+use super::{nominal, note, Ctx, TILING};
 use crate::analyze::{histogram_svg, radial_svg};
-use crate::output::{grey_rgb, write_map_files, EDGE_PALETTE};
+use crate::output::{write_map_files, EDGE_PALETTE};
 use crate::CliError;
 use wangnoise::analysis::picture::{abs_quantile, bars_rgb, grey, signed_rgb, zoom_centre};
 use wangnoise::analysis::{
@@ -23,11 +25,6 @@ use wangnoise_io::{Format, ValueRange};
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
-/// Record one number for the closing table of every number.
-fn note(ctx: &mut Ctx, figure: &str, quantity: &str, value: String, remark: &str) {
-    ctx.numbers.push([figure.to_string(), quantity.to_string(), value, remark.to_string()]);
 }
 
 /// A table of images: a header row, then rows of `(label, [(src, title)])`.
@@ -307,6 +304,9 @@ const RECIPES: [(&str, &str, &str); 3] = [
     ("cobblestone", "(c) cobblestone", include_str!("../../../../recipes/cobblestone.toml")),
 ];
 
+/// The side of each texture's square in the README's picture (5 x 5 tiles).
+const README_CROP: usize = 640;
+
 /// An RGB buffer in `[0, 1]` as 8-bit.
 fn rgb8(data: &[f32]) -> Vec<u8> {
     data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect()
@@ -318,13 +318,15 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut sec = Section::new(
         "Fig. 7: textures from recipes",
         "Wang maps composed of maps that share one layout (§6): every operation is pixelwise and every periodic \
-         pattern's period divides the tile size, so the result is itself a Wang map. Left: the 512x512 map \
-         (16-bit RGB PNG with its sidecar, written by the same code as `wangnoise generate --recipe`); middle: a \
-         plane of 12x6 tiles laid from it by the pcg mapping; right: the same recipe without tiling. The table \
+         pattern's period divides the tile size, so the result is itself a Wang map. For each texture: a plane of \
+         16x8 tiles (2048x1024 pixels) laid from its map by the pcg mapping; below it, the 512x512 map (16-bit \
+         RGB PNG with its sidecar, written by the same code as `wangnoise generate --recipe`) and the same recipe \
+         evaluated without tiling. The table \
          checks invariant 1 (the map read through the mapping against the recipe evaluated directly on the plane, \
          over 4x3 tiles) and invariant 2 (seams of the plane's luma).",
     );
     sec.table_header(&["texture", "max |map via mapping - direct plane|", "seams: mean / max jump ratio", "noises"]);
+    let mut crops = Vec::new();
     for (name, label, text) in RECIPES {
         let c = crate::recipe::parse(text, &format!("recipes/{name}.toml"))?;
         let t = c.tiling();
@@ -336,9 +338,11 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
         let s = t.tile_size as usize;
         let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, 5)?;
         let sampler = WangSampler::new(&map.data, 3, &t, &mapping)?;
-        let (pw, ph) = (12 * s, 6 * s);
+        let (pw, ph) = (16 * s, 8 * s);
         let plane = sampler.region(0, 0, pw, ph);
-        let plane_rel = ctx.png_rgb(&format!("textures/{name}-plane.png"), pw, ph, &rgb8(&plane))?;
+        let plane_rgb = rgb8(&plane);
+        let plane_rel = ctx.png_rgb(&format!("textures/{name}-plane.png"), pw, ph, &plane_rgb)?;
+        crops.push(crop(&plane_rgb, pw, 3, (0, 0), (README_CROP, README_CROP)));
         let unb = c.evaluate(Target::Unbounded { x0: 0, y0: 0, width: side, height: side })?;
         let unb_rel = ctx.png_rgb(&format!("textures/{name}-unbounded.png"), side, side, &rgb8(&unb.data))?;
         // Invariant 1 over 4x3 tiles straddling the origin.
@@ -350,13 +354,16 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
         let seams = seam_stats(ImageRef::new(&l, pw, ph)?, s, 0, 0)?;
         let noises: Vec<String> =
             c.noise_specs().map(|(n, spec, _)| format!("{n}: {} {} px", spec.noise.name(), spec.cell_size)).collect();
+        sec.wide_figure(
+            &plane_rel,
+            &format!("{label}: 16x8 tiles of the plane, laid by pcg from the 512x512 map of 16 tiles below"),
+        );
         sec.html(&image_grid(
-            &["Wang map", "plane laid from it (12x6 tiles)", "without tiling"],
+            &["Wang map (16 tiles)", "without tiling"],
             &[(
                 label.to_string(),
                 vec![
                     (map_rel.clone(), format!("{label}: map (sidecar textures/{name}.json)")),
-                    (plane_rel, format!("{label}: plane")),
                     (unb_rel, format!("{label}: without tiling")),
                 ],
             )],
@@ -388,6 +395,10 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
             "invariant 2, luma",
         );
     }
+    // The README's picture of the three: the top-left corner of each plane, side by side.
+    let parts: Vec<(&[u8], usize)> = crops.iter().map(|c| (c.as_slice(), README_CROP)).collect();
+    let (rgb, w) = side_by_side(&parts, README_CROP, 3, 16);
+    ctx.png_rgb("readme/textures.png", w, README_CROP, &rgb)?;
     ctx.gallery.push(sec);
     Ok(())
 }
@@ -414,22 +425,25 @@ fn acf_picture(ctx: &Ctx, rel: &str, acf: &Autocorrelation) -> Result<String, Cl
 /// The feature size of Fig. 8's fBm: twice its first octave's cell.
 const FEATURE: f64 = 32.0;
 
-/// The paper's Fig. 8: a 1024^2 periodic texture tiled plainly beside a 512^2 map of 16 tiles
-/// laid by the hash, over the same 2048 x 1024 area; the map needs a quarter of the memory. With
-/// the repetition index of both surfaces, of the map under every mapping, and of maps with more
-/// colours at (at most) equal memory.
+/// The paper's Fig. 8: a 512^2 map of 16 tiles laid by the hash beside a periodic texture
+/// tiled plainly over the same 2048 x 1024 area: a 512^2 one (equal memory) in the pictures, and
+/// in the table also the paper's 1024^2 one (four times the memory). With the repetition index
+/// of every surface, of the map under every mapping, and of maps with more colours at (at most)
+/// equal memory.
 pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 11);
     spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 4, lacunarity: 2, gain: 0.5 };
     let range = nominal(&spec)?;
     let (w, h) = (2048usize, 1024usize);
 
-    let periodic = Field::new(&spec, &Addressing::Periodic { period: 1024 })?;
-    let texture = render_region(&periodic, 0, 0, 1024, 1024, RenderPath::Optimized, None);
-    let tiled: Vec<f32> =
-        (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| texture[(y % 1024) * 1024 + x % 1024]).collect();
-    let shown = ValueRange::measure(&texture)?;
-    let periodic_rel = ctx.png_rgb("fig8/periodic-tiled.png", w, h, &grey_rgb(&tiled, &shown))?;
+    let tiled_by = |side: usize| -> Result<Vec<f32>, CliError> {
+        let periodic = Field::new(&spec, &Addressing::Periodic { period: side as u32 })?;
+        let texture = render_region(&periodic, 0, 0, side, side, RenderPath::Optimized, None);
+        Ok(tile_plainly(&texture, side, w, h))
+    };
+    let tiled = tiled_by(512)?;
+    let tiled_shown = Shown::measured(&tiled)?;
+    let periodic_rel = ctx.png_grey("fig8/periodic-tiled.png", w, h, &tiled_shown.grey8(&tiled))?;
 
     let t = TILING;
     let map = render_map(&Field::new(&spec, &Addressing::WangMap(t))?, &t, RenderPath::Optimized, None);
@@ -439,13 +453,15 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
         Ok(WangSampler::new(m, 1, t, &mapping)?.region(0, 0, w, h))
     };
     let wang = plane_of(&map, &t, "pcg")?;
-    let wang_rel = ctx.png_rgb("fig8/wang-plane.png", w, h, &grey_rgb(&wang, &shown))?;
+    let wang_shown = Shown::measured(&wang)?;
+    let wang_rel = ctx.png_grey("fig8/wang-plane.png", w, h, &wang_shown.grey8(&wang))?;
 
     // Every surface whose repetition index the table reports, all 2048 x 1024.
     let mb = |side: u64| format!("{:.2} MiB ({side}x{side})", (side * side * 4) as f64 / 1048576.0);
     let mut surfaces: Vec<(String, String, Vec<f32>)> = vec![
-        ("plain tiling of a 1024x1024 periodic texture".into(), mb(1024), tiled),
+        ("plain tiling of a 512x512 periodic texture (equal memory)".into(), mb(512), tiled),
         ("Wang tiling, K = 2, 16 tiles of 128 px, pcg".into(), mb(512), wang),
+        ("plain tiling of a 1024x1024 periodic texture".into(), mb(1024), tiled_by(1024)?),
     ];
     for m in ["md5", "perm:32", "perm:64", "bbs", "stochastic"] {
         surfaces.push((format!("Wang tiling, K = 2, 16 tiles of 128 px, {m}"), mb(512), plane_of(&map, &t, m)?));
@@ -473,30 +489,42 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut sec = Section::new(
         "Fig. 8: equal area, a quarter of the memory, and how repetitive each surface looks",
         &format!(
-            "Top: a 1024x1024 periodic fBm texture (Perlin, 4 octaves from 16 px, 4 MiB as float32) repeated \
-             plainly; the repetition every 1024 pixels is visible. Bottom: a 512x512 Wang map (1 MiB) of 16 tiles \
-             of 128x128 laid by the pcg hash: no period. The repetition index (docs/analysis.md) is the highest \
+            "Perlin fBm, 4 octaves from 16 px, seed 11, over {w}x{h} pixels. Top: a 512x512 periodic texture of it \
+             (1 MiB as float32) repeated plainly, {} x {} copies. Bottom: a 512x512 Wang map of it (1 MiB) of 16 \
+             tiles of 128x128 laid by the pcg hash. The table adds the paper's comparison, a 1024x1024 periodic \
+             texture (4 MiB) repeated 2 x 1 times, and other mappings and tile sets. The repetition index \
+             (docs/analysis.md) is the highest \
              Pearson correlation between the surface and a copy of itself shifted by an offset of at least {FEATURE} \
              px (twice the largest cell), |dx| <= {} and |dy| <= {}, with the offset where it occurs; 1 means an \
              exact repeat. Below: the autocorrelation r(dx, dy) over that window (orange positive, blue negative, \
              offset 0 in the middle, |r| >= 0.35 saturated, each pixel the strongest of 4x4 offsets) of both \
-             surfaces: plain tiling peaks at (+-1024, 0), the middle of the left and right edges; Wang tiling \
-             shows a faint grid at multiples of the tile size.",
-            params.max_dx, params.max_dy
+             surfaces: plain tiling peaks (r = 1) at every multiple of 512 px in x and y; Wang tiling shows a \
+             faint grid at multiples of the tile size.",
+            w / 512,
+            h / 512,
+            params.max_dx,
+            params.max_dy
         ),
     );
     sec.wide_figure(
         &periodic_rel,
         &format!(
-            "plain tiling of a 1024x1024 periodic texture: repetition index {:.3} at offset ({}, {})",
-            reps[0].index, reps[0].offset.0, reps[0].offset.1
+            "plain tiling of a 512x512 periodic texture (1 MiB): repetition index {:.3} at offset ({}, {}); {}",
+            reps[0].index,
+            reps[0].offset.0,
+            reps[0].offset.1,
+            tiled_shown.note()
         ),
     );
     sec.wide_figure(
         &wang_rel,
         &format!(
-            "Wang tiling of a 512x512 map (fig8/wang-map.png, 16 tiles, pcg mapping): repetition index {:.3} at offset ({}, {})",
-            reps[1].index, reps[1].offset.0, reps[1].offset.1
+            "Wang tiling of a 512x512 map (1 MiB, fig8/wang-map.png, 16 tiles, pcg mapping): repetition index {:.3} \
+             at offset ({}, {}); {}",
+            reps[1].index,
+            reps[1].offset.0,
+            reps[1].offset.1,
+            wang_shown.note()
         ),
     );
     sec.html(&image_grid(
