@@ -215,17 +215,3 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
     refused(&["plane", "--from", d.join("bad.json").to_str().unwrap(), "-o", o], &["bad.json"]);
     assert!(files_in(&d).iter().all(|f| f == "bad.json"), "refused requests left files: {:?}", files_in(&d));
 }
-
-#[test]
-fn demo_writes_a_gallery() {
-    let d = tmp("demo");
-    ok(&["demo", "-o", d.to_str().unwrap()]);
-    let html = std::fs::read_to_string(d.join("index.html")).unwrap();
-    assert!(html.contains("fig8/wang-plane.png") && html.contains("maps/perlin.png"));
-    // Every image the page shows exists.
-    for part in html.split("src=\"").skip(1) {
-        let src = &part[..part.find('"').unwrap()];
-        assert!(d.join(src).exists(), "{src} missing");
-    }
-    assert!(wangnoise_io::read_map(d.join("maps/perlin.json")).is_ok());
-}

@@ -187,6 +187,8 @@ fn demo_reproduces_the_paper_on_a_self_contained_page() {
     };
     let plain = row("<td>plain tiling of a 1024x1024 periodic texture</td>");
     assert!(plain.contains("<td>1.0000</td>") && plain.contains("(1024, 0)"), "{plain}");
+    let equal = row("<td>plain tiling of a 512x512 periodic texture (equal memory)</td>");
+    assert!(equal.contains("<td>1.0000</td>") && equal.contains("(512, 0)"), "{equal}");
     let wang = row("<td>Wang tiling, K = 2, 16 tiles of 128 px, pcg</td>");
     assert!(!wang.contains("<td>1.0000</td>"), "{wang}");
 }

@@ -304,8 +304,8 @@ const RECIPES: [(&str, &str, &str); 3] = [
     ("cobblestone", "(c) cobblestone", include_str!("../../../../recipes/cobblestone.toml")),
 ];
 
-/// The side of each texture's square in the README's picture (5 x 5 tiles).
-const README_CROP: usize = 640;
+/// The side of each texture's square in the README's picture (4 x 4 tiles).
+const README_CROP: usize = 512;
 
 /// An RGB buffer in `[0, 1]` as 8-bit.
 fn rgb8(data: &[f32]) -> Vec<u8> {
