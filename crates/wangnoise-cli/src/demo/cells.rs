@@ -1,6 +1,7 @@
 //! The paper's Fig. 5e: the Worley map broken into its 16 tiles, drawn apart with their edge
 //! colours beside each edge, so that equal borders of equal colours can be compared by eye.
 
+use super::picture::Shown;
 use super::{default_cell, Ctx, TILING};
 use crate::output::{grey_rgb, EDGE_PALETTE};
 use crate::CliError;
@@ -60,8 +61,8 @@ pub(super) fn worley_separated(ctx: &mut Ctx) -> Result<(), CliError> {
     let t = TILING;
     let field = Field::new(&spec, &Addressing::WangMap(t))?;
     let map = render_map(&field, &t, RenderPath::Optimized, None);
-    let shown = ValueRange::measure(&map)?;
-    let (rgb, w, h) = separated_rgb(&map, &t, &shown)?;
+    let shown = Shown::measured(&map)?;
+    let (rgb, w, h) = separated_rgb(&map, &t, &shown.range)?;
     let rel = ctx.png_rgb("maps/worley-separated.png", w, h, &rgb)?;
     let intro = format!(
         "The Worley map of the section above (cell size {} pixels, on average 2 feature points per cell) broken \
@@ -72,7 +73,10 @@ pub(super) fn worley_separated(ctx: &mut Ctx) -> Result<(), CliError> {
         spec.cell_size
     );
     let mut sec = super::gallery::Section::new("Fig. 5e: Worley tiles separated", &intro);
-    sec.figure(&rel, "worley: the 16 tiles of the Wang map, separated, with their edge colours");
+    sec.figure(
+        &rel,
+        &format!("worley: the 16 tiles of the Wang map, separated, with their edge colours; {}", shown.note()),
+    );
     ctx.gallery.push(sec);
     Ok(())
 }

@@ -79,6 +79,7 @@ impl Gallery {
              figure img{{width:100%;image-rendering:pixelated;border:1px solid #ccc}}\
              figure.wide{{display:block;max-width:100%}}\
              .row{{display:flex;gap:1em}}.row figure{{flex:1;max-width:none;margin:0 0 1em 0}}\
+             figure.wide img,.row img{{image-rendering:auto}}\
              figcaption{{font-size:0.85em;color:#555}}\
              table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:0.3em 0.7em;text-align:right}}\
              th{{background:#f3f3f3}}pre{{background:#f7f7f7;padding:0.5em}}</style></head><body>\

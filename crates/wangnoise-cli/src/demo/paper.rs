@@ -1,8 +1,8 @@
 //! The paper reproduced from this project's own code: Tables 1 and 2 (periodograms and
 //! histograms of four noises with and without tiling, §7.1), Fig. 6 (tile patterns of every
 //! mapping), Fig. 7 (textures composed from recipes, §6), Fig. 8 (plain tiling against Wang
-//! tiling at a quarter of the memory, with the repetition index of both surfaces), and a table of
-//! every number on the page. Definitions: `docs/analysis.md`.
+//! tiling at equal memory and at the paper's quarter, with the repetition index of every
+//! surface), and a table of every number on the page. Definitions: `docs/analysis.md`.
 
 use super::gallery::Section;
 use super::picture::{crop, side_by_side, Shown};
@@ -487,7 +487,7 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let acf_wang = acf_picture(ctx, "fig8/autocorrelation-wang.png", &acfs[1])?;
 
     let mut sec = Section::new(
-        "Fig. 8: equal area, a quarter of the memory, and how repetitive each surface looks",
+        "Fig. 8: equal area, equal memory, and how repetitive each surface looks",
         &format!(
             "Perlin fBm, 4 octaves from 16 px, seed 11, over {w}x{h} pixels. Top: a 512x512 periodic texture of it \
              (1 MiB as float32) repeated plainly, {} x {} copies. Bottom: a 512x512 Wang map of it (1 MiB) of 16 \
