@@ -1,5 +1,6 @@
-//! `wangnoise demo`: the main job on an embedded default. Writes maps and planes for every
-//! noise, the paper's Tables 1-2 and Figs. 6-8 (`demo/paper.rs`), and an
+//! `wangnoise demo`: the main job on an embedded default. Writes fBm on the Wang plane beside a
+//! periodic texture of equal memory (`demo/showcase.rs`), maps and planes for every noise, the
+//! paper's Tables 1-2 and Figs. 6-8 (`demo/paper.rs`), the README's pictures (`readme/`), and an
 //! `index.html` gallery that shows them with their parameters and measured numbers.
 
 mod cells;
