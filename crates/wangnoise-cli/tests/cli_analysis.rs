@@ -183,7 +183,7 @@ fn demo_reproduces_the_paper_on_a_self_contained_page() {
     // Fig. 8's plain tiling repeats exactly at its period; the Wang plane does not.
     let row = |label: &str| -> String {
         let i = html.find(label).unwrap_or_else(|| panic!("no row {label}"));
-        html[i..i + 300].to_string()
+        html[i..i + html[i..].find("</tr>").unwrap()].to_string()
     };
     let plain = row("<td>plain tiling of a 1024x1024 periodic texture</td>");
     assert!(plain.contains("<td>1.0000</td>") && plain.contains("(1024, 0)"), "{plain}");
