@@ -120,22 +120,35 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The isotropic reference: the median axis ratio of isotropic Gabor noise (unbounded) over
-/// the seeds. Lagae et al.'s isotropic Gabor noise has no preferred direction by construction.
-fn reference_ratio() -> f64 {
-    static REFERENCE: OnceLock<f64> = OnceLock::new();
+/// How far a ratio `a` lies from `m`, as a factor of at least 1.
+fn deviation(a: f64, m: f64) -> f64 {
+    (a / m).max(m / a)
+}
+
+/// The isotropic reference: isotropic Gabor noise (unbounded), which has no preferred direction
+/// by construction (Lagae et al.). Returns the median of its axis ratio over the seeds and its
+/// worst seed's deviation from that median: the spread a finite picture shows by chance (about
+/// 1.25 here).
+fn reference() -> (f64, f64) {
+    static REFERENCE: OnceLock<(f64, f64)> = OnceLock::new();
     *REFERENCE.get_or_init(|| {
         let gabor = NoiseKind::by_name("gabor-isotropic").unwrap();
-        let r = median(seeds().iter().map(|&s| axis_ratio(&render(&gabor, s, Surface::Unbounded))).collect());
-        assert!((0.8..1.25).contains(&r), "isotropic Gabor noise scores {r}: the measure itself is off");
-        r
+        let r: Vec<f64> = seeds().iter().map(|&s| axis_ratio(&render(&gabor, s, Surface::Unbounded))).collect();
+        let m = median(r.clone());
+        let worst = r.iter().map(|&a| deviation(a, m)).fold(1.0, f64::max);
+        assert!(
+            (0.8..1.25).contains(&m) && worst < 1.6,
+            "isotropic Gabor noise scores {m} ({worst}): the measure is off"
+        );
+        (m, worst)
     })
 }
 
-/// Seeds whose axis ratio is more than 2x the isotropic reference's (or below half of it).
+/// Seeds whose axis ratio deviates from the reference's median more than twice as far as the
+/// reference's own worst seed does.
 fn striped(ratios: &[(u32, f64)]) -> Vec<(u32, f64)> {
-    let r = reference_ratio();
-    ratios.iter().copied().filter(|&(_, a)| !(r / 2.0..=2.0 * r).contains(&a)).collect()
+    let (m, worst) = reference();
+    ratios.iter().copied().filter(|&(_, a)| deviation(a, m) > 2.0 * worst).collect()
 }
 
 /// Largest neighbour jump allowed, in units of the image's own RMS jump. Smooth noises measured
@@ -161,8 +174,9 @@ fn judge(name: &str, all: &[(u32, Stats)], isotropic: bool) -> Vec<String> {
             let ratios: Vec<(u32, f64)> = all.iter().map(|(s, st)| (*s, st.axis_ratio)).collect();
             for (s, a) in striped(&ratios) {
                 out.push(format!(
-                    "{name}: seed {s} is striped: axis ratio {a:.2} (reference {:.2})",
-                    reference_ratio()
+                    "{name}: seed {s} is striped: axis ratio {a:.2} (reference {:.2}, worst {:.2}x)",
+                    reference().0,
+                    reference().1
                 ));
             }
         }
