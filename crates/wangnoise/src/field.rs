@@ -14,7 +14,8 @@ use crate::noise::{
     accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Grid, Noise2, Octave, PerlinTable,
 };
 use crate::noise::{
-    worley, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise, WorleyOutput,
+    worley, worley_search, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise,
+    WorleyOutput,
 };
 use crate::tiling::{TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
@@ -104,8 +105,9 @@ impl NoiseKind {
     pub fn reach(&self) -> Reach {
         match self {
             NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
-            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
-                Reach::Cells { cells: 1 }
+            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                Reach::Cells { cells: worley_search::reach(*points, *poisson, *metric, *output) }
             }
             NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         }
@@ -117,7 +119,9 @@ impl NoiseKind {
     pub fn nominal_range(&self) -> (f32, f32) {
         match *self {
             NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => (-3.0, 3.0),
-            NoiseKind::Worley { points, metric, output, .. } => worley::nominal_range(output, metric, points),
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                worley::nominal_range(output, metric, points, poisson)
+            }
             _ => (-1.0, 1.0),
         }
     }

@@ -9,6 +9,7 @@ pub mod better_gradient;
 pub mod gabor;
 pub mod perlin;
 pub mod worley;
+pub mod worley_search;
 
 use crate::address::{Address2, Address3, Reach};
 

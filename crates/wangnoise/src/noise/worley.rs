@@ -5,16 +5,16 @@
 //! fixed count, uniformly placed in the cell. A cell's points come from a small generator
 //! (an LCG step with PCG's RXS-M-XS output, Jarzynski & Olano 2020) seeded with
 //! `pcg3d(key.x, key.y, seed)`, so they follow the cell's *key* and Wang addressing applies
-//! unchanged (`Reach::Cells { cells: 1 }`, the paper's §3.3).
+//! unchanged (the paper's §3.3), with a band of the noise's reach.
 //!
-//! Distances are in cell units. The search covers the standard 3x3 cells around the point:
-//! with low densities the true `F_n` can lie outside it (a point two cells away can be
-//! nearer than every point found), and where fewer than `n` points are found `F_n` is the
-//! largest distance the search region can hold (`2 sqrt 2`, 4 or 2 by metric), which keeps
-//! `F1 <= F2 <= F3 <= F4`. The cell id output is a hash of the nearest point's cell key and
-//! index within the cell, as a value in `[0, 1)` (0 where no point is found).
+//! Distances are in cell units. The search is exact up to the reach `R` (`worley_search`):
+//! the value is `min(F_n, R)`, with `R` chosen per density, metric and output so that the
+//! clamp practically never acts (never for fixed counts). The cell id output is a hash of the
+//! nearest point's cell key and index within the cell, as a value in `[0, 1)` (0 where no
+//! point lies within `R`).
 
 use super::gabor::{CellBlock, NEIGHBOURS};
+use super::worley_search::{may_improve, nth, reach, ring, ring_gap};
 use super::{split_pixel, Grid, Noise2, Points};
 use crate::address::{Address2, BatchKeys, Reach};
 use crate::error::{Error, Result};
@@ -69,15 +69,6 @@ impl WorleyMetric {
             WorleyMetric::Chebyshev => dx.abs().max(dy.abs()),
         }
     }
-
-    /// The largest distance from a point of the centre cell to one in the 3x3 region.
-    pub fn search_limit(self) -> f32 {
-        match self {
-            WorleyMetric::Euclidean => 8f32.sqrt(),
-            WorleyMetric::Manhattan => 4.0,
-            WorleyMetric::Chebyshev => 2.0,
-        }
-    }
 }
 
 impl WorleyOutput {
@@ -106,8 +97,8 @@ impl WorleyOutput {
 /// points per cell, 10^6 Euclidean samples have 99.9 % quantiles F1 1.05, F2 1.23, F3 1.38,
 /// F4 1.53, F2-F1 0.84, and F1 at most 1.51; the ranges below cover those with headroom,
 /// scale by `sqrt(2 / points)` (distances scale with the inverse square root of the density)
-/// and are capped by the search limit (where missing `F_n` sit).
-pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64) -> (f32, f32) {
+/// and are capped by the reach (no distance exceeds it).
+pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64, poisson: bool) -> (f32, f32) {
     let base = match output {
         WorleyOutput::CellId => return (0.0, 1.0),
         WorleyOutput::F1 => 1.5,
@@ -121,12 +112,16 @@ pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64) ->
         WorleyMetric::Manhattan => std::f32::consts::SQRT_2,
         _ => 1.0,
     };
-    let s = (2.0 / points.max(1e-3)).sqrt() as f32;
-    (0.0, (base * m * s).min(metric.search_limit()))
+    let s = (2.0 / points.max(MIN_POINTS)).sqrt() as f32;
+    (0.0, (base * m * s).min(reach(points.max(MIN_POINTS), poisson, metric, output) as f32))
 }
 
 /// Largest mean or fixed number of points per cell.
 pub const MAX_POINTS: f64 = 64.0;
+
+/// Smallest Poisson mean: the reach grows as `1 / sqrt(points)` (33 cells at 0.01, Manhattan
+/// F4); sparser points are the same noise at a larger cell size.
+pub const MIN_POINTS: f64 = 0.01;
 
 /// One feature point in its cell's units, with its id.
 #[derive(Debug, Clone, Copy)]
@@ -181,16 +176,23 @@ pub struct WorleyNoise {
     metric: WorleyMetric,
     output: WorleyOutput,
     seed: u32,
+    /// The reach `R` in cells: the search window's half-width and the distances' clamp.
+    reach: u32,
+    /// Index of the distance the output needs (`F_{nth + 1}`), which decides the early exit.
+    nth: usize,
 }
 
 impl WorleyNoise {
     /// `points` per cell: the Poisson mean when `poisson`, else the exact count (whole).
     pub fn new(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput, seed: u32) -> Result<Self> {
-        if !(points.is_finite() && points > 0.0 && points <= MAX_POINTS) {
+        if !(points.is_finite() && points >= MIN_POINTS && points <= MAX_POINTS) {
             return Err(Error::invalid(
                 "worley points per cell",
                 points,
-                format!("accepted: greater than 0, at most {MAX_POINTS}"),
+                format!(
+                    "accepted: {MIN_POINTS} to {MAX_POINTS} (for sparser points use a larger cell size: the same \
+                     noise at points x (new cell / old cell)^2 per cell)"
+                ),
             ));
         }
         if !poisson && points.fract() != 0.0 {
@@ -200,7 +202,20 @@ impl WorleyNoise {
                 "a fixed count must be a whole number (or use a Poisson mean)",
             ));
         }
-        Ok(WorleyNoise { exp_neg_mean: poisson.then(|| (-points).exp()), count: points as u32, metric, output, seed })
+        Ok(WorleyNoise {
+            exp_neg_mean: poisson.then(|| (-points).exp()),
+            count: points as u32,
+            metric,
+            output,
+            seed,
+            reach: reach(points, poisson, metric, output),
+            nth: nth(output) - 1,
+        })
+    }
+
+    /// The reach `R` in cells ([`worley_search::reach`](super::worley_search::reach)).
+    pub fn reach_cells(&self) -> u32 {
+        self.reach
     }
 
     /// Appends the feature points of the cell with this key.
@@ -259,7 +274,27 @@ impl WorleyNoise {
     }
 
     fn start(&self) -> Nearest {
-        Nearest { d: [self.metric.search_limit(); 4], id: 0.0 }
+        Nearest { d: [self.reach as f32; 4], id: 0.0 }
+    }
+
+    /// The search of `eval` and `fill_rows`: calls `cell(di, dj, best)` for the 3x3 cells, then
+    /// for each ring `r = 2..=R` while the needed distance may still shrink (`worley_search`).
+    /// One order for every per-pixel path, so even the cell ids of exact ties agree.
+    #[inline]
+    fn search(&self, frac: [f32; 2], mut cell: impl FnMut(i32, i32, &mut Nearest)) -> f32 {
+        let mut best = self.start();
+        for (di, dj) in NEIGHBOURS {
+            cell(di, dj, &mut best);
+        }
+        for r in 2..=self.reach {
+            if !may_improve(best.d[self.nth], ring_gap(r, frac[0], frac[1]), false) {
+                break;
+            }
+            for (di, dj) in ring(r as i32) {
+                cell(di, dj, &mut best);
+            }
+        }
+        self.value(&best)
     }
 }
 
@@ -271,21 +306,19 @@ struct Nearest {
 
 impl Noise2 for WorleyNoise {
     fn reach(&self) -> Reach {
-        Reach::Cells { cells: 1 }
+        Reach::Cells { cells: self.reach }
     }
 
     fn eval<A: Address2>(&self, addr: &A, cell: [i32; 2], frac: [f32; 2]) -> f32 {
-        let mut best = self.start();
         let mut pts = Vec::with_capacity(16);
-        for (di, dj) in NEIGHBOURS {
+        self.search(frac, |di, dj, best| {
             pts.clear();
             self.features(addr.key(cell[0] + di, cell[1] + dj), &mut pts);
             let (x, y) = (frac[0] - di as f32, frac[1] - dj as f32);
             for f in &pts {
-                self.insert(&mut best, f, x, y);
+                self.insert(best, f, x, y);
             }
-        }
-        self.value(&best)
+        })
     }
 
     /// F1 (every metric): the 9 keys of every point from [`Address2::keys_around`], then lane
@@ -295,14 +328,14 @@ impl Noise2 for WorleyNoise {
         self.eval_many_at(crate::simd::level(), addr, p, out)
     }
 
-    /// Generates each cell's points once for the block (its cells and a ring of one), then
+    /// Generates each cell's points once for the block (its cells and a ring of `R`), then
     /// searches them per pixel in the same order as `eval`: identical output.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
-        let block = CellBlock::for_rows(addr, grid, y, rows, 1, |key, v| self.features(key, v));
+        let block = CellBlock::for_rows(addr, grid, y, rows, self.reach as i32, |key, v| self.features(key, v));
         let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
         if self.output == WorleyOutput::F1 {
             return self.fill_f1(&block, &cols, grid, y, out);
@@ -310,14 +343,12 @@ impl Noise2 for WorleyNoise {
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
-                let mut best = self.start();
-                for (di, dj) in NEIGHBOURS {
+                *o = self.search([fx, fy], |di, dj, best| {
                     let (x, y) = (fx - di as f32, fy - dj as f32);
                     for f in block.cell(cx + di, cy + dj) {
-                        self.insert(&mut best, f, x, y);
+                        self.insert(best, f, x, y);
                     }
-                }
-                *o = self.value(&best);
+                });
             }
         }
     }
@@ -337,16 +368,51 @@ const OFFSETS: [[i32; 2]; 9] = {
 /// Points per pass of `eval_many` (its scratch stays in L1).
 const CHUNK: usize = 256;
 
-/// Per-thread scratch of `eval_many`, reused between calls.
+/// The chunk's points (or those of a ring's pass) padded to whole groups of [`LANES`].
 #[derive(Default)]
-struct Scratch {
-    keys: BatchKeys,
-    /// The chunk's points padded to whole groups of [`LANES`].
+struct Batch {
     cx: Vec<i32>,
     cy: Vec<i32>,
     fx: Vec<f32>,
     fy: Vec<f32>,
-    out: Vec<f32>,
+    /// Least distance so far, squared for Euclidean.
+    acc: Vec<f32>,
+}
+
+impl Batch {
+    /// Points `at` of `from` (indices into its arrays), padded with copies of the last.
+    fn gather(&mut self, from: &Batch, at: &[u32]) {
+        let len = at.len().div_ceil(LANES) * LANES;
+        let last = at[at.len() - 1];
+        let idx = at.iter().copied().chain(std::iter::repeat(last)).take(len);
+        self.clear();
+        for k in idx.map(|k| k as usize) {
+            self.cx.push(from.cx[k]);
+            self.cy.push(from.cy[k]);
+            self.fx.push(from.fx[k]);
+            self.fy.push(from.fy[k]);
+            self.acc.push(from.acc[k]);
+        }
+    }
+
+    fn clear(&mut self) {
+        self.cx.clear();
+        self.cy.clear();
+        self.fx.clear();
+        self.fy.clear();
+        self.acc.clear();
+    }
+}
+
+/// Per-thread scratch of `eval_many`, reused between calls.
+#[derive(Default)]
+struct Scratch {
+    keys: BatchKeys,
+    chunk: Batch,
+    /// The points of the chunk that search ring `r`, and their indices in the chunk.
+    sub: Batch,
+    at: Vec<u32>,
+    offsets: Vec<[i32; 2]>,
     lanes: Lanes,
 }
 
@@ -359,11 +425,12 @@ struct BatchParams {
     exp_neg_mean: Option<f64>,
     count: u32,
     metric: WorleyMetric,
-    limit: f32,
 }
 
 impl WorleyNoise {
-    /// [`Noise2::eval_many`] with its kernels compiled for `level`.
+    /// [`Noise2::eval_many`] with its kernels compiled for `level`: the 3x3 cells of every point
+    /// of a chunk, then ring `r = 2..=R` for those points whose least distance may still
+    /// shrink (`worley_search`), gathered into whole groups of lanes.
     fn eval_many_at<A: Address2>(&self, level: crate::simd::Level, addr: &A, p: &Points, out: &mut [f32]) {
         if self.output != WorleyOutput::F1 {
             for (k, o) in out.iter_mut().enumerate() {
@@ -371,13 +438,9 @@ impl WorleyNoise {
             }
             return;
         }
-        let params = BatchParams {
-            seed: self.seed,
-            exp_neg_mean: self.exp_neg_mean,
-            count: self.count,
-            metric: self.metric,
-            limit: self.metric.search_limit(),
-        };
+        let params =
+            BatchParams { seed: self.seed, exp_neg_mean: self.exp_neg_mean, count: self.count, metric: self.metric };
+        let squared = self.metric == WorleyMetric::Euclidean;
         SCRATCH.with_borrow_mut(|s| {
             for (c, out) in out.chunks_mut(CHUNK).enumerate() {
                 let r = c * CHUNK..c * CHUNK + out.len();
@@ -388,14 +451,49 @@ impl WorleyNoise {
                     v.extend_from_slice(src);
                     v.resize(len, src[src.len() - 1]);
                 }
-                pad(&mut s.cx, &p.cx[r.clone()], len);
-                pad(&mut s.cy, &p.cy[r.clone()], len);
-                pad(&mut s.fx, &p.fx[r.clone()], len);
-                pad(&mut s.fy, &p.fy[r], len);
-                s.out.resize(len, 0.0);
-                addr.keys_around(&s.cx, &s.cy, &OFFSETS, &mut s.keys);
-                f1_points(level, &s.keys.x, &s.keys.y, &s.fx, &s.fy, params, &mut s.lanes, &mut s.out);
-                out.copy_from_slice(&s.out[..out.len()]);
+                let b = &mut s.chunk;
+                pad(&mut b.cx, &p.cx[r.clone()], len);
+                pad(&mut b.cy, &p.cy[r.clone()], len);
+                pad(&mut b.fx, &p.fx[r.clone()], len);
+                pad(&mut b.fy, &p.fy[r], len);
+                b.acc.clear();
+                b.acc.resize(len, f32::INFINITY);
+                addr.keys_around(&b.cx, &b.cy, &OFFSETS, &mut s.keys);
+                f1_points(level, &s.keys.x, &s.keys.y, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
+                for ring_r in 2..=self.reach {
+                    s.at.clear();
+                    let b = &s.chunk;
+                    s.at.extend((0..out.len() as u32).filter(|&k| {
+                        let k = k as usize;
+                        may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared)
+                    }));
+                    if s.at.is_empty() {
+                        break;
+                    }
+                    s.sub.gather(&s.chunk, &s.at);
+                    s.offsets.clear();
+                    s.offsets.extend(ring(ring_r as i32).map(|(di, dj)| [di, dj]));
+                    let sub = &mut s.sub;
+                    addr.keys_around(&sub.cx, &sub.cy, &s.offsets, &mut s.keys);
+                    f1_points(
+                        level,
+                        &s.keys.x,
+                        &s.keys.y,
+                        &s.offsets,
+                        &sub.fx,
+                        &sub.fy,
+                        params,
+                        &mut s.lanes,
+                        &mut sub.acc,
+                    );
+                    for (i, &k) in s.at.iter().enumerate() {
+                        s.chunk.acc[k as usize] = sub.acc[i];
+                    }
+                }
+                let clamp = self.reach as f32;
+                for (o, &a) in out.iter_mut().zip(&s.chunk.acc) {
+                    *o = if squared { a.sqrt() } else { a }.min(clamp);
+                }
             }
         })
     }
@@ -404,6 +502,8 @@ impl WorleyNoise {
     /// whole run at once (a loop that vectorizes), with the same offsets as `eval`
     /// (`(fx - di) - px`). Euclidean keeps the least squared distance and takes one square root:
     /// `sqrt` is monotonic and correctly rounded, so `sqrt(min d^2) == min sqrt(d^2)` exactly.
+    /// After the 3x3 cells, ring `r` is searched for the whole run while any of its pixels may
+    /// still find a nearer point (more cells than `eval` visits, never a different minimum).
     fn fill_f1(&self, block: &CellBlock<Feature>, cols: &[(i32, f32)], grid: &Grid, y: i64, out: &mut [f32]) {
         let mut runs: Vec<(i32, usize, usize)> = Vec::new();
         for (i, &(cx, _)) in cols.iter().enumerate() {
@@ -412,9 +512,12 @@ impl WorleyNoise {
                 _ => runs.push((cx, i, i + 1)),
             }
         }
-        // fx - di for di = -1, 0, 1, per column.
+        // fx - di for di = -1, 0, 1, per column; other di per run, when a ring needs them.
         let shifted: [Vec<f32>; 3] = [-1.0f32, 0.0, 1.0].map(|d| cols.iter().map(|&(_, fx)| fx - d).collect());
-        let limit = self.metric.search_limit();
+        let fxs: Vec<f32> = cols.iter().map(|&(_, fx)| fx).collect();
+        let mut far = Vec::new();
+        let squared = self.metric == WorleyMetric::Euclidean;
+        let clamp = self.reach as f32;
         let level = crate::simd::level();
         let mut best = vec![0.0f32; grid.width];
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
@@ -422,24 +525,34 @@ impl WorleyNoise {
             for &(cx, start, end) in &runs {
                 let acc = &mut best[start..end];
                 acc.fill(f32::INFINITY);
-                let mut any = false;
                 for (di, dj) in NEIGHBOURS {
                     let xs = &shifted[(di + 1) as usize][start..end];
                     let yd = fy - dj as f32;
                     for f in block.cell(cx + di, cy + dj) {
-                        any = true;
-                        let dy = yd - f.y;
-                        min_distance_run(level, acc, xs, f.x, dy, self.metric);
+                        min_distance_run(level, acc, xs, f.x, yd - f.y, self.metric);
                     }
                 }
-                let o = &mut row[start..end];
-                if !any {
-                    o.fill(limit);
-                    continue;
+                let fx = &fxs[start..end];
+                for ring_r in 2..=self.reach {
+                    let gap = |i: usize| ring_gap(ring_r, fx[i], fy);
+                    if !(0..acc.len()).any(|i| may_improve(acc[i], gap(i), squared)) {
+                        break;
+                    }
+                    for (di, dj) in ring(ring_r as i32) {
+                        let cell = block.cell(cx + di, cy + dj);
+                        if cell.is_empty() {
+                            continue;
+                        }
+                        far.clear();
+                        far.extend(fx.iter().map(|&x| x - di as f32));
+                        let yd = fy - dj as f32;
+                        for f in cell {
+                            min_distance_run(level, acc, &far, f.x, yd - f.y, self.metric);
+                        }
+                    }
                 }
-                for (o, &m) in o.iter_mut().zip(acc.iter()) {
-                    let d = if self.metric == WorleyMetric::Euclidean { m.sqrt() } else { m };
-                    *o = d.min(limit);
+                for (o, &m) in row[start..end].iter_mut().zip(acc.iter()) {
+                    *o = if squared { m.sqrt() } else { m }.min(clamp);
                 }
             }
         }
@@ -492,21 +605,33 @@ fn group<T>(v: &mut [T], g: usize) -> &mut [T; LANES] {
     (&mut v[g * LANES..(g + 1) * LANES]).try_into().unwrap()
 }
 
-/// F1 of every point `k` (offsets `fx, fy`; neighbour `o`'s cell key at `o * n + k`; `n` a
-/// whole number of groups of [`LANES`]), as `eval` computes it. Lane `o * n + k` is the cell
-/// of neighbour `o` of point `k`; groups of [`LANES`] lanes run their cell generators in
+/// The least distance of every point `k` (offsets `fx, fy`) to the feature points of its
+/// cells at `offsets` (the cell at `offsets[o]` keyed at `o * n + k`; `n` a whole number of
+/// groups of [`LANES`]) folded into `acc[k]`, with `eval`'s arithmetic. Lane `o * n + k` is
+/// the cell at offset `o` of point `k`; groups of [`LANES`] lanes run their cell generators in
 /// lockstep: each round of Knuth's Poisson loop takes one more draw in the lanes whose product
 /// is still above the threshold (the others keep their state), and visits only the groups with
 /// such lanes, so the work follows each group's largest count, not the batch's, and the groups
 /// of a round are independent (no chain of latencies). Then feature point `m` of every cell of
 /// the groups that have one is compared at once, masked where a cell has fewer points. The
-/// least distance (squared for Euclidean: `sqrt` is monotonic and correctly rounded) capped at
-/// the search limit is `eval`'s `F1` exactly.
+/// least distance is squared for Euclidean (`sqrt` is monotonic and correctly rounded, so its
+/// root is `eval`'s least distance exactly).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes, out: &mut [f32]) {
+fn f1_points_kernel(
+    kx: &[i32],
+    ky: &[i32],
+    offsets: &[[i32; 2]],
+    fx: &[f32],
+    fy: &[f32],
+    p: BatchParams,
+    s: &mut Lanes,
+    acc: &mut [f32],
+) {
     let n = fx.len();
-    assert!(n % LANES == 0 && fy.len() == n && out.len() == n && kx.len() >= 9 * n && ky.len() >= 9 * n);
-    let (total, groups) = (9 * n, 9 * n / LANES);
+    let total = offsets.len() * n;
+    assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && kx.len() >= total && ky.len() >= total);
+    let groups = total / LANES;
     s.state.resize(total, 0);
     s.product.resize(total, 0.0);
     s.count.resize(total, 0);
@@ -563,16 +688,10 @@ fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchPara
             }
         }
     }
-    out.fill(f32::INFINITY);
     match p.metric {
-        WorleyMetric::Euclidean => nearest::<0>(s, n, fx, fy, out),
-        WorleyMetric::Manhattan => nearest::<1>(s, n, fx, fy, out),
-        WorleyMetric::Chebyshev => nearest::<2>(s, n, fx, fy, out),
-    }
-    let euclidean = p.metric == WorleyMetric::Euclidean;
-    for o in out.iter_mut() {
-        let d = if euclidean { o.sqrt() } else { *o };
-        *o = d.min(p.limit);
+        WorleyMetric::Euclidean => nearest::<0>(s, n, offsets, fx, fy, acc),
+        WorleyMetric::Manhattan => nearest::<1>(s, n, offsets, fx, fy, acc),
+        WorleyMetric::Chebyshev => nearest::<2>(s, n, offsets, fx, fy, acc),
     }
 }
 
@@ -580,7 +699,7 @@ fn f1_points_kernel(kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchPara
 /// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count, for
 /// every `m` below the group's largest count.
 #[inline(always)]
-fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, fx: &[f32], fy: &[f32], acc: &mut [f32]) {
+fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], acc: &mut [f32]) {
     let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
     let point_groups = n / LANES;
     s.active.clear();
@@ -592,7 +711,7 @@ fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, fx: &[f32], fy: &[f32], ac
         for &gi in &s.active {
             let gi = gi as usize;
             let (o, pg) = (gi / point_groups, gi % point_groups);
-            let (ox, oy) = (OFFSETS[o][0] as f32, OFFSETS[o][1] as f32);
+            let (ox, oy) = (offsets[o][0] as f32, offsets[o][1] as f32);
             let (st, ct) = (group(&mut s.state, gi), group(&mut s.count, gi));
             let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
             let a = group(acc, pg);
@@ -621,7 +740,8 @@ fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, fx: &[f32], fy: &[f32], ac
 }
 
 crate::multiversion!(fn f1_points => f1_points_kernel(
-    kx: &[i32], ky: &[i32], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes, out: &mut [f32],
+    kx: &[i32], ky: &[i32], offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes,
+    acc: &mut [f32],
 ));
 
 crate::multiversion!(fn min_distance_run => min_distance_run_kernel(
@@ -634,29 +754,58 @@ mod tests {
     use crate::address::Unbounded;
     use crate::hash::SplitMix64;
 
-    /// F1 by brute force over a 7x7 region, against the 3x3 search at high density (where the
-    /// nearest point is always within the 3x3 cells).
+    const METRICS: [WorleyMetric; 3] = [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev];
+    const DISTANCES: [WorleyOutput; 5] =
+        [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::F3, WorleyOutput::F4, WorleyOutput::F2MinusF1];
+
+    /// `min(F_n, R)` by brute force over every feature point within `R + 3` cells, in f64.
+    fn brute_force(n: &WorleyNoise, c: [i32; 2], f: [f32; 2]) -> f64 {
+        let reach = n.reach as i32 + 3;
+        let mut d = Vec::new();
+        let mut pts = Vec::new();
+        for dj in -reach..=reach {
+            for di in -reach..=reach {
+                pts.clear();
+                n.features([c[0] + di, c[1] + dj], &mut pts);
+                for p in &pts {
+                    let (x, y) = (f[0] as f64 - di as f64 - p.x as f64, f[1] as f64 - dj as f64 - p.y as f64);
+                    d.push(match n.metric {
+                        WorleyMetric::Euclidean => x.hypot(y),
+                        WorleyMetric::Manhattan => x.abs() + y.abs(),
+                        WorleyMetric::Chebyshev => x.abs().max(y.abs()),
+                    });
+                }
+            }
+        }
+        d.sort_by(f64::total_cmp);
+        let fk = |k: usize| d.get(k).copied().unwrap_or(f64::INFINITY).min(n.reach as f64);
+        match n.output {
+            WorleyOutput::F2MinusF1 => fk(1) - fk(0),
+            o => fk(nth(o) - 1),
+        }
+    }
+
+    /// The ring search equals `min(F_n, R)` over all feature points (to f32 rounding), for
+    /// every metric and distance output, from sparse Poisson points to dense fixed counts.
     #[test]
-    fn f1_matches_brute_force_at_high_density() {
-        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
-            let n = WorleyNoise::new(8.0, true, metric, WorleyOutput::F1, 4).unwrap();
-            let mut rng = SplitMix64::new(1);
-            for _ in 0..2000 {
-                let c = [rng.below(100) as i32 - 50, rng.below(100) as i32 - 50];
-                let f = [rng.below(1 << 20) as f32 / (1 << 20) as f32, rng.below(1 << 20) as f32 / (1 << 20) as f32];
-                let mut best = f32::INFINITY;
-                let mut pts = Vec::new();
-                for dj in -3..=3 {
-                    for di in -3..=3 {
-                        pts.clear();
-                        n.features([c[0] + di, c[1] + dj], &mut pts);
-                        for p in &pts {
-                            let d = metric.dist(f[0] - di as f32 - p.x, f[1] - dj as f32 - p.y);
-                            best = best.min(d);
-                        }
+    fn search_is_exact_up_to_the_reach() {
+        let mut rng = SplitMix64::new(1);
+        for metric in METRICS {
+            for output in DISTANCES {
+                for (points, poisson) in
+                    [(0.05, true), (0.5, true), (2.0, true), (9.0, true), (1.0, false), (4.0, false)]
+                {
+                    let n = WorleyNoise::new(points, poisson, metric, output, 4).unwrap();
+                    for _ in 0..150 {
+                        let c = [rng.below(100) as i32 - 50, rng.below(100) as i32 - 50];
+                        let f = [
+                            rng.below(1 << 20) as f32 / (1 << 20) as f32,
+                            rng.below(1 << 20) as f32 / (1 << 20) as f32,
+                        ];
+                        let (got, want) = (n.eval(&Unbounded, c, f) as f64, brute_force(&n, c, f));
+                        assert!((got - want).abs() < 1e-5, "{metric:?} {output:?} {points} {poisson}: {got} vs {want}");
                     }
                 }
-                assert_eq!(n.eval(&Unbounded, c, f), best, "{metric:?}");
             }
         }
     }
@@ -677,28 +826,54 @@ mod tests {
         assert!(pts.iter().all(|p| (0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y)));
         assert!(WorleyNoise::new(2.5, false, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
         assert!(WorleyNoise::new(0.0, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
+        let e = WorleyNoise::new(0.005, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).unwrap_err().to_string();
+        assert!(e.contains("0.005") && e.contains("0.01 to 64"), "{e}");
     }
 
+    /// Where no point lies within the reach, every distance is the reach and the id 0: one
+    /// empty cell repeated (period 1) leaves the whole plane empty.
     #[test]
-    fn empty_neighbourhood_gives_the_search_limit() {
-        // A tiny density: almost every 3x3 region is empty.
-        let n = WorleyNoise::new(0.001, true, WorleyMetric::Chebyshev, WorleyOutput::F4, 1).unwrap();
-        assert_eq!(n.eval(&Unbounded, [0, 0], [0.5, 0.5]), 2.0);
-        let id = WorleyNoise::new(0.001, true, WorleyMetric::Chebyshev, WorleyOutput::CellId, 1).unwrap();
-        assert_eq!(id.eval(&Unbounded, [0, 0], [0.5, 0.5]), 0.0);
+    fn empty_plane_gives_the_reach() {
+        let period = crate::address::Periodic::new(1).unwrap();
+        let empty = |seed| {
+            let mut pts = Vec::new();
+            WorleyNoise::new(0.05, true, WorleyMetric::Chebyshev, WorleyOutput::F1, seed)
+                .unwrap()
+                .features([0, 0], &mut pts);
+            pts.is_empty()
+        };
+        let seed = (0..).find(|&s| empty(s)).unwrap();
+        for output in DISTANCES.into_iter().chain([WorleyOutput::CellId]) {
+            let n = WorleyNoise::new(0.05, true, WorleyMetric::Chebyshev, output, seed).unwrap();
+            let want = match output {
+                WorleyOutput::CellId | WorleyOutput::F2MinusF1 => 0.0,
+                _ => n.reach as f32,
+            };
+            assert_eq!(n.eval(&period, [3, -2], [0.5, 0.25]), want, "{output:?}");
+        }
     }
 
+    /// The map fast paths equal the per-pixel path bit for bit, unbounded and on the plane.
     #[test]
-    fn f1_fast_path_equals_per_pixel_for_every_metric() {
+    fn fast_paths_equal_per_pixel_for_every_metric() {
+        use crate::address::{PlaneColours, Wang};
         use crate::noise::{fill_rows_per_pixel, Grid};
-        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
-            for (points, poisson) in [(0.3, true), (2.0, true), (3.0, false)] {
-                let n = WorleyNoise::new(points, poisson, metric, WorleyOutput::F1, 4).unwrap();
-                let grid = Grid { x0: -45, y0: 0, width: 197, cell: 11 };
-                let (mut a, mut b) = (vec![0.0; 197 * 20], vec![0.0; 197 * 20]);
-                fill_rows_per_pixel(&n, &Unbounded, &grid, -7, &mut a);
-                n.fill_rows(&Unbounded, &grid, -7, &mut b);
-                assert!(a == b, "{metric:?} {points} {poisson}");
+        use crate::tiling::{MappingSpec, TileMapping};
+        fn check<A: Address2>(n: &WorleyNoise, a: &A) {
+            let grid = Grid { x0: -45, y0: 0, width: 197, cell: 5 };
+            let (mut want, mut got) = (vec![0.0; 197 * 20], vec![0.0; 197 * 20]);
+            fill_rows_per_pixel(n, a, &grid, -7, &mut want);
+            n.fill_rows(a, &grid, -7, &mut got);
+            assert!(want == got, "{n:?}");
+        }
+        let m = TileMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
+        for metric in METRICS {
+            for output in [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::CellId] {
+                for (points, poisson) in [(0.05, true), (0.3, true), (2.0, true), (3.0, false)] {
+                    let n = WorleyNoise::new(points, poisson, metric, output, 4).unwrap();
+                    check(&n, &Unbounded);
+                    check(&n, &Wang::new(PlaneColours::new(m.clone()), 2 * n.reach, n.reach, n.reach()).unwrap());
+                }
             }
         }
     }
@@ -718,8 +893,6 @@ mod tests {
         let mut p = Points::default();
         p.split(&xs, &ys, 1.0);
         let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
-        let plane = Wang::new(PlaneColours::new(m), 7, 1, Reach::Cells { cells: 1 }).unwrap();
-        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Cells { cells: 1 }).unwrap();
         fn check<A: Address2>(noise: &WorleyNoise, a: &A, p: &Points) {
             for level in crate::simd::available() {
                 let mut got = vec![0.0; p.len()];
@@ -734,6 +907,10 @@ mod tests {
             for output in [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::F2MinusF1, WorleyOutput::CellId] {
                 for (points, poisson) in [(0.05, true), (2.0, true), (9.0, true), (1.0, false), (3.0, false)] {
                     let noise = WorleyNoise::new(points, poisson, metric, output, 5).unwrap();
+                    // The smallest tiles the reach allows, and a band one wider than it.
+                    let (r, reach) = (noise.reach, noise.reach());
+                    let plane = Wang::new(PlaneColours::new(m.clone()), 2 * r + 1, r, reach).unwrap();
+                    let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 2 * r + 2, r + 1, reach).unwrap();
                     check(&noise, &Unbounded, &p);
                     check(&noise, &plane, &p);
                     check(&noise, &map, &p);
