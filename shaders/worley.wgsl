@@ -1,14 +1,24 @@
 // ---------------------------------------------------------------------------------------------
 // worley.wgsl: Worley's cellular basis (Worley 1996) of crates/wangnoise/src/noise/worley.rs.
 // A cell's feature points come from an LCG with PCG's RXS-M-XS output seeded with
-// pcg3d(key.x, key.y, seed).x; a Poisson count (Knuth, exact f64) or a fixed count; the 3x3
-// cells around the point are searched for the four nearest.
+// pcg3d(key.x, key.y, seed).x; a Poisson count (Knuth, exact f64) or a fixed count. The search
+// (noise/worley_search.rs): the 3x3 cells around the point, then ring r = 2..=R (the cells r
+// away, row by row) while the needed distance exceeds the ring's bound; every distance starts
+// at R, so the value is min(F_n, R) exactly.
 //
 // Noise words: [0] 4  [1] [2] exp(-mean) as f64 bits  [3] poisson (0/1)  [4] fixed count
 //   [5] metric: 0 euclidean, 1 manhattan, 2 chebyshev
 //   [6] output: 0 F1, 1 F2, 2 F3, 3 F4, 4 F2-F1, 5 cell id   [7] seed
-//   [8] the search limit (f32): the largest distance the 3x3 region holds
+//   [8] R, the reach in cells: the search window's half-width and the distances' clamp
 // ---------------------------------------------------------------------------------------------
+
+struct WnWorley {
+    g: vec2<u32>,
+    poisson: bool,
+    count: u32,
+    metric: u32,
+    seed: u32,
+}
 
 fn wn_worley_next(state: ptr<function, u32>) -> u32 {
     *state = *state * 747796405u + 2891336453u;
@@ -27,49 +37,82 @@ fn wn_worley_dist(metric: u32, dx: f32, dy: f32) -> f32 {
     return max(abs(dx), abs(dy));
 }
 
+// Folds the feature points of the cell at offset (di, dj) into the four nearest, ascending,
+// and the nearest point's id.
+fn wn_worley_cell(
+    w: WnWorley,
+    a: WnAddr,
+    cell: vec2<i32>,
+    f: vec2<f32>,
+    di: i32,
+    dj: i32,
+    d: ptr<function, vec4<f32>>,
+    id: ptr<function, f32>,
+) {
+    let key = wn_key(a, cell.x + di, cell.y + dj);
+    let x = f.x - f32(di);
+    let y = f.y - f32(dj);
+    let h = wn_pcg3d(vec3<u32>(bitcast<u32>(key.x), bitcast<u32>(key.y), w.seed));
+    var state = h.x;
+    var n = w.count;
+    if w.poisson {
+        n = 0u;
+        var t = wn_f64_unit(wn_worley_next(&state));
+        while wn_f64_gt(t, w.g) && n < 1024u {
+            n += 1u;
+            t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(&state)));
+        }
+    }
+    for (var k = 0u; k < n; k++) {
+        let px = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
+        let py = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
+        let dist = wn_worley_dist(w.metric, x - px, y - py);
+        let e = *d;
+        if dist < e.w {
+            if dist < e.x {
+                *d = vec4<f32>(dist, e.x, e.y, e.z);
+                *id = f32(wn_pcg2d(vec2<u32>(h.y, k)).x >> 8u) * 5.9604644775390625e-8;
+            } else if dist < e.y {
+                *d = vec4<f32>(e.x, dist, e.y, e.z);
+            } else if dist < e.z {
+                *d = vec4<f32>(e.x, e.y, dist, e.z);
+            } else {
+                (*d).w = dist;
+            }
+        }
+    }
+}
+
 fn wn_worley(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
-    let g = vec2<u32>(wn_u32(no + 1u), wn_u32(no + 2u));
-    let poisson = wn_u32(no + 3u) != 0u;
-    let count = wn_u32(no + 4u);
-    let metric = wn_u32(no + 5u);
+    let w = WnWorley(
+        vec2<u32>(wn_u32(no + 1u), wn_u32(no + 2u)),
+        wn_u32(no + 3u) != 0u,
+        wn_u32(no + 4u),
+        wn_u32(no + 5u),
+        wn_u32(no + 7u),
+    );
     let output = wn_u32(no + 6u);
-    let seed = wn_u32(no + 7u);
-    let limit = wn_f32(no + 8u);
-    var d = vec4<f32>(limit);
+    let reach = wn_u32(no + 8u);
+    var d = vec4<f32>(f32(reach));
     var id = 0.0;
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
-            let key = wn_key(a, cell.x + di, cell.y + dj);
-            let x = f.x - f32(di);
-            let y = f.y - f32(dj);
-            let h = wn_pcg3d(vec3<u32>(bitcast<u32>(key.x), bitcast<u32>(key.y), seed));
-            var state = h.x;
-            var n = count;
-            if poisson {
-                n = 0u;
-                var t = wn_f64_unit(wn_worley_next(&state));
-                while wn_f64_gt(t, g) && n < 1024u {
-                    n += 1u;
-                    t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(&state)));
-                }
-            }
-            for (var k = 0u; k < n; k++) {
-                let px = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
-                let py = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
-                let dist = wn_worley_dist(metric, x - px, y - py);
-                // Insertion into the four nearest, ascending; the nearest point's id.
-                if dist < d.w {
-                    if dist < d.x {
-                        d = vec4<f32>(dist, d.x, d.y, d.z);
-                        id = f32(wn_pcg2d(vec2<u32>(h.y, k)).x >> 8u) * 5.9604644775390625e-8;
-                    } else if dist < d.y {
-                        d = vec4<f32>(d.x, dist, d.y, d.z);
-                    } else if dist < d.z {
-                        d = vec4<f32>(d.x, d.y, dist, d.z);
-                    } else {
-                        d.w = dist;
-                    }
-                }
+            wn_worley_cell(w, a, cell, f, di, dj, &d, &id);
+        }
+    }
+    // The distance the output needs: F1 (and the cell id), F2 (and F2 - F1), F3, F4.
+    let nth = select(select(output, 1u, output == 4u), 0u, output == 5u);
+    let side = min(min(f.x, 1.0 - f.x), min(f.y, 1.0 - f.y));
+    for (var r = 2u; r <= reach; r++) {
+        // Ring r is at least (r - 1) + side away (less a margin for rounding).
+        if !(d[nth] > f32(r - 1u) + side - 0.0009765625) {
+            break;
+        }
+        let ri = i32(r);
+        for (var dj = -ri; dj <= ri; dj++) {
+            let step = select(2 * ri, 1, dj == -ri || dj == ri);
+            for (var di = -ri; di <= ri; di += step) {
+                wn_worley_cell(w, a, cell, f, di, dj, &d, &id);
             }
         }
     }

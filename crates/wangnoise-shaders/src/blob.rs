@@ -240,7 +240,7 @@ fn noise_words(
             zoom,
         )?,
         NoiseKind::Worley { points, poisson, metric, output } => {
-            WorleyNoise::new(points, poisson, metric, output, seed)?;
+            let reach = WorleyNoise::new(points, poisson, metric, output, seed)?.reach_cells();
             let g = if poisson { (-points).exp() } else { 0.0 };
             let gb = g.to_bits();
             let metric_w = match metric {
@@ -256,17 +256,7 @@ fn noise_words(
                 WorleyOutput::F2MinusF1 => 4,
                 WorleyOutput::CellId => 5,
             };
-            vec![
-                4,
-                (gb >> 32) as u32,
-                gb as u32,
-                poisson as u32,
-                points as u32,
-                metric_w,
-                output_w,
-                seed,
-                metric.search_limit().to_bits(),
-            ]
+            vec![4, (gb >> 32) as u32, gb as u32, poisson as u32, points as u32, metric_w, output_w, seed, reach]
         }
     })
 }

@@ -30,7 +30,8 @@ pub enum Reach {
     /// Values are interpolated from lattice points; values on an edge line depend on lattice
     /// points up to `rows` lines away from it (Perlin: 0; better gradient noise: 1).
     Lattice { rows: u32 },
-    /// Values in a cell depend on the cells up to `cells` away (Gabor, Worley: 1).
+    /// Values in a cell depend on the cells up to `cells` away (Gabor: 1; Worley: its search
+    /// radius, 1 to 33 by density, metric and output).
     Cells { cells: u32 },
 }
 
@@ -320,6 +321,18 @@ impl<C: EdgeColours> Wang<C> {
             Reach::Lattice { .. } => (band + 1, band, 2 * band + 1),
             Reach::Cells { .. } => (band, band, 2 * band),
         };
+        if width > c && band == need {
+            // The noise's own reach does not fit, whatever the band: say what would.
+            return Err(Error::invalid(
+                "cells per tile",
+                c,
+                format!(
+                    "this noise reaches {need} cell(s) across a tile edge (its smallest band), so a tile must hold \
+                     at least {width} cells (tile size / cell size); use a larger tile or a smaller cell size \
+                     (Worley: more points per cell reach less, docs/noises.md)"
+                ),
+            ));
+        }
         if width > c {
             return Err(Error::invalid(
                 "band",
@@ -807,5 +820,9 @@ mod tests {
         let e = Wang::new(mc(), 4, 2, Reach::Lattice { rows: 0 }).unwrap_err().to_string();
         assert!(e.contains("band 2") && e.contains("at most 1"), "{e}");
         assert!(Wang::new(mc(), 4, 2, Reach::Cells { cells: 1 }).is_ok());
+        // A reach the tile cannot hold is refused with the cells it needs.
+        let e = Wang::new(mc(), 5, 3, Reach::Cells { cells: 3 }).unwrap_err().to_string();
+        assert!(e.contains("cells per tile 5") && e.contains("reaches 3") && e.contains("at least 6 cells"), "{e}");
+        assert!(Wang::new(mc(), 6, 3, Reach::Cells { cells: 3 }).is_ok());
     }
 }

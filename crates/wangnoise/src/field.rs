@@ -106,8 +106,8 @@ impl NoiseKind {
         match self {
             NoiseKind::Perlin { .. } | NoiseKind::PerlinXor | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
             NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
-            NoiseKind::Worley { points, poisson, metric, output } => {
-                Reach::Cells { cells: worley_search::reach(*points, *poisson, *metric, *output) }
+            NoiseKind::Worley { points, poisson, metric, .. } => {
+                Reach::Cells { cells: worley_search::reach(*points, *poisson, *metric) }
             }
             NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         }
@@ -575,7 +575,7 @@ mod tests {
             })
             .collect();
         let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
-        let tiling = TilingSpec { colours: 3, tile_size: 48, band: None };
+        let tiling = TilingSpec { colours: 3, tile_size: 96, band: None };
         let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
         for name in NoiseKind::NAMES {
             for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {

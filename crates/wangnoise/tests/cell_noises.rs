@@ -243,7 +243,8 @@ fn gabor_spectra_peak_at_f0() {
 
 #[test]
 fn worley_distances_are_ordered() {
-    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
+    // 16 cells a tile: the reach at 0.5 points per cell is up to 5 cells.
+    let t = TilingSpec { colours: 2, tile_size: 128, band: None };
     for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
         for (points, poisson) in [(0.5, true), (2.0, true), (1.0, false)] {
             for addressing in [Addressing::Unbounded, Addressing::WangMap(t)] {
@@ -257,6 +258,8 @@ fn worley_distances_are_ordered() {
                     .map(render)
                     .collect();
                 let diff = render(WorleyOutput::F2MinusF1);
+                let reach_f4 =
+                    NoiseKind::Worley { points, poisson, metric, output: WorleyOutput::F4 }.reach().min_band() as f32;
                 let id = render(WorleyOutput::CellId);
                 for i in 0..f[0].len() {
                     assert!(
@@ -267,8 +270,14 @@ fn worley_distances_are_ordered() {
                         f[2][i],
                         f[3][i]
                     );
-                    assert!(f[3][i] <= metric.search_limit());
-                    assert_eq!(diff[i], f[1][i] - f[0][i]);
+                    assert!(f[3][i] <= reach_f4, "F4 {} above the reach {reach_f4}", f[3][i]);
+                    assert_eq!(
+                        diff[i],
+                        f[1][i] - f[0][i],
+                        "{metric:?} {points} {poisson} {addressing:?} pixel {i}: {} {}",
+                        f[0][i],
+                        f[1][i]
+                    );
                     assert!((0.0..1.0).contains(&id[i]));
                 }
             }
@@ -367,7 +376,8 @@ fn map_equals_plane() {
         for k in [2u32, 3] {
             for band in [min, min + 1] {
                 case += 1;
-                let t = TilingSpec { colours: k, tile_size: 48, band: Some(band) };
+                // At least 6 cells a tile, and room for the wider band.
+                let t = TilingSpec { colours: k, tile_size: 8 * (2 * band).max(6), band: Some(band) };
                 let s = NoiseSpec::new(kind.clone(), 8, case * 7919);
                 let maps = mappings(k);
                 let m = TileMapping::new(&maps[case as usize % maps.len()], k, case).unwrap();
@@ -396,7 +406,8 @@ fn render_with<N: Noise2, A: Address2>(noise: &N, addr: &A, side: usize, cell: u
 fn seamless_and_a_band_too_narrow_is_caught() {
     for kind in cell_kinds() {
         for k in [2u32, 3] {
-            let (cell, tile) = (16u32, 64u32);
+            let cell = 16u32;
+            let tile = cell * (2 * kind.reach().min_band()).max(4);
             let t = TilingSpec { colours: k, tile_size: tile, band: None };
             let s = NoiseSpec::new(kind.clone(), cell, 11);
             let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
@@ -470,11 +481,16 @@ fn seamless_and_a_band_too_narrow_is_caught() {
 /// the strip is empty.
 #[test]
 fn band_identity() {
-    let (w, c) = (4usize, 8usize);
+    let w = 4usize;
     for kind in cell_kinds() {
         let q = kind.reach().min_band() as usize;
+        // Room for inner cells beside the widest band (q + 2).
+        let c = (2 * q + 6).max(8);
+        // Worley reads ring R only where the rings within it leave F_n open (rarely), so its
+        // identical strip is practically wider than band - R cells: beyond the band it differs.
+        let worley = matches!(kind, NoiseKind::Worley { .. });
         for k in [2u32, 3] {
-            for band in [1usize, 2, 3] {
+            for band in q..q + 3 {
                 let t = TilingSpec { colours: k, tile_size: (w * c) as u32, band: Some(band as u32) };
                 let m = map(&NoiseSpec::new(kind.clone(), w as u32, 3), &t);
                 let layout = WeiLayout::new(k).unwrap();
@@ -497,7 +513,8 @@ fn band_identity() {
                     v
                 };
                 let inside = 0..(band - q) * w;
-                let beyond = (band - q) * w..(band - q + 1) * w;
+                let far = if worley { band } else { band - q };
+                let beyond = far * w..(far + 1) * w;
                 for edge in 0..4 {
                     let mut first: Vec<Option<(Vec<f32>, Vec<f32>)>> = vec![None; k as usize];
                     let mut beyond_differs = false;
@@ -526,9 +543,10 @@ fn band_identity() {
 /// Invariant 7: the same bytes on one thread and on many.
 #[test]
 fn deterministic_across_thread_counts() {
-    let t = TilingSpec { colours: 2, tile_size: 48, band: Some(2) };
     let mapping = TileMapping::new(&MappingSpec::Md5, 2, 3).unwrap();
     for kind in cell_kinds() {
+        let band = kind.reach().min_band().max(2);
+        let t = TilingSpec { colours: 2, tile_size: 8 * (2 * band).max(6), band: Some(band) };
         let s = NoiseSpec::new(kind.clone(), 8, 9);
         let run = || {
             let a = map(&s, &t);

@@ -113,7 +113,7 @@ pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64, po
         _ => 1.0,
     };
     let s = (2.0 / points.max(MIN_POINTS)).sqrt() as f32;
-    (0.0, (base * m * s).min(reach(points.max(MIN_POINTS), poisson, metric, output) as f32))
+    (0.0, (base * m * s).min(reach(points.max(MIN_POINTS), poisson, metric) as f32))
 }
 
 /// Largest mean or fixed number of points per cell.
@@ -208,7 +208,7 @@ impl WorleyNoise {
             metric,
             output,
             seed,
-            reach: reach(points, poisson, metric, output),
+            reach: reach(points, poisson, metric),
             nth: nth(output) - 1,
         })
     }

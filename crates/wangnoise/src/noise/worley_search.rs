@@ -6,13 +6,14 @@
 //! point to any cell of ring `r` or beyond. Every point outside the window is at least `R` away
 //! in every metric (its cell is more than `R` cells off along some axis), and the distances
 //! start at `R`, so the result is `min(true F_n, R)` exactly: continuous and 1-Lipschitz, and
-//! the true `F_n` wherever that is below `R`. `R` is chosen so that `F_n >= R` practically
-//! never happens ([`reach`]).
+//! the true `F_n` wherever that is below `R`. `R` is chosen so that `F_4 >= R` practically
+//! never happens ([`reach`]); it depends on the density and the metric, not on the output, so
+//! every output of one set of points has the same reach, band and Wang keys.
 
 use super::worley::{WorleyMetric, WorleyOutput};
 
-/// Largest probability, at a point, that the `n`-th nearest feature point lies `R` or more
-/// away, for Poisson counts (where `R` reaches it, the output is `R` instead of `F_n`).
+/// Largest probability, at a point, that the 4th nearest feature point lies `R` or more away,
+/// for Poisson counts (where `F_n` reaches `R`, the output is `R` instead).
 pub const CLAMP_PROBABILITY: f64 = 1e-6;
 
 /// Below this the skipped rings are safe despite f32 rounding: a computed distance differs
@@ -30,25 +31,25 @@ pub fn nth(output: WorleyOutput) -> usize {
 }
 
 /// The reach `R` in cells (also the clamp of the distances) for `points` per cell, a Poisson
-/// mean when `poisson`, else a fixed count (whole, at least 1).
+/// mean when `poisson`, else a fixed count (whole, at least 1): the least `R` for which the
+/// 4 nearest feature points (every output needs at most `F_4`) lie within `R`, always (fixed
+/// counts) or but for a probability of [`CLAMP_PROBABILITY`] (Poisson).
 ///
 /// Poisson: the points form a Poisson process of intensity `points` per cell area, so
-/// `P(F_n >= R) = P(N < n)` for `N` Poisson with mean `points * |B(R)|`, where `|B(R)|` is the
+/// `P(F_4 >= R) = P(N < 4)` for `N` Poisson with mean `points * |B(R)|`, where `|B(R)|` is the
 /// area of the metric's ball of radius `R` (Euclidean `pi R^2`, Manhattan `2 R^2`, Chebyshev
-/// `4 R^2`); `R` is the least whole number with that below [`CLAMP_PROBABILITY`]. Fixed
-/// count `k`: the point's own cell holds `k` points, all nearer than its diameter (Euclidean
-/// `sqrt 2`, Manhattan 2, Chebyshev 1), and the 2x2 cells on the point's side hold `4k`, all
-/// nearer than 2.13, 3 and 1.5; so `F_n < R` always with `R` = 2, 2, 1 for `n <= k` and 3, 3,
-/// 2 for `n <= 4k`: never clamped.
-pub fn reach(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput) -> u32 {
-    let n = nth(output);
+/// `4 R^2`). Fixed count `k`: any `ceil(4 / k)` cells hold 4 points, and for every point of a
+/// cell the `q` cells whose farthest corner is nearest lie within (measured over a grid of
+/// points, `q` = 1, 2, 4): Euclidean 1.42, 1.59, 1.84; Manhattan 2, 2, 2.5; Chebyshev 1, 1.5,
+/// 1.5; so `R` = 2; 2 (3 for `k = 1`); 1 for `k >= 4` (else 2), and the clamp never acts.
+pub fn reach(points: f64, poisson: bool, metric: WorleyMetric) -> u32 {
     if !poisson {
-        let own_cell = n as f64 <= points;
-        return match (metric, own_cell) {
-            (WorleyMetric::Chebyshev, true) => 1,
-            (WorleyMetric::Chebyshev, false) => 2,
-            (_, true) => 2,
-            (_, false) => 3,
+        return match metric {
+            WorleyMetric::Euclidean => 2,
+            WorleyMetric::Manhattan if points < 2.0 => 3,
+            WorleyMetric::Manhattan => 2,
+            WorleyMetric::Chebyshev if points < 4.0 => 2,
+            WorleyMetric::Chebyshev => 1,
         };
     }
     let area = match metric {
@@ -57,7 +58,7 @@ pub fn reach(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOut
         WorleyMetric::Chebyshev => 4.0,
     };
     let mut r = 1u32;
-    while poisson_below(points * area * (r * r) as f64, n) > CLAMP_PROBABILITY {
+    while poisson_below(points * area * (r * r) as f64, 4) > CLAMP_PROBABILITY {
         r += 1;
     }
     r
@@ -117,30 +118,68 @@ mod tests {
         }
     }
 
+    const METRICS: [WorleyMetric; 3] = [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev];
+
     #[test]
     fn reach_follows_the_poisson_tail() {
-        for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
-            for output in [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::F4] {
-                for points in [0.01, 0.05, 0.5, 1.0, 2.0, 9.0, 64.0] {
-                    let r = reach(points, true, metric, output);
-                    let area = |r: u32| {
-                        let r2 = (r * r) as f64;
-                        match metric {
-                            WorleyMetric::Euclidean => std::f64::consts::PI * r2,
-                            WorleyMetric::Manhattan => 2.0 * r2,
-                            WorleyMetric::Chebyshev => 4.0 * r2,
-                        }
-                    };
-                    let p = |r| poisson_below(points * area(r), nth(output));
-                    assert!(p(r) <= CLAMP_PROBABILITY, "{metric:?} {output:?} {points}: R {r}");
-                    assert!(r == 1 || p(r - 1) > CLAMP_PROBABILITY, "{metric:?} {output:?} {points}: R {r} not least");
+        for metric in METRICS {
+            let area = |r: u32| {
+                let r2 = (r * r) as f64;
+                match metric {
+                    WorleyMetric::Euclidean => std::f64::consts::PI * r2,
+                    WorleyMetric::Manhattan => 2.0 * r2,
+                    WorleyMetric::Chebyshev => 4.0 * r2,
                 }
+            };
+            for points in [0.01, 0.05, 0.5, 1.0, 2.0, 9.0, 64.0] {
+                let r = reach(points, true, metric);
+                let p = |r| poisson_below(points * area(r), 4);
+                assert!(p(r) <= CLAMP_PROBABILITY, "{metric:?} {points}: R {r}");
+                assert!(r == 1 || p(r - 1) > CLAMP_PROBABILITY, "{metric:?} {points}: R {r} not least");
             }
         }
-        // The default (Poisson mean 2, Euclidean F1) reaches 2 cells; more points reach less.
-        assert_eq!(reach(2.0, true, WorleyMetric::Euclidean, WorleyOutput::F1), 2);
-        assert_eq!(reach(64.0, true, WorleyMetric::Euclidean, WorleyOutput::F4), 1);
+        // The default (Poisson mean 2, Euclidean) reaches 2 cells; more points reach less.
+        assert_eq!(reach(2.0, true, WorleyMetric::Euclidean), 2);
+        assert_eq!(reach(64.0, true, WorleyMetric::Euclidean), 1);
+        assert_eq!(reach(0.01, true, WorleyMetric::Manhattan), 33);
         // P(N < 2) for mean 3: e^-3 (1 + 3).
         assert!((poisson_below(3.0, 2) - 4.0 * (-3.0f64).exp()).abs() < 1e-15);
+    }
+
+    /// Fixed counts: from every point of a cell (a fine grid, borders included), the
+    /// `ceil(4 / k)` cells whose farthest corner is nearest lie strictly within `R`, so they
+    /// hold the 4 nearest points and the clamp never acts; one cell less than `R` would not do.
+    #[test]
+    fn fixed_counts_hold_four_points_within_the_reach() {
+        let n = 240;
+        for metric in METRICS {
+            for k in 1..=5u32 {
+                let cells = 4u32.div_ceil(k) as usize;
+                let mut worst = 0.0f64;
+                for a in 0..=n {
+                    for b in 0..=n {
+                        let (px, py) = (a as f64 / n as f64, b as f64 / n as f64);
+                        let mut far: Vec<f64> = (-3..=3)
+                            .flat_map(|i| (-3..=3).map(move |j| (i as f64, j as f64)))
+                            .map(|(i, j)| {
+                                let dx = (i - px).abs().max((i + 1.0 - px).abs());
+                                let dy = (j - py).abs().max((j + 1.0 - py).abs());
+                                match metric {
+                                    WorleyMetric::Euclidean => dx.hypot(dy),
+                                    WorleyMetric::Manhattan => dx + dy,
+                                    WorleyMetric::Chebyshev => dx.max(dy),
+                                }
+                            })
+                            .collect();
+                        far.sort_by(f64::total_cmp);
+                        worst = worst.max(far[cells - 1]);
+                    }
+                }
+                let r = reach(k as f64, false, metric) as f64;
+                // The farthest corner is not part of the cell: `<=` suffices.
+                assert!(worst <= r, "{metric:?} k={k}: {worst} > R {r}");
+                assert!(worst > r - 1.0, "{metric:?} k={k}: R {r} is not the least ({worst})");
+            }
+        }
     }
 }
