@@ -218,6 +218,14 @@ impl WorleyNoise {
         self.reach
     }
 
+    /// The feature points of the cell with this key, in its cell's units (for reference
+    /// implementations in tests and tools).
+    pub fn cell_points(&self, key: [i32; 2]) -> Vec<[f32; 2]> {
+        let mut v = Vec::new();
+        self.features(key, &mut v);
+        v.iter().map(|f| [f.x, f.y]).collect()
+    }
+
     /// Appends the feature points of the cell with this key.
     #[inline]
     fn features(&self, key: [i32; 2], out: &mut Vec<Feature>) {
