@@ -24,20 +24,25 @@ fn kinds() -> Vec<(&'static str, NoiseKind)> {
         ("worley", NoiseKind::by_name("worley").unwrap()),
         ("worley manhattan f2", worley(3.0, true, WorleyMetric::Manhattan, WorleyOutput::F2)),
         ("worley chebyshev f2-f1 fixed", worley(2.0, false, WorleyMetric::Chebyshev, WorleyOutput::F2MinusF1)),
-        ("worley f4", worley(1.5, true, WorleyMetric::Euclidean, WorleyOutput::F4)),
+        ("worley f4", worley(2.5, true, WorleyMetric::Euclidean, WorleyOutput::F4)),
+        // Sparse points: the rings beyond the 3x3 cells (reach 5 and 4).
+        ("worley sparse f2", worley(0.3, true, WorleyMetric::Euclidean, WorleyOutput::F2)),
+        ("worley sparse chebyshev f1", worley(0.3, true, WorleyMetric::Chebyshev, WorleyOutput::F1)),
     ]
 }
 
-fn tiling() -> TilingSpec {
-    TilingSpec { colours: 2, tile_size: 64, band: None }
+/// Tiles of at least 4 cells of `cell` pixels, and as many as the noise's reach needs.
+fn tiling_for(kind: &NoiseKind, cell: u32) -> TilingSpec {
+    TilingSpec { colours: 2, tile_size: cell * (2 * kind.reach().min_band()).max(4), band: None }
 }
 
-fn addressings() -> Vec<(&'static str, GpuAddressing)> {
+fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {
+    let t = tiling_for(kind, 16);
     vec![
         ("unbounded", GpuAddressing::Unbounded),
         ("periodic 256", GpuAddressing::Periodic { period: 256 }),
-        ("wang map", GpuAddressing::WangMap(tiling())),
-        ("wang plane", GpuAddressing::WangPlane(tiling())),
+        ("wang map", GpuAddressing::WangMap(t)),
+        ("wang plane", GpuAddressing::WangPlane(t)),
     ]
 }
 
@@ -68,7 +73,7 @@ fn every_noise_under_every_addressing_at_random_points() {
     let mut rng = Rng::new(77);
     let mut report = Vec::new();
     for (name, kind) in kinds() {
-        for (aname, a) in addressings() {
+        for (aname, a) in addressings(&kind) {
             let seed = rng.u32();
             let spec = NoiseSpec::new(kind.clone(), 16, seed);
             let mapping = MappingParams::new(MappingSpec::Pcg, 2, rng.u32());
@@ -89,9 +94,9 @@ fn cell_ids_agree_except_at_ties() {
     // f32 rounding, so a handful of points may differ; the rest agree exactly.
     let kind =
         NoiseKind::Worley { points: 2.0, poisson: true, metric: WorleyMetric::Euclidean, output: WorleyOutput::CellId };
+    let a = GpuAddressing::WangPlane(tiling_for(&kind, 16));
     let spec = NoiseSpec::new(kind, 16, 5);
     let m = MappingParams::new(MappingSpec::Md5, 2, 3);
-    let a = GpuAddressing::WangPlane(tiling());
     let g = gpu().unwrap();
     let blob = build_blob(&spec, &a, &m).unwrap();
     let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
@@ -119,7 +124,8 @@ fn every_mapping_and_colour_count_on_the_plane() {
         for (k, kind) in
             [(3, NoiseKind::PerlinXor), (4, NoiseKind::BetterGradient), (2, NoiseKind::by_name("worley").unwrap())]
         {
-            let t = TilingSpec { colours: k, tile_size: 64, band: Some(1 + (i as u32 % 2)) };
+            let band = kind.reach().min_band().max(1) + i as u32 % 2;
+            let t = TilingSpec { colours: k, tile_size: 64, band: Some(band) };
             let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
             let m = MappingParams::new(ms.clone(), k, rng.u32());
             let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 2000.0, rng.next_u64());
@@ -170,8 +176,8 @@ fn non_power_of_two_cells_within_tolerance() {
 #[test]
 fn gpu_map_and_plane_region_equal_the_cpu() {
     let Some(g) = gpu() else { return };
-    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
     for (name, kind) in kinds() {
+        let t = tiling_for(&kind, 8);
         let spec = NoiseSpec::new(kind, 8, 42);
         let m = MappingParams::new(MappingSpec::Pcg, 2, 42);
         let a = GpuAddressing::WangMap(t);
