@@ -189,7 +189,8 @@ def test_sidecar_dict():
     assert m.shape == (288, 288)
     assert meta["format"] == "wangnoise-map" and meta["version"] == 1 and meta["layout"] == "wei2004"
     assert (meta["seed"], meta["colors"], meta["tile_size"], meta["cell_size"]) == (9, 3, 32, 8)
-    assert meta["band"] == 1 and meta["channels"] == 1 and "image" not in meta
+    # Worley at 2 points per cell reaches 2 cells: the default band.
+    assert meta["band"] == 2 and meta["channels"] == 1 and "image" not in meta
     assert meta["noise"] == {
         "kind": "worley",
         **wangnoise.noise_defaults("worley"),

@@ -26,7 +26,7 @@ GENERATE_CASES = [
     ("better-gradient", dict(seed=4, band=2, tile_size=48)),
     ("gabor", dict(f0=0.05, omega0=0.3, impulses=32, seed=5)),
     ("gabor-isotropic", dict(magnitude=2.0, seed=6, colors=3)),
-    ("worley", dict(metric="manhattan", output="f2-f1", seed=8)),
+    ("worley", dict(metric="manhattan", output="f2-f1", seed=8, tile_size=48)),
     ("worley", dict(points=3, poisson=False, output="cell-id", band=2, tile_size=48)),
 ]
 

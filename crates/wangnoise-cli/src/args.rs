@@ -81,7 +81,7 @@ pub struct NoiseArgs {
     /// at most 1000 [default: 64].
     #[arg(long, value_name = "N", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
     pub impulses: Option<f64>,
-    /// worley: feature points per cell, greater than 0, at most 64: the Poisson mean, or the
+    /// worley: feature points per cell, 0.01 to 64: the Poisson mean, or the
     /// exact (whole) count with --poisson false [default: 2].
     #[arg(long = "points", id = "worley_points", value_name = "N", allow_negative_numbers = true, help_heading = NOISE_PARAMS)]
     pub points: Option<f64>,

@@ -173,8 +173,7 @@ fn noises(ctx: &mut Ctx) -> Result<(), CliError> {
     );
     sec.table_header(&["noise", "mean jump across seams", "mean jump inside tiles", "ratio"]);
     for name in NoiseKind::NAMES {
-        let kind = NoiseKind::by_name(name)?;
-        let cell = default_cell(&kind);
+        let (kind, cell) = demo_kind(name)?;
         let spec = NoiseSpec::new(kind, cell, 7);
         map_and_plane(ctx, name, &spec, &mut sec)?;
     }
@@ -182,15 +181,22 @@ fn noises(ctx: &mut Ctx) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Cell size the demo uses for a noise (its grid must divide the 128-pixel tile). Gabor's cell
-/// is its kernel radius: 16 px (a = 0.061) is the nearest divisor of the tile to the reference's
-/// a = 0.05 (radius 19.5 px). Worley at 32 px and 2 points per cell spaces its features about
-/// 23 px apart, as in the paper's figures; at 16 px they crowd into dots.
-fn default_cell(kind: &NoiseKind) -> u32 {
-    match kind {
-        NoiseKind::Worley { .. } => 32,
-        _ => 16,
-    }
+/// Worley's points per cell in the demo ([`demo_kind`]).
+pub(super) const DEMO_WORLEY_POINTS: f64 = 0.8;
+
+/// The noise the demo shows by this name, and its cell size (its grid must divide the 128-pixel
+/// tile). Gabor's cell is its kernel radius: 16 px (a = 0.061) is the nearest divisor of the
+/// tile to the reference's a = 0.05 (radius 19.5 px). Worley: the paper's figures space the
+/// features about 23 px apart (at the default 2 points per 16 px cell they crowd into dots);
+/// 0.8 points per 16 px cell space them 18 px apart, the most a 128 px tile holds: the exact
+/// search reaches 3 cells there, and a tile must hold 2 x 3 + 1 (docs/noises.md).
+pub(super) fn demo_kind(name: &str) -> Result<(NoiseKind, u32), CliError> {
+    Ok(match NoiseKind::by_name(name)? {
+        NoiseKind::Worley { poisson, metric, output, .. } => {
+            (NoiseKind::Worley { points: DEMO_WORLEY_POINTS, poisson, metric, output }, 16)
+        }
+        kind => (kind, 16),
+    })
 }
 
 fn fractals(ctx: &mut Ctx) -> Result<(), CliError> {

@@ -136,8 +136,8 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
         },
         (
             NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
-            // 4 cells a tile: Worley at 2 points per cell reaches 2.
-            TilingSpec { colours: 3, tile_size: 64, band: None },
+            // 6 cells a tile: Worley at 2 points per cell reaches 2 (5 at least).
+            TilingSpec { colours: 3, tile_size: 96, band: None },
             MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
         ),
         (

@@ -31,9 +31,10 @@ fn kinds() -> Vec<(&'static str, NoiseKind)> {
     ]
 }
 
-/// Tiles of at least 4 cells of `cell` pixels, and as many as the noise's reach needs.
+/// Tiles of at least 4 cells of `cell` pixels, and as many as the noise's reach needs (its
+/// band along both edges and a cell between).
 fn tiling_for(kind: &NoiseKind, cell: u32) -> TilingSpec {
-    TilingSpec { colours: 2, tile_size: cell * (2 * kind.reach().min_band()).max(4), band: None }
+    TilingSpec { colours: 2, tile_size: cell * (2 * kind.reach().min_band() + 1).max(4), band: None }
 }
 
 fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {

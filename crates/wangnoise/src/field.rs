@@ -360,6 +360,14 @@ impl Address2 for AnyAddress {
 }
 
 impl Addressing {
+    /// The tiling of a Wang map or plane.
+    pub fn tiling(&self) -> Option<&TilingSpec> {
+        match self {
+            Addressing::WangMap(t) | Addressing::WangPlane(t, _) => Some(t),
+            _ => None,
+        }
+    }
+
     fn for_octave(&self, cell: u32, reach: Reach) -> Result<AnyAddress> {
         let cells_per = |t: &TilingSpec| -> Result<u32> {
             if t.tile_size == 0 || t.tile_size % cell != 0 {
@@ -439,6 +447,9 @@ impl Field {
         let mut amp = 1.0f32;
         let mut total = 0.0f32;
         for (o, &cell) in cells.iter().enumerate() {
+            if let (NoiseKind::Worley { points, poisson, metric, .. }, Some(t)) = (&spec.noise, addressing.tiling()) {
+                worley_search::check_tile(*points, *poisson, *metric, t.tile_size, cell, t.band)?;
+            }
             let addr = addressing.for_octave(cell, reach)?;
             let noise = spec.noise.build(spec.octave_seed(o as u32), addr.key_extent(), cell, cells[0] / cell)?;
             layers.push(Layer { noise, addr, cell, amp });

@@ -335,7 +335,8 @@ fn better_gradient_is_better_band_limited_than_perlin() {
 /// octaves.
 #[test]
 fn default_and_optimized_paths_agree() {
-    let t = TilingSpec { colours: 3, tile_size: 48, band: None };
+    // 8 cells a tile: Manhattan Worley at 2 points per cell reaches 3 (7 at least).
+    let t = TilingSpec { colours: 3, tile_size: 64, band: None };
     let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 2).unwrap();
     let mut kinds = cell_kinds();
     kinds.push(worley(WorleyOutput::CellId, WorleyMetric::Chebyshev));
@@ -376,8 +377,8 @@ fn map_equals_plane() {
         for k in [2u32, 3] {
             for band in [min, min + 1] {
                 case += 1;
-                // At least 6 cells a tile, and room for the wider band.
-                let t = TilingSpec { colours: k, tile_size: 8 * (2 * band).max(6), band: Some(band) };
+                // At least 6 cells a tile, and room for both bands and a cell between.
+                let t = TilingSpec { colours: k, tile_size: 8 * (2 * band + 1).max(6), band: Some(band) };
                 let s = NoiseSpec::new(kind.clone(), 8, case * 7919);
                 let maps = mappings(k);
                 let m = TileMapping::new(&maps[case as usize % maps.len()], k, case).unwrap();
@@ -407,7 +408,7 @@ fn seamless_and_a_band_too_narrow_is_caught() {
     for kind in cell_kinds() {
         for k in [2u32, 3] {
             let cell = 16u32;
-            let tile = cell * (2 * kind.reach().min_band()).max(4);
+            let tile = cell * (2 * kind.reach().min_band() + 1).max(4);
             let t = TilingSpec { colours: k, tile_size: tile, band: None };
             let s = NoiseSpec::new(kind.clone(), cell, 11);
             let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
@@ -546,7 +547,7 @@ fn deterministic_across_thread_counts() {
     let mapping = TileMapping::new(&MappingSpec::Md5, 2, 3).unwrap();
     for kind in cell_kinds() {
         let band = kind.reach().min_band().max(2);
-        let t = TilingSpec { colours: 2, tile_size: 8 * (2 * band).max(6), band: Some(band) };
+        let t = TilingSpec { colours: 2, tile_size: 8 * (2 * band + 1).max(6), band: Some(band) };
         let s = NoiseSpec::new(kind.clone(), 8, 9);
         let run = || {
             let a = map(&s, &t);

@@ -1,7 +1,7 @@
 //! The paper's Fig. 5e: the Worley map broken into its 16 tiles, drawn apart with their edge
 //! colours beside each edge, so that equal borders of equal colours can be compared by eye.
 
-use super::{default_cell, Ctx, TILING};
+use super::{demo_kind, Ctx, DEMO_WORLEY_POINTS, TILING};
 use crate::output::{grey_rgb, EDGE_PALETTE};
 use crate::CliError;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
@@ -55,21 +55,23 @@ pub(super) fn separated_rgb(
 
 /// Fig. 5e for Worley noise, with the demo's Worley parameters (the map of `maps/worley.png`).
 pub(super) fn worley_separated(ctx: &mut Ctx) -> Result<(), CliError> {
-    let kind = NoiseKind::by_name("worley")?;
-    let spec = NoiseSpec::new(kind.clone(), default_cell(&kind), 7);
+    let (kind, cell) = demo_kind("worley")?;
+    let spec = NoiseSpec::new(kind.clone(), cell, 7);
     let t = TILING;
     let field = Field::new(&spec, &Addressing::WangMap(t))?;
     let map = render_map(&field, &t, RenderPath::Optimized, None);
     let shown = ValueRange::measure(&map)?;
     let (rgb, w, h) = separated_rgb(&map, &t, &shown)?;
     let rel = ctx.png_rgb("maps/worley-separated.png", w, h, &rgb)?;
+    let band = kind.reach().min_band();
     let intro = format!(
-        "The Worley map of the section above (cell size {} pixels, on average 2 feature points per cell) broken \
+        "The Worley map of the section above (cell size {} pixels, on average {} feature points per cell) broken \
          into its 16 tiles, drawn apart in the map's order with each edge's colour beside it (orange = 0, blue = 1). \
-         The cells along an edge (a band one cell wide) hold the same feature points in every tile with that edge \
-         colour, so edges of the same colour show alike borders: a pixel whose nearest feature points lie in the \
-         band is identical in all of them, and on the plane the cells on both sides of an edge join up.",
-        spec.cell_size
+         The cells along an edge (a band {band} cells wide: the search's reach at this density) hold the same \
+         feature points in every tile with that edge colour, so edges of the same colour show alike borders: a \
+         pixel whose nearest feature points lie in the band is identical in all of them, and on the plane the \
+         cells on both sides of an edge join up.",
+        spec.cell_size, DEMO_WORLEY_POINTS
     );
     let mut sec = super::gallery::Section::new("Fig. 5e: Worley tiles separated", &intro);
     sec.figure(&rel, "worley: the 16 tiles of the Wang map, separated, with their edge colours");

@@ -11,6 +11,7 @@
 //! every output of one set of points has the same reach, band and Wang keys.
 
 use super::worley::{WorleyMetric, WorleyOutput};
+use crate::error::{Error, Result};
 
 /// Largest probability, at a point, that the 4th nearest feature point lies `R` or more away,
 /// for Poisson counts (where `F_n` reaches `R`, the output is `R` instead).
@@ -64,6 +65,42 @@ pub fn reach(points: f64, poisson: bool, metric: WorleyMetric) -> u32 {
     r
 }
 
+/// Refuses Wang tiles of `tile_size` pixels and `cell`-pixel cells that cannot hold the band
+/// (`band`, default the reach) along both edges and a cell between them: with `2 * band` cells
+/// every cell of a tile is a corner cell, keyed alike in every tile, and all tiles are the same.
+pub fn check_tile(
+    points: f64,
+    poisson: bool,
+    metric: WorleyMetric,
+    tile_size: u32,
+    cell: u32,
+    band: Option<u32>,
+) -> Result<()> {
+    if cell == 0 || tile_size % cell != 0 {
+        return Ok(()); // The addressing refuses it, with its own message.
+    }
+    let r = reach(points, poisson, metric);
+    let band = band.unwrap_or(r).max(r);
+    let need = 2 * band + 1;
+    if tile_size / cell >= need {
+        return Ok(());
+    }
+    let metric = format!("{metric:?}").to_lowercase();
+    let count = if poisson { "a Poisson mean of" } else { "exactly" };
+    Err(Error::invalid(
+        "tile size",
+        tile_size,
+        format!(
+            "worley with {count} {points} points per cell ({metric}) reaches {r} cells (docs/noises.md), so a tile \
+             must hold {need} cells (its band of {band} along both edges and one between) and holds {} of {cell} px: \
+             use tiles of at least {} px, cells of at most {} px or more points per cell",
+            tile_size / cell,
+            need * cell,
+            tile_size / need
+        ),
+    ))
+}
+
 /// `P(N < n)` for `N` Poisson with mean `mu`.
 fn poisson_below(mu: f64, n: usize) -> f64 {
     let (mut sum, mut term) = (0.0, 1.0);
@@ -107,6 +144,18 @@ pub fn may_improve(d: f32, gap: f32, squared: bool) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tiles_must_hold_both_bands_and_a_cell() {
+        let e = |tile, cell, band| check_tile(2.0, true, WorleyMetric::Euclidean, tile, cell, band);
+        // Reach 2: 5 cells a tile at least.
+        let msg = e(128, 32, None).unwrap_err().to_string();
+        assert!(msg.contains("tile size 128") && msg.contains("reaches 2 cells") && msg.contains("5 cells"), "{msg}");
+        assert!(msg.contains("at least 160 px") && msg.contains("at most 25 px"), "{msg}");
+        assert!(e(160, 32, None).is_ok() && e(128, 16, None).is_ok());
+        // A wider band needs more.
+        assert!(e(128, 16, Some(4)).is_err() && e(144, 16, Some(4)).is_ok());
+    }
 
     #[test]
     fn rings_hold_their_cells_once_row_by_row() {
