@@ -185,11 +185,11 @@ def test_periodic_repeats():
 
 
 def test_sidecar_dict():
-    m, meta = wangnoise.generate("worley", colors=3, seed=9, **SMALL)
-    assert m.shape == (288, 288)
+    # Worley at 2 points per cell reaches 2 cells: a tile of 5 cells at least.
+    m, meta = wangnoise.generate("worley", colors=3, seed=9, tile_size=40, cell_size=8)
+    assert m.shape == (360, 360)
     assert meta["format"] == "wangnoise-map" and meta["version"] == 1 and meta["layout"] == "wei2004"
-    assert (meta["seed"], meta["colors"], meta["tile_size"], meta["cell_size"]) == (9, 3, 32, 8)
-    # Worley at 2 points per cell reaches 2 cells: the default band.
+    assert (meta["seed"], meta["colors"], meta["tile_size"], meta["cell_size"]) == (9, 3, 40, 8)
     assert meta["band"] == 2 and meta["channels"] == 1 and "image" not in meta
     assert meta["noise"] == {
         "kind": "worley",

@@ -26,7 +26,7 @@ GENERATE_CASES = [
     ("better-gradient", dict(seed=4, band=2, tile_size=48)),
     ("gabor", dict(f0=0.05, omega0=0.3, impulses=32, seed=5)),
     ("gabor-isotropic", dict(magnitude=2.0, seed=6, colors=3)),
-    ("worley", dict(metric="manhattan", output="f2-f1", seed=8, tile_size=48)),
+    ("worley", dict(metric="manhattan", output="f2-f1", seed=8, tile_size=56)),
     ("worley", dict(points=3, poisson=False, output="cell-id", band=2, tile_size=48)),
 ]
 
@@ -81,7 +81,7 @@ PLANE_CASES = [
     ("perlin", dict(mapping="md5", origin=(-2, 5), tiles=(3, 2))),
     ("olano", dict(mapping="perm:15", mapping_seed=9, colors=3, tiles=(2, 3))),
     ("gabor", dict(mapping="bbs", origin=(7, -1), tiles=(2, 2), f0=0.08)),
-    ("worley", dict(mapping="stochastic:5x3", tiles=(4, 2), metric="chebyshev")),
+    ("worley", dict(mapping="stochastic:5x3", tiles=(4, 2), metric="chebyshev", tile_size=40)),
     ("better-gradient", dict(mapping="pcg", fractal="fbm", octaves=2, tiles=(2, 2))),
 ]
 
@@ -114,7 +114,7 @@ SAMPLE_CASES = [
     ("olano", dict(addressing="wang-plane", mapping="md5"), 2),
     ("better-gradient", dict(), 3),
     ("gabor-isotropic", dict(addressing="wang-plane", colors=3, tile_size=48), 2),
-    ("worley", dict(output="f2", addressing="wang-map", tile_size=32, cell_size=8), 2),
+    ("worley", dict(output="f2", addressing="wang-map", tile_size=40, cell_size=8), 2),
 ]
 
 

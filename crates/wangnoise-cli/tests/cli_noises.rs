@@ -33,8 +33,9 @@ fn cases() -> Vec<(&'static str, Vec<&'static str>, serde_json::Value)> {
         ),
         (
             "worley",
-            vec!["--points", "3", "--fixed-count", "--metric", "manhattan", "--worley-output", "f2-f1"],
-            json!({"kind": "worley", "points": 3.0, "poisson": false, "metric": "manhattan", "output": "f2-f1"}),
+            // Reach 1 (4 fixed points, Chebyshev): 3 cells a tile suffice, and the map has 4.
+            vec!["--points", "4", "--fixed-count", "--metric", "chebyshev", "--worley-output", "f2-f1"],
+            json!({"kind": "worley", "points": 4.0, "poisson": false, "metric": "chebyshev", "output": "f2-f1"}),
         ),
         ("better-gradient", vec![], json!({"kind": "better-gradient"})),
     ]
@@ -155,6 +156,12 @@ fn bad_noise_parameters_are_refused_naming_the_value_and_leave_no_file() {
     // Worley.
     refused(&["generate", "worley", "--points", "0", "-o", o], &["points per cell 0", "--points"]);
     refused(&["generate", "worley", "--points", "65", "-o", o], &["65", "at most 64"]);
+    refused(&["generate", "worley", "--points", "0.005", "-o", o], &["0.005", "at least 0.01", "larger cell size"]);
+    // The exact search reaches 2 cells at 2 points per cell: a tile of 4 cells cannot hold it.
+    refused(
+        &["generate", "worley", "--tile-size", "64", "--cell-size", "16", "-o", o],
+        &["tile size 64", "reaches 2 cells", "5 cells", "at least 80 px", "at most 12 px"],
+    );
     refused(&["generate", "worley", "--points", "2.5", "--fixed-count", "-o", o], &["2.5", "whole number"]);
     refused(&["generate", "worley", "--points", "2.5", "--poisson", "false", "-o", o], &["2.5", "whole number"]);
     refused(&["generate", "worley", "--metric", "taxicab", "-o", o], &["'taxicab'", "euclidean, manhattan, chebyshev"]);

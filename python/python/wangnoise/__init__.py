@@ -267,8 +267,8 @@ render.__doc__ = _doc(
     >>> p = wangnoise.render("perlin", (256, 128), addressing="periodic:128", cell_size=16)
     >>> p.shape, bool((p[:, :128] == p[:, 128:]).all())
     ((128, 256), True)
-    >>> m, meta = wangnoise.generate("worley", cell_size=8, tile_size=32)
-    >>> bool((wangnoise.render("worley", 128, addressing="wang-map", cell_size=8, tile_size=32) == m).all())
+    >>> m, meta = wangnoise.generate("worley", cell_size=8, tile_size=40)
+    >>> bool((wangnoise.render("worley", 160, addressing="wang-map", cell_size=8, tile_size=40) == m).all())
     True
     """
 )
@@ -462,7 +462,7 @@ def params_from_meta(meta) -> tuple:
     ``noise, params = params_from_meta(meta)``; then ``generate(noise, **params)`` makes the
     same map again, and ``plane(noise, **params, tiles=...)`` evaluates its plane directly.
 
-    >>> m, meta = wangnoise.generate("worley", metric="manhattan", cell_size=8, tile_size=48)
+    >>> m, meta = wangnoise.generate("worley", metric="manhattan", cell_size=8, tile_size=56)
     >>> noise, params = wangnoise.params_from_meta(meta)
     >>> noise, params["metric"], bool((wangnoise.generate(noise, **params)[0] == m).all())
     ('worley', 'manhattan', True)

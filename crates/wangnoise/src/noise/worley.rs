@@ -190,8 +190,8 @@ impl WorleyNoise {
                 "worley points per cell",
                 points,
                 format!(
-                    "accepted: {MIN_POINTS} to {MAX_POINTS} (for sparser points use a larger cell size: the same \
-                     noise at points x (new cell / old cell)^2 per cell)"
+                    "accepted: at least {MIN_POINTS}, at most {MAX_POINTS} (sparser points are the same noise at a \
+                     larger cell size, with points x (new cell / old cell)^2 per cell)"
                 ),
             ));
         }
@@ -835,7 +835,7 @@ mod tests {
         assert!(WorleyNoise::new(2.5, false, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
         assert!(WorleyNoise::new(0.0, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).is_err());
         let e = WorleyNoise::new(0.005, true, WorleyMetric::Euclidean, WorleyOutput::F1, 1).unwrap_err().to_string();
-        assert!(e.contains("0.005") && e.contains("0.01 to 64"), "{e}");
+        assert!(e.contains("0.005") && e.contains("at least 0.01, at most 64"), "{e}");
     }
 
     /// Where no point lies within the reach, every distance is the reach and the id 0: one
