@@ -109,7 +109,8 @@ pub struct Group {
 pub const PATH_TOLERANCE: f64 = 1e-5;
 
 /// The image and its Wang map: `size x size`, K = 2, tiles of `size / 4`, cell 32 px (less for
-/// small images: the largest of 32, 16, 8, 4 that divides the tile with 4 cells at least).
+/// small images: the largest of 32, 16, 8, 4, 2 that divides the tile with 5 cells at least:
+/// Worley at 2 points per cell reaches 2 cells, and its tile must hold 2 x 2 + 1).
 #[derive(Debug, Clone, Copy)]
 pub struct Setup {
     pub size: usize,
@@ -120,7 +121,7 @@ pub struct Setup {
 impl Setup {
     pub fn new(size: usize) -> Setup {
         let tile = (size / 4) as u32;
-        let cell = [32, 16, 8, 4].into_iter().find(|&c| tile % c == 0 && c * 4 <= tile).unwrap_or(1);
+        let cell = [32, 16, 8, 4, 2].into_iter().find(|&c| tile % c == 0 && c * 5 <= tile).unwrap_or(1);
         Setup { size, cell, tiling: TilingSpec { colours: 2, tile_size: tile, band: None } }
     }
 
@@ -407,7 +408,7 @@ mod tests {
         for size in (64..=4096).step_by(64) {
             let s = Setup::new(size);
             assert_eq!(s.tiling.tile_size % s.cell, 0, "size {size}");
-            assert!(s.cell * 4 <= s.tiling.tile_size, "size {size}");
+            assert!(s.cell * 5 <= s.tiling.tile_size, "size {size}");
         }
         assert_eq!(Setup::new(2048).cell, 32);
         assert_eq!(Setup::new(2048).fbm_octaves(), 4);

@@ -8,13 +8,13 @@
 //! unchanged (the paper's §3.3), with a band of the noise's reach.
 //!
 //! Distances are in cell units. The search is exact up to the reach `R` (`worley_search`):
-//! the value is `min(F_n, R)`, with `R` chosen per density, metric and output so that the
-//! clamp practically never acts (never for fixed counts). The cell id output is a hash of the
+//! the value is `min(F_n, R)`, with `R` chosen per density and metric so that the clamp
+//! practically never acts (never for fixed counts). The cell id output is a hash of the
 //! nearest point's cell key and index within the cell, as a value in `[0, 1)` (0 where no
 //! point lies within `R`).
 
 use super::gabor::{CellBlock, NEIGHBOURS};
-use super::worley_search::{may_improve, nth, reach, ring, ring_gap};
+use super::worley_search::{may_improve, nth, reach, ring, ring_gap, ring_gap_sides};
 use super::{split_pixel, Grid, Noise2, Points};
 use crate::address::{Address2, BatchKeys, Reach};
 use crate::error::{Error, Result};
@@ -119,8 +119,8 @@ pub fn nominal_range(output: WorleyOutput, metric: WorleyMetric, points: f64, po
 /// Largest mean or fixed number of points per cell.
 pub const MAX_POINTS: f64 = 64.0;
 
-/// Smallest Poisson mean: the reach grows as `1 / sqrt(points)` (33 cells at 0.01, Manhattan
-/// F4); sparser points are the same noise at a larger cell size.
+/// Smallest Poisson mean: the reach grows as `1 / sqrt(points)` (33 cells at 0.01, Manhattan);
+/// sparser points are the same noise at a larger cell size.
 pub const MIN_POINTS: f64 = 0.01;
 
 /// One feature point in its cell's units, with its id.
@@ -331,7 +331,8 @@ impl Noise2 for WorleyNoise {
 
     /// F1 (every metric): the 9 keys of every point from [`Address2::keys_around`], then lane
     /// loops over the points per neighbour cell (hash, Poisson count, feature points, least
-    /// distance) that vectorize; other outputs evaluate per point. Identical to `eval`.
+    /// distance) that vectorize, then the same per ring for the points that need it; other
+    /// outputs evaluate per point. Identical to `eval`.
     fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
         self.eval_many_at(crate::simd::level(), addr, p, out)
     }
@@ -523,6 +524,7 @@ impl WorleyNoise {
         // fx - di for di = -1, 0, 1, per column; other di per run, when a ring needs them.
         let shifted: [Vec<f32>; 3] = [-1.0f32, 0.0, 1.0].map(|d| cols.iter().map(|&(_, fx)| fx - d).collect());
         let fxs: Vec<f32> = cols.iter().map(|&(_, fx)| fx).collect();
+        let sides: Vec<f32> = fxs.iter().map(|&x| x.min(1.0 - x)).collect();
         let mut far = Vec::new();
         let squared = self.metric == WorleyMetric::Euclidean;
         let clamp = self.reach as f32;
@@ -540,10 +542,13 @@ impl WorleyNoise {
                         min_distance_run(level, acc, xs, f.x, yd - f.y, self.metric);
                     }
                 }
-                let fx = &fxs[start..end];
+                let (fx, side_y) = (&fxs[start..end], fy.min(1.0 - fy));
                 for ring_r in 2..=self.reach {
-                    let gap = |i: usize| ring_gap(ring_r, fx[i], fy);
-                    if !(0..acc.len()).any(|i| may_improve(acc[i], gap(i), squared)) {
+                    // Without short-circuit, so that it vectorizes.
+                    let need = acc.iter().zip(&sides[start..end]).fold(false, |need, (&a, &side_x)| {
+                        need | may_improve(a, ring_gap_sides(ring_r, side_x, side_y), squared)
+                    });
+                    if !need {
                         break;
                     }
                     for (di, dj) in ring(ring_r as i32) {

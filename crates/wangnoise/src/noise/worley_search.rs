@@ -126,8 +126,13 @@ pub fn ring(r: i32) -> impl Iterator<Item = (i32, i32)> {
 /// fy, 1 - fy)` away.
 #[inline(always)]
 pub fn ring_gap(r: u32, fx: f32, fy: f32) -> f32 {
-    let side = fx.min(1.0 - fx).min(fy.min(1.0 - fy));
-    (r - 1) as f32 + side - GAP_MARGIN
+    ring_gap_sides(r, fx.min(1.0 - fx), fy.min(1.0 - fy))
+}
+
+/// [`ring_gap`] from the point's distances to its cell's nearer side along each axis.
+#[inline(always)]
+pub fn ring_gap_sides(r: u32, side_x: f32, side_y: f32) -> f32 {
+    (r - 1) as f32 + side_x.min(side_y) - GAP_MARGIN
 }
 
 /// Whether a point whose least distance so far is `d` (squared when `squared`) may find a
