@@ -10,7 +10,7 @@
 //! never happens ([`reach`]); it depends on the density and the metric, not on the output, so
 //! every output of one set of points has the same reach, band and Wang keys.
 
-use super::worley::{WorleyMetric, WorleyOutput};
+use super::worley::{WorleyMetric, WorleyOutput, MAX_POINTS, MIN_POINTS};
 use crate::error::{Error, Result};
 
 /// Largest probability, at a point, that the 4th nearest feature point lies `R` or more away,
@@ -58,8 +58,10 @@ pub fn reach(points: f64, poisson: bool, metric: WorleyMetric) -> u32 {
         WorleyMetric::Manhattan => 2.0,
         WorleyMetric::Chebyshev => 4.0,
     };
+    // Densities outside the accepted range (refused by `WorleyNoise::new`) still end the loop.
+    let points = points.clamp(MIN_POINTS, MAX_POINTS);
     let mut r = 1u32;
-    while poisson_below(points * area * (r * r) as f64, 4) > CLAMP_PROBABILITY {
+    while r < 64 && poisson_below(points * area * (r * r) as f64, 4) > CLAMP_PROBABILITY {
         r += 1;
     }
     r
@@ -196,6 +198,11 @@ mod tests {
         assert_eq!(reach(2.0, true, WorleyMetric::Euclidean), 2);
         assert_eq!(reach(64.0, true, WorleyMetric::Euclidean), 1);
         assert_eq!(reach(0.01, true, WorleyMetric::Manhattan), 33);
+        // Densities the noise refuses still give a reach (the error comes from the noise).
+        assert_eq!(reach(0.0, true, WorleyMetric::Euclidean), reach(0.01, true, WorleyMetric::Euclidean));
+        assert!(
+            reach(-1.0, true, WorleyMetric::Manhattan) <= 64 && reach(f64::NAN, true, WorleyMetric::Euclidean) >= 1
+        );
         // P(N < 2) for mean 3: e^-3 (1 + 3).
         assert!((poisson_below(3.0, 2) - 4.0 * (-3.0f64).exp()).abs() < 1e-15);
     }
