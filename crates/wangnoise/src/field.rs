@@ -14,7 +14,8 @@ use crate::noise::{
     accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Gradients2, Grid, Noise2, Octave, PerlinTable,
 };
 use crate::noise::{
-    worley, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise, WorleyOutput,
+    worley, worley_search, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise,
+    WorleyOutput,
 };
 use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
@@ -117,8 +118,9 @@ impl NoiseKind {
             NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
                 Reach::Lattice { rows: 0 }
             }
-            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } | NoiseKind::Worley { .. } => {
-                Reach::Cells { cells: 1 }
+            NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
+            NoiseKind::Worley { points, poisson, metric, .. } => {
+                Reach::Cells { cells: worley_search::reach(*points, *poisson, *metric) }
             }
             NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         }
@@ -130,7 +132,9 @@ impl NoiseKind {
     pub fn nominal_range(&self) -> (f32, f32) {
         match *self {
             NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => (-3.0, 3.0),
-            NoiseKind::Worley { points, metric, output, .. } => worley::nominal_range(output, metric, points),
+            NoiseKind::Worley { points, poisson, metric, output } => {
+                worley::nominal_range(output, metric, points, poisson)
+            }
             _ => (-1.0, 1.0),
         }
     }
@@ -382,6 +386,14 @@ impl Address2 for AnyAddress {
 }
 
 impl Addressing {
+    /// The tiling of a Wang map or plane.
+    pub fn tiling(&self) -> Option<&TilingSpec> {
+        match self {
+            Addressing::WangMap(t) | Addressing::WangPlane(t, _) => Some(t),
+            _ => None,
+        }
+    }
+
     fn for_octave(&self, cell: u32, reach: Reach) -> Result<AnyAddress> {
         let cells_per = |t: &TilingSpec| -> Result<u32> {
             if t.tile_size == 0 || t.tile_size % cell != 0 {
@@ -461,6 +473,9 @@ impl Field {
         let mut amp = 1.0f32;
         let mut total = 0.0f32;
         for (o, &cell) in cells.iter().enumerate() {
+            if let (NoiseKind::Worley { points, poisson, metric, .. }, Some(t)) = (&spec.noise, addressing.tiling()) {
+                worley_search::check_tile(*points, *poisson, *metric, t.tile_size, cell, t.band)?;
+            }
             let addr = addressing.for_octave(cell, reach)?;
             let noise = spec.noise.build(spec.octave_seed(o as u32), addr.key_extent(), cell, cells[0] / cell)?;
             layers.push(Layer { noise, addr, cell, amp });
@@ -597,7 +612,7 @@ mod tests {
             })
             .collect();
         let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
-        let tiling = TilingSpec { colours: 3, tile_size: 48, band: None };
+        let tiling = TilingSpec { colours: 3, tile_size: 96, band: None };
         let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
         for name in NoiseKind::NAMES {
             for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {
