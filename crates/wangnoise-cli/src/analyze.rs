@@ -2,7 +2,7 @@
 //! repetition index of a map or a plane, and the differences against a second image (the
 //! paper's §7.1, Tables 1 and 2). Definitions: `docs/analysis.md`.
 
-use crate::args::MappingArgs;
+use crate::args::{given, refuse_given, MappingArgs, MAPPING_FLAGS};
 use crate::plot::{self, Series};
 use crate::CliError;
 use clap::{Args, ValueEnum};
@@ -60,6 +60,8 @@ pub struct AnalyzeArgs {
     /// Value range of a PNG without a sidecar, MIN,MAX.
     #[arg(long, default_value = "0,1", allow_hyphen_values = true)]
     pub range: String,
+    #[command(flatten)]
+    pub limit: crate::args::LimitArgs,
     /// Tile size of a plane image, for its seam statistics (a map's comes from its sidecar).
     #[arg(long)]
     pub tile_size: Option<u32>,
@@ -89,23 +91,64 @@ fn parse_range(s: &str) -> Result<ValueRange, CliError> {
     Ok(ValueRange::new(a, b)?)
 }
 
-/// Read a map (with its sidecar) or a plain image; 3 channels become luma.
-pub fn load(path: &Path, range: ValueRange) -> Result<Loaded, CliError> {
+/// Whether `path` is read as a map: a sidecar, or an image with its sidecar beside it.
+fn is_map(path: &Path) -> bool {
     let is_json = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let (img, sidecar) = if is_json || wangnoise_io::sidecar_path_for(path).is_file() {
-        let m = wangnoise_io::read_map(path)?;
+    is_json || wangnoise_io::sidecar_path_for(path).is_file()
+}
+
+/// Read a map (with its sidecar) or a plain image within `limit` bytes; 3 channels become luma.
+pub fn load(path: &Path, range: ValueRange, limit: u64) -> Result<Loaded, CliError> {
+    let (img, sidecar) = if is_map(path) {
+        let m = wangnoise_io::read_map_within(path, limit)?;
         (m.image, Some(m.sidecar))
     } else {
         let format = Format::from_path(path)?;
-        let img = match wangnoise_io::read_image(path, format, range) {
+        let img = match wangnoise_io::read_image_within(path, format, range, limit) {
             // A .png may hold 8-bit samples.
-            Err(_) if format == Format::Png16 => wangnoise_io::read_image(path, Format::Png8, range)?,
+            Err(wangnoise_io::IoError::BadFile { problem, .. })
+                if format == Format::Png16 && problem.contains("8-bit") =>
+            {
+                wangnoise_io::read_image_within(path, Format::Png8, range, limit)?
+            }
             r => r?,
         };
         (img, None)
     };
     let data = if img.channels == 3 { luma(&img.data) } else { img.data };
     Ok(Loaded { data, width: img.width, height: img.height, sidecar })
+}
+
+/// Refuse an image whose spectra and correlations are undefined: non-finite or constant values.
+fn check_values(data: &[f32], path: &Path) -> Result<(), CliError> {
+    let bad = data.iter().filter(|v| !v.is_finite()).count();
+    if bad > 0 {
+        return Err(CliError(format!(
+            "{}: {bad} of its {} values are NaN or infinite; analyze needs finite values",
+            path.display(),
+            data.len()
+        )));
+    }
+    if data.iter().all(|&v| v == data[0]) {
+        return Err(CliError(format!(
+            "{}: every value is {}; a constant image has no spectrum, histogram spread or correlation to analyse",
+            path.display(),
+            data[0]
+        )));
+    }
+    Ok(())
+}
+
+/// Peak bytes of the analysis of a `w x h` image (`images` of them with --against) and a
+/// `sw x sh` surface for seams and the repetition index, read from files needing `read` bytes.
+/// Bytes a pixel measured for each stage (docs/usage.md): the periodograms with their
+/// complex FFT, pictures and difference; the padded complex autocorrelation of the surface.
+pub fn estimate_bytes(read: u64, w: usize, h: usize, images: u64, sw: usize, sh: usize) -> u64 {
+    const PER_IMAGE_PIXEL: u64 = 48;
+    const PER_SURFACE_PIXEL: u64 = 64;
+    let image = (w as u64 * h as u64).saturating_mul(PER_IMAGE_PIXEL).saturating_mul(images);
+    let surface = (sw as u64 * sh as u64).saturating_mul(PER_SURFACE_PIXEL);
+    read.saturating_add(image).saturating_add(surface)
 }
 
 fn write_png(dir: &Path, name: &str, w: usize, h: usize, rgb: &[u8]) -> Result<String, CliError> {
@@ -180,16 +223,45 @@ fn seams_json(s: &SeamStats) -> serde_json::Value {
 }
 
 pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
-    let range = parse_range(&a.range)?;
+    // Everything is checked before the first file is written.
     let window = match a.window {
         WindowArg::None => Window::None,
         WindowArg::Hann => Window::Hann,
     };
-    if a.bins == 0 {
-        return Err(CliError("invalid --bins 0: at least 1".into()));
+    if a.bins == 0 || a.bins > 1 << 20 {
+        return Err(CliError(format!("invalid --bins {}: accepted: 1 to {}", a.bins, 1 << 20)));
     }
-    let input = load(&a.input, range)?;
-    let other = a.against.as_ref().map(|p| load(p, range)).transpose()?;
+    if a.zoom == 0 {
+        return Err(CliError("invalid --zoom 0: accepted: a magnification of at least 1".into()));
+    }
+    if !(a.decades.is_finite() && a.decades > 0.0 && a.decades <= 300.0) {
+        return Err(CliError(format!("invalid --decades {}: accepted: greater than 0, at most 300", a.decades)));
+    }
+    if let Some(f) = a.feature.filter(|f| !(f.is_finite() && *f >= 1.0)) {
+        return Err(CliError(format!("invalid --feature {f}: accepted: a finite length of at least 1 pixel")));
+    }
+    let range = parse_range(&a.range)?;
+    let input_is_map = is_map(&a.input);
+    if input_is_map {
+        refuse_given(&["tile_size"], "with a map: its sidecar gives the tile size")?;
+    } else {
+        refuse_given(&[&["plane_tiles"], MAPPING_FLAGS].concat(), "without a map's sidecar (no plane is laid)")?;
+    }
+    let png_plain = |p: &Path| !is_map(p) && matches!(Format::from_path(p), Ok(Format::Png8 | Format::Png16));
+    if given("range") && !png_plain(&a.input) && !a.against.as_deref().is_some_and(png_plain) {
+        return Err(CliError(
+            "--range has no effect here: it gives the values of a PNG without a sidecar (maps, EXR and NPY carry their own); leave it out".into(),
+        ));
+    }
+    let plane_tiles = parse_tiles(&a.plane_tiles)?;
+
+    let limit = a.limit.bytes();
+    let input = load(&a.input, range, limit)?;
+    let other = a.against.as_ref().map(|p| load(p, range, limit)).transpose()?;
+    check_values(&input.data, &a.input)?;
+    if let (Some(o), Some(p)) = (&other, &a.against) {
+        check_values(&o.data, p)?;
+    }
     if let Some(o) = &other {
         if (o.width, o.height) != (input.width, input.height) {
             return Err(CliError(format!(
@@ -203,9 +275,42 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let dir = &a.output;
-    std::fs::create_dir_all(dir).map_err(|e| CliError(format!("cannot create {}: {e}", dir.display())))?;
     let (w, h) = (input.width, input.height);
+    // The surface for seams and repetition: a plane laid from a map, or the image itself.
+    let (sw, sh, mapping) = match &input.sidecar {
+        Some(s) => {
+            let (tw, th) = plane_tiles;
+            let built = a.mapping.build(s.colors, s.seed)?;
+            (tw as usize * s.tile_size as usize, th as usize * s.tile_size as usize, Some(built))
+        }
+        None => (w, h, None),
+    };
+    let feature = a.feature.unwrap_or_else(|| input.sidecar.as_ref().map_or(32.0, |s| 2.0 * s.cell_size as f64));
+    let params = RepetitionParams::half_window(sw, sh, feature);
+    if feature > (params.max_dx as f64).hypot(params.max_dy as f64) {
+        return Err(CliError(format!(
+            "the feature size {feature} px (--feature) is longer than every offset of the repetition window ({}x{} px, half the {sw}x{sh} surface): give a smaller --feature or a larger surface",
+            params.max_dx, params.max_dy
+        )));
+    }
+    let file_len = |p: &Path| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+    let read = file_len(&a.input) + a.against.as_deref().map_or(0, file_len);
+    let images = if other.is_some() { 2 } else { 1 };
+    let bytes = estimate_bytes(read, w, h, images, sw, sh);
+    if bytes > limit {
+        let what = format!("analysing a {w}x{h} image and a {sw}x{sh} surface");
+        return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
+    }
+    if let Some(t) = a.tile_size.filter(|&t| t == 0 || t as usize > w.min(h)) {
+        return Err(CliError(format!(
+            "invalid --tile-size {t}: accepted: 1 to {} (the image's shorter side)",
+            w.min(h)
+        )));
+    }
+
+    // Written into a fresh folder beside the output, moved into place when complete.
+    let staging = Staging::new(&a.output)?;
+    let dir = staging.dir();
     let mut report = serde_json::Map::new();
     report.insert("input".into(), json!(a.input.display().to_string()));
     report.insert("size".into(), json!([w, h]));
@@ -272,57 +377,117 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     report.insert("radial_spectrum".into(), serde_json::to_value(&radial).expect("serialises"));
     report.insert("histogram".into(), serde_json::to_value(&hist).expect("serialises"));
 
-    // The surface for seams and repetition: a plane laid from a map, or the image itself.
-    let (surface, sw, sh, tile, feature) = match &input.sidecar {
-        Some(s) => {
+    let (surface, tile) = match (&input.sidecar, &mapping) {
+        (Some(s), Some((spec, mapping))) => {
             let t = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             let map_seams = seam_stats(ImageRef::new(&input.data, w, h)?, s.tile_size as usize, 0, 0)?;
             report.insert("map_seams".into(), seams_json(&map_seams));
-            let (tw, th) = parse_tiles(&a.plane_tiles)?;
-            let (spec, mapping) = a.mapping.build(s.colors, s.seed)?;
-            let (pw, ph) = (tw as usize * s.tile_size as usize, th as usize * s.tile_size as usize);
-            wangnoise::raster::check_memory("a plane to analyse", pw as u64, ph as u64, 6, 4 << 30)?;
-            let plane = WangSampler::new(&input.data, 1, &t, &mapping)?.region(0, 0, pw, ph);
-            report.insert("plane".into(), json!({"tiles": [tw, th], "mapping": spec.to_string(), "size": [pw, ph]}));
-            (plane, pw, ph, Some(s.tile_size as usize), a.feature.unwrap_or(2.0 * s.cell_size as f64))
+            let plane = WangSampler::new(&input.data, 1, &t, mapping)?.region(0, 0, sw, sh);
+            let (tw, th) = plane_tiles;
+            report.insert("plane".into(), json!({"tiles": [tw, th], "mapping": spec.to_string(), "size": [sw, sh]}));
+            (plane, Some(s.tile_size as usize))
         }
-        None => (input.data.clone(), w, h, a.tile_size.map(|t| t as usize), a.feature.unwrap_or(32.0)),
+        _ => (input.data.clone(), a.tile_size.map(|t| t as usize)),
     };
     if let Some(t) = tile {
         let st = seam_stats(ImageRef::new(&surface, sw, sh)?, t, 0, 0)?;
         report.insert("seams".into(), seams_json(&st));
     }
-    let params = RepetitionParams::half_window(sw, sh, feature);
     let acf = autocorrelation(ImageRef::new(&surface, sw, sh)?, params.max_dx, params.max_dy)?;
-    let rep = repetition_in(&acf, sw, sh, params)?;
+    let rep = repetition_in(&acf, sw, sh, params).map_err(|e| {
+        CliError(format!(
+            "{e} (the surface's correlation is undefined at every offset of at least --feature {feature} px)"
+        ))
+    })?;
     files.push(write_png(dir, "autocorrelation.png", acf.width(), acf.height(), &signed_rgb(&acf.r, 1.0))?);
     report.insert("repetition".into(), serde_json::to_value(rep).expect("serialises"));
     report.insert("files".into(), json!(files));
     let text = serde_json::to_string_pretty(&serde_json::Value::Object(report.clone())).expect("json") + "\n";
     write_text(dir, "report.json", &text)?;
+    staging.finish()?;
+    let dir = &a.output;
 
-    println!("{} ({w}x{h})", a.input.display());
+    say!("{} ({w}x{h})", a.input.display())?;
     if let Some(v) = report.get("against") {
-        println!(
+        say!(
             "  against {}: radial spectra relative L2 {:.4} (sampling floor {:.4}), log distance {:.2} dB; histogram TV {:.4}",
             v["file"].as_str().unwrap_or(""),
             v["radial_relative_l2"].as_f64().unwrap_or(0.0),
             v["radial_sampling_floor_l2"].as_f64().unwrap_or(0.0),
             v["radial_log_distance_db"].as_f64().unwrap_or(0.0),
             v["histogram_total_variation"].as_f64().unwrap_or(0.0)
-        );
+        )?;
     }
     if let Some(s) = report.get("seams") {
-        println!(
+        say!(
             "  seams: mean jump across / inside tiles {:.3}, max {:.3}",
             s["mean_ratio"].as_f64().unwrap_or(0.0),
             s["max_ratio"].as_f64().unwrap_or(0.0)
-        );
+        )?;
     }
-    println!(
+    say!(
         "  repetition index {:.4} at offset ({}, {}) of a {sw}x{sh} surface (offsets >= {feature} px, |dx| <= {}, |dy| <= {})",
         rep.index, rep.offset.0, rep.offset.1, params.max_dx, params.max_dy
-    );
-    println!("wrote {} files and report.json to {}", files.len(), dir.display());
+    )?;
+    say!("wrote {} files and report.json to {}", files.len(), dir.display())?;
     Ok(())
+}
+
+/// The output folder of a run, written into a hidden fresh folder beside it and moved into
+/// place when complete: a refused or failed run leaves nothing, and a new folder appears whole.
+struct Staging {
+    target: PathBuf,
+    tmp: PathBuf,
+    done: bool,
+}
+
+impl Staging {
+    fn new(target: &Path) -> Result<Staging, CliError> {
+        let name = target.file_name().filter(|n| *n != "." && *n != "..").map(|n| n.to_os_string());
+        let tmp = match name {
+            Some(n) => {
+                let mut t = std::ffi::OsString::from(".");
+                t.push(n);
+                t.push(format!(".{}.tmp", std::process::id()));
+                target.with_file_name(t)
+            }
+            // `-o .` and the like: a hidden folder inside it.
+            None => target.join(format!(".analysis.{}.tmp", std::process::id())),
+        };
+        if target.exists() && !target.is_dir() {
+            return Err(CliError(format!("output {} exists and is not a folder", target.display())));
+        }
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir_all(&tmp).map_err(|e| CliError(format!("cannot create {}: {e}", tmp.display())))?;
+        Ok(Staging { target: target.to_path_buf(), tmp, done: false })
+    }
+
+    fn dir(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Move the files into place: the whole folder when the output is new, else file by file.
+    fn finish(mut self) -> Result<(), CliError> {
+        let moved =
+            |e: std::io::Error| CliError(format!("cannot move the results into {}: {e}", self.target.display()));
+        if !self.target.exists() {
+            std::fs::rename(&self.tmp, &self.target).map_err(moved)?;
+        } else {
+            for entry in std::fs::read_dir(&self.tmp).map_err(moved)? {
+                let entry = entry.map_err(moved)?;
+                std::fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(moved)?;
+            }
+            std::fs::remove_dir(&self.tmp).map_err(moved)?;
+        }
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
 }

@@ -8,7 +8,9 @@
 //! reported with the flag's name.
 
 use clap::builder::PossibleValuesParser;
-use clap::{Args, ValueEnum};
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Args, ValueEnum};
+use std::sync::OnceLock;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::noise::{PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
@@ -101,6 +103,50 @@ pub struct NoiseArgs {
     #[arg(long, value_parser = PossibleValuesParser::new(WorleyOutput::NAMES), help_heading = NOISE_PARAMS)]
     pub worley_output: Option<String>,
 }
+
+/// The subcommand's parsed arguments, to tell given flags from defaults.
+static MATCHES: OnceLock<ArgMatches> = OnceLock::new();
+
+pub fn remember_matches(m: ArgMatches) {
+    let _ = MATCHES.set(m);
+}
+
+/// Whether the argument with this id was given on the command line (not left at its default).
+pub fn given(id: &str) -> bool {
+    MATCHES
+        .get()
+        .is_some_and(|m| m.ids().any(|i| i.as_str() == id) && m.value_source(id) == Some(ValueSource::CommandLine))
+}
+
+/// The flag of an argument id, for messages.
+fn flag_name(id: &str) -> String {
+    match id {
+        "worley_points" => "--points".into(),
+        "a" => "--a".into(),
+        _ => format!("--{}", id.replace('_', "-")),
+    }
+}
+
+/// Refuse the flags among `ids` that were given, saying why they would do nothing.
+pub fn refuse_given(ids: &[&str], why: &str) -> Result<(), CliError> {
+    let given: Vec<String> = ids.iter().filter(|id| given(id)).map(|id| flag_name(id)).collect();
+    if given.is_empty() {
+        return Ok(());
+    }
+    let verb = if given.len() == 1 { "has" } else { "have" };
+    Err(CliError(format!(
+        "{} {verb} no effect {why}; leave {} out",
+        given.join(", "),
+        if given.len() == 1 { "it" } else { "them" }
+    )))
+}
+
+/// Ids of the flags that shape a noise's values (besides the per-noise parameters).
+pub const NOISE_BASICS: &[&str] = &["cell_size", "seed", "fractal", "octaves", "lacunarity", "gain"];
+/// Ids of the tiling flags.
+pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band"];
+/// Ids of the tile mapping flags.
+pub const MAPPING_FLAGS: &[&str] = &["mapping", "mapping_seed"];
 
 /// The flag of a noise parameter and the noises that have it.
 struct ParamFlag {
@@ -223,6 +269,9 @@ impl NoiseArgs {
             FractalArg::Fbm => FractalMode::Fbm,
             FractalArg::Turbulence => FractalMode::Turbulence,
         };
+        if mode == FractalMode::None {
+            refuse_given(&["octaves", "lacunarity", "gain"], "without --fractal fbm or --fractal turbulence")?;
+        }
         let mut spec = NoiseSpec::new(kind, self.cell_size, self.seed);
         spec.fractal = Fractal {
             mode,
@@ -273,6 +322,11 @@ impl TilingArgs {
     pub fn spec(&self) -> Result<TilingSpec, CliError> {
         let t = TilingSpec { colours: self.colors, tile_size: self.tile_size, band: self.band };
         t.layout()?;
+        if self.tile_size == 0 {
+            return Err(CliError(
+                "invalid tile size 0 (--tile-size): accepted: at least 1 pixel, a multiple of the cell size".into(),
+            ));
+        }
         Ok(t)
     }
 }

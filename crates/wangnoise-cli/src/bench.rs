@@ -97,15 +97,14 @@ pub fn run(a: &BenchArgs) -> Result<bool, CliError> {
     bar.finish_and_clear();
     let json = serde_json::to_string_pretty(&report).map_err(|e| CliError(format!("JSON report: {e}")))?;
     if let Some(path) = &a.output {
-        std::fs::write(path, format!("{json}\n"))
-            .map_err(|e| CliError(format!("cannot write {}: {e}", path.display())))?;
+        wangnoise_io::write_text_atomic(path, &format!("{json}\n"))?;
     }
     if a.json {
-        println!("{json}");
+        say!("{json}")?;
     } else {
-        print!("{}", wangnoise_bench::text(&report));
+        crate::out::text(&wangnoise_bench::text(&report))?;
         if let Some(path) = &a.output {
-            println!("wrote {}", path.display());
+            say!("wrote {}", path.display())?;
         }
     }
     if !report.all_checks_pass {

@@ -69,7 +69,7 @@ pub fn run(a: &DemoArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     let index = a.output.join("index.html");
     wangnoise_io::write_text_atomic(&index, &ctx.gallery.html())?;
-    println!("wrote {}", index.display());
+    say!("wrote {}", index.display())?;
     Ok(())
 }
 

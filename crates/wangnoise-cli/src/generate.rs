@@ -1,7 +1,7 @@
 //! `wangnoise generate`: a Wang map and its sidecar.
 
 use crate::args::{LimitArgs, NoiseArgs, TilingArgs};
-use crate::output::{format_for, value_range, write_map_files, RangeArg};
+use crate::output::{check_finite, check_sidecar_slot, format_for, value_range, write_map_files, RangeArg};
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
@@ -50,6 +50,10 @@ pub struct GenerateArgs {
     pub path: PathArg,
     #[command(flatten)]
     pub limit: LimitArgs,
+    /// Write the map even where its sidecar's place holds another map's sidecar (whose image
+    /// is then left without one) or a JSON file that is not a sidecar.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
@@ -60,6 +64,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     let spec = a.noise_args.spec(noise)?;
     let tiling = a.tiling.spec()?;
     let format = format_for(&a.output, a.format)?;
+    let note = check_sidecar_slot(&a.output, a.force)?;
     let side = tiling.map_side();
     check_memory("a Wang map", side, side, 1, a.limit.bytes())?;
     let field = Field::new(&spec, &Addressing::WangMap(tiling))?;
@@ -72,8 +77,12 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     };
     let data = render_map(&field, &tiling, path, Some(&tick));
     bar.finish_and_clear();
+    check_finite(&data, "the map")?;
     let range = value_range(&spec, &data, a.range)?;
     let sidecar = write_map_files(&a.output, data, &spec, &tiling, band, format, range)?;
-    println!("wrote {} and {}", a.output.display(), sidecar.display());
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
+    say!("wrote {} and {}", a.output.display(), sidecar.display())?;
     Ok(())
 }

@@ -1,6 +1,8 @@
 //! `wangnoise`: Wang tile maps of procedural noise, planes laid from them, samples, and the demo
 //! gallery. A thin layer over the `wangnoise` library and its file formats.
 
+#[macro_use]
+mod out;
 mod analyze;
 mod args;
 mod bench;
@@ -14,7 +16,7 @@ mod recipe;
 mod sample;
 mod shader;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::fmt;
 use std::process::ExitCode;
 
@@ -89,7 +91,23 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // A negative number after a flag is read as its value, so `--seed -5` is told what the
+    // flag accepts instead of clap's tip to write `-- -5`.
+    let command = Cli::command().mut_subcommands(|s| {
+        s.mut_args(|a| if a.get_action().takes_values() { a.allow_negative_numbers(true) } else { a })
+    });
+    let matches = command.get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
+    if let Some((_, sub)) = matches.subcommand() {
+        args::remember_matches(sub.clone());
+    }
+    match cli.start() {
+        Ok(()) => {}
+        Err(e) => return fail(e),
+    }
     let result = match cli.command {
         Command::Generate(a) => generate::run(&a),
         Command::Plane(a) => plane::run(&a),
@@ -105,9 +123,24 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
-        }
+        Err(e) => fail(e),
+    }
+}
+
+fn fail(e: CliError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(EXIT_BAD_INPUT)
+}
+
+impl Cli {
+    /// What every command needs before it starts: temporary files removed on signals, and the
+    /// thread pool (a pool that cannot start is reported, not a panic at the first parallel loop).
+    fn start(&self) -> Result<(), CliError> {
+        wangnoise_io::remove_temps_on_signals()?;
+        rayon::ThreadPoolBuilder::new().build_global().map_err(|e| {
+            CliError(format!(
+                "cannot start the worker threads ({e}); set RAYON_NUM_THREADS to fewer threads (e.g. 1) or raise the process limits"
+            ))
+        })
     }
 }

@@ -44,6 +44,66 @@ pub fn value_range(spec: &NoiseSpec, data: &[f32], arg: RangeArg) -> Result<Valu
     })
 }
 
+/// Refuse every output that is one of the inputs (same device and inode, through symlinks):
+/// writing it would destroy what is being read.
+pub fn refuse_inputs(outputs: &[&Path], inputs: &[&Path]) -> Result<(), CliError> {
+    for o in outputs {
+        if let Some(i) = inputs.iter().find(|i| wangnoise_io::same_file(o, i)) {
+            return Err(CliError(format!(
+                "output {} is the input {}: choose another output name",
+                o.display(),
+                i.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Before a map is written to `image`: its sidecar's place must be free, hold this image's own
+/// sidecar, or `force` must be given. Otherwise the write would replace another map's sidecar
+/// (orphaning its image) or a JSON file that is not a sidecar at all. Returns a note of what
+/// `force` replaces.
+pub fn check_sidecar_slot(image: &Path, force: bool) -> Result<Option<String>, CliError> {
+    let json = wangnoise_io::sidecar_path_for(image);
+    if std::fs::symlink_metadata(&json).is_err() {
+        return Ok(None);
+    }
+    let ours = image.file_name().and_then(|n| n.to_str());
+    let problem =
+        match std::fs::read_to_string(&json).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok()) {
+            Some(v) if v.get("format").and_then(|f| f.as_str()) == Some(wangnoise_io::SIDECAR_FORMAT) => {
+                let named = v.get("image").and_then(|i| i.as_str());
+                match named {
+                    Some(other) if Some(other) != ours && json.with_file_name(other).exists() => {
+                        format!(
+                            "{} is the sidecar of {other}; writing {} would replace it and leave {other} without one",
+                            json.display(),
+                            image.display()
+                        )
+                    }
+                    _ => return Ok(None),
+                }
+            }
+            _ => format!("{} exists and is not a wangnoise sidecar; writing the map would replace it", json.display()),
+        };
+    if force {
+        return Ok(Some(format!("note: --force: {problem}")));
+    }
+    Err(CliError(format!("{problem}: choose another output name, or pass --force")))
+}
+
+/// Refuse a buffer with a non-finite value: no noise may write one without an error.
+pub fn check_finite(data: &[f32], what: &str) -> Result<(), CliError> {
+    match data.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(CliError(format!(
+            "{what} has {} non-finite value(s) (the first, {}, at sample {i}); nothing was written",
+            data.iter().filter(|v| !v.is_finite()).count(),
+            data[i]
+        ))),
+    }
+}
+
 /// The noise spec a sidecar records, with the file named in the error.
 pub fn spec_from_sidecar(s: &Sidecar, path: &Path) -> Result<NoiseSpec, CliError> {
     wangnoise_io::spec_from_sidecar(s).map_err(|e| CliError(format!("{}: {e}", path.display())))

@@ -1,14 +1,16 @@
 //! `wangnoise plane`: a region of the infinite plane, read from a map through a tile mapping
 //! or evaluated directly with Wang-plane addressing.
 
-use crate::args::{LimitArgs, MappingArgs, NoiseArgs, TilingArgs};
-use crate::output::{draw_edges, format_for, grey_rgb, spec_from_sidecar, value_range, RangeArg};
+use crate::args::{refuse_given, LimitArgs, MappingArgs, NoiseArgs, TilingArgs, NOISE_BASICS, TILING_FLAGS};
+use crate::output::{
+    check_finite, draw_edges, format_for, grey_rgb, refuse_inputs, spec_from_sidecar, value_range, RangeArg,
+};
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath, TilingSpec};
-use wangnoise::raster::{check_memory, render_region, WangSampler};
+use wangnoise::raster::{check_memory, estimate_bytes, render_region, WangSampler};
 use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
 #[derive(Debug, Args)]
@@ -67,7 +69,24 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     if tw == 0 || th == 0 {
         return Err(CliError(format!("invalid --tiles '{}': width and height must be at least 1", a.tiles)));
     }
-    let (ox, oy): (i32, i32) = parse_pair(&a.origin, ',', "--origin", "expected TX,TY, two integers, e.g. -4,2")?;
+    let (ox, oy): (i32, i32) = parse_pair(
+        &a.origin,
+        ',',
+        "--origin",
+        &format!("expected TX,TY, two integers from {} to {}, e.g. -4,2", i32::MIN, i32::MAX),
+    )?;
+    // Tile indices are 32-bit: the region's last tile must be one too.
+    for (o, n, axis) in [(ox, tw, "TX"), (oy, th, "TY")] {
+        if o as i64 + n as i64 - 1 > i32::MAX as i64 {
+            return Err(CliError(format!(
+                "invalid --origin '{}' with --tiles {}: the region's last tile {axis} = {} is past {}, the largest 32-bit tile index",
+                a.origin,
+                a.tiles,
+                o as i64 + n as i64 - 1,
+                i32::MAX
+            )));
+        }
+    }
     let format = if a.show_edges {
         let f = format_for(&a.output, a.format)?;
         if !matches!(f, Format::Png8 | Format::Png16) {
@@ -87,7 +106,12 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                     given.join(", ")
                 )));
             }
-            let map = wangnoise_io::read_map(from)?;
+            refuse_given(
+                &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
+                "with --from: the map's sidecar fixes the noise, its tiling and its value range",
+            )?;
+            let map = read_within_limit(from, tw, th, a.limit.bytes())?;
+            refuse_inputs(&[&a.output], &[&map.image_path, &map.sidecar_path])?;
             let s = &map.sidecar;
             if map.image.channels != 1 {
                 return Err(CliError(format!(
@@ -98,7 +122,6 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
             }
             let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
-            check_memory("a plane", w, h, 1, a.limit.bytes())?;
             let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
             let sampler = WangSampler::new(&map.image.data, 1, &tiling, &mapping)?;
             let t = s.tile_size as i64;
@@ -115,6 +138,9 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
             check_memory("a plane", w, h, 1, a.limit.bytes())?;
             let (_, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
             let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping.clone()))?;
+            let t = tiling.tile_size as i64;
+            wangnoise::raster::check_region(&field, ox as i64 * t, oy as i64 * t, w as usize, h as usize)
+                .map_err(|e| CliError(format!("--origin {} --tiles {}: {e}", a.origin, a.tiles)))?;
             let bar = progress::rows(h, "plane");
             let tick = |n: u64| bar.inc(n);
             let t = tiling.tile_size as i64;
@@ -128,6 +154,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                 Some(&tick),
             );
             bar.finish_and_clear();
+            check_finite(&data, "the plane")?;
             let range = value_range(&spec, &data, a.range)?;
             (data, tiling, range, mapping)
         }
@@ -145,6 +172,29 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     } else {
         write_image(&a.output, &MapImage::grey(w, h, data)?, format, range)?;
     }
-    println!("wrote {} ({w}x{h} pixels, {tw}x{th} tiles)", a.output.display());
+    say!("wrote {} ({w}x{h} pixels, {tw}x{th} tiles)", a.output.display())?;
     Ok(())
+}
+
+/// Read the map of `plane --from` if reading it and the `tw x th` tile plane fit `limit`.
+fn read_within_limit(from: &Path, tw: u32, th: u32, limit: u64) -> Result<wangnoise_io::LoadedMap, CliError> {
+    let is_json = from.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let json = if is_json { from.to_path_buf() } else { wangnoise_io::sidecar_path_for(from) };
+    // A missing or bad sidecar is reported by read_map with the full story.
+    if let Ok(s) = wangnoise_io::read_sidecar(&json) {
+        let image = match (&s.image, s.value.format()) {
+            _ if !is_json => from.to_path_buf(),
+            (Some(name), _) => json.with_file_name(name),
+            (None, Ok(f)) => json.with_extension(f.extension()),
+            (None, Err(_)) => json.clone(),
+        };
+        let file_len = std::fs::metadata(image).map(|m| m.len()).unwrap_or(0);
+        let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(estimate_bytes(w, h, 1));
+        if need > limit {
+            let what = format!("reading the {}x{} map and a plane of {w}x{h} pixels", s.width, s.height);
+            return Err(wangnoise::Error::TooLarge { what, bytes: need, limit }.into());
+        }
+    }
+    Ok(wangnoise_io::read_map_within(from, limit)?)
 }

@@ -2,11 +2,10 @@
 //! a composed map.
 
 use crate::generate::GenerateArgs;
-use crate::output::{format_for, noise_json};
+use crate::output::{check_finite, check_sidecar_slot, format_for, noise_json, refuse_inputs};
 use crate::CliError;
 use std::path::Path;
 use wangnoise::compose::{Composed, Composer, Recipe, Target};
-use wangnoise::raster::check_memory;
 use wangnoise_io::{Format, MapImage, Sidecar, ValueRange};
 
 /// Parse recipe text (`what` names it in messages).
@@ -83,9 +82,17 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
     }
     let c = load(file)?;
     let format = format_for(&a.output, a.format)?;
+    refuse_inputs(&[&a.output, &wangnoise_io::sidecar_path_for(&a.output)], &[file])?;
+    let note = check_sidecar_slot(&a.output, a.force)?;
     let side = c.tiling().map_side();
-    check_memory("a composed Wang map", side, side, c.channels() as u64 * 4, a.limit.bytes())?;
+    let bytes = c.estimate_bytes(side * side);
+    if bytes > a.limit.bytes() {
+        let what = format!("the composed Wang map of {side}x{side} pixels ({} noises)", c.noise_specs().count());
+        return Err(wangnoise::Error::TooLarge { what, bytes, limit: a.limit.bytes() }.into());
+    }
     let map = c.evaluate(Target::Map)?;
+    check_finite(&map.data, &format!("recipe {}", c.recipe().name))
+        .map_err(|e| CliError(format!("{e}: a division by zero, or a value too large for 32-bit floats?")))?;
     let range = match a.range {
         crate::output::RangeArg::Nominal => {
             let (lo, hi) = c.range();
@@ -94,12 +101,15 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
         crate::output::RangeArg::Measured => ValueRange::measure(&map.data)?,
     };
     write(&a.output, &c, map, format, range)?;
+    if let Some(note) = note {
+        eprintln!("{note}");
+    }
     let channels = if c.channels() == 3 { "RGB" } else { "grey" };
-    println!(
+    say!(
         "wrote {} ({channels}, recipe {}) and {}",
         a.output.display(),
         c.recipe().name,
         wangnoise_io::sidecar_path_for(&a.output).display()
-    );
+    )?;
     Ok(())
 }

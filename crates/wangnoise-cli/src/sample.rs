@@ -1,10 +1,10 @@
 //! `wangnoise sample`: values at points, for scripts and cross-checks.
 
-use crate::args::{MappingArgs, NoiseArgs, TilingArgs};
+use crate::args::{refuse_given, MappingArgs, NoiseArgs, TilingArgs, MAPPING_FLAGS, TILING_FLAGS};
 use crate::CliError;
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use std::io::{BufRead, Write};
+use std::io::{BufRead, BufReader, Read, Write};
 use wangnoise::field::{Addressing, Field, NoiseKind};
 use wangnoise::solid::{Addressing3, Field3};
 
@@ -35,6 +35,9 @@ pub struct SampleArgs {
     pub mapping: MappingArgs,
 }
 
+/// Longest input line read (a point needs under 100 bytes).
+const MAX_LINE: u64 = 4096;
+
 const ADDRESSING_HELP: &str = "accepted: unbounded, periodic:P (P a period in pixels), wang-map, wang-plane";
 
 fn write_error(e: std::io::Error) -> CliError {
@@ -54,6 +57,12 @@ impl Batch {
     fn flush(&mut self, field: &Field, out: &mut impl Write) -> Result<(), CliError> {
         let mut values = vec![0.0f32; self.xs.len()];
         wangnoise::raster::sample_points(field, &self.xs, &self.ys, &mut values)?;
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(CliError(format!(
+                "the noise gave {} at ({}, {}); no value is written (a bug: please report it with the command)",
+                values[i], self.xs[i], self.ys[i]
+            )));
+        }
         for v in values {
             writeln!(out, "{v}").map_err(write_error)?;
         }
@@ -64,16 +73,58 @@ impl Batch {
     }
 }
 
-fn parse_point(s: &str) -> Result<Vec<f64>, CliError> {
+/// Longest part of a bad input line quoted in its error.
+const QUOTE_MAX: usize = 80;
+
+/// `s` cut to [`QUOTE_MAX`] characters for a message, saying how long it was.
+fn quote(s: &str) -> String {
+    match s.char_indices().nth(QUOTE_MAX) {
+        None => s.to_string(),
+        Some((at, _)) => format!("{}... ({} bytes in all)", &s[..at], s.len()),
+    }
+}
+
+fn parse_point(s: &str, limit: f64) -> Result<Vec<f64>, CliError> {
     let v: Result<Vec<f64>, _> = s.split(',').map(|t| t.trim().parse::<f64>()).collect();
     match v {
-        Ok(v) if (v.len() == 2 || v.len() == 3) && v.iter().all(|x| x.is_finite()) => Ok(v),
-        _ => Err(CliError(format!("invalid point '{s}': expected x,y or x,y,z with finite numbers"))),
+        Ok(v) if (v.len() == 2 || v.len() == 3) && v.iter().all(|x| x.is_finite()) => {
+            if let Some(x) = v.iter().find(|x| x.abs() > limit) {
+                return Err(CliError(format!(
+                    "invalid point '{}': coordinate {x} is outside -{limit}..{limit} pixels, where this noise's 32-bit cell indices are exact (docs/usage.md, Limits)",
+                    quote(s)
+                )));
+            }
+            Ok(v)
+        }
+        _ => Err(CliError(format!("invalid point '{}': expected x,y or x,y,z with finite numbers", quote(s)))),
     }
+}
+
+/// Whether a line (or more) is waiting on stdin beyond `buf`, without blocking.
+fn more_waiting(buf: &[u8]) -> bool {
+    if buf.contains(&b'\n') {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        let mut p = libc::pollfd { fd: 0, events: libc::POLLIN, revents: 0 };
+        // SAFETY: one valid pollfd, zero timeout.
+        unsafe { libc::poll(&mut p, 1, 0) > 0 }
+    }
+    #[cfg(not(unix))]
+    false
 }
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let spec = a.noise_args.spec(&a.noise)?;
+    match a.addressing.as_str() {
+        "wang-plane" => {}
+        "wang-map" => refuse_given(MAPPING_FLAGS, "with --addressing wang-map (no tile mapping)")?,
+        other => {
+            let why = format!("with --addressing {other} (no tiles)");
+            refuse_given(&[TILING_FLAGS, MAPPING_FLAGS].concat(), &why)?;
+        }
+    }
     let (addressing, addressing3) = match a.addressing.as_str() {
         "unbounded" => (Addressing::Unbounded, Some(Addressing3::Unbounded)),
         "wang-map" => (Addressing::WangMap(a.tiling.spec()?), None),
@@ -88,6 +139,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         },
     };
     let field = Field::new(&spec, &addressing)?;
+    let limit = wangnoise::raster::coordinate_limit(&field);
     let mut field3: Option<Field3> = None;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
@@ -97,7 +149,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let mut batch = Batch::default();
     let mut emit = |line: Option<&str>, dry: bool| -> Result<(), CliError> {
         let p = match line {
-            Some(line) => match parse_point(line) {
+            Some(line) => match parse_point(line, limit) {
                 Ok(p) => Some(p),
                 Err(e) => {
                     batch.flush(&field, &mut out)?;
@@ -123,6 +175,12 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
                     field3 = Some(Field3::new(&spec, a3)?);
                 }
                 let v = field3.as_ref().expect("built above").sample(p[0], p[1], p[2]);
+                if !v.is_finite() {
+                    return Err(CliError(format!(
+                        "the noise gave {v} at ({}, {}, {}); no value is written",
+                        p[0], p[1], p[2]
+                    )));
+                }
                 writeln!(out, "{v}").map_err(write_error)?;
                 if dry {
                     out.flush().map_err(write_error)?;
@@ -133,16 +191,28 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         Ok(())
     };
     if a.points.is_empty() {
-        let mut stdin = std::io::stdin().lock();
+        // Our own buffer, larger than the one inside Stdin (which its reads then bypass), so
+        // what is buffered can be seen: a line waiting there is not "stdin ran dry".
+        let mut stdin = BufReader::with_capacity(1 << 16, std::io::stdin());
         let mut line = String::new();
         loop {
             line.clear();
-            let n = stdin.read_line(&mut line).map_err(|e| CliError(format!("reading stdin: {e}")))?;
+            let n = (&mut stdin)
+                .take(MAX_LINE + 1)
+                .read_line(&mut line)
+                .map_err(|e| CliError(format!("reading stdin: {e}")))?;
             if n == 0 {
                 break;
             }
+            if n as u64 > MAX_LINE {
+                emit(None, true)?;
+                return Err(CliError(format!(
+                    "invalid point '{}': a line longer than {MAX_LINE} bytes; expected x,y or x,y,z",
+                    quote(&line)
+                )));
+            }
             if !line.trim().is_empty() {
-                let dry = stdin.fill_buf().map(|b| b.is_empty()).unwrap_or(true);
+                let dry = !more_waiting(stdin.buffer());
                 emit(Some(line.trim()), dry)?;
             }
         }

@@ -51,10 +51,13 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source).map_err(CliError)?;
     match &a.output {
         Some(p) => {
+            if let Some(from) = &a.from {
+                crate::output::refuse_inputs(&[p], &[from])?;
+            }
             wangnoise_io::write_text_atomic(p, &text)?;
-            println!("wrote {} ({lang}, {} lines)", p.display(), text.lines().count());
+            say!("wrote {} ({lang}, {} lines)", p.display(), text.lines().count())?;
         }
-        None => print!("{text}"),
+        None => crate::out::text(&text)?,
     }
     Ok(())
 }

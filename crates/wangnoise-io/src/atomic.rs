@@ -1,20 +1,176 @@
 //! Atomic file writes: write a temporary file in the target's directory, then rename it into
-//! place. A reader sees the old file or the complete new one, never a half-written one, and an
-//! error (or a panic) removes the temporary file.
+//! place. A reader sees the old file or the complete new one, never a half-written one.
+//!
+//! On Linux the temporary file is unnamed (`O_TMPFILE`): it gets a name only for the instant
+//! between `linkat` and `rename`, so even SIGKILL leaves nothing behind. Elsewhere (or where
+//! the file system lacks `O_TMPFILE`) it is a hidden named file, removed on error, on panic and,
+//! once [`remove_temps_on_signals`] is installed, on SIGINT, SIGTERM and SIGHUP.
+//!
+//! Outputs that are not regular files are refused (a device, FIFO, socket or directory would be
+//! replaced by the rename); a symlink is followed, so the file it points to is replaced and the
+//! link stays.
 
+use std::ffi::OsString;
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use crate::error::{IoError, Result};
+
+/// Named temporary files alive right now, removed by the signal handler.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Environment variable that forces named temporary files (tests of the fallback).
+pub const NAMED_TEMP_ENV: &str = "WANGNOISE_NAMED_TEMP";
+
+fn register(p: &Path) {
+    LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(p.to_path_buf());
+}
+
+fn unregister(p: &Path) {
+    LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|q| q != p);
+}
+
+/// Remove the named temporary files of this process on SIGINT, SIGTERM and SIGHUP, then die
+/// of the signal as usual. Call once, early in `main`.
+pub fn remove_temps_on_signals() -> Result<()> {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+            .map_err(|e| IoError::io(Path::new("signal handlers"), "install", e))?;
+        std::thread::Builder::new()
+            .name("temp-cleanup".into())
+            .spawn(move || {
+                if let Some(sig) = signals.forever().next() {
+                    for p in LIVE.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
+                        let _ = fs::remove_file(p);
+                    }
+                    let _ = signal_hook::low_level::emulate_default_handler(sig);
+                    std::process::exit(128 + sig);
+                }
+            })
+            .map_err(|e| IoError::io(Path::new("signal handler thread"), "start", e))?;
+    }
+    Ok(())
+}
+
+/// What to write to: the target itself, or the file a symlink points to. Anything that is
+/// not a regular file (or a new name) is refused.
+pub(crate) fn resolve_output(target: &Path) -> Result<PathBuf> {
+    if target.file_name().is_none() {
+        return Err(IoError::invalid("output path", target.display(), "accepted: a path that ends in a file name"));
+    }
+    let meta = match fs::symlink_metadata(target) {
+        Ok(m) => m,
+        Err(_) => return Ok(target.to_path_buf()), // a new file (a missing folder is reported later)
+    };
+    let real = if meta.file_type().is_symlink() {
+        fs::canonicalize(target).map_err(|_| {
+            IoError::invalid(
+                "output",
+                target.display(),
+                "it is a symlink to a missing file; accepted: a regular file, a new name, or a symlink to a regular file",
+            )
+        })?
+    } else {
+        target.to_path_buf()
+    };
+    let meta = fs::metadata(&real).map_err(|e| IoError::io(target, "inspect the output", e))?;
+    if !meta.is_file() {
+        return Err(IoError::invalid(
+            "output",
+            target.display(),
+            format!(
+                "it is {}; accepted: a regular file or a new name (the output is written to a temporary file and renamed, which would replace it)",
+                kind_of(&meta)
+            ),
+        ));
+    }
+    Ok(real)
+}
+
+fn kind_of(meta: &fs::Metadata) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = meta.file_type();
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() || t.is_block_device() {
+            return "a device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if meta.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Whether two paths name the same existing file (device and inode, through symlinks).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::metadata(a), fs::metadata(b)) {
+        #[cfg(unix)]
+        (Ok(x), Ok(y)) => {
+            use std::os::unix::fs::MetadataExt;
+            x.dev() == y.dev() && x.ino() == y.ino()
+        }
+        #[cfg(not(unix))]
+        (Ok(_), Ok(_)) => fs::canonicalize(a).ok().is_some_and(|p| fs::canonicalize(b).ok() == Some(p)),
+        _ => false,
+    }
+}
+
+/// A hidden name beside the target: pid and counter keep concurrent writers (threads or
+/// processes) apart.
+fn temp_name(target: &Path) -> PathBuf {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let mut name = OsString::from(".");
+    name.push(target.file_name().unwrap_or_default());
+    name.push(format!(".{}.{n}.tmp", std::process::id()));
+    target.with_file_name(name)
+}
+
+/// How the temporary file exists until commit.
+#[derive(Debug)]
+enum Temp {
+    /// An `O_TMPFILE` file without a name, kept open.
+    #[cfg(target_os = "linux")]
+    Unnamed(File),
+    /// A named file (registered for removal on signals).
+    Named(PathBuf),
+}
 
 /// A complete temporary file waiting to be renamed onto its target.
 #[derive(Debug)]
 pub(crate) struct Staged {
-    tmp: PathBuf,
+    temp: Option<Temp>,
     target: PathBuf,
-    committed: bool,
+}
+
+fn parent_dir(target: &Path) -> &Path {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+#[cfg(target_os = "linux")]
+fn open_unnamed(target: &Path) -> Option<File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    if std::env::var_os(NAMED_TEMP_ENV).is_some() {
+        return None;
+    }
+    // Any failure (an old kernel, a file system without O_TMPFILE) falls back to a named file.
+    OpenOptions::new().write(true).mode(0o666).custom_flags(libc::O_TMPFILE).open(parent_dir(target)).ok()
 }
 
 impl Staged {
@@ -23,49 +179,143 @@ impl Staged {
     where
         F: FnOnce(&mut BufWriter<File>) -> Result<()>,
     {
-        let name = target.file_name().ok_or_else(|| {
-            IoError::invalid("output path", target.display(), "accepted: a path that ends in a file name")
-        })?;
-        // Same directory, so the rename cannot cross file systems; pid and counter keep
-        // concurrent writers (threads or processes) from sharing a temporary name.
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut tmp_name = std::ffi::OsString::from(".");
-        tmp_name.push(name);
-        tmp_name.push(format!(".{}.{n}.tmp", std::process::id()));
-        let tmp = target.with_file_name(tmp_name);
-
-        let file = OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| match target.parent() {
-            // The usual cause, said plainly rather than as a bare "not found".
-            Some(dir) if e.kind() == std::io::ErrorKind::NotFound && !dir.as_os_str().is_empty() && !dir.is_dir() => {
-                IoError::bad_file(target, format!("cannot write: directory {} does not exist", dir.display()))
+        let target = resolve_output(target)?;
+        let mut staged = Staged { temp: None, target: target.clone() };
+        #[cfg(target_os = "linux")]
+        let unnamed = open_unnamed(&target);
+        #[cfg(not(target_os = "linux"))]
+        let unnamed: Option<File> = None;
+        let file = match unnamed {
+            Some(f) => f,
+            None => {
+                let tmp = temp_name(&target);
+                register(&tmp);
+                let f = OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| {
+                    unregister(&tmp);
+                    open_error(&target, e)
+                })?;
+                // From here on the guard removes the temporary file on every early return.
+                staged.temp = Some(Temp::Named(tmp));
+                f
             }
-            _ => IoError::io(target, "create a temporary file to write", e),
-        })?;
-        // From here on the guard removes the temporary file on every early return.
-        let staged = Staged { tmp, target: target.to_path_buf(), committed: false };
+        };
         let mut w = BufWriter::new(file);
         fill(&mut w)?;
-        let file = w.into_inner().map_err(|e| IoError::io(target, "write", e.into_error()))?;
-        file.sync_all().map_err(|e| IoError::io(target, "write", e))?;
+        let file = w.into_inner().map_err(|e| IoError::io(&target, "write", e.into_error()))?;
+        file.sync_all().map_err(|e| IoError::io(&target, "write", e))?;
+        #[cfg(target_os = "linux")]
+        if staged.temp.is_none() {
+            staged.temp = Some(Temp::Unnamed(file));
+        }
         Ok(staged)
+    }
+
+    /// The file this will replace (the file a symlink points to).
+    pub(crate) fn target(&self) -> &Path {
+        &self.target
     }
 
     /// Rename the temporary file onto the target.
     pub(crate) fn commit(mut self) -> Result<()> {
-        fs::rename(&self.tmp, &self.target)
-            .map_err(|e| IoError::io(&self.target, "move the finished file into place at", e))?;
-        self.committed = true;
-        Ok(())
+        let tmp = match self.temp.take() {
+            Some(Temp::Named(p)) => p,
+            #[cfg(target_os = "linux")]
+            Some(Temp::Unnamed(f)) => link_unnamed(&f, &self.target)?,
+            None => unreachable!("a staged file has a temporary file until commit"),
+        };
+        let r = fs::rename(&tmp, &self.target)
+            .map_err(|e| IoError::io(&self.target, "move the finished file into place at", e));
+        if r.is_err() {
+            let _ = fs::remove_file(&tmp);
+        }
+        unregister(&tmp);
+        r
+    }
+}
+
+/// Give an unnamed file a hidden name beside its target (registered for signal cleanup).
+#[cfg(target_os = "linux")]
+fn link_unnamed(f: &File, target: &Path) -> Result<PathBuf> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    use std::os::unix::io::AsRawFd;
+    let tmp = temp_name(target);
+    let src = CString::new(format!("/proc/self/fd/{}", f.as_raw_fd())).expect("no NUL");
+    let dst = CString::new(tmp.as_os_str().as_bytes())
+        .map_err(|_| IoError::invalid("output path", target.display(), "accepted: a path without NUL bytes"))?;
+    register(&tmp);
+    // SAFETY: both are valid NUL-terminated paths; linkat only reads them.
+    let rc =
+        unsafe { libc::linkat(libc::AT_FDCWD, src.as_ptr(), libc::AT_FDCWD, dst.as_ptr(), libc::AT_SYMLINK_FOLLOW) };
+    if rc != 0 {
+        unregister(&tmp);
+        return Err(IoError::io(target, "give the finished file a name beside", std::io::Error::last_os_error()));
+    }
+    Ok(tmp)
+}
+
+fn open_error(target: &Path, e: std::io::Error) -> IoError {
+    match target.parent() {
+        // The usual cause, said plainly rather than as a bare "not found".
+        Some(dir) if e.kind() == std::io::ErrorKind::NotFound && !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            IoError::bad_file(target, format!("cannot write: directory {} does not exist", dir.display()))
+        }
+        _ => IoError::io(target, "create a temporary file to write", e),
     }
 }
 
 impl Drop for Staged {
     fn drop(&mut self) {
-        if !self.committed {
-            let _ = fs::remove_file(&self.tmp); // best effort: the error being reported matters more
+        if let Some(Temp::Named(p)) = &self.temp {
+            let _ = fs::remove_file(p); // best effort: the error being reported matters more
+            unregister(p);
         }
     }
+}
+
+/// An advisory lock on a directory: writers of a map hold it exclusively while they rename the
+/// image and its sidecar, readers hold it shared while they read both, so a pair is never
+/// mixed from two writers. Best effort: a directory that cannot be opened is not locked.
+pub(crate) struct DirLock(#[allow(dead_code)] Option<File>);
+
+impl DirLock {
+    pub(crate) fn exclusive(dir: &Path) -> DirLock {
+        DirLock::take(dir, true)
+    }
+
+    pub(crate) fn shared(dir: &Path) -> DirLock {
+        DirLock::take(dir, false)
+    }
+
+    fn take(dir: &Path, exclusive: bool) -> DirLock {
+        #[cfg(unix)]
+        {
+            use std::os::unix::io::AsRawFd;
+            let Ok(f) = File::open(if dir.as_os_str().is_empty() { Path::new(".") } else { dir }) else {
+                return DirLock(None);
+            };
+            let op = if exclusive { libc::LOCK_EX } else { libc::LOCK_SH };
+            // SAFETY: flock on an open descriptor we own; released when the file is closed.
+            loop {
+                if unsafe { libc::flock(f.as_raw_fd(), op) } == 0 {
+                    return DirLock(Some(f));
+                }
+                if std::io::Error::last_os_error().kind() != std::io::ErrorKind::Interrupted {
+                    return DirLock(None);
+                }
+            }
+        }
+        #[cfg(not(unix))]
+        {
+            let _ = (dir, exclusive);
+            DirLock(None)
+        }
+    }
+}
+
+/// The directory a file is in (`.` for a bare name).
+pub(crate) fn dir_of(path: &Path) -> &Path {
+    parent_dir(path)
 }
 
 /// Write a file atomically with `fill`.
@@ -116,6 +366,9 @@ mod tests {
         write_text_atomic(&p, "old").unwrap();
         let r = write_atomic(&p, |w| {
             w.write_all(b"half").unwrap();
+            // Nothing named may exist while the file is being written (O_TMPFILE).
+            #[cfg(target_os = "linux")]
+            assert_eq!(fs::read_dir(p.parent().unwrap()).unwrap().count(), 1);
             Err(IoError::bad_file(&p, "encoder gave up"))
         });
         assert!(r.is_err());

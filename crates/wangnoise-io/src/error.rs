@@ -19,6 +19,8 @@ pub enum IoError {
     Invalid { name: String, value: String, accepted: String },
     /// A sidecar field with a wrong value; `path` is the sidecar file when there is one.
     Field { path: Option<PathBuf>, field: String, value: String, expected: String },
+    /// Reading a file would need more memory than the caller allows (checked before decoding).
+    TooLarge { path: PathBuf, what: String, bytes: u64, limit: u64 },
 }
 
 impl IoError {
@@ -61,6 +63,13 @@ impl fmt::Display for IoError {
                 }
                 write!(f, "sidecar field `{field}` is {value}, expected {expected}")
             }
+            IoError::TooLarge { path, what, bytes, limit } => write!(
+                f,
+                "{}: reading {what} needs about {:.1} MiB, more than the limit of {:.1} MiB (raise it with --max-memory-mib)",
+                path.display(),
+                *bytes as f64 / 1048576.0,
+                *limit as f64 / 1048576.0
+            ),
         }
     }
 }

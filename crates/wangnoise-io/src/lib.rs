@@ -31,11 +31,14 @@ mod png;
 mod sidecar;
 mod value;
 
-pub use atomic::{write_bytes_atomic, write_text_atomic};
+pub use atomic::{remove_temps_on_signals, same_file, write_bytes_atomic, write_text_atomic, NAMED_TEMP_ENV};
 pub use error::{IoError, Result};
 pub use format::{Format, FORMAT_NAMES};
 pub use image::MapImage;
-pub use map::{read_image, read_map, read_sidecar, sidecar_path_for, write_image, write_map, LoadedMap};
+pub use map::{
+    map_read_estimate, parse_sidecar, read_estimate, read_image, read_image_within, read_map, read_map_within,
+    read_sidecar, sidecar_path_for, write_image, write_map, LoadedMap, DEFAULT_READ_LIMIT,
+};
 pub use noise_spec::{noise_json, spec_from_json, spec_from_sidecar};
 pub use png::{write_png_grey8, write_png_rgb8};
 pub use sidecar::{

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use crate::error::{IoError, Result};
 use crate::image::MapImage;
+use crate::map::SizeCheck;
 
 pub(crate) const MAGIC: &[u8; 6] = b"\x93NUMPY";
 /// numpy aligns the data to this many bytes so it can be memory-mapped.
@@ -40,7 +41,8 @@ pub(crate) fn encode(mut w: impl Write, path: &Path, img: &MapImage) -> Result<(
     w.write_all(&bytes).map_err(io)
 }
 
-pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
+    let path = size.path;
     let bad = |problem: String| IoError::bad_file(path, problem);
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(bad("not an NPY file (no \\x93NUMPY magic)".into()));
@@ -98,6 +100,7 @@ pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
             data.len()
         )));
     }
+    size.check(w, h, c)?;
     let values = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
     MapImage::new(w as usize, h as usize, c as usize, values)
 }

@@ -8,6 +8,7 @@ use exr::prelude::*;
 
 use crate::error::{IoError, Result};
 use crate::image::MapImage;
+use crate::map::SizeCheck;
 
 /// ZIP over 16 scan lines: lossless, read by every EXR reader, and written in increasing line
 /// order so the bytes do not depend on thread timing.
@@ -32,7 +33,15 @@ pub(crate) fn encode(w: impl Write + Seek, path: &Path, img: &MapImage) -> Resul
         .map_err(|e| IoError::bad_file(path, format!("cannot encode EXR: {e}")))
 }
 
-pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
+    let path = size.path;
+    // The declared sizes first, before the decoder allocates for them.
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)
+        .map_err(|e| IoError::bad_file(path, format!("not a readable EXR: {e}")))?;
+    let header = meta.headers.first().ok_or_else(|| IoError::bad_file(path, "EXR has no layer"))?;
+    let samples: u64 = meta.headers.iter().map(|h| h.layer_size.area() as u64 * h.channels.list.len() as u64).sum();
+    let (w, h) = (header.layer_size.width() as u64, header.layer_size.height() as u64);
+    size.check(w, h, samples / (w * h).max(1))?;
     let image = read()
         .no_deep_data()
         .largest_resolution_level()

@@ -10,6 +10,7 @@ use image::{ColorType, ExtendedColorType, ImageDecoder, ImageEncoder};
 use crate::atomic::write_atomic;
 use crate::error::{IoError, Result};
 use crate::image::MapImage;
+use crate::map::SizeCheck;
 use crate::value::ValueRange;
 
 /// Encode `img` quantised to `bits` (8 or 16) over `range`.
@@ -72,9 +73,13 @@ impl PngLevels {
     }
 }
 
-pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<PngLevels> {
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<PngLevels> {
+    let path = size.path;
     let bad = |e: image::ImageError| IoError::bad_file(path, format!("not a readable PNG: {e}"));
-    let decoder = PngDecoder::new(Cursor::new(bytes)).map_err(bad)?;
+    // The decoder's own allocations stay within the limit too (its row buffers, chunks).
+    let mut limits = image::Limits::no_limits();
+    limits.max_alloc = Some(size.limit);
+    let decoder = PngDecoder::with_limits(Cursor::new(bytes), limits).map_err(bad)?;
     let (width, height) = decoder.dimensions();
     let (channels, bits) = match decoder.color_type() {
         ColorType::L8 => (1, 8),
@@ -88,6 +93,8 @@ pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<PngLevels> {
             ))
         }
     };
+    // Before allocating: a 74-byte header may declare a picture of terabytes.
+    size.check(width as u64, height as u64, channels as u64)?;
     let mut buf = vec![0u8; decoder.total_bytes() as usize];
     decoder.read_image(&mut buf).map_err(bad)?;
     let samples = if bits == 8 {

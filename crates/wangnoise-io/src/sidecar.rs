@@ -213,8 +213,15 @@ impl Sidecar {
             return Err(IoError::field("value.max", self.value.max, format!("at least value.min {}", self.value.min)));
         }
         if let Some(name) = &self.image {
-            if name.is_empty() || Path::new(name).is_absolute() {
-                return Err(IoError::field("image", format!("{name:?}"), "a file name relative to the sidecar"));
+            // A plain name in the sidecar's own folder: `..` or a path could point anywhere.
+            let mut parts = Path::new(name).components();
+            let plain = matches!(parts.next(), Some(std::path::Component::Normal(_))) && parts.next().is_none();
+            if !plain || name.contains(['/', '\\']) {
+                return Err(IoError::field(
+                    "image",
+                    format!("{name:?}"),
+                    "a plain file name in the sidecar's folder (no folders, no `..`)",
+                ));
             }
         }
         if let Some(key) = self.extra.keys().find(|k| STANDARD_FIELDS.contains(&k.as_str())) {

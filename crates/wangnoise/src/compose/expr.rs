@@ -61,15 +61,37 @@ enum Tok {
     Op(char),
 }
 
+/// Deepest expression tree accepted (a flat sum of n terms is n levels deep).
+pub const MAX_DEPTH: usize = 128;
+/// Most tokens in one expression.
+pub const MAX_TOKENS: usize = 4096;
+/// Longest expression source, in bytes.
+pub const MAX_LEN: usize = 16384;
+
 fn bad(src: &str, what: impl Into<String>) -> Error {
-    Error::invalid("recipe expression", format!("\"{src}\""), what)
+    // Long sources are cut in the message; the problem is said after it.
+    let shown = match src.char_indices().nth(120) {
+        Some((at, _)) => format!("\"{}...\" ({} bytes)", &src[..at], src.len()),
+        None => format!("\"{src}\""),
+    };
+    Error::invalid("recipe expression", shown, what)
+}
+
+fn too_deep(src: &str) -> Error {
+    bad(src, format!("is nested more than {MAX_DEPTH} levels deep (parentheses, calls, signs, and one level per term of a sum or product); split it into named values"))
 }
 
 fn lex(src: &str) -> Result<Vec<Tok>> {
+    if src.len() > MAX_LEN {
+        return Err(bad(src, format!("is longer than {MAX_LEN} bytes; split it into named values")));
+    }
     let b = src.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;
     while i < b.len() {
+        if out.len() > MAX_TOKENS {
+            return Err(bad(src, format!("has more than {MAX_TOKENS} tokens; split it into named values")));
+        }
         let c = b[i] as char;
         if c.is_ascii_whitespace() {
             i += 1;
@@ -89,6 +111,9 @@ fn lex(src: &str) -> Result<Vec<Tok>> {
             }
             let t = &src[s..i];
             let v: f32 = t.parse().map_err(|_| bad(src, format!("'{t}' is not a number")))?;
+            if !v.is_finite() {
+                return Err(bad(src, format!("{t} is beyond the range of 32-bit floats (about 3.4e38)")));
+            }
             out.push(Tok::Num(v));
         } else if c == '#' {
             let hex = src.get(i + 1..i + 7).unwrap_or("");
@@ -106,7 +131,15 @@ fn lex(src: &str) -> Result<Vec<Tok>> {
             out.push(Tok::Op(c));
             i += 1;
         } else {
-            return Err(bad(src, format!("unexpected character '{c}'")));
+            // The whole character, not its first byte.
+            let ch = src[i..].chars().next().unwrap_or('?');
+            let hint = match ch {
+                '×' | '·' | '∙' => ": use * to multiply",
+                '÷' => ": use / to divide",
+                '−' | '–' => ": use - to subtract",
+                _ => "",
+            };
+            return Err(bad(src, format!("unexpected character '{ch}' (U+{:04X}){hint}", ch as u32)));
         }
     }
     Ok(out)
@@ -125,7 +158,12 @@ struct Parser<'a> {
     src: &'a str,
     toks: Vec<Tok>,
     pos: usize,
+    /// Recursion depth of the parser right now (bounded before the stack is).
+    nest: usize,
 }
+
+/// An expression and the depth of its tree.
+type Deep = (Expr, usize);
 
 impl Parser<'_> {
     fn peek(&self) -> Option<&Tok> {
@@ -139,46 +177,65 @@ impl Parser<'_> {
             false
         }
     }
-    fn expr(&mut self) -> Result<Expr> {
-        let mut e = self.term()?;
+    /// `one` nested one level deeper, refused past [`MAX_DEPTH`].
+    fn nested<T>(&mut self, one: impl FnOnce(&mut Self) -> Result<T>) -> Result<T> {
+        if self.nest >= MAX_DEPTH {
+            return Err(too_deep(self.src));
+        }
+        self.nest += 1;
+        let r = one(self);
+        self.nest -= 1;
+        r
+    }
+    fn checked(&self, e: Expr, d: usize) -> Result<Deep> {
+        if d > MAX_DEPTH {
+            return Err(too_deep(self.src));
+        }
+        Ok((e, d))
+    }
+    fn expr(&mut self) -> Result<Deep> {
+        let (mut e, mut d) = self.term()?;
         loop {
             let op = if self.eat('+') {
                 BinOp::Add
             } else if self.eat('-') {
                 BinOp::Sub
             } else {
-                return Ok(e);
+                return Ok((e, d));
             };
-            e = Expr::Bin(op, Box::new(e), Box::new(self.term()?));
+            let (t, dt) = self.term()?;
+            (e, d) = self.checked(Expr::Bin(op, Box::new(e), Box::new(t)), 1 + d.max(dt))?;
         }
     }
-    fn term(&mut self) -> Result<Expr> {
-        let mut e = self.unary()?;
+    fn term(&mut self) -> Result<Deep> {
+        let (mut e, mut d) = self.unary()?;
         loop {
             let op = if self.eat('*') {
                 BinOp::Mul
             } else if self.eat('/') {
                 BinOp::Div
             } else {
-                return Ok(e);
+                return Ok((e, d));
             };
-            e = Expr::Bin(op, Box::new(e), Box::new(self.unary()?));
+            let (u, du) = self.unary()?;
+            (e, d) = self.checked(Expr::Bin(op, Box::new(e), Box::new(u)), 1 + d.max(du))?;
         }
     }
-    fn unary(&mut self) -> Result<Expr> {
+    fn unary(&mut self) -> Result<Deep> {
         if self.eat('-') {
-            return Ok(Expr::Neg(Box::new(self.unary()?)));
+            let (e, d) = self.nested(Self::unary)?;
+            return self.checked(Expr::Neg(Box::new(e)), d + 1);
         }
         self.atom()
     }
-    fn atom(&mut self) -> Result<Expr> {
+    fn atom(&mut self) -> Result<Deep> {
         let t = self.peek().cloned().ok_or_else(|| bad(self.src, "ends where a value was expected"))?;
         self.pos += 1;
         match t {
-            Tok::Num(v) => Ok(Expr::Num(v)),
-            Tok::Colour(c) => Ok(Expr::Colour(c)),
+            Tok::Num(v) => Ok((Expr::Num(v), 1)),
+            Tok::Colour(c) => Ok((Expr::Colour(c), 1)),
             Tok::Op('(') => {
-                let e = self.expr()?;
+                let e = self.nested(Self::expr)?;
                 if !self.eat(')') {
                     return Err(bad(self.src, "a '(' is not closed"));
                 }
@@ -186,16 +243,19 @@ impl Parser<'_> {
             }
             Tok::Name(n) => {
                 if !self.eat('(') {
-                    return Ok(Expr::Name(n));
+                    return Ok((Expr::Name(n), 1));
                 }
-                let mut args = vec![self.expr()?];
+                let (first, mut d) = self.nested(Self::expr)?;
+                let mut args = vec![first];
                 while self.eat(',') {
-                    args.push(self.expr()?);
+                    let (a, da) = self.nested(Self::expr)?;
+                    d = d.max(da);
+                    args.push(a);
                 }
                 if !self.eat(')') {
                     return Err(bad(self.src, format!("the call of {n}( is not closed")));
                 }
-                Ok(Expr::Call(n, args))
+                self.checked(Expr::Call(n, args), d + 1)
             }
             Tok::Op(c) => Err(bad(self.src, format!("unexpected '{c}'"))),
         }
@@ -204,8 +264,8 @@ impl Parser<'_> {
 
 impl Expr {
     pub fn parse(src: &str) -> Result<Expr> {
-        let mut p = Parser { src, toks: lex(src)?, pos: 0 };
-        let e = p.expr()?;
+        let mut p = Parser { src, toks: lex(src)?, pos: 0, nest: 0 };
+        let (e, _) = p.expr()?;
         if p.pos != p.toks.len() {
             return Err(bad(src, "has text left over after a complete expression (a missing operator?)"));
         }
@@ -253,6 +313,30 @@ mod tests {
         let mut n = vec![];
         e.names(&mut n);
         assert_eq!(n, vec!["mix", "abs", "sin", "t"]);
+    }
+
+    #[test]
+    fn depth_length_and_characters_are_bounded() {
+        let deep = |n: usize, open: &str, close: &str| format!("{}x{}", open.repeat(n), close.repeat(n));
+        for src in [
+            deep(10_000, "(", ")"),
+            deep(20_000, "sin(", ")"),
+            deep(MAX_DEPTH + 1, "(", ")"),
+            "-".repeat(5000) + "x",
+            vec!["x"; 20_000].join("+"),
+            vec!["x"; MAX_DEPTH + 2].join("*"),
+        ] {
+            let e = Expr::parse(&src).unwrap_err().to_string();
+            assert!(e.contains("levels deep") || e.contains("tokens") || e.contains("longer"), "{e}");
+            assert!(e.len() < 600, "the message quotes the whole source: {} bytes", e.len());
+        }
+        // Just inside the bounds parses.
+        assert!(Expr::parse(&deep(MAX_DEPTH - 1, "(", ")")).is_ok());
+        assert!(Expr::parse(&vec!["x"; MAX_DEPTH].join("+")).is_ok());
+        let e = Expr::parse("a × b").unwrap_err().to_string();
+        assert!(e.contains("'×'") && e.contains("use *"), "{e}");
+        let e = Expr::parse("1e99 * t").unwrap_err().to_string();
+        assert!(e.contains("1e99") && e.contains("32-bit"), "{e}");
     }
 
     #[test]

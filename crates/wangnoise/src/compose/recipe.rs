@@ -18,6 +18,7 @@ use crate::noise::{PerlinTable, WorleyMetric, WorleyOutput};
 use crate::raster::render_region;
 use crate::tiling::TileMapping;
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 
 /// A recipe as written in its file.
@@ -339,6 +340,9 @@ fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     t * t * (3.0 - 2.0 * t)
 }
 
+/// Deepest chain of values that read values (their expressions are evaluated recursively).
+pub const MAX_VALUE_NESTING: usize = 32;
+
 /// Whether a value has one channel or three.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Ty {
@@ -356,6 +360,9 @@ pub struct Composer {
     values: HashMap<String, Expr>,
     output: Expr,
     channels: usize,
+    /// Types of the values, each worked out once (a chain of values reading values twice each
+    /// would otherwise take exponential time).
+    types: RefCell<HashMap<String, Ty>>,
 }
 
 fn valid_name(n: &str) -> bool {
@@ -426,7 +433,16 @@ impl Composer {
             }
         }
         let output = Expr::parse(&recipe.output)?;
-        let mut c = Composer { recipe: recipe.clone(), tiling, noises, ramps, values, output, channels: 1 };
+        let mut c = Composer {
+            recipe: recipe.clone(),
+            tiling,
+            noises,
+            ramps,
+            values,
+            output,
+            channels: 1,
+            types: RefCell::new(HashMap::new()),
+        };
         let mut stack = Vec::new();
         for name in recipe.values.keys() {
             c.ty_of_name(name, &mut stack)?;
@@ -453,9 +469,25 @@ impl Composer {
         if stack.iter().any(|s| s == n) {
             return Err(recipe_err("recipe value", n, format!("depends on itself ({} -> {n})", stack.join(" -> "))));
         }
+        if let Some(&t) = self.types.borrow().get(n) {
+            return Ok(t);
+        }
+        if stack.len() >= MAX_VALUE_NESTING {
+            return Err(recipe_err(
+                "recipe value",
+                n,
+                format!(
+                    "is reached through more than {MAX_VALUE_NESTING} values, one inside the other ({} -> {n})",
+                    stack.join(" -> ")
+                ),
+            ));
+        }
         stack.push(n.to_string());
         let t = self.ty(e, stack);
         stack.pop();
+        if let Ok(t) = t {
+            self.types.borrow_mut().insert(n.to_string(), t);
+        }
         t
     }
 
@@ -548,6 +580,62 @@ impl Composer {
         match self.noises.values().map(|(s, _)| s.cell_size).fold(0, gcd) {
             0 => self.tiling.tile_size,
             g => g,
+        }
+    }
+
+    /// Bytes evaluating the recipe over `pixels` pixels and encoding the result need at most:
+    /// every noise, pattern and value evaluated stays cached (one or three f32 planes each),
+    /// plus the temporaries of the deepest moment of the expressions, plus the result and the
+    /// encoder's copy of it.
+    pub fn estimate_bytes(&self, pixels: u64) -> u64 {
+        let mut cached = self.noises.len() + self.recipe.patterns.len();
+        let mut tmp = 0;
+        for (name, e) in &self.values {
+            cached += self.planes_of_name(name);
+            tmp = tmp.max(self.peak_planes(e));
+        }
+        tmp = tmp.max(self.peak_planes(&self.output));
+        // The result is gathered while the output value is alive; then encoded alone.
+        let planes = (cached + tmp + 2 * self.channels).max(2 * self.channels) as u64;
+        planes.saturating_mul(4).saturating_mul(pixels)
+    }
+
+    /// Planes (one per channel) of a name's value.
+    fn planes_of_name(&self, n: &str) -> usize {
+        match self.values.get(n) {
+            Some(e) => self.planes(e),
+            None => 1,
+        }
+    }
+
+    /// Planes of an expression's value (3 for a colour; constants count as full planes).
+    fn planes(&self, e: &Expr) -> usize {
+        match self.ty(e, &mut Vec::new()) {
+            Ok(Ty::Colour) => 3,
+            _ => 1,
+        }
+    }
+
+    /// Most planes alive at once while `e` is evaluated, its result included. A name is a
+    /// clone of its cached value; its own evaluation is counted with the values.
+    fn peak_planes(&self, e: &Expr) -> usize {
+        let own = self.planes(e);
+        match e {
+            Expr::Num(_) | Expr::Colour(_) | Expr::Name(_) => own,
+            Expr::Neg(a) => self.peak_planes(a) + own,
+            Expr::Bin(_, a, b) => {
+                let pa = self.planes(a);
+                self.peak_planes(a).max(pa + self.peak_planes(b)).max(pa + self.planes(b) + own)
+            }
+            Expr::Call(_, args) => {
+                let mut held = 0;
+                let mut peak = 0;
+                for a in args {
+                    peak = peak.max(held + self.peak_planes(a));
+                    held += self.planes(a);
+                }
+                peak.max(held + own)
+            }
         }
     }
 

@@ -40,6 +40,13 @@ pub const MAX_KEY_EXTENT: u32 = 1 << 16;
 
 /// Largest mean impulse count per kernel accepted.
 pub const MAX_IMPULSES: f64 = 1000.0;
+/// Fewest impulses per kernel area: the benchmark's "no impulses" case; fewer would make the
+/// normalisation 1/sqrt(variance) overflow f32.
+pub const MIN_IMPULSES: f64 = 1e-12;
+/// Accepted kernel magnitudes K (K^2 must stay a normal f64).
+pub const MAGNITUDE_RANGE: (f64, f64) = (1e-100, 1e100);
+/// Highest frequency F0 in cycles per pixel: Nyquist (higher ones only alias).
+pub const MAX_F0: f64 = 0.5;
 
 /// Kernel radius in pixels for bandwidth `a` (per pixel).
 pub fn radius_for(a: f64) -> f64 {
@@ -143,24 +150,33 @@ impl GaborNoise {
     /// this one's (frequencies and `a` scale with it), keys within `key_extent`.
     pub fn new(p: &GaborParams, seed: u32, key_extent: Option<u32>, cell: u32, zoom: u32) -> Result<Self> {
         let finite_pos = |v: f64| v.is_finite() && v > 0.0;
-        if !finite_pos(p.magnitude) {
-            return Err(Error::invalid("gabor magnitude", p.magnitude, "accepted: a finite number > 0"));
+        // Ranges where the normalisation's arithmetic holds: K^2 neither under- nor overflows,
+        // 2 pi F0 r stays an angle f32 resolves, and 1/sqrt(variance) stays a finite f32.
+        if !(MAGNITUDE_RANGE.0..=MAGNITUDE_RANGE.1).contains(&p.magnitude) {
+            return Err(Error::invalid(
+                "gabor magnitude",
+                p.magnitude,
+                format!(
+                    "accepted: {:e} to {:e} (values are normalised, so K cancels out)",
+                    MAGNITUDE_RANGE.0, MAGNITUDE_RANGE.1
+                ),
+            ));
         }
-        if !(p.f0.is_finite() && p.f0 >= 0.0) {
+        if !(p.f0.is_finite() && (0.0..=MAX_F0).contains(&p.f0)) {
             return Err(Error::invalid(
                 "gabor frequency f0",
                 p.f0,
-                "accepted: a finite number of cycles per pixel >= 0",
+                format!("accepted: 0 to {MAX_F0} cycles per pixel (the Nyquist frequency)"),
             ));
         }
         if !p.omega0.is_finite() {
             return Err(Error::invalid("gabor orientation omega0", p.omega0, "accepted: a finite angle in radians"));
         }
-        if !(finite_pos(p.impulses) && p.impulses <= MAX_IMPULSES) {
+        if !(p.impulses.is_finite() && (MIN_IMPULSES..=MAX_IMPULSES).contains(&p.impulses)) {
             return Err(Error::invalid(
                 "gabor impulses per kernel",
                 p.impulses,
-                format!("accepted: greater than 0, at most {MAX_IMPULSES}"),
+                format!("accepted: {MIN_IMPULSES:e} to {MAX_IMPULSES} (below about 0.01 most cells hold no impulse and the map is mostly 0)"),
             ));
         }
         if cell == 0 || zoom == 0 {

@@ -28,6 +28,44 @@ pub fn check_memory(what: &str, width: u64, height: u64, channels: u64, limit: u
     Ok(())
 }
 
+/// Cells of the finest octave per axis within which coordinates are exact: half the 32-bit
+/// range of cell indices, leaving room for the neighbours a noise reads and for sums of them.
+pub const EXACT_CELLS: u64 = 1 << 30;
+
+/// The largest |x| or |y| (pixels) at which `field` gives exact values: [`EXACT_CELLS`] cells
+/// of its finest octave. Farther out, 32-bit cell indices would wrap or saturate.
+pub fn coordinate_limit(field: &Field) -> f64 {
+    let finest = field.octave_cells().into_iter().min().unwrap_or(1).max(1);
+    (EXACT_CELLS * finest as u64) as f64
+}
+
+/// Refuse points outside `±coordinate_limit(field)` (or not finite), naming the first.
+pub fn check_coordinates(field: &Field, xs: &[f64], ys: &[f64]) -> Result<()> {
+    let limit = coordinate_limit(field);
+    for (&x, &y) in xs.iter().zip(ys) {
+        for v in [x, y] {
+            if !(v.abs() <= limit) {
+                return Err(Error::invalid(
+                    "coordinate",
+                    v,
+                    format!(
+                        "accepted: finite, from -{limit} to {limit} pixels ({EXACT_CELLS} cells of the finest octave, {} px, each way), where 32-bit cell indices are exact",
+                        limit / EXACT_CELLS as f64
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuse a region that reaches outside `±coordinate_limit(field)`.
+pub fn check_region(field: &Field, x0: i64, y0: i64, width: usize, height: usize) -> Result<()> {
+    let x1 = x0.saturating_add(width as i64);
+    let y1 = y0.saturating_add(height as i64);
+    check_coordinates(field, &[x0 as f64, x1 as f64], &[y0 as f64, y1 as f64])
+}
+
 /// Render `width x height` pixels whose top-left pixel is plane pixel `(x0, y0)`.
 /// `progress` is called with the number of rows just finished.
 pub fn render_region(
@@ -143,6 +181,7 @@ pub fn sample_points(field: &Field, xs: &[f64], ys: &[f64], out: &mut [f32]) -> 
         // Same check and message as the per-thread call.
         return field.sample_many(xs, ys, out);
     }
+    check_coordinates(field, xs, ys)?;
     out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
         let at = c * POINT_CHUNK;
         field.sample_many(&xs[at..at + o.len()], &ys[at..at + o.len()], o)
