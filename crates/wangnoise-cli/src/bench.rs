@@ -85,6 +85,9 @@ pub fn run(a: &BenchArgs) -> Result<bool, CliError> {
         scaling_max: a.scaling.then_some(a.scaling_max),
         rss,
     };
+    if let Some(path) = &a.output {
+        wangnoise_io::check_output(path)?;
+    }
     wangnoise_bench::validate(&o)
         .map_err(|b| CliError(format!("invalid --{} {}: {}", b.option, b.value, b.accepted)))?;
     let bar = progress::steps("bench");

@@ -17,6 +17,8 @@ pub enum RangeArg {
 }
 
 pub fn format_for(path: &Path, format: Option<Format>) -> Result<Format, CliError> {
+    // Before any work: an output that cannot be written is refused now, not after rendering.
+    wangnoise_io::check_output(path)?;
     match format {
         Some(f) => {
             let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");

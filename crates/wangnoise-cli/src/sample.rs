@@ -90,7 +90,7 @@ fn parse_point(s: &str, limit: f64) -> Result<Vec<f64>, CliError> {
         Ok(v) if (v.len() == 2 || v.len() == 3) && v.iter().all(|x| x.is_finite()) => {
             if let Some(x) = v.iter().find(|x| x.abs() > limit) {
                 return Err(CliError(format!(
-                    "invalid point '{}': coordinate {x} is outside -{limit}..{limit} pixels, where this noise's 32-bit cell indices are exact (docs/usage.md, Limits)",
+                    "invalid point '{}': coordinate {x:e} is outside -{limit}..{limit} pixels, where this noise's 32-bit cell indices are exact (docs/usage.md, Limits)",
                     quote(s)
                 )));
             }

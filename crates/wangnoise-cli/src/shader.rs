@@ -32,6 +32,9 @@ pub struct ShaderArgs {
 
 pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     let lang = Lang::by_name(&a.lang).map_err(CliError)?;
+    if let Some(p) = &a.output {
+        wangnoise_io::check_output(p)?;
+    }
     let (spec, tiling, source) = match &a.from {
         Some(path) => {
             let s = wangnoise_io::read_sidecar(path)?;

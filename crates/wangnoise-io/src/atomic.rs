@@ -57,6 +57,12 @@ pub fn remove_temps_on_signals() -> Result<()> {
     Ok(())
 }
 
+/// Check before any work that `target` can be written: a regular file, a new name, or a
+/// symlink to a regular file (refused: devices, FIFOs, sockets, folders, dangling links).
+pub fn check_output(target: impl AsRef<Path>) -> Result<()> {
+    resolve_output(target.as_ref()).map(|_| ())
+}
+
 /// What to write to: the target itself, or the file a symlink points to. Anything that is
 /// not a regular file (or a new name) is refused.
 pub(crate) fn resolve_output(target: &Path) -> Result<PathBuf> {

@@ -145,6 +145,15 @@ fn poisson(rng: &mut Lcg, exp_neg_mean: f64) -> u32 {
     n
 }
 
+/// A number for a message: scientific notation where plain digits would run long.
+fn short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 impl GaborNoise {
     /// Gabor noise for one octave: `cell` pixels per cell, `zoom` = first octave's cell size /
     /// this one's (frequencies and `a` scale with it), keys within `key_extent`.
@@ -155,7 +164,7 @@ impl GaborNoise {
         if !(MAGNITUDE_RANGE.0..=MAGNITUDE_RANGE.1).contains(&p.magnitude) {
             return Err(Error::invalid(
                 "gabor magnitude",
-                p.magnitude,
+                short(p.magnitude),
                 format!(
                     "accepted: {:e} to {:e} (values are normalised, so K cancels out)",
                     MAGNITUDE_RANGE.0, MAGNITUDE_RANGE.1
@@ -165,7 +174,7 @@ impl GaborNoise {
         if !(p.f0.is_finite() && (0.0..=MAX_F0).contains(&p.f0)) {
             return Err(Error::invalid(
                 "gabor frequency f0",
-                p.f0,
+                short(p.f0),
                 format!("accepted: 0 to {MAX_F0} cycles per pixel (the Nyquist frequency)"),
             ));
         }
@@ -175,7 +184,7 @@ impl GaborNoise {
         if !(p.impulses.is_finite() && (MIN_IMPULSES..=MAX_IMPULSES).contains(&p.impulses)) {
             return Err(Error::invalid(
                 "gabor impulses per kernel",
-                p.impulses,
+                short(p.impulses),
                 format!("accepted: {MIN_IMPULSES:e} to {MAX_IMPULSES} (below about 0.01 most cells hold no impulse and the map is mostly 0)"),
             ));
         }
