@@ -301,10 +301,13 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         let what = format!("analysing a {w}x{h} image and a {sw}x{sh} surface");
         return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
     }
-    if let Some(t) = a.tile_size.filter(|&t| t == 0 || t as usize > w.min(h)) {
+    // Seam statistics need tiles smaller than the surface, so that both kinds of pair exist.
+    let seam_tile = input.sidecar.as_ref().map(|s| s.tile_size as usize).or(a.tile_size.map(|t| t as usize));
+    if let Some(t) = seam_tile.filter(|&t| t < 2 || t >= sw.min(sh)) {
+        let flag = if input.sidecar.is_some() { "--plane-tiles: at least 2x2 tiles" } else { "--tile-size" };
         return Err(CliError(format!(
-            "invalid --tile-size {t}: accepted: 1 to {} (the image's shorter side)",
-            w.min(h)
+            "tile size {t} for the seam statistics of the {sw}x{sh} surface: accepted: 2 to {} ({flag})",
+            sw.min(sh).saturating_sub(1)
         )));
     }
 

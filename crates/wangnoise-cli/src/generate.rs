@@ -1,13 +1,15 @@
 //! `wangnoise generate`: a Wang map and its sidecar.
 
 use crate::args::{LimitArgs, NoiseArgs, TilingArgs};
-use crate::output::{check_finite, check_sidecar_slot, format_for, value_range, write_map_files, RangeArg};
+use crate::output::{
+    check_finite, check_memory, check_sidecar_slot, format_for, value_range, write_map_files, RangeArg,
+};
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath};
-use wangnoise::raster::{check_memory, render_map};
+use wangnoise::raster::render_map;
 use wangnoise_io::Format;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -66,7 +68,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     let format = format_for(&a.output, a.format)?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = tiling.map_side();
-    check_memory("a Wang map", side, side, 1, a.limit.bytes())?;
+    check_memory("a Wang map", side, side, 1, format, a.limit.bytes())?;
     let field = Field::new(&spec, &Addressing::WangMap(tiling))?;
     let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
     let bar = progress::rows(side, "generate");

@@ -94,6 +94,24 @@ pub fn check_sidecar_slot(image: &Path, force: bool) -> Result<Option<String>, C
     Err(CliError(format!("{problem}: choose another output name, or pass --force")))
 }
 
+/// Refuse rendering and writing a `width x height` image of `channels` in `format` whose
+/// estimate exceeds `limit`, before any work starts.
+pub fn check_memory(
+    what: &str,
+    width: u64,
+    height: u64,
+    channels: u64,
+    format: Format,
+    limit: u64,
+) -> Result<(), CliError> {
+    let bytes = width.saturating_mul(height).saturating_mul(channels).saturating_mul(format.bytes_per_sample());
+    if bytes > limit {
+        let what = format!("{what} of {width}x{height} pixels in {format}");
+        return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
+    }
+    Ok(())
+}
+
 /// Refuse a buffer with a non-finite value: no noise may write one without an error.
 pub fn check_finite(data: &[f32], what: &str) -> Result<(), CliError> {
     match data.iter().position(|v| !v.is_finite()) {

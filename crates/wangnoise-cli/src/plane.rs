@@ -3,14 +3,15 @@
 
 use crate::args::{refuse_given, LimitArgs, MappingArgs, NoiseArgs, TilingArgs, NOISE_BASICS, TILING_FLAGS};
 use crate::output::{
-    check_finite, draw_edges, format_for, grey_rgb, refuse_inputs, spec_from_sidecar, value_range, RangeArg,
+    check_finite, check_memory, draw_edges, format_for, grey_rgb, refuse_inputs, spec_from_sidecar, value_range,
+    RangeArg,
 };
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath, TilingSpec};
-use wangnoise::raster::{check_memory, estimate_bytes, render_region, WangSampler};
+use wangnoise::raster::{render_region, WangSampler};
 use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
 #[derive(Debug, Args)]
@@ -110,7 +111,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                 &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
                 "with --from: the map's sidecar fixes the noise, its tiling and its value range",
             )?;
-            let map = read_within_limit(from, tw, th, a.limit.bytes())?;
+            let map = read_within_limit(from, tw, th, format, a.limit.bytes())?;
             refuse_inputs(&[&a.output], &[&map.image_path, &map.sidecar_path])?;
             let s = &map.sidecar;
             if map.image.channels != 1 {
@@ -135,7 +136,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
             let spec = a.noise_args.spec(noise)?;
             let tiling = a.tiling.spec()?;
             let (w, h) = (tw as u64 * tiling.tile_size as u64, th as u64 * tiling.tile_size as u64);
-            check_memory("a plane", w, h, 1, a.limit.bytes())?;
+            check_memory("a plane", w, h, 1, format, a.limit.bytes())?;
             let (_, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
             let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping.clone()))?;
             let t = tiling.tile_size as i64;
@@ -177,7 +178,13 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
 }
 
 /// Read the map of `plane --from` if reading it and the `tw x th` tile plane fit `limit`.
-fn read_within_limit(from: &Path, tw: u32, th: u32, limit: u64) -> Result<wangnoise_io::LoadedMap, CliError> {
+fn read_within_limit(
+    from: &Path,
+    tw: u32,
+    th: u32,
+    format: Format,
+    limit: u64,
+) -> Result<wangnoise_io::LoadedMap, CliError> {
     let is_json = from.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let json = if is_json { from.to_path_buf() } else { wangnoise_io::sidecar_path_for(from) };
     // A missing or bad sidecar is reported by read_map with the full story.
@@ -190,7 +197,7 @@ fn read_within_limit(from: &Path, tw: u32, th: u32, limit: u64) -> Result<wangno
         };
         let file_len = std::fs::metadata(image).map(|m| m.len()).unwrap_or(0);
         let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
-        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(estimate_bytes(w, h, 1));
+        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(w * h * format.bytes_per_sample());
         if need > limit {
             let what = format!("reading the {}x{} map and a plane of {w}x{h} pixels", s.width, s.height);
             return Err(wangnoise::Error::TooLarge { what, bytes: need, limit }.into());

@@ -85,7 +85,9 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
     refuse_inputs(&[&a.output, &wangnoise_io::sidecar_path_for(&a.output)], &[file])?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = c.tiling().map_side();
-    let bytes = c.estimate_bytes(side * side);
+    // The recipe's own estimate counts an encoder copy of 4 bytes a sample; EXR needs more.
+    let extra = format.bytes_per_sample().saturating_sub(8) * side * side * c.channels() as u64;
+    let bytes = c.estimate_bytes(side * side).saturating_add(extra);
     if bytes > a.limit.bytes() {
         let what = format!("the composed Wang map of {side}x{side} pixels ({} noises)", c.noise_specs().count());
         return Err(wangnoise::Error::TooLarge { what, bytes, limit: a.limit.bytes() }.into());

@@ -35,6 +35,16 @@ impl Format {
         }
     }
 
+    /// Peak bytes per sample of writing an image in this format: the float buffer (4) and what
+    /// the encoder adds (PNG: rows only, NPY: a byte copy, EXR: a planar copy and its
+    /// compressed chunks), rounded up; measured in tests/cli_memory.rs of the CLI.
+    pub fn bytes_per_sample(self) -> u64 {
+        match self {
+            Format::Png8 | Format::Png16 | Format::Npy => 8,
+            Format::Exr => 12,
+        }
+    }
+
     /// File extension, without the dot.
     pub fn extension(self) -> &'static str {
         match self {

@@ -22,6 +22,8 @@
 mod atomic;
 mod error;
 mod format;
+#[doc(hidden)]
+pub mod fuzz;
 mod image;
 mod map;
 mod noise_spec;

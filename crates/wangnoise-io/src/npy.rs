@@ -37,8 +37,14 @@ pub(crate) fn encode(mut w: impl Write, path: &Path, img: &MapImage) -> Result<(
     img.check()?;
     let io = |e| IoError::io(path, "write", e);
     w.write_all(&header(img.height, img.width, img.channels)).map_err(io)?;
-    let bytes: Vec<u8> = img.data.iter().flat_map(|v| v.to_le_bytes()).collect();
-    w.write_all(&bytes).map_err(io)
+    // In slices, not one copy of the whole image (docs/usage.md's memory estimate).
+    let mut bytes = Vec::with_capacity(1 << 16);
+    for chunk in img.data.chunks(1 << 14) {
+        bytes.clear();
+        bytes.extend(chunk.iter().flat_map(|v| v.to_le_bytes()));
+        w.write_all(&bytes).map_err(io)?;
+    }
+    Ok(())
 }
 
 pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {

@@ -13,21 +13,34 @@ use crate::image::MapImage;
 use crate::map::SizeCheck;
 use crate::value::ValueRange;
 
-/// Encode `img` quantised to `bits` (8 or 16) over `range`.
+/// Encode `img` quantised to `bits` (8 or 16) over `range`, one row at a time: no copy of the
+/// whole image is made (the memory estimate of docs/usage.md counts the float image only once
+/// more), and the compressed stream goes out as it is made.
 pub(crate) fn encode_map(w: impl Write, path: &Path, img: &MapImage, range: ValueRange, bits: u32) -> Result<()> {
     img.check()?;
     let (width, height) = dims_u32(path, img.width, img.height)?;
-    let (bytes, color) = if bits == 8 {
-        let q: Vec<u8> = img.data.iter().map(|&v| range.quantise(v, 255) as u8).collect();
-        let color = if img.channels == 1 { ExtendedColorType::L8 } else { ExtendedColorType::Rgb8 };
-        (q, color)
-    } else {
-        // The encoder takes 16-bit samples in native byte order and swaps them itself.
-        let q: Vec<u8> = img.data.iter().flat_map(|&v| (range.quantise(v, 65535) as u16).to_ne_bytes()).collect();
-        let color = if img.channels == 1 { ExtendedColorType::L16 } else { ExtendedColorType::Rgb16 };
-        (q, color)
-    };
-    encode_raw(w, path, &bytes, width, height, color)
+    let fail = |e: png::EncodingError| IoError::bad_file(path, format!("cannot encode PNG: {e}"));
+    let mut enc = png::Encoder::new(w, width, height);
+    enc.set_color(if img.channels == 1 { png::ColorType::Grayscale } else { png::ColorType::Rgb });
+    enc.set_depth(if bits == 8 { png::BitDepth::Eight } else { png::BitDepth::Sixteen });
+    enc.set_compression(png::Compression::Balanced);
+    enc.set_filter(png::Filter::Adaptive);
+    let mut writer = enc.write_header().map_err(fail)?;
+    let mut stream = writer.stream_writer().map_err(fail)?;
+    let row_len = img.width * img.channels;
+    let mut row = Vec::with_capacity(row_len * (bits as usize / 8));
+    let io = |e: std::io::Error| IoError::io(path, "write", e);
+    for values in img.data.chunks_exact(row_len) {
+        row.clear();
+        if bits == 8 {
+            row.extend(values.iter().map(|&v| range.quantise(v, 255) as u8));
+        } else {
+            // PNG stores 16-bit samples big-endian.
+            row.extend(values.iter().flat_map(|&v| (range.quantise(v, 65535) as u16).to_be_bytes()));
+        }
+        stream.write_all(&row).map_err(io)?;
+    }
+    stream.finish().map_err(fail)
 }
 
 fn encode_raw(

@@ -10,3 +10,16 @@ pub mod recipe;
 pub use expr::Expr;
 pub use pattern::Pattern;
 pub use recipe::{Composed, Composer, NoiseLayer, Ramp, Recipe, RecipeTiling, Stop, Target};
+
+/// Entry point of the recipe fuzz target (`fuzz/`) and its stable replay in `cargo test`:
+/// check a recipe and, if it is accepted, evaluate it on a few pixels and estimate its memory.
+/// Must return, never panic.
+#[doc(hidden)]
+pub fn fuzz_recipe(recipe: &Recipe) {
+    if let Ok(c) = Composer::new(recipe) {
+        let _ = c.estimate_bytes(1 << 20);
+        if let Ok(v) = c.evaluate(Target::Unbounded { x0: -3, y0: 5, width: 4, height: 3 }) {
+            assert_eq!(v.data.len(), 12 * c.channels(), "evaluated size");
+        }
+    }
+}

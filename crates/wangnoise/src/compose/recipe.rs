@@ -595,8 +595,9 @@ impl Composer {
             tmp = tmp.max(self.peak_planes(e));
         }
         tmp = tmp.max(self.peak_planes(&self.output));
-        // The result is gathered while the output value is alive; then encoded alone.
-        let planes = (cached + tmp + 2 * self.channels).max(2 * self.channels) as u64;
+        // The result is gathered while the output value is alive; then encoded alone. One plane
+        // more for the allocator's slack (fresh buffers are aligned to huge pages).
+        let planes = (cached + tmp + 2 * self.channels + 1) as u64;
         planes.saturating_mul(4).saturating_mul(pixels)
     }
 
