@@ -8,8 +8,9 @@ use crate::format::Format;
 use crate::map::{decode, SizeCheck};
 use crate::value::ValueRange;
 
-/// Memory the fuzzed readers may use: small, so that a size bomb shows as a refusal.
-pub const LIMIT: u64 = 64 << 20;
+/// Memory the fuzzed readers may use: small, so that a size bomb shows as a refusal and each
+/// run stays fast.
+pub const LIMIT: u64 = 1 << 20;
 
 /// The sidecar parser and checker on arbitrary text.
 pub fn sidecar(data: &[u8]) {

@@ -255,7 +255,7 @@ mod tests {
 
     #[test]
     fn rejects_other_dtypes_orders_and_lengths() {
-        let p = Path::new("t.npy");
+        let p = &SizeCheck { path: Path::new("t.npy"), file_len: 0, limit: u64::MAX, expect: None };
         let with = |dict: &str, data: usize| {
             let mut b = MAGIC.to_vec();
             b.extend_from_slice(&[1, 0]);

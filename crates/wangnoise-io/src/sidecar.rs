@@ -220,7 +220,7 @@ impl Sidecar {
                 return Err(IoError::field(
                     "image",
                     format!("{name:?}"),
-                    "a plain file name in the sidecar's folder (no folders, no `..`)",
+                    "a plain file name relative to the sidecar, in its folder (no folders, no `..`)",
                 ));
             }
         }
