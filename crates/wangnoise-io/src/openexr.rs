@@ -14,6 +14,9 @@ use crate::map::SizeCheck;
 /// order so the bytes do not depend on thread timing.
 const ENCODING: Encoding = Encoding::SMALL_LOSSLESS;
 
+/// Files below this many bytes are decoded without a thread pool.
+const SMALL_FILE: usize = 1 << 20;
+
 pub(crate) fn encode(w: impl Write + Seek, path: &Path, img: &MapImage) -> Result<()> {
     img.check()?;
     let names: &[&str] = if img.channels == 1 { &["Y"] } else { &["R", "G", "B"] };
@@ -42,12 +45,10 @@ pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
     let samples: u64 = meta.headers.iter().map(|h| h.layer_size.area() as u64 * h.channels.list.len() as u64).sum();
     let (w, h) = (header.layer_size.width() as u64, header.layer_size.height() as u64);
     size.check(w, h, samples / (w * h).max(1))?;
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
+    let reader = read().no_deep_data().largest_resolution_level().all_channels().first_valid_layer().all_attributes();
+    // Small files decode on this thread: a thread pool for them costs more than it saves.
+    let reader = if bytes.len() < SMALL_FILE { reader.non_parallel() } else { reader };
+    let image = reader
         .from_buffered(Cursor::new(bytes))
         .map_err(|e| IoError::bad_file(path, format!("not a readable EXR: {e}")))?;
     let layer = image.layer_data;

@@ -185,7 +185,7 @@ impl GaborNoise {
             return Err(Error::invalid(
                 "gabor impulses per kernel",
                 short(p.impulses),
-                format!("accepted: {MIN_IMPULSES:e} to {MAX_IMPULSES} (below about 0.01 most cells hold no impulse and the map is mostly 0)"),
+                format!("accepted: at least {MIN_IMPULSES:e}, at most {MAX_IMPULSES} (below about 0.01 most cells hold no impulse and the map is mostly 0)"),
             ));
         }
         if cell == 0 || zoom == 0 {
