@@ -218,13 +218,19 @@ fn a_full_stdout_is_an_error_not_a_panic() {
 
 #[test]
 fn a_thread_pool_that_cannot_start_is_reported() {
-    // 2000 threads of 2 MiB stacks cannot fit 1 GiB of address space.
+    // 2000 threads of 2 MiB stacks cannot fit 146 MiB of address space; one malloc arena keeps
+    // the threads that did start from taking the rest of it.
     let script =
-        format!("ulimit -v 1000000; exec {} generate perlin -o /dev/null/x.png", env!("CARGO_BIN_EXE_wangnoise"));
-    let o = Command::new("sh").args(["-c", &script]).env("RAYON_NUM_THREADS", "2000").output().unwrap();
+        format!("ulimit -v 150000; exec {} generate perlin -o /dev/null/x.png", env!("CARGO_BIN_EXE_wangnoise"));
+    let o = Command::new("sh")
+        .args(["-c", &script])
+        .env("RAYON_NUM_THREADS", "2000")
+        .env("MALLOC_ARENA_MAX", "1")
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("threads") && !err.contains("panicked"), "{err}");
+    assert!(err.contains("cannot start the worker threads") && !err.contains("panicked"), "{err}");
 }
 
 #[test]
