@@ -269,9 +269,7 @@ impl NoiseArgs {
             FractalArg::Fbm => FractalMode::Fbm,
             FractalArg::Turbulence => FractalMode::Turbulence,
         };
-        if mode == FractalMode::None {
-            refuse_given(&["octaves", "lacunarity", "gain"], "without --fractal fbm or --fractal turbulence")?;
-        }
+
         let mut spec = NoiseSpec::new(kind, self.cell_size, self.seed);
         spec.fractal = Fractal {
             mode,
@@ -282,6 +280,10 @@ impl NoiseArgs {
         // Builds the noise once without tiling (cheap), so bad parameter values are reported
         // with their flags before any tiling checks or work.
         Field::new(&spec, &Addressing::Unbounded).map_err(with_flag)?;
+        // After the values' own checks, so a bad value gets the library's message.
+        if mode == FractalMode::None {
+            refuse_given(&["octaves", "lacunarity", "gain"], "without --fractal fbm or --fractal turbulence")?;
+        }
         Ok(spec)
     }
 }

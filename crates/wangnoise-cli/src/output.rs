@@ -106,7 +106,7 @@ pub fn check_memory(
 ) -> Result<(), CliError> {
     let bytes = width.saturating_mul(height).saturating_mul(channels).saturating_mul(format.bytes_per_sample());
     if bytes > limit {
-        let what = format!("{what} of {width}x{height} pixels in {format}");
+        let what = format!("{what} of {width}x{height} pixels");
         return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
     }
     Ok(())
