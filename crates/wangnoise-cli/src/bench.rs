@@ -85,6 +85,9 @@ pub fn run(a: &BenchArgs) -> Result<bool, CliError> {
         scaling_max: a.scaling.then_some(a.scaling_max),
         rss,
     };
+    if let Some(path) = &a.output {
+        wangnoise_io::check_output(path)?;
+    }
     wangnoise_bench::validate(&o)
         .map_err(|b| CliError(format!("invalid --{} {}: {}", b.option, b.value, b.accepted)))?;
     let bar = progress::steps("bench");
@@ -101,11 +104,11 @@ pub fn run(a: &BenchArgs) -> Result<bool, CliError> {
         wangnoise_io::write_text_atomic(path, &format!("{json}\n"))?;
     }
     if a.json {
-        println!("{json}");
+        say!("{json}")?;
     } else {
-        print!("{}", wangnoise_bench::text(&report));
+        crate::out::text(&wangnoise_bench::text(&report))?;
         if let Some(path) = &a.output {
-            println!("wrote {}", path.display());
+            say!("wrote {}", path.display())?;
         }
     }
     if !report.all_checks_pass {

@@ -33,6 +33,9 @@ pub struct ShaderArgs {
 
 pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     let lang = Lang::by_name(&a.lang).map_err(CliError)?;
+    if let Some(p) = &a.output {
+        wangnoise_io::check_output(p)?;
+    }
     let (spec, tiling, source) = match &a.from {
         Some(path) => {
             let s = wangnoise_io::read_sidecar(path)?;
@@ -53,10 +56,13 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     match &a.output {
         Some(p) => {
             crate::output::create_parent(p)?;
+            if let Some(from) = &a.from {
+                crate::output::refuse_inputs(&[p], &[from])?;
+            }
             wangnoise_io::write_text_atomic(p, &text)?;
-            println!("wrote {} ({lang}, {} lines)", p.display(), text.lines().count());
+            say!("wrote {} ({lang}, {} lines)", p.display(), text.lines().count())?;
         }
-        None => print!("{text}"),
+        None => crate::out::text(&text)?,
     }
     Ok(())
 }

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use crate::error::{IoError, Result};
 use crate::image::MapImage;
+use crate::map::SizeCheck;
 
 pub(crate) const MAGIC: &[u8; 6] = b"\x93NUMPY";
 /// numpy aligns the data to this many bytes so it can be memory-mapped.
@@ -36,11 +37,18 @@ pub(crate) fn encode(mut w: impl Write, path: &Path, img: &MapImage) -> Result<(
     img.check()?;
     let io = |e| IoError::io(path, "write", e);
     w.write_all(&header(img.height, img.width, img.channels)).map_err(io)?;
-    let bytes: Vec<u8> = img.data.iter().flat_map(|v| v.to_le_bytes()).collect();
-    w.write_all(&bytes).map_err(io)
+    // In slices, not one copy of the whole image (docs/usage.md's memory estimate).
+    let mut bytes = Vec::with_capacity(1 << 16);
+    for chunk in img.data.chunks(1 << 14) {
+        bytes.clear();
+        bytes.extend(chunk.iter().flat_map(|v| v.to_le_bytes()));
+        w.write_all(&bytes).map_err(io)?;
+    }
+    Ok(())
 }
 
-pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
+    let path = size.path;
     let bad = |problem: String| IoError::bad_file(path, problem);
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(bad("not an NPY file (no \\x93NUMPY magic)".into()));
@@ -98,6 +106,7 @@ pub(crate) fn decode(bytes: &[u8], path: &Path) -> Result<MapImage> {
             data.len()
         )));
     }
+    size.check(w, h, c)?;
     let values = data.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
     MapImage::new(w as usize, h as usize, c as usize, values)
 }
@@ -246,7 +255,7 @@ mod tests {
 
     #[test]
     fn rejects_other_dtypes_orders_and_lengths() {
-        let p = Path::new("t.npy");
+        let p = &SizeCheck { path: Path::new("t.npy"), file_len: 0, limit: u64::MAX, expect: None };
         let with = |dict: &str, data: usize| {
             let mut b = MAGIC.to_vec();
             b.extend_from_slice(&[1, 0]);
