@@ -44,7 +44,7 @@ pub fn check_coordinates(field: &Field, xs: &[f64], ys: &[f64]) -> Result<()> {
     let limit = coordinate_limit(field);
     for (&x, &y) in xs.iter().zip(ys) {
         for v in [x, y] {
-            if !(v.abs() <= limit) {
+            if v.is_nan() || v.abs() > limit {
                 return Err(Error::invalid(
                     "coordinate",
                     v,
