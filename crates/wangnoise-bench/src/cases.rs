@@ -200,7 +200,9 @@ fn worley(points: f64, poisson: bool) -> NoiseKind {
 
 /// The per-pixel Lagae Gabor noise as a case.
 fn lagae(s: &Setup, impulses: f64, rows: usize) -> Case {
-    let g = Arc::new(LagaeGabor::new(s.cell, impulses, SEED));
+    // The noise's own seed: the user seed as the library mixes it for octave 0.
+    let seed = wangnoise::NoiseSpec::new(NoiseKind::by_name("gabor").expect("gabor"), s.cell, SEED).octave_seed(0);
+    let g = Arc::new(LagaeGabor::new(s.cell, impulses, seed));
     let width = s.size;
     Case {
         variant: "per-pixel Lagae".into(),

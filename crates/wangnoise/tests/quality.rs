@@ -161,13 +161,18 @@ fn failures(noise: &NoiseKind, isotropic: bool) -> Vec<String> {
     let mut out = Vec::new();
     for surface in [Surface::Unbounded, Surface::WangMap] {
         let all: Vec<(u32, Stats)> = seeds().into_iter().map(|s| (s, stats(&render(noise, s, surface)))).collect();
-        out.extend(judge(&format!("{} on the {surface:?}", noise.name()), &all, isotropic));
+        // 10 % on the unbounded noise. A 4x4-tile map holds fewer independent cells (its edge
+        // bands are shared between tiles: Worley's band of 2 cells keys half of each 8-cell
+        // tile by colour), so its spread over seeds is wider: 15 % (measured up to 13 %).
+        let spread = if surface == Surface::Unbounded { 0.10 } else { 0.15 };
+        out.extend(judge(&format!("{} on the {surface:?}", noise.name()), &all, isotropic, spread));
     }
     out
 }
 
-/// The failures of one set of pictures, one line each.
-fn judge(name: &str, all: &[(u32, Stats)], isotropic: bool) -> Vec<String> {
+/// The failures of one set of pictures, one line each. `spread` is the largest relative
+/// distance of a seed's standard deviation from the median over seeds.
+fn judge(name: &str, all: &[(u32, Stats)], isotropic: bool, spread: f64) -> Vec<String> {
     let mut out = Vec::new();
     {
         if isotropic {
@@ -182,7 +187,7 @@ fn judge(name: &str, all: &[(u32, Stats)], isotropic: bool) -> Vec<String> {
         }
         let typical = median(all.iter().map(|(_, st)| st.std_dev).collect());
         for (s, st) in all {
-            if (st.std_dev - typical).abs() > 0.1 * typical {
+            if (st.std_dev - typical).abs() > spread * typical {
                 out.push(format!(
                     "{name}: seed {s} has std dev {:.4}, the median over seeds is {typical:.4}",
                     st.std_dev
@@ -259,7 +264,7 @@ fn olano_with_the_seed_as_a_plain_offset_fails_the_checks() {
             (seed, stats(&img))
         })
         .collect();
-    let f = judge("unmixed olano", &all, true);
+    let f = judge("unmixed olano", &all, true, 0.10);
     println!("{}", f.join("\n"));
     assert!(!f.is_empty(), "the checks pass the unmixed seeds: {all:?}");
 }
