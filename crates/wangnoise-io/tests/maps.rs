@@ -205,7 +205,7 @@ fn sidecar_json_has_the_design_field_names() {
     want.extend(set(&["image", "channels", "fractal"]));
     assert_eq!(keys, want);
     assert_eq!(v["format"], "wangnoise-map");
-    assert_eq!(v["version"], 1);
+    assert_eq!(v["version"], 2);
     assert_eq!(v["layout"], "wei2004");
     assert_eq!(v["image"], "perlin.png");
     assert_eq!(v["channels"], 1);
@@ -235,7 +235,7 @@ fn validate_rejects_each_kind_of_bad_sidecar() {
     type Edit = fn(&mut Sidecar);
     let cases: Vec<(Edit, &[&str])> = vec![
         (|s| s.format = "png".into(), &["`format`", "\"png\"", "wangnoise-map"]),
-        (|s| s.version = 2, &["`version` is 2"]),
+        (|s| s.version = 1, &["`version` is 1", "generate it again"]),
         (|s| s.layout = "cohen".into(), &["`layout`", "\"cohen\"", "wei2004"]),
         (|s| s.colors = 1, &["`colors` is 1", "2 to 16"]),
         (|s| s.colors = 17, &["`colors` is 17"]),

@@ -317,7 +317,8 @@ mod tests {
         let b = build_blob(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
         let (fo, mo) = (b[0] as usize, b[1] as usize);
         assert_eq!(&b[2..4], &[2, 128]);
-        assert_eq!(&b[mo..mo + 4], &[2, 2, 5, 32]);
+        // The mapping's words carry its mixed seed, as the CPU mapping hashes with it.
+        assert_eq!(&b[mo..mo + 4], &[2, 2, wangnoise::hash::mix_seed(5), 32]);
         assert_eq!(b[fo], 1); // one layer
         let lo = b[fo + 3] as usize;
         assert_eq!(&b[lo..lo + 8], &[16, 1f32.to_bits(), 3, 8, 1, 0, 2, mo as u32]);

@@ -25,12 +25,24 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum NoiseKind {
     /// Improved Perlin noise (Perlin 2002) with this permutation table; `gradients` is the 2D
-    /// gradient set (3D noise always uses Perlin's cube set).
-    Perlin { table: PerlinTable, gradients: Gradients2 },
+    /// gradient set (3D noise always uses Perlin's cube set; isotropic where a description
+    /// leaves it out).
+    Perlin {
+        table: PerlinTable,
+        #[serde(default)]
+        gradients: Gradients2,
+    },
     /// Perlin noise with Kensler's xor hash (Kensler et al. 2008).
-    PerlinXor { gradients: Gradients2 },
+    PerlinXor {
+        #[serde(default)]
+        gradients: Gradients2,
+    },
     /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
-    Olano { modulus: u32, gradients: Gradients2 },
+    Olano {
+        modulus: u32,
+        #[serde(default)]
+        gradients: Gradients2,
+    },
     /// Anisotropic Gabor noise (Lagae et al. 2009) with unit variance: kernel magnitude
     /// `magnitude` (K, default 1), bandwidth `a` per pixel (default `None`: derived from the
     /// cell size, which is the kernel radius; an explicit `a` must match it), frequency `f0`
