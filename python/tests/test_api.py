@@ -15,6 +15,12 @@ import wangnoise
 from conftest import seam_stats, seamless
 
 SMALL = dict(tile_size=32, cell_size=8)
+
+
+def small(noise):
+    """SMALL, with cells small enough for the noise's reach: Worley at 2 points per cell reaches
+    2 cells, so a tile must hold 5 (docs/noises.md)."""
+    return dict(SMALL, cell_size=4) if noise == "worley" else SMALL
 MAPPINGS = {2: ["pcg", "md5", "perm:16", "bbs", "stochastic:7x5"], 3: ["pcg", "md5", "perm:15", "bbs:3:209"]}
 
 
@@ -47,7 +53,7 @@ def test_invariant_1_map_equals_plane(noise, colors):
     for i, mapping in enumerate(MAPPINGS[colors]):
         # The least band, and a wider one (strips of identical pixels along the edges).
         band = None if i % 2 == 0 else 2
-        params = dict(SMALL, colors=colors, seed=11 * i + colors, band=band)
+        params = dict(small(noise), colors=colors, seed=11 * i + colors, band=band)
         if band:
             params["tile_size"] = 48
         if noise in ("perlin", "olano") and i == 1:
@@ -62,22 +68,22 @@ def test_invariant_1_map_equals_plane(noise, colors):
 @pytest.mark.parametrize("noise", wangnoise.NOISES)
 def test_invariant_1_through_points(noise):
     """Points at pixel centres, Wang-plane addressing, equal the plane read from the map."""
-    m, meta = wangnoise.generate(noise, **SMALL, seed=5)
+    m, meta = wangnoise.generate(noise, **small(noise), seed=5)
     tiles, origin = (3, 2), (-7, 4)
     assembled = wangnoise.plane(m, meta, tiles=tiles, origin=origin, mapping="md5")
     h, w = assembled.shape
     xs = origin[0] * 32 + np.arange(w) + 0.5
     ys = origin[1] * 32 + np.arange(h)[:, None] + 0.5
-    pts = wangnoise.sample(noise, xs, ys, addressing="wang-plane", mapping="md5", **SMALL, seed=5)
+    pts = wangnoise.sample(noise, xs, ys, addressing="wang-plane", mapping="md5", **small(noise), seed=5)
     assert pts.shape == (h, w)
     np.testing.assert_allclose(pts, assembled, rtol=0, atol=2e-6)
     # And the map itself through wang-map addressing.
     side = m.shape[0]
     grid = np.stack(np.meshgrid(np.arange(side) + 0.5, np.arange(side) + 0.5), axis=-1)
     np.testing.assert_allclose(
-        wangnoise.sample(noise, grid, addressing="wang-map", **SMALL, seed=5), m, rtol=0, atol=2e-6
+        wangnoise.sample(noise, grid, addressing="wang-map", **small(noise), seed=5), m, rtol=0, atol=2e-6
     )
-    np.testing.assert_array_equal(wangnoise.render(noise, side, addressing="wang-map", **SMALL, seed=5), m)
+    np.testing.assert_array_equal(wangnoise.render(noise, side, addressing="wang-map", **small(noise), seed=5), m)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -188,7 +194,7 @@ def test_sidecar_dict():
     # Worley at 2 points per cell reaches 2 cells: a tile of 5 cells at least.
     m, meta = wangnoise.generate("worley", colors=3, seed=9, tile_size=40, cell_size=8)
     assert m.shape == (360, 360)
-    assert meta["format"] == "wangnoise-map" and meta["version"] == 1 and meta["layout"] == "wei2004"
+    assert meta["format"] == "wangnoise-map" and meta["version"] == 2 and meta["layout"] == "wei2004"
     assert (meta["seed"], meta["colors"], meta["tile_size"], meta["cell_size"]) == (9, 3, 40, 8)
     assert meta["band"] == 2 and meta["channels"] == 1 and "image" not in meta
     assert meta["noise"] == {
@@ -208,7 +214,7 @@ def test_sidecar_dict():
         for tx in range(4):
             col, row = t[tuple(int(c) for c in edges[ty, tx])]
             np.testing.assert_array_equal(
-                plane[32 * ty : 32 * ty + 32, 32 * tx : 32 * tx + 32], m[32 * row : 32 * row + 32, 32 * col : 32 * col + 32]
+                plane[40 * ty : 40 * ty + 40, 40 * tx : 40 * tx + 40], m[40 * row : 40 * row + 40, 40 * col : 40 * col + 40]
             )
 
 
@@ -268,8 +274,8 @@ def test_params_from_meta_regenerates():
 
 def test_both_render_paths_agree():
     for noise in wangnoise.NOISES:
-        a, _ = wangnoise.generate(noise, path="optimized", **SMALL)
-        b, _ = wangnoise.generate(noise, path="default", **SMALL)
+        a, _ = wangnoise.generate(noise, path="optimized", **small(noise))
+        b, _ = wangnoise.generate(noise, path="default", **small(noise))
         np.testing.assert_array_equal(a, b, err_msg=noise)
 
 
@@ -286,7 +292,7 @@ BAD = [
     (lambda: wangnoise.generate("perlin", seed=True), TypeError, "seed must be an integer, not bool"),
     (lambda: wangnoise.generate("perlin", fractal="fmb"), ValueError, "invalid fractal 'fmb'"),
     (lambda: wangnoise.generate("perlin", f0=0.1), TypeError, "f0 is a parameter of gabor, gabor-isotropic, not of perlin"),
-    (lambda: wangnoise.generate("perlin-xor", table="seeded"), TypeError, "parameters of perlin-xor: none besides"),
+    (lambda: wangnoise.generate("perlin-xor", table="seeded"), TypeError, "parameters of perlin-xor: gradients"),
     (lambda: wangnoise.generate("perlin", colour=3), TypeError, "generate() got an unexpected keyword argument 'colour'"),
     (lambda: wangnoise.generate("perlin", table="ref"), ValueError, "invalid perlin parameter table 'ref'"),
     (lambda: wangnoise.generate("gabor", f0=-1), ValueError, "invalid gabor frequency f0 -1 (f0=...)"),

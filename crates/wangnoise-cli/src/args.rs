@@ -319,7 +319,7 @@ fn set<T: Copy>(field: &mut T, v: Option<T>) {
 /// The parameter flags a noise takes, for messages.
 fn params_of(name: &str) -> &'static str {
     match name {
-        "perlin" => "--table, --gradients",
+        "perlin" => "--gradients, --table",
         "perlin-xor" => "--gradients",
         "olano" => "--modulus, --gradients",
         "gabor" => "--magnitude, --a, --f0, --omega0, --impulses",

@@ -449,7 +449,7 @@ def noise_defaults(noise: str) -> dict:
     """The parameters of a noise and their defaults (the sidecar ``noise`` fields).
 
     >>> wangnoise.noise_defaults("perlin")
-    {'table': 'seeded'}
+    {'gradients': 'isotropic', 'table': 'seeded'}
     >>> sorted(wangnoise.noise_defaults("worley"))
     ['metric', 'output', 'points', 'poisson']
     """
