@@ -1,7 +1,7 @@
 // ---------------------------------------------------------------------------------------------
 // fbm.wgsl: a field of crates/wangnoise/src/field.rs: one noise, or octaves summed as fBm or
-// turbulence. Octave o has cell size w / lacunarity^o, its own seed (o == 0 ? seed :
-// pcg3d(seed, o, 0x6f637476).x, baked into its tables) and its own addressing (each octave
+// turbulence. Octave o has cell size w / lacunarity^o, its own seed (NoiseSpec::octave_seed:
+// the user seed mixed, docs/design.md "Seeds"; baked into its tables by the CPU) and its own addressing (each octave
 // obeys the Wang rule at its own cell size); value = (sum amp_o shape(n_o)) * norm with
 // shape = identity (fBm) or abs (turbulence), amp_o = gain^o and norm = 1 / sum amp_o.
 //

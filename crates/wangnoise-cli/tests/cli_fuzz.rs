@@ -43,13 +43,9 @@ const POINTS: &[&str] = &["1,2", "0.5,-3.25,7", "1e40,0", "nan,1", "1,2,3,4", ""
 #[test]
 fn random_argument_combinations_never_crash() {
     let d = tmp("argfuzz");
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move |n: usize| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state % n as u64) as usize
-    };
+    // The core's seeded generator (not a hash the inputs meet), uniform in 0..n.
+    let mut rng = wangnoise::hash::SplitMix64::new(0x2545_f491_4f6c_dd1du64);
+    let mut next = move |n: usize| rng.below(n as u32) as usize;
     for round in 0..160 {
         let cmd = ["generate", "plane", "sample"][next(3)];
         let out = d.join(format!("o{round}.{}", ["png", "exr", "npy", "json", "txt"][next(5)]));

@@ -24,13 +24,9 @@ fn recipe_corpus_and_edits() {
     // Pieces that reach the checks: numbers at their edges, deep nesting, odd characters.
     let pieces =
         ["0", "-1", "1e38", "1e39", "65536", "4294967295", "((", "))", "sin(", "×", "/0", ",", "#zz", "\"", "t"];
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move |n: usize| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state % n as u64) as usize
-    };
+    // The core's seeded generator (not a hash the inputs meet), uniform in 0..n.
+    let mut rng = wangnoise::hash::SplitMix64::new(0x9e37_79b9_7f4a_7c15u64);
+    let mut next = move |n: usize| rng.below(n as u32) as usize;
     for s in &seeds {
         replay(s);
         for _ in 0..150 {

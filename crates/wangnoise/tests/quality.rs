@@ -151,9 +151,9 @@ fn striped(ratios: &[(u32, f64)]) -> Vec<(u32, f64)> {
     ratios.iter().copied().filter(|&(_, a)| deviation(a, m) > 2.0 * worst).collect()
 }
 
-/// Largest neighbour jump allowed, in units of the image's own RMS jump. Smooth noises measured
-/// here stay below 7 (Gaussian-like tails over half a million differences); a cut through the
-/// picture (the mutant below) exceeds it.
+/// Largest neighbour jump allowed, in units of the image's own RMS jump. Measured over every
+/// seed here, on both surfaces: the lattice noises at most 3.7, Worley 1.5, Gabor 6.0 (its
+/// truncated kernels); a cut through the picture (the mutant below) exceeds the limit.
 const JUMP_LIMIT: f64 = 10.0;
 
 /// Every check for one noise on both surfaces; returns the failures, one line each.

@@ -72,9 +72,6 @@ pub enum Gradients2 {
 }
 
 impl Gradients2 {
-    /// The names accepted on the command line.
-    pub const NAMES: &'static [&'static str] = &["isotropic", "cube"];
-
     /// The table, as x and y components: Perlin's 16 entries, or 256 evenly spread directions in
     /// the order drawn from `seed`.
     fn table(self, seed: u32) -> [Vec<f32>; 2] {
@@ -83,21 +80,6 @@ impl Gradients2 {
             Gradients2::Isotropic => circle_gradients(permutation(256, seed, 14), std::f64::consts::SQRT_2),
         };
         [t.iter().map(|g| g[0]).collect(), t.iter().map(|g| g[1]).collect()]
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Gradients2::Isotropic => "isotropic",
-            Gradients2::Cube => "cube",
-        }
-    }
-
-    pub fn by_name(name: &str) -> Result<Self> {
-        match name {
-            "isotropic" => Ok(Gradients2::Isotropic),
-            "cube" => Ok(Gradients2::Cube),
-            _ => Err(Error::invalid("gradients", format!("'{name}'"), "accepted: isotropic, cube")),
-        }
     }
 }
 
