@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures
 import doctest
 import json
+import zlib
 import threading
 import time
 
@@ -234,7 +235,8 @@ def test_save_load_round_trip(tmp_path, name, fmt, exact):
     m2, meta2 = wangnoise.load_map(side)
     assert m2.dtype == np.float32 and m2.shape == m.shape
     enc = {"npy": "npy-f32", "exr": "exr-f32"}.get(name[2:], fmt or "png16")
-    assert meta2 == {**meta, "image": name, "value": {**meta["value"], "encoding": enc}}
+    assert meta2["image_crc32"] == zlib.crc32((tmp_path / name).read_bytes())
+    assert meta2 == {**meta, "image": name, "image_crc32": meta2["image_crc32"], "value": {**meta["value"], "encoding": enc}}
     assert json.loads(side.read_text()) == meta2
     if exact:
         np.testing.assert_array_equal(m2, m)
@@ -247,7 +249,8 @@ def test_save_load_round_trip(tmp_path, name, fmt, exact):
     wangnoise.save_map(tmp_path / ("b" + name[1:]), m2, meta2, format=fmt)
     m3, meta3 = wangnoise.load_map(tmp_path / ("b" + name[1:]))
     np.testing.assert_array_equal(m3, m2)
-    assert {**meta3, "image": None} == {**meta2, "image": None}
+    file_facts = {"image": None, "image_crc32": None}
+    assert {**meta3, **file_facts} == {**meta2, **file_facts}
 
 
 def test_rgb_maps(tmp_path):

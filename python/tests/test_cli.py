@@ -6,6 +6,7 @@ Needs the CLI binary in WANGNOISE_BIN (./scripts/test.sh builds it and sets it).
 from __future__ import annotations
 
 import json
+import zlib
 import re
 
 import numpy as np
@@ -54,6 +55,7 @@ def test_generate_equals_cli(cli, tmp_path, case):
     np.testing.assert_array_equal(data, np.load(out))
     written = json.loads((tmp_path / "map.json").read_text())
     assert written.pop("image") == "map.npy"
+    assert written.pop("image_crc32") == zlib.crc32(out.read_bytes())
     assert meta == written
 
 
@@ -63,6 +65,7 @@ def test_generate_sidecar_equals_cli_for_png_and_measured_range(cli, tmp_path):
     _, meta = wangnoise.generate("perlin", tile_size=32, cell_size=8, range="measured", format="png16")
     written = json.loads((tmp_path / "m.json").read_text())
     written.pop("image")
+    written.pop("image_crc32")
     assert meta == written
     assert meta["value"]["encoding"] == "png16"
 
@@ -74,6 +77,7 @@ def test_defaults_equal_cli(cli, tmp_path):
     np.testing.assert_array_equal(data, np.load(tmp_path / "d.npy"))
     written = json.loads((tmp_path / "d.json").read_text())
     written.pop("image")
+    written.pop("image_crc32")
     assert meta == written
 
 
@@ -170,7 +174,8 @@ def test_python_files_read_by_cli(cli, tmp_path, ext):
     cli.run("generate", "gabor", "--tile-size", 32, "--cell-size", 8, "--seed", 3, "-o", tmp_path / f"c.{ext}")
     cli_meta = json.loads((tmp_path / "c.json").read_text())
     assert loaded_meta["image"] == f"py.{ext}"
-    assert {**loaded_meta, "image": None} == {**cli_meta, "image": None}
+    file_facts = {"image": None, "image_crc32": None}
+    assert {**loaded_meta, **file_facts} == {**cli_meta, **file_facts}
 
 
 def flag_to_keyword(message: str) -> str:

@@ -314,7 +314,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     }
 
     // Written into a fresh folder beside the output, moved into place when complete.
-    let staging = Staging::new(&a.output)?;
+    let staging = wangnoise_io::StagedDir::new(&a.output)?;
     let dir = staging.dir();
     let mut report = serde_json::Map::new();
     report.insert("input".into(), json!(a.input.display().to_string()));
@@ -436,63 +436,4 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     )?;
     say!("wrote {} files and report.json to {}", files.len(), dir.display())?;
     Ok(())
-}
-
-/// The output folder of a run, written into a hidden fresh folder beside it and moved into
-/// place when complete: a refused or failed run leaves nothing, and a new folder appears whole.
-struct Staging {
-    target: PathBuf,
-    tmp: PathBuf,
-    done: bool,
-}
-
-impl Staging {
-    fn new(target: &Path) -> Result<Staging, CliError> {
-        let name = target.file_name().filter(|n| *n != "." && *n != "..").map(|n| n.to_os_string());
-        let tmp = match name {
-            Some(n) => {
-                let mut t = std::ffi::OsString::from(".");
-                t.push(n);
-                t.push(format!(".{}.tmp", std::process::id()));
-                target.with_file_name(t)
-            }
-            // `-o .` and the like: a hidden folder inside it.
-            None => target.join(format!(".analysis.{}.tmp", std::process::id())),
-        };
-        if target.exists() && !target.is_dir() {
-            return Err(CliError(format!("output {} exists and is not a folder", target.display())));
-        }
-        let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir_all(&tmp).map_err(|e| CliError(format!("cannot create {}: {e}", tmp.display())))?;
-        Ok(Staging { target: target.to_path_buf(), tmp, done: false })
-    }
-
-    fn dir(&self) -> &Path {
-        &self.tmp
-    }
-
-    /// Move the files into place: the whole folder when the output is new, else file by file.
-    fn finish(mut self) -> Result<(), CliError> {
-        let moved =
-            |e: std::io::Error| CliError(format!("cannot move the results into {}: {e}", self.target.display()));
-        if !self.target.exists() {
-            std::fs::rename(&self.tmp, &self.target).map_err(moved)?;
-        } else {
-            for entry in std::fs::read_dir(&self.tmp).map_err(moved)? {
-                let entry = entry.map_err(moved)?;
-                std::fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(moved)?;
-            }
-            std::fs::remove_dir(&self.tmp).map_err(moved)?;
-        }
-        self.done = true;
-        Ok(())
-    }
-}
-
-impl Drop for Staging {
-    fn drop(&mut self) {
-        if !self.done {
-            let _ = std::fs::remove_dir_all(&self.tmp);
-        }
-    }
 }

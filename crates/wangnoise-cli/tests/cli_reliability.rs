@@ -380,6 +380,22 @@ fn has_temp(d: &Path) -> bool {
     files_in(d).iter().any(|f| f.starts_with('.') && f.ends_with(".tmp"))
 }
 
+/// Send `signal` (a `kill` name: INT, TERM, HUP, KILL) to `child` as soon as `caught` holds,
+/// polling for up to 10 s; false if the child ended first.
+fn signal_when(child: &mut std::process::Child, signal: &str, caught: impl Fn() -> bool) -> bool {
+    for _ in 0..5000 {
+        if caught() {
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
+            return true;
+        }
+        if child.try_wait().unwrap().is_some() {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    false
+}
+
 #[test]
 fn signals_leave_no_temporary_files() {
     let d = tmp("signals");
@@ -389,20 +405,7 @@ fn signals_leave_no_temporary_files() {
     let mut caught_any = false;
     for signal in ["TERM", "INT", "HUP"] {
         let mut child = bin().args(args).env(wangnoise_io::NAMED_TEMP_ENV, "1").stdout(Stdio::null()).spawn().unwrap();
-        let mut caught = false;
-        for _ in 0..4000 {
-            if has_temp(&d) {
-                caught = true;
-                break;
-            }
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(2));
-        }
-        if caught {
-            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
-        }
+        let caught = signal_when(&mut child, signal, || has_temp(&d));
         let status = child.wait().unwrap();
         caught_any |= caught;
         assert!(!has_temp(&d), "SIG{signal} left {:?} (caught mid-write: {caught}, {status})", files_in(&d));
@@ -442,4 +445,74 @@ fn messages_are_short_and_name_the_problem() {
     let empty = d.join("empty.png");
     std::fs::write(&empty, b"").unwrap();
     refused(&["analyze", s(&empty), "-o", s(&d.join("a"))], &["empty"]);
+}
+
+/// SIGKILL at any moment of writing a map, then a reader: it reads the map its sidecar
+/// describes, or refuses the pair as broken; never values decoded with another run's sidecar.
+/// (That the reader notices a broken pair is proved in wangnoise-io's `tests/maps.rs`; the
+/// kills here land wherever they land.)
+#[test]
+fn sigkill_while_writing_a_map_never_gives_wrong_values() {
+    let d = tmp("kill-pair");
+    let out = d.join("m.png");
+    let json = d.join("m.json");
+    small_map(&d, "m", "100");
+    let step = 2.0 / 65535.0;
+    for i in 0..24u32 {
+        let seed = i.to_string();
+        let args = ["generate", "perlin", "--tile-size", "64", "--cell-size", "8", "--seed", &seed, "-o", s(&out)];
+        let mut child = bin().args(args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        // Delays spread over the run (about 20-60 ms here), so the kill lands in every phase.
+        std::thread::sleep(Duration::from_micros(2500 * i as u64));
+        let _ = child.kill();
+        let _ = child.wait();
+        match wangnoise_io::read_map(&json) {
+            Ok(map) => {
+                let want = render_from_sidecar(&map);
+                assert!(
+                    map.image.data.iter().zip(&want).all(|(a, b)| (a - b).abs() <= step),
+                    "kill {i}: the image is not the one its sidecar (seed {}) describes",
+                    map.sidecar.seed
+                );
+            }
+            Err(e) => {
+                let e = e.to_string();
+                assert!(e.contains("CRC-32") || e.contains("no sidecar"), "kill {i}: {e}");
+                small_map(&d, "m", "100");
+            }
+        }
+    }
+    // Whatever the kills left hidden, the next writer of the same map sweeps it away.
+    small_map(&d, "m", "100");
+    assert_eq!(files_in(&d), vec!["m.json", "m.png"]);
+}
+
+/// An analysis stopped by a signal leaves no hidden folder; one killed with SIGKILL (which no
+/// process can catch) leaves one that the next analysis into the same folder removes.
+#[test]
+fn an_interrupted_analysis_leaves_nothing_behind() {
+    let d = tmp("kill-analyze");
+    let map = d.join("m.png");
+    ok(&["generate", "perlin", "--tile-size", "512", "--cell-size", "16", "-o", s(&map)]);
+    let out = d.join("a");
+    let staged = |d: &Path| files_in(d).into_iter().filter(|f| f.starts_with(".a.") && f.ends_with(".tmp")).count();
+    let mut caught_any = false;
+    for signal in ["INT", "TERM", "KILL"] {
+        let mut child = bin()
+            .args(["analyze", s(&d.join("m.json")), "-o", s(&out)])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let caught = signal_when(&mut child, signal, || staged(&d) > 0);
+        let status = child.wait().unwrap();
+        caught_any |= caught;
+        if signal != "KILL" {
+            assert_eq!(staged(&d), 0, "SIG{signal} left {:?} (caught: {caught}, {status})", files_in(&d));
+        }
+    }
+    assert!(caught_any, "no analysis was caught while it was writing");
+    ok(&["analyze", s(&d.join("m.json")), "-o", s(&out)]);
+    assert_eq!(staged(&d), 0, "the next analysis left {:?}", files_in(&d));
+    assert!(out.join("report.json").is_file());
 }

@@ -46,7 +46,17 @@ pub fn remove_temps_on_signals() -> Result<()> {
             .spawn(move || {
                 if let Some(sig) = signals.forever().next() {
                     for p in LIVE.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
-                        let _ = fs::remove_file(p);
+                        // Staged folders (StagedDir) are registered too.
+                        if p.is_dir() {
+                            // Worker threads may still add files while it is removed: retry.
+                            for _ in 0..5 {
+                                if fs::remove_dir_all(&p).is_ok() || !p.exists() {
+                                    break;
+                                }
+                            }
+                        } else {
+                            let _ = fs::remove_file(p);
+                        }
                     }
                     let _ = signal_hook::low_level::emulate_default_handler(sig);
                     std::process::exit(128 + sig);
@@ -134,8 +144,8 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// A hidden name beside the target: pid and counter keep concurrent writers (threads or
-/// processes) apart.
+/// A hidden name beside the target, `.<name>.<pid>.<n>.tmp`: pid and counter keep concurrent
+/// writers (threads or processes) apart, and the pid tells [`sweep_stale`] whose it is.
 fn temp_name(target: &Path) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
@@ -143,6 +153,52 @@ fn temp_name(target: &Path) -> PathBuf {
     name.push(target.file_name().unwrap_or_default());
     name.push(format!(".{}.{n}.tmp", std::process::id()));
     target.with_file_name(name)
+}
+
+/// The writer's pid in a temporary name made by [`temp_name`] or [`StagedDir`] for a target
+/// named `name`: `.<name>.<pid>.<n>.tmp` or `.<name>.<pid>.tmp`.
+fn temp_owner(entry: &str, name: &str) -> Option<u32> {
+    let rest = entry.strip_prefix('.')?.strip_prefix(name)?.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let pid = rest.split('.').next()?;
+    let counter_ok = rest.split('.').skip(1).all(|c| !c.is_empty() && c.bytes().all(|b| b.is_ascii_digit()));
+    (rest.split('.').count() <= 2 && counter_ok).then(|| pid.parse().ok()).flatten()
+}
+
+/// Whether a process with this pid exists (a pid that cannot be checked counts as alive).
+fn process_alive(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        let Ok(pid) = libc::pid_t::try_from(pid) else { return true };
+        // SAFETY: signal 0 only checks that the process exists; nothing is sent.
+        if unsafe { libc::kill(pid, 0) } == 0 {
+            return true;
+        }
+        std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        true
+    }
+}
+
+/// Remove the temporary files and folders of `target` left by writers that no longer run: a
+/// process killed with SIGKILL cannot clean up after itself, so the next writer of the same
+/// output does. Best effort; the temporaries of running writers are never touched.
+fn sweep_stale(target: &Path) {
+    let Some(name) = target.file_name().and_then(|n| n.to_str()) else { return };
+    let Ok(entries) = fs::read_dir(parent_dir(target)) else { return };
+    let me = std::process::id();
+    for entry in entries.flatten() {
+        let file_name = entry.file_name();
+        let Some(owner) = file_name.to_str().and_then(|e| temp_owner(e, name)) else { continue };
+        if owner == me || process_alive(owner) {
+            continue;
+        }
+        let path = entry.path();
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        let _ = if is_dir { fs::remove_dir_all(&path) } else { fs::remove_file(&path) };
+    }
 }
 
 /// How the temporary file exists until commit.
@@ -176,7 +232,8 @@ fn open_unnamed(target: &Path) -> Option<File> {
         return None;
     }
     // Any failure (an old kernel, a file system without O_TMPFILE) falls back to a named file.
-    OpenOptions::new().write(true).mode(0o666).custom_flags(libc::O_TMPFILE).open(parent_dir(target)).ok()
+    // Read too: the sidecar takes a CRC-32 of the finished file (`Staged::crc32`).
+    OpenOptions::new().read(true).write(true).mode(0o666).custom_flags(libc::O_TMPFILE).open(parent_dir(target)).ok()
 }
 
 impl Staged {
@@ -186,6 +243,7 @@ impl Staged {
         F: FnOnce(&mut BufWriter<File>) -> Result<()>,
     {
         let target = resolve_output(target)?;
+        sweep_stale(&target);
         let mut staged = Staged { temp: None, target: target.clone() };
         #[cfg(target_os = "linux")]
         let unnamed = open_unnamed(&target);
@@ -219,6 +277,30 @@ impl Staged {
     /// The file this will replace (the file a symlink points to).
     pub(crate) fn target(&self) -> &Path {
         &self.target
+    }
+
+    /// CRC-32 of the staged file's bytes, read back from the file (the EXR encoder seeks, so
+    /// the bytes cannot be hashed on their way out).
+    pub(crate) fn crc32(&self) -> Result<u32> {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut file = match &self.temp {
+            #[cfg(target_os = "linux")]
+            Some(Temp::Unnamed(f)) => f.try_clone().map_err(|e| IoError::io(&self.target, "read back", e))?,
+            Some(Temp::Named(p)) => File::open(p).map_err(|e| IoError::io(&self.target, "read back", e))?,
+            None => unreachable!("a staged file has a temporary file until commit"),
+        };
+        file.seek(SeekFrom::Start(0)).map_err(|e| IoError::io(&self.target, "read back", e))?;
+        let mut hasher = crc32fast::Hasher::new();
+        let mut buf = vec![0u8; 1 << 16];
+        loop {
+            match file.read(&mut buf) {
+                Ok(0) => break,
+                Ok(n) => hasher.update(&buf[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(IoError::io(&self.target, "read back", e)),
+            }
+        }
+        Ok(hasher.finalize())
     }
 
     /// Rename the temporary file onto the target.
@@ -324,6 +406,85 @@ pub(crate) fn dir_of(path: &Path) -> &Path {
     parent_dir(path)
 }
 
+/// A folder of outputs (`analyze -o DIR`) written into a hidden fresh folder beside it,
+/// `.<name>.<pid>.tmp`, and moved into place when complete: a refused or failed run leaves
+/// nothing, and a new folder appears whole. The hidden folder is removed on error, on
+/// SIGINT/SIGTERM/SIGHUP (once [`remove_temps_on_signals`] is installed), and, after SIGKILL,
+/// by the next run writing the same folder.
+#[derive(Debug)]
+pub struct StagedDir {
+    target: PathBuf,
+    tmp: PathBuf,
+    done: bool,
+}
+
+impl StagedDir {
+    /// Create the hidden folder for `target` (which must be a folder or a new name).
+    pub fn new(target: impl AsRef<Path>) -> Result<StagedDir> {
+        let target = target.as_ref();
+        let name = target.file_name().filter(|n| *n != "." && *n != "..").map(|n| n.to_os_string());
+        let (tmp, sweep_for) = match name {
+            Some(n) => {
+                let mut t = OsString::from(".");
+                t.push(&n);
+                t.push(format!(".{}.tmp", std::process::id()));
+                (target.with_file_name(t), target.to_path_buf())
+            }
+            // `-o .` and the like: a hidden folder inside it.
+            None => {
+                let inner = target.join("analysis");
+                (target.join(format!(".analysis.{}.tmp", std::process::id())), inner)
+            }
+        };
+        if target.exists() && !target.is_dir() {
+            return Err(IoError::invalid(
+                "output",
+                target.display(),
+                "it exists and is not a folder; accepted: a folder or a new name",
+            ));
+        }
+        sweep_stale(&sweep_for);
+        let _ = fs::remove_dir_all(&tmp);
+        register(&tmp);
+        if let Err(e) = fs::create_dir_all(&tmp) {
+            unregister(&tmp);
+            return Err(IoError::io(&tmp, "create the staging folder", e));
+        }
+        Ok(StagedDir { target: target.to_path_buf(), tmp, done: false })
+    }
+
+    /// The hidden folder to write into.
+    pub fn dir(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Move the files into place: the whole folder when the output is new, else file by file.
+    pub fn finish(mut self) -> Result<()> {
+        let moved = |e: std::io::Error| IoError::io(&self.target, "move the results into", e);
+        if !self.target.exists() {
+            fs::rename(&self.tmp, &self.target).map_err(moved)?;
+        } else {
+            for entry in fs::read_dir(&self.tmp).map_err(moved)? {
+                let entry = entry.map_err(moved)?;
+                fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(moved)?;
+            }
+            fs::remove_dir(&self.tmp).map_err(moved)?;
+        }
+        unregister(&self.tmp);
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for StagedDir {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = fs::remove_dir_all(&self.tmp);
+            unregister(&self.tmp);
+        }
+    }
+}
+
 /// Write a file atomically with `fill`.
 pub(crate) fn write_atomic<F>(path: &Path, fill: F) -> Result<()>
 where
@@ -380,6 +541,56 @@ mod tests {
         assert!(r.is_err());
         assert_eq!(fs::read_to_string(&p).unwrap(), "old");
         assert_eq!(fs::read_dir(&d).unwrap().count(), 1);
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn temp_owner_reads_only_our_names() {
+        assert_eq!(temp_owner(".a.png.123.4.tmp", "a.png"), Some(123));
+        assert_eq!(temp_owner(".out.77.tmp", "out"), Some(77));
+        assert_eq!(temp_owner(".a.png.123.tmp.x", "a.png"), None);
+        assert_eq!(temp_owner(".a.png.x.4.tmp", "a.png"), None);
+        assert_eq!(temp_owner(".b.png.123.4.tmp", "a.png"), None);
+        assert_eq!(temp_owner(".a.png.123.4.5.tmp", "a.png"), None);
+        assert_eq!(temp_owner("a.png.123.4.tmp", "a.png"), None);
+    }
+
+    #[test]
+    fn stale_temps_of_dead_writers_are_swept() {
+        let d = temp_dir("sweep");
+        let p = d.join("a.txt");
+        // A pid that cannot be running: above the kernel's pid_max (at most 2^22).
+        let dead = 1u32 << 23;
+        let stale_file = d.join(format!(".a.txt.{dead}.0.tmp"));
+        let stale_dir = d.join(format!(".a.txt.{dead}.tmp"));
+        let alive = d.join(format!(".a.txt.{}.9.tmp", std::process::id()));
+        let other = d.join(format!(".b.txt.{dead}.0.tmp"));
+        fs::write(&stale_file, "x").unwrap();
+        fs::create_dir(&stale_dir).unwrap();
+        fs::write(stale_dir.join("f"), "x").unwrap();
+        fs::write(&alive, "x").unwrap();
+        fs::write(&other, "x").unwrap();
+        write_text_atomic(&p, "new").unwrap();
+        assert!(!stale_file.exists() && !stale_dir.exists(), "stale temporaries of a dead writer stay");
+        assert!(alive.exists() && other.exists(), "a live writer's or another target's temporary was removed");
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn staged_dir_appears_whole_or_not_at_all() {
+        let d = temp_dir("stageddir");
+        let out = d.join("out");
+        let s = StagedDir::new(&out).unwrap();
+        fs::write(s.dir().join("a.txt"), "1").unwrap();
+        assert!(!out.exists());
+        s.finish().unwrap();
+        assert_eq!(fs::read_to_string(out.join("a.txt")).unwrap(), "1");
+        // Into an existing folder: file by file; a dropped (failed) run leaves nothing.
+        let s = StagedDir::new(&out).unwrap();
+        fs::write(s.dir().join("b.txt"), "2").unwrap();
+        drop(s);
+        assert_eq!(fs::read_dir(&d).unwrap().count(), 1);
+        assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
         fs::remove_dir_all(&d).unwrap();
     }
 

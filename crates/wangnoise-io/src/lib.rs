@@ -34,7 +34,7 @@ mod sidecar;
 mod value;
 
 pub use atomic::{
-    check_output, remove_temps_on_signals, same_file, write_bytes_atomic, write_text_atomic, NAMED_TEMP_ENV,
+    check_output, remove_temps_on_signals, same_file, write_bytes_atomic, write_text_atomic, StagedDir, NAMED_TEMP_ENV,
 };
 pub use error::{IoError, Result};
 pub use format::{Format, FORMAT_NAMES};

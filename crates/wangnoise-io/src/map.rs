@@ -215,10 +215,13 @@ pub fn write_map(image_path: impl AsRef<Path>, img: &MapImage, sidecar: &Sidecar
     sidecar.extra.insert("channels".into(), Value::from(img.channels as u64));
     sidecar.image = image_path.file_name().and_then(|n| n.to_str()).map(String::from);
     let range = sidecar.value.range()?;
-    let json = sidecar.to_json_string()?;
     let json_path = sidecar_path_for(image_path);
 
     let staged_image = Staged::write(image_path, |out| encode(out, image_path, img, format, range))?;
+    // The sidecar names its image's bytes, so a reader can tell a broken pair (SIGKILL between
+    // the two renames below leaves the new image beside the old sidecar) from a map.
+    sidecar.image_crc32 = Some(staged_image.crc32()?);
+    let json = sidecar.to_json_string()?;
     let staged_json = Staged::write(&json_path, |out| {
         out.write_all(json.as_bytes()).map_err(|e| IoError::io(&json_path, "write", e))
     })?;
@@ -350,6 +353,20 @@ pub fn read_map_within(path: impl AsRef<Path>, limit: u64) -> Result<LoadedMap> 
                 format!(
                     "image has {} channel(s), but its sidecar {} says channels {c}",
                     image.channels,
+                    sidecar_path.display()
+                ),
+            ));
+        }
+    }
+    // Last, so that a wrong size or channel count is reported as such.
+    if let Some(expected) = sidecar.image_crc32 {
+        let found = crc32fast::hash(&bytes);
+        if found != expected {
+            return Err(IoError::bad_file(
+                &image_path,
+                format!(
+                    "is not the image its sidecar {} was written with (CRC-32 {found:08x}, the sidecar says {expected:08x}): \
+                     the pair was broken (a writer killed between writing the two files, or one file replaced); write the map again",
                     sidecar_path.display()
                 ),
             ));

@@ -25,11 +25,12 @@ const VERSION_ACCEPTED: &str = "2, the only version this program knows (a versio
      older wangnoise whose noise values for the same seed differ: generate it again)";
 /// `layout` of every map: Wei's (2004) arrangement of the complete tile set.
 pub const LAYOUT_WEI2004: &str = "wei2004";
-/// The fields the design fixes (and `image`); `extra` must not repeat them.
-pub const STANDARD_FIELDS: [&str; 14] = [
+/// The fields the design fixes (and `image`, `image_crc32`); `extra` must not repeat them.
+pub const STANDARD_FIELDS: [&str; 15] = [
     "format",
     "version",
     "image",
+    "image_crc32",
     "noise",
     "seed",
     "colors",
@@ -92,6 +93,11 @@ pub struct Sidecar {
     /// The image file's name, relative to the sidecar; absent means "same stem".
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub image: Option<String>,
+    /// CRC-32 (IEEE) of the image file's bytes, written by [`crate::write_map`]: a reader
+    /// refuses an image that is not the one this sidecar was written with (a pair broken by a
+    /// writer killed between its two renames, or an image replaced by hand).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_crc32: Option<u32>,
     /// Every parameter that shaped the values (an object, filled by the caller).
     pub noise: Value,
     pub seed: u32,
@@ -131,6 +137,7 @@ impl Sidecar {
             format: SIDECAR_FORMAT.into(),
             version: SIDECAR_VERSION,
             image: None,
+            image_crc32: None,
             noise,
             seed,
             colors,
@@ -388,6 +395,11 @@ fn check_shape(v: &Value) -> Result<()> {
     if let Some(img) = obj.get("image") {
         if !img.is_string() {
             return Err(IoError::field("image", short_json(img), Str.describe()));
+        }
+    }
+    if let Some(crc) = obj.get("image_crc32") {
+        if crc.as_u64().is_none_or(|c| c > u32::MAX as u64) {
+            return Err(IoError::field("image_crc32", short_json(crc), U32.describe()));
         }
     }
     if let Some(value) = obj["value"].as_object() {

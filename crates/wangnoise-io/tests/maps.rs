@@ -202,12 +202,14 @@ fn sidecar_json_has_the_design_field_names() {
     ];
     // The design's fields, the image's name, and the extras: nothing else.
     let mut want = set(&design);
-    want.extend(set(&["image", "channels", "fractal"]));
+    want.extend(set(&["image", "image_crc32", "channels", "fractal"]));
     assert_eq!(keys, want);
     assert_eq!(v["format"], "wangnoise-map");
     assert_eq!(v["version"], 2);
     assert_eq!(v["layout"], "wei2004");
     assert_eq!(v["image"], "perlin.png");
+    let png = std::fs::read(dir.path("perlin.png")).unwrap();
+    assert_eq!(v["image_crc32"], crc32fast::hash(&png), "the sidecar's CRC-32 is not its image's");
     assert_eq!(v["channels"], 1);
     assert_eq!((v["seed"].clone(), v["colors"].clone()), (json!(7), json!(2)));
     assert_eq!((v["tile_size"].clone(), v["cell_size"].clone(), v["band"].clone()), (json!(8), json!(4), json!(1)));
@@ -449,4 +451,25 @@ fn gallery_helpers() {
     write_text_atomic(dir.path("index.html"), "<html></html>").unwrap();
     assert_eq!(fs::read_to_string(dir.path("index.html")).unwrap(), "<html></html>");
     assert_eq!(dir.names(), set(&["c.png", "g.png", "index.html"]));
+}
+
+/// A writer killed between renaming the image and renaming its sidecar leaves the new image
+/// beside the old sidecar. Same size, same format: only the sidecar's CRC-32 tells them apart,
+/// and the reader must refuse rather than decode the values with the wrong range.
+#[test]
+fn a_broken_pair_is_refused_not_decoded() {
+    let dir = TempDir::new("pair");
+    for format in [Format::Png16, Format::Exr, Format::Npy] {
+        let ext = format.extension();
+        let (old, new) = (dir.path(&format!("m.{ext}")), dir.path(&format!("n.{ext}")));
+        write_map(&old, &image(1, 1), &sidecar(format, nominal()), format).unwrap();
+        assert!(read_map(&old).is_ok());
+        write_map(&new, &image(1, 2), &sidecar(format, ValueRange::new(-3.0, 3.0).unwrap()), format).unwrap();
+        fs::copy(&new, &old).unwrap(); // the first rename of a pair, without the second
+        let e = read_map(dir.path("m.json")).unwrap_err().to_string();
+        assert!(e.contains(&format!("m.{ext}")) && e.contains("CRC-32") && e.contains("write the map again"), "{e}");
+        // A complete pair written again reads back.
+        write_map(&old, &image(1, 1), &sidecar(format, nominal()), format).unwrap();
+        assert!(read_map(&old).is_ok());
+    }
 }
