@@ -10,7 +10,7 @@
 use clap::builder::PossibleValuesParser;
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, ValueEnum};
-use std::sync::OnceLock;
+use std::sync::RwLock;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
@@ -34,7 +34,7 @@ pub enum TableArg {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum GradientsArg {
-    /// 16 directions evenly spread: no preferred direction.
+    /// 256 directions evenly spread, in a seeded order: no preferred direction.
     Isotropic,
     /// The z = 0 slice of Perlin's 12 cube-edge directions (10 of 16 along an axis: bars).
     Cube,
@@ -117,17 +117,20 @@ pub struct NoiseArgs {
     pub worley_output: Option<String>,
 }
 
-/// The subcommand's parsed arguments, to tell given flags from defaults.
-static MATCHES: OnceLock<ArgMatches> = OnceLock::new();
+/// The running subcommand's parsed arguments, to tell given flags from defaults (replaced by
+/// each [`crate::run`]).
+static MATCHES: RwLock<Option<ArgMatches>> = RwLock::new(None);
 
-pub fn remember_matches(m: ArgMatches) {
-    let _ = MATCHES.set(m);
+pub fn remember_matches(m: Option<ArgMatches>) {
+    *MATCHES.write().unwrap_or_else(|e| e.into_inner()) = m;
 }
 
 /// Whether the argument with this id was given on the command line (not left at its default).
 pub fn given(id: &str) -> bool {
     MATCHES
-        .get()
+        .read()
+        .unwrap_or_else(|e| e.into_inner())
+        .as_ref()
         .is_some_and(|m| m.ids().any(|i| i.as_str() == id) && m.value_source(id) == Some(ValueSource::CommandLine))
 }
 
