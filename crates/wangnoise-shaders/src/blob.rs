@@ -1,7 +1,8 @@
 //! The parameter blob: every number the shader library reads, as `u32` words (floats as their
-//! bits). Layouts are documented at the top of each WGSL file; this module writes them from the
-//! CPU library's own parameter types, building the permutation tables from the same seeds, so
-//! the GPU evaluates exactly the CPU's function.
+//! bits). Layouts are documented at the top of each WGSL file; this module only serialises the
+//! CPU field's lowered form (`Field::lowered`: octave cells and amplitudes, key zones, every
+//! noise's constants and tables, read from the CPU's own instances), so the GPU evaluates
+//! exactly the CPU's function and nothing is derived twice.
 //!
 //! ```text
 //! [0] field offset  [1] mapping offset  [2] K  [3] S    header (fbm.wgsl)
@@ -9,12 +10,8 @@
 //! field: [L, mode, norm, layer offsets...]; each layer: [cell, amp, addressing (6), noise...]
 //! ```
 
-use std::f64::consts::PI;
-use wangnoise::address::Reach;
-use wangnoise::field::{Addressing, Field, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise::hash::pcg3d;
-use wangnoise::noise::gabor::{a_for_cell, GaborNoise, GaborParams};
-use wangnoise::noise::{BetterGradientNoise, GradientNoise, LatticeHash, WorleyMetric, WorleyNoise, WorleyOutput};
+use wangnoise::field::{Addressing, AnyNoise, Field, FractalMode, LoweredAddress, LoweredField, NoiseSpec, TilingSpec};
+use wangnoise::noise::{GradientNoise, LatticeHash, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 use wangnoise::{Error, Result};
 
@@ -97,8 +94,9 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
             ));
         }
     }
-    // The CPU's own validation of every parameter.
-    Field::new(spec, &addressing.cpu(&cpu_mapping))?;
+    // The CPU's own field: its validation refuses what the CPU refuses, and its lowered form
+    // holds every number the shaders read.
+    let field = Field::new(spec, &addressing.cpu(&cpu_mapping))?;
 
     let mut w = Words(vec![0; 4]);
     let (k, s) = addressing.tiling().map(|t| (t.colours, t.tile_size)).unwrap_or((mapping.colours, 0));
@@ -106,7 +104,7 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
     w.0[3] = s;
     w.0[1] = write_mapping(&mut w, mapping, &cpu_mapping);
     let mapping_at = w.0[1];
-    w.0[0] = write_field(&mut w, spec, addressing, mapping_at)?;
+    w.0[0] = write_field(&mut w, &field.lowered(), mapping_at);
     Ok(w.0)
 }
 
@@ -140,32 +138,23 @@ fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
     at
 }
 
-fn write_field(w: &mut Words, spec: &NoiseSpec, addressing: &GpuAddressing, mapping_at: u32) -> Result<u32> {
-    let cells = spec.octave_cells()?;
-    let reach = spec.noise.reach();
+fn write_field(w: &mut Words, field: &LoweredField, mapping_at: u32) -> u32 {
     let mut layers = Vec::new();
-    let mut amp = 1.0f32;
-    let mut total = 0.0f32;
-    for (o, &cell) in cells.iter().enumerate() {
+    for layer in &field.layers {
         // Tables first (they are referenced by offset), then the layer words.
-        let seed = spec.octave_seed(o as u32);
-        let (addr, extent) = address_words(addressing, cell, reach, mapping_at);
-        let noise = noise_words(w, &spec.noise, seed, extent, cell, cells[0] / cell)?;
+        let noise = noise_words(w, layer.noise);
         let at = w.at();
-        w.push(cell);
-        w.f32(amp);
-        for x in addr {
+        w.push(layer.cell);
+        w.f32(layer.amp);
+        for x in address_words(layer.address, mapping_at) {
             w.push(x);
         }
         for x in noise {
             w.push(x);
         }
         layers.push(at);
-        total += amp;
-        amp *= spec.fractal.gain;
     }
-    let mode = match spec.fractal.mode {
-        FractalMode::Fbm if cells.len() == 1 => 0,
+    let mode = match field.mode {
         FractalMode::None => 0,
         FractalMode::Fbm => 1,
         FractalMode::Turbulence => 2,
@@ -173,77 +162,61 @@ fn write_field(w: &mut Words, spec: &NoiseSpec, addressing: &GpuAddressing, mapp
     let at = w.at();
     w.push(layers.len() as u32);
     w.push(mode);
-    w.f32(1.0 / total);
+    w.f32(field.norm);
     for l in layers {
         w.push(l);
     }
-    Ok(at)
+    at
 }
 
-/// The addressing's six words and its key extent, for one octave.
-fn address_words(a: &GpuAddressing, cell: u32, reach: Reach, mapping_at: u32) -> ([u32; 6], Option<u32>) {
-    match *a {
-        GpuAddressing::Unbounded => ([0, 0, 0, 0, 0, 0], None),
-        GpuAddressing::Periodic { period } => ([1, period / cell, 0, 0, 0, 0], Some(period / cell)),
-        GpuAddressing::WangMap(t) | GpuAddressing::WangPlane(t) => {
-            let c = t.tile_size / cell;
-            let band = t.band.unwrap_or(reach.min_band());
-            let (lo, hi) = match reach {
-                Reach::Lattice { .. } => (band + 1, band),
-                Reach::Cells { .. } => (band, band),
-            };
-            let kind = if matches!(a, GpuAddressing::WangMap(_)) { 2 } else { 3 };
-            ([kind, c, lo, hi, t.colours, mapping_at], Some(t.colours * t.colours * c))
+/// The addressing's six words (address.wgsl).
+fn address_words(a: LoweredAddress, mapping_at: u32) -> [u32; 6] {
+    match a {
+        LoweredAddress::Unbounded => [0, 0, 0, 0, 0, 0],
+        LoweredAddress::Periodic { cells } => [1, cells, 0, 0, 0, 0],
+        LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colours } => {
+            [if plane { 3 } else { 2 }, cells_per_tile, zone_lo, zone_hi, colours, mapping_at]
         }
     }
 }
 
-/// The noise's words (tables appended to `w` first).
-fn noise_words(
-    w: &mut Words,
-    kind: &NoiseKind,
-    seed: u32,
-    extent: Option<u32>,
-    cell: u32,
-    zoom: u32,
-) -> Result<Vec<u32>> {
-    Ok(match *kind {
-        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
-            gradient_words(w, &kind.gradient_noise(seed, extent)?)
-        }
-        NoiseKind::BetterGradient => {
-            // The CPU noise's own tables, so the shader hashes exactly as it does.
-            let n = BetterGradientNoise::new(seed, extent)?;
+/// The noise's words (tables appended to `w` first), read from the CPU noise itself.
+fn noise_words(w: &mut Words, noise: &AnyNoise) -> Vec<u32> {
+    let f64_words = |v: f64| [(v.to_bits() >> 32) as u32, v.to_bits() as u32];
+    match noise {
+        AnyNoise::Gradient(n) => gradient_words(w, n),
+        AnyNoise::BetterGradient(n) => {
             let (px, py, g2) = n.tables2();
             let (px, py) = (w.table(px), w.table(py));
             let g: Vec<u32> = g2.iter().flat_map(|g| [g[0].to_bits(), g[1].to_bits()]).collect();
             let g = w.table(&g);
             vec![5, n.period() - 1, px, py, g]
         }
-        NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => gabor_words(
-            &GaborParams { magnitude, a, f0, omega0, impulses, isotropic: false },
-            seed,
-            extent,
-            cell,
-            zoom,
-        )?,
-        NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => gabor_words(
-            &GaborParams { magnitude, a, f0, omega0: 0.0, impulses, isotropic: true },
-            seed,
-            extent,
-            cell,
-            zoom,
-        )?,
-        NoiseKind::Worley { points, poisson, metric, output } => {
-            let reach = WorleyNoise::new(points, poisson, metric, output, seed)?.reach_cells();
-            let g = if poisson { (-points).exp() } else { 0.0 };
-            let gb = g.to_bits();
-            let metric_w = match metric {
+        AnyNoise::Gabor(n) => {
+            let c = n.constants();
+            let [g_hi, g_lo] = f64_words(c.exp_neg_mean);
+            vec![
+                3,
+                g_hi,
+                g_lo,
+                c.envelope.to_bits(),
+                c.frequency[0].to_bits(),
+                c.frequency[1].to_bits(),
+                c.frequency_norm.to_bits(),
+                c.isotropic as u32,
+                c.offset,
+                c.scale.to_bits(),
+            ]
+        }
+        AnyNoise::Worley(n) => {
+            let c = n.constants();
+            let [g_hi, g_lo] = f64_words(c.exp_neg_mean.unwrap_or(0.0));
+            let metric = match c.metric {
                 WorleyMetric::Euclidean => 0,
                 WorleyMetric::Manhattan => 1,
                 WorleyMetric::Chebyshev => 2,
             };
-            let output_w = match output {
+            let output = match c.output {
                 WorleyOutput::F1 => 0,
                 WorleyOutput::F2 => 1,
                 WorleyOutput::F3 => 2,
@@ -251,9 +224,10 @@ fn noise_words(
                 WorleyOutput::F2MinusF1 => 4,
                 WorleyOutput::CellId => 5,
             };
-            vec![4, (gb >> 32) as u32, gb as u32, poisson as u32, points as u32, metric_w, output_w, seed, reach]
+            let poisson = c.exp_neg_mean.is_some() as u32;
+            vec![4, g_hi, g_lo, poisson, c.count, metric, output, c.seed, c.reach]
         }
-    })
+    }
 }
 
 fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
@@ -275,39 +249,10 @@ fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
     }
 }
 
-/// The words of gabor.wgsl: the same derivation as `GaborNoise::new` (which validates).
-fn gabor_words(p: &GaborParams, seed: u32, extent: Option<u32>, cell: u32, zoom: u32) -> Result<Vec<u32>> {
-    GaborNoise::new(p, seed, extent, cell, zoom)?;
-    let zoom = zoom as f64;
-    let wc = cell as f64;
-    let a = match p.a {
-        None => a_for_cell(wc),
-        Some(a0) => a0 * zoom,
-    };
-    let f0 = p.f0 * zoom;
-    let mean = p.impulses / PI;
-    let lambda = p.impulses / (PI * wc * wc);
-    let variance =
-        lambda / 3.0 * p.magnitude * p.magnitude / (4.0 * a * a) * (1.0 + (-2.0 * PI * f0 * f0 / (a * a)).exp());
-    let freq_norm = 2.0 * PI * f0 * wc;
-    let g = (-mean).exp().to_bits();
-    Ok(vec![
-        3,
-        (g >> 32) as u32,
-        g as u32,
-        ((PI * a * a * wc * wc) as f32).to_bits(),
-        ((freq_norm * p.omega0.cos()) as f32).to_bits(),
-        ((freq_norm * p.omega0.sin()) as f32).to_bits(),
-        (freq_norm as f32).to_bits(),
-        p.isotropic as u32,
-        pcg3d([seed, 0x6761_626f, 0x7221])[0],
-        ((p.magnitude / variance.sqrt()) as f32).to_bits(),
-    ])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wangnoise::field::NoiseKind;
 
     #[test]
     fn header_points_at_field_and_mapping() {

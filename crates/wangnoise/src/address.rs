@@ -303,6 +303,12 @@ pub type WangMap = Wang<MapColours>;
 pub type WangPlane = Wang<PlaneColours>;
 
 impl<C: EdgeColours> Wang<C> {
+    /// The key zones' widths in cells: local indices `< lo` take their key from the tile's own
+    /// (west/north) edge line, those `>= cells_per_tile - hi` from the next one.
+    pub fn zone_bounds(&self) -> (u32, u32) {
+        (self.lo as u32, self.hi as u32)
+    }
+
     /// `cells_per_tile` lattice steps or cells per tile side; `band` as in the module docs.
     pub fn new(colours: C, cells_per_tile: u32, band: u32, reach: Reach) -> Result<Self> {
         let c = cells_per_tile;

@@ -586,6 +586,89 @@ impl Field {
     pub fn octave_cells(&self) -> Vec<u32> {
         self.layers.iter().map(|l| l.cell).collect()
     }
+
+    /// The field as the numbers its evaluation reads, after every derivation from the
+    /// parameters (octave cells, seeds, amplitudes, key zones, noise constants and tables).
+    /// The shader library's parameter blob is written from this, so no face re-derives the
+    /// core (docs/architecture.md).
+    pub fn lowered(&self) -> LoweredField<'_> {
+        LoweredField {
+            mode: self.mode,
+            norm: self.norm,
+            layers: self
+                .layers
+                .iter()
+                .map(|l| LoweredLayer { cell: l.cell, amp: l.amp, address: l.addr.lowered(), noise: &l.noise })
+                .collect(),
+        }
+    }
+}
+
+/// A [`Field`] lowered to the numbers its evaluation reads ([`Field::lowered`]).
+#[derive(Debug, Clone)]
+pub struct LoweredField<'a> {
+    /// How the layers combine; [`FractalMode::None`] for a single octave of fBm.
+    pub mode: FractalMode,
+    /// `1 / sum amp`.
+    pub norm: f32,
+    pub layers: Vec<LoweredLayer<'a>>,
+}
+
+/// One octave of a [`LoweredField`].
+#[derive(Debug, Clone)]
+pub struct LoweredLayer<'a> {
+    /// Cell size (lattice spacing) in pixels.
+    pub cell: u32,
+    /// Amplitude `gain^o`.
+    pub amp: f32,
+    pub address: LoweredAddress,
+    /// The octave's noise, built with its own seed and key extent; its constants and tables
+    /// are read through its accessors (`GradientNoise::gradient_table`,
+    /// `GaborNoise::constants`, ...).
+    pub noise: &'a AnyNoise,
+}
+
+/// An octave's addressing as numbers. (A Wang plane's tile mapping is the field's
+/// [`Addressing::WangPlane`] mapping, the same for every octave.)
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoweredAddress {
+    Unbounded,
+    /// Keys wrap every `cells` cells.
+    Periodic {
+        cells: u32,
+    },
+    /// Wang map (`plane: false`) or Wang plane.
+    Wang {
+        plane: bool,
+        cells_per_tile: u32,
+        /// Key zones: local indices `< zone_lo` belong to the tile's own edge line, those
+        /// `>= cells_per_tile - zone_hi` to the next one.
+        zone_lo: u32,
+        zone_hi: u32,
+        colours: u32,
+    },
+}
+
+impl AnyAddress {
+    fn lowered(&self) -> LoweredAddress {
+        match self {
+            AnyAddress::Unbounded(_) => LoweredAddress::Unbounded,
+            AnyAddress::Periodic(p) => LoweredAddress::Periodic { cells: p.period() },
+            AnyAddress::Map(w) => wang_lowered(w, false),
+            AnyAddress::Plane(w) => wang_lowered(w, true),
+        }
+    }
+}
+
+fn wang_lowered<C: crate::address::EdgeColours>(w: &crate::address::Wang<C>, plane: bool) -> LoweredAddress {
+    let (zone_lo, zone_hi) = w.zone_bounds();
+    LoweredAddress::Wang {
+        plane,
+        cells_per_tile: w.cells_per_tile(),
+        zone_lo,
+        zone_hi,
+        colours: w.colours().layout().colours(),
+    }
 }
 
 #[cfg(test)]
@@ -600,6 +683,37 @@ mod tests {
         s.fractal.octaves = 6;
         let e = s.octave_cells().unwrap_err().to_string();
         assert!(e.contains("octave 5") && e.contains("at most 5"), "{e}");
+    }
+
+    #[test]
+    fn lowered_field_holds_what_the_evaluation_reads() {
+        let mut s = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
+        s.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
+        let t = TilingSpec { colours: 3, tile_size: 64, band: Some(1) };
+        let f = Field::new(&s, &Addressing::WangMap(t)).unwrap();
+        let l = f.lowered();
+        assert_eq!(l.mode, FractalMode::Fbm);
+        assert_eq!(l.norm, 1.0 / 1.75);
+        assert_eq!(l.layers.iter().map(|l| (l.cell, l.amp)).collect::<Vec<_>>(), [(16, 1.0), (8, 0.5), (4, 0.25)]);
+        // Perlin reads lattice points: the west/north zone is one wider than the band.
+        let zones: Vec<LoweredAddress> = l.layers.iter().map(|l| l.address).collect();
+        for (z, cells) in zones.iter().zip([4, 8, 16]) {
+            let want = LoweredAddress::Wang { plane: false, cells_per_tile: cells, zone_lo: 2, zone_hi: 1, colours: 3 };
+            assert_eq!(*z, want);
+        }
+        // Each octave's noise is the CPU's own, with its own seed.
+        for (o, layer) in l.layers.iter().enumerate() {
+            let own = s.noise.build(s.octave_seed(o as u32), Some(9 * (64 / layer.cell)), layer.cell, 16 / layer.cell);
+            match (layer.noise, own.unwrap()) {
+                (AnyNoise::Gradient(a), AnyNoise::Gradient(b)) => {
+                    assert_eq!(format!("{:?}", a.hash()), format!("{:?}", b.hash()))
+                }
+                other => panic!("not a gradient noise: {other:?}"),
+            }
+        }
+        // A single octave of fBm is no fractal at all.
+        s.fractal.octaves = 1;
+        assert_eq!(Field::new(&s, &Addressing::Unbounded).unwrap().lowered().mode, FractalMode::None);
     }
 
     #[test]

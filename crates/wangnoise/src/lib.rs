@@ -63,5 +63,8 @@ pub mod raster;
 pub mod simd;
 pub mod solid;
 
-pub use field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+pub use field::{
+    Addressing, Field, Fractal, FractalMode, LoweredAddress, LoweredField, LoweredLayer, NoiseKind, NoiseSpec,
+    RenderPath, TilingSpec,
+};
 pub use tiling::MappingSpec;

@@ -110,6 +110,25 @@ pub struct GaborNoise {
     scale: f32,
 }
 
+/// A Gabor noise's numbers after every derivation from its parameters: what the evaluation
+/// reads (the shader library's blob is written from them, docs/shaders.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaborConstants {
+    /// Knuth's threshold `exp(-mean)` for the per-cell Poisson count.
+    pub exp_neg_mean: f64,
+    /// `pi a^2 cell^2`: the envelope exponent per squared cell unit.
+    pub envelope: f32,
+    /// Orientation frequency vector (anisotropic), radians per cell unit.
+    pub frequency: [f32; 2],
+    /// `2 pi F0 cell` as f32 (isotropic impulses turn it by their own angle).
+    pub frequency_norm: f32,
+    pub isotropic: bool,
+    /// The per-noise offset of the impulse hash (from the seed).
+    pub offset: u32,
+    /// `K / sigma`: the normalisation to unit standard deviation.
+    pub scale: f32,
+}
+
 /// The multiplicative LCG of the reference.
 struct Lcg(u32);
 
@@ -157,6 +176,19 @@ fn short(v: f64) -> String {
 impl GaborNoise {
     /// Gabor noise for one octave: `cell` pixels per cell, `zoom` = first octave's cell size /
     /// this one's (frequencies and `a` scale with it), keys within `key_extent`.
+    /// The numbers the evaluation reads.
+    pub fn constants(&self) -> GaborConstants {
+        GaborConstants {
+            exp_neg_mean: self.exp_neg_mean,
+            envelope: self.env,
+            frequency: self.freq,
+            frequency_norm: self.freq_norm as f32,
+            isotropic: self.isotropic,
+            offset: self.offset,
+            scale: self.scale,
+        }
+    }
+
     pub fn new(p: &GaborParams, seed: u32, key_extent: Option<u32>, cell: u32, zoom: u32) -> Result<Self> {
         let finite_pos = |v: f64| v.is_finite() && v > 0.0;
         // Ranges where the normalisation's arithmetic holds: K^2 neither under- nor overflows,

@@ -28,9 +28,9 @@ pub(crate) fn circle_gradients(order: Vec<u32>, radius: f64) -> Vec<[f32; 2]> {
         })
         .collect()
 }
-pub use gabor::{GaborNoise, GaborParams};
+pub use gabor::{GaborConstants, GaborNoise, GaborParams};
 pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable};
-pub use worley::{WorleyMetric, WorleyNoise, WorleyOutput};
+pub use worley::{WorleyConstants, WorleyMetric, WorleyNoise, WorleyOutput};
 
 /// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.
 #[derive(Debug, Clone, Copy)]

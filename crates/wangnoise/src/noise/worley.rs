@@ -168,6 +168,21 @@ impl Pcg {
 }
 
 /// Worley noise on a grid of `cell`-pixel cells.
+/// A Worley noise's numbers after every derivation from its parameters: what the evaluation
+/// reads (the shader library's blob is written from them, docs/shaders.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorleyConstants {
+    /// Knuth's threshold `exp(-mean)` of a Poisson count; `None` for a fixed count.
+    pub exp_neg_mean: Option<f64>,
+    /// The fixed count (the mean, truncated, for a Poisson count: unused there).
+    pub count: u32,
+    pub metric: WorleyMetric,
+    pub output: WorleyOutput,
+    pub seed: u32,
+    /// The reach `R` in cells: the search window's half-width and the distances' clamp.
+    pub reach: u32,
+}
+
 #[derive(Debug, Clone)]
 pub struct WorleyNoise {
     /// Poisson threshold `exp(-mean)`, or `None` for a fixed count.
@@ -211,6 +226,18 @@ impl WorleyNoise {
             reach: reach(points, poisson, metric),
             nth: nth(output) - 1,
         })
+    }
+
+    /// The numbers the evaluation reads.
+    pub fn constants(&self) -> WorleyConstants {
+        WorleyConstants {
+            exp_neg_mean: self.exp_neg_mean,
+            count: self.count,
+            metric: self.metric,
+            output: self.output,
+            seed: self.seed,
+            reach: self.reach,
+        }
     }
 
     /// The reach `R` in cells ([`worley_search::reach`](super::worley_search::reach)).
