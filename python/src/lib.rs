@@ -36,11 +36,7 @@ use wangnoise_io::{noise_json, Format, IoError, MapImage, Sidecar, ValueRange, F
 /// names the Python argument instead of the CLI flag.
 fn core_err(e: wangnoise::Error) -> PyErr {
     match e {
-        wangnoise::Error::TooLarge { what, bytes, limit } => PyValueError::new_err(format!(
-            "{what} needs about {:.1} MiB, more than the limit of {:.1} MiB (raise it with max_memory_mib=...)",
-            bytes as f64 / 1048576.0,
-            limit as f64 / 1048576.0
-        )),
+        e @ wangnoise::Error::TooLarge { .. } => PyValueError::new_err(format!("{e} (raise it with max_memory_mib=...)")),
         e => PyValueError::new_err(e.to_string()),
     }
 }
@@ -50,6 +46,7 @@ fn core_err(e: wangnoise::Error) -> PyErr {
 fn io_err(e: IoError) -> PyErr {
     let msg = e.to_string();
     match &e {
+        IoError::TooLarge { .. } => PyValueError::new_err(format!("{msg} (raise it with max_memory_mib=...)")),
         IoError::Io { source, .. } => match source.kind() {
             std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
             std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
@@ -325,32 +322,31 @@ fn noise_spec(noise: &str, o: &Opts<'_>) -> PyResult<NoiseSpec> {
     Ok(spec)
 }
 
-/// The keyword that sets the core parameter with this (error) name.
-fn keyword_of(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "gabor magnitude" => "magnitude",
-        "gabor bandwidth a" => "a",
-        "gabor frequency f0" => "f0",
-        "gabor orientation omega0" => "omega0",
-        "gabor impulses per kernel" => "impulses",
-        "worley points per cell" => "points",
-        "olano modulus" => "modulus",
-        "octave count" => "octaves",
-        "lacunarity" => "lacunarity",
-        "gain" => "gain",
-        "cell size" => "cell_size",
-        _ => return None,
-    })
+/// The keyword that sets each parameter the core names (exhaustive: a new one must be named).
+fn keyword_of(p: wangnoise::Param) -> &'static str {
+    use wangnoise::Param::*;
+    match p {
+        GaborMagnitude => "magnitude",
+        GaborBandwidth => "a",
+        GaborFrequency => "f0",
+        GaborOrientation => "omega0",
+        GaborImpulses => "impulses",
+        WorleyPoints => "points",
+        OlanoModulus => "modulus",
+        Octaves => "octaves",
+        Lacunarity => "lacunarity",
+        Gain => "gain",
+        CellSize => "cell_size",
+    }
 }
 
 /// A core error, with the keyword that set the offending value where there is one (the CLI
 /// names the flag the same way: `(--f0)` there, `(f0=...)` here).
 fn param_err(e: wangnoise::Error) -> PyErr {
     match &e {
-        wangnoise::Error::InvalidParameter { name, value, accepted } => match keyword_of(name) {
-            Some(kw) => value_err(format!("invalid {name} {value} ({kw}=...): {accepted}")),
-            None => core_err(e),
-        },
+        wangnoise::Error::InvalidParameter { name, param: Some(p), value, accepted } => {
+            value_err(format!("invalid {name} {value} ({}=...): {accepted}", keyword_of(*p)))
+        }
         _ => core_err(e),
     }
 }
@@ -926,8 +922,9 @@ fn sample<'py>(
 
 /// Read a map and its sidecar: (float32 array, sidecar JSON text).
 #[pyfunction]
-fn load_map<'py>(py: Python<'py>, path: PathBuf) -> PyResult<(Bound<'py, PyAny>, String)> {
-    let map = compute(py, || wangnoise_io::read_map(&path))?.map_err(io_err)?;
+fn load_map<'py>(py: Python<'py>, path: PathBuf, max_memory_mib: u64) -> PyResult<(Bound<'py, PyAny>, String)> {
+    let limit = max_memory_mib.saturating_mul(1 << 20);
+    let map = compute(py, || wangnoise_io::read_map_within(&path, limit))?.map_err(io_err)?;
     let json = map.sidecar.to_json_string().map_err(io_err)?;
     let img = map.image;
     Ok((grey_or_rgb(py, img.data, img.width, img.height, img.channels)?, json))

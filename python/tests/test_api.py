@@ -344,6 +344,16 @@ def test_bad_input(call, exc, message):
     assert message in str(e.value)
 
 
+def test_load_map_memory_limit_names_the_keyword(tmp_path):
+    m, meta = wangnoise.generate("perlin", **SMALL)
+    side = wangnoise.save_map(tmp_path / "m.npy", m, meta)
+    with pytest.raises(ValueError) as e:
+        wangnoise.load_map(side, max_memory_mib=0)
+    assert "needs about" in str(e.value) and "max_memory_mib=" in str(e.value)
+    assert "--max-memory-mib" not in str(e.value)  # the CLI's spelling, not Python's
+    np.testing.assert_array_equal(wangnoise.load_map(side, max_memory_mib=1)[0], m)
+
+
 def test_bad_files(tmp_path):
     m, meta = wangnoise.generate("perlin", **SMALL)
     with pytest.raises(ValueError, match="does not end in .exr as format exr writes"):

@@ -174,31 +174,30 @@ struct ParamFlag {
 const GABORS: &[&str] = &["gabor", "gabor-isotropic"];
 const PERLIN_FAMILY: &[&str] = &["perlin", "perlin-xor", "olano"];
 
-/// The flag that sets the library parameter with this (error) name.
-fn flag_of(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "gabor magnitude" => "--magnitude",
-        "gabor bandwidth a" => "--a",
-        "gabor frequency f0" => "--f0",
-        "gabor orientation omega0" => "--omega0",
-        "gabor impulses per kernel" => "--impulses",
-        "worley points per cell" => "--points",
-        "olano modulus" => "--modulus",
-        "octave count" => "--octaves",
-        "lacunarity" => "--lacunarity",
-        "gain" => "--gain",
-        "cell size" => "--cell-size",
-        _ => return None,
-    })
+/// The flag that sets each parameter the core names (exhaustive: a new one must be named).
+fn flag_of(p: wangnoise::Param) -> &'static str {
+    use wangnoise::Param::*;
+    match p {
+        GaborMagnitude => "--magnitude",
+        GaborBandwidth => "--a",
+        GaborFrequency => "--f0",
+        GaborOrientation => "--omega0",
+        GaborImpulses => "--impulses",
+        WorleyPoints => "--points",
+        OlanoModulus => "--modulus",
+        Octaves => "--octaves",
+        Lacunarity => "--lacunarity",
+        Gain => "--gain",
+        CellSize => "--cell-size",
+    }
 }
 
 /// A library error, with the flag that set the offending value where there is one.
 pub fn with_flag(e: wangnoise::Error) -> CliError {
     match &e {
-        wangnoise::Error::InvalidParameter { name, value, accepted } => match flag_of(name) {
-            Some(flag) => CliError(format!("invalid {name} {value} ({flag}): {accepted}")),
-            None => e.into(),
-        },
+        wangnoise::Error::InvalidParameter { name, param: Some(p), value, accepted } => {
+            CliError(format!("invalid {name} {value} ({}): {accepted}", flag_of(*p)))
+        }
         _ => e.into(),
     }
 }

@@ -44,15 +44,24 @@ impl fmt::Display for CliError {
     }
 }
 
+/// How a refusal for memory says to raise the limit, in this face's spelling.
+const RAISE_MEMORY: &str = "(raise it with --max-memory-mib)";
+
 impl From<wangnoise::Error> for CliError {
     fn from(e: wangnoise::Error) -> Self {
-        CliError(e.to_string())
+        match e {
+            wangnoise::Error::TooLarge { .. } => CliError(format!("{e} {RAISE_MEMORY}")),
+            e => CliError(e.to_string()),
+        }
     }
 }
 
 impl From<wangnoise_io::IoError> for CliError {
     fn from(e: wangnoise_io::IoError) -> Self {
-        CliError(e.to_string())
+        match e {
+            wangnoise_io::IoError::TooLarge { .. } => CliError(format!("{e} {RAISE_MEMORY}")),
+            e => CliError(e.to_string()),
+        }
     }
 }
 

@@ -456,12 +456,17 @@ fn sigkill_while_writing_a_map_never_gives_wrong_values() {
     let d = tmp("kill-pair");
     let out = d.join("m.png");
     let json = d.join("m.json");
-    small_map(&d, "m", "100");
+    // Every run writes a map of the same size, so that only the sidecar's CRC-32 can tell a
+    // broken pair.
+    let args = |seed: &str| {
+        let o = s(&out).to_string();
+        ["generate", "perlin", "--tile-size", "64", "--cell-size", "8", "--seed", seed, "-o", &o].map(String::from)
+    };
+    let write = |seed: &str| ok(&args(seed).iter().map(String::as_str).collect::<Vec<_>>());
+    write("100");
     let step = 2.0 / 65535.0;
     for i in 0..24u32 {
-        let seed = i.to_string();
-        let args = ["generate", "perlin", "--tile-size", "64", "--cell-size", "8", "--seed", &seed, "-o", s(&out)];
-        let mut child = bin().args(args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        let mut child = bin().args(args(&i.to_string())).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
         // Delays spread over the run (about 20-60 ms here), so the kill lands in every phase.
         std::thread::sleep(Duration::from_micros(2500 * i as u64));
         let _ = child.kill();
@@ -478,12 +483,12 @@ fn sigkill_while_writing_a_map_never_gives_wrong_values() {
             Err(e) => {
                 let e = e.to_string();
                 assert!(e.contains("CRC-32") || e.contains("no sidecar"), "kill {i}: {e}");
-                small_map(&d, "m", "100");
+                write("100");
             }
         }
     }
     // Whatever the kills left hidden, the next writer of the same map sweeps it away.
-    small_map(&d, "m", "100");
+    write("100");
     assert_eq!(files_in(&d), vec!["m.json", "m.png"]);
 }
 

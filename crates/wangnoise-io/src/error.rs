@@ -65,7 +65,7 @@ impl fmt::Display for IoError {
             }
             IoError::TooLarge { path, what, bytes, limit } => write!(
                 f,
-                "{}: reading {what} needs about {:.1} MiB, more than the limit of {:.1} MiB (raise it with --max-memory-mib)",
+                "{}: reading {what} needs about {:.1} MiB, more than the limit of {:.1} MiB",
                 path.display(),
                 *bytes as f64 / 1048576.0,
                 *limit as f64 / 1048576.0

@@ -1,30 +1,82 @@
 //! The one error type of the library. Every message names the offending value and what is accepted.
+//!
+//! The library never spells a parameter the way a face does (a CLI flag, a Python keyword):
+//! a refused user parameter carries its [`Param`], and each face maps every `Param` to its own
+//! spelling with an exhaustive `match`, so a new parameter cannot go unnamed in any face.
 
 use std::fmt;
 
+/// A user-facing parameter the library validates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Param {
+    CellSize,
+    Octaves,
+    Lacunarity,
+    Gain,
+    GaborMagnitude,
+    GaborBandwidth,
+    GaborFrequency,
+    GaborOrientation,
+    GaborImpulses,
+    WorleyPoints,
+    OlanoModulus,
+}
+
+impl Param {
+    /// The parameter in words, as messages name it ("gabor frequency f0").
+    pub fn describe(self) -> &'static str {
+        match self {
+            Param::CellSize => "cell size",
+            Param::Octaves => "octave count",
+            Param::Lacunarity => "lacunarity",
+            Param::Gain => "gain",
+            Param::GaborMagnitude => "gabor magnitude",
+            Param::GaborBandwidth => "gabor bandwidth a",
+            Param::GaborFrequency => "gabor frequency f0",
+            Param::GaborOrientation => "gabor orientation omega0",
+            Param::GaborImpulses => "gabor impulses per kernel",
+            Param::WorleyPoints => "worley points per cell",
+            Param::OlanoModulus => "olano modulus",
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
-    /// A parameter outside its accepted range or set.
-    InvalidParameter { name: &'static str, value: String, accepted: String },
-    /// A request whose estimated memory exceeds the configured limit.
+    /// A parameter outside its accepted range or set: `param` when it is one a user sets
+    /// directly, `name` (its description) always.
+    InvalidParameter { name: &'static str, param: Option<Param>, value: String, accepted: String },
+    /// A request whose estimated memory exceeds the configured limit (each face says how to
+    /// raise its limit).
     TooLarge { what: String, bytes: u64, limit: u64 },
 }
 
 impl Error {
+    /// A value refused that is derived or internal (no user parameter of its own).
     pub fn invalid(name: &'static str, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
-        Error::InvalidParameter { name, value: value.to_string(), accepted: accepted.into() }
+        Error::InvalidParameter { name, param: None, value: value.to_string(), accepted: accepted.into() }
+    }
+
+    /// A user parameter's value refused.
+    pub fn param(param: Param, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            name: param.describe(),
+            param: Some(param),
+            value: value.to_string(),
+            accepted: accepted.into(),
+        }
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::InvalidParameter { name, value, accepted } => {
+            Error::InvalidParameter { name, value, accepted, .. } => {
                 write!(f, "invalid {name} {value}: {accepted}")
             }
             Error::TooLarge { what, bytes, limit } => write!(
                 f,
-                "{what} needs about {:.1} MiB, more than the limit of {:.1} MiB (raise it with --max-memory-mib)",
+                "{what} needs about {:.1} MiB, more than the limit of {:.1} MiB",
                 *bytes as f64 / 1048576.0,
                 *limit as f64 / 1048576.0
             ),
@@ -35,3 +87,17 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_no_face_spelling() {
+        let too_large = Error::TooLarge { what: "a map".into(), bytes: 3 << 20, limit: 1 << 20 }.to_string();
+        assert!(too_large.contains("3.0 MiB") && !too_large.contains("--"), "{too_large}");
+        let e = Error::param(Param::GaborFrequency, 2, "accepted: 0 to 0.5");
+        assert_eq!(e.to_string(), "invalid gabor frequency f0 2: accepted: 0 to 0.5");
+        assert!(matches!(e, Error::InvalidParameter { param: Some(Param::GaborFrequency), .. }));
+    }
+}

@@ -7,7 +7,7 @@
 
 use crate::address::MapColours;
 use crate::address::{Address2, BatchKeys, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
-use crate::error::{Error, Result};
+use crate::error::{Error, Param, Result};
 use crate::hash::{mix_seed, pcg3d};
 use crate::noise::perlin::OLANO_MODULUS;
 use crate::noise::{
@@ -269,25 +269,25 @@ impl NoiseSpec {
     pub fn octave_cells(&self) -> Result<Vec<u32>> {
         let f = &self.fractal;
         if self.cell_size == 0 {
-            return Err(Error::invalid("cell size", 0, "accepted: a whole number of pixels >= 1"));
+            return Err(Error::param(Param::CellSize, 0, "accepted: a whole number of pixels >= 1"));
         }
         let octaves = if f.mode == FractalMode::None { 1 } else { f.octaves };
         if !(1..=MAX_OCTAVES).contains(&octaves) {
-            return Err(Error::invalid("octave count", octaves, format!("accepted: 1 to {MAX_OCTAVES}")));
+            return Err(Error::param(Param::Octaves, octaves, format!("accepted: 1 to {MAX_OCTAVES}")));
         }
         if octaves > 1 && !(2..=16).contains(&f.lacunarity) {
-            return Err(Error::invalid("lacunarity", f.lacunarity, "accepted: a whole number 2 to 16"));
+            return Err(Error::param(Param::Lacunarity, f.lacunarity, "accepted: a whole number 2 to 16"));
         }
         if !(f.gain > 0.0 && f.gain <= 4.0) {
-            return Err(Error::invalid("gain", f.gain, "accepted: greater than 0, at most 4"));
+            return Err(Error::param(Param::Gain, f.gain, "accepted: greater than 0, at most 4"));
         }
         let mut cells = Vec::new();
         let mut w = self.cell_size as u64;
         for o in 0..octaves {
             if o > 0 {
                 if w % f.lacunarity as u64 != 0 {
-                    return Err(Error::invalid(
-                        "octave count",
+                    return Err(Error::param(
+                        Param::Octaves,
                         octaves,
                         format!(
                             "octave {o} would have a cell size of {}/{} pixels, not a whole number; with cell size {} and lacunarity {} at most {} octaves fit",

@@ -57,7 +57,7 @@ pub mod hash;
 pub mod noise;
 pub mod tiling;
 
-pub use error::{Error, Result};
+pub use error::{Error, Param, Result};
 pub mod field;
 pub mod raster;
 pub mod simd;

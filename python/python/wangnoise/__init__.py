@@ -401,7 +401,7 @@ tile_edges.__doc__ = _doc(
 )
 
 
-def load_map(path):
+def load_map(path, max_memory_mib=4096):
     """Read a map and its sidecar (give either the ``.json`` sidecar or the image).
 
     Returns ``(map, meta)``: float32 of shape (height, width) or (height, width, 3), and the
@@ -410,7 +410,8 @@ def load_map(path):
     writes, and checks the image against the sidecar.
 
     Raises :class:`FileNotFoundError` for missing files and :class:`ValueError` for files
-    that are not what their sidecar says.
+    that are not what their sidecar says, or whose reading would need more than
+    ``max_memory_mib`` MiB (checked from the headers before any pixel is decoded).
 
     >>> import tempfile, os
     >>> m, meta = wangnoise.generate("perlin", tile_size=32, cell_size=8)
@@ -420,7 +421,7 @@ def load_map(path):
     >>> bool((m2 == m).all()), meta2["value"]["encoding"], meta2["image"]
     (True, 'exr-f32', 'perlin.exr')
     """
-    data, meta = _core.load_map(_os.fspath(path))
+    data, meta = _core.load_map(_os.fspath(path), max_memory_mib)
     return data, _json.loads(meta)
 
 

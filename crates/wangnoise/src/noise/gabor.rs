@@ -28,7 +28,7 @@
 
 use super::{split_pixel, Grid, Noise2};
 use crate::address::{Address2, Reach};
-use crate::error::{Error, Result};
+use crate::error::{Error, Param, Result};
 use crate::hash::pcg3d;
 use std::f64::consts::PI;
 
@@ -194,8 +194,8 @@ impl GaborNoise {
         // Ranges where the normalisation's arithmetic holds: K^2 neither under- nor overflows,
         // 2 pi F0 r stays an angle f32 resolves, and 1/sqrt(variance) stays a finite f32.
         if !(MAGNITUDE_RANGE.0..=MAGNITUDE_RANGE.1).contains(&p.magnitude) {
-            return Err(Error::invalid(
-                "gabor magnitude",
+            return Err(Error::param(
+                Param::GaborMagnitude,
                 short(p.magnitude),
                 format!(
                     "accepted: {:e} to {:e} (values are normalised, so K cancels out)",
@@ -204,24 +204,24 @@ impl GaborNoise {
             ));
         }
         if !(p.f0.is_finite() && (0.0..=MAX_F0).contains(&p.f0)) {
-            return Err(Error::invalid(
-                "gabor frequency f0",
+            return Err(Error::param(
+                Param::GaborFrequency,
                 short(p.f0),
                 format!("accepted: 0 to {MAX_F0} cycles per pixel (the Nyquist frequency)"),
             ));
         }
         if !p.omega0.is_finite() {
-            return Err(Error::invalid("gabor orientation omega0", p.omega0, "accepted: a finite angle in radians"));
+            return Err(Error::param(Param::GaborOrientation, p.omega0, "accepted: a finite angle in radians"));
         }
         if !(p.impulses.is_finite() && (MIN_IMPULSES..=MAX_IMPULSES).contains(&p.impulses)) {
-            return Err(Error::invalid(
-                "gabor impulses per kernel",
+            return Err(Error::param(
+                Param::GaborImpulses,
                 short(p.impulses),
                 format!("accepted: at least {MIN_IMPULSES:e}, at most {MAX_IMPULSES} (below about 0.01 most cells hold no impulse and the map is mostly 0)"),
             ));
         }
         if cell == 0 || zoom == 0 {
-            return Err(Error::invalid("cell size", cell, "accepted: a whole number of pixels >= 1"));
+            return Err(Error::param(Param::CellSize, cell, "accepted: a whole number of pixels >= 1"));
         }
         if let Some(e) = key_extent.filter(|&e| e > MAX_KEY_EXTENT) {
             return Err(Error::invalid(
@@ -236,7 +236,7 @@ impl GaborNoise {
             None => a_for_cell(w),
             Some(a0) => {
                 if !finite_pos(a0) {
-                    return Err(Error::invalid("gabor bandwidth a", a0, "accepted: a finite number > 0 (per pixel)"));
+                    return Err(Error::param(Param::GaborBandwidth, a0, "accepted: a finite number > 0 (per pixel)"));
                 }
                 let a = a0 * zoom;
                 let r = radius_for(a);
@@ -244,8 +244,8 @@ impl GaborNoise {
                     let w0 = w * zoom;
                     let r0 = radius_for(a0);
                     let near = r0.round().max(1.0);
-                    return Err(Error::invalid(
-                        "gabor bandwidth a",
+                    return Err(Error::param(
+                        Param::GaborBandwidth,
                         a0,
                         format!(
                             "its kernel radius sqrt(-ln 0.05 / pi) / a = {r0:.6} pixels must equal the cell size ({w0} pixels), a whole number of pixels that divides the tile (w_t = n_c * w_c * K^2): use a = {} for cell size {w0}, or cell size {near} with a = {}; or leave a out to derive it from the cell size",

@@ -12,7 +12,7 @@ use super::circle_gradients;
 use super::{split_pixel, Grid, Noise2, Noise3, Octave, Points};
 use crate::address::BatchKeys;
 use crate::address::{Address2, Address3, Reach};
-use crate::error::{Error, Result};
+use crate::error::{Error, Param, Result};
 use crate::hash::{bbs, permutation, wrap};
 use std::ops::{Add, Mul, Sub};
 
@@ -226,8 +226,8 @@ impl GradientNoise {
     /// offset keeps inputs away from 0, where `t^2 mod m` does not wrap and so does not mix.
     pub fn olano(gradients: Gradients2, seed: u32, modulus: u32, key_extent: Option<u32>) -> Result<Self> {
         if !(2..=65535).contains(&modulus) {
-            return Err(Error::invalid(
-                "olano modulus",
+            return Err(Error::param(
+                Param::OlanoModulus,
                 modulus,
                 "accepted: 2..=65535 (its square must fit in 32 bits)",
             ));

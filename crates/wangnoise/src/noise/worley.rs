@@ -17,7 +17,7 @@ use super::gabor::{CellBlock, NEIGHBOURS};
 use super::worley_search::{may_improve, nth, reach, ring, ring_gap, ring_gap_sides};
 use super::{split_pixel, Grid, Noise2, Points};
 use crate::address::{Address2, BatchKeys, Reach};
-use crate::error::{Error, Result};
+use crate::error::{Error, Param, Result};
 use crate::hash::{pcg2d, pcg3d};
 use serde::{Deserialize, Serialize};
 
@@ -201,8 +201,8 @@ impl WorleyNoise {
     /// `points` per cell: the Poisson mean when `poisson`, else the exact count (whole).
     pub fn new(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput, seed: u32) -> Result<Self> {
         if !(points.is_finite() && points >= MIN_POINTS && points <= MAX_POINTS) {
-            return Err(Error::invalid(
-                "worley points per cell",
+            return Err(Error::param(
+                Param::WorleyPoints,
                 points,
                 format!(
                     "accepted: at least {MIN_POINTS}, at most {MAX_POINTS} (sparser points are the same noise at a \
@@ -211,8 +211,8 @@ impl WorleyNoise {
             ));
         }
         if !poisson && points.fract() != 0.0 {
-            return Err(Error::invalid(
-                "worley points per cell",
+            return Err(Error::param(
+                Param::WorleyPoints,
                 points,
                 "a fixed count must be a whole number (or use a Poisson mean)",
             ));
