@@ -52,13 +52,38 @@ fn scratch() -> &'static Scratch {
     SCRATCH.get_or_init(|| {
         // tmpfs where there is one: every output is synced to disk, which would dominate a run.
         let base = if Path::new("/dev/shm").is_dir() { PathBuf::from("/dev/shm") } else { std::env::temp_dir() };
-        let dir = base.join(format!("wangnoise-fuzz-cli-{}", std::process::id()));
+        sweep_dead_scratch(&base);
+        let dir = base.join(format!("{SCRATCH_PREFIX}{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("a scratch folder");
         redirect_stdin_to_null();
         let fixtures = make_fixtures(&dir);
         Scratch { dir, fixtures }
     })
+}
+
+const SCRATCH_PREFIX: &str = "wangnoise-fuzz-cli-";
+
+/// Remove the scratch folders of harness processes that no longer run.
+fn sweep_dead_scratch(base: &Path) {
+    #[cfg(unix)]
+    for e in std::fs::read_dir(base).into_iter().flatten().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name.strip_prefix(SCRATCH_PREFIX).and_then(|p| p.parse::<i32>().ok()) else { continue };
+        // SAFETY: signal 0 only checks that the process exists.
+        let dead =
+            unsafe { libc::kill(pid, 0) } != 0 && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH);
+        if dead {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+/// Remove this process's scratch folder (the stable replay calls it when done).
+pub fn remove_scratch() {
+    if let Some(s) = SCRATCH.get() {
+        let _ = std::fs::remove_dir_all(&s.dir);
+    }
 }
 
 /// `sample` without points reads stdin: give it an empty one, so it answers and ends.
@@ -152,7 +177,12 @@ pub fn run_input(data: &[u8]) -> Option<u8> {
     let code = crate::run_code(&args);
     std::env::set_current_dir(old).expect("back to the first directory");
     assert!(code == 0 || code == crate::EXIT_BAD_INPUT, "exit code {code} for {args:?}");
-    let left: Vec<String> = walk(&s.dir).into_iter().filter(|n| n.ends_with(".tmp")).collect();
+    // Temporaries are hidden `.NAME.PID[.N].tmp` (an output the input names may end in .tmp).
+    let is_temp = |n: &String| {
+        let name = n.rsplit('/').next().unwrap_or(n);
+        name.starts_with('.') && name.ends_with(".tmp")
+    };
+    let left: Vec<String> = walk(&s.dir).into_iter().filter(is_temp).collect();
     assert!(left.is_empty(), "temporary files left: {left:?} by {args:?}");
     Some(code)
 }

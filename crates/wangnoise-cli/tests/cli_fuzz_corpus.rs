@@ -5,7 +5,7 @@
 //! The replay is one test: the harness changes the process's working directory and stdin.
 
 use std::path::PathBuf;
-use wangnoise_cli::fuzz::{command_line, quietly, run_input};
+use wangnoise_cli::fuzz::{command_line, quietly, remove_scratch, run_input};
 
 fn corpus() -> Vec<Vec<u8>> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/cli");
@@ -64,6 +64,7 @@ fn the_cli_corpus_and_its_mutations_end_in_exit_0_or_2() {
     let inputs: Vec<Vec<u8>> = seeds.iter().cloned().chain(mutations(&seeds, 300)).collect();
     // Each input's command line goes in the message of a failed run (the harness asserts).
     let codes: Vec<Option<u8>> = quietly(|| inputs.iter().map(|i| run_input(i)).collect());
+    remove_scratch();
     let count = |c: u8| codes.iter().filter(|&&x| x == Some(c)).count();
     // Both outcomes are exercised: runs that work, and refusals.
     let (worked, refused) = (count(0), count(2));
