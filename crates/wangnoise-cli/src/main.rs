@@ -11,6 +11,7 @@ mod demo;
 mod generate;
 mod output;
 mod plane;
+mod plane_zarr;
 mod plot;
 mod progress;
 mod recipe;

@@ -19,7 +19,8 @@ use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
   wangnoise generate perlin -o perlin.png        # the map that --from reads
   wangnoise plane --from perlin.json --tiles 16x8 -o plane.png
   wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
-  wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr")]
+  wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr
+  wangnoise plane perlin --tiles 64x64 --chunk 512x512 -o big.zarr   # streamed, Zarr v3")]
 pub struct PlaneArgs {
     /// Noise to evaluate directly (parameters: see "Noise parameters" below); omit with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
@@ -42,9 +43,12 @@ pub struct PlaneArgs {
     /// Draw each tile's edge colours over the image (writes an 8-bit RGB PNG).
     #[arg(long)]
     pub show_edges: bool,
-    /// Output image (.png, .exr, .npy).
+    /// Output image (.png, .exr, .npy), or a Zarr v3 store (.zarr), written chunk by chunk.
     #[arg(short, long, default_value = "plane.png")]
     pub output: PathBuf,
+    /// Chunk size in pixels, WxH, of a .zarr output [default: 1024x1024].
+    #[arg(long)]
+    pub chunk: Option<String>,
     #[arg(long)]
     pub format: Option<Format>,
     /// PNG value range (with --from, the map's own range is used).
@@ -54,7 +58,7 @@ pub struct PlaneArgs {
     pub limit: LimitArgs,
 }
 
-fn parse_pair<T: std::str::FromStr>(
+pub(crate) fn parse_pair<T: std::str::FromStr>(
     s: &str,
     sep: char,
     what: &'static str,
@@ -88,6 +92,15 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                 i32::MAX
             )));
         }
+    }
+    if crate::plane_zarr::is_zarr(&a.output) {
+        return crate::plane_zarr::run(a, (tw, th), (ox, oy));
+    }
+    if let Some(c) = &a.chunk {
+        return Err(CliError(format!(
+            "--chunk {c} applies to a Zarr store only; {} is not a .zarr output",
+            a.output.display()
+        )));
     }
     let format = if a.show_edges {
         let f = format_for(&a.output, a.format)?;

@@ -25,11 +25,11 @@ static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 /// Environment variable that forces named temporary files (tests of the fallback).
 pub const NAMED_TEMP_ENV: &str = "WANGNOISE_NAMED_TEMP";
 
-fn register(p: &Path) {
+pub(crate) fn register(p: &Path) {
     LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(p.to_path_buf());
 }
 
-fn unregister(p: &Path) {
+pub(crate) fn unregister(p: &Path) {
     LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|q| q != p);
 }
 
@@ -46,7 +46,10 @@ pub fn remove_temps_on_signals() -> Result<()> {
             .spawn(move || {
                 if let Some(sig) = signals.forever().next() {
                     for p in LIVE.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
-                        let _ = fs::remove_file(p);
+                        // A temporary file, or a Zarr store's temporary folder.
+                        if fs::remove_file(&p).is_err() {
+                            let _ = fs::remove_dir_all(&p);
+                        }
                     }
                     let _ = signal_hook::low_level::emulate_default_handler(sig);
                     std::process::exit(128 + sig);
@@ -136,7 +139,7 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 
 /// A hidden name beside the target: pid and counter keep concurrent writers (threads or
 /// processes) apart.
-fn temp_name(target: &Path) -> PathBuf {
+pub(crate) fn temp_name(target: &Path) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let mut name = OsString::from(".");

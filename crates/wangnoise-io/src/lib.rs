@@ -32,6 +32,7 @@ mod openexr;
 mod png;
 mod sidecar;
 mod value;
+mod zarr;
 
 pub use atomic::{
     check_output, remove_temps_on_signals, same_file, write_bytes_atomic, write_text_atomic, NAMED_TEMP_ENV,
@@ -49,3 +50,6 @@ pub use sidecar::{
     tile_entries, Sidecar, TileEntry, ValueInfo, LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,
 };
 pub use value::ValueRange;
+#[cfg(feature = "zarr")]
+pub use zarr::{check_store_output, ZarrWriter};
+pub use zarr::{zarr_array_json, PlaneRecord, ZARR_ATTRS_FORMAT, ZARR_ATTRS_VERSION};
