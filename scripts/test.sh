@@ -77,6 +77,7 @@ cargo check --release --locked -q -p wangnoise --no-default-features --all-targe
 # the CLI built above.
 step "python package (pip install, pytest)"
 python3 -m venv target/pyenv
-CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q ./python numpy pytest
+# dask, distributed, zarr and xarray: the optional `wangnoise[dask]` extra (tests/test_dask.py).
+CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
 step "all tests passed"

@@ -80,3 +80,27 @@ def test_stub_defaults_are_the_runtime_defaults():
     b, meta_b = wangnoise.generate("perlin")
     np.testing.assert_array_equal(a, b)
     assert meta == meta_b
+
+
+def test_dask_stub_matches_the_runtime():
+    """wangnoise/dask.pyi names every public function of wangnoise.dask, with its signature."""
+    import inspect
+
+    wd = pytest.importorskip("wangnoise.dask", reason="wangnoise.dask needs dask: pip install 'wangnoise[dask]'")
+    stub = {n.name: n for n in ast.parse(STUB.with_name("dask.pyi").read_text()).body if isinstance(n, ast.FunctionDef)}
+    public = {n for n in wd.__all__ if callable(getattr(wd, n))}
+    assert set(stub) == public
+    for name in public:
+        func = getattr(wd, name)
+        assert func.__doc__, name
+        params = inspect.signature(func).parameters
+        node = stub[name]
+        positional = [a.arg for a in node.args.args]
+        keywords = [a.arg for a in node.args.kwonlyargs]
+        assert positional == [p for p, v in params.items() if v.kind == v.POSITIONAL_OR_KEYWORD], name
+        assert keywords == [p for p, v in params.items() if v.kind == v.KEYWORD_ONLY], name
+        assert (node.args.kwarg is not None) == any(v.kind == v.VAR_KEYWORD for v in params.values()), name
+        for a, d in zip(node.args.kwonlyargs, node.args.kw_defaults):
+            assert ast.literal_eval(d) == params[a.arg].default, (name, a.arg)
+    for const in ("DEFAULT_CHUNKS", "ZSTD_LEVEL"):
+        assert const in STUB.with_name("dask.pyi").read_text() and hasattr(wd, const)
