@@ -20,7 +20,7 @@ use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
   wangnoise plane --from perlin.json --tiles 16x8 -o plane.png
   wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
   wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr
-  wangnoise plane perlin --tiles 64x64 --chunk 512x512 -o big.zarr   # streamed, Zarr v3")]
+  wangnoise plane perlin --tiles 16x16 --chunk 512x512 -o plane.zarr   # Zarr v3, chunk by chunk")]
 pub struct PlaneArgs {
     /// Noise to evaluate directly (parameters: see "Noise parameters" below); omit with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
@@ -200,6 +200,19 @@ fn read_within_limit(
     format: Format,
     limit: u64,
 ) -> Result<wangnoise_io::LoadedMap, CliError> {
+    read_map_plus(from, limit, |s| {
+        let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+        (w * h * format.bytes_per_sample(), format!("a plane of {w}x{h} pixels"))
+    })
+}
+
+/// Read the map of `plane --from` if reading it and what `more` says the work needs besides
+/// (bytes, and what for) fit `limit`, checked from the sidecar before the image is read.
+pub(crate) fn read_map_plus(
+    from: &Path,
+    limit: u64,
+    more: impl Fn(&wangnoise_io::Sidecar) -> (u64, String),
+) -> Result<wangnoise_io::LoadedMap, CliError> {
     let is_json = from.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let json = if is_json { from.to_path_buf() } else { wangnoise_io::sidecar_path_for(from) };
     // A missing or bad sidecar is reported by read_map with the full story.
@@ -211,10 +224,10 @@ fn read_within_limit(
             (None, Err(_)) => json.clone(),
         };
         let file_len = std::fs::metadata(image).map(|m| m.len()).unwrap_or(0);
-        let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
-        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(w * h * format.bytes_per_sample());
+        let (extra, what) = more(&s);
+        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(extra);
         if need > limit {
-            let what = format!("reading the {}x{} map and a plane of {w}x{h} pixels", s.width, s.height);
+            let what = format!("reading the {}x{} map and {what}", s.width, s.height);
             return Err(wangnoise::Error::TooLarge { what, bytes: need, limit }.into());
         }
     }

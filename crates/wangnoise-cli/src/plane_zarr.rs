@@ -21,8 +21,9 @@ pub fn is_zarr(path: &Path) -> bool {
 }
 
 /// Bytes of memory a chunk in flight needs: its samples, the compressed copy (at most a little
-/// more than the samples) and a padded copy for edge chunks.
+/// more than the samples) and a padded copy for edge chunks; and per thread, zstd's context.
 const BYTES_PER_CHUNK_SAMPLE: u64 = 12;
+const BYTES_PER_THREAD: u64 = 4 << 20;
 
 enum Source<'a> {
     Direct(Field),
@@ -58,7 +59,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
     wangnoise_io::check_store_output(&a.output)?;
 
     let threads = rayon::current_num_threads() as u64;
-    let chunk_bytes = (cw as u64 * ch as u64).saturating_mul(BYTES_PER_CHUNK_SAMPLE).saturating_mul(threads);
+    let chunk_bytes = chunk_estimate(cw, ch, threads);
     let limit = a.limit.bytes();
 
     let (map, map_mapping);
@@ -75,8 +76,9 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
                 &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
                 "with --from: the map's sidecar fixes the noise, its tiling and its value range",
             )?;
-            let read_limit = limit.checked_sub(chunk_bytes).ok_or_else(|| too_large(cw, ch, threads, limit))?;
-            map = wangnoise_io::read_map_within(from, read_limit)?;
+            map = crate::plane::read_map_plus(from, limit, |_| {
+                (chunk_bytes, format!("streaming chunks of {cw}x{ch} pixels on {threads} threads"))
+            })?;
             refuse_inputs(&[&a.output], &[&map.image_path, &map.sidecar_path])?;
             let s = &map.sidecar;
             if map.image.channels != 1 {
@@ -218,8 +220,15 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
     Ok(())
 }
 
+fn chunk_estimate(cw: u32, ch: u32, threads: u64) -> u64 {
+    (cw as u64 * ch as u64)
+        .saturating_mul(BYTES_PER_CHUNK_SAMPLE)
+        .saturating_add(BYTES_PER_THREAD)
+        .saturating_mul(threads)
+}
+
 fn too_large(cw: u32, ch: u32, threads: u64, limit: u64) -> CliError {
-    let bytes = (cw as u64 * ch as u64).saturating_mul(BYTES_PER_CHUNK_SAMPLE).saturating_mul(threads);
+    let bytes = chunk_estimate(cw, ch, threads);
     wangnoise::Error::TooLarge {
         what: format!("streaming chunks of {cw}x{ch} pixels on {threads} threads"),
         bytes,

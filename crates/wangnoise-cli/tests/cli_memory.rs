@@ -70,6 +70,23 @@ fn estimates_cover_the_measured_peaks() {
     ok_quiet(&["generate", "perlin", "--tile-size", "256", "-o", s(&map)]);
     covered(&["plane", "--from", s(&d.join("m.json")), "--tiles", "6x6", "-o", s(&d.join("p.png"))], base);
     covered(&["plane", "perlin", "--tiles", "6x6", "--tile-size", "256", "-o", s(&d.join("q.exr"))], base);
+    // A Zarr store streamed in chunks: the estimate (and the peak) is per chunk in flight, not
+    // the plane's 36 MiB.
+    covered(&["plane", "perlin", "--tiles", "24x24", "--chunk", "256x256", "-o", s(&d.join("z.zarr"))], base);
+    covered(
+        &[
+            "plane",
+            "--from",
+            s(&d.join("m.json")),
+            "--tiles",
+            "12x12",
+            "--chunk",
+            "300x200",
+            "-o",
+            s(&d.join("y.zarr")),
+        ],
+        base,
+    );
     // analyze: a map with its plane, and a plain image against another.
     covered(&["analyze", s(&d.join("m.json")), "--plane-tiles", "4x4", "-o", s(&d.join("a1"))], base);
     ok_quiet(&["plane", "perlin", "--tiles", "8x8", "--tile-size", "64", "-o", s(&d.join("x.npy"))]);

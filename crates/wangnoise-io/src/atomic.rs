@@ -46,9 +46,15 @@ pub fn remove_temps_on_signals() -> Result<()> {
             .spawn(move || {
                 if let Some(sig) = signals.forever().next() {
                     for p in LIVE.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
-                        // A temporary file, or a Zarr store's temporary folder.
+                        // A temporary file, or a Zarr store's temporary folder: renamed first,
+                        // so writers still running create nothing more in it (they address
+                        // their chunks by the folder's name, and create no parents).
                         if fs::remove_file(&p).is_err() {
-                            let _ = fs::remove_dir_all(&p);
+                            let mut dead = p.clone().into_os_string();
+                            dead.push(".dead");
+                            let dead = PathBuf::from(dead);
+                            let gone = if fs::rename(&p, &dead).is_ok() { dead } else { p };
+                            let _ = fs::remove_dir_all(gone);
                         }
                     }
                     let _ = signal_hook::low_level::emulate_default_handler(sig);

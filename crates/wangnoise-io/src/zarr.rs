@@ -167,7 +167,9 @@ mod writer {
                 }
                 return Err(IoError::io(target, "create a temporary folder to write", e));
             }
-            Ok(ZarrWriter { target: target.to_path_buf(), temp, shape, chunk, level, done: false })
+            let w = ZarrWriter { target: target.to_path_buf(), temp, shape, chunk, level, done: false };
+            fs::create_dir(w.temp.join("c")).map_err(|e| IoError::io(target, "create the chunk folder of", e))?;
+            Ok(w)
         }
 
         /// Chunks per axis: (rows of chunks, columns of chunks).
@@ -187,8 +189,14 @@ mod writer {
             zstd::bulk::Compressor::new(self.level)
                 .and_then(|mut c| c.compress_to_buffer(&bytes[..], scratch))
                 .map_err(|e| IoError::io(&self.target, "compress a chunk of", e))?;
+            // Never create_dir_all: a folder removed under us (a signal) must not come back.
             let dir = self.temp.join("c").join(row.to_string());
-            fs::create_dir_all(&dir).map_err(|e| IoError::io(&self.target, "create a chunk folder of", e))?;
+            match fs::create_dir(&dir) {
+                Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+                    return Err(IoError::io(&self.target, "create a chunk folder of", e))
+                }
+                _ => {}
+            }
             fs::write(dir.join(col.to_string()), &scratch[..])
                 .map_err(|e| IoError::io(&self.target, "write a chunk of", e))?;
             Ok(scratch.len() as u64)
