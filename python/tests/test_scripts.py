@@ -42,3 +42,17 @@ def test_benchmark_runs():
     for line in rows:
         numbers = [float(v) for v in line.split()[:-1] if v.replace(".", "").isdigit()]
         assert len(numbers) >= 2 and all(np.isfinite(v) and v > 0 for v in numbers), line
+
+
+def test_zarr_benchmark_runs(tmp_path):
+    pytest.importorskip("distributed", reason="needs the dask extra: pip install 'wangnoise[dask]'")
+    pytest.importorskip("psutil")
+    out = tmp_path / "b.zarr"
+    r = subprocess.run([sys.executable, str(HERE / "benchmarks" / "bench_zarr.py"), "--quick", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    import json
+
+    report = json.loads(r.stdout.strip().splitlines()[-1])
+    assert report["chunks_checked"] == 4 and report["size"] == 1024 and not out.exists()
+    assert all(report[k] > 0 for k in ("seconds", "ns_per_pixel", "render_ns_per_pixel", "peak_rss_MiB"))
