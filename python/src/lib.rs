@@ -944,7 +944,7 @@ fn big_region(o: &Opts<'_>) -> PyResult<((u64, u64), (i64, i64))> {
 #[pyfunction]
 #[pyo3(signature = (noise, **kwargs))]
 fn region_attrs<'py>(py: Python<'py>, noise: &str, kwargs: Option<&Bound<'py, PyDict>>) -> PyResult<String> {
-    let o = Opts::new(py, "render", kwargs)?;
+    let o = Opts::new(py, "plane", kwargs)?;
     let spec = noise_spec(noise, &o)?;
     let ((w, h), (x0, y0)) = big_region(&o)?;
     // The names as given, before `addressing` takes and checks them.

@@ -218,7 +218,7 @@ def test_to_zarr_refuses_what_it_would_destroy(tmp_path):
         (lambda: wd.plane("perlin", 64, addressing="periodic:x"), ValueError, "invalid addressing"),
         (lambda: wd.plane("perlin", 64, mapping="nope"), ValueError, "nope"),
         (lambda: wd.plane("perlin", 64, addressing="unbounded", mapping="md5"), TypeError, "wang-plane only"),
-        (lambda: wd.plane("perlin", 64, no_such=1), TypeError, "unexpected keyword argument 'no_such'"),
+        (lambda: wd.plane("perlin", 64, no_such=1), TypeError, r"plane\(\) got an unexpected keyword argument 'no_such'"),
         (lambda: wd.plane("perlin", 64, meta={}), TypeError, "takes no meta"),
         (lambda: wd.plane(np.zeros((4, 4), np.float32), 64), TypeError, "needs the map's sidecar"),
         # Beyond where 32-bit cell indices are exact (2^30 cells of 16 px each way).

@@ -87,6 +87,14 @@ fn store_equals_the_plane_for_every_chunking() {
         assert_eq!((a["tile_size"].as_u64(), a["cell_size"].as_u64()), (Some(40), Some(8)));
         assert_eq!(meta["dimension_names"], serde_json::json!(["y", "x"]));
     }
+    // --range measured: the whole store's min and max, found while streaming.
+    let out = d.join("measured.zarr");
+    ok(&[&plane[..], &["--chunk", "64x64", "--range", "measured", "-o", s(&out)]].concat());
+    let (_, _, got, meta) = read_store(&out);
+    let v = &meta["attributes"]["wangnoise"]["value"];
+    let lo = got.iter().fold(f32::INFINITY, |a, &b| a.min(b)) as f64;
+    let hi = got.iter().fold(f32::NEG_INFINITY, |a, &b| a.max(b)) as f64;
+    assert_eq!((v["min"].as_f64(), v["max"].as_f64(), v["range"].as_str()), (Some(lo), Some(hi), Some("measured")));
     // From a map: the same values as plane --from writes to .npy.
     ok(&["generate", "perlin", "--cell-size", "8", "--tile-size", "32", "-o", s(&d.join("m.exr"))]);
     let side = d.join("m.json");

@@ -29,6 +29,7 @@ import json as _json
 import os as _os
 import pathlib as _pathlib
 import shutil as _shutil
+import sys as _sys
 import uuid as _uuid
 
 import numpy as _np
@@ -231,6 +232,21 @@ def _abandon(tmp: _pathlib.Path) -> None:
         _shutil.rmtree(tmp, ignore_errors=True)
 
 
+def _exchange(a: _pathlib.Path, b: _pathlib.Path) -> bool:
+    """Swap two paths atomically (Linux renameat2 with RENAME_EXCHANGE); False where unavailable."""
+    if not _sys.platform.startswith("linux"):
+        return False
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    return renameat2(at_fdcwd, _os.fsencode(a), at_fdcwd, _os.fsencode(b), rename_exchange) == 0
+
+
 def to_zarr(path, source, shape, *, chunks=DEFAULT_CHUNKS, origin=(0, 0), meta=None, **params):
     import zarr
     from zarr.codecs import ZstdCodec
@@ -280,12 +296,17 @@ def to_zarr(path, source, shape, *, chunks=DEFAULT_CHUNKS, origin=(0, 0), meta=N
         if int(written) != nb[0] * nb[1]:
             raise RuntimeError(f"{path}: {nb[0] * nb[1] - int(written)} chunks were not written")
         if path.exists():
-            old = path.with_name(f".{path.name}.{_os.getpid()}.{_uuid.uuid4().hex[:8]}.old")
-            _os.rename(path, old)
-            try:
-                _os.rename(tmp, path)
-            finally:
-                _shutil.rmtree(old, ignore_errors=True)
+            if not _is_store(path):
+                raise ValueError(f"invalid output {path}: it appeared while the store was written and is not a Zarr v3 store")
+            if _exchange(tmp, path):
+                _shutil.rmtree(tmp, ignore_errors=True)  # the old store, now under the temporary name
+            else:
+                old = path.with_name(f".{path.name}.{_os.getpid()}.{_uuid.uuid4().hex[:8]}.old")
+                _os.rename(path, old)
+                try:
+                    _os.rename(tmp, path)
+                finally:
+                    _shutil.rmtree(old, ignore_errors=True)
         else:
             _os.rename(tmp, path)
     except BaseException:
@@ -305,7 +326,8 @@ to_zarr.__doc__ = """Render a plane (as :func:`plane`) into a Zarr v3 store at `
 
     The store is written into a hidden folder beside ``path`` and renamed into place when every
     chunk is written: a half-written store never appears under ``path``; an existing store
-    there is replaced, anything else there is refused (``ValueError``). Returns the path.
+    there is replaced whole (on Linux swapped atomically, ``renameat2(RENAME_EXCHANGE)``, then
+    removed), anything else there is refused (``ValueError``). Returns the path.
 
     Examples
     --------
