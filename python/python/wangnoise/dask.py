@@ -247,8 +247,19 @@ def _exchange(a: _pathlib.Path, b: _pathlib.Path) -> bool:
     return renameat2(at_fdcwd, _os.fsencode(a), at_fdcwd, _os.fsencode(b), rename_exchange) == 0
 
 
+def _zarr():
+    try:
+        import zarr
+        from zarr.codecs import ZstdCodec  # noqa: F401  (zarr 3: Zarr v3 codecs)
+    except ImportError as e:
+        raise ImportError(
+            "wangnoise.dask's Zarr stores need zarr >= 3 (Python >= 3.11): pip install 'wangnoise[dask]'; " f"{e}"
+        ) from e
+    return zarr
+
+
 def to_zarr(path, source, shape, *, chunks=DEFAULT_CHUNKS, origin=(0, 0), meta=None, **params):
-    import zarr
+    zarr = _zarr()
     from zarr.codecs import ZstdCodec
 
     path = _pathlib.Path(path)
@@ -352,9 +363,7 @@ def open_zarr(path):
     >>> a.chunksize, attrs["noise"]["kind"], attrs["origin"]
     ((64, 64), 'worley', [0, 0])
     """
-    import zarr
-
-    z = zarr.open_array(str(path), mode="r")
+    z = _zarr().open_array(str(path), mode="r")
     attrs = dict(z.attrs).get("wangnoise")
     if not isinstance(attrs, dict) or attrs.get("format") != "wangnoise-zarr":
         raise ValueError(f"{path}: not a wangnoise store (its attributes have no wangnoise object)")
