@@ -12,8 +12,10 @@ use wangnoise::field::{Addressing, Field, RenderPath, TilingSpec};
 use wangnoise::raster::{render_region_into, WangSampler};
 use wangnoise_io::{PlaneRecord, ZarrWriter};
 
-/// The zstd level of every chunk (fast: the noise's mantissas do not compress anyway).
-pub const ZSTD_LEVEL: i32 = 1;
+/// The zstd level of every chunk. A Wang plane is made of copies of its map's tiles, and level 3
+/// finds the repeated tile rows in a chunk where level 1 does not: Perlin chunks of 1024^2 shrink
+/// to about 32 % of raw at level 3 (70 % at level 1) at about the same speed (docs/formats.md).
+pub const ZSTD_LEVEL: i32 = 3;
 
 /// Whether an output names a Zarr store.
 pub fn is_zarr(path: &Path) -> bool {

@@ -52,7 +52,7 @@ __all__ = ["plane", "to_zarr", "open_zarr", "params_from_attrs", "rerender", "da
 #: Chunk shape (rows, columns) when none is given: 4 MiB of float32, as the CLI's 1024x1024.
 DEFAULT_CHUNKS = (1024, 1024)
 #: The zstd level of the chunks :func:`to_zarr` writes (the CLI's).
-ZSTD_LEVEL = 1
+ZSTD_LEVEL = 3
 
 
 def _shape(shape) -> tuple:
