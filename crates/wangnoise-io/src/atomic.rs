@@ -25,11 +25,11 @@ static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 /// Environment variable that forces named temporary files (tests of the fallback).
 pub const NAMED_TEMP_ENV: &str = "WANGNOISE_NAMED_TEMP";
 
-fn register(p: &Path) {
+pub(crate) fn register(p: &Path) {
     LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(p.to_path_buf());
 }
 
-fn unregister(p: &Path) {
+pub(crate) fn unregister(p: &Path) {
     LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|q| q != p);
 }
 
@@ -46,16 +46,16 @@ pub fn remove_temps_on_signals() -> Result<()> {
             .spawn(move || {
                 if let Some(sig) = signals.forever().next() {
                     for p in LIVE.lock().unwrap_or_else(|e| e.into_inner()).drain(..) {
-                        // Staged folders (StagedDir) are registered too.
-                        if p.is_dir() {
-                            // Worker threads may still add files while it is removed: retry.
-                            for _ in 0..5 {
-                                if fs::remove_dir_all(&p).is_ok() || !p.exists() {
-                                    break;
-                                }
-                            }
-                        } else {
-                            let _ = fs::remove_file(p);
+                        // A temporary file, or a staged folder (StagedDir, a Zarr store's): a
+                        // folder is renamed first, so writers still running create nothing more
+                        // in it (they address their files by the folder's name, and create no
+                        // parents).
+                        if fs::remove_file(&p).is_err() {
+                            let mut dead = p.clone().into_os_string();
+                            dead.push(".dead");
+                            let dead = PathBuf::from(dead);
+                            let gone = if fs::rename(&p, &dead).is_ok() { dead } else { p };
+                            let _ = fs::remove_dir_all(gone);
                         }
                     }
                     let _ = signal_hook::low_level::emulate_default_handler(sig);
@@ -146,7 +146,7 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 
 /// A hidden name beside the target, `.<name>.<pid>.<n>.tmp`: pid and counter keep concurrent
 /// writers (threads or processes) apart, and the pid tells [`sweep_stale`] whose it is.
-fn temp_name(target: &Path) -> PathBuf {
+pub(crate) fn temp_name(target: &Path) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let mut name = OsString::from(".");
