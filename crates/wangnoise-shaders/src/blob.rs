@@ -15,6 +15,55 @@ use wangnoise::noise::{GradientNoise, LatticeHash, WorleyMetric, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 use wangnoise::{Error, Result};
 
+/// The tags the shader library dispatches on, each named once here with the WGSL constant
+/// that must hold the same value (checked by `tests::tags_match_the_wgsl_constants`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u32)]
+enum Tag {
+    NoisePerlin = 0,
+    NoisePerlinXor = 1,
+    NoiseOlano = 2,
+    NoiseGabor = 3,
+    NoiseWorley = 4,
+    NoiseBetterGradient = 5,
+    AddrUnbounded = 100,
+    AddrPeriodic = 101,
+    AddrWangMap = 102,
+    AddrWangPlane = 103,
+    MappingPcg = 200,
+    MappingMd5 = 201,
+    MappingPerm = 202,
+    MappingBbs = 203,
+    MappingStochastic = 204,
+}
+
+impl Tag {
+    /// Every tag with its WGSL constant.
+    #[cfg(test)]
+    const ALL: [(Tag, &'static str); 15] = [
+        (Tag::NoisePerlin, "WN_NOISE_PERLIN"),
+        (Tag::NoisePerlinXor, "WN_NOISE_PERLIN_XOR"),
+        (Tag::NoiseOlano, "WN_NOISE_OLANO"),
+        (Tag::NoiseGabor, "WN_NOISE_GABOR"),
+        (Tag::NoiseWorley, "WN_NOISE_WORLEY"),
+        (Tag::NoiseBetterGradient, "WN_NOISE_BETTER_GRADIENT"),
+        (Tag::AddrUnbounded, "WN_ADDR_UNBOUNDED"),
+        (Tag::AddrPeriodic, "WN_ADDR_PERIODIC"),
+        (Tag::AddrWangMap, "WN_ADDR_WANG_MAP"),
+        (Tag::AddrWangPlane, "WN_ADDR_WANG_PLANE"),
+        (Tag::MappingPcg, "WN_MAPPING_PCG"),
+        (Tag::MappingMd5, "WN_MAPPING_MD5"),
+        (Tag::MappingPerm, "WN_MAPPING_PERM"),
+        (Tag::MappingBbs, "WN_MAPPING_BBS"),
+        (Tag::MappingStochastic, "WN_MAPPING_STOCHASTIC"),
+    ];
+
+    /// The word the blob holds: the tag within its group (the hundreds only keep groups apart).
+    fn word(self) -> u32 {
+        self as u32 % 100
+    }
+}
+
 /// The tile mapping of the plane: what `TileMapping::new` is built from.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MappingParams {
@@ -110,13 +159,13 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 
 fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
     let (kind, a, b, tv, th) = match m.spec {
-        MappingSpec::Pcg => (0, 0, 0, None, None),
-        MappingSpec::Md5 => (1, 0, 0, None, None),
+        MappingSpec::Pcg => (Tag::MappingPcg, 0, 0, None, None),
+        MappingSpec::Md5 => (Tag::MappingMd5, 0, 0, None, None),
         MappingSpec::Perm { n } => {
             let (v, h) = cpu.perm_tables().expect("a perm mapping has tables");
-            (2, n, 0, Some(v.to_vec()), Some(h.to_vec()))
+            (Tag::MappingPerm, n, 0, Some(v.to_vec()), Some(h.to_vec()))
         }
-        MappingSpec::Bbs { offset, modulus } => (3, offset % modulus, modulus, None, None),
+        MappingSpec::Bbs { offset, modulus } => (Tag::MappingBbs, offset % modulus, modulus, None, None),
         MappingSpec::Stochastic { width, height } => {
             let mut v = Vec::with_capacity((width * height) as usize);
             let mut h = Vec::with_capacity((width * height) as usize);
@@ -126,13 +175,13 @@ fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
                     h.push(cpu.h(tx, ty));
                 }
             }
-            (4, width, height, Some(v), Some(h))
+            (Tag::MappingStochastic, width, height, Some(v), Some(h))
         }
     };
     let ov = tv.map(|t| w.table(&t)).unwrap_or(0);
     let oh = th.map(|t| w.table(&t)).unwrap_or(0);
     let at = w.at();
-    for x in [kind, m.colours, cpu.hash_seed(), a, b, ov, oh] {
+    for x in [kind.word(), m.colours, cpu.hash_seed(), a, b, ov, oh] {
         w.push(x);
     }
     at
@@ -172,10 +221,11 @@ fn write_field(w: &mut Words, field: &LoweredField, mapping_at: u32) -> u32 {
 /// The addressing's six words (address.wgsl).
 fn address_words(a: LoweredAddress, mapping_at: u32) -> [u32; 6] {
     match a {
-        LoweredAddress::Unbounded => [0, 0, 0, 0, 0, 0],
-        LoweredAddress::Periodic { cells } => [1, cells, 0, 0, 0, 0],
+        LoweredAddress::Unbounded => [Tag::AddrUnbounded.word(), 0, 0, 0, 0, 0],
+        LoweredAddress::Periodic { cells } => [Tag::AddrPeriodic.word(), cells, 0, 0, 0, 0],
         LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colours } => {
-            [if plane { 3 } else { 2 }, cells_per_tile, zone_lo, zone_hi, colours, mapping_at]
+            let tag = if plane { Tag::AddrWangPlane } else { Tag::AddrWangMap };
+            [tag.word(), cells_per_tile, zone_lo, zone_hi, colours, mapping_at]
         }
     }
 }
@@ -190,13 +240,13 @@ fn noise_words(w: &mut Words, noise: &AnyNoise) -> Vec<u32> {
             let (px, py) = (w.table(px), w.table(py));
             let g: Vec<u32> = g2.iter().flat_map(|g| [g[0].to_bits(), g[1].to_bits()]).collect();
             let g = w.table(&g);
-            vec![5, n.period() - 1, px, py, g]
+            vec![Tag::NoiseBetterGradient.word(), n.period() - 1, px, py, g]
         }
         AnyNoise::Gabor(n) => {
             let c = n.constants();
             let [g_hi, g_lo] = f64_words(c.exp_neg_mean);
             vec![
-                3,
+                Tag::NoiseGabor.word(),
                 g_hi,
                 g_lo,
                 c.envelope.to_bits(),
@@ -225,7 +275,7 @@ fn noise_words(w: &mut Words, noise: &AnyNoise) -> Vec<u32> {
                 WorleyOutput::CellId => 5,
             };
             let poisson = c.exp_neg_mean.is_some() as u32;
-            vec![4, g_hi, g_lo, poisson, c.count, metric, output, c.seed, c.reach]
+            vec![Tag::NoiseWorley.word(), g_hi, g_lo, poisson, c.count, metric, output, c.seed, c.reach]
         }
     }
 }
@@ -239,13 +289,13 @@ fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
     match n.hash() {
         LatticeHash::Perm { p, mask } => {
             let t = w.table(p);
-            vec![0, g, gm, *mask, t]
+            vec![Tag::NoisePerlin.word(), g, gm, *mask, t]
         }
         LatticeHash::Xor { px, py, pz, mask } => {
             let (x, y, z) = (w.table(px), w.table(py), w.table(pz));
-            vec![1, g, gm, *mask, x, y, z]
+            vec![Tag::NoisePerlinXor.word(), g, gm, *mask, x, y, z]
         }
-        LatticeHash::Bbs { m, offset } => vec![2, g, gm, *m, *offset],
+        LatticeHash::Bbs { m, offset } => vec![Tag::NoiseOlano.word(), g, gm, *m, *offset],
     }
 }
 
@@ -267,6 +317,20 @@ mod tests {
         assert_eq!(b[fo], 1); // one layer
         let lo = b[fo + 3] as usize;
         assert_eq!(&b[lo..lo + 8], &[16, 1f32.to_bits(), 3, 8, 1, 0, 2, mo as u32]);
+    }
+
+    #[test]
+    fn tags_match_the_wgsl_constants() {
+        let wgsl = crate::compute_module();
+        for (tag, name) in Tag::ALL {
+            let decl = format!("const {name}: u32 = {}u;", tag.word());
+            assert!(wgsl.contains(&decl), "the WGSL library lacks `{decl}`");
+        }
+        // Every tag constant of the WGSL is one of ours.
+        let declared = wgsl
+            .lines()
+            .filter(|l| ["const WN_NOISE_", "const WN_ADDR_", "const WN_MAPPING_"].iter().any(|p| l.starts_with(p)));
+        assert_eq!(declared.count(), Tag::ALL.len());
     }
 
     #[test]
