@@ -75,16 +75,7 @@ pub(crate) fn map_region<'py>(
     let o = Opts::new(py, "plane", kwargs)?;
     o.refuse_noise_params()?;
     let ((w, h), (x0, y0)) = big_region(&o)?;
-    let s = sidecar_from(meta)?;
-    let (mw, mh, ch) = image_shape(map.shape(), "map")?;
-    if (mw, mh) != (s.width as usize, s.height as usize) {
-        return Err(value_err(format!(
-            "map of shape {} does not match its sidecar, which says {}x{} pixels (width x height)",
-            py_shape(map.shape()),
-            s.width,
-            s.height
-        )));
-    }
+    let (s, ch) = map_and_sidecar(map.shape(), meta)?;
     let given_name = o.d.get_item("mapping")?.filter(|v| !v.is_none());
     let given_seed = o.d.get_item("mapping_seed")?.filter(|v| !v.is_none());
     // Checks both (types and values) before they are read again for the record.

@@ -115,6 +115,22 @@ pub(crate) fn plane<'py>(
 }
 
 /// A sidecar from JSON text, checked.
+/// A map's sidecar from its JSON text, checked against the map array's shape; and the map's
+/// channel count.
+pub(crate) fn map_and_sidecar(shape: &[usize], meta: &str) -> PyResult<(Sidecar, usize)> {
+    let s = sidecar_from(meta)?;
+    let (mw, mh, ch) = image_shape(shape, "map")?;
+    if (mw, mh) != (s.width as usize, s.height as usize) {
+        return Err(value_err(format!(
+            "map of shape {} does not match its sidecar, which says {}x{} pixels (width x height)",
+            py_shape(shape),
+            s.width,
+            s.height
+        )));
+    }
+    Ok((s, ch))
+}
+
 pub(crate) fn sidecar_from(meta: &str) -> PyResult<Sidecar> {
     let s = Sidecar::from_json_str(meta).map_err(io_err)?;
     s.validate().map_err(io_err)?;
@@ -133,16 +149,7 @@ pub(crate) fn plane_from_map<'py>(
     let o = Opts::new(py, "plane", kwargs)?;
     o.refuse_noise_params()?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
-    let s = sidecar_from(meta)?;
-    let (mw, mh, ch) = image_shape(map.shape(), "map")?;
-    if (mw, mh) != (s.width as usize, s.height as usize) {
-        return Err(value_err(format!(
-            "map of shape {} does not match its sidecar, which says {}x{} pixels (width x height)",
-            py_shape(map.shape()),
-            s.width,
-            s.height
-        )));
-    }
+    let (s, ch) = map_and_sidecar(map.shape(), meta)?;
     let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
     let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
     let limit = memory_limit(&o)?;
