@@ -177,10 +177,12 @@ pub fn run_input(data: &[u8]) -> Option<u8> {
     let code = crate::run_code(&args);
     std::env::set_current_dir(old).expect("back to the first directory");
     assert!(code == 0 || code == crate::EXIT_BAD_INPUT, "exit code {code} for {args:?}");
-    // Temporaries are hidden `.NAME.PID[.N].tmp` (an output the input names may end in .tmp).
+    // Temporaries are hidden `.NAME.PID[.N].tmp` with this process's PID (an output the input
+    // names may be hidden and end in .tmp too).
+    let pid = format!(".{}.", std::process::id());
     let is_temp = |n: &String| {
         let name = n.rsplit('/').next().unwrap_or(n);
-        name.starts_with('.') && name.ends_with(".tmp")
+        name.starts_with('.') && name.ends_with(".tmp") && name.contains(&pid)
     };
     let left: Vec<String> = walk(&s.dir).into_iter().filter(is_temp).collect();
     assert!(left.is_empty(), "temporary files left: {left:?} by {args:?}");
