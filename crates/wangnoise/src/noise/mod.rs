@@ -6,6 +6,7 @@
 //! the origin, and makes a pixel of the plane and the same pixel of the map bit-identical.
 
 pub mod better_gradient;
+mod cell_block;
 pub mod gabor;
 pub mod perlin;
 pub mod worley;

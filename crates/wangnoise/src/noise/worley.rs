@@ -13,7 +13,7 @@
 //! nearest point's cell key and index within the cell, as a value in `[0, 1)` (0 where no
 //! point lies within `R`).
 
-use super::gabor::{CellBlock, NEIGHBOURS};
+use super::cell_block::{CellBlock, NEIGHBOURS};
 use super::worley_search::{may_improve, nth, reach, ring, ring_gap, ring_gap_sides};
 use super::{split_pixel, Grid, Noise2, Points};
 use crate::address::{Address2, BatchKeys, Reach};
