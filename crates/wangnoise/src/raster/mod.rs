@@ -7,6 +7,9 @@ use crate::field::{Field, RenderPath, TilingSpec};
 use crate::tiling::{TileMapping, WeiLayout};
 use rayon::prelude::*;
 
+pub mod mips;
+pub use mips::{mip_level_count, ChainSampler, MipChain};
+
 /// Rows per parallel work item.
 const BLOCK_ROWS: usize = 32;
 
