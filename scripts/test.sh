@@ -77,6 +77,11 @@ cargo check --release --locked -q -p wangnoise --no-default-features --all-targe
 # the CLI built above.
 step "python package (pip install, pytest)"
 python3 -m venv target/pyenv
-CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q ./python numpy pytest
+# texture2ddecoder and pillow decode the engine textures' BC blocks and DDS files, and ktx-parse
+# (node) reads their KTX2 containers (python/tests/test_engine_files.py): readers not our own.
+CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q ./python numpy pytest texture2ddecoder pillow
+if need npm; then
+  npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 >/dev/null
+fi
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
 step "all tests passed"

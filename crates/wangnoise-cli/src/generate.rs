@@ -25,7 +25,9 @@ pub enum PathArg {
   wangnoise generate perlin -o perlin.png                 # 512x512 map, 16 tiles of 128 px
   wangnoise generate olano --colors 3 --tile-size 64 --cell-size 8 -o olano.exr
   wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured
-  wangnoise generate --recipe marble -o marble.png   # an RGB map composed of several noises")]
+  wangnoise generate --recipe marble -o marble.png   # an RGB map composed of several noises
+  wangnoise generate perlin --mips -o perlin.ktx2    # KTX2 with the whole mip chain (R16)
+  wangnoise generate perlin --mips --texture-format bc4 -o perlin.dds")]
 pub struct GenerateArgs {
     /// The noise (parameters: see "Noise parameters" below).
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES), required_unless_present = "recipe")]
@@ -39,7 +41,8 @@ pub struct GenerateArgs {
     pub noise_args: NoiseArgs,
     #[command(flatten)]
     pub tiling: TilingArgs,
-    /// Output image (.png, .exr, .npy); the sidecar goes beside it as .json.
+    /// Output image (.png, .exr, .npy) or engine texture (.ktx2, .dds); the sidecar goes beside
+    /// it as .json.
     #[arg(short, long, default_value = "map.png")]
     pub output: PathBuf,
     /// Image format (default: from the extension; .png is 16-bit).
@@ -51,6 +54,8 @@ pub struct GenerateArgs {
     /// Which implementation fills the map (both give identical output).
     #[arg(long, value_enum, default_value_t = PathArg::Optimized)]
     pub path: PathArg,
+    #[command(flatten)]
+    pub mip: crate::texture::MipArgs,
     #[command(flatten)]
     pub limit: LimitArgs,
     /// Write the map even where its sidecar's place holds another map's sidecar (whose image
@@ -66,7 +71,21 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     let noise = a.noise.as_deref().ok_or_else(|| CliError("generate needs a noise or --recipe NAME|FILE".into()))?;
     let spec = a.noise_args.spec(noise)?;
     let tiling = a.tiling.spec()?;
-    let format = format_for(&a.output, a.format)?;
+    let texture = crate::texture::plan(&a.mip, &a.output, &tiling, 1, a.limit.bytes())?;
+    let texture_out = crate::texture::is_texture(&a.output);
+    let format = if texture_out {
+        wangnoise_io::check_output(&a.output)?;
+        if let Some(f) = a.format {
+            return Err(CliError(format!(
+                "--format {} with output {}: a .ktx2/.dds output takes --texture-format",
+                f.name(),
+                a.output.display()
+            )));
+        }
+        Format::Npy
+    } else {
+        format_for(&a.output, a.format)?
+    };
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = tiling.map_side();
     check_memory("a Wang map", side, side, 1, format, a.limit.bytes())?;
@@ -82,7 +101,23 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     check_finite(&data, "the map")?;
     let range = value_range(&spec, &data, a.range)?;
-    let sidecar = write_map_files(&a.output, data, &spec, &tiling, band, format, range)?;
+    let sidecar = if texture_out {
+        let base = wangnoise_io::Sidecar::new(
+            crate::output::noise_json(&spec),
+            spec.seed,
+            tiling.colours,
+            tiling.tile_size,
+            spec.cell_size,
+            band,
+            side as u32,
+            side as u32,
+            format,
+            range,
+        )?;
+        crate::texture::write(&a.output, data, 1, &tiling, &base, range, &texture)?
+    } else {
+        write_map_files(&a.output, data, &spec, &tiling, band, format, range)?
+    };
     if let Some(note) = note {
         eprintln!("{note}");
     }

@@ -16,6 +16,7 @@ mod progress;
 mod recipe;
 mod sample;
 mod shader;
+mod texture;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::fmt;

@@ -105,7 +105,21 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
         )));
     }
     let c = load(file)?;
-    let format = format_for(&a.output, a.format)?;
+    let texture = crate::texture::plan(&a.mip, &a.output, &c.tiling(), c.channels(), a.limit.bytes())?;
+    let texture_out = crate::texture::is_texture(&a.output);
+    let format = if texture_out {
+        wangnoise_io::check_output(&a.output)?;
+        if let Some(f) = a.format {
+            return Err(CliError(format!(
+                "--format {} with output {}: a .ktx2/.dds output takes --texture-format",
+                f.name(),
+                a.output.display()
+            )));
+        }
+        Format::Npy
+    } else {
+        format_for(&a.output, a.format)?
+    };
     refuse_inputs(&[&a.output, &wangnoise_io::sidecar_path_for(&a.output)], &[file])?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = c.tiling().map_side();
@@ -126,7 +140,13 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
         }
         crate::output::RangeArg::Measured => ValueRange::measure(&map.data)?,
     };
-    write(&a.output, &c, map, format, range)?;
+    if texture_out {
+        let channels = map.channels;
+        let base = sidecar(&c, format, range)?;
+        crate::texture::write(&a.output, map.data, channels, &c.tiling(), &base, range, &texture)?;
+    } else {
+        write(&a.output, &c, map, format, range)?;
+    }
     if let Some(note) = note {
         eprintln!("{note}");
     }

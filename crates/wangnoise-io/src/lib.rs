@@ -20,6 +20,8 @@
 //! ```
 
 mod atomic;
+#[cfg(feature = "engine")]
+pub mod engine;
 mod error;
 mod format;
 #[doc(hidden)]

@@ -53,8 +53,22 @@ pub struct ValueInfo {
     pub max: f64,
 }
 
+/// `value.encoding` of engine textures (`.ktx2`, `.dds`, written with the `engine` feature):
+/// the texel format's (docs/formats.md, "Engine textures").
+pub const TEXTURE_ENCODINGS: [&str; 6] =
+    ["r16-unorm", "r32-float", "rgba8-unorm", "bc4-unorm", "bc6h-ufloat", "bc7-unorm"];
+
 impl ValueInfo {
     pub fn format(&self) -> Result<Format> {
+        if TEXTURE_ENCODINGS.contains(&self.encoding.as_str()) {
+            return Err(IoError::field(
+                "value.encoding",
+                format!("{:?}", self.encoding),
+                "an image this program reads (png8, png16, exr-f32, npy-f32): this map is an engine texture \
+                 (KTX2/DDS) for a renderer; use a map written as .png, .exr or .npy (`wangnoise generate` \
+                 makes both from the same parameters)",
+            ));
+        }
         Format::from_encoding(&self.encoding)
     }
 
@@ -199,12 +213,35 @@ impl Sidecar {
                 ));
             }
         }
-        if Format::from_encoding(&self.value.encoding).is_err() {
+        if Format::from_encoding(&self.value.encoding).is_err()
+            && !TEXTURE_ENCODINGS.contains(&self.value.encoding.as_str())
+        {
             return Err(IoError::field(
                 "value.encoding",
                 format!("{:?}", self.value.encoding),
-                "one of \"png8\", \"png16\", \"exr-f32\", \"npy-f32\"",
+                format!("one of \"png8\", \"png16\", \"exr-f32\", \"npy-f32\" or a texture's {TEXTURE_ENCODINGS:?}"),
             ));
+        }
+        if let Some(mips) = self.extra.get("mips") {
+            let most = self.tile_size.trailing_zeros() + 1;
+            let levels = mips.get("levels").and_then(Value::as_u64);
+            if !matches!(levels, Some(n) if n >= 1 && n <= most as u64) {
+                return Err(IoError::field(
+                    "mips.levels",
+                    short_json(mips.get("levels").unwrap_or(&Value::Null)),
+                    format!(
+                        "1 to {most} for tile_size {} (a level keeps a whole number of texels a tile)",
+                        self.tile_size
+                    ),
+                ));
+            }
+            if mips.get("filter").and_then(Value::as_str) != Some("box") {
+                return Err(IoError::field(
+                    "mips.filter",
+                    short_json(mips.get("filter").unwrap_or(&Value::Null)),
+                    "\"box\"",
+                ));
+            }
         }
         for (name, v) in [("value.min", self.value.min), ("value.max", self.value.max)] {
             if !v.is_finite() {
