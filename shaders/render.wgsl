@@ -12,7 +12,8 @@ struct WnView {
     inv_side: f32,
     // Texture reads per fragment (performance runs).
     samples: u32,
-    pad0: u32,
+    // Plane pixels per target pixel down (f32 bits; 0: `scale`), for anisotropic views.
+    scale_y: u32,
     pad1: u32,
     pad2: u32,
 }
@@ -37,6 +38,20 @@ fn wn_view_uv(pos: vec4<f32>) -> vec2<f32> {
 fn wn_wang_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let uv = wn_view_uv(pos);
     return wn_texture_sample(wn_map_texture, wn_map_sampler, uv);
+}
+
+// The plane through the tile-aware chain sampler, with the view's exact derivatives.
+@fragment
+fn wn_wang_mips_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    var sy = bitcast<f32>(wn_view.scale_y);
+    if (sy == 0.0) {
+        sy = wn_view.scale;
+    }
+    let p = wn_view.origin + vec2<f32>(pos.x * wn_view.scale, pos.y * sy);
+    let uv = p * wn_view.inv_side;
+    let ddx = vec2<f32>(wn_view.scale * wn_view.inv_side, 0.0);
+    let ddy = vec2<f32>(0.0, sy * wn_view.inv_side);
+    return wn_texture_sample_mips_grad(wn_map_texture, uv, ddx, ddy);
 }
 
 // The plain texture, repeated.

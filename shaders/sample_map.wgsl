@@ -30,3 +30,43 @@ fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
 fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
     return wn_tile(wn_u32(1u), t.x, t.y);
 }
+
+// ---- Mip chains (docs/design.md, "Mip chains"): the tile-aware sampler's helpers. ----------
+// Level l of a chain is a Wang map of tiles of S / 2^l texels; a filter must read each texel
+// of the *plane* through the mapping (the map's neighbour across a border shares only the edge
+// colour). These two functions carry the arithmetic; each language's texture functions around
+// them only load texels (WGSL: sample_texture.wgsl; others: the exported include).
+
+// Map texel, in a level of `side` texels square, of plane texel `p` of that level under the
+// baked mapping.
+fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
+    let k = i32(wn_u32(2u));
+    let s = side / (k * k);
+    let q = p / s;
+    // Floor division: one less where the truncated remainder is negative.
+    let t = q - vec2<i32>((p - q * s) < vec2<i32>(0));
+    let pos = vec2<i32>(wn_tile_position(wn_tile(wn_u32(1u), t.x, t.y)));
+    return pos * s + (p - t * s);
+}
+
+// The footprint of a sample whose plane uv has screen derivatives `ddx`, `ddy`, on a chain of
+// `side0` texels at level 0: (taps, level of detail, major axis in uv). n = min(ceil(major /
+// minor - 0.01), 16) taps along the major axis at lod = log2(major / n) (texels of level 0).
+fn wn_footprint(ddx: vec2<f32>, ddy: vec2<f32>, side0: f32) -> vec4<f32> {
+    let dx = ddx * side0;
+    let dy = ddy * side0;
+    let lx = sqrt(dx.x * dx.x + dx.y * dx.y);
+    let ly = sqrt(dy.x * dy.x + dy.y * dy.y);
+    var major = lx;
+    var minor = ly;
+    var axis = ddx;
+    if (ly > lx) {
+        major = ly;
+        minor = lx;
+        axis = ddy;
+    }
+    let ratio = major / max(minor, 1e-20);
+    let n = clamp(ceil(ratio - 0.01), 1.0, 16.0);
+    let lod = log2(max(major / n, 1e-20));
+    return vec4<f32>(n, lod, axis);
+}

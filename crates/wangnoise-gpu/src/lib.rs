@@ -82,6 +82,9 @@ pub enum Fragment {
     PlainMulti,
     /// Direct evaluation of the blob's field per fragment.
     Noise,
+    /// The plane through the tile-aware chain sampler (`wn_texture_sample_mips_grad`) with the
+    /// view's exact derivatives (`View::scale_y` for anisotropic views).
+    WangMips,
 }
 
 impl Fragment {
@@ -92,6 +95,7 @@ impl Fragment {
             Fragment::WangMulti => "wn_wang_multi_fs",
             Fragment::PlainMulti => "wn_plain_multi_fs",
             Fragment::Noise => "wn_noise_fs",
+            Fragment::WangMips => "wn_wang_mips_fs",
         }
     }
 }
@@ -108,6 +112,20 @@ pub struct View {
     pub filter: Filter,
     /// Reads per fragment for the multi-sample fragments.
     pub samples: u32,
+}
+
+impl View {
+    /// Plane pixels per target pixel down, where it differs from `scale` (anisotropic views of
+    /// `Fragment::WangMips`); set with [`Gpu::render_plane_stretched`].
+    fn uniform(&self, map_side: u32, scale_y: f32) -> ViewUniform {
+        ViewUniform {
+            origin: self.origin,
+            scale: self.scale,
+            inv_side: 1.0 / map_side as f32,
+            samples: self.samples,
+            pad: [scale_y.to_bits(), 0, 0],
+        }
+    }
 }
 
 #[repr(C)]
@@ -155,7 +173,7 @@ struct Render {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    pipelines: [OnceLock<wgpu::RenderPipeline>; 5],
+    pipelines: [OnceLock<wgpu::RenderPipeline>; 6],
 }
 
 /// A device with the library's pipelines (compiled on first use).
@@ -542,9 +560,54 @@ impl Gpu {
         map_side: u32,
         view: &View,
     ) -> Vec<f32> {
-        let (target, bind) = self.render_setup(blob, map, map_side, view);
+        self.render_plane_stretched(frag, blob, map, map_side, view, 0.0)
+    }
+
+    /// As [`Gpu::render_plane`], with `scale_y` plane pixels per target pixel down (0: the
+    /// view's `scale`): anisotropic views of `Fragment::WangMips`.
+    pub fn render_plane_stretched(
+        &self,
+        frag: Fragment,
+        blob: &[u32],
+        map: &wgpu::Texture,
+        map_side: u32,
+        view: &View,
+        scale_y: f32,
+    ) -> Vec<f32> {
+        let (target, bind) = self.render_setup(blob, map, map_side, view, scale_y);
         let enc = self.encode_render(frag, &target, &bind, 1);
         self.read_target(enc, &target, view)
+    }
+
+    /// A single-channel chain as an R32Float texture with its levels as given (`levels[l]` of
+    /// `side >> l` texels square: `wangnoise::raster::MipChain::levels`).
+    pub fn chain_texture(&self, levels: &[Vec<f32>], side: u32) -> wgpu::Texture {
+        let tex = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("wang chain"),
+            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+            mip_level_count: levels.len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (l, level) in levels.iter().enumerate() {
+            let s = side >> l;
+            assert_eq!(level.len(), (s * s) as usize, "level {l}");
+            self.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &tex,
+                    mip_level: l as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                bytemuck::cast_slice(level),
+                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(s * 4), rows_per_image: Some(s) },
+                wgpu::Extent3d { width: s, height: s, depth_or_array_layers: 1 },
+            );
+        }
+        tex
     }
 
     /// Median wall time of one render of `frag`, over `runs` runs after `warmup`.
@@ -558,7 +621,7 @@ impl Gpu {
         warmup: u32,
         runs: u32,
     ) -> Duration {
-        let (target, bind) = self.render_setup(blob, map, map_side, view);
+        let (target, bind) = self.render_setup(blob, map, map_side, view, 0.0);
         let mut times = Vec::new();
         for i in 0..warmup + runs {
             let enc = self.encode_render(frag, &target, &bind, 1);
@@ -579,6 +642,7 @@ impl Gpu {
         map: &wgpu::Texture,
         map_side: u32,
         view: &View,
+        scale_y: f32,
     ) -> (wgpu::Texture, wgpu::BindGroup) {
         let r = self.render();
         if view.filter == Filter::Bilinear {
@@ -599,13 +663,7 @@ impl Gpu {
             },
             ..Default::default()
         });
-        let uniform = ViewUniform {
-            origin: view.origin,
-            scale: view.scale,
-            inv_side: 1.0 / map_side as f32,
-            samples: view.samples,
-            pad: [0; 3],
-        };
+        let uniform = view.uniform(map_side, scale_y);
         let blob_buf = self.storage("blob", blob);
         let view_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),

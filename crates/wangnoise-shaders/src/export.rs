@@ -125,20 +125,28 @@ fn sampler_api(lang: Lang) -> &'static str {
     match lang {
         Lang::Wgsl => {
             "  wn_texture_sample(t, s, uv)            in place of textureSample(t, s, uv)
-  wn_texture_sample_grad(t, s, uv, ddx, ddy), wn_texture_sample_level(t, s, uv, level)"
+  wn_texture_sample_grad(t, s, uv, ddx, ddy), wn_texture_sample_level(t, s, uv, level)
+Seamless at every mip level (tile-aware: texels loaded through the mapping; docs/shaders.md):
+  wn_texture_sample_mips(t, uv), wn_texture_sample_mips_grad(t, uv, ddx, ddy)"
         }
         Lang::Glsl | Lang::GlslEs => {
             "  wn_texture(map, uv)                    in place of texture(map, uv)
   wn_texture_grad(map, uv, ddx, ddy), wn_texture_lod(map, uv, lod)
-  (#define WN_NO_DERIVATIVES before the include in stages without dFdx: vertex, compute)"
+  (#define WN_NO_DERIVATIVES before the include in stages without dFdx: vertex, compute)
+Seamless at every mip level (tile-aware: texels fetched through the mapping; docs/shaders.md):
+  wn_texture_mips(map, levels, uv), wn_texture_mips_grad(map, levels, uv, ddx, ddy)"
         }
         Lang::Hlsl => {
             "  wn_sample(tex, samp, uv)               in place of tex.Sample(samp, uv)
-  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)"
+  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)
+Seamless at every mip level (tile-aware: texels loaded through the mapping; docs/shaders.md):
+  wn_sample_mips(tex, uv), wn_sample_mips_grad(tex, uv, ddx, ddy)"
         }
         Lang::Msl => {
             "  wn_sample(tex, samp, uv)               in place of tex.sample(samp, uv)
-  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)"
+  wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)
+Seamless at every mip level (tile-aware: texels read through the mapping; docs/shaders.md):
+  wn_sample_mips(tex, uv), wn_sample_mips_grad(tex, uv, ddx, ddy)"
         }
     }
 }
@@ -185,6 +193,47 @@ vec4 wn_texture(sampler2D map, vec2 uv) {
     return textureGrad(map, wn_map_uv(uv), ddx, ddy);
 }
 #endif
+// ---- Tile-aware chain sampler: seamless at every mip level (texelFetch through the mapping) ----
+vec4 wn_chain_bilinear(sampler2D map, vec2 uv, int l) {
+    int side = textureSize(map, l).x;
+    vec2 q = uv * float(side) - 0.5;
+    vec2 b = floor(q);
+    vec2 f = q - b;
+    ivec2 i = ivec2(b);
+    vec4 a = texelFetch(map, wn_level_texel(side, i), l);
+    vec4 bx = texelFetch(map, wn_level_texel(side, i + ivec2(1, 0)), l);
+    vec4 c = texelFetch(map, wn_level_texel(side, i + ivec2(0, 1)), l);
+    vec4 d = texelFetch(map, wn_level_texel(side, i + ivec2(1, 1)), l);
+    vec4 top = a + f.x * (bx - a);
+    vec4 bottom = c + f.x * (d - c);
+    return top + f.y * (bottom - top);
+}
+vec4 wn_chain_trilinear(sampler2D map, vec2 uv, float lod, float last) {
+    float lc = clamp(lod, 0.0, last);
+    float l0 = floor(lc);
+    float w = lc - l0;
+    vec4 a = wn_chain_bilinear(map, uv, int(l0));
+    if (w == 0.0 || l0 + 1.0 > last) {
+        return a;
+    }
+    return a + w * (wn_chain_bilinear(map, uv, int(l0) + 1) - a);
+}
+// `levels`: the chain's level count (GLSL ES 3.00 has no textureQueryLevels).
+vec4 wn_texture_mips_grad(sampler2D map, int levels, vec2 uv, vec2 ddx, vec2 ddy) {
+    vec4 fp = wn_footprint(ddx, ddy, float(textureSize(map, 0).x));
+    int n = int(fp.x);
+    vec4 sum = vec4(0.0);
+    for (int i = 0; i < n; i++) {
+        float s = (float(i) + 0.5) / fp.x - 0.5;
+        sum += wn_chain_trilinear(map, uv + fp.zw * s, fp.y, float(levels) - 1.0);
+    }
+    return sum / fp.x;
+}
+#ifndef WN_NO_DERIVATIVES
+vec4 wn_texture_mips(sampler2D map, int levels, vec2 uv) {
+    return wn_texture_mips_grad(map, levels, uv, dFdx(uv), dFdy(uv));
+}
+#endif
 ";
 
 const HLSL_SAMPLER: &str = "
@@ -198,6 +247,51 @@ float4 wn_sample_level(Texture2D<float4> tex, SamplerState samp, float2 uv, floa
 float4 wn_sample(Texture2D<float4> tex, SamplerState samp, float2 uv) {
     return tex.SampleGrad(samp, wn_map_uv(uv), ddx(uv), ddy(uv));
 }
+// ---- Tile-aware chain sampler: seamless at every mip level (Load through the mapping) ----
+float4 wn_chain_bilinear(Texture2D<float4> tex, float2 uv, int l) {
+    uint w, h, n;
+    tex.GetDimensions(uint(l), w, h, n);
+    int side = int(w);
+    float2 q = uv * float(side) - 0.5;
+    float2 b = floor(q);
+    float2 f = q - b;
+    int2 i = int2(b);
+    float4 a = tex.Load(int3(wn_level_texel(side, i), l));
+    float4 bx = tex.Load(int3(wn_level_texel(side, i + int2(1, 0)), l));
+    float4 c = tex.Load(int3(wn_level_texel(side, i + int2(0, 1)), l));
+    float4 d = tex.Load(int3(wn_level_texel(side, i + int2(1, 1)), l));
+    float4 top = a + f.x * (bx - a);
+    float4 bottom = c + f.x * (d - c);
+    return top + f.y * (bottom - top);
+}
+float4 wn_chain_trilinear(Texture2D<float4> tex, float2 uv, float lod) {
+    uint w, h, levels;
+    tex.GetDimensions(0u, w, h, levels);
+    float last = float(levels) - 1.0;
+    float lc = clamp(lod, 0.0, last);
+    float l0 = floor(lc);
+    float t = lc - l0;
+    float4 a = wn_chain_bilinear(tex, uv, int(l0));
+    if (t == 0.0 || l0 + 1.0 > last) {
+        return a;
+    }
+    return a + t * (wn_chain_bilinear(tex, uv, int(l0) + 1) - a);
+}
+float4 wn_sample_mips_grad(Texture2D<float4> tex, float2 uv, float2 dx, float2 dy) {
+    uint w, h, levels;
+    tex.GetDimensions(0u, w, h, levels);
+    float4 fp = wn_footprint(dx, dy, float(w));
+    int n = int(fp.x);
+    float4 sum = float4(0.0, 0.0, 0.0, 0.0);
+    for (int i = 0; i < n; i++) {
+        float s = (float(i) + 0.5) / fp.x - 0.5;
+        sum += wn_chain_trilinear(tex, uv + fp.zw * s, fp.y);
+    }
+    return sum / fp.x;
+}
+float4 wn_sample_mips(Texture2D<float4> tex, float2 uv) {
+    return wn_sample_mips_grad(tex, uv, ddx(uv), ddy(uv));
+}
 ";
 
 const MSL_SAMPLER: &str = "
@@ -210,6 +304,45 @@ float4 wn_sample_level(metal::texture2d<float> tex, metal::sampler samp, metal::
 }
 float4 wn_sample(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv) {
     return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(metal::dfdx(uv), metal::dfdy(uv)));
+}
+// ---- Tile-aware chain sampler: seamless at every mip level (read through the mapping) ----
+float4 wn_chain_bilinear(metal::texture2d<float> tex, metal::float2 uv, int l) {
+    int side = int(tex.get_width(uint(l)));
+    metal::float2 q = uv * float(side) - 0.5;
+    metal::float2 b = metal::floor(q);
+    metal::float2 f = q - b;
+    metal::int2 i = metal::int2(b);
+    float4 a = tex.read(metal::uint2(wn_level_texel(side, i)), uint(l));
+    float4 bx = tex.read(metal::uint2(wn_level_texel(side, i + metal::int2(1, 0))), uint(l));
+    float4 c = tex.read(metal::uint2(wn_level_texel(side, i + metal::int2(0, 1))), uint(l));
+    float4 d = tex.read(metal::uint2(wn_level_texel(side, i + metal::int2(1, 1))), uint(l));
+    float4 top = a + f.x * (bx - a);
+    float4 bottom = c + f.x * (d - c);
+    return top + f.y * (bottom - top);
+}
+float4 wn_chain_trilinear(metal::texture2d<float> tex, metal::float2 uv, float lod) {
+    float last = float(tex.get_num_mip_levels()) - 1.0;
+    float lc = metal::clamp(lod, 0.0, last);
+    float l0 = metal::floor(lc);
+    float t = lc - l0;
+    float4 a = wn_chain_bilinear(tex, uv, int(l0));
+    if (t == 0.0 || l0 + 1.0 > last) {
+        return a;
+    }
+    return a + t * (wn_chain_bilinear(tex, uv, int(l0) + 1) - a);
+}
+float4 wn_sample_mips_grad(metal::texture2d<float> tex, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
+    metal::float4 fp = wn_footprint(dx, dy, float(tex.get_width(0)));
+    int n = int(fp.x);
+    float4 sum = float4(0.0);
+    for (int i = 0; i < n; i++) {
+        float s = (float(i) + 0.5) / fp.x - 0.5;
+        sum += wn_chain_trilinear(tex, uv + fp.zw * s, fp.y);
+    }
+    return sum / fp.x;
+}
+float4 wn_sample_mips(metal::texture2d<float> tex, metal::float2 uv) {
+    return wn_sample_mips_grad(tex, uv, metal::dfdx(uv), metal::dfdy(uv));
 }
 ";
 
