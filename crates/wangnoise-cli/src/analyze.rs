@@ -14,7 +14,7 @@ use wangnoise::analysis::{
     RepetitionParams, SeamStats, Window,
 };
 use wangnoise::field::TilingSpec;
-use wangnoise::raster::WangSampler;
+use wangnoise::raster::{ChainSampler, MipChain, WangSampler};
 use wangnoise_io::{Format, Sidecar, ValueRange};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -224,6 +224,30 @@ fn seams_json(s: &SeamStats) -> serde_json::Value {
     })
 }
 
+/// Seam statistics of the plane at every mip level of the map's chain with at least 2 texels a
+/// tile (docs/design.md, "Mip chains"): the same `tiles` of the plane, box-reduced.
+fn level_seams(
+    map: &[f32],
+    t: &TilingSpec,
+    mapping: &wangnoise::tiling::TileMapping,
+    (tw, th): (u32, u32),
+) -> Result<serde_json::Value, CliError> {
+    let chain = MipChain::new(map.to_vec(), 1, t, None)?;
+    let sampler = ChainSampler::new(&chain, mapping)?;
+    let mut out = Vec::new();
+    for l in 0..chain.level_count() {
+        let tl = chain.tile(l);
+        let (w, h) = (tw as usize * tl, th as usize * tl);
+        if tl < 2 || tl >= w.min(h) {
+            continue;
+        }
+        let plane = sampler.region(l, 0, 0, w, h);
+        let st = seam_stats(ImageRef::new(&plane, w, h)?, tl, 0, 0)?;
+        out.push(json!({"level": l, "tile_size": tl, "size": [w, h], "seams": seams_json(&st)}));
+    }
+    Ok(json!(out))
+}
+
 pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     // Everything is checked before the first file is written.
     let window = match a.window {
@@ -390,6 +414,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             let plane = WangSampler::new(&input.data, 1, &t, mapping)?.region(0, 0, sw, sh);
             let (tw, th) = plane_tiles;
             report.insert("plane".into(), json!({"tiles": [tw, th], "mapping": spec.to_string(), "size": [sw, sh]}));
+            report.insert("levels".into(), level_seams(&input.data, &t, mapping, plane_tiles)?);
             (plane, Some(s.tile_size as usize))
         }
         _ => (input.data.clone(), a.tile_size.map(|t| t as usize)),
@@ -429,6 +454,20 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             s["mean_ratio"].as_f64().unwrap_or(0.0),
             s["max_ratio"].as_f64().unwrap_or(0.0)
         )?;
+    }
+    if let Some(levels) = report.get("levels").and_then(|v| v.as_array()) {
+        let parts: Vec<String> = levels
+            .iter()
+            .map(|l| {
+                format!(
+                    "{} {:.2}/{:.2}",
+                    l["level"],
+                    l["seams"]["mean_ratio"].as_f64().unwrap_or(0.0),
+                    l["seams"]["max_ratio"].as_f64().unwrap_or(0.0)
+                )
+            })
+            .collect();
+        say!("  seams at each mip level (level mean/max): {}", parts.join(", "))?;
     }
     say!(
         "  repetition index {:.4} at offset ({}, {}) of a {sw}x{sh} surface (offsets >= {feature} px, |dx| <= {}, |dy| <= {})",

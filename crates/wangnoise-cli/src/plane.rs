@@ -11,7 +11,8 @@ use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath, TilingSpec};
-use wangnoise::raster::{render_region, WangSampler};
+use wangnoise::raster::mips::reduce_box_rect;
+use wangnoise::raster::{mip_level_count, render_region, ChainSampler, MipChain, WangSampler};
 use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
 #[derive(Debug, Args)]
@@ -19,7 +20,8 @@ use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
   wangnoise generate perlin -o perlin.png        # the map that --from reads
   wangnoise plane --from perlin.json --tiles 16x8 -o plane.png
   wangnoise plane --from perlin.json --tiles 16x8 --mapping perm:32 --show-edges -o edges.png
-  wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr")]
+  wangnoise plane perlin --cell-size 16 --tiles 8x8 --origin -100,40 -o direct.exr
+  wangnoise plane --from perlin.json --tiles 64x64 --level 3 -o level3.png   # mip level 3 (16 px tiles)")]
 pub struct PlaneArgs {
     /// Noise to evaluate directly (parameters: see "Noise parameters" below); omit with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
@@ -39,6 +41,10 @@ pub struct PlaneArgs {
     /// Tile coordinates of the region's top-left tile, TX,TY (may be negative).
     #[arg(long, default_value = "0,0", allow_hyphen_values = true)]
     pub origin: String,
+    /// Mip level: the plane's 2x2 box reduction applied L times, tile by tile (tiles of
+    /// tile-size / 2^L pixels; docs/design.md, "Mip chains"); 0 to trailing_zeros(tile size).
+    #[arg(long, value_name = "L", default_value_t = 0)]
+    pub level: u32,
     /// Draw each tile's edge colours over the image (writes an 8-bit RGB PNG).
     #[arg(long)]
     pub show_edges: bool,
@@ -112,7 +118,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                 &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
                 "with --from: the map's sidecar fixes the noise, its tiling and its value range",
             )?;
-            let map = read_within_limit(from, tw, th, format, a.limit.bytes())?;
+            let map = read_within_limit(from, tw, th, a.level, format, a.limit.bytes())?;
             refuse_inputs(&[&a.output], &[&map.image_path, &map.sidecar_path])?;
             let s = &map.sidecar;
             if map.image.channels != 1 {
@@ -123,11 +129,19 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                 )));
             }
             let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
-            let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+            check_level(a.level, &tiling)?;
             let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
-            let sampler = WangSampler::new(&map.image.data, 1, &tiling, &mapping)?;
-            let t = s.tile_size as i64;
-            let data = sampler.region(ox as i64 * t, oy as i64 * t, w as usize, h as usize);
+            let data = if a.level == 0 {
+                let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+                let sampler = WangSampler::new(&map.image.data, 1, &tiling, &mapping)?;
+                let t = s.tile_size as i64;
+                sampler.region(ox as i64 * t, oy as i64 * t, w as usize, h as usize)
+            } else {
+                let chain = MipChain::new(map.image.data.clone(), 1, &tiling, Some(a.level + 1))?;
+                let sampler = ChainSampler::new(&chain, &mapping)?;
+                let t = chain.tile(a.level);
+                sampler.region(a.level, ox as i64 * t as i64, oy as i64 * t as i64, tw as usize * t, th as usize * t)
+            };
             let range = ValueRange::new(s.value.min, s.value.max)?;
             // A sanity check that the sidecar describes a noise we know (for the record).
             let _ = spec_from_sidecar(s, from);
@@ -136,6 +150,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
         (None, Some(noise)) => {
             let spec = a.noise_args.spec(noise)?;
             let tiling = a.tiling.spec()?;
+            check_level(a.level, &tiling)?;
             let (w, h) = (tw as u64 * tiling.tile_size as u64, th as u64 * tiling.tile_size as u64);
             check_memory("a plane", w, h, 1, format, a.limit.bytes())?;
             let (_, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
@@ -158,6 +173,12 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
             bar.finish_and_clear();
             check_finite(&data, "the plane")?;
             let range = value_range(&spec, &data, a.range)?;
+            // Level L: the region is whole tiles, so its reduction is the chain's (tile by tile).
+            let (mut data, mut rw, mut rh) = (data, w as usize, h as usize);
+            for _ in 0..a.level {
+                data = reduce_box_rect(&data, rw, rh, 1);
+                (rw, rh) = (rw / 2, rh / 2);
+            }
             (data, tiling, range, mapping)
         }
         (None, None) => {
@@ -165,12 +186,13 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
         }
     };
 
-    let (w, h) = (tw as usize * tiling.tile_size as usize, th as usize * tiling.tile_size as usize);
+    let tile = tiling.tile_size >> a.level;
+    let (w, h) = (tw as usize * tile as usize, th as usize * tile as usize);
     create_parent(&a.output)?;
     if a.show_edges {
         let mut rgb = grey_rgb(&data, &range);
-        let t = tiling.tile_size as i64;
-        draw_edges(&mut rgb, w, h, ox as i64 * t, oy as i64 * t, tiling.tile_size, &|x, y| mapping.tile(x, y));
+        let t = tile as i64;
+        draw_edges(&mut rgb, w, h, ox as i64 * t, oy as i64 * t, tile, &|x, y| mapping.tile(x, y));
         write_png_rgb8(&a.output, w, h, &rgb)?;
     } else {
         write_image(&a.output, &MapImage::grey(w, h, data)?, format, range)?;
@@ -179,11 +201,24 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Refuse a `--level` beyond one texel a tile.
+fn check_level(level: u32, tiling: &TilingSpec) -> Result<(), CliError> {
+    let most = mip_level_count(tiling.tile_size) - 1;
+    if level > most {
+        return Err(CliError(format!(
+            "--level {level}: accepted 0 to {most} for tile size {} (a level keeps a whole number of pixels a tile)",
+            tiling.tile_size
+        )));
+    }
+    Ok(())
+}
+
 /// Read the map of `plane --from` if reading it and the `tw x th` tile plane fit `limit`.
 fn read_within_limit(
     from: &Path,
     tw: u32,
     th: u32,
+    level: u32,
     format: Format,
     limit: u64,
 ) -> Result<wangnoise_io::LoadedMap, CliError> {
@@ -199,7 +234,11 @@ fn read_within_limit(
         };
         let file_len = std::fs::metadata(image).map(|m| m.len()).unwrap_or(0);
         let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
-        let need = wangnoise_io::map_read_estimate(&s, file_len).saturating_add(w * h * format.bytes_per_sample());
+        // Plus the map's chain (4/3 of it in f32) for --level.
+        let chain = if level > 0 { (s.width as u64 * s.height as u64 * 4 / 3 + 1) * 4 } else { 0 };
+        let need = wangnoise_io::map_read_estimate(&s, file_len)
+            .saturating_add(w * h * format.bytes_per_sample())
+            .saturating_add(chain);
         if need > limit {
             let what = format!("reading the {}x{} map and a plane of {w}x{h} pixels", s.width, s.height);
             return Err(wangnoise::Error::TooLarge { what, bytes: need, limit }.into());

@@ -44,9 +44,14 @@ pub fn chain_samples(side: u64, channels: u64, levels: u32) -> u64 {
 /// The 2x2 box reduction of a `side x side` image with `channels` interleaved channels:
 /// `((a + b) + (c + d)) * 0.25` in f32, a and b the upper pair. `side` must be even.
 pub fn reduce_box(data: &[f32], side: usize, channels: usize) -> Vec<f32> {
-    let half = side / 2;
-    let mut out = vec![0.0f32; half * half * channels];
-    if half == 0 {
+    reduce_box_rect(data, side, side, channels)
+}
+
+/// [`reduce_box`] of a `width x height` image (both even).
+pub fn reduce_box_rect(data: &[f32], width: usize, height: usize, channels: usize) -> Vec<f32> {
+    let (half, half_h, side) = (width / 2, height / 2, width);
+    let mut out = vec![0.0f32; half * half_h * channels];
+    if half == 0 || half_h == 0 {
         return out;
     }
     out.par_chunks_mut(half * channels).enumerate().for_each(|(y, row)| {
