@@ -5,6 +5,7 @@
 
 mod cells;
 mod gallery;
+mod horizon;
 mod paper;
 mod picture;
 mod showcase;
@@ -52,13 +53,14 @@ impl Ctx {
 }
 
 pub fn run(a: &DemoArgs) -> Result<(), CliError> {
-    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures", "showcase", "readme"] {
+    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures", "showcase", "readme", "mips"] {
         let d = a.output.join(sub);
         std::fs::create_dir_all(&d).map_err(|e| CliError(format!("cannot create {}: {e}", d.display())))?;
     }
     let mut ctx = Ctx { dir: a.output.clone(), gallery: Gallery::new("wangnoise demo"), numbers: Vec::new() };
-    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 9] = [
+    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 10] = [
         ("plane at a glance", showcase::showcase),
+        ("mip chains", horizon::horizon),
         ("Fig. 7", paper::fig7),
         ("noises", noises),
         ("Fig. 5e", cells::worley_separated),
