@@ -26,8 +26,8 @@ pub enum PathArg {
   wangnoise generate olano --colors 3 --tile-size 64 --cell-size 8 -o olano.exr
   wangnoise generate perlin --fractal turbulence --octaves 5 --cell-size 32 -o turb.png --range measured
   wangnoise generate --recipe marble -o marble.png   # an RGB map composed of several noises
-  wangnoise generate perlin --mips -o perlin.ktx2    # KTX2 with the whole mip chain (R16)
-  wangnoise generate perlin --mips --texture-format bc4 -o perlin.dds")]
+  wangnoise generate perlin --mips -o perlin-mips.ktx2   # KTX2 with the whole mip chain (R16)
+  wangnoise generate perlin --mips --texture-format bc4 -o perlin-bc4.dds")]
 pub struct GenerateArgs {
     /// The noise (parameters: see "Noise parameters" below).
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES), required_unless_present = "recipe")]
