@@ -233,7 +233,8 @@ fn read_within_limit(
             (None, Err(_)) => json.clone(),
         };
         let file_len = std::fs::metadata(image).map(|m| m.len()).unwrap_or(0);
-        let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
+        let tile = (s.tile_size >> level.min(31)) as u64;
+        let (w, h) = (tw as u64 * tile, th as u64 * tile);
         // Plus the map's chain (4/3 of it in f32) for --level.
         let chain = if level > 0 { (s.width as u64 * s.height as u64 * 4 / 3 + 1) * 4 } else { 0 };
         let need = wangnoise_io::map_read_estimate(&s, file_len)

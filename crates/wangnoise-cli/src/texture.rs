@@ -59,9 +59,10 @@ pub fn plan(a: &MipArgs, output: &Path, tiling: &TilingSpec, channels: usize, li
         None => TextureFormat::default_for(channels),
     };
     let side = tiling.map_side();
-    // The rendered map, its chain in f32, the encoded levels and the file's bytes.
+    // The rendered map, its chain in f32, and three copies of the encoded levels while the
+    // file is built (the levels, the container library's own copy, the file's bytes).
     let chain = chain_samples(side, channels as u64, levels).saturating_mul(4);
-    let encoded = texture_bytes(side, levels, format).saturating_mul(2);
+    let encoded = texture_bytes(side, levels, format).saturating_mul(3);
     let bytes =
         side.saturating_mul(side).saturating_mul(channels as u64 * 4).saturating_add(chain).saturating_add(encoded);
     if bytes > limit {

@@ -65,10 +65,22 @@ fn estimates_cover_the_measured_peaks() {
         &["generate", "perlin", "--format", "png8", "-o", s(&d.join("g8.png")), "--force", "--tile-size", "512"],
         base,
     );
+    // Engine textures: the map, its chain in f32 and the encoded levels.
+    for (fmt, name) in [("r32f", "t.ktx2"), ("bc7", "t.dds")] {
+        covered(
+            &[&["generate", "perlin", "--mips", "--texture-format", fmt, "-o", s(&d.join(name)), "--force"][..], &big]
+                .concat(),
+            base,
+        );
+    }
     // plane --from: the map read in and the plane.
     let map = d.join("m.png");
     ok_quiet(&["generate", "perlin", "--tile-size", "256", "-o", s(&map)]);
     covered(&["plane", "--from", s(&d.join("m.json")), "--tiles", "6x6", "-o", s(&d.join("p.png"))], base);
+    covered(
+        &["plane", "--from", s(&d.join("m.json")), "--tiles", "12x12", "--level", "1", "-o", s(&d.join("pl.png"))],
+        base,
+    );
     covered(&["plane", "perlin", "--tiles", "6x6", "--tile-size", "256", "-o", s(&d.join("q.exr"))], base);
     // analyze: a map with its plane, and a plain image against another.
     covered(&["analyze", s(&d.join("m.json")), "--plane-tiles", "4x4", "-o", s(&d.join("a1"))], base);

@@ -323,7 +323,10 @@ pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Resul
         }
         tex.data_mut()[off..off + size].copy_from_slice(bytes);
     }
-    let stream = RustKtxStream::new(Box::new(Cursor::new(Vec::<u8>::new()))).map_err(|e| ktx_error("stream", e))?;
+    // Room for the whole file up front: a growing buffer would double past it.
+    let room = levels.iter().map(Vec::len).sum::<usize>() + 4096;
+    let stream = RustKtxStream::new(Box::new(Cursor::new(Vec::<u8>::with_capacity(room))))
+        .map_err(|e| ktx_error("stream", e))?;
     let stream = Arc::new(Mutex::new(stream));
     let mut sink = StreamSink::new(stream.clone());
     tex.write_to(&mut sink).map_err(|e| ktx_error("write", e))?;

@@ -93,3 +93,18 @@ fn refusals_name_the_value() {
     let e = TextureFormat::from_name("bc9").unwrap_err().to_string();
     assert!(e.contains("bc9") && e.contains("bc4"), "{e}");
 }
+
+/// Invariant 7 for textures: the same bytes on one thread and on many (strips of block rows are
+/// compressed in parallel).
+#[test]
+fn encoding_is_deterministic_across_thread_counts() {
+    let range = ValueRange::new(-1.0, 1.0).unwrap();
+    for (channels, f) in [(1, TextureFormat::Bc4), (3, TextureFormat::Bc7), (1, TextureFormat::R16)] {
+        let (t, c) = chain(3, 32, channels);
+        let side = t.map_side() as usize;
+        let run = || encode_levels(c.levels(), side, channels, f, range).unwrap();
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
+        let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap().install(run);
+        assert!(one == many, "{f:?}");
+    }
+}
