@@ -72,6 +72,13 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     let spec = a.noise_args.spec(noise)?;
     let tiling = a.tiling.spec()?;
     let texture = crate::texture::plan(&a.mip, &a.output, &tiling, 1, a.limit.bytes())?;
+    let (lo, _) = spec.noise.nominal_range();
+    if texture.format == wangnoise_io::engine::TextureFormat::Bc6h && lo < 0.0 {
+        // Before any work: the values themselves are checked again when encoded.
+        return Err(CliError(format!(
+            "--texture-format bc6h holds values of 0 or more (unsigned floats); {noise} reaches {lo}: use r32f, r16 or bc4"
+        )));
+    }
     let texture_out = crate::texture::is_texture(&a.output);
     let format = if texture_out {
         wangnoise_io::check_output(&a.output)?;
