@@ -268,6 +268,48 @@ fn tile_aware_filtering_is_seamless_where_the_map_filter_is_not() {
     }
 }
 
+/// The other way to make levels, measured for docs/design.md: each level evaluated directly
+/// from band-limited noise (fBm with the octaves finer than two texels dropped), sampled at the
+/// level's texel centres. It defines the levels differently (it differs from the box levels)
+/// but leaves the border problem: the GPU's filter on the map still reads the map's neighbour.
+#[test]
+fn band_limited_levels_keep_the_border_error() {
+    let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+    let (cell, octaves) = (32u32, 5u32);
+    let side = t.map_side() as usize;
+    let box_chain = chain_of(&spec(&NoiseKind::by_name("perlin").unwrap(), cell, 3, octaves), &t);
+    let mut levels = Vec::new();
+    for l in 0..mip_level_count(t.tile_size) {
+        // Octave o has cells of cell >> o pixels: keep those of at least two texels.
+        let kept = (0..octaves).filter(|o| (cell >> o) >= 2 << l).count() as u32;
+        if kept == 0 {
+            break;
+        }
+        let f =
+            Field::new(&spec(&NoiseKind::by_name("perlin").unwrap(), cell, 3, kept), &Addressing::WangMap(t)).unwrap();
+        let (s, scale) = (side >> l, (1u32 << l) as f64);
+        let data: Vec<f32> =
+            (0..s * s).map(|k| f.sample(((k % s) as f64 + 0.5) * scale, ((k / s) as f64 + 0.5) * scale)).collect();
+        levels.push(data);
+    }
+    let chain = MipChain::from_levels(levels, 1, &t).unwrap();
+    let m = TileMapping::new(&MappingSpec::Pcg, 2, 9).unwrap();
+    let sampler = ChainSampler::new(&chain, &m).unwrap();
+    let mut worst = 0.0f32;
+    for l in 0..chain.level_count() {
+        let tl = chain.tile(l);
+        let exact = quarter_view(&sampler, l, tl, 16, false);
+        let hw = quarter_view(&sampler, l, tl, 16, true);
+        let err = exact.iter().zip(&hw).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        let from_box = chain.level(l).iter().zip(box_chain.level(l)).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        eprintln!("band-limited level {l}: map filter max |diff| {err:.4}; largest difference from the box level {from_box:.4}");
+        if l >= 1 {
+            worst = worst.max(err);
+        }
+    }
+    assert!(worst > 0.01, "band-limited levels read through the map's filter erred by only {worst}");
+}
+
 /// The shaders' explicit-gradient sampler on strongly minified and anisotropic views: no seam
 /// lines at the tile borders of any level (ratios within 1.25).
 #[test]

@@ -116,6 +116,23 @@ impl MipChain {
         Ok(MipChain { levels, channels, side, tiling: *tiling })
     }
 
+    /// A chain of levels made elsewhere (`levels[l]` of `(K^2 S) >> l` texels square), e.g.
+    /// evaluated level by level from band-limited noise; refuses other sizes or too many levels.
+    pub fn from_levels(levels: Vec<Vec<f32>>, channels: usize, tiling: &TilingSpec) -> Result<Self> {
+        let side = tiling.map_side() as usize;
+        let most = mip_level_count(tiling.tile_size) as usize;
+        if channels == 0 || levels.is_empty() || levels.len() > most {
+            return Err(Error::invalid("mip level count", levels.len(), format!("accepted: 1 to {most}")));
+        }
+        for (l, d) in levels.iter().enumerate() {
+            let s = side >> l;
+            if d.len() != s * s * channels {
+                return Err(Error::invalid("mip level length", d.len(), format!("{s}x{s}x{channels} for level {l}")));
+            }
+        }
+        Ok(MipChain { levels, channels, side, tiling: *tiling })
+    }
+
     pub fn level_count(&self) -> u32 {
         self.levels.len() as u32
     }
