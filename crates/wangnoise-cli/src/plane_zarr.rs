@@ -39,6 +39,13 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
             a.output.display()
         )));
     }
+    if a.level > 0 {
+        return Err(CliError(format!(
+            "--level {} does not apply to a Zarr store ({}): a store holds the plane at full resolution; write the level to a .png, .exr or .npy",
+            a.level,
+            a.output.display()
+        )));
+    }
     if let Some(f) = a.format {
         return Err(CliError(format!(
             "--format {} does not apply to {}: a .zarr output is always a Zarr v3 store of float32",

@@ -168,6 +168,7 @@ fn bad_requests_are_refused_before_any_work() {
         &["--chunk 64x64 applies to a Zarr store only"],
     );
     refused(&["plane", "perlin", "--show-edges", "-o", o], &["--show-edges", "not a Zarr store"]);
+    refused(&["plane", "perlin", "--tiles", "4x4", "--level", "2", "-o", o], &["--level 2", "Zarr store"]);
     refused(&["plane", "perlin", "--format", "npy", "-o", o], &["--format npy does not apply"]);
     refused(
         &["plane", "perlin", "--chunk", "4096x4096", "--max-memory-mib", "16", "-o", o],
