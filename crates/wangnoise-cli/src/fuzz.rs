@@ -5,9 +5,9 @@
 //! must end with exit 0 or 2 (a panic, another code or a hang is a finding), and must leave no
 //! temporary file behind. Paths stay inside the scratch folder: an input with an absolute path,
 //! a `..` component, a NUL byte or a subcommand that writes outside it (`demo`, `bench`) is
-//! skipped. Small defaults are added where the input gives none (`--max-memory-mib 64`, a
+//! skipped. Small defaults are added where the input gives none (`--max-memory-mib 8`, a
 //! 16 px tile of 4 px cells, 2x2 plane tiles), so that a run takes microseconds, not seconds;
-//! an input that gives its own value tests that value.
+//! an input that gives its own value tests that value (a memory limit above 16 MiB is skipped).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -141,9 +141,19 @@ pub fn command_line(data: &[u8]) -> Option<Vec<String>> {
         }
     }
     let has = |flag: &str| args.iter().any(|a| a == flag || a.starts_with(&format!("{flag}=")));
+    // Work is kept small (an instrumented build is 30x slower): an input may lower the memory
+    // limit, not raise it past what a run does in milliseconds.
+    let limit_too_high =
+        args.windows(2).any(|w| w[0] == "--max-memory-mib" && w[1].parse::<f64>().is_ok_and(|v| v > 16.0))
+            || args
+                .iter()
+                .any(|a| a.strip_prefix("--max-memory-mib=").is_some_and(|v| v.parse::<f64>().is_ok_and(|v| v > 16.0)));
+    if limit_too_high {
+        return None;
+    }
     let mut extra: Vec<&str> = Vec::new();
     if sub != "shader" && sub != "sample" && !has("--max-memory-mib") {
-        extra.extend(["--max-memory-mib", "64"]);
+        extra.extend(["--max-memory-mib", "8"]);
     }
     let from_file = has("--from") || has("--recipe");
     // (`sample` keeps its defaults: it evaluates points, and refuses tile flags without tiles.)

@@ -80,7 +80,8 @@ fn the_harness_keeps_runs_inside_its_folder_and_small() {
     assert_eq!(command_line(b"generate\nperlin\n--output=../x.png"), None);
     let line = command_line(b"plane\nperlin\n--tile-size\n64\n-o\np.png").unwrap();
     assert_eq!(line[..2], ["wangnoise", "plane"]);
-    assert!(line.windows(2).any(|w| w == ["--max-memory-mib", "64"]));
+    assert!(line.windows(2).any(|w| w == ["--max-memory-mib", "8"]));
+    assert_eq!(command_line(b"generate\nperlin\n--max-memory-mib\n4096\n-o\nx.png"), None);
     assert!(line.windows(2).any(|w| w == ["--tiles", "2x2"]));
     assert!(
         line.windows(2).any(|w| w == ["--tile-size", "64"]) && line.iter().filter(|a| *a == "--tile-size").count() == 1
