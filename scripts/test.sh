@@ -20,6 +20,9 @@ need python3 || missing+=("python3: Python >= 3.9")
 
 apt_pkgs=()
 dpkg -s mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 || apt_pkgs+=(mesa-vulkan-drivers libvulkan1 vulkan-tools)
+# cmake and a C++ compiler build Khronos' libktx (KTX2 engine textures) from its bundled source.
+need cmake || apt_pkgs+=(cmake)
+need c++ || apt_pkgs+=(g++)
 need glslangValidator || apt_pkgs+=(glslang-tools)
 need spirv-val || apt_pkgs+=(spirv-tools)
 # Debian's python3 comes without venv/ensurepip; python3-venv provides them.

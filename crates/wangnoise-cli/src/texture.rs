@@ -65,7 +65,8 @@ pub fn plan(a: &MipArgs, output: &Path, tiling: &TilingSpec, channels: usize, li
     let encoded = texture_bytes(side, levels, format).saturating_mul(3);
     let bytes =
         side.saturating_mul(side).saturating_mul(channels as u64 * 4).saturating_add(chain).saturating_add(encoded);
-    if bytes > limit {
+    // (An image output is estimated by its own writer's check, not as a texture.)
+    if texture && bytes > limit {
         let what = format!("a Wang map of {side}x{side} pixels with {levels} mip level(s) as {}", format.name());
         return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
     }
