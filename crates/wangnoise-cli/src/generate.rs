@@ -1,9 +1,7 @@
 //! `wangnoise generate`: a Wang map and its sidecar.
 
 use crate::args::{LimitArgs, NoiseArgs, TilingArgs};
-use crate::output::{
-    check_finite, check_memory, check_sidecar_slot, format_for, value_range, write_map_files, RangeArg,
-};
+use crate::output::{check_finite, check_memory, check_sidecar_slot, value_range, write_map_files, RangeArg};
 use crate::{progress, CliError};
 use clap::builder::PossibleValuesParser;
 use clap::{Args, ValueEnum};
@@ -80,19 +78,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
         )));
     }
     let texture_out = crate::texture::is_texture(&a.output);
-    let format = if texture_out {
-        wangnoise_io::check_output(&a.output)?;
-        if let Some(f) = a.format {
-            return Err(CliError(format!(
-                "--format {} with output {}: a .ktx2/.dds output takes --texture-format",
-                f.name(),
-                a.output.display()
-            )));
-        }
-        Format::Npy
-    } else {
-        format_for(&a.output, a.format)?
-    };
+    let format = crate::texture::image_format(&a.output, a.format)?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = tiling.map_side();
     check_memory("a Wang map", side, side, 1, format, a.limit.bytes())?;
@@ -109,18 +95,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     check_finite(&data, "the map")?;
     let range = value_range(&spec, &data, a.range)?;
     let sidecar = if texture_out {
-        let base = wangnoise_io::Sidecar::new(
-            crate::output::noise_json(&spec),
-            spec.seed,
-            tiling.colours,
-            tiling.tile_size,
-            spec.cell_size,
-            band,
-            side as u32,
-            side as u32,
-            format,
-            range,
-        )?;
+        let base = crate::output::map_sidecar(&spec, &tiling, band, format, range)?;
         crate::texture::write(&a.output, data, 1, &tiling, &base, range, &texture)?
     } else {
         write_map_files(&a.output, data, &spec, &tiling, band, format, range)?

@@ -139,6 +139,19 @@ pub fn create_parent(path: &Path) -> Result<(), CliError> {
     }
 }
 
+/// The sidecar of a noise's Wang map.
+pub fn map_sidecar(
+    spec: &NoiseSpec,
+    tiling: &TilingSpec,
+    band: u32,
+    format: Format,
+    range: ValueRange,
+) -> Result<Sidecar, CliError> {
+    let side = tiling.map_side() as u32;
+    let (seed, cell) = (spec.seed, spec.cell_size);
+    Ok(Sidecar::new(noise_json(spec), seed, tiling.colours, tiling.tile_size, cell, band, side, side, format, range)?)
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn write_map_files(
     path: &Path,
@@ -151,18 +164,7 @@ pub fn write_map_files(
 ) -> Result<PathBuf, CliError> {
     let side = tiling.map_side() as usize;
     let img = MapImage::grey(side, side, data)?;
-    let sidecar = Sidecar::new(
-        noise_json(spec),
-        spec.seed,
-        tiling.colours,
-        tiling.tile_size,
-        spec.cell_size,
-        band,
-        side as u32,
-        side as u32,
-        format,
-        range,
-    )?;
+    let sidecar = map_sidecar(spec, tiling, band, format, range)?;
     create_parent(path)?;
     wangnoise_io::write_map(path, &img, &sidecar, format)?;
     Ok(wangnoise_io::sidecar_path_for(path))

@@ -120,17 +120,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
 
     let (data, tiling, range, mapping) = match (&a.from, &a.noise) {
         (Some(from), _) => {
-            let given = a.noise_args.given_noise_flags();
-            if !given.is_empty() {
-                return Err(CliError(format!(
-                    "{} cannot be used with --from: the map's sidecar fixes the noise and its parameters",
-                    given.join(", ")
-                )));
-            }
-            refuse_given(
-                &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
-                "with --from: the map's sidecar fixes the noise, its tiling and its value range",
-            )?;
+            crate::plane::refuse_noise_flags_with_from(a)?;
             let map = read_within_limit(from, tw, th, a.level, format, a.limit.bytes())?;
             refuse_inputs(&[&a.output], &[&map.image_path, &map.sidecar_path])?;
             let s = &map.sidecar;
@@ -212,6 +202,22 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     }
     say!("wrote {} ({w}x{h} pixels, {tw}x{th} tiles)", a.output.display())?;
     Ok(())
+}
+
+/// With `--from`, the map's sidecar fixes the noise, its tiling and its value range: refuse the
+/// flags that would set them.
+pub(crate) fn refuse_noise_flags_with_from(a: &PlaneArgs) -> Result<(), CliError> {
+    let given = a.noise_args.given_noise_flags();
+    if !given.is_empty() {
+        return Err(CliError(format!(
+            "{} cannot be used with --from: the map's sidecar fixes the noise and its parameters",
+            given.join(", ")
+        )));
+    }
+    refuse_given(
+        &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
+        "with --from: the map's sidecar fixes the noise, its tiling and its value range",
+    )
 }
 
 /// Refuse a `--level` beyond one texel a tile.

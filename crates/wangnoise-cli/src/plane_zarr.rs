@@ -3,7 +3,7 @@
 
 use crate::output::{create_parent, refuse_inputs, spec_from_sidecar, RangeArg};
 use crate::plane::{parse_pair, PlaneArgs};
-use crate::{args::refuse_given, args::NOISE_BASICS, args::TILING_FLAGS, progress, CliError};
+use crate::{progress, CliError};
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -74,17 +74,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
     let (map, map_mapping);
     let (source, spec, tiling, band, mapping_name, mapping_seed, map_record) = match (&a.from, &a.noise) {
         (Some(from), _) => {
-            let given = a.noise_args.given_noise_flags();
-            if !given.is_empty() {
-                return Err(CliError(format!(
-                    "{} cannot be used with --from: the map's sidecar fixes the noise and its parameters",
-                    given.join(", ")
-                )));
-            }
-            refuse_given(
-                &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
-                "with --from: the map's sidecar fixes the noise, its tiling and its value range",
-            )?;
+            crate::plane::refuse_noise_flags_with_from(a)?;
             map = crate::plane::read_map_plus(from, limit, |_| {
                 (chunk_bytes, format!("streaming chunks of {cw}x{ch} pixels on {threads} threads"))
             })?;

@@ -2,7 +2,7 @@
 //! a composed map.
 
 use crate::generate::GenerateArgs;
-use crate::output::{check_finite, check_sidecar_slot, create_parent, format_for, noise_json, refuse_inputs};
+use crate::output::{check_finite, check_sidecar_slot, create_parent, noise_json, refuse_inputs};
 use crate::CliError;
 use std::path::Path;
 use wangnoise::compose::{Composed, Composer, Recipe, Target};
@@ -107,19 +107,7 @@ pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
     let c = load(file)?;
     let texture = crate::texture::plan(&a.mip, &a.output, &c.tiling(), c.channels(), a.limit.bytes())?;
     let texture_out = crate::texture::is_texture(&a.output);
-    let format = if texture_out {
-        wangnoise_io::check_output(&a.output)?;
-        if let Some(f) = a.format {
-            return Err(CliError(format!(
-                "--format {} with output {}: a .ktx2/.dds output takes --texture-format",
-                f.name(),
-                a.output.display()
-            )));
-        }
-        Format::Npy
-    } else {
-        format_for(&a.output, a.format)?
-    };
+    let format = crate::texture::image_format(&a.output, a.format)?;
     refuse_inputs(&[&a.output, &wangnoise_io::sidecar_path_for(&a.output)], &[file])?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = c.tiling().map_side();

@@ -30,6 +30,23 @@ pub fn is_texture(path: &Path) -> bool {
     Container::from_path(path).is_some()
 }
 
+/// The image format a map is rendered for: raw float32 (`Npy`) for a texture output, which
+/// takes `--texture-format` instead of `--format`; else the output's own format.
+pub fn image_format(output: &Path, format: Option<wangnoise_io::Format>) -> Result<wangnoise_io::Format, CliError> {
+    if !is_texture(output) {
+        return crate::output::format_for(output, format);
+    }
+    wangnoise_io::check_output(output)?;
+    if let Some(f) = format {
+        return Err(CliError(format!(
+            "--format {} with output {}: a .ktx2/.dds output takes --texture-format",
+            f.name(),
+            output.display()
+        )));
+    }
+    Ok(wangnoise_io::Format::Npy)
+}
+
 /// What a texture request writes, checked before any work: the level count and format.
 pub struct Plan {
     pub levels: u32,

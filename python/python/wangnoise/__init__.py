@@ -457,6 +457,23 @@ def noise_defaults(noise: str) -> dict:
     return _json.loads(_core.noise_defaults(noise))
 
 
+def _noise_params(noise_obj, fractal, cell_size, seed):
+    """A noise's name and keyword arguments from its recorded ``noise`` object (its ``kind``,
+    parameters and, ignored here, ``fractal``), its fractal object, cell size and seed."""
+    kind = {k: v for k, v in noise_obj.items() if k != "fractal"}
+    noise = kind.pop("kind")
+    params = {key: value for key, value in kind.items() if value is not None}
+    params.update(
+        cell_size=cell_size,
+        seed=seed,
+        fractal=fractal["mode"],
+        octaves=fractal["octaves"],
+        lacunarity=fractal["lacunarity"],
+        gain=fractal["gain"],
+    )
+    return noise, params
+
+
 def params_from_meta(meta) -> tuple:
     """The noise name and the keyword arguments that made a map, from its sidecar.
 
@@ -469,17 +486,8 @@ def params_from_meta(meta) -> tuple:
     ('worley', 'manhattan', True)
     """
     spec = _json.loads(_core.check_sidecar(_meta_json(meta)))
-    kind = dict(spec["noise"])
-    noise = kind.pop("kind")
-    fractal = spec["fractal"]
-    params = {key: value for key, value in kind.items() if value is not None}
+    noise, params = _noise_params(spec["noise"], spec["fractal"], spec["cell_size"], spec["seed"])
     params.update(
-        cell_size=spec["cell_size"],
-        seed=spec["seed"],
-        fractal=fractal["mode"],
-        octaves=fractal["octaves"],
-        lacunarity=fractal["lacunarity"],
-        gain=fractal["gain"],
         colors=meta["colors"],
         tile_size=meta["tile_size"],
         band=meta["band"],

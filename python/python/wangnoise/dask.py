@@ -386,17 +386,8 @@ def params_from_attrs(attrs) -> tuple:
         raise ValueError("not a wangnoise store's attributes: expected an object with format 'wangnoise-zarr'")
     if int(a.get("version", 0)) > 1:
         raise ValueError(f"wangnoise store attributes of version {a['version']}: this package reads version 1")
-    kind = dict(a["noise"])
-    noise = kind.pop("kind")
-    fractal = kind.pop("fractal")
-    params = {k: v for k, v in kind.items() if v is not None}
+    noise, params = _wn._noise_params(a["noise"], a["noise"]["fractal"], a["cell_size"], a["seed"])
     params.update(
-        cell_size=a["cell_size"],
-        seed=a["seed"],
-        fractal=fractal["mode"],
-        octaves=fractal["octaves"],
-        lacunarity=fractal["lacunarity"],
-        gain=fractal["gain"],
         addressing=a["addressing"],
         origin=tuple(a["origin"]),
     )
