@@ -26,7 +26,7 @@ pub(crate) fn region_attrs<'py>(py: Python<'py>, noise: &str, kwargs: Option<&Bo
     let peek = |k: &str| -> PyResult<Option<Bound<'py, PyAny>>> { Ok(o.d.get_item(k)?.filter(|v| !v.is_none())) };
     let mapping_name = match peek("mapping")? {
         Some(v) => v.extract::<String>().unwrap_or_default(),
-        None => "pcg".into(),
+        None => MappingSpec::default().to_string(),
     };
     let mapping_seed = match peek("mapping_seed")? {
         Some(v) => v.extract::<u32>().ok(),
@@ -35,7 +35,7 @@ pub(crate) fn region_attrs<'py>(py: Python<'py>, noise: &str, kwargs: Option<&Bo
     let (addr, _, name) = addressing(&o, &spec)?;
     render_path(&o)?;
     memory_limit(&o)?;
-    o.finish(Some(noise))?;
+    o.finish()?;
     let field = Field::new(&spec, &addr).map_err(core_err)?;
     check_region(&field, x0, y0, w.min(i64::MAX as u64) as usize, h.min(i64::MAX as u64) as usize).map_err(core_err)?;
     let band = |t: &TilingSpec| t.band.unwrap_or(spec.noise.reach().min_band());
@@ -89,7 +89,7 @@ pub(crate) fn map_region<'py>(
         None => s.seed,
     };
     let limit = memory_limit(&o)?;
-    o.finish(None)?;
+    o.finish()?;
     let spec = wangnoise_io::spec_from_sidecar(&s).map_err(io_err)?;
     let record = PlaneRecord {
         spec,

@@ -2,14 +2,29 @@
 
 use crate::prelude::*;
 
-/// Core errors are bad parameters: `ValueError`, with the core's message. The memory refusal
-/// names the Python argument instead of the CLI flag.
+/// Python's spelling of a parameter: its keyword (`f0`; `(f0=...)` as a value's source).
+pub(crate) struct Keywords;
+
+impl Spelling for Keywords {
+    fn name(&self, d: &ParamDef) -> String {
+        d.key.to_string()
+    }
+    fn source(&self, d: &ParamDef) -> String {
+        format!("{}=...", d.key)
+    }
+}
+
+/// Core errors: bad values are `ValueError`, with the core's message (the CLI's, with
+/// keywords for flags); a keyword the noise cannot take is a `TypeError`, as Python's own
+/// unexpected keywords are. The memory refusal says how to raise the limit here.
 pub(crate) fn core_err(e: wangnoise::Error) -> PyErr {
+    let msg = wangnoise::params::message(&e, &Keywords);
     match e {
-        e @ wangnoise::Error::TooLarge { .. } => {
-            PyValueError::new_err(format!("{e} (raise it with max_memory_mib=...)"))
+        wangnoise::Error::TooLarge { .. } => PyValueError::new_err(format!("{msg} (raise it with max_memory_mib=...)")),
+        wangnoise::Error::NotAccepted { why: NotAccepted::OtherNoise | NotAccepted::NeedsFractal, .. } => {
+            PyTypeError::new_err(msg)
         }
-        e => PyValueError::new_err(e.to_string()),
+        _ => PyValueError::new_err(msg),
     }
 }
 
@@ -38,33 +53,4 @@ pub(crate) fn type_name(v: &Bound<'_, PyAny>) -> String {
 
 pub(crate) fn repr(v: &Bound<'_, PyAny>) -> String {
     v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into())
-}
-
-/// The keyword that sets each parameter the core names (exhaustive: a new one must be named).
-pub(crate) fn keyword_of(p: wangnoise::Param) -> &'static str {
-    use wangnoise::Param::*;
-    match p {
-        GaborMagnitude => "magnitude",
-        GaborBandwidth => "a",
-        GaborFrequency => "f0",
-        GaborOrientation => "omega0",
-        GaborImpulses => "impulses",
-        WorleyPoints => "points",
-        OlanoModulus => "modulus",
-        Octaves => "octaves",
-        Lacunarity => "lacunarity",
-        Gain => "gain",
-        CellSize => "cell_size",
-    }
-}
-
-/// A core error, with the keyword that set the offending value where there is one (the CLI
-/// names the flag the same way: `(--f0)` there, `(f0=...)` here).
-pub(crate) fn param_err(e: wangnoise::Error) -> PyErr {
-    match &e {
-        wangnoise::Error::InvalidParameter { name, param: Some(p), value, accepted } => {
-            value_err(format!("invalid {name} {value} ({}=...): {accepted}", keyword_of(*p)))
-        }
-        _ => core_err(e),
-    }
 }

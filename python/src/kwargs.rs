@@ -74,13 +74,6 @@ impl<'py> Opts<'py> {
         Ok(x)
     }
 
-    pub(crate) fn f32(&self, key: &str, default: f32) -> PyResult<f32> {
-        match self.take(key)? {
-            None => Ok(default),
-            Some(v) => Ok(self.float(key, &v)? as f32),
-        }
-    }
-
     pub(crate) fn string(&self, key: &str, default: &str) -> PyResult<String> {
         match self.take(key)? {
             None => Ok(default.to_string()),
@@ -110,28 +103,20 @@ impl<'py> Opts<'py> {
         Ok((self.int(key, &items[0], lo, hi)?, self.int(key, &items[1], lo, hi)?))
     }
 
-    /// Refuse what is left: a parameter of another noise, or an unknown keyword.
-    pub(crate) fn finish(&self, noise: Option<&str>) -> PyResult<()> {
+    /// Refuse what is left: an unknown keyword (noise parameters are taken by `noise_spec`,
+    /// which refuses those of other noises).
+    pub(crate) fn finish(&self) -> PyResult<()> {
         let Some((key, _)) = self.d.iter().next() else { return Ok(()) };
         let key: String = key.extract()?;
-        let owners = noises_with(&key);
-        if let (Some(noise), false) = (noise, owners.is_empty()) {
-            return Err(PyTypeError::new_err(format!(
-                "{key} is a parameter of {}, not of {noise}; parameters of {noise}: {}",
-                owners.join(", "),
-                params_of(noise)
-            )));
-        }
         Err(PyTypeError::new_err(format!("{}() got an unexpected keyword argument '{key}'", self.func)))
     }
 
     /// Refuse the noise and tiling parameters where a map's sidecar fixes them.
     pub(crate) fn refuse_noise_params(&self) -> PyResult<()> {
-        let fixed = ["cell_size", "seed", "fractal", "octaves", "lacunarity", "gain", "colors", "tile_size", "band"];
         let mut given = Vec::new();
         for (k, v) in self.d.iter() {
             let k: String = k.extract()?;
-            if !v.is_none() && (fixed.contains(&k.as_str()) || !noises_with(&k).is_empty()) {
+            if !v.is_none() && (["colors", "tile_size", "band"].contains(&k.as_str()) || wangnoise::params::def(&k).is_some()) {
                 given.push(k);
             }
         }
@@ -142,20 +127,5 @@ impl<'py> Opts<'py> {
             "{} cannot be used with a map: the map's sidecar fixes the noise and its parameters",
             given.join(", ")
         )))
-    }
-}
-
-/// The noises that have a parameter of this name.
-pub(crate) fn noises_with(key: &str) -> Vec<&'static str> {
-    NoiseKind::NAMES.iter().copied().filter(|n| noise_fields(n).iter().any(|f| f == key)).collect()
-}
-
-/// The parameters of a noise, for messages.
-pub(crate) fn params_of(noise: &str) -> String {
-    let own = noise_fields(noise);
-    if own.is_empty() {
-        "none besides cell_size, seed and the fractal settings".into()
-    } else {
-        own.join(", ")
     }
 }

@@ -3,9 +3,9 @@
 //! adds docstrings, numpy broadcasting and `dict` sidecars.
 //!
 //! Every function takes its parameters as keyword arguments with the CLI's names
-//! (`cell_size`, `tile_size`, `colors`, `mapping`, ...; noise parameters by the serde field
-//! names of `NoiseKind`), applies the CLI's defaults to the ones not given, and refuses
-//! unknown or inapplicable ones with a `TypeError`. Bad values raise `ValueError` with the
+//! (`cell_size`, `tile_size`, `colors`, `mapping`, ...; noise parameters by their keys in the
+//! core's parameter table, `wangnoise::params::PARAMS`), applies the CLI's defaults to the ones
+//! not given, and refuses unknown or inapplicable ones with a `TypeError`. Bad values raise `ValueError` with the
 //! core's messages, the same text the CLI prints. All computation runs with the GIL released.
 
 mod arrays;
@@ -44,9 +44,10 @@ mod prelude {
     pub(crate) use crate::points::*;
     pub(crate) use crate::threads::*;
     pub(crate) use wangnoise::field::{
-        Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
+        Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
     };
-    pub(crate) use wangnoise::noise::{WorleyMetric, WorleyOutput};
+    pub(crate) use wangnoise::error::NotAccepted;
+    pub(crate) use wangnoise::params::{Given, ParamDef, ParamDefault, ParamType, ParamValue, Spelling, PARAMS};
     pub(crate) use wangnoise::raster::{check_memory, check_region, render_map, render_region, WangSampler};
     pub(crate) use wangnoise::solid::{Addressing3, Field3};
     pub(crate) use wangnoise::tiling::{MappingSpec, TileMapping};
@@ -69,6 +70,7 @@ fn _wangnoise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_map, m)?)?;
     m.add_function(wrap_pyfunction!(save_map, m)?)?;
     m.add_function(wrap_pyfunction!(noise_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(param_table, m)?)?;
     m.add_function(wrap_pyfunction!(check_sidecar, m)?)?;
     m.add_function(wrap_pyfunction!(region_attrs, m)?)?;
     m.add_function(wrap_pyfunction!(map_region, m)?)?;

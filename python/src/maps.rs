@@ -20,7 +20,7 @@ pub(crate) fn generate<'py>(
     }
     let path = render_path(&o)?;
     let limit = memory_limit(&o)?;
-    o.finish(Some(noise))?;
+    o.finish()?;
 
     let side = tiling.map_side();
     check_memory("a Wang map", side, side, 1, limit).map_err(core_err)?;
@@ -73,7 +73,7 @@ pub(crate) fn render<'py>(
     let (addr, _, _) = addressing(&o, &spec)?;
     let path = render_path(&o)?;
     let limit = memory_limit(&o)?;
-    o.finish(Some(noise))?;
+    o.finish()?;
     check_memory("a region", w as u64, h as u64, 1, limit).map_err(core_err)?;
     let field = Field::new(&spec, &addr).map_err(core_err)?;
     let (w, h) = (w as usize, h as usize);
@@ -106,7 +106,7 @@ pub(crate) fn plane<'py>(
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, 1, limit).map_err(core_err)?;
     let mapping = mapping(&o, tiling.colours, spec.seed)?;
-    o.finish(Some(noise))?;
+    o.finish()?;
     let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping)).map_err(core_err)?;
     let t = tiling.tile_size as i64;
     let (w, h) = (w as usize, h as usize);
@@ -155,7 +155,7 @@ pub(crate) fn plane_from_map<'py>(
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
     let mapping = mapping(&o, s.colors, s.seed)?;
-    o.finish(None)?;
+    o.finish()?;
     let data = map.as_slice()?;
     let sampler = WangSampler::new(data, ch, &tiling, &mapping).map_err(core_err)?;
     let t = s.tile_size as i64;
@@ -173,10 +173,10 @@ pub(crate) fn tile_edges<'py>(
 ) -> PyResult<Bound<'py, PyArray3<u32>>> {
     let o = Opts::new(py, "tile_edges", kwargs)?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
-    let colours = o.u32("colors", 2)?;
+    let colours = o.u32("colors", TilingSpec::default().colours)?;
     let seed = o.u32("seed", 0)?;
     let mapping = mapping(&o, colours, seed)?;
-    o.finish(None)?;
+    o.finish()?;
     let (tw, th) = (tw as usize, th as usize);
     if (tw as u64) * (th as u64) > 1 << 26 {
         return Err(value_err(format!("invalid tiles ({tw}, {th}): at most 2^26 tiles at once")));
@@ -251,6 +251,44 @@ pub(crate) fn noise_defaults(noise: &str) -> PyResult<String> {
     let mut m = default_object(noise).expect("known noise");
     m.remove("kind");
     Ok(Value::Object(m).to_string())
+}
+
+/// The core's parameter table as JSON text: a list of entries with `key`, `type` (`bool`,
+/// `int`, `float`, `optional-float`, `choice`), `min`/`max` or `choices`, `default` (`null`
+/// where derived), `noises` (empty: every noise), `needs_fractal` and `doc`.
+#[pyfunction]
+pub(crate) fn param_table() -> String {
+    let entries: Vec<Value> = PARAMS
+        .iter()
+        .map(|d| {
+            let mut e = serde_json::json!({
+                "key": d.key,
+                "default": match d.default {
+                    ParamDefault::Bool(b) => Value::from(b),
+                    ParamDefault::Int(n) => Value::from(n),
+                    ParamDefault::Float(x) => Value::from(x),
+                    ParamDefault::Text(s) => Value::from(s),
+                    ParamDefault::Derived => Value::Null,
+                },
+                "noises": d.noises,
+                "needs_fractal": d.needs_fractal,
+                "doc": d.doc,
+            });
+            let (ty, extra) = match d.ty {
+                ParamType::Bool => ("bool", None),
+                ParamType::Int { min, max } => ("int", Some(serde_json::json!({"min": min, "max": max}))),
+                ParamType::Float => ("float", None),
+                ParamType::OptionalFloat => ("optional-float", None),
+                ParamType::Choice(names) => ("choice", Some(serde_json::json!({ "choices": names }))),
+            };
+            e["type"] = Value::from(ty);
+            if let Some(Value::Object(m)) = extra {
+                e.as_object_mut().expect("an object").extend(m);
+            }
+            e
+        })
+        .collect();
+    Value::Array(entries).to_string()
 }
 
 /// Checks a sidecar (JSON text) and returns the noise spec it describes as JSON text.

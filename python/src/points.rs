@@ -16,7 +16,7 @@ pub(crate) fn sample<'py>(
     let o = Opts::new(py, "sample", kwargs)?;
     let spec = noise_spec(noise, &o)?;
     let (addr, addr3, name) = addressing(&o, &spec)?;
-    o.finish(Some(noise))?;
+    o.finish()?;
     let (cx, shape) = Coord::new(x, "x")?;
     let (cy, shape_y) = Coord::new(y, "y")?;
     let cz = match z {

@@ -65,6 +65,24 @@ def test_stub_keywords_are_the_runtime_keywords(name):
     assert not accepted(lambda: call({"no_such_keyword": 1}))
 
 
+def test_stub_noise_parameters_are_the_cores_table():
+    """The marked blocks are what tools/stub_params.py writes from the core's table."""
+    import importlib.util
+    import json
+
+    spec = importlib.util.spec_from_file_location("stub_params", pathlib.Path(__file__).parents[1] / "tools" / "stub_params.py")
+    stub_params = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(stub_params)
+    table = json.loads(wangnoise._wangnoise.param_table())
+    text = STUB.read_text()
+    assert len(stub_params.PATTERN.findall(text)) == 4
+    assert stub_params.render(text, table) == text, "run: python python/tools/stub_params.py"
+    # The table names every parameter of every noise's sidecar object.
+    for noise in wangnoise.NOISES:
+        for key in wangnoise.noise_defaults(noise):
+            assert any(e["key"] == key and (not e["noises"] or noise in e["noises"]) for e in table), (noise, key)
+
+
 def test_stub_defaults_are_the_runtime_defaults():
     (gen,) = stub_functions()["generate"]
     defaults = {a.arg: d for a, d in zip(gen.args.kwonlyargs, gen.args.kw_defaults)}
@@ -74,7 +92,8 @@ def test_stub_defaults_are_the_runtime_defaults():
             d = defaults[key]
             if not (isinstance(d, ast.Constant) and d.value is Ellipsis):
                 assert ast.literal_eval(d) == value, (noise, key)
-    for key in ("cell_size", "seed", "fractal", "octaves", "lacunarity", "gain", "colors", "tile_size", "band"):
+    # octaves, lacunarity and gain are refused without a fractal, as the CLI's flags are.
+    for key in ("cell_size", "seed", "fractal", "colors", "tile_size", "band"):
         given[key] = ast.literal_eval(defaults[key])
     a, meta = wangnoise.generate("perlin", **given)
     b, meta_b = wangnoise.generate("perlin")

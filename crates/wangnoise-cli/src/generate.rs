@@ -33,7 +33,7 @@ pub struct GenerateArgs {
     /// Compose the map from a recipe instead of one noise: a built-in one by name (marble,
     /// bricks, cobblestone) or a TOML file (docs/recipes.md). The recipe fixes the noises,
     /// colours and tile size.
-    #[arg(long, value_name = "NAME|FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band", "cell_size", "seed", "fractal", "octaves", "lacunarity", "gain"])]
+    #[arg(long, value_name = "NAME|FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band"])]
     pub recipe: Option<PathBuf>,
     #[command(flatten)]
     pub noise_args: NoiseArgs,

@@ -53,7 +53,8 @@ impl From<wangnoise::Error> for CliError {
     fn from(e: wangnoise::Error) -> Self {
         match e {
             wangnoise::Error::TooLarge { .. } => CliError(format!("{e} {RAISE_MEMORY}")),
-            e => CliError(e.to_string()),
+            // Parameters named by their flags.
+            e => CliError(wangnoise::params::message(&e, &args::Flags)),
         }
     }
 }

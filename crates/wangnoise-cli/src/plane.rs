@@ -1,7 +1,7 @@
 //! `wangnoise plane`: a region of the infinite plane, read from a map through a tile mapping
 //! or evaluated directly with Wang-plane addressing.
 
-use crate::args::{refuse_given, LimitArgs, MappingArgs, NoiseArgs, TilingArgs, NOISE_BASICS, TILING_FLAGS};
+use crate::args::{refuse_given, LimitArgs, MappingArgs, NoiseArgs, TilingArgs, TILING_FLAGS};
 use crate::output::{
     check_finite, check_memory, create_parent, draw_edges, format_for, grey_rgb, refuse_inputs, spec_from_sidecar,
     value_range, RangeArg,
@@ -207,7 +207,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
 /// With `--from`, the map's sidecar fixes the noise, its tiling and its value range: refuse the
 /// flags that would set them.
 pub(crate) fn refuse_noise_flags_with_from(a: &PlaneArgs) -> Result<(), CliError> {
-    let given = a.noise_args.given_noise_flags();
+    let given = a.noise_args.given_flags();
     if !given.is_empty() {
         return Err(CliError(format!(
             "{} cannot be used with --from: the map's sidecar fixes the noise and its parameters",
@@ -215,7 +215,7 @@ pub(crate) fn refuse_noise_flags_with_from(a: &PlaneArgs) -> Result<(), CliError
         )));
     }
     refuse_given(
-        &[NOISE_BASICS, TILING_FLAGS, &["range"]].concat(),
+        &[TILING_FLAGS, &["range"]].concat(),
         "with --from: the map's sidecar fixes the noise, its tiling and its value range",
     )
 }

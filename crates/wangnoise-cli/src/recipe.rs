@@ -97,7 +97,7 @@ pub fn write(path: &Path, c: &Composer, map: Composed, format: Format, range: Va
 
 /// `wangnoise generate --recipe FILE`.
 pub fn generate(file: &Path, a: &GenerateArgs) -> Result<(), CliError> {
-    let given = a.noise_args.given_noise_flags();
+    let given = a.noise_args.given_flags();
     if !given.is_empty() {
         return Err(CliError(format!(
             "{} cannot be used with --recipe: the recipe sets each noise's parameters",

@@ -440,7 +440,7 @@ fn messages_are_short_and_name_the_problem() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2));
     assert!(err.len() < 400 && err.contains("xxxx"), "{} bytes: {}", err.len(), &err[..err.len().min(400)]);
-    refused(&["generate", "perlin", "--seed", "-5"], &["-5", "0..=4294967295"]);
+    refused(&["generate", "perlin", "--seed", "-5"], &["--seed -5", "from 0 to 4294967295"]);
     refused(&["generate", "perlin", "--tile-size", "0"], &["tile size 0", "at least 1"]);
     let empty = d.join("empty.png");
     std::fs::write(&empty, b"").unwrap();

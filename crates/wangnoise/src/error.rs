@@ -23,6 +23,39 @@ pub enum Param {
 }
 
 impl Param {
+    /// Every parameter, for tables and tests.
+    pub const ALL: [Param; 11] = [
+        Param::CellSize,
+        Param::Octaves,
+        Param::Lacunarity,
+        Param::Gain,
+        Param::GaborMagnitude,
+        Param::GaborBandwidth,
+        Param::GaborFrequency,
+        Param::GaborOrientation,
+        Param::GaborImpulses,
+        Param::WorleyPoints,
+        Param::OlanoModulus,
+    ];
+
+    /// Its key in the parameter table ([`crate::params::PARAMS`]), through which each face
+    /// finds its own spelling.
+    pub fn key(self) -> &'static str {
+        match self {
+            Param::CellSize => "cell_size",
+            Param::Octaves => "octaves",
+            Param::Lacunarity => "lacunarity",
+            Param::Gain => "gain",
+            Param::GaborMagnitude => "magnitude",
+            Param::GaborBandwidth => "a",
+            Param::GaborFrequency => "f0",
+            Param::GaborOrientation => "omega0",
+            Param::GaborImpulses => "impulses",
+            Param::WorleyPoints => "points",
+            Param::OlanoModulus => "modulus",
+        }
+    }
+
     /// The parameter in words, as messages name it ("gabor frequency f0").
     pub fn describe(self) -> &'static str {
         match self {
@@ -41,6 +74,19 @@ impl Param {
     }
 }
 
+/// Why a parameter given by name is refused before its value is looked at.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NotAccepted {
+    /// No parameter has this name.
+    Unknown(String),
+    /// The noise does not have it.
+    OtherNoise,
+    /// It shapes octaves, and no fractal is chosen.
+    NeedsFractal,
+    /// The value is not of the parameter's type (or not one of its names).
+    WrongType { value: String, accepted: String },
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A parameter outside its accepted range or set: `param` when it is one a user sets
@@ -49,6 +95,9 @@ pub enum Error {
     /// A request whose estimated memory exceeds the configured limit (each face says how to
     /// raise its limit).
     TooLarge { what: String, bytes: u64, limit: u64 },
+    /// Parameters given by name that the noise cannot take, by their table keys (each face
+    /// spells them with [`crate::params::message`]).
+    NotAccepted { keys: Vec<&'static str>, noise: String, why: NotAccepted },
 }
 
 impl Error {
@@ -80,6 +129,7 @@ impl fmt::Display for Error {
                 *bytes as f64 / 1048576.0,
                 *limit as f64 / 1048576.0
             ),
+            Error::NotAccepted { .. } => f.write_str(&crate::params::message(self, &crate::params::Keys)),
         }
     }
 }

@@ -55,6 +55,7 @@ pub mod compose;
 pub mod error;
 pub mod hash;
 pub mod noise;
+pub mod params;
 pub mod tiling;
 
 pub use error::{Error, Param, Result};

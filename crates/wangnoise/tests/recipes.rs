@@ -125,12 +125,15 @@ fn recipes_refuse_what_would_break_the_layout() {
     assert!(e.contains("'n'") && e.contains("multiple of the cell size"), "{e}");
     // A parameter the noise lacks; fractal settings without a fractal.
     let e = error(&with_output("n").replace("cell_size = 16", "cell_size = 16\npoints = 3"));
-    assert!(e.contains("does not have"), "{e}");
+    assert!(
+        e.contains("points is a parameter of worley, not of perlin; parameters of perlin: table, gradients"),
+        "{e}"
+    );
     let e = error(&with_output("n").replace("cell_size = 16", "cell_size = 16\noctaves = 3"));
     assert!(e.contains("fractal"), "{e}");
     // Unknown fields are refused by name.
     let e = error(&with_output("n").replace("cell_size = 16", "cell_size = 16\ncellsize = 3"));
-    assert!(e.contains("cellsize"), "{e}");
+    assert!(e.contains("unknown parameter cellsize; parameters of perlin: cell_size, seed,"), "{e}");
     // Names may not shadow functions or each other.
     let e = error(&with_output("n").replace("[values]\nv", "[values]\nsin"));
     assert!(e.contains("built-in"), "{e}");

@@ -463,14 +463,10 @@ def _noise_params(noise_obj, fractal, cell_size, seed):
     kind = {k: v for k, v in noise_obj.items() if k != "fractal"}
     noise = kind.pop("kind")
     params = {key: value for key, value in kind.items() if value is not None}
-    params.update(
-        cell_size=cell_size,
-        seed=seed,
-        fractal=fractal["mode"],
-        octaves=fractal["octaves"],
-        lacunarity=fractal["lacunarity"],
-        gain=fractal["gain"],
-    )
+    params.update(cell_size=cell_size, seed=seed, fractal=fractal["mode"])
+    # The octave settings only with a fractal: they are refused without one.
+    if fractal["mode"] != "none":
+        params.update(octaves=fractal["octaves"], lacunarity=fractal["lacunarity"], gain=fractal["gain"])
     return noise, params
 
 

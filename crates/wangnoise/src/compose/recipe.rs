@@ -12,9 +12,9 @@
 use super::expr::{parse_hex, BinOp, Expr, FUNCTIONS};
 use super::pattern::Pattern;
 use crate::error::{Error, Result};
-use crate::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use crate::field::{Addressing, Field, NoiseSpec, RenderPath, TilingSpec};
 use crate::hash::pcg3d;
-use crate::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
+use crate::params::{Given, Keys, ParamValue};
 use crate::raster::render_region;
 use crate::tiling::TileMapping;
 use serde::{Deserialize, Serialize};
@@ -60,64 +60,34 @@ pub struct RecipeTiling {
 }
 
 fn default_colors() -> u32 {
-    2
+    TilingSpec::default().colours
 }
 fn default_tile() -> u32 {
-    128
+    TilingSpec::default().tile_size
 }
 
 impl Default for RecipeTiling {
     fn default() -> Self {
-        RecipeTiling { colors: 2, tile_size: 128 }
+        RecipeTiling { colors: default_colors(), tile_size: default_tile() }
     }
 }
 
-/// One noise of a recipe: the kind, its cell size and optional parameters (each refused for a
-/// kind that lacks it; absent ones take the kind's defaults).
+/// One noise of a recipe: the kind, its cell size and any parameters of the core's parameter
+/// table (`crate::params::PARAMS`: fractal, octaves, lacunarity, gain and the kind's own), each
+/// refused for a kind that lacks it; absent ones take the kind's defaults.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct NoiseLayer {
     pub noise: String,
     pub cell_size: u32,
     /// Mixed with the recipe's seed (default: a hash of the layer's name).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u32>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fractal: Option<FractalMode>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub octaves: Option<u32>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lacunarity: Option<u32>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<f32>,
     /// Band in cells (default: the least the noise needs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band: Option<u32>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub table: Option<PerlinTable>,
-    /// perlin, perlin-xor, olano: the 2D gradient set (default as [`PerlinTable::default_gradients`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gradients: Option<Gradients2>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub modulus: Option<u32>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub magnitude: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub a: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub f0: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega0: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub impulses: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub points: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub poisson: Option<bool>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub metric: Option<WorleyMetric>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub output: Option<WorleyOutput>,
+    /// The other parameters, by their table keys (unknown keys are refused by the table).
+    #[serde(flatten)]
+    pub params: Given,
 }
 
 /// A colour ramp: piecewise-linear between stops, constant beyond the first and last.
@@ -146,97 +116,12 @@ fn recipe_err(what: &'static str, name: &str, msg: impl Into<String>) -> Error {
 impl NoiseLayer {
     /// The noise spec of this layer in a recipe with seed `recipe_seed`.
     pub fn spec(&self, name: &str, recipe_seed: u32) -> Result<NoiseSpec> {
-        let mut kind = NoiseKind::by_name(&self.noise).map_err(|e| recipe_err("recipe noise", name, format!("{e}")))?;
-        let mut used = 0;
-        macro_rules! set {
-            ($field:ident => $target:expr) => {
-                if let Some(v) = self.$field {
-                    *$target = v;
-                    used += 1;
-                }
-            };
-        }
-        match &mut kind {
-            NoiseKind::Perlin { table, gradients } => {
-                set!(table => table);
-                *gradients = table.default_gradients();
-                set!(gradients => gradients);
-            }
-            NoiseKind::PerlinXor { gradients } => set!(gradients => gradients),
-            NoiseKind::Olano { modulus, gradients } => {
-                set!(modulus => modulus);
-                set!(gradients => gradients);
-            }
-            NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
-                set!(magnitude => magnitude);
-                if let Some(v) = self.a {
-                    *a = Some(v);
-                    used += 1;
-                }
-                set!(f0 => f0);
-                set!(omega0 => omega0);
-                set!(impulses => impulses);
-            }
-            NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => {
-                set!(magnitude => magnitude);
-                if let Some(v) = self.a {
-                    *a = Some(v);
-                    used += 1;
-                }
-                set!(f0 => f0);
-                set!(impulses => impulses);
-            }
-            NoiseKind::Worley { points, poisson, metric, output } => {
-                set!(points => points);
-                set!(poisson => poisson);
-                set!(metric => metric);
-                set!(output => output);
-            }
-            NoiseKind::BetterGradient => {}
-        }
-        let given = [
-            self.table.is_some(),
-            self.gradients.is_some(),
-            self.modulus.is_some(),
-            self.magnitude.is_some(),
-            self.a.is_some(),
-            self.f0.is_some(),
-            self.omega0.is_some(),
-            self.impulses.is_some(),
-            self.points.is_some(),
-            self.poisson.is_some(),
-            self.metric.is_some(),
-            self.output.is_some(),
-        ]
-        .iter()
-        .filter(|&&g| g)
-        .count();
-        if given != used {
-            return Err(recipe_err(
-                "recipe noise",
-                name,
-                format!("sets a parameter that {} does not have (see docs/recipes.md for each kind's)", self.noise),
-            ));
-        }
-        let mode = self.fractal.unwrap_or(FractalMode::None);
-        if mode == FractalMode::None && (self.octaves.is_some() || self.lacunarity.is_some() || self.gain.is_some()) {
-            return Err(recipe_err(
-                "recipe noise",
-                name,
-                "octaves, lacunarity and gain need fractal = \"fbm\" or \"turbulence\"",
-            ));
-        }
-        let d = Fractal::default();
-        let fractal = Fractal {
-            mode,
-            octaves: if mode == FractalMode::None { 1 } else { self.octaves.unwrap_or(4) },
-            lacunarity: self.lacunarity.unwrap_or(d.lacunarity),
-            gain: self.gain.unwrap_or(d.gain),
-        };
-        let seed = pcg3d([recipe_seed, self.seed.unwrap_or_else(|| fnv1a(name)), 0x7265_6369])[0];
-        let mut spec = NoiseSpec::new(kind, self.cell_size, seed);
-        spec.fractal = fractal;
-        spec.octave_cells().map_err(|e| recipe_err("recipe noise", name, e.to_string()))?;
+        let layer_err = |e: Error| recipe_err("recipe noise", name, crate::params::message(&e, &Keys));
+        // `cell_size` and `seed` are fields of their own, so serde never puts them in `params`.
+        let mut given = self.params.clone();
+        given.insert("cell_size".into(), ParamValue::Int(self.cell_size as i64));
+        let mut spec = crate::params::noise_spec(&self.noise, &given).map_err(layer_err)?;
+        spec.seed = pcg3d([recipe_seed, self.seed.unwrap_or_else(|| fnv1a(name)), 0x7265_6369])[0];
         Ok(spec)
     }
 }

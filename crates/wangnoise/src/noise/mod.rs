@@ -30,7 +30,7 @@ pub(crate) fn circle_gradients(order: Vec<u32>, radius: f64) -> Vec<[f32; 2]> {
         .collect()
 }
 pub use gabor::{GaborConstants, GaborNoise, GaborParams};
-pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable};
+pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable, OLANO_MODULUS};
 pub use worley::{WorleyConstants, WorleyMetric, WorleyNoise, WorleyOutput};
 
 /// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.
