@@ -44,7 +44,7 @@ mod prelude {
     pub(crate) use crate::points::*;
     pub(crate) use crate::threads::*;
     pub(crate) use wangnoise::field::{
-        Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
+        Addressing, AddressingName, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
     };
     pub(crate) use wangnoise::error::NotAccepted;
     pub(crate) use wangnoise::params::{Given, ParamDef, ParamDefault, ParamType, ParamValue, Spelling, PARAMS};
@@ -80,7 +80,7 @@ fn _wangnoise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FORMATS", PyTuple::new(m.py(), Format::ALL.map(|f| f.name()))?)?;
     m.add("FORMAT_NAMES", FORMAT_NAMES)?;
     m.add("MAPPING_HELP", wangnoise::tiling::MAPPING_HELP)?;
-    m.add("ADDRESSING_HELP", ADDRESSING_HELP)?;
+    m.add("ADDRESSING_HELP", AddressingName::HELP)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

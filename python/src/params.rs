@@ -75,38 +75,23 @@ pub(crate) fn memory_limit(o: &Opts<'_>) -> PyResult<u64> {
     Ok(o.u64("max_memory_mib", wangnoise::raster::DEFAULT_MEMORY_LIMIT >> 20)?.saturating_mul(1 << 20))
 }
 
-pub(crate) const ADDRESSING_HELP: &str = "accepted: unbounded, periodic:P (P a period in pixels), wang-map, wang-plane";
-
 /// The CLI's `--addressing`; tiling and mapping parameters only where they apply.
 pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing, Option<Addressing3>, String)> {
-    let name = o.string("addressing", "unbounded")?;
-    let wang = name == "wang-map" || name == "wang-plane";
-    for key in ["colors", "tile_size", "band"] {
-        if !wang && o.has(key)? {
-            return Err(PyTypeError::new_err(format!(
-                "{key} applies to addressing wang-map and wang-plane only, not {name}"
-            )));
+    let text = o.string("addressing", "unbounded")?;
+    let name: AddressingName = text.parse().map_err(core_err)?;
+    let tiled = if name.has_tiles() { None } else { Some("wang-map and wang-plane") };
+    let mapped = if name.has_mapping() { None } else { Some("wang-plane") };
+    for (keys, applies) in [(&["colors", "tile_size", "band"][..], tiled), (&["mapping", "mapping_seed"][..], mapped)] {
+        for key in keys {
+            if let (Some(only), true) = (applies, o.has(key)?) {
+                return Err(PyTypeError::new_err(format!("{key} applies to addressing {only} only, not {text}")));
+            }
         }
     }
-    for key in ["mapping", "mapping_seed"] {
-        if name != "wang-plane" && o.has(key)? {
-            return Err(PyTypeError::new_err(format!("{key} applies to addressing wang-plane only, not {name}")));
-        }
-    }
-    let pair = match name.as_str() {
-        "unbounded" => (Addressing::Unbounded, Some(Addressing3::Unbounded)),
-        "wang-map" => (Addressing::WangMap(tiling(o)?), None),
-        "wang-plane" => {
-            let t = tiling(o)?;
-            let m = mapping(o, t.colours, spec.seed)?;
-            (Addressing::WangPlane(t, m), None)
-        }
-        s => match s.strip_prefix("periodic:").map(str::parse::<u32>) {
-            Some(Ok(p)) => (Addressing::Periodic { period: p }, Some(Addressing3::Periodic { period: p })),
-            _ => return Err(value_err(format!("invalid addressing '{s}': {ADDRESSING_HELP}"))),
-        },
-    };
-    Ok((pair.0, pair.1, name))
+    let t = if name.has_tiles() { tiling(o)? } else { TilingSpec::default() };
+    let m = if name.has_mapping() { Some(mapping(o, t.colours, spec.seed)?) } else { None };
+    let (a2, a3) = name.build(t, m).map_err(core_err)?;
+    Ok((a2, a3, text))
 }
 
 pub(crate) fn format_named(name: &str) -> PyResult<Format> {

@@ -5,8 +5,8 @@ use crate::CliError;
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::io::{BufRead, BufReader, Read, Write};
-use wangnoise::field::{Addressing, Field, NoiseKind};
-use wangnoise::solid::{Addressing3, Field3};
+use wangnoise::field::{AddressingName, Field, NoiseKind, TilingSpec};
+use wangnoise::solid::Field3;
 
 #[derive(Debug, Args)]
 #[command(after_help = "Points are in pixels: the noise's lattice spacing is --cell-size pixels.
@@ -37,8 +37,6 @@ pub struct SampleArgs {
 
 /// Longest input line read (a point needs under 100 bytes).
 const MAX_LINE: u64 = 4096;
-
-const ADDRESSING_HELP: &str = "accepted: unbounded, periodic:P (P a period in pixels), wang-map, wang-plane";
 
 fn write_error(e: std::io::Error) -> CliError {
     CliError(format!("writing to stdout: {e}"))
@@ -117,27 +115,19 @@ fn more_waiting(buf: &[u8]) -> bool {
 
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let spec = a.noise_args.spec(&a.noise)?;
-    match a.addressing.as_str() {
-        "wang-plane" => {}
-        "wang-map" => refuse_given(MAPPING_FLAGS, "with --addressing wang-map (no tile mapping)")?,
-        other => {
-            let why = format!("with --addressing {other} (no tiles)");
-            refuse_given(&[TILING_FLAGS, MAPPING_FLAGS].concat(), &why)?;
-        }
+    let name: AddressingName = a
+        .addressing
+        .parse()
+        .map_err(|_| CliError(format!("invalid --addressing '{}': {}", a.addressing, AddressingName::HELP)))?;
+    if !name.has_tiles() {
+        let why = format!("with --addressing {} (no tiles)", a.addressing);
+        refuse_given(&[TILING_FLAGS, MAPPING_FLAGS].concat(), &why)?;
+    } else if !name.has_mapping() {
+        refuse_given(MAPPING_FLAGS, "with --addressing wang-map (no tile mapping)")?;
     }
-    let (addressing, addressing3) = match a.addressing.as_str() {
-        "unbounded" => (Addressing::Unbounded, Some(Addressing3::Unbounded)),
-        "wang-map" => (Addressing::WangMap(a.tiling.spec()?), None),
-        "wang-plane" => {
-            let t = a.tiling.spec()?;
-            let (_, m) = a.mapping.build(t.colours, spec.seed)?;
-            (Addressing::WangPlane(t, m), None)
-        }
-        s => match s.strip_prefix("periodic:").map(str::parse::<u32>) {
-            Some(Ok(p)) => (Addressing::Periodic { period: p }, Some(Addressing3::Periodic { period: p })),
-            _ => return Err(CliError(format!("invalid --addressing '{s}': {ADDRESSING_HELP}"))),
-        },
-    };
+    let tiling = if name.has_tiles() { a.tiling.spec()? } else { TilingSpec::default() };
+    let mapping = if name.has_mapping() { Some(a.mapping.build(tiling.colours, spec.seed)?.1) } else { None };
+    let (addressing, addressing3) = name.build(tiling, mapping)?;
     let field = Field::new(&spec, &addressing)?;
     let limit = wangnoise::raster::coordinate_limit(&field);
     let mut field3: Option<Field3> = None;

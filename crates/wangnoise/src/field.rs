@@ -361,6 +361,68 @@ impl Addressing {
     }
 }
 
+/// An addressing by name, as the faces take it: `unbounded`, `periodic:P` (P pixels),
+/// `wang-map`, `wang-plane`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AddressingName {
+    Unbounded,
+    Periodic(u32),
+    WangMap,
+    WangPlane,
+}
+
+impl AddressingName {
+    /// What the names accept, for messages.
+    pub const HELP: &'static str = "accepted: unbounded, periodic:P (P a period in pixels), wang-map, wang-plane";
+
+    /// Whether the addressing has tiles (a tiling applies).
+    pub fn has_tiles(self) -> bool {
+        matches!(self, AddressingName::WangMap | AddressingName::WangPlane)
+    }
+
+    /// Whether the addressing lays tiles on the plane (a tile mapping applies).
+    pub fn has_mapping(self) -> bool {
+        self == AddressingName::WangPlane
+    }
+
+    /// The 2D addressing, and the 3D one where it exists (no Wang cubes yet). `tiling` is used
+    /// by the Wang addressings, `mapping` by the plane (it must be given there).
+    pub fn build(
+        self,
+        tiling: TilingSpec,
+        mapping: Option<TileMapping>,
+    ) -> Result<(Addressing, Option<crate::solid::Addressing3>)> {
+        use crate::solid::Addressing3;
+        Ok(match self {
+            AddressingName::Unbounded => (Addressing::Unbounded, Some(Addressing3::Unbounded)),
+            AddressingName::Periodic(period) => {
+                (Addressing::Periodic { period }, Some(Addressing3::Periodic { period }))
+            }
+            AddressingName::WangMap => (Addressing::WangMap(tiling), None),
+            AddressingName::WangPlane => match mapping {
+                Some(m) => (Addressing::WangPlane(tiling, m), None),
+                None => return Err(Error::invalid("addressing", "wang-plane", "needs a tile mapping")),
+            },
+        })
+    }
+}
+
+impl std::str::FromStr for AddressingName {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        Ok(match s {
+            "unbounded" => AddressingName::Unbounded,
+            "wang-map" => AddressingName::WangMap,
+            "wang-plane" => AddressingName::WangPlane,
+            _ => match s.strip_prefix("periodic:").map(str::parse::<u32>) {
+                Some(Ok(p)) => AddressingName::Periodic(p),
+                _ => return Err(Error::invalid("addressing", format!("'{s}'"), Self::HELP)),
+            },
+        })
+    }
+}
+
 /// One addressing of any kind.
 #[derive(Debug, Clone)]
 pub enum AnyAddress {

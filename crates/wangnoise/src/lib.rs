@@ -65,7 +65,7 @@ pub mod simd;
 pub mod solid;
 
 pub use field::{
-    Addressing, Field, Fractal, FractalMode, LoweredAddress, LoweredField, LoweredLayer, NoiseKind, NoiseSpec,
-    RenderPath, TilingSpec,
+    Addressing, AddressingName, Field, Fractal, FractalMode, LoweredAddress, LoweredField, LoweredLayer, NoiseKind,
+    NoiseSpec, RenderPath, TilingSpec,
 };
 pub use tiling::MappingSpec;
