@@ -22,7 +22,8 @@
 
 use crate::error::{Error, Result};
 use crate::hash::Divisor;
-use crate::tiling::{TileMapping, WeiLayout};
+use crate::tiling::{CornerLayout, CornerTile, TileMapping, WeiLayout};
+use std::sync::Arc;
 
 /// How far a noise reaches from a lattice point or cell, which decides the band it needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -186,6 +187,17 @@ pub trait EdgeColours: Sync + Send {
     /// Map position of the tile at `(tx, ty)`.
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
     fn layout(&self) -> WeiLayout;
+    /// Colour of the tile vertex `(ex, ey)` with corner tiles; 0 with edge tiles, whose corners
+    /// are all alike.
+    #[inline]
+    fn corner(&self, _ex: i32, _ey: i32) -> u32 {
+        0
+    }
+    /// Whether the tiles are corner tiles ([`crate::tiling::corner`]): then an edge's "colour"
+    /// is the pair of its corner colours, `a K + b`, in `0..K^2`.
+    fn corner_tiles(&self) -> bool {
+        false
+    }
 
     /// Everything keys near tile `(tx, ty)` need: `[W, E, N, S, map column, map row]`.
     fn tile_context(&self, tx: i32, ty: i32) -> [i32; 6] {
@@ -204,12 +216,20 @@ pub struct MapColours {
     first: Vec<u32>,
     /// Division by the map's side in tiles.
     side: Divisor,
+    /// With corner tiles, their layout (then `first` is unused).
+    corners: Option<Arc<CornerLayout>>,
 }
 
 impl MapColours {
     pub fn new(layout: WeiLayout) -> Self {
         let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
-        MapColours { layout, first, side: Divisor::new(layout.side()) }
+        MapColours { layout, first, side: Divisor::new(layout.side()), corners: None }
+    }
+
+    /// The map of the complete corner tile set in `corners`' layout.
+    pub fn corner_tiles(corners: CornerLayout) -> Result<Self> {
+        let layout = WeiLayout::new(corners.colours())?;
+        Ok(MapColours { corners: Some(Arc::new(corners)), ..MapColours::new(layout) })
     }
 
     #[inline]
@@ -220,12 +240,25 @@ impl MapColours {
 
 impl EdgeColours for MapColours {
     #[inline]
-    fn v(&self, ex: i32, _ty: i32) -> u32 {
-        self.first[self.wrap(ex) as usize]
+    fn v(&self, ex: i32, ty: i32) -> u32 {
+        match &self.corners {
+            None => self.first[self.wrap(ex) as usize],
+            Some(l) => l.vertex(ex, ty) * l.colours() + l.vertex(ex, ty.wrapping_add(1)),
+        }
     }
     #[inline]
-    fn h(&self, _tx: i32, ey: i32) -> u32 {
-        self.first[self.wrap(ey) as usize]
+    fn h(&self, tx: i32, ey: i32) -> u32 {
+        match &self.corners {
+            None => self.first[self.wrap(ey) as usize],
+            Some(l) => l.vertex(tx, ey) * l.colours() + l.vertex(tx.wrapping_add(1), ey),
+        }
+    }
+    #[inline]
+    fn corner(&self, ex: i32, ey: i32) -> u32 {
+        self.corners.as_ref().map_or(0, |l| l.vertex(ex, ey))
+    }
+    fn corner_tiles(&self) -> bool {
+        self.corners.is_some()
     }
     #[inline]
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
@@ -241,12 +274,35 @@ impl EdgeColours for MapColours {
 pub struct PlaneColours {
     layout: WeiLayout,
     mapping: TileMapping,
+    /// With corner tiles, their layout: vertex `(x, y)` then takes the colour the mapping
+    /// gives the vertical edge line `x` beside tile row `y`.
+    corners: Option<Arc<CornerLayout>>,
 }
 
 impl PlaneColours {
     pub fn new(mapping: TileMapping) -> Self {
         let layout = WeiLayout::new(mapping.colours()).expect("mapping has a valid colour count");
-        PlaneColours { layout, mapping }
+        PlaneColours { layout, mapping, corners: None }
+    }
+
+    /// The plane of corner tiles laid by `mapping`'s hash of each tile vertex.
+    pub fn corner_tiles(mapping: TileMapping, corners: CornerLayout) -> Result<Self> {
+        if corners.colours() != mapping.colours() {
+            return Err(Error::invalid(
+                "corner colour count",
+                corners.colours(),
+                format!("the tile mapping has {} colours", mapping.colours()),
+            ));
+        }
+        Ok(PlaneColours { corners: Some(Arc::new(corners)), ..PlaneColours::new(mapping) })
+    }
+
+    /// The corner tile laid at `(tx, ty)`.
+    #[inline]
+    pub fn corner_tile(&self, tx: i32, ty: i32) -> CornerTile {
+        let (x1, y1) = (tx.wrapping_add(1), ty.wrapping_add(1));
+        let m = &self.mapping;
+        CornerTile { nw: m.v(tx, ty), ne: m.v(x1, ty), sw: m.v(tx, y1), se: m.v(x1, y1) }
     }
     pub fn mapping(&self) -> &TileMapping {
         &self.mapping
@@ -256,20 +312,45 @@ impl PlaneColours {
 impl EdgeColours for PlaneColours {
     #[inline]
     fn v(&self, ex: i32, ty: i32) -> u32 {
-        self.mapping.v(ex, ty)
+        match &self.corners {
+            None => self.mapping.v(ex, ty),
+            Some(_) => self.mapping.v(ex, ty) * self.layout.colours() + self.mapping.v(ex, ty.wrapping_add(1)),
+        }
     }
     #[inline]
     fn h(&self, tx: i32, ey: i32) -> u32 {
-        self.mapping.h(tx, ey)
+        match &self.corners {
+            None => self.mapping.h(tx, ey),
+            Some(_) => self.mapping.v(tx, ey) * self.layout.colours() + self.mapping.v(tx.wrapping_add(1), ey),
+        }
     }
     #[inline]
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
-        self.layout.position(self.mapping.tile(tx, ty))
+        match &self.corners {
+            None => self.layout.position(self.mapping.tile(tx, ty)),
+            Some(l) => l.position(self.corner_tile(tx, ty)),
+        }
     }
     fn layout(&self) -> WeiLayout {
         self.layout
     }
+    #[inline]
+    fn corner(&self, ex: i32, ey: i32) -> u32 {
+        if self.corners.is_some() {
+            self.mapping.v(ex, ey)
+        } else {
+            0
+        }
+    }
+    fn corner_tiles(&self) -> bool {
+        self.corners.is_some()
+    }
     fn tile_context(&self, tx: i32, ty: i32) -> [i32; 6] {
+        if self.corners.is_some() {
+            let (col, row) = self.map_tile(tx, ty);
+            let (x1, y1) = (tx.wrapping_add(1), ty.wrapping_add(1));
+            return [self.v(tx, ty), self.v(x1, ty), self.h(tx, ty), self.h(tx, y1), col, row].map(|c| c as i32);
+        }
         let t = self.mapping.tile(tx, ty);
         let (col, row) = self.layout.position(t);
         [t.w, t.e, t.n, t.s, col, row].map(|c| c as i32)
@@ -389,6 +470,7 @@ trait Colours {
     fn v(&mut self, ex: i32, ty: i32) -> u32;
     fn h(&mut self, tx: i32, ey: i32) -> u32;
     fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32);
+    fn corner(&mut self, ex: i32, ey: i32) -> u32;
 }
 
 struct Direct<'a, C>(&'a C);
@@ -405,6 +487,10 @@ impl<C: EdgeColours> Colours for Direct<'_, C> {
     #[inline]
     fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32) {
         self.0.map_tile(tx, ty)
+    }
+    #[inline]
+    fn corner(&mut self, ex: i32, ey: i32) -> u32 {
+        self.0.corner(ex, ey)
     }
 }
 
@@ -444,6 +530,10 @@ impl<C: EdgeColours> Colours for ColourMemo<'_, C> {
     fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32) {
         let c = self.colours;
         memo(&mut self.tile, (tx, ty), || c.map_tile(tx, ty))
+    }
+    #[inline]
+    fn corner(&mut self, ex: i32, ey: i32) -> u32 {
+        self.colours.corner(ex, ey)
     }
 }
 
@@ -583,7 +673,12 @@ impl<C: EdgeColours> Wang<C> {
     fn key_of(&self, x: AxisPos, y: AxisPos, colours: &mut impl Colours) -> [i32; 2] {
         let c = self.c;
         match (x, y) {
-            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => [wrap_offset(dx, c), wrap_offset(dy, c)],
+            // Corner tiles: a corner zone's content depends on its vertex colour q (0 for edge
+            // tiles, so their keys are as before).
+            (AxisPos::Zone { line: ex, d: dx }, AxisPos::Zone { line: ey, d: dy }) => {
+                let q = colours.corner(ex, ey) as i32;
+                [q * c + wrap_offset(dx, c), wrap_offset(dy, c)]
+            }
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
                 let k = colours.v(line, tile) as i32;
                 [wrap_offset(d, c), k * c + l]
@@ -616,7 +711,8 @@ impl<C: EdgeColours> Address2 for Wang<C> {
     /// no noise asks for) take the per-point path.
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         let (lo, hi, c) = (self.lo, self.hi, self.c);
-        if offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
+        // Corner tiles key corners by their vertex colour, which the packed context lacks.
+        if self.colours.corner_tiles() || offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
             return keys_around_per_point(self, i, j, offsets, out);
         }
         let n = i.len();
@@ -661,7 +757,9 @@ mod tests {
     /// Which group a key belongs to, told from the index itself (independently of `key`).
     fn group<C: EdgeColours>(w: &Wang<C>, i: i32, j: i32) -> String {
         match (w.axis(i), w.axis(j)) {
-            (AxisPos::Zone { d: dx, .. }, AxisPos::Zone { d: dy, .. }) => format!("C{dx},{dy}"),
+            (AxisPos::Zone { line: ex, d: dx }, AxisPos::Zone { line: ey, d: dy }) => {
+                format!("C{}:{dx},{dy}", w.colours.corner(ex, ey))
+            }
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
                 format!("V{}:{d},{l}", w.colours.v(line, tile))
             }
@@ -705,6 +803,86 @@ mod tests {
                         for (key, g) in by_key {
                             assert!(by_group.insert(g, key).is_none());
                         }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Corner tiles: the same for the corner tile map (K = 2, 3), whose corner zones differ by
+    /// their vertex colour and whose edges are keyed by the pair of their corners.
+    #[test]
+    fn corner_tile_keys_never_collide_between_groups() {
+        for k in [2, 3] {
+            for c in [2u32, 3, 5, 8] {
+                for reach in [Reach::Lattice { rows: 0 }, Reach::Cells { cells: 1 }] {
+                    for band in 0..=c / 2 {
+                        let colours = MapColours::corner_tiles(CornerLayout::new(k).unwrap()).unwrap();
+                        let Ok(w) = Wang::new(colours, c, band, reach) else { continue };
+                        let n = (k * k * c) as i32;
+                        let ext = w.key_extent().unwrap() as i32;
+                        let mut by_key: HashMap<[i32; 2], String> = HashMap::new();
+                        let mut groups = std::collections::HashSet::new();
+                        for j in 0..=n {
+                            for i in 0..=n {
+                                let key = w.key(i, j);
+                                assert!(key.iter().all(|&q| (0..ext).contains(&q)), "key {key:?} outside extent {ext}");
+                                let g = group(&w, i, j);
+                                groups.insert(g.clone());
+                                if let Some(prev) = by_key.insert(key, g.clone()) {
+                                    assert_eq!(prev, g, "K={k} c={c} band={band} {reach:?}: key {key:?} shared");
+                                }
+                            }
+                        }
+                        assert_eq!(groups.len(), by_key.len(), "one key a group");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Corner tiles on the plane: every point of a tile, out to its band, has the key of the
+    /// same point of the map tile with the same corners (invariant 1's addressing side), and the
+    /// batch path agrees; with a mutation (the plane's tile read at the wrong map position) the
+    /// check fails.
+    #[test]
+    fn corner_plane_keys_are_the_map_keys() {
+        for k in [2, 3] {
+            for (c, band, reach) in [
+                (4u32, 0, Reach::Lattice { rows: 0 }),
+                (6, 1, Reach::Lattice { rows: 1 }),
+                (5, 2, Reach::Cells { cells: 1 }),
+            ] {
+                let mapping = TileMapping::new(&MappingSpec::Pcg, k, 11).unwrap();
+                let plane = PlaneColours::corner_tiles(mapping, CornerLayout::new(k).unwrap()).unwrap();
+                let plane = Wang::new(plane, c, band, reach).unwrap();
+                let map = Wang::new(MapColours::corner_tiles(CornerLayout::new(k).unwrap()).unwrap(), c, band, reach)
+                    .unwrap();
+                let (c, r) = (c as i32, band as i32);
+                let last = match reach {
+                    Reach::Lattice { .. } => c + r,
+                    Reach::Cells { .. } => c + r - 1,
+                };
+                let mut wrong = 0;
+                for (tx, ty) in [(0, 0), (-3, 7), (1000, -999), (5, 5)] {
+                    let t = plane.colours().corner_tile(tx, ty);
+                    let (col, row) = map.colours().corners.as_ref().unwrap().position(t);
+                    let (col, row) = (col as i32, row as i32);
+                    for jt in -r..=last {
+                        for it in -r..=last {
+                            let p = plane.key(tx * c + it, ty * c + jt);
+                            assert_eq!(p, map.key(col * c + it, row * c + jt), "K={k} tile ({tx},{ty}) at ({it},{jt})");
+                            wrong += (p != map.key((col + 1) * c + it, row * c + jt)) as u32;
+                        }
+                    }
+                }
+                assert!(wrong > 0, "the mutation must be seen");
+                let pts: Vec<i32> = (-40..40).collect();
+                let mut got = BatchKeys::default();
+                plane.keys_around(&pts, &pts.iter().map(|v| v * 3).collect::<Vec<_>>(), &[[0, 0], [1, 1]], &mut got);
+                for (o, d) in [[0, 0], [1, 1]].iter().enumerate() {
+                    for (p, &i) in pts.iter().enumerate() {
+                        assert_eq!([got.x[o * 80 + p], got.y[o * 80 + p]], plane.key(i + d[0], 3 * i + d[1]));
                     }
                 }
             }

@@ -1,8 +1,10 @@
-//! Edge colours, Wei's layout and tile mappings.
+//! Edge colours, Wei's layout and tile mappings; corner tiles and their layout.
 
+pub mod corner;
 pub mod layout;
 pub mod mapping;
 pub mod pattern;
 
+pub use corner::{CornerLayout, CornerTile};
 pub use layout::{Tile, WeiLayout, MAX_COLOURS};
 pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};
