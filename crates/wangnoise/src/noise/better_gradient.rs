@@ -179,38 +179,75 @@ impl Noise2 for BetterGradientNoise {
     }
 
     /// Precomputes the gradients of the lattice under the rows (one point before, two after
-    /// each covered cell), then sums in `eval`'s order: identical output.
+    /// each covered cell), and for each of the 4 lattice columns around every pixel column its
+    /// x offset and its index into the lattice; then, row by row and lattice offset by lattice
+    /// offset in `eval`'s order, one lane loop over the row's pixels adds the term (identical
+    /// output, vectorized across pixels).
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
-        let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let w = grid.width;
+        let cols: Vec<(i32, f32)> = (0..w).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
         let cx0 = cols[0].0 - 1;
-        let lw = (cols[grid.width - 1].0 + 2 - cx0 + 1) as usize;
+        let lw = (cols[w - 1].0 + 2 - cx0 + 1) as usize;
         let cy0 = split_pixel(y, grid.cell).0 - 1;
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0 + 2;
         let lh = (cy1 - cy0 + 1) as usize;
-        let mut lattice = Vec::with_capacity(lw * lh);
-        addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
-        for (r, row) in out.chunks_mut(grid.width).enumerate() {
+        // The lattice's gradients as two planes (x and y components).
+        let (mut lgx, mut lgy) = (Vec::with_capacity(lw * lh), Vec::with_capacity(lw * lh));
+        addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| {
+            let g = self.gradient2(key);
+            lgx.push(g[0]);
+            lgy.push(g[1]);
+        });
+        // Per lattice column offset di: each pixel column's x offset and lattice column.
+        let dx: Vec<Vec<f32>> = (0..4).map(|di| cols.iter().map(|&(_, fx)| fx - (di as f32 - 1.0)).collect()).collect();
+        let at: Vec<Vec<u32>> =
+            (0..4).map(|di| cols.iter().map(|&(cx, _)| (cx - 1 - cx0) as u32 + di).collect()).collect();
+        let level = crate::simd::level();
+        for (r, row) in out.chunks_mut(w).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
-            let base = (cy - 1 - cy0) as usize * lw;
-            for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
-                let at = base + (cx - 1 - cx0) as usize;
-                let mut acc = 0.0f32;
-                for dj in 0..4 {
-                    let dy = fy - (dj as f32 - 1.0);
-                    let line = &lattice[at + dj * lw..at + dj * lw + 4];
-                    for (di, &g) in line.iter().enumerate() {
-                        acc += term(g, fx - (di as f32 - 1.0), dy);
-                    }
+            row.fill(0.0);
+            for dj in 0..4 {
+                let dy = fy - (dj as f32 - 1.0);
+                let line = (cy - 1 - cy0) as usize + dj;
+                let (gx, gy) = (&lgx[line * lw..(line + 1) * lw], &lgy[line * lw..(line + 1) * lw]);
+                for di in 0..4 {
+                    row_terms(level, gx, gy, &at[di], &dx[di], dy, row);
                 }
-                *o = acc * SCALE2;
+            }
+            for o in row.iter_mut() {
+                *o *= SCALE2;
             }
         }
     }
 }
+
+/// `acc[k] += term(g, dx[k], dy)` with `g = (gx[at[k]], gy[at[k]])`: one lattice offset's term
+/// for a row of pixels ([`term`] with the kernel's branch as a select: the same bits).
+#[inline(always)]
+fn row_terms_kernel(gx: &[f32], gy: &[f32], at: &[u32], dx: &[f32], dy: f32, acc: &mut [f32]) {
+    let n = acc.len();
+    let (at, dx) = (&at[..n], &dx[..n]);
+    let dy2 = dy * dy;
+    for k in 0..n {
+        let i = at[k] as usize;
+        let (g0, g1) = (gx[i], gy[i]);
+        let d = dx[k];
+        let d2 = d * d + dy2;
+        let t = 1.0 - 0.25 * d2;
+        let t2 = t * t;
+        let w = t2 * t2 * (4.0 * t - 3.0);
+        let w = if d2 < 4.0 { w } else { 0.0 };
+        acc[k] += w * (g0 * d + g1 * dy);
+    }
+}
+
+crate::multiversion!(fn row_terms => row_terms_kernel(
+    gx: &[f32], gy: &[f32], at: &[u32], dx: &[f32], dy: f32, acc: &mut [f32],
+));
 
 impl BetterGradientNoise {
     /// [`Noise2::eval_many`] with its kernel compiled for `level`.
