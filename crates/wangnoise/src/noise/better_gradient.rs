@@ -147,6 +147,9 @@ const OFFSETS: [[i32; 2]; 16] = {
 /// Points per pass of `eval_many` (its scratch stays in L1).
 const CHUNK: usize = 256;
 
+/// Pixels per run of `fill_rows`' lane loops (the run's arrays stay in L1).
+const ROW_RUN: usize = 256;
+
 thread_local!(static KEYS: std::cell::RefCell<BatchKeys> = std::cell::RefCell::new(BatchKeys::default()));
 
 /// One lattice point's term; shared by both 2D paths so they agree bit for bit.
@@ -179,10 +182,11 @@ impl Noise2 for BetterGradientNoise {
     }
 
     /// Precomputes the gradients of the lattice under the rows (one point before, two after
-    /// each covered cell), and for each of the 4 lattice columns around every pixel column its
-    /// x offset and its index into the lattice; then, row by row and lattice offset by lattice
-    /// offset in `eval`'s order, one lane loop over the row's pixels adds the term (identical
-    /// output, vectorized across pixels).
+    /// each covered cell), and each pixel column's x offset from each of the 4 lattice columns
+    /// around it. For each lattice line and column offset `di` it spreads the gradients over
+    /// the row (every pixel's gradient, piecewise constant), once per line rather than per
+    /// row; then, row by row and lattice offset by lattice offset in `eval`'s order, one lane
+    /// loop over the row's pixels adds the term: identical output, vectorized across pixels.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
@@ -195,27 +199,40 @@ impl Noise2 for BetterGradientNoise {
         let cy0 = split_pixel(y, grid.cell).0 - 1;
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0 + 2;
         let lh = (cy1 - cy0 + 1) as usize;
-        // The lattice's gradients as two planes (x and y components).
-        let (mut lgx, mut lgy) = (Vec::with_capacity(lw * lh), Vec::with_capacity(lw * lh));
-        addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| {
-            let g = self.gradient2(key);
-            lgx.push(g[0]);
-            lgy.push(g[1]);
-        });
-        // Per lattice column offset di: each pixel column's x offset and lattice column.
+        let mut lattice = Vec::with_capacity(lw * lh);
+        addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
         let dx: Vec<Vec<f32>> = (0..4).map(|di| cols.iter().map(|&(_, fx)| fx - (di as f32 - 1.0)).collect()).collect();
-        let at: Vec<Vec<u32>> =
-            (0..4).map(|di| cols.iter().map(|&(cx, _)| (cx - 1 - cx0) as u32 + di).collect()).collect();
+        // Lattice line l's gradients spread over the row, per di: x components at `2 di`, y at
+        // `2 di + 1`. Lines are used in increasing order, so older ones are dropped.
+        let mut spread: Vec<Option<Box<[Vec<f32>; 8]>>> = vec![None; lh];
         let level = crate::simd::level();
         for (r, row) in out.chunks_mut(w).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+            let first = (cy - 1 - cy0) as usize;
+            for old in spread.iter_mut().take(first) {
+                *old = None;
+            }
             row.fill(0.0);
             for dj in 0..4 {
-                let dy = fy - (dj as f32 - 1.0);
-                let line = (cy - 1 - cy0) as usize + dj;
-                let (gx, gy) = (&lgx[line * lw..(line + 1) * lw], &lgy[line * lw..(line + 1) * lw]);
-                for di in 0..4 {
-                    row_terms(level, gx, gy, &at[di], &dx[di], dy, row);
+                let line = first + dj;
+                spread[line].get_or_insert_with(|| {
+                    Box::new(std::array::from_fn(|c| {
+                        let (di, comp) = (c / 2, c % 2);
+                        cols.iter().map(|&(cx, _)| lattice[line * lw + (cx - 1 - cx0) as usize + di][comp]).collect()
+                    }))
+                });
+            }
+            // All 16 terms of a run of pixels before the next run, so the run's arrays stay
+            // in L1; per pixel the terms are added in `eval`'s order.
+            for start in (0..w).step_by(ROW_RUN) {
+                let run = start..(start + ROW_RUN).min(w);
+                for dj in 0..4 {
+                    let dy = fy - (dj as f32 - 1.0);
+                    let g = spread[first + dj].as_ref().expect("spread above");
+                    for di in 0..4 {
+                        let (gx, gy) = (&g[2 * di][run.clone()], &g[2 * di + 1][run.clone()]);
+                        row_terms(level, gx, gy, &dx[di][run.clone()], dy, &mut row[run.clone()]);
+                    }
                 }
             }
             for o in row.iter_mut() {
@@ -225,28 +242,26 @@ impl Noise2 for BetterGradientNoise {
     }
 }
 
-/// `acc[k] += term(g, dx[k], dy)` with `g = (gx[at[k]], gy[at[k]])`: one lattice offset's term
-/// for a row of pixels ([`term`] with the kernel's branch as a select: the same bits).
+/// `acc[k] += term((gx[k], gy[k]), dx[k], dy)`: one lattice offset's term for a row of pixels
+/// ([`term`] with the kernel's branch as a select: the same bits).
 #[inline(always)]
-fn row_terms_kernel(gx: &[f32], gy: &[f32], at: &[u32], dx: &[f32], dy: f32, acc: &mut [f32]) {
+fn row_terms_kernel(gx: &[f32], gy: &[f32], dx: &[f32], dy: f32, acc: &mut [f32]) {
     let n = acc.len();
-    let (at, dx) = (&at[..n], &dx[..n]);
+    let (gx, gy, dx) = (&gx[..n], &gy[..n], &dx[..n]);
     let dy2 = dy * dy;
     for k in 0..n {
-        let i = at[k] as usize;
-        let (g0, g1) = (gx[i], gy[i]);
         let d = dx[k];
         let d2 = d * d + dy2;
         let t = 1.0 - 0.25 * d2;
         let t2 = t * t;
         let w = t2 * t2 * (4.0 * t - 3.0);
         let w = if d2 < 4.0 { w } else { 0.0 };
-        acc[k] += w * (g0 * d + g1 * dy);
+        acc[k] += w * (gx[k] * d + gy[k] * dy);
     }
 }
 
 crate::multiversion!(fn row_terms => row_terms_kernel(
-    gx: &[f32], gy: &[f32], at: &[u32], dx: &[f32], dy: f32, acc: &mut [f32],
+    gx: &[f32], gy: &[f32], dx: &[f32], dy: f32, acc: &mut [f32],
 ));
 
 impl BetterGradientNoise {
