@@ -9,16 +9,27 @@ use std::fmt;
 /// A user-facing parameter the library validates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Param {
+    /// The lattice cell size of the first octave, in pixels.
     CellSize,
+    /// The number of octaves of a fractal.
     Octaves,
+    /// The frequency ratio between successive octaves.
     Lacunarity,
+    /// The amplitude ratio between successive octaves.
     Gain,
+    /// Gabor's kernel magnitude `K`.
     GaborMagnitude,
+    /// Gabor's kernel bandwidth `a`, per pixel (fixes the kernel radius).
     GaborBandwidth,
+    /// Gabor's kernel frequency `f0`, in cycles per pixel.
     GaborFrequency,
+    /// Gabor's kernel orientation `omega0`, in radians.
     GaborOrientation,
+    /// Gabor's mean number of impulses per kernel area.
     GaborImpulses,
+    /// Worley's number of feature points per cell.
     WorleyPoints,
+    /// The modulus `M` of Olano's hash `t^2 mod M` (its period in lattice points).
     OlanoModulus,
 }
 
@@ -84,20 +95,50 @@ pub enum NotAccepted {
     /// It shapes octaves, and no fractal is chosen.
     NeedsFractal,
     /// The value is not of the parameter's type (or not one of its names).
-    WrongType { value: String, accepted: String },
+    WrongType {
+        /// The value given, as the face wrote it.
+        value: String,
+        /// What the parameter's type accepts, in words.
+        accepted: String,
+    },
 }
 
+/// Everything the library refuses: a parameter out of range, a request too large, parameters a noise
+/// cannot take.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A parameter outside its accepted range or set: `param` when it is one a user sets
     /// directly, `name` (its description) always.
-    InvalidParameter { name: &'static str, param: Option<Param>, value: String, accepted: String },
+    InvalidParameter {
+        /// What the value is, in words ([`Param::describe`] for a user parameter).
+        name: &'static str,
+        /// The user parameter, if it is one.
+        param: Option<Param>,
+        /// The value refused, as text.
+        value: String,
+        /// What is accepted instead, in words.
+        accepted: String,
+    },
     /// A request whose estimated memory exceeds the configured limit (each face says how to
     /// raise its limit).
-    TooLarge { what: String, bytes: u64, limit: u64 },
+    TooLarge {
+        /// What was asked for, in words ("a map of 512x512 pixels").
+        what: String,
+        /// Its estimated size, in bytes.
+        bytes: u64,
+        /// The limit it exceeds, in bytes.
+        limit: u64,
+    },
     /// Parameters given by name that the noise cannot take, by their table keys (each face
     /// spells them with [`crate::params::message`]).
-    NotAccepted { keys: Vec<&'static str>, noise: String, why: NotAccepted },
+    NotAccepted {
+        /// The parameters refused, by their table keys.
+        keys: Vec<&'static str>,
+        /// The noise's name.
+        noise: String,
+        /// Why they are refused.
+        why: NotAccepted,
+    },
 }
 
 impl Error {
@@ -136,6 +177,7 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+/// The library's result: a value or an [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
 #[cfg(test)]

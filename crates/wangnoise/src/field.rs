@@ -28,18 +28,23 @@ pub enum NoiseKind {
     /// gradient set (3D noise always uses Perlin's cube set; isotropic where a description
     /// leaves it out).
     Perlin {
+        /// Perlin's reference permutation or a seeded one.
         table: PerlinTable,
+        /// The 2D gradient set.
         #[serde(default)]
         gradients: Gradients2,
     },
     /// Perlin noise with Kensler's xor hash (Kensler et al. 2008).
     PerlinXor {
+        /// The 2D gradient set.
         #[serde(default)]
         gradients: Gradients2,
     },
     /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
     Olano {
+        /// The modulus `M` of the hash `t^2 mod M`, 2 to 65535: its period in lattice points.
         modulus: u32,
+        /// The 2D gradient set.
         #[serde(default)]
         gradients: Gradients2,
     },
@@ -49,13 +54,42 @@ pub enum NoiseKind {
     /// in cycles per pixel (0.0625), orientation `omega0` in radians (pi/4), mean `impulses`
     /// per kernel (64). `a` and `f0` are the first octave's; later octaves scale both with
     /// the cell size.
-    Gabor { magnitude: f64, a: Option<f64>, f0: f64, omega0: f64, impulses: f64 },
+    Gabor {
+        /// Kernel magnitude `K`.
+        magnitude: f64,
+        /// Bandwidth per pixel; `None` derives it from the cell size.
+        a: Option<f64>,
+        /// Frequency in cycles per pixel, 0 to 0.5.
+        f0: f64,
+        /// Orientation in radians.
+        omega0: f64,
+        /// Mean number of impulses per kernel area.
+        impulses: f64,
+    },
     /// Isotropic Gabor noise: as `Gabor`, with an orientation drawn per impulse.
-    GaborIsotropic { magnitude: f64, a: Option<f64>, f0: f64, impulses: f64 },
+    GaborIsotropic {
+        /// Kernel magnitude `K`.
+        magnitude: f64,
+        /// Bandwidth per pixel; `None` derives it from the cell size.
+        a: Option<f64>,
+        /// Frequency in cycles per pixel, 0 to 0.5.
+        f0: f64,
+        /// Mean number of impulses per kernel area.
+        impulses: f64,
+    },
     /// Worley's cellular basis (Worley 1996), distances in cell units: `points` per cell
     /// (a Poisson mean if `poisson`, else the exact count; default Poisson, mean 2), `metric`
     /// (euclidean), `output` (f1).
-    Worley { points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput },
+    Worley {
+        /// Feature points per cell: a Poisson mean, or the exact count.
+        points: f64,
+        /// Whether the count per cell is Poisson-distributed (else exactly `points`).
+        poisson: bool,
+        /// The distance metric.
+        metric: WorleyMetric,
+        /// Which distances make the value.
+        output: WorleyOutput,
+    },
     /// Better gradient noise (Kensler et al. 2008): xor hash, radius-2 kernel over 4x4 points.
     BetterGradient,
 }
@@ -102,6 +136,7 @@ impl NoiseKind {
         })
     }
 
+    /// The kind's name, one of [`NoiseKind::NAMES`].
     pub fn name(&self) -> &'static str {
         match self {
             NoiseKind::Perlin { .. } => "perlin",
@@ -177,9 +212,13 @@ impl NoiseKind {
 /// One concrete noise of any kind; dispatches to the generic implementations.
 #[derive(Debug, Clone)]
 pub enum AnyNoise {
+    /// The Perlin family (Perlin, Perlin with xor hash, Olano).
     Gradient(GradientNoise),
+    /// Gabor noise, anisotropic or isotropic.
     Gabor(GaborNoise),
+    /// Worley's cellular noise.
     Worley(WorleyNoise),
+    /// Kensler's better gradient noise.
     BetterGradient(BetterGradientNoise),
 }
 
@@ -233,12 +272,17 @@ pub enum FractalMode {
     Turbulence,
 }
 
+/// How many octaves a field sums and how they scale.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Fractal {
+    /// How the octaves combine.
     pub mode: FractalMode,
+    /// The number of octaves, 1 to [`MAX_OCTAVES`] (1 is used when `mode` is `None`).
     pub octaves: u32,
     /// Integer, so every octave's cell size stays a whole number of pixels.
+    /// Each octave's cell size is the previous one's divided by it, 2 to 16.
     pub lacunarity: u32,
+    /// Each octave's amplitude is the previous one's times it, greater than 0, at most 4.
     pub gain: f32,
 }
 
@@ -248,19 +292,24 @@ impl Default for Fractal {
     }
 }
 
+/// The most octaves a fractal may sum.
 pub const MAX_OCTAVES: u32 = 16;
 
 /// Everything that shapes the values of a noise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NoiseSpec {
+    /// The noise function and its own parameters.
     pub noise: NoiseKind,
     /// Lattice spacing or grid cell of the first octave, in pixels.
     pub cell_size: u32,
+    /// The seed; each octave derives its own ([`NoiseSpec::octave_seed`]).
     pub seed: u32,
+    /// The octaves (one by default).
     pub fractal: Fractal,
 }
 
 impl NoiseSpec {
+    /// One octave of `noise` with `cell_size`-pixel cells and this seed.
     pub fn new(noise: NoiseKind, cell_size: u32, seed: u32) -> Self {
         NoiseSpec { noise, cell_size, seed, fractal: Fractal::default() }
     }
@@ -316,7 +365,9 @@ impl NoiseSpec {
 /// Colours, tile size and band of a Wang map or plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TilingSpec {
+    /// Edge colours per direction `K`, 2 to [`crate::tiling::MAX_COLOURS`]: the map holds `K^4` tiles.
     pub colours: u32,
+    /// Side of a tile in pixels; every octave's cell size must divide it.
     pub tile_size: u32,
     /// Band width in cells of each octave; `None` takes the noise's minimum.
     pub band: Option<u32>,
@@ -330,6 +381,7 @@ impl Default for TilingSpec {
 }
 
 impl TilingSpec {
+    /// Wei's layout of the map's `K^4` tiles for this colour count.
     pub fn layout(&self) -> Result<WeiLayout> {
         WeiLayout::new(self.colours)
     }
@@ -342,9 +394,11 @@ impl TilingSpec {
 /// Boundary handling of a field.
 #[derive(Debug, Clone)]
 pub enum Addressing {
+    /// The plane without bounds or tiles (noise repeats only where its hash does).
     Unbounded,
     /// Repeats every `period` pixels (each octave's cell size must divide it).
     Periodic {
+        /// The period in pixels.
         period: u32,
     },
     /// The `K^2 x K^2` tile map.
@@ -365,9 +419,13 @@ impl Addressing {
 /// `wang-map`, `wang-plane`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AddressingName {
+    /// `unbounded`: [`Addressing::Unbounded`].
     Unbounded,
+    /// `periodic:P`: [`Addressing::Periodic`] with a period of `P` pixels.
     Periodic(u32),
+    /// `wang-map`: [`Addressing::WangMap`].
     WangMap,
+    /// `wang-plane`: [`Addressing::WangPlane`].
     WangPlane,
 }
 
@@ -425,7 +483,7 @@ impl std::str::FromStr for AddressingName {
 
 /// One addressing of any kind.
 #[derive(Debug, Clone)]
-pub enum AnyAddress {
+pub(crate) enum AnyAddress {
     Unbounded(Unbounded),
     Periodic(Periodic),
     Map(WangMap),
@@ -540,6 +598,8 @@ pub struct Field {
 }
 
 impl Field {
+    /// The field of `spec` under `addressing`: checks the parameters and builds every octave's
+    /// noise and addressing.
     pub fn new(spec: &NoiseSpec, addressing: &Addressing) -> Result<Self> {
         let cells = spec.octave_cells()?;
         let reach = spec.noise.reach();
@@ -673,6 +733,7 @@ pub struct LoweredField<'a> {
     pub mode: FractalMode,
     /// `1 / sum amp`.
     pub norm: f32,
+    /// The octaves, first (largest cells) to last.
     pub layers: Vec<LoweredLayer<'a>>,
 }
 
@@ -683,6 +744,7 @@ pub struct LoweredLayer<'a> {
     pub cell: u32,
     /// Amplitude `gain^o`.
     pub amp: f32,
+    /// The octave's addressing.
     pub address: LoweredAddress,
     /// The octave's noise, built with its own seed and key extent; its constants and tables
     /// are read through its accessors (`GradientNoise::gradient_table`,
@@ -694,19 +756,25 @@ pub struct LoweredLayer<'a> {
 /// [`Addressing::WangPlane`] mapping, the same for every octave.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoweredAddress {
+    /// Keys are the cell indices.
     Unbounded,
     /// Keys wrap every `cells` cells.
     Periodic {
+        /// The period in cells.
         cells: u32,
     },
     /// Wang map (`plane: false`) or Wang plane.
     Wang {
+        /// A Wang plane (true) or a Wang map (false).
         plane: bool,
+        /// Cells along a tile's side.
         cells_per_tile: u32,
         /// Key zones: local indices `< zone_lo` belong to the tile's own edge line, those
         /// `>= cells_per_tile - zone_hi` to the next one.
         zone_lo: u32,
+        /// See `zone_lo`.
         zone_hi: u32,
+        /// Edge colours per direction `K`.
         colours: u32,
     },
 }

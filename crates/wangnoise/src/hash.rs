@@ -148,10 +148,12 @@ pub fn md5_words(msg: [u32; 4]) -> [u32; 4] {
 pub struct SplitMix64(u64);
 
 impl SplitMix64 {
+    /// The generator started from `seed`.
     pub fn new(seed: u64) -> Self {
         SplitMix64(seed)
     }
 
+    /// The next value of the sequence, uniform over all `u64`.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
         let mut z = self.0;

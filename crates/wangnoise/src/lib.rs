@@ -47,6 +47,8 @@
 //! Features (both on by default): `analysis` (spectra, histograms, repetition; pulls rustfft)
 //! and `recipes` (the `compose` module). `default-features = false` leaves the noise.
 
+#![warn(missing_docs)]
+
 pub mod address;
 #[cfg(feature = "analysis")]
 pub mod analysis;

@@ -25,9 +25,13 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum ParamValue {
+    /// A flag (`true`, `false`).
     Bool(bool),
+    /// A whole number.
     Int(i64),
+    /// A number with a fraction.
     Float(f64),
+    /// A name (a choice, such as `fbm`).
     Text(String),
 }
 
@@ -48,7 +52,12 @@ pub enum ParamType {
     /// `true` or `false`.
     Bool,
     /// A whole number from `min` to `max`.
-    Int { min: i64, max: i64 },
+    Int {
+        /// The smallest accepted.
+        min: i64,
+        /// The largest accepted.
+        max: i64,
+    },
     /// A finite number (the noise checks its own bounds, with a [`Param`]).
     Float,
     /// A finite number, or left out for a value derived from other parameters.
@@ -72,9 +81,13 @@ impl ParamType {
 /// A parameter's default, as a constant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ParamDefault {
+    /// A flag's default.
     Bool(bool),
+    /// A whole number's default.
     Int(i64),
+    /// A number's default.
     Float(f64),
+    /// A choice's default name.
     Text(&'static str),
     /// Derived from other parameters (see the doc).
     Derived,
@@ -102,7 +115,9 @@ pub struct ParamDef {
     pub flag: &'static str,
     /// The placeholder in help texts (`N`, `F0`).
     pub value_name: &'static str,
+    /// What it accepts.
     pub ty: ParamType,
+    /// Its value when not given.
     pub default: ParamDefault,
     /// The noises that have it; empty for a parameter of every noise.
     pub noises: &'static [&'static str],

@@ -10,12 +10,16 @@ use std::sync::OnceLock;
 /// Instruction-set level of a kernel instantiation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Level {
+    /// The baseline x86-64 build (SSE2), or any other architecture.
     Baseline,
+    /// AVX2.
     Avx2,
+    /// AVX-512 (with AVX2).
     Avx512,
 }
 
 impl Level {
+    /// The level in words, for reports ("AVX2").
     pub fn name(self) -> &'static str {
         match self {
             Level::Baseline => "baseline (SSE2)",

@@ -11,9 +11,11 @@ use crate::noise::{split_coord, BetterGradientNoise, GradientNoise, Noise3};
 /// 3D boundary handling.
 #[derive(Debug, Clone, Copy)]
 pub enum Addressing3 {
+    /// Space without bounds.
     Unbounded,
     /// Repeats every `period` pixels along each axis.
     Periodic {
+        /// The period in pixels; every octave's cell size must divide it.
         period: u32,
     },
 }
@@ -53,6 +55,8 @@ pub struct Field3 {
 }
 
 impl Field3 {
+    /// The field of `spec` under `addressing`; refuses noises without a 3D form (see
+    /// [`NAMES_3D`]) and periods that are not a multiple of every octave's cell size.
     pub fn new(spec: &NoiseSpec, addressing: Addressing3) -> Result<Self> {
         let cells = spec.octave_cells()?;
         let mut layers = Vec::new();

@@ -6,14 +6,20 @@ use crate::error::{Error, Result};
 /// counted as above) go to `under` / `over`, so the counts always add up to the sample count.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Histogram {
+    /// The lower end of the first bin.
     pub min: f64,
+    /// The upper end of the last bin (values equal to it count in the last bin).
     pub max: f64,
+    /// The count of each bin, lowest first.
     pub counts: Vec<u64>,
+    /// Values below `min`.
     pub under: u64,
+    /// Values above `max`, and NaNs.
     pub over: u64,
 }
 
 impl Histogram {
+    /// The histogram of `data` in `bins` bins (1 to 2^20) over `[min, max]` (finite, `min < max`).
     pub fn new(data: &[f32], bins: usize, min: f64, max: f64) -> Result<Histogram> {
         if bins == 0 || bins > 1 << 20 {
             return Err(Error::invalid("histogram bins", bins, "accepted: 1 to 1048576"));
@@ -44,6 +50,7 @@ impl Histogram {
         Ok((Histogram::new(a, bins, lo, hi)?, Histogram::new(b, bins, lo, hi)?))
     }
 
+    /// The number of samples: every bin, `under` and `over`.
     pub fn total(&self) -> u64 {
         self.counts.iter().sum::<u64>() + self.under + self.over
     }
@@ -126,7 +133,9 @@ pub enum DiffNorm {
 }
 
 impl DiffNorm {
+    /// Every normalisation, in Table 2's order.
     pub const ALL: [DiffNorm; 3] = [DiffNorm::LargestBin, DiffNorm::LargestDifference, DiffNorm::PerBin];
+    /// The name Table 2 gives it, for captions.
     pub fn name(self) -> &'static str {
         match self {
             DiffNorm::LargestBin => "difference",
@@ -134,6 +143,7 @@ impl DiffNorm {
             DiffNorm::PerBin => "difference normalized per bin",
         }
     }
+    /// A short name for file names (`diff`, `diff-normalized`, `diff-per-bin`).
     pub fn slug(self) -> &'static str {
         match self {
             DiffNorm::LargestBin => "diff",

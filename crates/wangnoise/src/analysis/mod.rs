@@ -33,6 +33,7 @@ pub struct ImageRef<'a> {
 }
 
 impl<'a> ImageRef<'a> {
+    /// The `width x height` image in `data`; refuses an empty image or a buffer of another length.
     pub fn new(data: &'a [f32], width: usize, height: usize) -> Result<Self> {
         if width == 0 || height == 0 || width.checked_mul(height) != Some(data.len()) {
             return Err(Error::invalid(
@@ -43,15 +44,19 @@ impl<'a> ImageRef<'a> {
         }
         Ok(ImageRef { data, width, height })
     }
+    /// The values, `width * height` of them, row by row.
     pub fn data(&self) -> &'a [f32] {
         self.data
     }
+    /// Columns, in pixels.
     pub fn width(&self) -> usize {
         self.width
     }
+    /// Rows, in pixels.
     pub fn height(&self) -> usize {
         self.height
     }
+    /// The mean value, in f64.
     pub fn mean(&self) -> f64 {
         self.data.iter().map(|&v| v as f64).sum::<f64>() / self.data.len() as f64
     }

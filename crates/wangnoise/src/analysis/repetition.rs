@@ -49,6 +49,7 @@ pub struct Repetition {
     pub offset: (i64, i64),
     /// Pixels in the overlap at that offset.
     pub overlap: u64,
+    /// The window searched.
     pub params: RepetitionParams,
 }
 
@@ -56,15 +57,20 @@ pub struct Repetition {
 /// NaN where the overlap has no variance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Autocorrelation {
+    /// Largest `|dx|` held.
     pub max_dx: usize,
+    /// Largest `|dy|` held.
     pub max_dy: usize,
+    /// The values, row `dy + max_dy`, column `dx + max_dx` (see [`Autocorrelation::at`]).
     pub r: Vec<f64>,
 }
 
 impl Autocorrelation {
+    /// Columns of the window: `2 max_dx + 1`.
     pub fn width(&self) -> usize {
         2 * self.max_dx + 1
     }
+    /// Rows of the window: `2 max_dy + 1`.
     pub fn height(&self) -> usize {
         2 * self.max_dy + 1
     }

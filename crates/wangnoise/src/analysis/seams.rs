@@ -8,11 +8,17 @@ use crate::error::{Error, Result};
 /// `(p, q)`, split by whether a tile seam lies between them.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SeamStats {
+    /// Mean jump across a seam (0 without such pairs).
     pub seam_mean: f64,
+    /// Largest jump across a seam.
     pub seam_max: f64,
+    /// Pairs with a seam between them.
     pub seam_pairs: u64,
+    /// Mean jump inside tiles (0 without such pairs).
     pub inner_mean: f64,
+    /// Largest jump inside tiles.
     pub inner_max: f64,
+    /// Pairs inside a tile.
     pub inner_pairs: u64,
 }
 

@@ -24,8 +24,11 @@ pub enum Window {
 /// `w h`, so the expected total stays the same.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Periodogram {
+    /// Columns of the image (and of the periodogram).
     pub width: usize,
+    /// Rows of the image.
     pub height: usize,
+    /// The taper applied before the transform.
     pub window: Window,
     /// `width * height` values, row `ky`, column `kx`, FFT order.
     pub power: Vec<f64>,
@@ -36,6 +39,7 @@ fn hann(n: usize) -> Vec<f64> {
 }
 
 impl Periodogram {
+    /// The periodogram of `img` with `window` applied.
     pub fn new(img: ImageRef<'_>, window: Window) -> Periodogram {
         let (w, h) = (img.width(), img.height());
         let mean = img.mean();
@@ -79,6 +83,7 @@ impl Periodogram {
         out
     }
 
+    /// The sum of the power: the image's (windowed) sum of squared deviations from its mean.
     pub fn total(&self) -> f64 {
         self.power.iter().sum()
     }

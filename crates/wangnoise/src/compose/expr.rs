@@ -19,19 +19,30 @@ use crate::error::{Error, Result};
 /// A parsed expression.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Expr {
+    /// A number.
     Num(f32),
+    /// A colour `#rrggbb`, each channel in `[0, 1]`.
     Colour([f32; 3]),
+    /// A map, value or pattern by name.
     Name(String),
+    /// `-e`.
     Neg(Box<Expr>),
+    /// `a op b`.
     Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// `f(args...)`: a built-in function ([`FUNCTIONS`]) or a colour ramp.
     Call(String, Vec<Expr>),
 }
 
+/// An arithmetic operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BinOp {
+    /// `+`.
     Add,
+    /// `-`.
     Sub,
+    /// `*`.
     Mul,
+    /// `/`.
     Div,
 }
 
@@ -263,6 +274,8 @@ impl Parser<'_> {
 }
 
 impl Expr {
+    /// Parses `src`; refuses bad syntax and expressions too long or too deep ([`MAX_LEN`],
+    /// [`MAX_TOKENS`], [`MAX_DEPTH`]).
     pub fn parse(src: &str) -> Result<Expr> {
         let mut p = Parser { src, toks: lex(src)?, pos: 0, nest: 0 };
         let (e, _) = p.expr()?;

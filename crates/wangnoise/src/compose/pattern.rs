@@ -14,23 +14,33 @@ pub enum Pattern {
     /// fraction of the width; a whole number of pixels). Period `(width, height)`, or
     /// `(width, 2 height)` with an offset.
     Bricks {
+        /// Brick width in pixels, mortar included.
         width: u32,
+        /// Brick height in pixels, mortar included.
         height: u32,
+        /// Mortar joint width in pixels (default 4).
         #[serde(default = "default_mortar")]
         mortar: f64,
+        /// Width in pixels of the rise from mortar to brick (default 0: a hard edge).
         #[serde(default)]
         bevel: f64,
+        /// Shift of every other row, as a fraction of the width in `[0, 1)` (default 0.5).
         #[serde(default = "default_offset")]
         offset: f64,
     },
     /// `0.5 + 0.5 sin(2 pi x / period)` along `axis` ("x" or "y") at pixel centres.
     Stripes {
+        /// The period in pixels.
         period: u32,
+        /// The axis the value varies along (default x).
         #[serde(default)]
         axis: Axis,
     },
     /// Squares of `size` pixels, alternately 0 and 1. Period `2 size`.
-    Checker { size: u32 },
+    Checker {
+        /// The side of a square in pixels.
+        size: u32,
+    },
 }
 
 fn default_mortar() -> f64 {
@@ -40,11 +50,14 @@ fn default_offset() -> f64 {
     0.5
 }
 
+/// An axis of the image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Axis {
+    /// Horizontal (columns).
     #[default]
     X,
+    /// Vertical (rows).
     Y,
 }
 

@@ -25,7 +25,9 @@ use std::collections::{BTreeMap, HashMap};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Recipe {
+    /// The recipe's name.
     pub name: String,
+    /// What it makes, in words (optional).
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
     /// Seed of the whole recipe; each noise's seed derives from it.
@@ -36,12 +38,16 @@ pub struct Recipe {
     /// The value range a PNG stores, `[min, max]` (default `[0, 1]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range: Option<[f64; 2]>,
+    /// The tile set every map shares (default: 2 colours, 128-pixel tiles).
     #[serde(default)]
     pub tiling: RecipeTiling,
+    /// The noise maps, by the names expressions read them by.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub noises: BTreeMap<String, NoiseLayer>,
+    /// The periodic patterns, by name.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub patterns: BTreeMap<String, Pattern>,
+    /// The colour ramps, by the names expressions call them by.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub ramps: BTreeMap<String, Ramp>,
     /// Named intermediate expressions.
@@ -53,8 +59,10 @@ pub struct Recipe {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecipeTiling {
+    /// Edge colours per direction (default 2).
     #[serde(default = "default_colors")]
     pub colors: u32,
+    /// Side of a tile in pixels (default 128).
     #[serde(default = "default_tile")]
     pub tile_size: u32,
 }
@@ -77,7 +85,9 @@ impl Default for RecipeTiling {
 /// refused for a kind that lacks it; absent ones take the kind's defaults.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct NoiseLayer {
+    /// The noise's name (one of [`crate::NoiseKind::NAMES`]).
     pub noise: String,
+    /// The first octave's cell size in pixels; must divide the tile size.
     pub cell_size: u32,
     /// Mixed with the recipe's seed (default: a hash of the layer's name).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -94,12 +104,15 @@ pub struct NoiseLayer {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ramp {
+    /// The stops, at least one, in increasing order of position.
     pub stops: Vec<Stop>,
 }
 
+/// One stop of a [`Ramp`]: the colour at a value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {
+    /// The value (the ramp's argument) where the colour applies.
     pub at: f64,
     /// `#rrggbb`.
     pub color: String,
@@ -177,17 +190,41 @@ pub enum Target<'a> {
     /// The `K^2 S` square Wang map.
     Map,
     /// A region of the plane, every noise evaluated with Wang-plane addressing under `mapping`.
-    Plane { mapping: &'a TileMapping, x0: i64, y0: i64, width: usize, height: usize },
+    Plane {
+        /// The tile mapping; its colour count must be the recipe's.
+        mapping: &'a TileMapping,
+        /// Plane pixel column of the region's left edge.
+        x0: i64,
+        /// Plane pixel row of the region's top edge.
+        y0: i64,
+        /// Width in pixels.
+        width: usize,
+        /// Height in pixels.
+        height: usize,
+    },
     /// A region of the same texture without tiling (every noise unbounded).
-    Unbounded { x0: i64, y0: i64, width: usize, height: usize },
+    Unbounded {
+        /// Pixel column of the region's left edge.
+        x0: i64,
+        /// Pixel row of the region's top edge.
+        y0: i64,
+        /// Width in pixels.
+        width: usize,
+        /// Height in pixels.
+        height: usize,
+    },
 }
 
 /// An evaluated recipe: `channels` (1 or 3) interleaved values a pixel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Composed {
+    /// Width in pixels.
     pub width: usize,
+    /// Height in pixels.
     pub height: usize,
+    /// Values a pixel: 1 (scalar) or 3 (RGB).
     pub channels: usize,
+    /// `width * height * channels` values, row by row.
     pub data: Vec<f32>,
 }
 
@@ -445,6 +482,7 @@ impl Composer {
         })
     }
 
+    /// The recipe as written.
     pub fn recipe(&self) -> &Recipe {
         &self.recipe
     }

@@ -72,6 +72,7 @@ pub struct GaborParams {
     pub omega0: f64,
     /// Mean number of impulses per kernel area `pi r^2`.
     pub impulses: f64,
+    /// Isotropic: an orientation drawn per impulse instead of `omega0`.
     pub isotropic: bool,
 }
 
@@ -123,6 +124,7 @@ pub struct GaborConstants {
     pub frequency: [f32; 2],
     /// `2 pi F0 cell` as f32 (isotropic impulses turn it by their own angle).
     pub frequency_norm: f32,
+    /// Whether each impulse draws its own orientation.
     pub isotropic: bool,
     /// The per-noise offset of the impulse hash (from the seed).
     pub offset: u32,
@@ -190,6 +192,10 @@ impl GaborNoise {
         }
     }
 
+    /// The noise of `p` for an octave of `cell`-pixel cells, `zoom` times smaller than the
+    /// first octave's (whose pixels `p`'s `a` and `f0` are given in); `key_extent` is the
+    /// addressing's key range per axis, which Morton keys must cover. Refuses parameters out of
+    /// range and an `a` that does not fit the cell size.
     pub fn new(p: &GaborParams, seed: u32, key_extent: Option<u32>, cell: u32, zoom: u32) -> Result<Self> {
         let finite_pos = |v: f64| v.is_finite() && v > 0.0;
         // Ranges where the normalisation's arithmetic holds: K^2 neither under- nor overflows,
@@ -277,6 +283,7 @@ impl GaborNoise {
         })
     }
 
+    /// The grid cell (the kernel radius) in pixels.
     pub fn cell_size(&self) -> u32 {
         self.cell
     }

@@ -38,7 +38,9 @@ pub use worley::{WorleyConstants, WorleyMetric, WorleyNoise, WorleyOutput};
 pub struct Grid {
     /// Plane pixel coordinates of the grid's first pixel.
     pub x0: i64,
+    /// Plane pixel row of the grid's first row.
     pub y0: i64,
+    /// Pixels per row.
     pub width: usize,
     /// Cell size in pixels.
     pub cell: u32,
@@ -68,6 +70,8 @@ pub fn split_coord(x: f64, w: f64) -> (i32, f32) {
 
 /// A 2D noise function.
 pub trait Noise2: Sync + Send {
+    /// How far the noise reads across a cell edge (lattice rows or cells), which sets the
+    /// smallest Wang band.
     fn reach(&self) -> Reach;
 
     /// Value at offset `frac` inside cell `cell`.
@@ -107,9 +111,13 @@ pub trait Noise2: Sync + Send {
 /// A batch of points in split form ([`split_coord`]), structure of arrays.
 #[derive(Debug, Default, Clone)]
 pub struct Points {
+    /// Cell column of each point.
     pub cx: Vec<i32>,
+    /// Cell row of each point.
     pub cy: Vec<i32>,
+    /// Offset inside the cell along x, in cell units, in `[0, 1)`.
     pub fx: Vec<f32>,
+    /// Offset inside the cell along y, in cell units, in `[0, 1)`.
     pub fy: Vec<f32>,
 }
 
@@ -126,10 +134,12 @@ impl Points {
         split_coords(level, ys, w, &mut self.cy, &mut self.fy);
     }
 
+    /// The number of points.
     pub fn len(&self) -> usize {
         self.cx.len()
     }
 
+    /// Whether the batch holds no point.
     pub fn is_empty(&self) -> bool {
         self.cx.is_empty()
     }
@@ -163,6 +173,7 @@ crate::multiversion!(fn split_coords => split_coords_kernel(v: &[f64], w: f64, c
 /// of `Field::sample`, in its order.
 #[derive(Debug, Clone, Copy)]
 pub struct Octave {
+    /// The octave's amplitude, `gain^o`.
     pub amp: f32,
     /// Turbulence: the octave's absolute value.
     pub abs: bool,
@@ -173,6 +184,7 @@ pub struct Octave {
 }
 
 impl Octave {
+    /// The sum after this octave, from the sum before it (`prev`) and the octave's value `v`.
     #[inline(always)]
     pub fn apply(self, prev: f32, v: f32) -> f32 {
         let shaped = if self.abs { v.abs() } else { v };
@@ -191,7 +203,7 @@ fn accumulate_octave_kernel(out: &mut [f32], octave: &[f32], step: Octave) {
     }
 }
 
-crate::multiversion!(pub fn accumulate_octave => accumulate_octave_kernel(out: &mut [f32], octave: &[f32], step: Octave));
+crate::multiversion!(pub(crate) fn accumulate_octave => accumulate_octave_kernel(out: &mut [f32], octave: &[f32], step: Octave));
 
 /// The "default" path: the addressing applied at every lattice lookup of every pixel.
 pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(noise: &N, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
@@ -206,6 +218,7 @@ pub fn fill_rows_per_pixel<N: Noise2 + ?Sized, A: Address2>(noise: &N, addr: &A,
 
 /// A 3D noise function (solid noise).
 pub trait Noise3: Sync + Send {
+    /// Value at offset `frac` inside lattice cell `cell`.
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32;
 }
 

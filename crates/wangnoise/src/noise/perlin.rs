@@ -116,16 +116,36 @@ impl PerlinTable {
 #[derive(Debug, Clone)]
 pub enum LatticeHash {
     /// `P[(P[(P[x] + y) & m] + z) & m]` (Perlin).
-    Perm { p: Vec<u32>, mask: u32 },
+    Perm {
+        /// The permutation table, a power of two long.
+        p: Vec<u32>,
+        /// Its length minus 1.
+        mask: u32,
+    },
     /// `Px[x] ^ Py[y] ^ Pz[z]` (Kensler et al.).
-    Xor { px: Vec<u32>, py: Vec<u32>, pz: Vec<u32>, mask: u32 },
+    Xor {
+        /// The x axis's permutation.
+        px: Vec<u32>,
+        /// The y axis's permutation.
+        py: Vec<u32>,
+        /// The z axis's permutation.
+        pz: Vec<u32>,
+        /// Their length (a power of two) minus 1.
+        mask: u32,
+    },
     /// `bbs(bbs(bbs(z + o) + y + o) + x + o)` with `bbs(t) = t^2 mod m` (Olano). The gradient
     /// index is taken from the top of the range, `16 h / m`, as Olano resolves `fract(h / m)`:
     /// the low bits of a square follow a short period.
-    Bbs { m: u32, offset: u32 },
+    Bbs {
+        /// The modulus `m`.
+        m: u32,
+        /// Added at each step, from the seed (`seed % m`).
+        offset: u32,
+    },
 }
 
 impl LatticeHash {
+    /// The hash of lattice key `(x, y, z)` (2D noise uses `z = 0`), before it picks a gradient.
     #[inline]
     pub fn hash3(&self, x: i32, y: i32, z: i32) -> u32 {
         match self {
@@ -251,6 +271,7 @@ impl GradientNoise {
         })
     }
 
+    /// The lattice hash (shaders read its tables from the blob).
     pub fn hash(&self) -> &LatticeHash {
         &self.hash
     }

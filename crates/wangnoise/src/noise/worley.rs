@@ -25,8 +25,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WorleyMetric {
+    /// `sqrt(dx^2 + dy^2)`.
     Euclidean,
+    /// `|dx| + |dy|`.
     Manhattan,
+    /// `max(|dx|, |dy|)`.
     Chebyshev,
 }
 
@@ -34,18 +37,26 @@ pub enum WorleyMetric {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WorleyOutput {
+    /// The distance to the nearest feature point.
     F1,
+    /// The distance to the second nearest.
     F2,
+    /// The distance to the third nearest.
     F3,
+    /// The distance to the fourth nearest.
     F4,
+    /// `F2 - F1`: 0 on the cells' borders.
     #[serde(rename = "f2-f1")]
     F2MinusF1,
+    /// A hash of the nearest point (its cell key and index), in `[0, 1)`: flat cells.
     CellId,
 }
 
 impl WorleyMetric {
+    /// The names [`WorleyMetric::by_name`] accepts.
     pub const NAMES: &'static [&'static str] = &["euclidean", "manhattan", "chebyshev"];
 
+    /// The metric of this name (one of [`WorleyMetric::NAMES`]).
     pub fn by_name(name: &str) -> Result<Self> {
         Ok(match name {
             "euclidean" => WorleyMetric::Euclidean,
@@ -72,8 +83,10 @@ impl WorleyMetric {
 }
 
 impl WorleyOutput {
+    /// The names [`WorleyOutput::by_name`] accepts.
     pub const NAMES: &'static [&'static str] = &["f1", "f2", "f3", "f4", "f2-f1", "cell-id"];
 
+    /// The output of this name (one of [`WorleyOutput::NAMES`]).
     pub fn by_name(name: &str) -> Result<Self> {
         Ok(match name {
             "f1" => WorleyOutput::F1,
@@ -167,7 +180,6 @@ impl Pcg {
     }
 }
 
-/// Worley noise on a grid of `cell`-pixel cells.
 /// A Worley noise's numbers after every derivation from its parameters: what the evaluation
 /// reads (the shader library's blob is written from them, docs/shaders.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -176,13 +188,17 @@ pub struct WorleyConstants {
     pub exp_neg_mean: Option<f64>,
     /// The fixed count (the mean, truncated, for a Poisson count: unused there).
     pub count: u32,
+    /// The distance metric.
     pub metric: WorleyMetric,
+    /// Which distances make the value.
     pub output: WorleyOutput,
+    /// The octave's seed, hashed with each cell key to place its points.
     pub seed: u32,
     /// The reach `R` in cells: the search window's half-width and the distances' clamp.
     pub reach: u32,
 }
 
+/// Worley noise on a grid of cells; distances in cell units.
 #[derive(Debug, Clone)]
 pub struct WorleyNoise {
     /// Poisson threshold `exp(-mean)`, or `None` for a fixed count.

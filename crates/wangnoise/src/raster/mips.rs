@@ -133,12 +133,15 @@ impl MipChain {
         Ok(MipChain { levels, channels, side, tiling: *tiling })
     }
 
+    /// The number of levels, level 0 (the full map) included.
     pub fn level_count(&self) -> u32 {
         self.levels.len() as u32
     }
+    /// Values a texel, interleaved.
     pub fn channels(&self) -> usize {
         self.channels
     }
+    /// The tiling of the map the chain reduces.
     pub fn tiling(&self) -> &TilingSpec {
         &self.tiling
     }
@@ -154,9 +157,11 @@ impl MipChain {
     pub fn level(&self, l: u32) -> &[f32] {
         &self.levels[l as usize]
     }
+    /// Every level's texels, level 0 first.
     pub fn levels(&self) -> &[Vec<f32>] {
         &self.levels
     }
+    /// The levels' texels, level 0 first, without a copy.
     pub fn into_levels(self) -> Vec<Vec<f32>> {
         self.levels
     }
@@ -176,6 +181,7 @@ pub struct ChainSampler<'a> {
 pub const MAX_ANISOTROPY: u32 = 16;
 
 impl<'a> ChainSampler<'a> {
+    /// The sampler of `chain` laid by `mapping`; refuses a mapping of another colour count.
     pub fn new(chain: &'a MipChain, mapping: &'a TileMapping) -> Result<Self> {
         if mapping.colours() != chain.tiling.colours {
             return Err(Error::invalid(
