@@ -281,7 +281,7 @@ impl GradientNoise {
         &self.grad2
     }
 
-    /// Index into the gradient tables ([`GRADIENTS`], [`Gradients2::table`]) of a lattice key.
+    /// Index into the gradient tables ([`GRADIENTS`], `Gradients2::table`) of a lattice key.
     #[inline]
     pub fn gradient_index(&self, x: i32, y: i32, z: i32) -> usize {
         self.index_into(x, y, z, 16)
@@ -411,13 +411,13 @@ impl Noise2 for GradientNoise {
 
     /// The regular grid's structure: gradients are looked up once per lattice point of the block,
     /// the four column terms once per column and lattice row, and each pixel is then two products
-    /// and three sums ([`combine_rows`]) in a loop over the row that vectorizes at full width.
+    /// and three sums (`combine_rows`) in a loop over the row that vectorizes at full width.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         self.rows_on_grid(addr, grid, y, out, None)
     }
 
     /// Keys of all four corners of every point at once, gradients by vectorized table lookups
-    /// (gathers), then [`interpolate`] across points.
+    /// (gathers), then `interpolate` across points.
     fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
         thread_local!(static SCRATCH: std::cell::RefCell<(BatchKeys, Vec<f32>, Vec<f32>)> = Default::default());
         SCRATCH.with_borrow_mut(|(keys, gx, gy)| {
