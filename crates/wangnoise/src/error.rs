@@ -9,7 +9,7 @@ use std::fmt;
 /// A user-facing parameter the library validates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Param {
-    /// The lattice cell size of the first octave, in pixels.
+    /// The first octave's lattice spacing or grid cell, in pixels.
     CellSize,
     /// The number of octaves of a fractal.
     Octaves,

@@ -45,7 +45,7 @@ pub enum WorleyOutput {
     F3,
     /// The distance to the fourth nearest.
     F4,
-    /// `F2 - F1`: 0 on the cells' borders.
+    /// `F2 - F1`: 0 where two feature points are equally near (the Voronoi borders).
     #[serde(rename = "f2-f1")]
     F2MinusF1,
     /// A hash of the nearest point (its cell key and index), in `[0, 1)`: flat cells.
