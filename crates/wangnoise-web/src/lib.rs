@@ -1,0 +1,142 @@
+//! # wangnoise-web
+//!
+//! The WebAssembly module of the browser viewer (`web/`, docs/viewer.md). The page sends one
+//! JSON request (noise, tile set, mapping: [`request`]) and gets back what it draws: the Wang
+//! map with its mip chain, the periodic texture of equal memory ([`maps`]) and the matching
+//! WGSL and GLSL ES includes ([`shaders`]), all made by the core and the shader library.
+//!
+//! The interface is a plain C ABI over linear memory (no wasm-bindgen: docs/viewer.md says
+//! why): the page copies the request in with [`wn_alloc`], calls [`wn_request`], and reads the
+//! results through [`wn_out_ptr`] / [`wn_out_len`] until the next call.
+
+pub mod maps;
+pub mod request;
+pub mod shaders;
+
+use std::cell::RefCell;
+
+/// Result slots, valid until the next [`wn_request`].
+pub const SLOT_JSON: u32 = 0;
+pub const SLOT_WANG: u32 = 1;
+pub const SLOT_PERIODIC: u32 = 2;
+pub const SLOT_WGSL: u32 = 3;
+pub const SLOT_GLSL_ES: u32 = 4;
+const SLOTS: usize = 5;
+
+/// Jobs of [`wn_request`].
+pub const JOB_CATALOG: u32 = 0;
+pub const JOB_MAPS: u32 = 1;
+pub const JOB_SHADERS: u32 = 2;
+
+enum Out {
+    Bytes(Vec<u8>),
+    Floats(Vec<f32>),
+}
+
+impl Out {
+    fn as_bytes(&self) -> (*const u8, usize) {
+        match self {
+            Out::Bytes(b) => (b.as_ptr(), b.len()),
+            Out::Floats(f) => (f.as_ptr() as *const u8, f.len() * 4),
+        }
+    }
+}
+
+thread_local! {
+    static OUT: RefCell<Vec<Out>> = RefCell::new((0..SLOTS).map(|_| Out::Bytes(Vec::new())).collect());
+}
+
+fn set(slot: u32, v: Out) {
+    OUT.with(|o| o.borrow_mut()[slot as usize] = v);
+}
+
+fn set_json(v: serde_json::Value) {
+    set(SLOT_JSON, Out::Bytes(v.to_string().into_bytes()));
+}
+
+/// Runs `job` on the request text; the results go to the slots. `Err` is the message.
+pub fn run(job: u32, request: &str) -> Result<(), String> {
+    for s in 0..SLOTS as u32 {
+        set(s, Out::Bytes(Vec::new()));
+    }
+    match job {
+        JOB_CATALOG => set_json(request::catalog()),
+        JOB_MAPS => {
+            let plan = request::parse(request)?;
+            let m = maps::build(&plan)?;
+            let (lo, hi) = plan.spec.noise.nominal_range();
+            set_json(serde_json::json!({
+                "side": m.side,
+                "levels": m.levels,
+                "range": [m.range.0, m.range.1],
+                "nominal": [lo, hi],
+                "colours": plan.tiling.colours,
+                "tile_size": plan.tiling.tile_size,
+                "band": plan.tiling.band.unwrap_or(plan.spec.noise.reach().min_band()),
+                "mapping": plan.mapping_name,
+                "mapping_seed": plan.mapping.seed,
+                "texture_bytes": m.wang.len() * 4,
+            }));
+            set(SLOT_WANG, Out::Floats(m.wang));
+            set(SLOT_PERIODIC, Out::Floats(m.periodic));
+        }
+        JOB_SHADERS => {
+            let plan = request::parse(request)?;
+            let wgsl = shaders::include(&plan, wangnoise_shaders::Lang::Wgsl)?;
+            let glsl = shaders::include(&plan, wangnoise_shaders::Lang::GlslEs)?;
+            set_json(serde_json::json!({ "wgsl_lines": wgsl.lines().count(), "glsl_es_lines": glsl.lines().count() }));
+            set(SLOT_WGSL, Out::Bytes(wgsl.into_bytes()));
+            set(SLOT_GLSL_ES, Out::Bytes(glsl.into_bytes()));
+        }
+        _ => return Err(format!("unknown job {job}: 0 catalog, 1 maps, 2 shaders")),
+    }
+    Ok(())
+}
+
+/// `len` bytes for the page to write a request into (freed with [`wn_free`]).
+#[no_mangle]
+pub extern "C" fn wn_alloc(len: usize) -> *mut u8 {
+    let mut v = Vec::<u8>::with_capacity(len.max(1));
+    let p = v.as_mut_ptr();
+    std::mem::forget(v);
+    p
+}
+
+/// Frees what [`wn_alloc`] gave.
+///
+/// # Safety
+/// `ptr` and `len` are one earlier [`wn_alloc`]'s pointer and length, freed once.
+#[no_mangle]
+pub unsafe extern "C" fn wn_free(ptr: *mut u8, len: usize) {
+    drop(Vec::from_raw_parts(ptr, 0, len.max(1)));
+}
+
+/// Runs a job on the UTF-8 request at `ptr..ptr+len`: 0 when done (results in the slots), 1
+/// when refused (slot 0 holds `{"error": message}`).
+///
+/// # Safety
+/// `ptr..ptr+len` is readable memory (from [`wn_alloc`]).
+#[no_mangle]
+pub unsafe extern "C" fn wn_request(job: u32, ptr: *const u8, len: usize) -> u32 {
+    let bytes = if len == 0 { &[][..] } else { std::slice::from_raw_parts(ptr, len) };
+    let result = std::str::from_utf8(bytes).map_err(|e| format!("request: not UTF-8 ({e})")).and_then(|r| run(job, r));
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            set_json(serde_json::json!({ "error": e }));
+            1
+        }
+    }
+}
+
+/// Where slot `slot`'s bytes start (valid until the next request).
+#[no_mangle]
+pub extern "C" fn wn_out_ptr(slot: u32) -> *const u8 {
+    OUT.with(|o| o.borrow().get(slot as usize).map_or(std::ptr::null(), |v| v.as_bytes().0))
+}
+
+/// How many bytes slot `slot` holds.
+#[no_mangle]
+pub extern "C" fn wn_out_len(slot: u32) -> usize {
+    OUT.with(|o| o.borrow().get(slot as usize).map_or(0, |v| v.as_bytes().1))
+}
