@@ -13,7 +13,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// Subcommands run by the harness (`demo` writes a gallery and `bench` times for minutes).
+/// Subcommands run by the harness (`demo` writes a gallery, `bench` times for minutes, `view`
+/// serves until stopped).
 const RUN: [&str; 5] = ["generate", "plane", "sample", "analyze", "shader"];
 
 /// The scratch folder and its fixtures' bytes, made once a process.

@@ -22,6 +22,7 @@ mod recipe;
 mod sample;
 mod shader;
 mod texture;
+mod view;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -82,6 +83,7 @@ const EXAMPLES: &str = "Examples:
   wangnoise analyze maps/perlin.json --against maps/perlin-plane.npy -o perlin-analysis
   wangnoise generate --recipe marble -o marble.png
   wangnoise demo -o demo-out
+  wangnoise view                                   # the browser viewer (./scripts/build-web.sh first)
   wangnoise bench --size 256 --reps 1 --warmup 0   # in a build with --features bench
 
 Output folders are created as needed.";
@@ -108,6 +110,9 @@ enum Command {
     Demo(demo::DemoArgs),
     /// Print the shader library (wgsl, glsl, glsl-es, hlsl, msl) with a map's constants baked in.
     Shader(shader::ShaderArgs),
+    /// Serve the browser viewer on localhost (pan and zoom over the plane, every parameter, the
+    /// periodic texture of equal memory beside it) and open it in a browser.
+    View(view::ViewArgs),
     /// Run the benchmark suite: ns/sample, Msamples/s and ratios against peer libraries, with
     /// the machine's CPU features in the header (text or --json).
     #[cfg(feature = "bench")]
@@ -169,6 +174,7 @@ where
         Command::Analyze(a) => analyze::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Shader(a) => shader::run(&a),
+        Command::View(a) => view::run(&a),
         #[cfg(feature = "bench")]
         Command::Bench(a) => match bench::run(&a) {
             // The report is printed; a failed consistency check is not a refused request.

@@ -10,9 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Examples too long for a test, each with the reason; their parts run elsewhere.
-const NOT_RUN: [(&str, &str); 2] = [
+const NOT_RUN: [(&str, &str); 4] = [
     ("wangnoise bench", "the whole suite at 2048^2 takes minutes; tests/cli_bench.rs runs it small"),
     ("wangnoise demo -o demo-out", "tests/cli.rs and tests/cli_analysis.rs run the demo and check its page"),
+    ("wangnoise view", "serves until stopped; tests/cli_view.rs starts it, fetches its files and stops it"),
+    ("wangnoise view --port 0 --no-open", "serves until stopped; tests/cli_view.rs runs it"),
 ];
 
 /// The indented lines under a heading such as "Commands:" or "Examples:".
