@@ -25,6 +25,8 @@ need cmake || apt_pkgs+=(cmake)
 need c++ || apt_pkgs+=(g++)
 need glslangValidator || apt_pkgs+=(glslang-tools)
 need spirv-val || apt_pkgs+=(spirv-tools)
+# The browser viewer's tests (web/tests) drive the system's Chromium through Playwright.
+need chromium || apt_pkgs+=(chromium)
 # Debian's python3 comes without venv/ensurepip; python3-venv provides them.
 if need python3 && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
   apt_pkgs+=(python3-venv)
@@ -41,6 +43,11 @@ if [ ${#apt_pkgs[@]} -gt 0 ]; then
       missing+=("root or passwordless sudo, to run: apt-get install ${apt_pkgs[*]}")
     fi
   fi
+fi
+
+# The viewer's wasm module (scripts/build-web.sh) needs Rust's wasm32 standard library.
+if ! need rustup && ! [ -d "$(rustc --print target-libdir --target wasm32-unknown-unknown 2>/dev/null)" ]; then
+  missing+=("the wasm32-unknown-unknown target of Rust (rustup target add wasm32-unknown-unknown)")
 fi
 
 if [ ${#missing[@]} -gt 0 ]; then
@@ -70,6 +77,10 @@ cargo test --release --locked --workspace --features wangnoise-cli/bench 2>&1
 
 # The demo ran above, in the CLI's tests (tests/cli.rs, tests/cli_analysis.rs).
 
+# The browser viewer's bundle: the core and the shader library compiled to WebAssembly.
+step "browser viewer bundle (scripts/build-web.sh)"
+./scripts/build-web.sh
+
 # An embedder's build: the core alone, tests and examples included (metadata only, seconds).
 step "cargo check: the core with default-features = false"
 cargo check --release --locked -q -p wangnoise --no-default-features --all-targets
@@ -83,9 +94,15 @@ python3 -m venv target/pyenv
 # dask, distributed, zarr and xarray: the optional `wangnoise[dask]` extra (tests/test_dask.py).
 # texture2ddecoder and pillow decode the engine textures' BC blocks and DDS files, and ktx-parse
 # (node) reads their KTX2 containers (python/tests/test_engine_files.py): readers not our own.
-CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest texture2ddecoder pillow
+# playwright drives the system's Chromium for web/tests (its own browsers are never installed).
+CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest texture2ddecoder pillow playwright
 if need npm; then
   npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 >/dev/null
 fi
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
+
+# The browser viewer in headless Chromium (WebGL2 on SwiftShader, WebGPU on its fallback adapter),
+# served by `wangnoise view`; the wasm maps against the CLI and the Python package.
+step "browser viewer (web/tests: pytest, headless Chromium)"
+WANGNOISE_BIN="$PWD/target/release/wangnoise" target/pyenv/bin/python -m pytest -q web/tests
 step "all tests passed"

@@ -354,6 +354,11 @@ async function start() {
   const canvas = $("view");
   state.backend = await chooseBackend(canvas);
   $("backend").textContent = state.backend.name;
+  if (!query.has("sampling")) {
+    // WebGPU builds the filtered pipeline in the background (nearest texels meanwhile); WebGL2
+    // compiles at a draw, blocking the page, so it starts with nearest (docs/viewer.md).
+    $("sampling").value = state.backend.name === "webgpu" ? "filtered" : "nearest";
+  }
   resetView();
   bindPointer();
   await apply();

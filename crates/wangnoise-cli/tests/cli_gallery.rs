@@ -45,6 +45,9 @@ fn the_gallery_shows_every_picture_over_its_stated_range_and_writes_the_readme_p
     let html = std::fs::read_to_string(d.join("index.html")).unwrap();
     assert!(html.contains("fig8/wang-plane.png") && html.contains("maps/perlin.png"));
     assert!(read_map(d.join("maps/perlin.json")).is_ok());
+    // The link to the browser viewer (`wangnoise view`) with the showcase's parameters.
+    assert!(html.contains("<code>wangnoise view</code>"), "no viewer link");
+    assert!(html.contains("http://127.0.0.1:8765/?noise=perlin&amp;cell_size=32"), "viewer link parameters");
 
     let unit = ValueRange::new(0.0, 1.0).unwrap();
     let (mut grey, mut previews) = (Vec::new(), Vec::new());

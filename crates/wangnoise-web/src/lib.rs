@@ -140,3 +140,73 @@ pub extern "C" fn wn_out_ptr(slot: u32) -> *const u8 {
 pub extern "C" fn wn_out_len(slot: u32) -> usize {
     OUT.with(|o| o.borrow().get(slot as usize).map_or(0, |v| v.as_bytes().1))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PERLIN: &str = r#"{"noise": {"kind": "perlin", "table": "seeded", "gradients": "isotropic",
+        "fractal": {"mode": "fbm", "octaves": 2, "lacunarity": 2, "gain": 0.5}},
+        "cell_size": 8, "seed": 3, "colours": 2, "tile_size": 32, "mapping": "md5"}"#;
+
+    fn floats(slot: u32) -> Vec<f32> {
+        let (p, n) = (wn_out_ptr(slot), wn_out_len(slot));
+        unsafe { std::slice::from_raw_parts(p as *const f32, n / 4) }.to_vec()
+    }
+
+    fn json() -> serde_json::Value {
+        let (p, n) = (wn_out_ptr(SLOT_JSON), wn_out_len(SLOT_JSON));
+        serde_json::from_slice(unsafe { std::slice::from_raw_parts(p, n) }).unwrap()
+    }
+
+    #[test]
+    fn maps_are_the_cores_chain_and_the_periodic_texture_of_equal_size() {
+        run(JOB_MAPS, PERLIN).unwrap();
+        let info = json();
+        assert_eq!((info["side"].as_u64(), info["levels"].as_u64()), (Some(128), Some(6)));
+        let (wang, periodic) = (floats(SLOT_WANG), floats(SLOT_PERIODIC));
+        assert_eq!(wang.len(), periodic.len());
+        let plan = request::parse(PERLIN).unwrap();
+        let map = maps::wang_map(&plan).unwrap();
+        assert_eq!(&wang[..map.len()], &map[..]);
+        assert_ne!(&periodic[..map.len()], &map[..]);
+        assert_eq!(info["texture_bytes"].as_u64(), Some(wang.len() as u64 * 4));
+    }
+
+    #[test]
+    fn shaders_bake_the_requested_mapping() {
+        run(JOB_SHADERS, PERLIN).unwrap();
+        let wgsl = String::from_utf8(
+            unsafe { std::slice::from_raw_parts(wn_out_ptr(SLOT_WGSL), wn_out_len(SLOT_WGSL)) }.to_vec(),
+        )
+        .unwrap();
+        assert!(wgsl.contains("tile mapping md5, seed 3"), "{}", &wgsl[..600]);
+        assert!(wn_out_len(SLOT_GLSL_ES) > 0);
+    }
+
+    #[test]
+    fn refusals_name_what_is_wrong() {
+        let bad = |req: &str, needle: &str| {
+            let b = req.as_bytes();
+            assert_eq!(unsafe { wn_request(JOB_MAPS, b.as_ptr(), b.len()) }, 1, "{req}");
+            let e = json()["error"].as_str().unwrap().to_string();
+            assert!(e.contains(needle), "{req}: {e}");
+        };
+        bad("{", "request:");
+        bad(&PERLIN.replace("\"perlin\"", "\"fractal-dust\""), "a known noise");
+        bad(&PERLIN.replace("\"md5\"", "\"nonsense\""), "tile mapping");
+        bad(&PERLIN.replace("\"colours\": 2, \"tile_size\": 32", "\"colours\": 5, \"tile_size\": 256"), "4096");
+        bad(&PERLIN.replace("\"cell_size\": 8", "\"cell_size\": 48"), "multiple of the cell size");
+        bad(&PERLIN.replace("\"seed\": 3", "\"seed\": 3, \"extra\": 1"), "unknown field");
+        assert!(run(7, "").unwrap_err().contains("unknown job"));
+    }
+
+    #[test]
+    fn the_catalog_lists_every_noise_with_its_defaults() {
+        run(JOB_CATALOG, "").unwrap();
+        let c = json();
+        for name in wangnoise::NoiseKind::NAMES {
+            assert_eq!(c["noises"][name]["kind"].as_str(), Some(*name));
+        }
+    }
+}

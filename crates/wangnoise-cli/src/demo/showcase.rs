@@ -81,8 +81,30 @@ pub(super) fn showcase(ctx: &mut Ctx) -> Result<(), CliError> {
             &format!("Wang map, {side}x{side} (16 tiles), laid by pcg: repetition index {}; {}", rep(1), ws.note()),
         ),
     ]);
+    sec.html(&viewer_link(&spec, &t));
     ctx.gallery.push(sec);
     note(ctx, "plane at a glance", "repetition index: periodic fBm texture repeated", rep(0), "1 MiB");
     note(ctx, "plane at a glance", "repetition index: fBm Wang plane, 16 tiles, pcg", rep(1), "1 MiB");
     Ok(())
+}
+
+/// A link to the browser viewer (`wangnoise view`, docs/viewer.md) showing this fBm: the same
+/// pair, panned and zoomed live, every parameter at hand.
+fn viewer_link(spec: &wangnoise::NoiseSpec, t: &wangnoise::TilingSpec) -> String {
+    let url = format!(
+        "http://127.0.0.1:8765/?noise={}&cell_size={}&seed={}&fractal=fbm&octaves={}&gain={}&colours={}&tile_size={}&mapping=pcg",
+        spec.noise.name(),
+        spec.cell_size,
+        spec.seed,
+        spec.fractal.octaves,
+        spec.fractal.gain,
+        t.colours,
+        t.tile_size
+    );
+    format!(
+        "<p class=\"viewer\">Pan and zoom over this pair live, with every parameter at hand: start the \
+         browser viewer with <code>wangnoise view</code> (build it once with <code>./scripts/build-web.sh</code>), \
+         then open <a href=\"{url}\">these parameters in the viewer</a> (docs/viewer.md).</p>",
+        url = url.replace('&', "&amp;")
+    )
 }
