@@ -355,9 +355,12 @@ async function start() {
   state.backend = await chooseBackend(canvas);
   $("backend").textContent = state.backend.name;
   if (!query.has("sampling")) {
-    // WebGPU builds the filtered pipeline in the background (nearest texels meanwhile); WebGL2
-    // compiles at a draw, blocking the page, so it starts with nearest (docs/viewer.md).
-    $("sampling").value = state.backend.name === "webgpu" ? "filtered" : "nearest";
+    // WebGPU on a GPU builds the filtered pipeline in the background (nearest texels
+    // meanwhile). WebGL2 compiles at a draw, blocking the page, and software renderers
+    // (SwiftShader, llvmpipe) take minutes over today's chain sampler: those start with nearest
+    // texels (docs/viewer.md, "Compile cost").
+    const software = /swiftshader|llvmpipe|lavapipe|software/i.test(state.backend.renderer);
+    $("sampling").value = state.backend.name === "webgpu" && !software ? "filtered" : "nearest";
   }
   resetView();
   bindPointer();

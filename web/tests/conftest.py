@@ -125,6 +125,7 @@ def open_viewer(browser, server):
 
     def open_(backend, **query):
         q = {"backend": backend, "continuous": "0", "size": "256x128", "sampling": "nearest", **query}
+        q = {k: val for k, val in q.items() if val is not None}  # None: leave the page's default
         if backend == "webgpu":
             # Headless Chromium cannot present a WebGPU canvas: render offscreen.
             q["offscreen"] = "1"
