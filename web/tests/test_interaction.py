@@ -67,3 +67,17 @@ def test_software_renderers_start_with_nearest_texels(open_viewer, backend):
     v = open_viewer(backend, sampling=None, size="64x32")
     assert "SwiftShader" in v.page.inner_text("#info") or "swiftshader" in v.page.inner_text("#info")
     assert v.page.input_value("#sampling") == "nearest"
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_filtered_program_links(open_viewer, backend):
+    """The chain-sampler program is valid GLSL ES / WGSL for the include (ANGLE's translator and
+    the linker for WebGL2, Dawn's pipeline creation for WebGPU). Not drawn: SwiftShader would
+    compile it for minutes (docs/viewer.md, "Compile cost")."""
+    v = open_viewer(backend, size="64x32")
+    v.configure(noise="perlin", cell_size=16, seed=1, colours=3, tile_size=32, mapping="md5")
+    if backend == "webgl2":
+        ok = v.page.evaluate("(() => { const b = window.wnViewer.state.backend; b.link(1); return b.ready(1); })()")
+    else:
+        ok = v.page.evaluate("(async () => { const b = window.wnViewer.state.backend; await b.prepare(1); return b.ready(1); })()")
+    assert ok
