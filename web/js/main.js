@@ -340,6 +340,14 @@ async function start() {
   for (const m of state.catalog.mappings) mappings.append(new Option(m, m));
   fromQuery();
   showParams(noise.value);
+  // The noise's own parameters by name (e.g. ?noise=worley&metric=manhattan&points=3).
+  for (const input of $("params").querySelectorAll("[data-param]")) {
+    const key = input.dataset.param;
+    if (query.has(key)) {
+      if (input.type === "checkbox") input.checked = query.get(key) !== "false" && query.get(key) !== "0";
+      else input.value = query.get(key);
+    }
+  }
   noise.addEventListener("change", () => { showParams(noise.value); apply(); });
   for (const id of ["cell_size", "seed", "colours", "tile_size", "band", "mapping", "mapping_seed", "fractal",
     "octaves", "lacunarity", "gain"]) {

@@ -81,3 +81,11 @@ def test_the_filtered_program_links(open_viewer, backend):
     else:
         ok = v.page.evaluate("(async () => { const b = window.wnViewer.state.backend; await b.prepare(1); return b.ready(1); })()")
     assert ok
+
+
+def test_query_parameters_preset_the_controls(open_viewer):
+    v = open_viewer("webgl2", size="64x32", noise="worley", cell_size="8", tile_size="64", metric="chebyshev",
+                    points="3", colours="3", mapping="md5")
+    r = v.request()
+    assert (r["noise"]["kind"], r["noise"]["metric"], r["noise"]["points"]) == ("worley", "chebyshev", 3)
+    assert (r["cell_size"], r["tile_size"], r["colours"], r["mapping"]) == (8, 64, 3, "md5")
