@@ -30,13 +30,20 @@ use std::sync::Arc;
 pub enum Reach {
     /// Values are interpolated from lattice points; values on an edge line depend on lattice
     /// points up to `rows` lines away from it (Perlin: 0; better gradient noise: 1).
-    Lattice { rows: u32 },
+    Lattice {
+        /// Lattice lines beyond an edge line that its values read.
+        rows: u32,
+    },
     /// Values in a cell depend on the cells up to `cells` away (Gabor: 1; Worley: its search
     /// radius, 1 to 33 by density, metric and output).
-    Cells { cells: u32 },
+    Cells {
+        /// Cells around a cell that its values read.
+        cells: u32,
+    },
 }
 
 impl Reach {
+    /// The smallest band (in lattice lines or cells) the Wang rule allows for this reach.
     pub fn min_band(&self) -> u32 {
         match *self {
             Reach::Lattice { rows } => rows,
@@ -88,7 +95,9 @@ fn keys_around_per_point<A: Address2 + ?Sized>(a: &A, i: &[i32], j: &[i32], offs
 /// evaluate many points at once in vector registers.
 #[derive(Debug, Default, Clone)]
 pub struct BatchKeys {
+    /// The keys' x components.
     pub x: Vec<i32>,
+    /// The keys' y components.
     pub y: Vec<i32>,
 }
 
@@ -101,7 +110,9 @@ impl BatchKeys {
 
 /// Addressing of a 3D noise (unbounded and periodic only, until Wang cubes come).
 pub trait Address3: Sync + Send {
+    /// The key of lattice point `(i, j, k)`.
     fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3];
+    /// Every key lies in `[0, extent)` per axis, when bounded.
     fn key_extent(&self) -> Option<u32>;
 }
 
@@ -147,12 +158,14 @@ pub struct Periodic {
 }
 
 impl Periodic {
+    /// Period `n` lattice steps or cells, 1 to 2^24.
     pub fn new(n: u32) -> Result<Self> {
         if !(1..=1 << 24).contains(&n) {
             return Err(Error::invalid("period", n, "accepted: 1 to 16777216 cells"));
         }
         Ok(Periodic { n, div: Divisor::new(n) })
     }
+    /// The period in lattice steps or cells.
     pub fn period(&self) -> u32 {
         self.n
     }
@@ -186,6 +199,7 @@ pub trait EdgeColours: Sync + Send {
     fn h(&self, tx: i32, ey: i32) -> u32;
     /// Map position of the tile at `(tx, ty)`.
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
+    /// The edge-tile layout of `K` colours (its colour count and map side).
     fn layout(&self) -> WeiLayout;
     /// Colour of the tile vertex `(ex, ey)` with corner tiles; 0 with edge tiles, whose corners
     /// are all alike.
@@ -221,6 +235,7 @@ pub struct MapColours {
 }
 
 impl MapColours {
+    /// The map of the complete edge tile set in Wei's layout.
     pub fn new(layout: WeiLayout) -> Self {
         let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
         MapColours { layout, first, side: Divisor::new(layout.side()), corners: None }
@@ -280,6 +295,7 @@ pub struct PlaneColours {
 }
 
 impl PlaneColours {
+    /// The plane of edge tiles laid by `mapping`.
     pub fn new(mapping: TileMapping) -> Self {
         let layout = WeiLayout::new(mapping.colours()).expect("mapping has a valid colour count");
         PlaneColours { layout, mapping, corners: None }
@@ -304,6 +320,7 @@ impl PlaneColours {
         let m = &self.mapping;
         CornerTile { nw: m.v(tx, ty), ne: m.v(x1, ty), sw: m.v(tx, y1), se: m.v(x1, y1) }
     }
+    /// The tile mapping that lays the plane.
     pub fn mapping(&self) -> &TileMapping {
         &self.mapping
     }
@@ -380,7 +397,9 @@ pub struct Wang<C> {
     div: Divisor,
 }
 
+/// Wang addressing of the map itself.
 pub type WangMap = Wang<MapColours>;
+/// Wang addressing of the infinite plane.
 pub type WangPlane = Wang<PlaneColours>;
 
 impl<C: EdgeColours> Wang<C> {
@@ -441,12 +460,15 @@ impl<C: EdgeColours> Wang<C> {
         Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colours, div: Divisor::new(c) })
     }
 
+    /// Lattice steps or cells per tile side.
     pub fn cells_per_tile(&self) -> u32 {
         self.c as u32
     }
+    /// The band in lattice lines or cells.
     pub fn band(&self) -> u32 {
         self.band
     }
+    /// Where the edge colours come from.
     pub fn colours(&self) -> &C {
         &self.colours
     }

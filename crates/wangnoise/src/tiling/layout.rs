@@ -12,9 +12,13 @@ pub const MAX_COLOURS: u32 = 16;
 /// The four edge colours of a tile: west, east, north, south.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Tile {
+    /// West edge colour.
     pub w: u32,
+    /// East edge colour.
     pub e: u32,
+    /// North edge colour.
     pub n: u32,
+    /// South edge colour.
     pub s: u32,
 }
 
@@ -25,6 +29,7 @@ pub struct WeiLayout {
 }
 
 impl WeiLayout {
+    /// The layout for `colours` edge colours, 2 to [`MAX_COLOURS`].
     pub fn new(colours: u32) -> Result<Self> {
         if !(2..=MAX_COLOURS).contains(&colours) {
             return Err(Error::invalid("colour count", colours, format!("accepted: 2 to {MAX_COLOURS} edge colours")));
@@ -32,6 +37,7 @@ impl WeiLayout {
         Ok(WeiLayout { k: colours })
     }
 
+    /// Edge colours `K`.
     pub fn colours(&self) -> u32 {
         self.k
     }

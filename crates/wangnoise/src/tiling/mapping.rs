@@ -16,17 +16,31 @@ use std::sync::Arc;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum MappingSpec {
     /// Wei 2004: a hash through an `n`-entry permutation table; the pattern repeats every `n` tiles.
-    Perm { n: u32 },
+    Perm {
+        /// Table entries, a multiple of the colour count.
+        n: u32,
+    },
     /// Kirillov 2018 §5: offset the input, apply Blum Blum Shub (`x^2 mod modulus`) twice.
-    Bbs { offset: u32, modulus: u32 },
+    Bbs {
+        /// Added to the coordinates before hashing.
+        offset: u32,
+        /// The modulus M of `x^2 mod M`, 2 to 65535, coprime to the colour count.
+        modulus: u32,
+    },
     /// MD5 of the edge coordinates and the seed (Tzeng & Wei 2008).
     Md5,
     /// pcg3d of the tile coordinates and the seed (Jarzynski & Olano 2020). The default.
     Pcg,
     /// Cohen et al. 2003 scan-line placement over a stored `width x height` tile torus.
-    Stochastic { width: u32, height: u32 },
+    Stochastic {
+        /// Torus width in tiles.
+        width: u32,
+        /// Torus height in tiles.
+        height: u32,
+    },
 }
 
+/// What the mapping names accept, for messages.
 pub const MAPPING_HELP: &str = "accepted: pcg, md5, perm:N (N a multiple of the colour count, 2..=65536), \
      bbs[:OFFSET:MODULUS] (modulus 2..=65535), stochastic[:WxH] (each 1..=4096)";
 
@@ -90,6 +104,7 @@ enum Kind {
 }
 
 impl TileMapping {
+    /// The mapping `spec` of `colours` edge colours, seeded with `seed`.
     pub fn new(spec: &MappingSpec, colours: u32, seed: u32) -> Result<Self> {
         WeiLayout::new(colours)?;
         let k = colours;
@@ -154,6 +169,7 @@ impl TileMapping {
         }
     }
 
+    /// Edge colours `K`.
     pub fn colours(&self) -> u32 {
         self.k
     }
