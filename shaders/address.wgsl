@@ -2,13 +2,13 @@
 // address.wgsl: the addressing of crates/wangnoise/src/address.rs, the function from a lattice
 // point or grid cell (i, j) to the integer key its random content is hashed from.
 //
-// An addressing occupies 6 words of the blob:
-//   [0] kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane
-//   [1] periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
-//   [2] Wang: lo (local indices < lo are in the zone of the tile's own west/north edge line)
-//   [3] Wang: hi (local indices >= c - hi are in the zone of the next edge line)
-//   [4] Wang: K, colours per edge
-//   [5] Wang plane: blob offset of the tile mapping
+// An addressing is a WnAddr (5 words in the runner's blob, in this order):
+//   kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane (under the plane's tile mapping,
+//         wn_plane_edge of the data module)
+//   n: periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
+//   lo: Wang: local indices < lo are in the zone of the tile's own west/north edge line
+//   hi: Wang: local indices >= c - hi are in the zone of the next edge line
+//   k: Wang: K, colours per edge
 // For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
 // ---------------------------------------------------------------------------------------------
 
@@ -18,7 +18,6 @@ struct WnAddr {
     lo: i32,
     hi: i32,
     k: u32,
-    mo: u32,
 }
 
 const WN_ADDR_UNBOUNDED: u32 = 0u;
@@ -26,16 +25,12 @@ const WN_ADDR_PERIODIC: u32 = 1u;
 const WN_ADDR_WANG_MAP: u32 = 2u;
 const WN_ADDR_WANG_PLANE: u32 = 3u;
 
-fn wn_addr_load(o: u32) -> WnAddr {
-    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u));
-}
-
 // Colour of the vertical edge line ex beside tile row ty.
 fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
     }
-    return wn_edge(a.mo, ex, ty, 0u);
+    return wn_plane_edge(ex, ty, 0u);
 }
 
 // Colour of the horizontal edge line ey above tile column tx.
@@ -43,7 +38,7 @@ fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
     }
-    return wn_edge(a.mo, tx, ey, 1u);
+    return wn_plane_edge(tx, ey, 1u);
 }
 
 // Map position of the tile whose colours the map or the plane gives at (tx, ty).
@@ -52,7 +47,7 @@ fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
         let side = a.k * a.k;
         return vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
     }
-    return wn_tile_position(wn_tile(a.mo, tx, ty));
+    return wn_tile_position(wn_plane_tile_at(tx, ty));
 }
 
 // The key of lattice point or cell (i, j).

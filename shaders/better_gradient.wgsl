@@ -3,8 +3,8 @@
 // crates/wangnoise/src/noise/better_gradient.rs: xor hash Px[x] ^ Py[y], radius-2 kernel
 // w(t) = t^4 (4t - 3), t = 1 - r^2/4, over the 4x4 nearest lattice points, scaled by 0.83.
 //
-// Noise words: [0] 5  [1] mask  [2] [3] offsets of the x and y tables
-//              [4] offset of the 256 gradients (x, y as f32 bits)
+// Parameters (WnBetterGradient): mask; px, py: wn_table offsets of the x and y tables; grads:
+// offset of the 256 gradients (x, y as f32 bits).
 // ---------------------------------------------------------------------------------------------
 
 const WN_BETTER_GRADIENT_SCALE: f32 = 0.83;
@@ -18,19 +18,24 @@ fn wn_bg_kernel(d2: f32) -> f32 {
     return 0.0;
 }
 
-fn wn_bg_gradient(no: u32, key: vec2<i32>) -> vec2<f32> {
-    let m = wn_u32(no + 1u);
-    let h = wn_u32(wn_u32(no + 2u) + (bitcast<u32>(key.x) & m)) ^ wn_u32(wn_u32(no + 3u) + (bitcast<u32>(key.y) & m));
-    let g = wn_u32(no + 4u) + 2u * (h & 255u);
-    return vec2<f32>(wn_f32(g), wn_f32(g + 1u));
+struct WnBetterGradient {
+    mask: u32,
+    px: u32,
+    py: u32,
+    grads: u32,
 }
 
-fn wn_better_gradient(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+fn wn_bg_gradient(n: WnBetterGradient, key: vec2<i32>) -> vec2<f32> {
+    let h = wn_table(n.px + (bitcast<u32>(key.x) & n.mask)) ^ wn_table(n.py + (bitcast<u32>(key.y) & n.mask));
+    return wn_gradient_at(n.grads, h & 255u);
+}
+
+fn wn_better_gradient(n: WnBetterGradient, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
     var acc = 0.0;
     for (var dj = -1; dj <= 2; dj++) {
         let dy = f.y - f32(dj);
         for (var di = -1; di <= 2; di++) {
-            let g = wn_bg_gradient(no, wn_key(a, cell.x + di, cell.y + dj));
+            let g = wn_bg_gradient(n, wn_key(a, cell.x + di, cell.y + dj));
             let dx = f.x - f32(di);
             acc += wn_bg_kernel(dx * dx + dy * dy) * (g.x * dx + g.y * dy);
         }

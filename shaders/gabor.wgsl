@@ -3,12 +3,48 @@
 // the kernel radius; a point reads its cell and the 8 around it. Each cell's impulses come
 // from the reference's generator seeded with morton(key) + offset (0 replaced by 1), the LCG
 // x *= 3039177861 mod 2^32, a Poisson count by Knuth's product method (in exact f64, see
-// hash.wgsl), then per impulse position, weight and (isotropic) orientation.
+// hash.wgsl), then per impulse position, weight and (isotropic) orientation. Cosines and sines
+// are wn_cos / wn_sin below, the CPU's own f32 arithmetic (noise/gabor.rs, cos_f32): a GPU's
+// cos is only bounded to 2^-11 absolute, within [-pi, pi] (Vulkan, WebGPU), so the builtin
+// would break the 1e-5 promise on some conforming GPUs (SwiftShader errs 1.9e-4).
 //
-// Noise words: [0] 3  [1] [2] exp(-mean) as f64 bits (high, low)  [3] env = pi a^2 w^2 (f32)
-//   [4] [5] orientation frequency vector (f32)  [6] 2 pi F0 w (f32)  [7] isotropic (0/1)
-//   [8] offset (a hash of the seed)  [9] scale K / sigma (f32)
+// Parameters (WnGabor): g_hi, g_lo: exp(-mean) as f64 bits; env = pi a^2 w^2; fx, fy: the
+// orientation frequency vector; freq_norm = 2 pi F0 w; isotropic (0/1); offset (a hash of the
+// seed); scale = K / sigma.
 // ---------------------------------------------------------------------------------------------
+
+struct WnGabor {
+    g_hi: u32,
+    g_lo: u32,
+    env: f32,
+    fx: f32,
+    fy: f32,
+    freq_norm: f32,
+    isotropic: u32,
+    offset: u32,
+    scale: f32,
+}
+
+// cos(x) in f32 from + and * only: x - n 2 pi (Cody-Waite: n * 6.28125 is exact, so is the
+// first difference), then the Taylor polynomial to r^16 on [-pi, pi] (error below 1.5e-7).
+fn wn_cos(x: f32) -> f32 {
+    let n = floor(x * 0.15915494 + 0.5);
+    let r = (x - n * 6.28125) - n * 0.0019353072;
+    let z = r * r;
+    var c = 4.7794773e-14;
+    c = c * z - 1.1470746e-11;
+    c = c * z + 2.0876757e-9;
+    c = c * z - 2.7557319e-7;
+    c = c * z + 2.4801587e-5;
+    c = c * z - 0.0013888889;
+    c = c * z + 0.041666668;
+    c = c * z - 0.5;
+    return c * z + 1.0;
+}
+
+fn wn_sin(x: f32) -> f32 {
+    return wn_cos(x - 1.5707964);
+}
 
 // Interleaves the low 16 bits of x (even bits) and y (odd bits).
 fn wn_morton_spread(v_in: u32) -> u32 {
@@ -29,14 +65,14 @@ fn wn_unit_f32(x: u32) -> f32 {
 }
 
 // The 3x3 neighbours in the CPU's order: rows dj = -1, 0, 1, columns di = -1, 0, 1.
-fn wn_gabor(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
-    let g = vec2<u32>(wn_u32(no + 1u), wn_u32(no + 2u));
-    let env = wn_f32(no + 3u);
-    let freq = vec2<f32>(wn_f32(no + 4u), wn_f32(no + 5u));
-    let freq_norm = wn_f32(no + 6u);
-    let isotropic = wn_u32(no + 7u) != 0u;
-    let offset = wn_u32(no + 8u);
-    let scale = wn_f32(no + 9u);
+fn wn_gabor(p: WnGabor, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let g = vec2<u32>(p.g_hi, p.g_lo);
+    let env = p.env;
+    let freq = vec2<f32>(p.fx, p.fy);
+    let freq_norm = p.freq_norm;
+    let isotropic = p.isotropic != 0u;
+    let offset = p.offset;
+    let scale = p.scale;
     var acc = 0.0;
     for (var dj = -1; dj <= 1; dj++) {
         for (var di = -1; di <= 1; di++) {
@@ -67,14 +103,14 @@ fn wn_gabor(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
                 var fr = freq;
                 if isotropic {
                     s *= 3039177861u;
-                    let w = wn_unit_f32(s) * 6.283185307179586;
-                    fr = vec2<f32>(freq_norm * cos(w), freq_norm * sin(w));
+                    let w = wn_unit_f32(s) * 6.2831855;
+                    fr = vec2<f32>(freq_norm * wn_cos(w), freq_norm * wn_sin(w));
                 }
                 let dx = x - ix;
                 let dy = y - iy;
                 let d2 = dx * dx + dy * dy;
                 if d2 < 1.0 {
-                    acc += weight * exp(-env * d2) * cos(fr.x * dx + fr.y * dy);
+                    acc += weight * exp(-env * d2) * wn_cos(fr.x * dx + fr.y * dy);
                 }
             }
         }

@@ -1,7 +1,8 @@
 // ---------------------------------------------------------------------------------------------
-// kernels.wgsl: compute entry points of the runner (crates/wangnoise-gpu): hashes over input
-// arrays, the field at points, and regions of pixels (the Wang map itself, or any region of
-// the plane by direct evaluation).
+// kernels.wgsl: compute entry points of the runner (crates/wangnoise-gpu): the field at
+// points, and regions of pixels (the Wang map itself, or any region of the plane by direct
+// evaluation), over either data module (the interpreter or a specialised one); the hash kernel
+// is in kernels_hash.wgsl.
 // ---------------------------------------------------------------------------------------------
 
 struct WnJob {
@@ -18,57 +19,7 @@ struct WnJob {
 @group(0) @binding(2) var<storage, read> wn_input: array<u32>;
 @group(0) @binding(3) var<storage, read_write> wn_output: array<u32>;
 
-// Four words in, four words out per item; `mode` picks the function.
-@compute @workgroup_size(64)
-fn wn_hash_main(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x + gid.y * wn_job.row_stride;
-    if i >= wn_job.count {
-        return;
-    }
-    let a = vec4<u32>(wn_input[4u * i], wn_input[4u * i + 1u], wn_input[4u * i + 2u], wn_input[4u * i + 3u]);
-    var r = vec4<u32>(0u);
-    switch wn_job.mode {
-        case 0u: {
-            r = vec4<u32>(wn_pcg3d(a.xyz), 0u);
-        }
-        case 1u: {
-            r = vec4<u32>(wn_pcg2d(a.xy), 0u, 0u);
-        }
-        case 2u: {
-            r = wn_md5_words(a);
-        }
-        case 3u: {
-            r = vec4<u32>(wn_bbs(a.x, a.y), wn_wrap(bitcast<i32>(a.z), a.w), wn_hash_colour(a.x, a.w), 0u);
-        }
-        case 4u: {
-            // Edge colours of the baked mapping, and the tile's Wei position.
-            let tx = bitcast<i32>(a.x);
-            let ty = bitcast<i32>(a.y);
-            let t = wn_tile(wn_u32(1u), tx, ty);
-            let p = wn_tile_position(t);
-            r = vec4<u32>(t.x | (t.y << 8u) | (t.z << 16u) | (t.w << 24u), p.x, p.y, wn_edge(wn_u32(1u), tx, ty, a.z));
-        }
-        case 5u: {
-            r = vec4<u32>(wn_pair_index(a.x, a.y), wn_pair_at(a.z).x, wn_pair_at(a.z).y, 0u);
-        }
-        case 6u: {
-            // Exact f64: x/2^32, and the product of two such.
-            let p = wn_f64_mul(wn_f64_unit(a.x), wn_f64_unit(a.y));
-            let u = wn_f64_unit(a.z);
-            r = vec4<u32>(p, u);
-        }
-        default: {
-            let k = wn_key(wn_addr_load(wn_u32(wn_u32(0u) + 3u) + 2u), bitcast<i32>(a.x), bitcast<i32>(a.y));
-            r = vec4<u32>(bitcast<u32>(k.x), bitcast<u32>(k.y), 0u, 0u);
-        }
-    }
-    wn_output[4u * i] = r.x;
-    wn_output[4u * i + 1u] = r.y;
-    wn_output[4u * i + 2u] = r.z;
-    wn_output[4u * i + 3u] = r.w;
-}
-
-// The baked field at points (x, y) in pixels, given as f32 bits.
+// The field at points (x, y) in pixels, given as f32 bits.
 @compute @workgroup_size(64)
 fn wn_points_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x + gid.y * wn_job.row_stride;

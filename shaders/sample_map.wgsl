@@ -11,24 +11,20 @@
 // by the same factor as the coordinates.)
 // ---------------------------------------------------------------------------------------------
 
-// Map uv of plane uv under the tile mapping at `mo` with K colours.
-fn wn_map_uv_with(mo: u32, k: u32, uv: vec2<f32>) -> vec2<f32> {
+// Map uv of plane uv under the plane's tile mapping.
+fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
+    let k = wn_plane_colours();
     let side = f32(k * k);
     let t = uv * side;
     let tile = floor(t);
     let local = t - tile;
-    let pos = wn_tile_position(wn_tile(mo, i32(tile.x), i32(tile.y)));
+    let pos = wn_tile_position(wn_plane_tile_at(i32(tile.x), i32(tile.y)));
     return (vec2<f32>(pos) + local) / side;
 }
 
-// Map uv of plane uv under the baked mapping.
-fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
-    return wn_map_uv_with(wn_u32(1u), wn_u32(2u), uv);
-}
-
-// The tile (W, E, N, S) at tile coordinates (tx, ty) of the plane under the baked mapping.
+// The tile (W, E, N, S) at tile coordinates (tx, ty) of the plane.
 fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
-    return wn_tile(wn_u32(1u), t.x, t.y);
+    return wn_plane_tile_at(t.x, t.y);
 }
 
 // ---- Mip chains (docs/design.md, "Mip chains"): the tile-aware sampler's helpers. ----------
@@ -40,12 +36,12 @@ fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
 // Map texel, in a level of `side` texels square, of plane texel `p` of that level under the
 // baked mapping.
 fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
-    let k = i32(wn_u32(2u));
+    let k = i32(wn_plane_colours());
     let s = side / (k * k);
     let q = p / s;
     // Floor division: one less where the truncated remainder is negative.
     let t = q - vec2<i32>((p - q * s) < vec2<i32>(0));
-    let pos = vec2<i32>(wn_tile_position(wn_tile(wn_u32(1u), t.x, t.y)));
+    let pos = vec2<i32>(wn_tile_position(wn_plane_tile_at(t.x, t.y)));
     return pos * s + (p - t * s);
 }
 

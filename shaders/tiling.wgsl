@@ -1,26 +1,34 @@
 // ---------------------------------------------------------------------------------------------
 // tiling.wgsl: Wei's (2004) layout and the tile mappings of crates/wangnoise/src/tiling/.
 //
-// Parameters are read from the parameter blob through wn_u32(i) (defined by the data module:
-// a storage buffer in the runner, a constant array in an exported include). A tile mapping
-// occupies 7 words at offset `mo`:
-//   [0] kind: 0 pcg, 1 md5, 2 perm:N, 3 bbs:OFFSET:MODULUS, 4 stochastic:WxH
-//   [1] K, colours per edge          [2] seed
-//   [3] perm: N | bbs: OFFSET (already reduced mod MODULUS) | stochastic: W
-//   [4] bbs: MODULUS | stochastic: H
-//   [5] perm/stochastic: blob offset of the vertical-edge table (N or W*H words)
-//   [6] perm/stochastic: blob offset of the horizontal-edge table
+// Parameters arrive as values (a specialised shader passes constants; the runner's interpreter,
+// interpret.wgsl, loads them from its blob); tables are read through wn_table(i), defined by
+// the data module (a bound texture, a constant array or the runner's storage buffer). A tile
+// mapping is a WnMapping:
+//   kind: 0 pcg, 1 md5, 2 perm:N, 3 bbs:OFFSET:MODULUS, 4 stochastic:WxH
+//   k: K, colours per edge           seed: the mixed seed
+//   a: perm: N | bbs: OFFSET (already reduced mod MODULUS) | stochastic: W
+//   b: bbs: MODULUS | stochastic: H
+//   tv, th: perm/stochastic: wn_table offsets of the vertical- and horizontal-edge tables
+// The data module also defines the plane's own mapping: wn_plane_edge(tx, ty, axis) and
+// wn_plane_colours().
 // ---------------------------------------------------------------------------------------------
+
+struct WnMapping {
+    kind: u32,
+    k: u32,
+    seed: u32,
+    a: u32,
+    b: u32,
+    tv: u32,
+    th: u32,
+}
 
 const WN_MAPPING_PCG: u32 = 0u;
 const WN_MAPPING_MD5: u32 = 1u;
 const WN_MAPPING_PERM: u32 = 2u;
 const WN_MAPPING_BBS: u32 = 3u;
 const WN_MAPPING_STOCHASTIC: u32 = 4u;
-
-fn wn_f32(i: u32) -> f32 {
-    return bitcast<f32>(wn_u32(i));
-}
 
 // Wei's index of the ordered colour pair (a, b).
 fn wn_pair_index(a: u32, b: u32) -> u32 {
@@ -65,53 +73,64 @@ fn wn_hash_colour(h: u32, k: u32) -> u32 {
     return ((h >> 16u) * k) >> 16u;
 }
 
-// Colour of an edge of the plane under the mapping at `mo`: axis 0 is v(tx, ty), the vertical
-// edge at x = tx*S beside tile row ty; axis 1 is h(tx, ty), the horizontal edge at y = ty*S
-// above tile column tx.
-fn wn_edge(mo: u32, tx: i32, ty: i32, axis: u32) -> u32 {
-    let kind = wn_u32(mo);
-    let k = wn_u32(mo + 1u);
-    let seed = wn_u32(mo + 2u);
-    let ux = bitcast<u32>(tx);
-    let uy = bitcast<u32>(ty);
-    switch kind {
+// Colour of an edge of the plane under mapping m: axis 0 is v(tx, ty), the vertical edge at
+// x = tx*S beside tile row ty; axis 1 is h(tx, ty), the horizontal edge at y = ty*S above tile
+// column tx. One function per kind (a specialised shader calls its own; wn_edge dispatches).
+fn wn_edge_pcg(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    let o = wn_pcg3d(vec3<u32>(bitcast<u32>(tx), bitcast<u32>(ty), m.seed));
+    return wn_hash_colour(select(o.x, o.y, axis == 1u), m.k);
+}
+
+fn wn_edge_md5(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    return wn_hash_colour(wn_md5_words(vec4<u32>(bitcast<u32>(tx), bitcast<u32>(ty), axis, m.seed)).x, m.k);
+}
+
+fn wn_edge_perm(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    let n = m.a;
+    if axis == 0u {
+        let a = wn_table(m.tv + wn_wrap(tx, n));
+        return wn_table(m.tv + (a + wn_wrap(ty, n)) % n) % m.k;
+    }
+    let a = wn_table(m.th + wn_wrap(ty, n));
+    return wn_table(m.th + (a + wn_wrap(tx, n)) % n) % m.k;
+}
+
+fn wn_edge_bbs(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    let offset = m.a;
+    let md = m.b;
+    let x = (wn_wrap(tx, md) * 2u + axis + offset + m.seed % md) % md;
+    let y = (wn_wrap(ty, md) + offset) % md;
+    return wn_bbs((wn_bbs(x, md) + y) % md, md) % m.k;
+}
+
+fn wn_edge_stochastic(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    let i = wn_wrap(ty, m.b) * m.a + wn_wrap(tx, m.a);
+    return wn_table(select(m.tv, m.th, axis == 1u) + i);
+}
+
+fn wn_edge(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
+    switch m.kind {
         case 0u: {
-            let o = wn_pcg3d(vec3<u32>(ux, uy, seed));
-            return wn_hash_colour(select(o.x, o.y, axis == 1u), k);
+            return wn_edge_pcg(m, tx, ty, axis);
         }
         case 1u: {
-            return wn_hash_colour(wn_md5_words(vec4<u32>(ux, uy, axis, seed)).x, k);
+            return wn_edge_md5(m, tx, ty, axis);
         }
         case 2u: {
-            let n = wn_u32(mo + 3u);
-            if axis == 0u {
-                let vo = wn_u32(mo + 5u);
-                let a = wn_u32(vo + wn_wrap(tx, n));
-                return wn_u32(vo + (a + wn_wrap(ty, n)) % n) % k;
-            }
-            let ho = wn_u32(mo + 6u);
-            let a = wn_u32(ho + wn_wrap(ty, n));
-            return wn_u32(ho + (a + wn_wrap(tx, n)) % n) % k;
+            return wn_edge_perm(m, tx, ty, axis);
         }
         case 3u: {
-            let offset = wn_u32(mo + 3u);
-            let m = wn_u32(mo + 4u);
-            let x = (wn_wrap(tx, m) * 2u + axis + offset + seed % m) % m;
-            let y = (wn_wrap(ty, m) + offset) % m;
-            return wn_bbs((wn_bbs(x, m) + y) % m, m) % k;
+            return wn_edge_bbs(m, tx, ty, axis);
         }
         default: {
-            let w = wn_u32(mo + 3u);
-            let h = wn_u32(mo + 4u);
-            let i = wn_wrap(ty, h) * w + wn_wrap(tx, w);
-            return wn_u32(wn_u32(mo + 5u + axis) + i);
+            return wn_edge_stochastic(m, tx, ty, axis);
         }
     }
 }
 
-// The tile laid at (tx, ty): its colours (W, E, N, S).
-fn wn_tile(mo: u32, tx: i32, ty: i32) -> vec4<u32> {
-    return vec4<u32>(wn_edge(mo, tx, ty, 0u), wn_edge(mo, tx + 1, ty, 0u), wn_edge(mo, tx, ty, 1u), wn_edge(mo, tx, ty + 1, 1u));
+// The tile laid at (tx, ty) of the plane: its colours (W, E, N, S).
+fn wn_plane_tile_at(tx: i32, ty: i32) -> vec4<u32> {
+    return vec4<u32>(wn_plane_edge(tx, ty, 0u), wn_plane_edge(tx + 1, ty, 0u), wn_plane_edge(tx, ty, 1u), wn_plane_edge(tx, ty + 1, 1u));
 }
 
 // Map position (column, row) of a tile in Wei's layout.

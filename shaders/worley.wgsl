@@ -6,18 +6,21 @@
 // away, row by row) while the needed distance exceeds the ring's bound; every distance starts
 // at R, so the value is min(F_n, R) exactly.
 //
-// Noise words: [0] 4  [1] [2] exp(-mean) as f64 bits  [3] poisson (0/1)  [4] fixed count
-//   [5] metric: 0 euclidean, 1 manhattan, 2 chebyshev
-//   [6] output: 0 F1, 1 F2, 2 F3, 3 F4, 4 F2-F1, 5 cell id   [7] seed
-//   [8] R, the reach in cells: the search window's half-width and the distances' clamp
+// Parameters (WnWorley): g_hi, g_lo: exp(-mean) as f64 bits; poisson (0/1); count, the fixed
+//   count; metric: 0 euclidean, 1 manhattan, 2 chebyshev; output: 0 F1, 1 F2, 2 F3, 3 F4,
+//   4 F2-F1, 5 cell id; seed; reach R in cells: the search window's half-width and the
+//   distances' clamp.
 // ---------------------------------------------------------------------------------------------
 
 struct WnWorley {
-    g: vec2<u32>,
-    poisson: bool,
+    g_hi: u32,
+    g_lo: u32,
+    poisson: u32,
     count: u32,
     metric: u32,
+    output: u32,
     seed: u32,
+    reach: u32,
 }
 
 fn wn_worley_next(state: ptr<function, u32>) -> u32 {
@@ -55,10 +58,11 @@ fn wn_worley_cell(
     let h = wn_pcg3d(vec3<u32>(bitcast<u32>(key.x), bitcast<u32>(key.y), w.seed));
     var state = h.x;
     var n = w.count;
-    if w.poisson {
+    if w.poisson != 0u {
         n = 0u;
+        let g = vec2<u32>(w.g_hi, w.g_lo);
         var t = wn_f64_unit(wn_worley_next(&state));
-        while wn_f64_gt(t, w.g) && n < 1024u {
+        while wn_f64_gt(t, g) && n < 1024u {
             n += 1u;
             t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(&state)));
         }
@@ -83,16 +87,9 @@ fn wn_worley_cell(
     }
 }
 
-fn wn_worley(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
-    let w = WnWorley(
-        vec2<u32>(wn_u32(no + 1u), wn_u32(no + 2u)),
-        wn_u32(no + 3u) != 0u,
-        wn_u32(no + 4u),
-        wn_u32(no + 5u),
-        wn_u32(no + 7u),
-    );
-    let output = wn_u32(no + 6u);
-    let reach = wn_u32(no + 8u);
+fn wn_worley(w: WnWorley, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let output = w.output;
+    let reach = w.reach;
     var d = vec4<f32>(f32(reach));
     var id = 0.0;
     for (var dj = -1; dj <= 1; dj++) {

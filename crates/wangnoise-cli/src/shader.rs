@@ -1,5 +1,6 @@
 //! `wangnoise shader`: the shader library as one self-contained include for WGSL, GLSL,
-//! GLSL ES, HLSL or MSL (translated by naga), with a map's constants baked in.
+//! GLSL ES, HLSL or MSL (translated by naga), specialised to one map's noise, fractal and tile
+//! mapping (every parameter a constant), and the table texture it reads.
 
 use crate::args::MappingArgs;
 use crate::output::spec_from_sidecar;
@@ -7,14 +8,18 @@ use crate::CliError;
 use clap::Args;
 use std::path::PathBuf;
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise_shaders::{export_plane, Lang, MappingParams};
+use wangnoise_shaders::export::plane_program;
+use wangnoise_shaders::specialise::table_texels;
+use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables, TABLE_WIDTH};
 
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
   wangnoise shader --lang wgsl > wangnoise.wgsl                     # defaults of `generate perlin`
   wangnoise generate perlin --seed 7 -o maps/perlin.png              # a map whose constants to bake in
   wangnoise shader --lang hlsl --from maps/perlin.json -o wangnoise.hlsl
-  wangnoise shader --lang glsl-es --from maps/perlin.json --mapping md5 -o wangnoise.glsl
+  wangnoise shader --lang glsl-es --from maps/perlin.json --mapping md5 -o wangnoise.glsl --tables-out tables.npy
+  wangnoise shader --lang wgsl --from maps/perlin.json --tables-binding 2:2 -o wangnoise.wgsl
+  wangnoise shader --lang glsl-es --from maps/perlin.json --tables inline   # nothing to bind, slower to compile
 See docs/shaders.md for engine snippets (Unity, Unreal, Godot, Bevy/wgpu, three.js).")]
 pub struct ShaderArgs {
     /// Shading language: wgsl, glsl, glsl-es, hlsl, msl.
@@ -26,14 +31,47 @@ pub struct ShaderArgs {
     pub from: Option<PathBuf>,
     #[command(flatten)]
     pub mapping: MappingArgs,
+    /// Where the code reads its tables (permutations, gradients, mapping tables): `texture`, a
+    /// bound R32Uint texture (--tables-out writes it); `inline`, constant arrays in the code
+    /// (nothing to bind; slow to compile for the permutation noises).
+    #[arg(long, default_value = "texture")]
+    pub tables: String,
+    /// GROUP:BINDING of the table texture (WGSL; HLSL's register space and slot).
+    #[arg(long, default_value = "0:0")]
+    pub tables_binding: String,
+    /// Write the table texture's texels here, as a uint32 .npy array of rows x 1024.
+    #[arg(long)]
+    pub tables_out: Option<PathBuf>,
     /// Write the include here instead of standard output.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
 }
 
+/// `--tables` and `--tables-binding` as a [`Tables`].
+fn tables(a: &ShaderArgs) -> Result<Tables, CliError> {
+    let binding = || -> Option<(u32, u32)> {
+        let (g, b) = a.tables_binding.split_once(':')?;
+        Some((g.parse().ok()?, b.parse().ok()?))
+    };
+    match a.tables.as_str() {
+        "texture" => {
+            let (group, binding) = binding().ok_or_else(|| {
+                CliError(format!(
+                    "--tables-binding '{}': expected GROUP:BINDING, two whole numbers such as 0:0",
+                    a.tables_binding
+                ))
+            })?;
+            Ok(Tables::Texture { group, binding })
+        }
+        "inline" => Ok(Tables::Inline { private: false }),
+        other => Err(CliError(format!("--tables '{other}': accepted: texture, inline"))),
+    }
+}
+
 pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     let lang = Lang::by_name(&a.lang).map_err(CliError)?;
-    if let Some(p) = &a.output {
+    let tables = tables(a)?;
+    for p in a.output.iter().chain(&a.tables_out) {
         wangnoise_io::check_output(p)?;
     }
     let (spec, tiling, source) = match &a.from {
@@ -52,7 +90,17 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     };
     let mapping_seed = a.mapping.mapping_seed.unwrap_or(spec.seed);
     let mapping = MappingParams::new(a.mapping.mapping.parse()?, tiling.colours, mapping_seed);
-    let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source).map_err(CliError)?;
+    let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source, tables).map_err(CliError)?;
+    if let Some(p) = &a.tables_out {
+        let program = plane_program(&spec, tiling, &mapping).map_err(CliError)?;
+        let (texels, rows) = table_texels(&program);
+        crate::output::create_parent(p)?;
+        if let Some(from) = &a.from {
+            crate::output::refuse_inputs(&[p], &[from])?;
+        }
+        wangnoise_io::write_bytes_atomic(p, &wangnoise_io::npy_u32(rows as usize, TABLE_WIDTH as usize, &texels))?;
+        say!("wrote {} ({} table words, {rows} x {TABLE_WIDTH} uint32)", p.display(), program.tables.len())?;
+    }
     match &a.output {
         Some(p) => {
             crate::output::create_parent(p)?;

@@ -7,13 +7,18 @@
 //! library on Mesa's lavapipe (software Vulkan).
 //!
 //! One compiled pipeline serves every noise, seed and mapping: the parameters travel in a
-//! storage buffer (the *blob*, see `wangnoise_shaders::blob`).
+//! storage buffer (the *blob*, see `wangnoise_shaders::blob`), read by the interpreter
+//! (`shaders/interpret.wgsl`). [`Gpu::specialised`] compiles instead one field's specialised
+//! module, what `wangnoise shader` exports, so the tests prove that path too.
+
+mod specialised;
+pub use specialised::Specialised;
 
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 use wgpu::util::DeviceExt;
 
-pub use wangnoise_shaders::{build_blob, GpuAddressing, MappingParams};
+pub use wangnoise_shaders::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
 
 /// Why the GPU could not be used.
 #[derive(Debug, Clone)]

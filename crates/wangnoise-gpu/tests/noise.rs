@@ -1,6 +1,8 @@
 //! Invariant 8 (docs/design.md), values: every noise, under every addressing, and fBm, evaluated on
 //! the GPU equals the CPU within 1e-5 (f32) at random points; the GPU map equals the CPU map;
-//! a region of the plane evaluated directly on the GPU equals the CPU's.
+//! a region of the plane evaluated directly on the GPU equals the CPU's. Each on both paths:
+//! the runner's interpreter (blob) and the specialised module `wangnoise shader` exports
+//! (constants, tables from a texture).
 
 mod common;
 use common::{gpu, Rng};
@@ -8,7 +10,7 @@ use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, Render
 use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
-use wangnoise_gpu::{build_blob, GpuAddressing, MappingParams};
+use wangnoise_gpu::{build_blob, lower, GpuAddressing, MappingParams};
 
 const TOL: f32 = 1e-5;
 
@@ -48,20 +50,24 @@ fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {
     ]
 }
 
-/// Largest |GPU - CPU| of the field at `n` random points within `r` pixels of the origin.
+/// Largest |GPU - CPU| of the field at `n` random points within `r` pixels of the origin, over
+/// the interpreter and the specialised module.
 fn max_error(spec: &NoiseSpec, a: &GpuAddressing, m: &MappingParams, n: usize, r: f32, seed: u64) -> (f32, usize) {
     let g = gpu().unwrap();
-    let blob = build_blob(spec, a, m).unwrap();
+    let program = lower(spec, a, m).unwrap();
     let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
     let mut rng = Rng::new(seed);
     let pts: Vec<[f32; 2]> = (0..n).map(|_| [(rng.unit() * 2.0 - 1.0) * r, (rng.unit() * 2.0 - 1.0) * r]).collect();
-    let got = g.points(&blob, &pts);
+    let interpreted = g.points(&program.blob(), &pts);
+    let specialised = g.points_specialised(&g.specialised(&program), &pts);
     let mut worst = (0.0f32, 0);
     for (i, p) in pts.iter().enumerate() {
         let want = field.sample(p[0] as f64, p[1] as f64);
-        let e = (got[i] - want).abs();
-        if !(e <= worst.0) {
-            worst = (e, i);
+        for got in [interpreted[i], specialised[i]] {
+            let e = (got - want).abs();
+            if !(e <= worst.0) {
+                worst = (e, i);
+            }
         }
     }
     (worst.0, worst.1)
@@ -100,13 +106,14 @@ fn cell_ids_agree_except_at_ties() {
     let spec = NoiseSpec::new(kind, 16, 5);
     let m = MappingParams::new(MappingSpec::Md5, 2, 3);
     let g = gpu().unwrap();
-    let blob = build_blob(&spec, &a, &m).unwrap();
+    let program = lower(&spec, &a, &m).unwrap();
     let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
     let mut rng = Rng::new(8);
     let pts: Vec<[f32; 2]> = (0..20000).map(|_| [(rng.unit() - 0.5) * 4000.0, (rng.unit() - 0.5) * 4000.0]).collect();
-    let got = g.points(&blob, &pts);
-    let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
-    assert!(bad <= 4, "{bad} of 20000 cell ids differ");
+    for got in [g.points(&program.blob(), &pts), g.points_specialised(&g.specialised(&program), &pts)] {
+        let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
+        assert!(bad <= 4, "{bad} of 20000 cell ids differ");
+    }
 }
 
 #[test]
@@ -195,8 +202,12 @@ fn gpu_map_and_plane_region_equal_the_cpu() {
         let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
         let (x0, y0, w, h) = (-150, 77, 96, 64);
         let cpu = render_region(&field, x0, y0, w, h, RenderPath::Optimized, None);
-        let gpu_plane = g.region(&build_blob(&spec, &a, &m).unwrap(), x0 as i32, y0 as i32, w as u32, h as u32);
-        let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-        assert!(e <= TOL, "{name}: plane region differs by {e}");
+        let program = lower(&spec, &a, &m).unwrap();
+        let interpreted = g.region(&program.blob(), x0 as i32, y0 as i32, w as u32, h as u32);
+        let specialised = g.region_specialised(&g.specialised(&program), x0 as i32, y0 as i32, w as u32, h as u32);
+        for (path, gpu_plane) in [("interpreted", interpreted), ("specialised", specialised)] {
+            let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(e <= TOL, "{name}: {path} plane region differs by {e}");
+        }
     }
 }

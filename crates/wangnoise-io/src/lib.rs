@@ -30,6 +30,7 @@ mod image;
 mod map;
 mod noise_spec;
 mod npy;
+pub use npy::encode_u32 as npy_u32;
 mod openexr;
 mod png;
 mod sidecar;

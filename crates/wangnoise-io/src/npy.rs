@@ -17,8 +17,21 @@ const ALIGN: usize = 64;
 
 /// The complete header (magic to `\n`) of a float32 array of this shape.
 pub(crate) fn header(height: usize, width: usize, channels: usize) -> Vec<u8> {
+    header_of("<f4", height, width, channels)
+}
+
+/// A `height x width` uint32 array as a complete `.npy` file (the shader tables of
+/// `wangnoise shader --tables-out`).
+pub fn encode_u32(height: usize, width: usize, data: &[u32]) -> Vec<u8> {
+    assert_eq!(data.len(), height * width, "uint32 array of {height} x {width}");
+    let mut out = header_of("<u4", height, width, 1);
+    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
+    out
+}
+
+fn header_of(descr: &str, height: usize, width: usize, channels: usize) -> Vec<u8> {
     let shape = if channels == 1 { format!("({height}, {width})") } else { format!("({height}, {width}, {channels})") };
-    let mut dict = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': {shape}, }}");
+    let mut dict = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // 10 bytes of preamble, the dict, padding spaces and the final newline.
     let unpadded = 10 + dict.len() + 1;
     let padded = unpadded.div_ceil(ALIGN) * ALIGN;

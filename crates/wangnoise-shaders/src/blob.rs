@@ -1,14 +1,14 @@
-//! The parameter blob: every number the shader library reads, as `u32` words (floats as their
-//! bits). Layouts are documented at the top of each WGSL file; this module only serialises the
-//! CPU field's lowered form (`Field::lowered`: octave cells and amplitudes, key zones, every
-//! noise's constants and tables, read from the CPU's own instances), so the GPU evaluates
-//! exactly the CPU's function and nothing is derived twice.
+//! The field lowered for the GPU ([`GpuProgram`]): the tile mapping, every octave's cell size,
+//! amplitude, addressing and noise as the parameter structs of the WGSL library (`WnMapping`,
+//! `WnAddr`, `WnPermHash`, `WnGabor`, ...), and one store of tables (permutations, gradients,
+//! mapping tables) the structs point into. It is read from the CPU field's lowered form
+//! (`Field::lowered`: octave cells and amplitudes, key zones, every noise's constants and tables,
+//! read from the CPU's own instances), so the GPU evaluates exactly the CPU's function and
+//! nothing is derived twice.
 //!
-//! ```text
-//! [0] field offset  [1] mapping offset  [2] K  [3] S    header (fbm.wgsl)
-//! mapping (7 words, tiling.wgsl), its tables
-//! field: [L, mode, norm, layer offsets...]; each layer: [cell, amp, addressing (6), noise...]
-//! ```
+//! Two writers print it: [`GpuProgram::blob`], the runner's parameter blob of `u32` words
+//! (layout at the top of `shaders/interpret.wgsl`), and `crate::specialise`, a WGSL data module
+//! with every parameter a constant.
 
 use wangnoise::field::{Addressing, AnyNoise, Field, FractalMode, LoweredAddress, LoweredField, NoiseSpec, TilingSpec};
 use wangnoise::noise::{GradientNoise, LatticeHash, WorleyMetric, WorleyOutput};
@@ -19,7 +19,7 @@ use wangnoise::{Error, Result};
 /// that must hold the same value (checked by `tests::tags_match_the_wgsl_constants`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
-enum Tag {
+pub enum Tag {
     NoisePerlin = 0,
     NoisePerlinXor = 1,
     NoiseOlano = 2,
@@ -40,7 +40,7 @@ enum Tag {
 impl Tag {
     /// Every tag with its WGSL constant.
     #[cfg(test)]
-    const ALL: [(Tag, &'static str); 15] = [
+    pub(crate) const ALL: [(Tag, &'static str); 15] = [
         (Tag::NoisePerlin, "WN_NOISE_PERLIN"),
         (Tag::NoisePerlinXor, "WN_NOISE_PERLIN_XOR"),
         (Tag::NoiseOlano, "WN_NOISE_OLANO"),
@@ -61,6 +61,25 @@ impl Tag {
     /// The word the blob holds: the tag within its group (the hundreds only keep groups apart).
     fn word(self) -> u32 {
         self as u32 % 100
+    }
+
+    /// The WGSL function a specialised shader calls for this noise (with its parameter struct,
+    /// an addressing, a cell and an offset) or tile mapping (with a `WnMapping`, tx, ty, axis).
+    pub fn function(self) -> &'static str {
+        match self {
+            Tag::NoisePerlin => "wn_perlin_perm",
+            Tag::NoisePerlinXor => "wn_perlin_xor",
+            Tag::NoiseOlano => "wn_olano",
+            Tag::NoiseGabor => "wn_gabor",
+            Tag::NoiseWorley => "wn_worley",
+            Tag::NoiseBetterGradient => "wn_better_gradient",
+            Tag::MappingPcg => "wn_edge_pcg",
+            Tag::MappingMd5 => "wn_edge_md5",
+            Tag::MappingPerm => "wn_edge_perm",
+            Tag::MappingBbs => "wn_edge_bbs",
+            Tag::MappingStochastic => "wn_edge_stochastic",
+            Tag::AddrUnbounded | Tag::AddrPeriodic | Tag::AddrWangMap | Tag::AddrWangPlane => "wn_key",
+        }
     }
 }
 
@@ -110,29 +129,133 @@ impl GpuAddressing {
     }
 }
 
-struct Words(Vec<u32>);
+/// One field of a WGSL parameter struct.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Word {
+    U(u32),
+    I(i32),
+    F(f32),
+}
 
-impl Words {
-    fn at(&self) -> u32 {
-        self.0.len() as u32
+impl Word {
+    /// The blob's word: the value's bits.
+    pub fn bits(self) -> u32 {
+        match self {
+            Word::U(v) => v,
+            Word::I(v) => v as u32,
+            Word::F(v) => v.to_bits(),
+        }
     }
-    fn push(&mut self, w: u32) {
-        self.0.push(w);
+    /// The WGSL type of the field.
+    pub fn wgsl_type(self) -> &'static str {
+        match self {
+            Word::U(_) => "u32",
+            Word::I(_) => "i32",
+            Word::F(_) => "f32",
+        }
     }
-    fn f32(&mut self, v: f32) {
-        self.0.push(v.to_bits());
+}
+
+/// A value of a WGSL parameter struct: its name and fields in declaration order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GpuStruct {
+    pub name: &'static str,
+    pub fields: Vec<(&'static str, Word)>,
+}
+
+impl GpuStruct {
+    fn new(name: &'static str, fields: Vec<(&'static str, Word)>) -> GpuStruct {
+        GpuStruct { name, fields }
     }
+}
+
+/// A noise or tile mapping: what it is (the function a specialised shader calls) and its
+/// parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GpuPart {
+    pub tag: Tag,
+    pub params: GpuStruct,
+}
+
+/// One octave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GpuLayer {
+    /// Cell size (lattice spacing) in pixels.
+    pub cell: u32,
+    pub amp: f32,
+    /// A `WnAddr`.
+    pub address: GpuStruct,
+    pub noise: GpuPart,
+}
+
+/// A field and the plane's tile mapping, lowered for the GPU (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GpuProgram {
+    /// K, colours per edge.
+    pub colours: u32,
+    /// S, tile size in pixels (0 without Wang addressing).
+    pub tile_size: u32,
+    pub mapping: GpuPart,
+    /// 0 none, 1 fBm, 2 turbulence.
+    pub mode: u32,
+    /// `1 / sum amp`.
+    pub norm: f32,
+    pub layers: Vec<GpuLayer>,
+    /// Every table, at the offsets the structs hold (read through `wn_table(i)`).
+    pub tables: Vec<u32>,
+}
+
+/// Where the blob's tables start (`WN_TABLE_BASE` of interpret.wgsl).
+const TABLE_BASE: u32 = 4;
+
+impl GpuProgram {
+    /// The runner's parameter blob (layout: shaders/interpret.wgsl).
+    pub fn blob(&self) -> Vec<u32> {
+        let mut w = vec![0u32; TABLE_BASE as usize];
+        w[2] = self.colours;
+        w[3] = self.tile_size;
+        w.extend_from_slice(&self.tables);
+        w[1] = w.len() as u32;
+        w.extend(self.mapping.params.fields.iter().map(|f| f.1.bits()));
+        let mut layers = Vec::new();
+        for l in &self.layers {
+            layers.push(w.len() as u32);
+            w.push(l.cell);
+            w.push(l.amp.to_bits());
+            w.extend(l.address.fields.iter().map(|f| f.1.bits()));
+            w.push(l.noise.tag.word());
+            w.extend(l.noise.params.fields.iter().map(|f| f.1.bits()));
+        }
+        w[0] = w.len() as u32;
+        w.push(layers.len() as u32);
+        w.push(self.mode);
+        w.push(self.norm.to_bits());
+        w.extend(layers);
+        w
+    }
+}
+
+/// The table store being written.
+struct Tables(Vec<u32>);
+
+impl Tables {
     /// Appends a table and returns its offset.
-    fn table(&mut self, t: &[u32]) -> u32 {
-        let at = self.at();
+    fn add(&mut self, t: &[u32]) -> Word {
+        let at = self.0.len() as u32;
         self.0.extend_from_slice(t);
-        at
+        Word::U(at)
     }
 }
 
 /// The blob for `spec` under `addressing`, with `mapping` as the plane's tile mapping (used by
 /// Wang-plane addressing and by map sampling). Refuses what the CPU refuses, with its errors.
 pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<Vec<u32>> {
+    Ok(lower(spec, addressing, mapping)?.blob())
+}
+
+/// `spec` under `addressing`, with `mapping` as the plane's tile mapping, lowered for the GPU.
+/// Refuses what the CPU refuses, with its errors.
+pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
         if t.colours != mapping.colours {
@@ -146,19 +269,41 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
     // The CPU's own field: its validation refuses what the CPU refuses, and its lowered form
     // holds every number the shaders read.
     let field = Field::new(spec, &addressing.cpu(&cpu_mapping))?;
-
-    let mut w = Words(vec![0; 4]);
-    let (k, s) = addressing.tiling().map(|t| (t.colours, t.tile_size)).unwrap_or((mapping.colours, 0));
-    w.0[2] = k;
-    w.0[3] = s;
-    w.0[1] = write_mapping(&mut w, mapping, &cpu_mapping);
-    let mapping_at = w.0[1];
-    w.0[0] = write_field(&mut w, &field.lowered(), mapping_at);
-    Ok(w.0)
+    let lowered = field.lowered();
+    let mut tables = Tables(Vec::new());
+    let tile_size = addressing.tiling().map(|t| t.tile_size).unwrap_or(0);
+    let mapping_part = lower_mapping(&mut tables, mapping, &cpu_mapping);
+    let layers = lowered
+        .layers
+        .iter()
+        .map(|l| GpuLayer {
+            cell: l.cell,
+            amp: l.amp,
+            address: lower_address(l.address),
+            noise: lower_noise(&mut tables, l.noise),
+        })
+        .collect();
+    Ok(GpuProgram {
+        colours: mapping.colours,
+        tile_size,
+        mapping: mapping_part,
+        mode: fractal_mode(&lowered),
+        norm: lowered.norm,
+        layers,
+        tables: tables.0,
+    })
 }
 
-fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
-    let (kind, a, b, tv, th) = match m.spec {
+fn fractal_mode(f: &LoweredField) -> u32 {
+    match f.mode {
+        FractalMode::None => 0,
+        FractalMode::Fbm => 1,
+        FractalMode::Turbulence => 2,
+    }
+}
+
+fn lower_mapping(tables: &mut Tables, m: &MappingParams, cpu: &TileMapping) -> GpuPart {
+    let (tag, a, b, tv, th) = match m.spec {
         MappingSpec::Pcg => (Tag::MappingPcg, 0, 0, None, None),
         MappingSpec::Md5 => (Tag::MappingMd5, 0, 0, None, None),
         MappingSpec::Perm { n } => {
@@ -178,85 +323,79 @@ fn write_mapping(w: &mut Words, m: &MappingParams, cpu: &TileMapping) -> u32 {
             (Tag::MappingStochastic, width, height, Some(v), Some(h))
         }
     };
-    let ov = tv.map(|t| w.table(&t)).unwrap_or(0);
-    let oh = th.map(|t| w.table(&t)).unwrap_or(0);
-    let at = w.at();
-    for x in [kind.word(), m.colours, cpu.hash_seed(), a, b, ov, oh] {
-        w.push(x);
-    }
-    at
+    let tv = tv.map(|t| tables.add(&t)).unwrap_or(Word::U(0));
+    let th = th.map(|t| tables.add(&t)).unwrap_or(Word::U(0));
+    let params = GpuStruct::new(
+        "WnMapping",
+        vec![
+            ("kind", Word::U(tag.word())),
+            ("k", Word::U(m.colours)),
+            ("seed", Word::U(cpu.hash_seed())),
+            ("a", Word::U(a)),
+            ("b", Word::U(b)),
+            ("tv", tv),
+            ("th", th),
+        ],
+    );
+    GpuPart { tag, params }
 }
 
-fn write_field(w: &mut Words, field: &LoweredField, mapping_at: u32) -> u32 {
-    let mut layers = Vec::new();
-    for layer in &field.layers {
-        // Tables first (they are referenced by offset), then the layer words.
-        let noise = noise_words(w, layer.noise);
-        let at = w.at();
-        w.push(layer.cell);
-        w.f32(layer.amp);
-        for x in address_words(layer.address, mapping_at) {
-            w.push(x);
-        }
-        for x in noise {
-            w.push(x);
-        }
-        layers.push(at);
-    }
-    let mode = match field.mode {
-        FractalMode::None => 0,
-        FractalMode::Fbm => 1,
-        FractalMode::Turbulence => 2,
-    };
-    let at = w.at();
-    w.push(layers.len() as u32);
-    w.push(mode);
-    w.f32(field.norm);
-    for l in layers {
-        w.push(l);
-    }
-    at
-}
-
-/// The addressing's six words (address.wgsl).
-fn address_words(a: LoweredAddress, mapping_at: u32) -> [u32; 6] {
-    match a {
-        LoweredAddress::Unbounded => [Tag::AddrUnbounded.word(), 0, 0, 0, 0, 0],
-        LoweredAddress::Periodic { cells } => [Tag::AddrPeriodic.word(), cells, 0, 0, 0, 0],
+/// The addressing as a `WnAddr` (address.wgsl).
+fn lower_address(a: LoweredAddress) -> GpuStruct {
+    let (tag, n, lo, hi, k) = match a {
+        LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0),
+        LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0),
         LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colours } => {
             let tag = if plane { Tag::AddrWangPlane } else { Tag::AddrWangMap };
-            [tag.word(), cells_per_tile, zone_lo, zone_hi, colours, mapping_at]
+            (tag, cells_per_tile, zone_lo as i32, zone_hi as i32, colours)
         }
-    }
+    };
+    GpuStruct::new(
+        "WnAddr",
+        vec![
+            ("kind", Word::U(tag.word())),
+            ("n", Word::U(n)),
+            ("lo", Word::I(lo)),
+            ("hi", Word::I(hi)),
+            ("k", Word::U(k)),
+        ],
+    )
 }
 
-/// The noise's words (tables appended to `w` first), read from the CPU noise itself.
-fn noise_words(w: &mut Words, noise: &AnyNoise) -> Vec<u32> {
-    let f64_words = |v: f64| [(v.to_bits() >> 32) as u32, v.to_bits() as u32];
-    match noise {
-        AnyNoise::Gradient(n) => gradient_words(w, n),
+/// The noise's parameter struct (its tables appended to `tables`), read from the CPU noise.
+fn lower_noise(tables: &mut Tables, noise: &AnyNoise) -> GpuPart {
+    let f64_words = |v: f64| [Word::U((v.to_bits() >> 32) as u32), Word::U(v.to_bits() as u32)];
+    let (tag, name, fields) = match noise {
+        AnyNoise::Gradient(n) => return lower_gradient(tables, n),
         AnyNoise::BetterGradient(n) => {
             let (px, py, g2) = n.tables2();
-            let (px, py) = (w.table(px), w.table(py));
+            let (px, py) = (tables.add(px), tables.add(py));
             let g: Vec<u32> = g2.iter().flat_map(|g| [g[0].to_bits(), g[1].to_bits()]).collect();
-            let g = w.table(&g);
-            vec![Tag::NoiseBetterGradient.word(), n.period() - 1, px, py, g]
+            let g = tables.add(&g);
+            (
+                Tag::NoiseBetterGradient,
+                "WnBetterGradient",
+                vec![("mask", Word::U(n.period() - 1)), ("px", px), ("py", py), ("grads", g)],
+            )
         }
         AnyNoise::Gabor(n) => {
             let c = n.constants();
             let [g_hi, g_lo] = f64_words(c.exp_neg_mean);
-            vec![
-                Tag::NoiseGabor.word(),
-                g_hi,
-                g_lo,
-                c.envelope.to_bits(),
-                c.frequency[0].to_bits(),
-                c.frequency[1].to_bits(),
-                c.frequency_norm.to_bits(),
-                c.isotropic as u32,
-                c.offset,
-                c.scale.to_bits(),
-            ]
+            (
+                Tag::NoiseGabor,
+                "WnGabor",
+                vec![
+                    ("g_hi", g_hi),
+                    ("g_lo", g_lo),
+                    ("env", Word::F(c.envelope)),
+                    ("fx", Word::F(c.frequency[0])),
+                    ("fy", Word::F(c.frequency[1])),
+                    ("freq_norm", Word::F(c.frequency_norm)),
+                    ("isotropic", Word::U(c.isotropic as u32)),
+                    ("offset", Word::U(c.offset)),
+                    ("scale", Word::F(c.scale)),
+                ],
+            )
         }
         AnyNoise::Worley(n) => {
             let c = n.constants();
@@ -274,29 +413,49 @@ fn noise_words(w: &mut Words, noise: &AnyNoise) -> Vec<u32> {
                 WorleyOutput::F2MinusF1 => 4,
                 WorleyOutput::CellId => 5,
             };
-            let poisson = c.exp_neg_mean.is_some() as u32;
-            vec![Tag::NoiseWorley.word(), g_hi, g_lo, poisson, c.count, metric, output, c.seed, c.reach]
+            (
+                Tag::NoiseWorley,
+                "WnWorley",
+                vec![
+                    ("g_hi", g_hi),
+                    ("g_lo", g_lo),
+                    ("poisson", Word::U(c.exp_neg_mean.is_some() as u32)),
+                    ("count", Word::U(c.count)),
+                    ("metric", Word::U(metric)),
+                    ("output", Word::U(output)),
+                    ("seed", Word::U(c.seed)),
+                    ("reach", Word::U(c.reach)),
+                ],
+            )
         }
-    }
+    };
+    GpuPart { tag, params: GpuStruct::new(name, fields) }
 }
 
-fn gradient_words(w: &mut Words, n: &GradientNoise) -> Vec<u32> {
+fn lower_gradient(tables: &mut Tables, n: &GradientNoise) -> GpuPart {
     // The 2D gradient table, entry h's x and y at 2h and 2h + 1, as f32 bits.
     let [tx, ty] = n.gradient_table();
     let grads: Vec<u32> = tx.iter().zip(ty).flat_map(|(x, y)| [x.to_bits(), y.to_bits()]).collect();
-    let g = w.table(&grads);
-    let gm = tx.len() as u32 - 1;
-    match n.hash() {
+    let g = tables.add(&grads);
+    let gm = Word::U(tx.len() as u32 - 1);
+    let (tag, name, fields) = match n.hash() {
         LatticeHash::Perm { p, mask } => {
-            let t = w.table(p);
-            vec![Tag::NoisePerlin.word(), g, gm, *mask, t]
+            let t = tables.add(p);
+            (Tag::NoisePerlin, "WnPermHash", vec![("grads", g), ("gm", gm), ("mask", Word::U(*mask)), ("p", t)])
         }
         LatticeHash::Xor { px, py, pz, mask } => {
-            let (x, y, z) = (w.table(px), w.table(py), w.table(pz));
-            vec![Tag::NoisePerlinXor.word(), g, gm, *mask, x, y, z]
+            let (x, y, z) = (tables.add(px), tables.add(py), tables.add(pz));
+            (
+                Tag::NoisePerlinXor,
+                "WnXorHash",
+                vec![("grads", g), ("gm", gm), ("mask", Word::U(*mask)), ("px", x), ("py", y), ("pz", z)],
+            )
         }
-        LatticeHash::Bbs { m, offset } => vec![Tag::NoiseOlano.word(), g, gm, *m, *offset],
-    }
+        LatticeHash::Bbs { m, offset } => {
+            (Tag::NoiseOlano, "WnBbsHash", vec![("grads", g), ("gm", gm), ("m", Word::U(*m)), ("o", Word::U(*offset))])
+        }
+    };
+    GpuPart { tag, params: GpuStruct::new(name, fields) }
 }
 
 #[cfg(test)]
@@ -309,14 +468,97 @@ mod tests {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
         let t = TilingSpec { colours: 2, tile_size: 128, band: None };
         let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
-        let b = build_blob(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
+        let p = lower(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
+        let b = p.blob();
         let (fo, mo) = (b[0] as usize, b[1] as usize);
         assert_eq!(&b[2..4], &[2, 128]);
-        // The mapping's words carry its mixed seed, as the CPU mapping hashes with it.
-        assert_eq!(&b[mo..mo + 4], &[2, 2, wangnoise::hash::mix_seed(5), 32]);
+        // The tables follow the header; the mapping's words carry its mixed seed, as the CPU
+        // mapping hashes with it, and the offsets of its two 32-word tables.
+        assert_eq!(mo, 4 + p.tables.len());
+        assert_eq!(&b[mo..mo + 7], &[2, 2, wangnoise::hash::mix_seed(5), 32, 0, 0, 32]);
         assert_eq!(b[fo], 1); // one layer
         let lo = b[fo + 3] as usize;
-        assert_eq!(&b[lo..lo + 8], &[16, 1f32.to_bits(), 3, 8, 1, 0, 2, mo as u32]);
+        assert_eq!(&b[lo..lo + 8], &[16, 1f32.to_bits(), 3, 8, 1, 0, 2, 0]);
+    }
+
+    /// The fields of every parameter struct, in order and type, are those of the WGSL struct
+    /// of the same name, and the interpreter's loader reads them in that order.
+    #[test]
+    fn parameter_structs_match_the_wgsl() {
+        let wgsl = crate::compute_module();
+        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
+        let mut seen = Vec::new();
+        for name in NoiseKind::NAMES {
+            let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 3);
+            let p = lower(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
+            for s in [&p.mapping.params, &p.layers[0].address, &p.layers[0].noise.params] {
+                let decl = wgsl_struct(&wgsl, s.name);
+                let ours: Vec<(String, String)> =
+                    s.fields.iter().map(|(n, w)| (n.to_string(), w.wgsl_type().to_string())).collect();
+                assert_eq!(ours, decl, "struct {}", s.name);
+                let loads = loader_reads(&wgsl, s.name);
+                let want: Vec<&str> = s
+                    .fields
+                    .iter()
+                    .map(|(_, w)| match w {
+                        Word::F(_) => "wn_f32",
+                        Word::I(_) => "i32(wn_u32",
+                        Word::U(_) => "wn_u32",
+                    })
+                    .collect();
+                assert_eq!(loads, want, "interpret.wgsl's loader of {}", s.name);
+                seen.push(s.name);
+            }
+        }
+        for s in ["WnPermHash", "WnXorHash", "WnBbsHash", "WnGabor", "WnWorley", "WnBetterGradient"] {
+            assert!(seen.contains(&s), "{s} not lowered by any noise");
+        }
+    }
+
+    /// `name: type` of each field of WGSL struct `name`.
+    fn wgsl_struct(wgsl: &str, name: &str) -> Vec<(String, String)> {
+        let start = wgsl.find(&format!("struct {name} {{")).unwrap_or_else(|| panic!("no struct {name}"));
+        let body = &wgsl[start..];
+        let body = &body[body.find('{').unwrap() + 1..body.find('}').unwrap()];
+        body.split(',')
+            .filter_map(|f| f.split_once(':'))
+            .map(|(n, t)| (n.trim().to_string(), t.trim().to_string()))
+            .collect()
+    }
+
+    /// The reads, in order, of the constructor call `name(` in interpret.wgsl.
+    fn loader_reads(wgsl: &str, name: &str) -> Vec<&'static str> {
+        let interp = &wgsl[wgsl.find("interpret.wgsl =====").unwrap()..];
+        let at = interp.find(&format!("{name}(wn_")).unwrap_or_else(|| panic!("no loader of {name}"));
+        let mut depth = 0;
+        let mut end = at;
+        for (i, c) in interp[at..].char_indices() {
+            match c {
+                '(' => depth += 1,
+                ')' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = at + i;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        let call = &interp[at + name.len() + 1..end];
+        call.split(", ")
+            .map(|a| {
+                if a.starts_with("i32(wn_u32") {
+                    "i32(wn_u32"
+                } else if a.starts_with("wn_f32") {
+                    "wn_f32"
+                } else {
+                    assert!(a.starts_with("wn_u32"), "unexpected argument {a} of {name}");
+                    "wn_u32"
+                }
+            })
+            .collect()
     }
 
     #[test]

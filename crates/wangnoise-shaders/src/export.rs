@@ -1,12 +1,14 @@
-//! Export: one self-contained include per shading language, with a map's constants baked in.
+//! Export: one self-contained include per shading language, specialised to one map's field.
 //!
-//! WGSL is the library's own source (comments kept) with the blob as a constant array; the
-//! other languages are translated by naga from the same module and stripped of the dummy entry
-//! point naga needs to write GLSL, then given the Wang sampler in their own syntax (textures
-//! cannot pass through naga's GLSL functions). Every export is checked by naga's validator
-//! here, and by glslangValidator in the tests of `wangnoise-gpu`.
+//! WGSL is the library's own source (comments kept) after the specialised data module
+//! (`crate::specialise`: the map's noise, fractal and tile mapping, every parameter a
+//! constant); the other languages are translated by naga from the same module and stripped of
+//! the dummy entry point naga needs to write GLSL, then given the Wang sampler in their own
+//! syntax (textures cannot pass through naga's GLSL functions). Every export is checked by
+//! naga's validator here, and by glslangValidator in the tests of `wangnoise-gpu`.
 
-use crate::{build_blob, concat, library_without_textures, GpuAddressing, MappingParams, LIBRARY};
+use crate::specialise::{specialise, table_texels, Tables, TABLE_WIDTH};
+use crate::{concat, library_without_textures, lower, GpuAddressing, GpuProgram, MappingParams, LIBRARY};
 use naga::back::{glsl, hlsl, msl};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::fmt;
@@ -61,8 +63,11 @@ impl fmt::Display for Lang {
 /// What an export bakes in.
 #[derive(Debug, Clone)]
 pub struct ExportOptions {
-    /// The parameter blob (see [`crate::blob`]).
-    pub blob: Vec<u32>,
+    /// The field and mapping (see [`crate::blob`]).
+    pub program: GpuProgram,
+    /// Where the exported code reads its tables. For [`Tables::Inline`] the export chooses
+    /// `private` itself (WGSL: yes).
+    pub tables: Tables,
     /// Lines describing where the constants came from (written as comments).
     pub description: Vec<String>,
     /// Named `u32` constants (colours, tile size, map side...), as `WN_NAME`.
@@ -78,34 +83,18 @@ pub fn validate_wgsl(src: &str) -> Result<(naga::Module, naga::valid::ModuleInfo
     Ok((module, info))
 }
 
-/// The blob module: the words as an array read by `wn_u32`: a `const` array for translation
-/// (GLSL `const`, HLSL `static const`, MSL `constant`), a `var<private>` one for WGSL (naga and
-/// drivers copy a dynamically indexed WGSL `const` array to a local at every use).
-fn data_module(opts: &ExportOptions, private: bool) -> String {
+/// The data module: the named constants, then the specialised field.
+fn data_module(lang: Lang, opts: &ExportOptions) -> String {
     let mut s = String::new();
     s.push_str("// ===== baked constants =====\n");
     for (name, v) in &opts.constants {
         let _ = writeln!(s, "const WN_{name}: u32 = {v}u;");
     }
-    let _ = writeln!(s, "// The parameter blob: every number the library reads (layouts: shaders/*.wgsl).");
-    if private {
-        let _ = writeln!(
-            s,
-            "var<private> WN_BLOB: array<u32, {}> = array<u32, {}>(",
-            opts.blob.len().max(1),
-            opts.blob.len().max(1)
-        );
-    } else {
-        let _ = writeln!(s, "const WN_BLOB = array<u32, {}>(", opts.blob.len().max(1));
-    }
-    let words: Vec<String> = opts.blob.iter().map(|w| format!("{w}u")).collect();
-    for chunk in words.chunks(12) {
-        let _ = writeln!(s, "    {},", chunk.join(", "));
-    }
-    if opts.blob.is_empty() {
-        s.push_str("    0u,\n");
-    }
-    s.push_str(");\n\nfn wn_u32(i: u32) -> u32 {\n    return WN_BLOB[i];\n}\n");
+    let tables = match opts.tables {
+        Tables::Inline { .. } => Tables::Inline { private: lang == Lang::Wgsl },
+        t => t,
+    };
+    s.push_str(&specialise(&opts.program, tables));
     s
 }
 
@@ -162,6 +151,7 @@ fn header(lang: Lang, opts: &ExportOptions) -> String {
     for d in &opts.description {
         let _ = writeln!(s, "  {d}");
     }
+    s.push_str(&tables_note(lang, opts));
     s.push_str(API);
     s.push('\n');
     s.push_str(sampler_api(lang));
@@ -176,6 +166,28 @@ fn header(lang: Lang, opts: &ExportOptions) -> String {
     }
     out.push('\n');
     out
+}
+
+/// What the code needs bound for its tables, in the language's terms.
+fn tables_note(lang: Lang, opts: &ExportOptions) -> String {
+    let p = &opts.program;
+    if p.tables.is_empty() {
+        return "Tables: none (this noise and tile mapping need nothing bound).\n".into();
+    }
+    let Tables::Texture { group, binding } = opts.tables else {
+        return format!("Tables: {} words, as constant arrays in the code (nothing to bind).\n", p.tables.len());
+    };
+    let rows = table_texels(p).1;
+    let declared = match lang {
+        Lang::Wgsl => format!("declared here as @group({group}) @binding({binding}) var wn_tables: texture_2d<u32>"),
+        Lang::Glsl | Lang::GlslEs => "declared here as `uniform highp usampler2D wn_tables`".into(),
+        Lang::Hlsl => format!("declared here as `Texture2D<uint4> wn_tables : register(t{binding}, space{group})`"),
+        Lang::Msl => "passed as the last argument `wn_tables` (texture2d<uint>) of every function that reads it".into(),
+    };
+    format!(
+        "Tables: {} words; bind them as an unsigned-integer texture (R32Uint / R32UI, nearest, no mips) of\n  {TABLE_WIDTH} x {rows} texels, word i at texel (i % {TABLE_WIDTH}, i / {TABLE_WIDTH}): `wangnoise shader --tables-out tables.npy`\n  writes them (uint32, {rows} x {TABLE_WIDTH}); {declared}.\n",
+        p.tables.len()
+    )
 }
 
 const GLSL_SAMPLER: &str = "
@@ -357,13 +369,14 @@ pub fn export_plane(
     mapping: &MappingParams,
     mapping_name: &str,
     source: &str,
+    tables: Tables,
 ) -> Result<String, String> {
-    let blob = build_blob(spec, &GpuAddressing::WangPlane(tiling), mapping).map_err(|e| e.to_string())?;
+    let program = plane_program(spec, tiling, mapping)?;
     let side = tiling.map_side() as u32;
     let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
-    let octaves = spec.octave_cells().map_err(|e| e.to_string())?.len();
+    let octaves = program.layers.len();
     let description = vec![
-        format!("Baked from {source}:"),
+        format!("Specialised to {source}:"),
         format!(
             "  noise {}, seed {}, cell size {} px, {octaves} octave(s); K = {} colours, tile size S = {} px, band {band}, map {side} x {side} px",
             spec.noise.name(),
@@ -373,6 +386,7 @@ pub fn export_plane(
             tiling.tile_size,
         ),
         format!("  tile mapping {mapping_name}, seed {}", mapping.seed),
+        "Every parameter is a constant in the code below; regenerate it for another noise, seed or mapping.".into(),
         "Sample the map image with Repeat addressing; plane uv is in map widths (uv = pixel / WN_MAP_SIDE).".into(),
     ];
     let constants = vec![
@@ -383,20 +397,33 @@ pub fn export_plane(
         ("SEED".to_string(), spec.seed),
         ("MAPPING_SEED".to_string(), mapping.seed),
     ];
-    export(lang, &ExportOptions { blob, description, constants })
+    export(lang, &ExportOptions { program, tables, description, constants })
+}
+
+/// The Wang plane of `spec` on `tiling` under `mapping`, lowered for the GPU: what
+/// [`export_plane`] specialises to, and whose `tables` its table texture holds.
+pub fn plane_program(spec: &NoiseSpec, tiling: TilingSpec, mapping: &MappingParams) -> Result<GpuProgram, String> {
+    lower(spec, &GpuAddressing::WangPlane(tiling), mapping).map_err(|e| e.to_string())
 }
 
 /// The include for `lang` with `opts` baked in.
 pub fn export(lang: Lang, opts: &ExportOptions) -> Result<String, String> {
-    let data = data_module(opts, lang == Lang::Wgsl);
+    let data = data_module(lang, opts);
     if lang == Lang::Wgsl {
         let body = format!("{data}\n{}", concat(LIBRARY.iter()));
         validate_wgsl(&body)?;
         return Ok(format!("{}{body}", header(lang, opts)));
     }
     let mut src = format!("{data}\n{}", concat(library_without_textures()));
-    // GLSL needs an entry point to write anything; it is cut out again below.
-    let _ = write!(src, "\n@fragment\nfn {ENTRY}() -> @location(0) vec4<f32> {{\n    return vec4<f32>(0.0);\n}}\n");
+    // GLSL needs an entry point to write anything; it is cut out again below. It reads the
+    // tables, so that GLSL declares their texture (naga writes only the globals the entry point
+    // uses).
+    let reads = if matches!(opts.tables, Tables::Texture { .. }) && !opts.program.tables.is_empty() {
+        "f32(wn_table(0u))"
+    } else {
+        "0.0"
+    };
+    let _ = write!(src, "\n@fragment\nfn {ENTRY}() -> @location(0) vec4<f32> {{\n    return vec4<f32>({reads});\n}}\n");
     let (module, info) = validate_wgsl(&src)?;
     let text = match lang {
         Lang::Glsl | Lang::GlslEs => {
@@ -414,8 +441,13 @@ pub fn export(lang: Lang, opts: &ExportOptions) -> Result<String, String> {
             let mut out = String::new();
             let mut w = glsl::Writer::new(&mut out, &module, &info, &options, &pipeline, Default::default())
                 .map_err(|e| format!("GLSL: {e}"))?;
-            w.write().map_err(|e| format!("GLSL: {e}"))?;
-            strip_glsl(&out)? + GLSL_SAMPLER
+            let reflection = w.write().map_err(|e| format!("GLSL: {e}"))?;
+            let mut body = strip_glsl(&out)?;
+            // naga names the table texture after its binding; the include calls it wn_tables.
+            for name in reflection.texture_mapping.keys() {
+                body = body.replace(name.as_str(), "wn_tables");
+            }
+            body + GLSL_SAMPLER
         }
         Lang::Hlsl => {
             let options = hlsl::Options {
@@ -450,7 +482,7 @@ fn strip_glsl(s: &str) -> Result<String, String> {
         .collect())
 }
 
-/// naga writes the blob as `static const uint WN_BLOB[N] = ConstructarrayN_uint_(...)` with a
+/// naga writes inline tables as `static const uint WN_TABLES[N] = ConstructarrayN_uint_(...)` with a
 /// helper function of N arguments; an initializer list is plain HLSL that every front end
 /// accepts (glslang's rejects the helper), so the helper goes.
 fn hlsl_plain_array(s: &str) -> String {
@@ -458,7 +490,7 @@ fn hlsl_plain_array(s: &str) -> String {
     let mut helper: Option<String> = None;
     let mut skipping = false;
     for line in s.lines() {
-        if line.starts_with("static const uint WN_BLOB[") {
+        if line.starts_with("static const uint WN_TABLES[") {
             if let (Some(a), Some(b)) = (line.find("= Construct"), line.find('(')) {
                 helper = Some(line[a + 2..b].to_string());
                 let args = &line[b + 1..line.rfind(')').unwrap_or(line.len())];
@@ -506,25 +538,37 @@ fn strip_after(s: &str, marker: &str, what: &str) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
+    use wangnoise::tiling::MappingSpec;
 
-    fn opts() -> ExportOptions {
-        ExportOptions {
-            blob: vec![4, 4, 2, 128],
-            description: vec!["test".into()],
-            constants: vec![("COLOURS".into(), 2)],
-        }
+    fn export_perlin(lang: Lang, tables: Tables) -> String {
+        let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
+        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        export_plane(lang, &spec, t, &MappingParams::new(MappingSpec::Pcg, 2, 0), "pcg", "a test", tables).unwrap()
     }
 
     #[test]
     fn every_language_exports_without_its_entry_point() {
         for &name in Lang::NAMES {
             let lang = Lang::by_name(name).unwrap();
-            let s = export(lang, &opts()).unwrap();
-            assert!(s.starts_with("// wangnoise shader library"), "{name}");
-            assert!(!s.contains(ENTRY) || lang == Lang::Wgsl, "{name}: entry point left in");
-            assert!(s.contains("wn_noise") && s.contains("wn_map_uv"), "{name}");
-            assert!(!s.contains("#version"), "{name}");
+            for tables in [Tables::Texture { group: 0, binding: 3 }, Tables::Inline { private: false }] {
+                let s = export_perlin(lang, tables);
+                assert!(s.starts_with("// wangnoise shader library"), "{name}");
+                assert!(!s.contains(ENTRY) || lang == Lang::Wgsl, "{name}: entry point left in");
+                assert!(s.contains("wn_noise") && s.contains("wn_map_uv"), "{name}");
+                assert!(!s.contains("#version"), "{name}");
+                assert!(!s.contains("wn_u32"), "{name}: reads a blob");
+                let textured = matches!(tables, Tables::Texture { .. });
+                assert_eq!(s.contains("wn_tables"), textured, "{name} {tables:?}");
+            }
         }
         assert!(Lang::by_name("cg").unwrap_err().contains("glsl-es"));
+    }
+
+    #[test]
+    fn glsl_names_the_table_texture() {
+        let s = export_perlin(Lang::GlslEs, Tables::Texture { group: 0, binding: 3 });
+        assert!(s.contains("uniform highp usampler2D wn_tables;"), "{s}");
+        assert!(!s.contains("_group_0_binding_3"));
     }
 }

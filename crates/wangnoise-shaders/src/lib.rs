@@ -2,21 +2,26 @@
 //!
 //! The WGSL shader library of wangnoise, kept in `shaders/` at the repository root (the single
 //! source of truth), assembled here into modules in a fixed order (WGSL has no `#include`),
-//! with the *parameter blob* that configures it and the export to GLSL, GLSL ES, HLSL and MSL
+//! with the *data modules* that configure it and the export to GLSL, GLSL ES, HLSL and MSL
 //! through naga. This crate needs naga only; `wangnoise-gpu` runs the same sources on wgpu.
 //!
-//! Every function of the library reads its parameters (noise kind, cell sizes, octave
-//! amplitudes, permutation tables, the tile mapping) from one array of `u32` words through
-//! `wn_u32(i)`. The runner binds it as a storage buffer, so one compiled pipeline serves every
-//! noise, seed and mapping; an exported include bakes it in as a constant array. [`blob`]
-//! writes it from the same parameter types the CPU library uses, so both evaluate the same
-//! function.
+//! Every function of the library takes its parameters as values (structs such as `WnGabor`,
+//! `WnAddr`, `WnMapping`) and reads tables through `wn_table(i)`; a data module defines the
+//! field (`wn_noise`, `wn_noise_pixel`), the plane's tile mapping and `wn_table`. Two exist,
+//! both printed from one lowering of the CPU's field ([`blob::lower`]):
+//! - the runner's interpreter (`shaders/interpret.wgsl` over a storage-buffer blob): one
+//!   compiled pipeline serves every noise, seed and mapping;
+//! - a specialised module ([`specialise`]): the one noise, fractal and mapping, every parameter
+//!   a constant, tables from a bound texture (or constant arrays); what `wangnoise shader`
+//!   exports.
 
 pub mod blob;
 pub mod export;
+pub mod specialise;
 
-pub use blob::{build_blob, GpuAddressing, MappingParams};
+pub use blob::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
 pub use export::{export, export_plane, validate_wgsl, ExportOptions, Lang};
+pub use specialise::{specialise, Tables, TABLE_WIDTH};
 
 /// One WGSL source file of `shaders/`.
 #[derive(Debug, Clone, Copy)]
@@ -54,8 +59,13 @@ pub fn library_without_textures() -> impl Iterator<Item = &'static Source> {
     LIBRARY.iter().filter(|s| s.name != "sample_texture.wgsl")
 }
 
-/// The runner's compute entry points.
+/// The runner's interpreter: the data module over the blob of [`DATA_STORAGE`].
+pub const INTERPRET: Source = source!("interpret.wgsl");
+
+/// The runner's compute entry points (over any data module).
 pub const KERNELS: Source = source!("kernels.wgsl");
+/// The runner's hash kernel (over the interpreter).
+pub const KERNELS_HASH: Source = source!("kernels_hash.wgsl");
 /// The runner's render entry points.
 pub const RENDER: Source = source!("render.wgsl");
 
@@ -72,14 +82,27 @@ pub fn concat<'a>(sources: impl IntoIterator<Item = &'a Source>) -> String {
     out
 }
 
-/// The runner's compute module: blob in a storage buffer, the library, the kernels.
+/// The runner's compute module: blob in a storage buffer, the library, the interpreter, the
+/// kernels.
 pub fn compute_module() -> String {
-    concat(std::iter::once(&DATA_STORAGE).chain(LIBRARY.iter()).chain(std::iter::once(&KERNELS)))
+    concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &KERNELS, &KERNELS_HASH]))
 }
 
-/// The runner's render module: blob in a storage buffer, the library, the render entries.
+/// The runner's render module: blob in a storage buffer, the library, the interpreter, the
+/// render entries.
 pub fn render_module() -> String {
-    concat(std::iter::once(&DATA_STORAGE).chain(LIBRARY.iter()).chain(std::iter::once(&RENDER)))
+    concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &RENDER]))
+}
+
+/// A compute module over a specialised data module (`data`, from [`specialise`] with its
+/// tables at `@group(0) @binding(0)`): the library and the point and region kernels.
+pub fn specialised_compute_module(data: &str) -> String {
+    format!("{data}\n{}", concat(LIBRARY.iter().chain([&KERNELS])))
+}
+
+/// A render module over a specialised data module: the library and the render entries.
+pub fn specialised_render_module(data: &str) -> String {
+    format!("{data}\n{}", concat(LIBRARY.iter().chain([&RENDER])))
 }
 
 #[cfg(test)]

@@ -153,6 +153,34 @@ pub fn morton(x: u32, y: u32) -> u32 {
     spread(x) | (spread(y) << 1)
 }
 
+/// cos(x) in f32 from + and * only, bit for bit what the shaders compute (`wn_cos` of
+/// shaders/gabor.wgsl): a GPU's own `cos` is only bounded to 2^-11 absolute on [-pi, pi]
+/// (Vulkan, WebGPU) and errs 1.9e-4 on SwiftShader at Gabor's arguments, which would break
+/// CPU = GPU within 1e-5. x - n 2 pi with n = floor(x / 2 pi + 1/2) (Cody-Waite: n * 6.28125
+/// and the first difference are exact for |x| < 2^17), then the Taylor polynomial to r^16 on
+/// [-pi, pi] (error below 1.5e-7, tests::cos_f32_is_within_2e_7).
+#[inline]
+pub fn cos_f32(x: f32) -> f32 {
+    let n = (x * 0.159_154_94 + 0.5).floor();
+    let r = (x - n * 6.28125) - n * 0.001_935_307_2;
+    let z = r * r;
+    let mut c = 4.779_477_3e-14_f32;
+    c = c * z - 1.147_074_6e-11;
+    c = c * z + 2.087_675_7e-9;
+    c = c * z - 2.755_731_9e-7;
+    c = c * z + 2.480_158_7e-5;
+    c = c * z - 0.001_388_888_9;
+    c = c * z + 0.041_666_668;
+    c = c * z - 0.5;
+    c * z + 1.0
+}
+
+/// sin(x) = cos(x - pi/2) in f32, as `wn_sin`.
+#[inline]
+pub fn sin_f32(x: f32) -> f32 {
+    cos_f32(x - std::f32::consts::FRAC_PI_2)
+}
+
 /// Knuth's product method; the cap only guards against a degenerate generator.
 #[inline]
 fn poisson(rng: &mut Lcg, exp_neg_mean: f64) -> u32 {
@@ -295,8 +323,10 @@ impl GaborNoise {
             let y = rng.uniform() as f32;
             let weight = (rng.uniform() * 2.0 - 1.0) as f32;
             let [fx, fy] = if self.isotropic {
-                let w = rng.uniform() * 2.0 * PI;
-                [(self.freq_norm * w.cos()) as f32, (self.freq_norm * w.sin()) as f32]
+                // In f32 with cos_f32 / sin_f32, as the shaders (gabor.wgsl) compute it.
+                let w = rng.uniform() as f32 * std::f32::consts::TAU;
+                let norm = self.freq_norm as f32;
+                [norm * cos_f32(w), norm * sin_f32(w)]
             } else {
                 self.freq
             };
@@ -311,7 +341,7 @@ impl GaborNoise {
         let dy = y - imp.y;
         let d2 = dx * dx + dy * dy;
         if d2 < 1.0 {
-            imp.weight * (-self.env * d2).exp() * (imp.fx * dx + imp.fy * dy).cos()
+            imp.weight * (-self.env * d2).exp() * cos_f32(imp.fx * dx + imp.fy * dy)
         } else {
             0.0
         }
@@ -362,6 +392,17 @@ impl Noise2 for GaborNoise {
 mod tests {
     use super::*;
     use crate::address::Unbounded;
+
+    #[test]
+    fn cos_f32_is_within_2e_7() {
+        let mut worst = 0.0f64;
+        for i in -2_000_000..=2_000_000 {
+            let x = i as f32 * 1e-4; // |x| up to 200 radians
+            worst = worst.max((cos_f32(x) as f64 - (x as f64).cos()).abs());
+            worst = worst.max((sin_f32(x) as f64 - ((x - std::f32::consts::FRAC_PI_2) as f64).cos()).abs());
+        }
+        assert!(worst < 2e-7, "{worst}");
+    }
 
     #[test]
     fn morton_interleaves_bits() {
