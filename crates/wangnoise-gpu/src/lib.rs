@@ -372,13 +372,7 @@ impl Gpu {
     ) -> Vec<u32> {
         let size = (out_words.max(1) * 4) as u64;
         let (out, bind) = self.job_bindings(job, blob, input, size, wgpu::BufferUsages::COPY_SRC);
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], 1);
-        }
+        let enc = self.dispatch(pipeline, &bind, groups);
         self.read_back(enc, &out, size)
     }
 
@@ -627,9 +621,15 @@ impl Gpu {
         runs: u32,
     ) -> Duration {
         let (target, bind) = self.render_setup(blob, map, map_side, view, 0.0);
+        self.median_submit(warmup, runs, || self.encode_render(frag, &target, &bind, 1))
+    }
+
+    /// Median wall time of submitting what `encode` records and waiting for it, over `runs`
+    /// runs after `warmup`.
+    fn median_submit(&self, warmup: u32, runs: u32, encode: impl Fn() -> wgpu::CommandEncoder) -> Duration {
         let mut times = Vec::new();
         for i in 0..warmup + runs {
-            let enc = self.encode_render(frag, &target, &bind, 1);
+            let enc = encode();
             let t = Instant::now();
             self.queue.submit([enc.finish()]);
             self.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU poll");
@@ -804,24 +804,24 @@ impl Gpu {
     pub fn time_region(&self, blob: &[u32], width: u32, height: u32, warmup: u32, runs: u32) -> Duration {
         let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
         let (_out, bind) = self.job_bindings(job, blob, &[0], (width * height * 4) as u64, wgpu::BufferUsages::empty());
-        let mut times = Vec::new();
-        for i in 0..warmup + runs {
-            let mut enc = self.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = enc.begin_compute_pass(&Default::default());
-                pass.set_pipeline(self.kernel(Kernel::Region));
-                pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
-            }
-            let t = Instant::now();
-            self.queue.submit([enc.finish()]);
-            self.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU poll");
-            if i >= warmup {
-                times.push(t.elapsed());
-            }
+        let groups = [width.div_ceil(8), height.div_ceil(8)];
+        self.median_submit(warmup, runs, || self.dispatch(self.kernel(Kernel::Region), &bind, groups))
+    }
+
+    fn dispatch(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        bind: &wgpu::BindGroup,
+        groups: [u32; 2],
+    ) -> wgpu::CommandEncoder {
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind, &[]);
+            pass.dispatch_workgroups(groups[0], groups[1], 1);
         }
-        times.sort();
-        times[times.len() / 2]
+        enc
     }
 }
 
@@ -840,10 +840,18 @@ pub fn downsample(img: &[f32], side: usize) -> Vec<f32> {
 }
 
 impl Gpu {
-    /// Runs a user's compute shader (`src`, entry `entry`) whose only binding is
-    /// `@group(0) @binding(0) var<storage, read_write> out: array<u32>` of `out_words` words,
-    /// and reads `out` back: how the tests run an exported include as a user would.
-    pub fn run_custom(&self, src: &str, entry: &str, out_words: usize, groups: [u32; 3]) -> Vec<u32> {
+    /// Runs a user's compute shader (`src`, entry `entry`) whose bindings are
+    /// `@group(0) @binding(0) var<storage, read_write> out: array<u32>` of `out_words` words
+    /// and, with `tables`, the table texture of that program at `@group(0) @binding(1)`, and
+    /// reads `out` back: how the tests run an exported include as a user would.
+    pub fn run_custom(
+        &self,
+        src: &str,
+        entry: &str,
+        out_words: usize,
+        groups: [u32; 3],
+        tables: Option<&GpuProgram>,
+    ) -> Vec<u32> {
         let module = self.shader("custom", src.to_string());
         let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(entry),
@@ -860,10 +868,15 @@ impl Gpu {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
+        let table_view = tables.filter(|p| !p.tables.is_empty()).map(|p| self.table_texture(p));
+        let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: out.as_entire_binding() }];
+        if let Some(v) = &table_view {
+            entries.push(wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(v) });
+        }
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &pipeline.get_bind_group_layout(0),
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: out.as_entire_binding() }],
+            entries: &entries,
         });
         let mut enc = self.device.create_command_encoder(&Default::default());
         {

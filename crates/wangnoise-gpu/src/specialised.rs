@@ -76,7 +76,7 @@ impl Gpu {
     }
 
     /// The program's tables as the R32Uint texture an export reads.
-    fn table_texture(&self, program: &GpuProgram) -> wgpu::TextureView {
+    pub(crate) fn table_texture(&self, program: &GpuProgram) -> wgpu::TextureView {
         let (texels, rows) = table_texels(program);
         let tex = self.device.create_texture_with_data(
             &self.queue,
@@ -131,22 +131,6 @@ impl Gpu {
         (out, bind)
     }
 
-    fn dispatch(
-        &self,
-        pipeline: &wgpu::ComputePipeline,
-        bind: &wgpu::BindGroup,
-        groups: [u32; 2],
-    ) -> wgpu::CommandEncoder {
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], 1);
-        }
-        enc
-    }
-
     /// The specialised field at points in plane pixel coordinates (`wn_noise`).
     pub fn points_specialised(&self, s: &Specialised, points: &[[f32; 2]]) -> Vec<f32> {
         let (groups, stride) = Self::linear_groups(points.len());
@@ -187,17 +171,7 @@ impl Gpu {
     ) -> Duration {
         let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
         let (_out, bind) = self.specialised_bindings(s, job, &[0], (width * height * 4) as u64);
-        let mut times = Vec::new();
-        for i in 0..warmup + runs {
-            let enc = self.dispatch(&s.region, &bind, [width.div_ceil(8), height.div_ceil(8)]);
-            let t = Instant::now();
-            self.queue.submit([enc.finish()]);
-            self.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU poll");
-            if i >= warmup {
-                times.push(t.elapsed());
-            }
-        }
-        times.sort();
-        times[times.len() / 2]
+        let groups = [width.div_ceil(8), height.div_ceil(8)];
+        self.median_submit(warmup, runs, || self.dispatch(&s.region, &bind, groups))
     }
 }

@@ -1,6 +1,7 @@
 //! Every export validates: naga's validator (inside `export`), glslangValidator for GLSL,
 //! GLSL ES and (as a smoke test) HLSL, each included in a small shader that calls the whole
-//! API; and the WGSL include, pasted into a user's compute shader, gives the CPU's plane.
+//! API, with the tables bound and inline; and the WGSL include, pasted into a user's compute
+//! shader with its table texture bound, gives the CPU's plane for every noise.
 
 mod common;
 use common::gpu;
@@ -9,10 +10,33 @@ use std::process::Command;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::render_region;
 use wangnoise::tiling::MappingSpec;
-use wangnoise_shaders::{export_plane, Lang, MappingParams};
+use wangnoise_shaders::export::plane_program;
+use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables};
+
+/// The table texture at binding 1 of group 0, where `Gpu::run_custom` binds it.
+const TEXTURE: Tables = Tables::Texture { group: 0, binding: 1 };
+const INLINE: Tables = Tables::Inline { private: false };
+
+fn include_with(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams, tables: Tables) -> String {
+    export_plane(lang, spec, t, m, &m.spec.to_string(), "a test", tables).unwrap()
+}
 
 fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> String {
-    export_plane(lang, spec, t, m, &m.spec.to_string(), "a test").unwrap()
+    include_with(lang, spec, t, m, TEXTURE)
+}
+
+/// Few table words (a perm:30 mapping's two tables): inline arrays compile slowly (docs/shaders.md).
+fn inline_case() -> (NoiseSpec, TilingSpec, MappingParams) {
+    (
+        NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
+        TilingSpec { colours: 3, tile_size: 96, band: None },
+        MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
+    )
+}
+
+/// The default case with its tables in a texture, and the inline case.
+fn table_cases() -> [(&'static str, Tables, (NoiseSpec, TilingSpec, MappingParams)); 2] {
+    [("texture", TEXTURE, default_case()), ("inline", INLINE, inline_case())]
 }
 
 fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
@@ -68,10 +92,12 @@ void main() {
 
 #[test]
 fn glsl_compiles() {
-    let (spec, t, m) = default_case();
-    let src = format!("#version 330 core\n{}{GLSL_MAIN}", include(Lang::Glsl, &spec, t, &m));
-    glslang_check("wangnoise_glsl.frag", &src, &[]);
+    for (name, tables, (spec, t, m)) in table_cases() {
+        let src = format!("#version 330 core\n{}{GLSL_MAIN}", include_with(Lang::Glsl, &spec, t, &m, tables));
+        glslang_check(&format!("wangnoise_glsl_{name}.frag"), &src, &[]);
+    }
     // A vertex shader can include it too, without the derivative-based function.
+    let (spec, t, m) = default_case();
     let vs = format!(
         "#version 330 core\n#define WN_NO_DERIVATIVES\n{}\nvoid main() {{ gl_Position = vec4(wn_noise(vec2(float(gl_VertexID))), 0.0, 0.0, 1.0); }}\n",
         include(Lang::Glsl, &spec, t, &m)
@@ -81,20 +107,21 @@ fn glsl_compiles() {
 
 #[test]
 fn glsl_es_compiles() {
-    let (spec, t, m) = default_case();
-    let src = format!(
-        "#version 300 es\nprecision highp float;\nprecision highp int;\n{}{}",
-        include(Lang::GlslEs, &spec, t, &m),
-        GLSL_MAIN.replace("uniform sampler2D", "uniform highp sampler2D")
-    );
-    glslang_check("wangnoise_es.frag", &src, &[]);
+    for (name, tables, (spec, t, m)) in table_cases() {
+        let src = format!(
+            "#version 300 es\nprecision highp float;\nprecision highp int;\n{}{}",
+            include_with(Lang::GlslEs, &spec, t, &m, tables),
+            GLSL_MAIN.replace("uniform sampler2D", "uniform highp sampler2D")
+        );
+        glslang_check(&format!("wangnoise_es_{name}.frag"), &src, &[]);
+    }
 }
 
 #[test]
 fn hlsl_compiles_as_a_smoke_test() {
-    let (spec, t, m) = default_case();
-    let src = format!(
-        "{}
+    for (name, tables, (spec, t, m)) in table_cases() {
+        let src = format!(
+            "{}
 Texture2D<float4> wn_map : register(t0);
 SamplerState wn_sampler : register(s0);
 float4 main(float4 pos : SV_Position) : SV_Target {{
@@ -105,10 +132,15 @@ float4 main(float4 pos : SV_Position) : SV_Target {{
         + float4(wn_map_uv(uv), float(t.x), 1.0);
 }}
 ",
-        include(Lang::Hlsl, &spec, t, &m)
-    );
-    let spv = out_dir().join("wangnoise_hlsl.spv");
-    glslang_check("wangnoise.hlsl", &src, &["-D", "-V", "-S", "frag", "-e", "main", "-o", spv.to_str().unwrap()]);
+            include_with(Lang::Hlsl, &spec, t, &m, tables)
+        );
+        let spv = out_dir().join(format!("wangnoise_hlsl_{name}.spv"));
+        glslang_check(
+            &format!("wangnoise_{name}.hlsl"),
+            &src,
+            &["-D", "-V", "-S", "frag", "-e", "main", "-o", spv.to_str().unwrap()],
+        );
+    }
 }
 
 #[test]
@@ -127,8 +159,16 @@ fn msl_and_wgsl_export_through_naga() {
 fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
     let Some(g) = gpu() else { return };
     let cases = [
-        // Noises whose blobs are small: lavapipe compiles a WGSL `var<private>` array of a few
-        // hundred words (the permutation-table noises) slowly (docs/shaders.md).
+        (
+            NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 11),
+            TilingSpec { colours: 2, tile_size: 128, band: None },
+            MappingParams::new(MappingSpec::Pcg, 2, 11),
+        ),
+        (
+            NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 16, 4),
+            TilingSpec { colours: 2, tile_size: 96, band: None },
+            MappingParams::new(MappingSpec::Stochastic { width: 5, height: 3 }, 2, 4),
+        ),
         {
             let mut spec = NoiseSpec::new(NoiseKind::by_name("olano").unwrap(), 16, 7);
             spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
@@ -146,7 +186,10 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
             MappingParams::new(MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 2),
         ),
     ];
-    for (spec, t, m) in cases {
+    // Worley reads its mapping's two 30-word tables from constant arrays instead (nothing
+    // bound). Inline tables compile slowly: the olano fBm's 1,536 words took 121 s on lavapipe.
+    for (i, (spec, t, m)) in cases.into_iter().enumerate() {
+        let tables = if i == 3 { INLINE } else { TEXTURE };
         let t0 = std::time::Instant::now();
         let (x0, y0, w, h) = (-77i32, 130i32, 64u32, 48u32);
         let src = format!(
@@ -159,13 +202,20 @@ fn user_main(@builtin(global_invocation_id) id: vec3<u32>) {{
     }}
 }}
 ",
-            include(Lang::Wgsl, &spec, t, &m)
+            include_with(Lang::Wgsl, &spec, t, &m, tables)
         );
-        let got = g.run_custom(&src, "user_main", (w * h) as usize, [w / 8, h / 8, 1]);
+        let program = plane_program(&spec, t, &m).unwrap();
+        let got = g.run_custom(
+            &src,
+            "user_main",
+            (w * h) as usize,
+            [w / 8, h / 8, 1],
+            (tables == TEXTURE).then_some(&program),
+        );
         let field = Field::new(&spec, &Addressing::WangPlane(t, m.build().unwrap())).unwrap();
         let want = render_region(&field, x0 as i64, y0 as i64, w as usize, h as usize, RenderPath::Optimized, None);
         let worst = got.iter().zip(&want).map(|(a, b)| (f32::from_bits(*a) - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5, "{:?}: include differs from the CPU plane by {worst}", spec.noise);
-        eprintln!("{:?}: {:?}", spec.noise, t0.elapsed());
+        eprintln!("{:?} ({tables:?}): {:?}", spec.noise, t0.elapsed());
     }
 }

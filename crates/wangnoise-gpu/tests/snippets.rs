@@ -4,7 +4,7 @@
 use std::process::Command;
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::tiling::MappingSpec;
-use wangnoise_shaders::{export_plane, validate_wgsl, Lang, MappingParams};
+use wangnoise_shaders::{export_plane, validate_wgsl, Lang, MappingParams, Tables};
 
 fn snippets() -> Vec<(String, String)> {
     let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/shaders.md")).unwrap();
@@ -22,7 +22,16 @@ fn snippets() -> Vec<(String, String)> {
 fn include(lang: Lang) -> String {
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
     let t = TilingSpec { colours: 2, tile_size: 128, band: None };
-    export_plane(lang, &spec, t, &MappingParams::new(MappingSpec::Pcg, 2, 0), "pcg", "the docs test").unwrap()
+    export_plane(
+        lang,
+        &spec,
+        t,
+        &MappingParams::new(MappingSpec::Pcg, 2, 0),
+        "pcg",
+        "the docs test",
+        Tables::Texture { group: 2, binding: 2 },
+    )
+    .unwrap()
 }
 
 fn glslang(name: &str, src: &str, args: &[&str]) {
