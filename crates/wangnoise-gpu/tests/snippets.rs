@@ -1,5 +1,6 @@
-//! Every snippet of docs/shaders.md marked `test=` compiles with an exported include in front:
-//! WGSL by naga, GLSL ES and HLSL by glslangValidator.
+//! Every shader snippet of docs/shaders.md marked `test=` compiles with an exported include in
+//! front: WGSL by naga, GLSL ES and HLSL by glslangValidator. (The browser tests,
+//! tests/browser/test_snippets.py, run the three.js, GLSL ES and WGSL ones and compare pixels.)
 
 use std::process::Command;
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
@@ -63,7 +64,7 @@ fn glslang(name: &str, src: &str, args: &[&str]) {
 #[test]
 fn every_marked_snippet_compiles() {
     let s = snippets();
-    assert!(s.len() >= 4, "expected the WGSL, GLSL ES, Unity and Unreal snippets, found {}", s.len());
+    assert!(s.len() >= 6, "expected the setup, three.js, GLSL ES, WGSL, Unity and Unreal snippets, found {}", s.len());
     for (i, (tag, body)) in s.iter().enumerate() {
         match tag.as_str() {
             "wgsl" => {
@@ -71,10 +72,10 @@ fn every_marked_snippet_compiles() {
             }
             "glsl-es" => {
                 let src = format!(
-                    "#version 300 es\nprecision highp float;\nprecision highp int;\n{}\nin vec2 vUv_dummy;\n{body}",
+                    "#version 300 es\nprecision highp float;\nprecision highp int;\n{}\n{body}",
                     include(Lang::GlslEs)
                 );
-                glslang(&format!("snippet{i}.frag"), &src.replace("in vec2 vUv_dummy;\n", ""), &[]);
+                glslang(&format!("snippet{i}.frag"), &src, &[]);
             }
             "hlsl" => {
                 let src = format!(
@@ -90,6 +91,8 @@ fn every_marked_snippet_compiles() {
                 );
                 glslang(&format!("snippet{i}.hlsl"), &src, &["-D", "-S", "frag", "-e", "main"]);
             }
+            // Run by tests/browser: the setup commands and the three.js page.
+            "setup" | "threejs" => {}
             other => panic!("unknown snippet test '{other}'"),
         }
     }
