@@ -24,6 +24,10 @@ dpkg -s mesa-vulkan-drivers libvulkan1 >/dev/null 2>&1 || apt_pkgs+=(mesa-vulkan
 need cmake || apt_pkgs+=(cmake)
 need c++ || apt_pkgs+=(g++)
 need glslangValidator || apt_pkgs+=(glslang-tools)
+# The browser tests (tests/browser) drive apt's Chromium with Playwright; three.js, glsl-noise and
+# ktx-parse come from npm.
+need chromium || apt_pkgs+=(chromium)
+need npm || apt_pkgs+=(npm)
 need spirv-val || apt_pkgs+=(spirv-tools)
 # Debian's python3 comes without venv/ensurepip; python3-venv provides them.
 if need python3 && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
@@ -83,9 +87,14 @@ python3 -m venv target/pyenv
 # dask, distributed, zarr and xarray: the optional `wangnoise[dask]` extra (tests/test_dask.py).
 # texture2ddecoder and pillow decode the engine textures' BC blocks and DDS files, and ktx-parse
 # (node) reads their KTX2 containers (python/tests/test_engine_files.py): readers not our own.
-CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest texture2ddecoder pillow
-if need npm; then
-  npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 >/dev/null
-fi
+# playwright drives apt's Chromium (tests/browser); never `playwright install` (it downloads one).
+CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest texture2ddecoder pillow playwright
+npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 three@0.187 glsl-noise@0.0.0 >/dev/null
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
+
+# --- Browser ------------------------------------------------------------------------------------
+# docs/shaders.md's three.js, WebGL2 and WebGPU snippets run as written in headless Chromium
+# (SwiftShader); pixels are compared with `wangnoise plane`; the benchmark page runs once, small.
+step "browser tests (headless Chromium)"
+WANGNOISE_BIN="$PWD/target/release/wangnoise" target/pyenv/bin/python -m pytest -q tests/browser
 step "all tests passed"

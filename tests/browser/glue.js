@@ -102,6 +102,17 @@ export function textures(gl, map, tables, { linear = false } = {}) {
   return { linear: !!canLinear };
 }
 
+// Uploads another table texture on `unit` and points `p`'s wn_tables at it.
+export function bindTables(gl, p, tables, unit) {
+  gl.activeTexture(gl.TEXTURE0 + unit);
+  const t = gl.createTexture();
+  gl.bindTexture(gl.TEXTURE_2D, t);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl.R32UI, tables.width, tables.height, 0, gl.RED_INTEGER, gl.UNSIGNED_INT, tables.data);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.uniform1i(gl.getUniformLocation(p, 'wn_tables'), unit);
+}
+
 // Binds the textures' units and the given float uniforms of `p`.
 export function use(gl, p, uniforms = {}) {
   gl.useProgram(p);
