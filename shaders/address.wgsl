@@ -91,3 +91,80 @@ fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
     let p = wn_addr_map_tile(a, ti, tj);
     return vec2<i32>(i32(p.x) * c + li, i32(p.y) * c + lj);
 }
+
+// ---- The four corners of a lattice cell at once (the Perlin family) ---------------------------
+// Under Wang addressing every key of the corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)
+// of cell (i, j) follows from the four edge colours of the cell's own tile (tx, ty): a corner
+// outside it has local index 0 in the next tile, which is in the zone of the next edge line
+// (lo >= 1 for lattice noise), i.e. of the tile's own E or S edge. So one tile lookup serves the
+// four keys, where wn_key would hash up to six edges a corner. Equal to wn_key (tests: every
+// addressing, band and mapping against the CPU).
+
+// The edge colours (W, E, N, S) of tile (tx, ty) and its map position.
+struct WnTileEdges {
+    w: u32,
+    e: u32,
+    n: u32,
+    s: u32,
+    pos: vec2<u32>,
+}
+
+fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
+    let w = wn_addr_v(a, tx, ty);
+    let e = wn_addr_v(a, tx + 1, ty);
+    let n = wn_addr_h(a, tx, ty);
+    let s = wn_addr_h(a, tx, ty + 1);
+    var pos = wn_tile_position(vec4<u32>(w, e, n, s));
+    if a.kind == WN_ADDR_WANG_MAP {
+        let side = a.k * a.k;
+        pos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+    }
+    return WnTileEdges(w, e, n, s, pos);
+}
+
+// wn_key of lattice point (i, j) whose local indices in tile t are in [0, c] (c: the next tile's
+// local 0), from the tile's edges.
+fn wn_key_in_tile(a: WnAddr, t: vec2<i32>, edges: WnTileEdges, i: i32, j: i32) -> vec2<i32> {
+    let c = i32(a.n);
+    let li = i - t.x * c;
+    let lj = j - t.y * c;
+    let zi = li < a.lo || li >= c - a.hi;
+    let zj = lj < a.lo || lj >= c - a.hi;
+    let di = select(li - c, li, li < a.lo);
+    let dj = select(lj - c, lj, lj < a.lo);
+    let mi = select(di, di + c, di < 0);
+    let mj = select(dj, dj + c, dj < 0);
+    if zi && zj {
+        return vec2<i32>(mi, mj);
+    }
+    if zi {
+        let k = i32(select(edges.e, edges.w, li < a.lo));
+        return vec2<i32>(mi, k * c + lj);
+    }
+    if zj {
+        let k = i32(select(edges.s, edges.n, lj < a.lo));
+        return vec2<i32>(k * c + li, mj);
+    }
+    return vec2<i32>(i32(edges.pos.x) * c + li, i32(edges.pos.y) * c + lj);
+}
+
+// The keys of the corners 00, 10, 01, 11 of lattice cell `cell`.
+fn wn_corner_keys(a: WnAddr, cell: vec2<i32>) -> array<vec2<i32>, 4> {
+    if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
+        return array<vec2<i32>, 4>(
+            wn_key(a, cell.x, cell.y),
+            wn_key(a, cell.x + 1, cell.y),
+            wn_key(a, cell.x, cell.y + 1),
+            wn_key(a, cell.x + 1, cell.y + 1),
+        );
+    }
+    let c = i32(a.n);
+    let t = vec2<i32>(wn_floor_div(cell.x, c), wn_floor_div(cell.y, c));
+    let edges = wn_addr_tile(a, t.x, t.y);
+    return array<vec2<i32>, 4>(
+        wn_key_in_tile(a, t, edges, cell.x, cell.y),
+        wn_key_in_tile(a, t, edges, cell.x + 1, cell.y),
+        wn_key_in_tile(a, t, edges, cell.x, cell.y + 1),
+        wn_key_in_tile(a, t, edges, cell.x + 1, cell.y + 1),
+    );
+}

@@ -97,31 +97,34 @@ fn wn_perlin_mix(g00: vec2<f32>, g10: vec2<f32>, g01: vec2<f32>, g11: vec2<f32>,
 
 // Value at offset f inside lattice cell `cell`, under addressing a, one function per hash.
 fn wn_perlin_perm(h: WnPermHash, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let k = wn_corner_keys(a, cell);
     return wn_perlin_mix(
-        wn_gradient_at(h.grads, wn_index_perm(h, wn_key(a, cell.x, cell.y))),
-        wn_gradient_at(h.grads, wn_index_perm(h, wn_key(a, cell.x + 1, cell.y))),
-        wn_gradient_at(h.grads, wn_index_perm(h, wn_key(a, cell.x, cell.y + 1))),
-        wn_gradient_at(h.grads, wn_index_perm(h, wn_key(a, cell.x + 1, cell.y + 1))),
+        wn_gradient_at(h.grads, wn_index_perm(h, k[0])),
+        wn_gradient_at(h.grads, wn_index_perm(h, k[1])),
+        wn_gradient_at(h.grads, wn_index_perm(h, k[2])),
+        wn_gradient_at(h.grads, wn_index_perm(h, k[3])),
         f,
     );
 }
 
 fn wn_perlin_xor(h: WnXorHash, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let k = wn_corner_keys(a, cell);
     return wn_perlin_mix(
-        wn_gradient_at(h.grads, wn_index_xor(h, wn_key(a, cell.x, cell.y))),
-        wn_gradient_at(h.grads, wn_index_xor(h, wn_key(a, cell.x + 1, cell.y))),
-        wn_gradient_at(h.grads, wn_index_xor(h, wn_key(a, cell.x, cell.y + 1))),
-        wn_gradient_at(h.grads, wn_index_xor(h, wn_key(a, cell.x + 1, cell.y + 1))),
+        wn_gradient_at(h.grads, wn_index_xor(h, k[0])),
+        wn_gradient_at(h.grads, wn_index_xor(h, k[1])),
+        wn_gradient_at(h.grads, wn_index_xor(h, k[2])),
+        wn_gradient_at(h.grads, wn_index_xor(h, k[3])),
         f,
     );
 }
 
 fn wn_olano(h: WnBbsHash, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let k = wn_corner_keys(a, cell);
     return wn_perlin_mix(
-        wn_gradient_at(h.grads, wn_index_bbs(h, wn_key(a, cell.x, cell.y))),
-        wn_gradient_at(h.grads, wn_index_bbs(h, wn_key(a, cell.x + 1, cell.y))),
-        wn_gradient_at(h.grads, wn_index_bbs(h, wn_key(a, cell.x, cell.y + 1))),
-        wn_gradient_at(h.grads, wn_index_bbs(h, wn_key(a, cell.x + 1, cell.y + 1))),
+        wn_gradient_at(h.grads, wn_index_bbs(h, k[0])),
+        wn_gradient_at(h.grads, wn_index_bbs(h, k[1])),
+        wn_gradient_at(h.grads, wn_index_bbs(h, k[2])),
+        wn_gradient_at(h.grads, wn_index_bbs(h, k[3])),
         f,
     );
 }
