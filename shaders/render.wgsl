@@ -75,14 +75,24 @@ fn wn_wang_multi_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
     return acc;
 }
 
-// `samples` reads per fragment at small offsets: the plain texture.
+// The plain texture, repeated, with explicit derivatives (what the Wang sampler does).
+@fragment
+fn wn_plain_grad_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    return textureSampleGrad(wn_map_texture, wn_map_sampler, uv, dpdx(uv), dpdy(uv));
+}
+
+// `samples` reads per fragment at small offsets: the plain texture, explicit derivatives as
+// wn_wang_multi_fs.
 @fragment
 fn wn_plain_multi_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let uv = wn_view_uv(pos);
+    let ddx = dpdx(uv);
+    let ddy = dpdy(uv);
     var acc = vec4<f32>(0.0);
     for (var i = 0u; i < wn_view.samples; i++) {
         let o = vec2<f32>(f32(i & 3u), f32(i >> 2u)) * (wn_view.inv_side * 3.0);
-        acc += textureSample(wn_map_texture, wn_map_sampler, uv + o);
+        acc += textureSampleGrad(wn_map_texture, wn_map_sampler, uv + o, ddx, ddy);
     }
     return acc;
 }

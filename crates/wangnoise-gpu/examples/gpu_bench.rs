@@ -1,15 +1,19 @@
-//! GPU performance of what the paper's §7.2 measured, on whatever adapter wgpu finds (lavapipe
-//! in this project's CI): sampling a Wang map against a plain texture, once and 16 times per
-//! pixel; direct evaluation of each modified (Wang-plane) noise against the unmodified
-//! (unbounded) one. Wall time of submit + wait, median of the runs after a warm-up.
+//! GPU performance on whatever adapter wgpu finds (lavapipe in this project's CI), ratios in
+//! one run: sampling a Wang map against `textureSample` and `textureSampleGrad` of the plain
+//! texture, once and 16 times per pixel; direct evaluation of each noise on the Wang plane by the
+//! runner's interpreter (blob) and by the specialised module `wangnoise shader` exports, with
+//! the specialised compile time; our exported Perlin against a hand-written peer (glsl-noise's
+//! classic 2D `cnoise`, transliterated to WGSL: examples/peer_cnoise.wgsl) in the same compute
+//! harness. Wall time of submit + wait, median of the runs after a warm-up.
 //!
 //! Usage: cargo run --release -p wangnoise-gpu --example gpu_bench [-- --size 1024 --eval-size 256 --runs 7]
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::render_map;
 use wangnoise::tiling::MappingSpec;
-use wangnoise_gpu::{build_blob, Filter, Fragment, Gpu, GpuAddressing, MappingParams, View};
+use wangnoise_gpu::{lower, Filter, Fragment, Gpu, GpuAddressing, MappingParams, View};
+use wangnoise_shaders::{export_plane, Lang, Tables};
 
 fn arg(name: &str, default: u32) -> u32 {
     let args: Vec<String> = std::env::args().collect();
@@ -18,6 +22,26 @@ fn arg(name: &str, default: u32) -> u32 {
 
 fn ns_per_pixel(d: Duration, pixels: u32) -> f64 {
     d.as_secs_f64() * 1e9 / pixels as f64
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// A compute kernel writing `value` (WGSL over `p`, plane pixel coordinates) for a size x size region.
+fn region_kernel(size: u32, value: &str) -> String {
+    format!(
+        "
+@group(0) @binding(0) var<storage, read_write> bench_out: array<f32>;
+@compute @workgroup_size(8, 8)
+fn bench_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    if id.x < {size}u && id.y < {size}u {{
+        let p = vec2<f32>(-3000.0, 1700.0) + (vec2<f32>(id.xy) + 0.5) * 0.75;
+        bench_out[id.y * {size}u + id.x] = {value};
+    }}
+}}
+"
+    )
 }
 
 fn main() {
@@ -36,32 +60,70 @@ fn main() {
     let map = render_map(&field, &tiling, RenderPath::Optimized, None);
     let side = tiling.map_side() as u32;
     let tex = gpu.map_texture(&map, side, side.trailing_zeros() + 1);
-    let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+    let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+    let blob = program.blob();
+    // The interpreter's region kernel, compiled on first use.
+    let t = Instant::now();
+    gpu.region(&blob, 0, 0, 8, 8);
+    let interpreter_compile = t.elapsed();
     let filter = if gpu.filterable_f32() { Filter::Bilinear } else { Filter::Nearest };
 
-    println!("| map sampling ({filter:?}, mipmapped 512x512 R32Float) | plain ns/px | Wang ns/px | Wang / plain |");
-    println!("|---|---|---|---|");
+    println!("| map sampling ({filter:?}, mipmapped 512x512 R32Float) | textureSample ns/px | textureSampleGrad ns/px | Wang sampler ns/px | Wang / textureSampleGrad |");
+    println!("|---|---|---|---|---|");
     for samples in [1u32, 16] {
         let view = View { origin: [-3000.0, 1700.0], scale: 0.75, width: size, height: size, filter, samples };
-        let (p, w) =
-            if samples == 1 { (Fragment::Plain, Fragment::Wang) } else { (Fragment::PlainMulti, Fragment::WangMulti) };
-        let tp = gpu.time_render(p, &blob, &tex, side, &view, 2, runs);
-        let tw = gpu.time_render(w, &blob, &tex, side, &view, 2, runs);
-        let (a, b) = (ns_per_pixel(tp, size * size), ns_per_pixel(tw, size * size));
-        println!("| {samples} read(s) per pixel | {a:.2} | {b:.2} | {:.2} |", b / a);
+        let px = size * size;
+        // Over the specialised module (what an export runs), as every row.
+        let time = |f| ns_per_pixel(gpu.time_render_specialised(&program, f, &tex, side, &view, 2, runs).1, px);
+        let (plain, grad, wang) = if samples == 1 {
+            (format!("{:.2}", time(Fragment::Plain)), time(Fragment::PlainGrad), time(Fragment::Wang))
+        } else {
+            ("".into(), time(Fragment::PlainMulti), time(Fragment::WangMulti))
+        };
+        println!("| {samples} read(s) per pixel | {plain} | {grad:.2} | {wang:.2} | {:.2} |", wang / grad);
     }
 
-    println!("\n| direct evaluation (compute) | unmodified (unbounded) ns/px | modified (Wang plane) ns/px | modified / unmodified |");
-    println!("|---|---|---|---|");
+    println!("\n| direct evaluation on the Wang plane (compute) | interpreter ns/px | specialised ns/px | interpreter / specialised | specialised compile ms |");
+    println!("|---|---|---|---|---|");
     for name in ["perlin", "perlin-xor", "olano", "better-gradient", "gabor", "worley"] {
         let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 1);
-        let time = |a: GpuAddressing| {
-            let blob = build_blob(&spec, &a, &mapping).unwrap();
-            gpu.time_region(&blob, eval, eval, 2, runs)
-        };
-        let tu = time(GpuAddressing::Unbounded);
-        let tw = time(GpuAddressing::WangPlane(tiling));
-        let (a, b) = (ns_per_pixel(tu, eval * eval), ns_per_pixel(tw, eval * eval));
-        println!("| {name} | {a:.1} | {b:.1} | {:.2} |", b / a);
+        let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+        let ti = gpu.time_region(&program.blob(), eval, eval, 2, runs);
+        let s = gpu.specialised(&program);
+        let ts = gpu.time_region_specialised(&s, eval, eval, 2, runs);
+        let (a, b) = (ns_per_pixel(ti, eval * eval), ns_per_pixel(ts, eval * eval));
+        println!("| {name} | {a:.1} | {b:.1} | {:.2} | {:.0} |", a / b, ms(s.compile));
     }
+    println!(
+        "\n(The interpreter's region kernel, shared by every noise, compiled in {:.0} ms.)",
+        ms(interpreter_compile)
+    );
+
+    // Our exported WGSL include against the peer, in the same user-shader harness.
+    println!("\n| in a user's compute shader ({eval}x{eval}) | compile ms | ns/px |");
+    println!("|---|---|---|");
+    let groups = [eval.div_ceil(8), eval.div_ceil(8), 1];
+    let n = (eval * eval) as usize;
+    let tables = Tables::Texture { group: 0, binding: 1 };
+    let ours = export_plane(Lang::Wgsl, &spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap();
+    let peer = include_str!("peer_cnoise.wgsl");
+    let mut rows = Vec::new();
+    for (what, src, with_tables) in [
+        (
+            "our Perlin (WGSL export, Wang plane)",
+            format!("{ours}{}", region_kernel(eval, "wn_noise(p)")),
+            Some(&program),
+        ),
+        (
+            "glsl-noise cnoise (WGSL transliteration)",
+            format!("{peer}{}", region_kernel(eval, "cnoise(p / 16.0)")),
+            None,
+        ),
+    ] {
+        let (c, t) = gpu.time_custom(&src, "bench_main", n, groups, with_tables, 2, runs);
+        let per = ns_per_pixel(t, eval * eval);
+        rows.push(per);
+        println!("| {what} | {:.0} | {per:.1} |", ms(c));
+    }
+    println!("\nour Perlin / peer: {:.2}", rows[0] / rows[1]);
 }

@@ -83,13 +83,15 @@ pub enum Fragment {
     Plain,
     /// `samples` reads per fragment through the Wang sampler.
     WangMulti,
-    /// `samples` reads per fragment of the plain texture.
+    /// `samples` reads per fragment of the plain texture (`textureSampleGrad`).
     PlainMulti,
     /// Direct evaluation of the blob's field per fragment.
     Noise,
     /// The plane through the tile-aware chain sampler (`wn_texture_sample_mips_grad`) with the
     /// view's exact derivatives (`View::scale_y` for anisotropic views).
     WangMips,
+    /// The plain texture repeated, with explicit derivatives (`textureSampleGrad`).
+    PlainGrad,
 }
 
 impl Fragment {
@@ -101,6 +103,7 @@ impl Fragment {
             Fragment::PlainMulti => "wn_plain_multi_fs",
             Fragment::Noise => "wn_noise_fs",
             Fragment::WangMips => "wn_wang_mips_fs",
+            Fragment::PlainGrad => "wn_plain_grad_fs",
         }
     }
 }
@@ -178,7 +181,7 @@ struct Render {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    pipelines: [OnceLock<wgpu::RenderPipeline>; 6],
+    pipelines: [OnceLock<wgpu::RenderPipeline>; 7],
 }
 
 /// A device with the library's pipelines (compiled on first use).
@@ -458,21 +461,25 @@ impl Gpu {
 
     fn render(&self) -> &Render {
         self.render.get_or_init(|| {
-            let module = self.shader("wangnoise render", wangnoise_shaders::render_module());
+            let blob = wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            };
+            self.render_state(wangnoise_shaders::render_module(), blob)
+        })
+    }
+
+    /// A render module and its layout: binding 0 (the blob, or a specialised module's tables)
+    /// of type `data`, the view, the map and its sampler.
+    fn render_state(&self, src: String, data: wgpu::BindingType) -> Render {
+        {
+            let module = self.shader("wangnoise render", src);
             let fs = wgpu::ShaderStages::FRAGMENT;
             let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("wangnoise render"),
                 entries: &[
-                    wgpu::BindGroupLayoutEntry {
-                        binding: 0,
-                        visibility: fs,
-                        ty: wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Storage { read_only: true },
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                        count: None,
-                    },
+                    wgpu::BindGroupLayoutEntry { binding: 0, visibility: fs, ty: data, count: None },
                     wgpu::BindGroupLayoutEntry {
                         binding: 1,
                         visibility: fs,
@@ -511,7 +518,7 @@ impl Gpu {
                 immediate_size: 0,
             });
             Render { layout, pipeline_layout: pl, module, pipelines: Default::default() }
-        })
+        }
     }
 
     /// A single-channel map as an R32Float texture with `levels` mip levels (level 0 is `map`,
@@ -649,7 +656,20 @@ impl Gpu {
         view: &View,
         scale_y: f32,
     ) -> (wgpu::Texture, wgpu::BindGroup) {
-        let r = self.render();
+        let blob_buf = self.storage("blob", blob);
+        self.render_setup_with(self.render(), blob_buf.as_entire_binding(), map, map_side, view, scale_y)
+    }
+
+    /// The target and bind group of a render of `r` with `data` at binding 0.
+    fn render_setup_with(
+        &self,
+        r: &Render,
+        data: wgpu::BindingResource,
+        map: &wgpu::Texture,
+        map_side: u32,
+        view: &View,
+        scale_y: f32,
+    ) -> (wgpu::Texture, wgpu::BindGroup) {
         if view.filter == Filter::Bilinear {
             assert!(self.filterable_f32, "this adapter cannot filter R32Float textures (FLOAT32_FILTERABLE)");
         }
@@ -669,7 +689,6 @@ impl Gpu {
             ..Default::default()
         });
         let uniform = view.uniform(map_side, scale_y);
-        let blob_buf = self.storage("blob", blob);
         let view_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),
             contents: bytemuck::bytes_of(&uniform),
@@ -680,7 +699,7 @@ impl Gpu {
             label: None,
             layout: &r.layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: blob_buf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 0, resource: data },
                 wgpu::BindGroupEntry { binding: 1, resource: view_buf.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&map_view) },
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&sampler) },
@@ -700,7 +719,10 @@ impl Gpu {
     }
 
     fn pipeline(&self, f: Fragment) -> &wgpu::RenderPipeline {
-        let r = self.render();
+        self.pipeline_of(self.render(), f)
+    }
+
+    fn pipeline_of<'a>(&self, r: &'a Render, f: Fragment) -> &'a wgpu::RenderPipeline {
         r.pipelines[f as usize].get_or_init(|| {
             self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(f.entry()),
@@ -737,7 +759,16 @@ impl Gpu {
         bind: &wgpu::BindGroup,
         passes: u32,
     ) -> wgpu::CommandEncoder {
-        let pipeline = self.pipeline(frag);
+        self.encode_render_with(self.pipeline(frag), target, bind, passes)
+    }
+
+    fn encode_render_with(
+        &self,
+        pipeline: &wgpu::RenderPipeline,
+        target: &wgpu::Texture,
+        bind: &wgpu::BindGroup,
+        passes: u32,
+    ) -> wgpu::CommandEncoder {
         let tv = target.create_view(&Default::default());
         let mut enc = self.device.create_command_encoder(&Default::default());
         for _ in 0..passes {
@@ -814,15 +845,16 @@ impl Gpu {
         bind: &wgpu::BindGroup,
         groups: [u32; 2],
     ) -> wgpu::CommandEncoder {
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], 1);
-        }
-        enc
+        self.dispatch3(pipeline, bind, [groups[0], groups[1], 1])
     }
+}
+
+/// A user's compute pipeline with its bindings ([`Gpu::run_custom`]).
+struct Custom {
+    pipeline: wgpu::ComputePipeline,
+    bind: wgpu::BindGroup,
+    out: wgpu::Buffer,
+    size: u64,
 }
 
 /// 2x2 box average of a `side x side` image.
@@ -852,6 +884,46 @@ impl Gpu {
         groups: [u32; 3],
         tables: Option<&GpuProgram>,
     ) -> Vec<u32> {
+        let c = self.custom(src, entry, out_words, tables);
+        let enc = self.dispatch3(&c.pipeline, &c.bind, groups);
+        self.read_back(enc, &c.out, c.size)
+    }
+
+    /// A user's compute shader as for [`Gpu::run_custom`]: the wall time of compiling it (module
+    /// and pipeline), and the median time of one dispatch over `runs` after `warmup`.
+    pub fn time_custom(
+        &self,
+        src: &str,
+        entry: &str,
+        out_words: usize,
+        groups: [u32; 3],
+        tables: Option<&GpuProgram>,
+        warmup: u32,
+        runs: u32,
+    ) -> (Duration, Duration) {
+        let t = Instant::now();
+        let c = self.custom(src, entry, out_words, tables);
+        let compile = t.elapsed();
+        (compile, self.median_submit(warmup, runs, || self.dispatch3(&c.pipeline, &c.bind, groups)))
+    }
+
+    fn dispatch3(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        bind: &wgpu::BindGroup,
+        groups: [u32; 3],
+    ) -> wgpu::CommandEncoder {
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind, &[]);
+            pass.dispatch_workgroups(groups[0], groups[1], groups[2]);
+        }
+        enc
+    }
+
+    fn custom(&self, src: &str, entry: &str, out_words: usize, tables: Option<&GpuProgram>) -> Custom {
         let module = self.shader("custom", src.to_string());
         let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(entry),
@@ -878,13 +950,6 @@ impl Gpu {
             layout: &pipeline.get_bind_group_layout(0),
             entries: &entries,
         });
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], groups[2]);
-        }
-        self.read_back(enc, &out, size)
+        Custom { pipeline, bind, out, size }
     }
 }

@@ -3,10 +3,10 @@
 //! texture at `@group(0) @binding(0)`), with the runner's point and region kernels. The tests
 //! prove it against the CPU as they prove the interpreter; the benchmark times its compile.
 
-use crate::{Gpu, Job};
+use crate::{Fragment, Gpu, Job, View};
 use std::time::{Duration, Instant};
 use wangnoise_shaders::specialise::{specialise, table_texels, Tables, TABLE_WIDTH};
-use wangnoise_shaders::{specialised_compute_module, GpuProgram};
+use wangnoise_shaders::{specialised_compute_module, specialised_render_module, GpuProgram};
 use wgpu::util::DeviceExt;
 
 /// One field's specialised kernels and table texture.
@@ -173,5 +173,35 @@ impl Gpu {
         let (_out, bind) = self.specialised_bindings(s, job, &[0], (width * height * 4) as u64);
         let groups = [width.div_ceil(8), height.div_ceil(8)];
         self.median_submit(warmup, runs, || self.dispatch(&s.region, &bind, groups))
+    }
+
+    /// A render of `frag` over the specialised module of `program` (tables at binding 0), as
+    /// [`Gpu::time_render`]: the wall time of compiling its pipeline, and the median frame.
+    #[allow(clippy::too_many_arguments)]
+    pub fn time_render_specialised(
+        &self,
+        program: &GpuProgram,
+        frag: Fragment,
+        map: &wgpu::Texture,
+        map_side: u32,
+        view: &View,
+        warmup: u32,
+        runs: u32,
+    ) -> (Duration, Duration) {
+        let t = Instant::now();
+        let src = specialised_render_module(&specialise(program, Tables::Texture { group: 0, binding: 0 }));
+        let tables = wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Uint,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        };
+        let r = self.render_state(src, tables);
+        let pipeline = self.pipeline_of(&r, frag);
+        let compile = t.elapsed();
+        // Always bound (one row of zeros without tables): the layout has the binding.
+        let table_view = self.table_texture(program);
+        let (target, bind) =
+            self.render_setup_with(&r, wgpu::BindingResource::TextureView(&table_view), map, map_side, view, 0.0);
+        (compile, self.median_submit(warmup, runs, || self.encode_render_with(pipeline, &target, &bind, 1)))
     }
 }
