@@ -96,7 +96,7 @@ WEBGL2_PAGE = """<!doctype html><html><body><script type="module">
 import * as g from '/glue.js';
 try {
   const [include, map, tables] = await Promise.all([
-    g.fetchText('/wangnoise.glsl'), g.fetchNpy('/maps/perlin.npy'), g.fetchNpy('/tables.npy')]);
+    g.fetchText('/@INCLUDE@'), g.fetchNpy('/@MAP@'), g.fetchNpy('/@TABLES@')]);
   const ctx = g.webgl2(512, 512);
   const p = g.program(ctx.gl, g.FULLSCREEN_VS, g.GLSL_ES_HEADER + include + SNIPPET);
   g.textures(ctx.gl, map, tables);
@@ -109,11 +109,15 @@ try {
 </script></body></html>"""
 
 
+def webgl2_page(origin, include="wangnoise.glsl", map_="maps/perlin.npy", tables="tables.npy"):
+    page = WEBGL2_PAGE.replace("@INCLUDE@", include).replace("@MAP@", map_).replace("@TABLES@", tables)
+    return page.replace("ORIGIN", repr(origin)).replace("SNIPPET", repr(snippets()["glsl-es"]))
+
+
 def test_webgl2_snippet_as_written(site_page, server, site):
-    glsl = snippets()["glsl-es"]
     origin_tile = (-5, 2)
     origin = [origin_tile[0] * 128.0, origin_tile[1] * 128.0]
-    body = WEBGL2_PAGE.replace("SNIPPET", repr(glsl)).replace("ORIGIN", repr(origin))
+    body = webgl2_page(origin)
     r = open_page(site_page, server, body)
     want = plane(site, origin_tile)
     from_map = floats(r["fromMap"], 512, 512)[::-1]
@@ -122,6 +126,23 @@ def test_webgl2_snippet_as_written(site_page, server, site):
     err = np.abs(direct - want).max()
     assert err <= 1e-5, f"direct evaluation differs by {err}"
     print(f"WebGL2: first frame {r['ms']:.0f} ms")
+
+
+def test_gabor_direct_evaluation_within_1e5_in_chromium(site_page, server, site):
+    """SwiftShader's cos errs 1.9e-4 at Gabor's arguments; the library's own wn_cos (the CPU's
+    cos_f32) keeps direct evaluation within 1e-5 of the CPU."""
+    d = site / "gabor"
+    d.mkdir(exist_ok=True)
+    wangnoise(site, "generate", "gabor", "--tile-size", "64", "-o", "gabor/map.npy")
+    wangnoise(site, "shader", "--lang", "glsl-es", "--from", "gabor/map.json", "-o", "gabor/wangnoise.glsl",
+              "--tables-out", "gabor/tables.npy")
+    wangnoise(site, "plane", "--from", "gabor/map.json", "--tiles", "8x8", "--origin", "-3,5", "-o", "gabor/plane.npy")
+    body = webgl2_page([-192.0, 320.0], "gabor/wangnoise.glsl", "gabor/map.npy", "gabor/tables.npy")
+    r = open_page(site_page, server, body)
+    want = np.load(d / "plane.npy")
+    err = np.abs(floats(r["direct"], 512, 512)[::-1] - want).max()
+    print(f"Gabor in Chromium: max |GPU - CPU| = {err:.2e}")
+    assert err <= 1e-5, f"Gabor direct evaluation differs by {err}"
 
 
 WEBGPU_PAGE = """<!doctype html><html><body><script type="module">
