@@ -705,7 +705,12 @@ impl Gpu {
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&sampler) },
             ],
         });
-        let target = self.device.create_texture(&wgpu::TextureDescriptor {
+        (self.target(view), bind)
+    }
+
+    /// The R32Float render target of a view.
+    fn target(&self, view: &View) -> wgpu::Texture {
+        self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("target"),
             size: wgpu::Extent3d { width: view.width, height: view.height, depth_or_array_layers: 1 },
             mip_level_count: 1,
@@ -714,8 +719,24 @@ impl Gpu {
             format: TARGET_FORMAT,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
-        });
-        (target, bind)
+        })
+    }
+
+    /// A render pass into `tv`, cleared to black.
+    fn clear_pass<'e>(enc: &'e mut wgpu::CommandEncoder, tv: &wgpu::TextureView) -> wgpu::RenderPass<'e> {
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: tv,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
     }
 
     fn pipeline(&self, f: Fragment) -> &wgpu::RenderPipeline {
@@ -772,22 +793,7 @@ impl Gpu {
         let tv = target.create_view(&Default::default());
         let mut enc = self.device.create_command_encoder(&Default::default());
         for _ in 0..passes {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: None,
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &tv,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = Self::clear_pass(&mut enc, &tv);
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, bind, &[]);
             pass.draw(0..3, 0..1);
@@ -905,6 +911,105 @@ impl Gpu {
         let c = self.custom(src, entry, out_words, tables);
         let compile = t.elapsed();
         (compile, self.median_submit(warmup, runs, || self.dispatch3(&c.pipeline, &c.bind, groups)))
+    }
+
+    /// Renders a user's material shader (`src`: vertex entry `vs`, fragment entry `fs`) into a
+    /// `width x height` R32Float target, with the map at `@group(2) @binding(0)` and a nearest,
+    /// repeating sampler at `@group(2) @binding(1)` (groups 0 and 1 empty, as a Bevy material's
+    /// own bindings), and reads the target back: how the tests run docs/shaders.md's WGSL snippet.
+    pub fn render_material(
+        &self,
+        src: &str,
+        vs: &str,
+        fs: &str,
+        map: &wgpu::Texture,
+        width: u32,
+        height: u32,
+    ) -> Vec<f32> {
+        let module = self.shader("material", src.to_string());
+        let stage = wgpu::ShaderStages::FRAGMENT;
+        let empty =
+            self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: None, entries: &[] });
+        let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("material"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: stage,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: stage,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("material"),
+            bind_group_layouts: &[Some(&empty), Some(&empty), Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("material"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: TARGET_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..Default::default()
+        });
+        let map_view = map.create_view(&Default::default());
+        let group0 =
+            self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout: &empty, entries: &[] });
+        let group2 = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&map_view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
+            ],
+        });
+        let view = View { origin: [0.0; 2], scale: 1.0, width, height, filter: Filter::Nearest, samples: 1 };
+        let target = self.target(&view);
+        let tv = target.create_view(&Default::default());
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = Self::clear_pass(&mut enc, &tv);
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group0, &[]);
+            pass.set_bind_group(1, &group0, &[]);
+            pass.set_bind_group(2, &group2, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        self.read_target(enc, &target, &view)
     }
 
     fn dispatch3(

@@ -1,9 +1,13 @@
 //! Every shader snippet of docs/shaders.md marked `test=` compiles with an exported include in
 //! front: WGSL by naga, GLSL ES and HLSL by glslangValidator. (The browser tests,
 //! tests/browser/test_snippets.py, run the three.js, GLSL ES and WGSL ones and compare pixels.)
+//! The WGSL (Bevy/wgpu) one also runs here on lavapipe as a material: pixels against the CPU plane.
 
+mod common;
 use std::process::Command;
+use wangnoise::field::{Addressing, Field, RenderPath};
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
+use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
 use wangnoise_shaders::{export_plane, validate_wgsl, Lang, MappingParams, Tables};
 
@@ -96,4 +100,42 @@ fn every_marked_snippet_compiles() {
             other => panic!("unknown snippet test '{other}'"),
         }
     }
+}
+
+/// The WGSL snippet as a material's fragment shader on lavapipe: a full-screen triangle whose
+/// uv covers one plane pixel a fragment (the snippet shows uv * 4.0 map widths), the float map
+/// at group 2, nearest. Equal to the CPU plane up to the snippet's display mapping 0.5 + 0.5 v
+/// (inverted here: within one rounding, 6e-8).
+#[test]
+fn wgsl_snippet_renders_the_cpus_plane() {
+    let Some(g) = common::gpu() else { return };
+    let wgsl = &snippets().into_iter().find(|(t, _)| t == "wgsl").expect("the wgsl snippet").1;
+    let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
+    let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+    let m = MappingParams::new(MappingSpec::Pcg, 2, 0);
+    let side = t.map_side() as u32;
+    let (tx, ty, n) = (3i32, -7i32, 256u32);
+    let uv0 = [tx as f32 * 128.0 / (4 * side) as f32, ty as f32 * 128.0 / (4 * side) as f32];
+    let span = n as f32 / (4 * side) as f32;
+    let vertex = format!(
+        "
+struct WnTestVs {{ @builtin(position) pos: vec4<f32>, @location(2) uv: vec2<f32> }}
+@vertex fn wn_test_vs(@builtin(vertex_index) i: u32) -> WnTestVs {{
+    let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    let uv = vec2<f32>({:?}, {:?}) + p * {span:?};
+    return WnTestVs(vec4<f32>(p.x * 2.0 - 1.0, 1.0 - p.y * 2.0, 0.0, 1.0), uv);
+}}
+",
+        uv0[0], uv0[1]
+    );
+    let src = format!("{}\n{wgsl}{vertex}", include(Lang::Wgsl));
+    let field = Field::new(&spec, &Addressing::WangMap(t)).unwrap();
+    let map = render_map(&field, &t, RenderPath::Optimized, None);
+    let tex = g.map_texture(&map, side, 1);
+    let got = g.render_material(&src, "wn_test_vs", "fragment", &tex, n, n);
+    let plane = Field::new(&spec, &Addressing::WangPlane(t, m.build().unwrap())).unwrap();
+    let want =
+        render_region(&plane, tx as i64 * 128, ty as i64 * 128, n as usize, n as usize, RenderPath::Optimized, None);
+    let worst = got.iter().zip(&want).map(|(c, w)| ((*c as f64 - 0.5) * 2.0 - *w as f64).abs()).fold(0.0, f64::max);
+    assert!(worst <= 1.2e-7, "the WGSL snippet differs from the CPU plane by {worst}");
 }
