@@ -52,11 +52,11 @@ def report(r, version):
     by = {c["name"]: c for c in r["results"]}
     px = r["width"] * r["height"]
     print(f"Chromium {version} headless, WebGL2 on {r['renderer']}; {r['width']}x{r['height']} target, "
-          f"median of {r['runs']} frames; map filtering {'trilinear' if r['linear'] else 'nearest'}\n")
-    print("| program | first draw (compile + 1 frame) ms | frame ms | ns/pixel | Msamples/s |")
+          f"{r['runs']} rounds of every program in turn, the fastest frame of each (median in brackets); map filtering {'trilinear' if r['linear'] else 'nearest'}\n")
+    print("| program | compile: first draw, 1 px, ms | frame ms (median) | ns/pixel | Msamples/s |")
     print("|---|---|---|---|---|")
     for c in r["results"]:
-        print(f"| {c['name']} | {c['first']:.0f} | {c['frame']:.1f} | {c['nsPerPixel']:.1f} | {px / c['frame'] / 1e3:.1f} |")
+        print(f"| {c['name']} | {c['first']:.0f} | {c['frame']:.1f} ({c['median']:.1f}) | {c['nsPerPixel']:.1f} | {px / c['frame'] / 1e3:.1f} |")
     for c in r["webgpu"]:
         print(f"| {c['name']} (WebGPU createRenderPipelineAsync) | {c['pipeline']:.0f} | | | |")
     ratio = lambda a, b: by[a]["frame"] / by[b]["frame"]  # noqa: E731
@@ -70,7 +70,7 @@ def report(r, version):
     print(f"| Wang sampler / textureGrad, 16 reads | {ratio('Wang sampler wn_texture_grad, 16 reads', 'textureGrad(), 16 reads'):.2f} | <= 1.2 |")
     print(f"| textureGrad / texture, 1 read | {ratio('textureGrad(), 1 read', 'texture(), 1 read'):.2f} | |")
     worst = max(c["first"] for c in r["results"])
-    print(f"| slowest first draw (compile), ms | {worst:.0f} | < 1000 |")
+    print(f"| slowest compile (first draw of 1 pixel), ms | {worst:.0f} | < 1000 |")
 
 
 if __name__ == "__main__":

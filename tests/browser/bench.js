@@ -59,17 +59,38 @@ export async function runBench({ width, height, runs }) {
   // Olano's include reads its own gradient table (the other noises' tables are the perlin ones
   // or none): bound on unit 2 for its program.
   const olanoTables = await g.fetchNpy('/bench/olano_tables.npy');
-  const results = [];
-  for (const [name, include, body] of cases) {
-    const t = performance.now();
+  // Compile each program (its first draw, one pixel), then time every program once a round,
+  // `runs` rounds: load from other processes only adds time, so the minimum over the rounds
+  // is the steadiest figure; the median is kept too.
+  const programs = cases.map(([name, include, body]) => {
     const p = g.program(ctx.gl, g.FULLSCREEN_VS, fragment(include, body));
-    const link = performance.now() - t;
-    g.use(ctx.gl, p, { origin: [-3000, 1700] });
-    if (include === olano) g.bindTables(ctx.gl, p, olanoTables, 2);
-    const { first, frame } = g.timeDraws(ctx, runs);
+    const bind = () => {
+      g.use(ctx.gl, p, { origin: [-3000, 1700] });
+      if (include === olano) g.bindTables(ctx.gl, p, olanoTables, 2);
+    };
+    bind();
+    const compile = g.timeDraws(ctx, 0).first;
+    return { name, bind, compile, frames: [] };
+  });
+  for (let round = 0; round < runs; round++) {
+    for (const p of programs) {
+      p.bind();
+      p.frames.push(g.timeFrame(ctx));
+    }
+  }
+  const results = programs.map(({ name, compile, frames }) => {
+    frames.sort((a, b) => a - b);
+    const frame = frames[0];
+    return { name, api: 'WebGL2', first: compile, frame, median: frames[Math.floor(frames.length / 2)],
+      nsPerPixel: (frame * 1e6) / (width * height) };
+  });
+  // A value of each program, drawn once more (finite: the test checks).
+  for (const [i, p] of programs.entries()) {
+    p.bind();
+    ctx.gl.drawArrays(ctx.gl.TRIANGLES, 0, 3);
     const px = new Float32Array(4);
     ctx.gl.readPixels(width >> 1, height >> 1, 1, 1, ctx.gl.RGBA, ctx.gl.FLOAT, px);
-    results.push({ name, api: 'WebGL2', link, first, frame, nsPerPixel: (frame * 1e6) / (width * height), sample: px[0] });
+    results[i].sample = px[0];
   }
   return { width, height, runs, linear, results, webgpu: await webgpuCompiles(), renderer: rendererName(ctx.gl) };
 }

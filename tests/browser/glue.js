@@ -135,17 +135,24 @@ export function drawAndRead({ gl, width, height }) {
   return px;
 }
 
-// Milliseconds of the first draw (the driver's compile and one frame), then the median frame
-// over `runs` draws, each waited for by a one-pixel read.
-export function timeDraws({ gl }, runs) {
+// Milliseconds of one draw, waited for by a one-pixel read.
+export function timeFrame({ gl }) {
   const one = new Float32Array(4);
-  const frame = () => {
-    const t = performance.now();
-    gl.drawArrays(gl.TRIANGLES, 0, 3);
-    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, one);
-    return performance.now() - t;
-  };
+  const t = performance.now();
+  gl.drawArrays(gl.TRIANGLES, 0, 3);
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, one);
+  return performance.now() - t;
+}
+
+// Milliseconds of the first draw, into a 1 x 1 viewport (the driver's compile, WebGL2 compiles
+// at the first draw), then the median frame over `runs` draws, each waited for by a one-pixel
+// read.
+export function timeDraws(ctx, runs) {
+  const { gl, width, height } = ctx;
+  const frame = () => timeFrame(ctx);
+  gl.viewport(0, 0, 1, 1);
   const first = frame();
+  gl.viewport(0, 0, width, height);
   const times = [];
   for (let i = 0; i < runs; i++) times.push(frame());
   times.sort((a, b) => a - b);
