@@ -26,7 +26,7 @@ struct WnGabor {
 }
 
 // cos(x) in f32 from + and * only: x - n 2 pi (Cody-Waite: n * 6.28125 is exact, so is the
-// first difference), then the Taylor polynomial to r^16 on [-pi, pi] (error below 1.5e-7).
+// first difference), then the Taylor polynomial to r^16 on [-pi, pi] (within 1e-6 of cos).
 fn wn_cos(x: f32) -> f32 {
     let n = floor(x * 0.15915494 + 0.5);
     let r = (x - n * 6.28125) - n * 0.0019353072;
