@@ -215,3 +215,49 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
     refused(&["plane", "--from", d.join("bad.json").to_str().unwrap(), "-o", o], &["bad.json"]);
     assert!(files_in(&d).iter().all(|f| f == "bad.json"), "refused requests left files: {:?}", files_in(&d));
 }
+
+/// `shader` writes a specialised include (constants, no blob) and the table texture it reads:
+/// `--tables-out` holds exactly the lowered program's tables, padded to rows of 1024; `--tables
+/// inline` binds nothing; bad table flags are refused naming the value and what is accepted.
+#[test]
+fn shader_writes_a_specialised_include_and_its_tables() {
+    let d = tmp("shader");
+    let map = d.join("m.png");
+    ok(&["generate", "perlin", "--tile-size", "64", "--cell-size", "16", "--seed", "3", "-o", map.to_str().unwrap()]);
+    let json = d.join("m.json");
+    let (inc, npy) = (d.join("w.glsl"), d.join("t.npy"));
+    ok(&[
+        "shader",
+        "--lang",
+        "glsl-es",
+        "--from",
+        json.to_str().unwrap(),
+        "-o",
+        inc.to_str().unwrap(),
+        "--tables-out",
+        npy.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&inc).unwrap();
+    assert!(
+        text.contains("uniform highp usampler2D wn_tables;") && text.contains("wn_perlin_perm(WnPermHash("),
+        "{text}"
+    );
+    assert!(!text.contains("wn_u32") && !text.contains("WN_BLOB"));
+    let bytes = std::fs::read(&npy).unwrap();
+    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
+    assert!(header.contains("'descr': '<u4'") && header.contains("'shape': (1, 1024)"), "{header}");
+    let words: Vec<u32> =
+        bytes[10 + header_len..].chunks(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
+    let spec = wangnoise::field::NoiseSpec::new(wangnoise::field::NoiseKind::by_name("perlin").unwrap(), 16, 3);
+    let t = wangnoise::field::TilingSpec { colours: 2, tile_size: 64, band: Some(0) };
+    let m = wangnoise_shaders::MappingParams::new(wangnoise::tiling::MappingSpec::Pcg, 2, 3);
+    let tables = wangnoise_shaders::export::plane_program(&spec, t, &m).unwrap().tables;
+    assert_eq!(&words[..tables.len()], &tables[..]);
+    assert!(words[tables.len()..].iter().all(|&w| w == 0) && words.len() == 1024);
+
+    let inline = ok(&["shader", "--lang", "wgsl", "--from", json.to_str().unwrap(), "--tables", "inline"]);
+    assert!(inline.contains("var<private> WN_TABLES") && !inline.contains("wn_tables"));
+    refused(&["shader", "--tables", "buffer"], &["--tables 'buffer'", "texture, inline"]);
+    refused(&["shader", "--tables-binding", "2"], &["--tables-binding '2'", "GROUP:BINDING"]);
+}
