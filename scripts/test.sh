@@ -25,8 +25,10 @@ need cmake || apt_pkgs+=(cmake)
 need c++ || apt_pkgs+=(g++)
 need glslangValidator || apt_pkgs+=(glslang-tools)
 need spirv-val || apt_pkgs+=(spirv-tools)
-# The browser viewer's tests (web/tests) drive the system's Chromium through Playwright.
+# The browser tests (tests/browser: the engine snippets; web/tests: the viewer) drive apt's
+# Chromium with Playwright; three.js, glsl-noise and ktx-parse come from npm.
 need chromium || apt_pkgs+=(chromium)
+need npm || apt_pkgs+=(npm)
 # Debian's python3 comes without venv/ensurepip; python3-venv provides them.
 if need python3 && ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
   apt_pkgs+=(python3-venv)
@@ -94,15 +96,19 @@ python3 -m venv target/pyenv
 # dask, distributed, zarr and xarray: the optional `wangnoise[dask]` extra (tests/test_dask.py).
 # texture2ddecoder and pillow decode the engine textures' BC blocks and DDS files, and ktx-parse
 # (node) reads their KTX2 containers (python/tests/test_engine_files.py): readers not our own.
-# playwright drives the system's Chromium for web/tests (its own browsers are never installed).
+# playwright drives apt's Chromium (tests/browser, web/tests); never `playwright install` (it
+# downloads one).
 CARGO_TARGET_DIR="$PWD/target" target/pyenv/bin/pip install -q "./python[dask]" numpy pytest texture2ddecoder pillow playwright
-if need npm; then
-  npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 >/dev/null
-fi
+npm install --silent --no-audit --no-fund --prefix target/node ktx-parse@2 three@0.187 glsl-noise@0.0.0 >/dev/null
 (cd python && WANGNOISE_BIN="$PWD/../target/release/wangnoise" ../target/pyenv/bin/python -m pytest -q tests)
 
-# The browser viewer in headless Chromium (WebGL2 on SwiftShader, WebGPU on its fallback adapter),
-# served by `wangnoise view`; the wasm maps against the CLI and the Python package.
-step "browser viewer (web/tests: pytest, headless Chromium)"
+# --- Browser ------------------------------------------------------------------------------------
+# docs/shaders.md's three.js, WebGL2 and WebGPU snippets run as written in headless Chromium
+# (SwiftShader); pixels are compared with `wangnoise plane`; the benchmark page runs once, small.
+# Then the browser viewer (WebGL2 on SwiftShader, WebGPU on its fallback adapter), served by
+# `wangnoise view`; its wasm maps against the CLI and the Python package.
+step "browser tests (headless Chromium: tests/browser, web/tests)"
+# Two runs: each suite starts its own Playwright (two sync instances cannot share a process).
+WANGNOISE_BIN="$PWD/target/release/wangnoise" target/pyenv/bin/python -m pytest -q tests/browser
 WANGNOISE_BIN="$PWD/target/release/wangnoise" target/pyenv/bin/python -m pytest -q web/tests
 step "all tests passed"

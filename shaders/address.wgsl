@@ -2,13 +2,13 @@
 // address.wgsl: the addressing of crates/wangnoise/src/address.rs, the function from a lattice
 // point or grid cell (i, j) to the integer key its random content is hashed from.
 //
-// An addressing occupies 6 words of the blob:
-//   [0] kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane
-//   [1] periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
-//   [2] Wang: lo (local indices < lo are in the zone of the tile's own west/north edge line)
-//   [3] Wang: hi (local indices >= c - hi are in the zone of the next edge line)
-//   [4] Wang: K, colours per edge
-//   [5] Wang plane: blob offset of the tile mapping
+// An addressing is a WnAddr (5 words in the runner's blob, in this order):
+//   kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane (under the plane's tile mapping,
+//         wn_plane_edge of the data module)
+//   n: periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
+//   lo: Wang: local indices < lo are in the zone of the tile's own west/north edge line
+//   hi: Wang: local indices >= c - hi are in the zone of the next edge line
+//   k: Wang: K, colours per edge
 // For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
 // ---------------------------------------------------------------------------------------------
 
@@ -18,7 +18,6 @@ struct WnAddr {
     lo: i32,
     hi: i32,
     k: u32,
-    mo: u32,
 }
 
 const WN_ADDR_UNBOUNDED: u32 = 0u;
@@ -26,16 +25,12 @@ const WN_ADDR_PERIODIC: u32 = 1u;
 const WN_ADDR_WANG_MAP: u32 = 2u;
 const WN_ADDR_WANG_PLANE: u32 = 3u;
 
-fn wn_addr_load(o: u32) -> WnAddr {
-    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u));
-}
-
 // Colour of the vertical edge line ex beside tile row ty.
 fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
     }
-    return wn_edge(a.mo, ex, ty, 0u);
+    return wn_plane_edge(ex, ty, 0u);
 }
 
 // Colour of the horizontal edge line ey above tile column tx.
@@ -43,7 +38,7 @@ fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
     }
-    return wn_edge(a.mo, tx, ey, 1u);
+    return wn_plane_edge(tx, ey, 1u);
 }
 
 // Map position of the tile whose colours the map or the plane gives at (tx, ty).
@@ -52,7 +47,7 @@ fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
         let side = a.k * a.k;
         return vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
     }
-    return wn_tile_position(wn_tile(a.mo, tx, ty));
+    return wn_tile_position(wn_plane_tile_at(tx, ty));
 }
 
 // The key of lattice point or cell (i, j).
@@ -95,4 +90,81 @@ fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
     }
     let p = wn_addr_map_tile(a, ti, tj);
     return vec2<i32>(i32(p.x) * c + li, i32(p.y) * c + lj);
+}
+
+// ---- The four corners of a lattice cell at once (the Perlin family) ---------------------------
+// Under Wang addressing every key of the corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)
+// of cell (i, j) follows from the four edge colours of the cell's own tile (tx, ty): a corner
+// outside it has local index 0 in the next tile, which is in the zone of the next edge line
+// (lo >= 1 for lattice noise), i.e. of the tile's own E or S edge. So one tile lookup serves the
+// four keys, where wn_key would hash up to six edges a corner. Equal to wn_key (tests: every
+// addressing, band and mapping against the CPU).
+
+// The edge colours (W, E, N, S) of tile (tx, ty) and its map position.
+struct WnTileEdges {
+    w: u32,
+    e: u32,
+    n: u32,
+    s: u32,
+    pos: vec2<u32>,
+}
+
+fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
+    let w = wn_addr_v(a, tx, ty);
+    let e = wn_addr_v(a, tx + 1, ty);
+    let n = wn_addr_h(a, tx, ty);
+    let s = wn_addr_h(a, tx, ty + 1);
+    var pos = wn_tile_position(vec4<u32>(w, e, n, s));
+    if a.kind == WN_ADDR_WANG_MAP {
+        let side = a.k * a.k;
+        pos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+    }
+    return WnTileEdges(w, e, n, s, pos);
+}
+
+// wn_key of lattice point (i, j) whose local indices in tile t are in [0, c] (c: the next tile's
+// local 0), from the tile's edges.
+fn wn_key_in_tile(a: WnAddr, t: vec2<i32>, edges: WnTileEdges, i: i32, j: i32) -> vec2<i32> {
+    let c = i32(a.n);
+    let li = i - t.x * c;
+    let lj = j - t.y * c;
+    let zi = li < a.lo || li >= c - a.hi;
+    let zj = lj < a.lo || lj >= c - a.hi;
+    let di = select(li - c, li, li < a.lo);
+    let dj = select(lj - c, lj, lj < a.lo);
+    let mi = select(di, di + c, di < 0);
+    let mj = select(dj, dj + c, dj < 0);
+    if zi && zj {
+        return vec2<i32>(mi, mj);
+    }
+    if zi {
+        let k = i32(select(edges.e, edges.w, li < a.lo));
+        return vec2<i32>(mi, k * c + lj);
+    }
+    if zj {
+        let k = i32(select(edges.s, edges.n, lj < a.lo));
+        return vec2<i32>(k * c + li, mj);
+    }
+    return vec2<i32>(i32(edges.pos.x) * c + li, i32(edges.pos.y) * c + lj);
+}
+
+// The keys of the corners 00, 10, 01, 11 of lattice cell `cell`.
+fn wn_corner_keys(a: WnAddr, cell: vec2<i32>) -> array<vec2<i32>, 4> {
+    if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
+        return array<vec2<i32>, 4>(
+            wn_key(a, cell.x, cell.y),
+            wn_key(a, cell.x + 1, cell.y),
+            wn_key(a, cell.x, cell.y + 1),
+            wn_key(a, cell.x + 1, cell.y + 1),
+        );
+    }
+    let c = i32(a.n);
+    let t = vec2<i32>(wn_floor_div(cell.x, c), wn_floor_div(cell.y, c));
+    let edges = wn_addr_tile(a, t.x, t.y);
+    return array<vec2<i32>, 4>(
+        wn_key_in_tile(a, t, edges, cell.x, cell.y),
+        wn_key_in_tile(a, t, edges, cell.x + 1, cell.y),
+        wn_key_in_tile(a, t, edges, cell.x, cell.y + 1),
+        wn_key_in_tile(a, t, edges, cell.x + 1, cell.y + 1),
+    );
 }

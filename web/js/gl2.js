@@ -5,7 +5,7 @@
 import { glslMain, GLSL_PRELUDE, GLSL_VERTEX } from "./shader-src.js";
 import { levelOffsets } from "./wasm.js";
 
-const UNIFORMS = ["u_wang", "u_periodic", "u_centre", "u_panel", "u_range", "u_scale", "u_split", "u_height",
+const UNIFORMS = ["u_wang", "u_periodic", "wn_tables", "u_centre", "u_panel", "u_range", "u_scale", "u_split", "u_height",
   "u_edges", "u_raw", "u_levels"];
 
 export class Gl2Backend {
@@ -61,6 +61,11 @@ export class Gl2Backend {
       throw new Error(`GLSL ES program: ${log}`);
     }
     const loc = Object.fromEntries(UNIFORMS.map((u) => [u, gl.getUniformLocation(p, u)]));
+    // Texture units, fixed: float samplers and the table's integer sampler must never share one.
+    gl.useProgram(p);
+    gl.uniform1i(loc.u_wang, 0);
+    gl.uniform1i(loc.u_periodic, 1);
+    gl.uniform1i(loc.wn_tables, 2);
     this.programs[mode] = { program: p, loc };
     return this.programs[mode];
   }
@@ -104,6 +109,22 @@ export class Gl2Backend {
     return tex;
   }
 
+  // The table texture the include reads (`uniform highp usampler2D wn_tables`: R32UI,
+  // `width` texels a row), on texture unit 2.
+  setTables(texels, width, rows) {
+    const gl = this.gl;
+    if (this.tables) {
+      gl.deleteTexture(this.tables);
+    }
+    this.tables = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, this.tables);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.R32UI, width, rows);
+    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, rows, gl.RED_INTEGER, gl.UNSIGNED_INT, texels);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  }
+
   setMaps(maps) {
     const gl = this.gl;
     for (const t of this.textures) {
@@ -124,8 +145,8 @@ export class Gl2Backend {
     gl.bindTexture(gl.TEXTURE_2D, this.textures[0]);
     gl.activeTexture(gl.TEXTURE1);
     gl.bindTexture(gl.TEXTURE_2D, this.textures[1]);
-    gl.uniform1i(u.u_wang, 0);
-    gl.uniform1i(u.u_periodic, 1);
+    gl.activeTexture(gl.TEXTURE2);
+    gl.bindTexture(gl.TEXTURE_2D, this.tables);
     gl.uniform2f(u.u_centre, v.centre[0], v.centre[1]);
     gl.uniform2f(u.u_panel, v.panel[0], v.panel[1]);
     gl.uniform2f(u.u_range, v.range[0], v.range[1]);

@@ -63,9 +63,30 @@ export class GpuBackend {
         { binding: 2, visibility: GPUShaderStage.FRAGMENT, texture: { sampleType: "unfilterable-float" } },
       ],
     });
+    // Group 1: the export's table texture (permutations, gradients, mapping tables).
+    this.tablesLayout = device.createBindGroupLayout({
+      entries: [{ binding: 0, visibility: GPUShaderStage.FRAGMENT, texture: { sampleType: "uint" } }],
+    });
     this.pipelines = new Map();
     this.bindGroup = null;
     await this.pipeline(this.format, 0);
+  }
+
+  // The table texture the include reads (r32uint, `width` texels a row).
+  setTables(texels, width, rows) {
+    if (this.tables) {
+      this.tables.destroy();
+    }
+    this.tables = this.device.createTexture({
+      size: [width, rows],
+      format: "r32uint",
+      usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+    });
+    this.device.queue.writeTexture({ texture: this.tables }, texels, { bytesPerRow: width * 4 }, [width, rows]);
+    this.tablesGroup = this.device.createBindGroup({
+      layout: this.tablesLayout,
+      entries: [{ binding: 0, resource: this.tables.createView() }],
+    });
   }
 
   // The pipeline for a target format and mode, built once (a promise while it builds).
@@ -73,7 +94,7 @@ export class GpuBackend {
     const key = `${format}:${mode}`;
     if (!this.pipelines.has(key)) {
       const desc = {
-        layout: this.device.createPipelineLayout({ bindGroupLayouts: [this.layout] }),
+        layout: this.device.createPipelineLayout({ bindGroupLayouts: [this.layout, this.tablesLayout] }),
         vertex: { module: this.module, entryPoint: "wn_view_vs" },
         fragment: { module: this.module, entryPoint: mode === 1 ? "wn_view_fs_filtered" : "wn_view_fs_nearest", targets: [{ format }] },
         primitive: { topology: "triangle-list" },
@@ -149,6 +170,7 @@ export class GpuBackend {
     });
     pass.setPipeline(pipeline);
     pass.setBindGroup(0, this.group());
+    pass.setBindGroup(1, this.tablesGroup);
     pass.draw(3);
     pass.end();
     return enc;

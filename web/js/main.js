@@ -164,6 +164,7 @@ async function build(request) {
   const t2 = performance.now();
   const b = state.backend;
   await b.setShader(b.name === "webgpu" ? shaders.wgsl : shaders.glslEs);
+  b.setTables(shaders.tables, shaders.info.table_width, shaders.info.table_rows);
   b.setMaps(maps);
   await b.frame(frameView());
   await b.finish();

@@ -6,7 +6,7 @@
 //   wn_out_ptr(slot), wn_out_len(slot)           results, valid until the next request
 
 const JOB = { catalog: 0, maps: 1, shaders: 2 };
-const SLOT = { json: 0, wang: 1, periodic: 2, wgsl: 3, glslEs: 4 };
+const SLOT = { json: 0, wang: 1, periodic: 2, wgsl: 3, glslEs: 4, tables: 5 };
 
 export class WangWasm {
   static async load(url) {
@@ -75,10 +75,14 @@ export class WangWasm {
     return { info, wang: this.floats(SLOT.wang), periodic: this.floats(SLOT.periodic) };
   }
 
-  // `wangnoise shader --lang wgsl` and `--lang glsl-es` of the same parameters.
+  // `wangnoise shader --lang wgsl` and `--lang glsl-es --tables-binding 1:0` of the same
+  // parameters, and the table texture they read (`--tables-out`): info.table_rows rows of
+  // info.table_width uint32.
   shaders(request) {
     const info = this.request(JOB.shaders, JSON.stringify(request));
-    return { info, wgsl: this.text(SLOT.wgsl), glslEs: this.text(SLOT.glslEs) };
+    const b = this.bytes(SLOT.tables);
+    const tables = new Uint32Array(b.buffer, b.byteOffset, b.byteLength / 4).slice();
+    return { info, wgsl: this.text(SLOT.wgsl), glslEs: this.text(SLOT.glslEs), tables };
   }
 }
 

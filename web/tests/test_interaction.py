@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import BACKENDS
+from viewer_support import BACKENDS
 
 
 def centre_scale(page):

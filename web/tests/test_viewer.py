@@ -6,7 +6,7 @@ plainly; its shaders are `wangnoise shader`'s; a changed parameter changes the p
 import numpy as np
 import pytest
 
-from conftest import BACKENDS, box_reduce, chain_levels, cli, native_map, sidecar
+from viewer_support import BACKENDS, box_reduce, chain_levels, cli, native_map, sidecar
 
 try:
     import wangnoise
@@ -66,11 +66,13 @@ def test_wasm_maps_equal_the_native_core_bit_for_bit(open_viewer, tmp_path):
 PLANES = [
     (dict(noise="perlin", cell_size=16, seed=5, colours=2, tile_size=64, fractal="fbm", octaves=3), "pcg", (-3, 2), (4, 2)),
     (dict(noise="worley", cell_size=8, seed=6, colours=3, tile_size=64), "md5", (1000, -7), (4, 3)),
+    # A mapping that reads its permutation tables from the bound table texture.
+    (dict(noise="perlin-xor", cell_size=16, seed=2, colours=2, tile_size=32), "perm:8", (5, -9), (4, 3)),
 ]
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
-@pytest.mark.parametrize("plane", PLANES, ids=["perlin-pcg", "worley-md5"])
+@pytest.mark.parametrize("plane", PLANES, ids=["perlin-pcg", "worley-md5", "xor-perm8"])
 def test_nearest_view_equals_the_cpu_plane(open_viewer, tmp_path, backend, plane):
     config, mapping, (tx, ty), (w, h) = plane
     v = open_viewer(backend)
@@ -111,7 +113,7 @@ def test_periodic_panel_is_the_same_noise_repeated(open_viewer, backend):
 
 
 def strip_source_line(text):
-    return "\n".join(line for line in text.splitlines() if "Baked from" not in line)
+    return "\n".join(line for line in text.splitlines() if "Specialised to" not in line)
 
 
 def test_shaders_are_the_cli_exports_of_the_same_parameters(open_viewer, tmp_path):
@@ -121,7 +123,8 @@ def test_shaders_are_the_cli_exports_of_the_same_parameters(open_viewer, tmp_pat
     sh = v.shaders(v.request())
     _, json_path = native_map(tmp_path, config)
     for lang, key in (("wgsl", "wgsl"), ("glsl-es", "glslEs")):
-        want = cli("shader", "--lang", lang, "--from", json_path, "--mapping", "md5", "--mapping-seed", 11)
+        want = cli("shader", "--lang", lang, "--from", json_path, "--mapping", "md5", "--mapping-seed", 11,
+                   "--tables-binding", "1:0")
         assert strip_source_line(sh[key]) == strip_source_line(want), lang
         assert "const WN_MAPPING_SEED: u32 = 11u;" in sh["wgsl"]
 

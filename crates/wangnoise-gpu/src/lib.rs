@@ -7,13 +7,18 @@
 //! library on Mesa's lavapipe (software Vulkan).
 //!
 //! One compiled pipeline serves every noise, seed and mapping: the parameters travel in a
-//! storage buffer (the *blob*, see `wangnoise_shaders::blob`).
+//! storage buffer (the *blob*, see `wangnoise_shaders::blob`), read by the interpreter
+//! (`shaders/interpret.wgsl`). [`Gpu::specialised`] compiles instead one field's specialised
+//! module, what `wangnoise shader` exports, so the tests prove that path too.
+
+mod specialised;
+pub use specialised::Specialised;
 
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 use wgpu::util::DeviceExt;
 
-pub use wangnoise_shaders::{build_blob, GpuAddressing, MappingParams};
+pub use wangnoise_shaders::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
 
 /// Why the GPU could not be used.
 #[derive(Debug, Clone)]
@@ -78,13 +83,15 @@ pub enum Fragment {
     Plain,
     /// `samples` reads per fragment through the Wang sampler.
     WangMulti,
-    /// `samples` reads per fragment of the plain texture.
+    /// `samples` reads per fragment of the plain texture (`textureSampleGrad`).
     PlainMulti,
     /// Direct evaluation of the blob's field per fragment.
     Noise,
     /// The plane through the tile-aware chain sampler (`wn_texture_sample_mips_grad`) with the
     /// view's exact derivatives (`View::scale_y` for anisotropic views).
     WangMips,
+    /// The plain texture repeated, with explicit derivatives (`textureSampleGrad`).
+    PlainGrad,
 }
 
 impl Fragment {
@@ -96,6 +103,7 @@ impl Fragment {
             Fragment::PlainMulti => "wn_plain_multi_fs",
             Fragment::Noise => "wn_noise_fs",
             Fragment::WangMips => "wn_wang_mips_fs",
+            Fragment::PlainGrad => "wn_plain_grad_fs",
         }
     }
 }
@@ -173,7 +181,7 @@ struct Render {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    pipelines: [OnceLock<wgpu::RenderPipeline>; 6],
+    pipelines: [OnceLock<wgpu::RenderPipeline>; 7],
 }
 
 /// A device with the library's pipelines (compiled on first use).
@@ -367,13 +375,7 @@ impl Gpu {
     ) -> Vec<u32> {
         let size = (out_words.max(1) * 4) as u64;
         let (out, bind) = self.job_bindings(job, blob, input, size, wgpu::BufferUsages::COPY_SRC);
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], 1);
-        }
+        let enc = self.dispatch(pipeline, &bind, groups);
         self.read_back(enc, &out, size)
     }
 
@@ -459,21 +461,25 @@ impl Gpu {
 
     fn render(&self) -> &Render {
         self.render.get_or_init(|| {
-            let module = self.shader("wangnoise render", wangnoise_shaders::render_module());
+            let blob = wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            };
+            self.render_state(wangnoise_shaders::render_module(), blob)
+        })
+    }
+
+    /// A render module and its layout: binding 0 (the blob, or a specialised module's tables)
+    /// of type `data`, the view, the map and its sampler.
+    fn render_state(&self, src: String, data: wgpu::BindingType) -> Render {
+        {
+            let module = self.shader("wangnoise render", src);
             let fs = wgpu::ShaderStages::FRAGMENT;
             let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("wangnoise render"),
                 entries: &[
-                    wgpu::BindGroupLayoutEntry {
-                        binding: 0,
-                        visibility: fs,
-                        ty: wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Storage { read_only: true },
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                        count: None,
-                    },
+                    wgpu::BindGroupLayoutEntry { binding: 0, visibility: fs, ty: data, count: None },
                     wgpu::BindGroupLayoutEntry {
                         binding: 1,
                         visibility: fs,
@@ -512,7 +518,7 @@ impl Gpu {
                 immediate_size: 0,
             });
             Render { layout, pipeline_layout: pl, module, pipelines: Default::default() }
-        })
+        }
     }
 
     /// A single-channel map as an R32Float texture with `levels` mip levels (level 0 is `map`,
@@ -622,9 +628,15 @@ impl Gpu {
         runs: u32,
     ) -> Duration {
         let (target, bind) = self.render_setup(blob, map, map_side, view, 0.0);
+        self.median_submit(warmup, runs, || self.encode_render(frag, &target, &bind, 1))
+    }
+
+    /// Median wall time of submitting what `encode` records and waiting for it, over `runs`
+    /// runs after `warmup`.
+    fn median_submit(&self, warmup: u32, runs: u32, encode: impl Fn() -> wgpu::CommandEncoder) -> Duration {
         let mut times = Vec::new();
         for i in 0..warmup + runs {
-            let enc = self.encode_render(frag, &target, &bind, 1);
+            let enc = encode();
             let t = Instant::now();
             self.queue.submit([enc.finish()]);
             self.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU poll");
@@ -644,7 +656,20 @@ impl Gpu {
         view: &View,
         scale_y: f32,
     ) -> (wgpu::Texture, wgpu::BindGroup) {
-        let r = self.render();
+        let blob_buf = self.storage("blob", blob);
+        self.render_setup_with(self.render(), blob_buf.as_entire_binding(), map, map_side, view, scale_y)
+    }
+
+    /// The target and bind group of a render of `r` with `data` at binding 0.
+    fn render_setup_with(
+        &self,
+        r: &Render,
+        data: wgpu::BindingResource,
+        map: &wgpu::Texture,
+        map_side: u32,
+        view: &View,
+        scale_y: f32,
+    ) -> (wgpu::Texture, wgpu::BindGroup) {
         if view.filter == Filter::Bilinear {
             assert!(self.filterable_f32, "this adapter cannot filter R32Float textures (FLOAT32_FILTERABLE)");
         }
@@ -664,7 +689,6 @@ impl Gpu {
             ..Default::default()
         });
         let uniform = view.uniform(map_side, scale_y);
-        let blob_buf = self.storage("blob", blob);
         let view_buf = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),
             contents: bytemuck::bytes_of(&uniform),
@@ -675,13 +699,18 @@ impl Gpu {
             label: None,
             layout: &r.layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: blob_buf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 0, resource: data },
                 wgpu::BindGroupEntry { binding: 1, resource: view_buf.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&map_view) },
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&sampler) },
             ],
         });
-        let target = self.device.create_texture(&wgpu::TextureDescriptor {
+        (self.target(view), bind)
+    }
+
+    /// The R32Float render target of a view.
+    fn target(&self, view: &View) -> wgpu::Texture {
+        self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("target"),
             size: wgpu::Extent3d { width: view.width, height: view.height, depth_or_array_layers: 1 },
             mip_level_count: 1,
@@ -690,38 +719,67 @@ impl Gpu {
             format: TARGET_FORMAT,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
-        });
-        (target, bind)
+        })
+    }
+
+    /// A render pass into `tv`, cleared to black.
+    fn clear_pass<'e>(enc: &'e mut wgpu::CommandEncoder, tv: &wgpu::TextureView) -> wgpu::RenderPass<'e> {
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: tv,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
     }
 
     fn pipeline(&self, f: Fragment) -> &wgpu::RenderPipeline {
-        let r = self.render();
-        r.pipelines[f as usize].get_or_init(|| {
-            self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(f.entry()),
-                layout: Some(&r.pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &r.module,
-                    entry_point: Some("wn_fullscreen_vs"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &r.module,
-                    entry_point: Some(f.entry()),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: TARGET_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+        self.pipeline_of(self.render(), f)
+    }
+
+    fn pipeline_of<'a>(&self, r: &'a Render, f: Fragment) -> &'a wgpu::RenderPipeline {
+        r.pipelines[f as usize]
+            .get_or_init(|| self.render_pipeline(&r.pipeline_layout, &r.module, "wn_fullscreen_vs", f.entry()))
+    }
+
+    /// A render pipeline into the R32Float target, no vertex buffers.
+    fn render_pipeline(
+        &self,
+        layout: &wgpu::PipelineLayout,
+        module: &wgpu::ShaderModule,
+        vs: &str,
+        fs: &str,
+    ) -> wgpu::RenderPipeline {
+        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(fs),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: TARGET_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
         })
     }
 
@@ -732,26 +790,20 @@ impl Gpu {
         bind: &wgpu::BindGroup,
         passes: u32,
     ) -> wgpu::CommandEncoder {
-        let pipeline = self.pipeline(frag);
+        self.encode_render_with(self.pipeline(frag), target, bind, passes)
+    }
+
+    fn encode_render_with(
+        &self,
+        pipeline: &wgpu::RenderPipeline,
+        target: &wgpu::Texture,
+        bind: &wgpu::BindGroup,
+        passes: u32,
+    ) -> wgpu::CommandEncoder {
         let tv = target.create_view(&Default::default());
         let mut enc = self.device.create_command_encoder(&Default::default());
         for _ in 0..passes {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: None,
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &tv,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = Self::clear_pass(&mut enc, &tv);
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, bind, &[]);
             pass.draw(0..3, 0..1);
@@ -799,25 +851,26 @@ impl Gpu {
     pub fn time_region(&self, blob: &[u32], width: u32, height: u32, warmup: u32, runs: u32) -> Duration {
         let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
         let (_out, bind) = self.job_bindings(job, blob, &[0], (width * height * 4) as u64, wgpu::BufferUsages::empty());
-        let mut times = Vec::new();
-        for i in 0..warmup + runs {
-            let mut enc = self.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = enc.begin_compute_pass(&Default::default());
-                pass.set_pipeline(self.kernel(Kernel::Region));
-                pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups(width.div_ceil(8), height.div_ceil(8), 1);
-            }
-            let t = Instant::now();
-            self.queue.submit([enc.finish()]);
-            self.device.poll(wgpu::PollType::wait_indefinitely()).expect("GPU poll");
-            if i >= warmup {
-                times.push(t.elapsed());
-            }
-        }
-        times.sort();
-        times[times.len() / 2]
+        let groups = [width.div_ceil(8), height.div_ceil(8)];
+        self.median_submit(warmup, runs, || self.dispatch(self.kernel(Kernel::Region), &bind, groups))
     }
+
+    fn dispatch(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        bind: &wgpu::BindGroup,
+        groups: [u32; 2],
+    ) -> wgpu::CommandEncoder {
+        self.dispatch3(pipeline, bind, [groups[0], groups[1], 1])
+    }
+}
+
+/// A user's compute pipeline with its bindings ([`Gpu::run_custom`]).
+struct Custom {
+    pipeline: wgpu::ComputePipeline,
+    bind: wgpu::BindGroup,
+    out: wgpu::Buffer,
+    size: u64,
 }
 
 /// 2x2 box average of a `side x side` image.
@@ -835,10 +888,133 @@ pub fn downsample(img: &[f32], side: usize) -> Vec<f32> {
 }
 
 impl Gpu {
-    /// Runs a user's compute shader (`src`, entry `entry`) whose only binding is
-    /// `@group(0) @binding(0) var<storage, read_write> out: array<u32>` of `out_words` words,
-    /// and reads `out` back: how the tests run an exported include as a user would.
-    pub fn run_custom(&self, src: &str, entry: &str, out_words: usize, groups: [u32; 3]) -> Vec<u32> {
+    /// Runs a user's compute shader (`src`, entry `entry`) whose bindings are
+    /// `@group(0) @binding(0) var<storage, read_write> out: array<u32>` of `out_words` words
+    /// and, with `tables`, the table texture of that program at `@group(0) @binding(1)`, and
+    /// reads `out` back: how the tests run an exported include as a user would.
+    pub fn run_custom(
+        &self,
+        src: &str,
+        entry: &str,
+        out_words: usize,
+        groups: [u32; 3],
+        tables: Option<&GpuProgram>,
+    ) -> Vec<u32> {
+        let c = self.custom(src, entry, out_words, tables);
+        let enc = self.dispatch3(&c.pipeline, &c.bind, groups);
+        self.read_back(enc, &c.out, c.size)
+    }
+
+    /// A user's compute shader as for [`Gpu::run_custom`]: the wall time of compiling it (module
+    /// and pipeline), and the median time of one dispatch over `runs` after `warmup`.
+    pub fn time_custom(
+        &self,
+        src: &str,
+        entry: &str,
+        out_words: usize,
+        groups: [u32; 3],
+        tables: Option<&GpuProgram>,
+        warmup: u32,
+        runs: u32,
+    ) -> (Duration, Duration) {
+        let t = Instant::now();
+        let c = self.custom(src, entry, out_words, tables);
+        let compile = t.elapsed();
+        (compile, self.median_submit(warmup, runs, || self.dispatch3(&c.pipeline, &c.bind, groups)))
+    }
+
+    /// Renders a user's material shader (`src`: vertex entry `vs`, fragment entry `fs`) into a
+    /// `width x height` R32Float target, with the map at `@group(2) @binding(0)` and a nearest,
+    /// repeating sampler at `@group(2) @binding(1)` (groups 0 and 1 empty, as a Bevy material's
+    /// own bindings), and reads the target back: how the tests run docs/shaders.md's WGSL snippet.
+    pub fn render_material(
+        &self,
+        src: &str,
+        vs: &str,
+        fs: &str,
+        map: &wgpu::Texture,
+        width: u32,
+        height: u32,
+    ) -> Vec<f32> {
+        let module = self.shader("material", src.to_string());
+        let stage = wgpu::ShaderStages::FRAGMENT;
+        let empty =
+            self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: None, entries: &[] });
+        let layout = self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("material"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: stage,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: stage,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("material"),
+            bind_group_layouts: &[Some(&empty), Some(&empty), Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = self.render_pipeline(&pipeline_layout, &module, vs, fs);
+        let sampler = self.device.create_sampler(&wgpu::SamplerDescriptor {
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..Default::default()
+        });
+        let map_view = map.create_view(&Default::default());
+        let group0 =
+            self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout: &empty, entries: &[] });
+        let group2 = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&map_view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
+            ],
+        });
+        let view = View { origin: [0.0; 2], scale: 1.0, width, height, filter: Filter::Nearest, samples: 1 };
+        let target = self.target(&view);
+        let tv = target.create_view(&Default::default());
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = Self::clear_pass(&mut enc, &tv);
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group0, &[]);
+            pass.set_bind_group(1, &group0, &[]);
+            pass.set_bind_group(2, &group2, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        self.read_target(enc, &target, &view)
+    }
+
+    fn dispatch3(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        bind: &wgpu::BindGroup,
+        groups: [u32; 3],
+    ) -> wgpu::CommandEncoder {
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind, &[]);
+            pass.dispatch_workgroups(groups[0], groups[1], groups[2]);
+        }
+        enc
+    }
+
+    fn custom(&self, src: &str, entry: &str, out_words: usize, tables: Option<&GpuProgram>) -> Custom {
         let module = self.shader("custom", src.to_string());
         let pipeline = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(entry),
@@ -855,18 +1031,16 @@ impl Gpu {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
+        let table_view = tables.filter(|p| !p.tables.is_empty()).map(|p| self.table_texture(p));
+        let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: out.as_entire_binding() }];
+        if let Some(v) = &table_view {
+            entries.push(wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(v) });
+        }
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &pipeline.get_bind_group_layout(0),
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: out.as_entire_binding() }],
+            entries: &entries,
         });
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(groups[0], groups[1], groups[2]);
-        }
-        self.read_back(enc, &out, size)
+        Custom { pipeline, bind, out, size }
     }
 }

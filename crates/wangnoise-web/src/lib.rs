@@ -21,7 +21,9 @@ pub const SLOT_WANG: u32 = 1;
 pub const SLOT_PERIODIC: u32 = 2;
 pub const SLOT_WGSL: u32 = 3;
 pub const SLOT_GLSL_ES: u32 = 4;
-const SLOTS: usize = 5;
+/// The table texture's texels (uint32, rows of 1024).
+pub const SLOT_TABLES: u32 = 5;
+const SLOTS: usize = 6;
 
 /// Jobs of [`wn_request`].
 pub const JOB_CATALOG: u32 = 0;
@@ -84,9 +86,16 @@ pub fn run(job: u32, request: &str) -> Result<(), String> {
             let plan = request::parse(request)?;
             let wgsl = shaders::include(&plan, wangnoise_shaders::Lang::Wgsl)?;
             let glsl = shaders::include(&plan, wangnoise_shaders::Lang::GlslEs)?;
-            set_json(serde_json::json!({ "wgsl_lines": wgsl.lines().count(), "glsl_es_lines": glsl.lines().count() }));
+            let (texels, rows) = shaders::tables(&plan)?;
+            set_json(serde_json::json!({
+                "wgsl_lines": wgsl.lines().count(),
+                "glsl_es_lines": glsl.lines().count(),
+                "table_rows": rows,
+                "table_width": wangnoise_shaders::TABLE_WIDTH,
+            }));
             set(SLOT_WGSL, Out::Bytes(wgsl.into_bytes()));
             set(SLOT_GLSL_ES, Out::Bytes(glsl.into_bytes()));
+            set(SLOT_TABLES, Out::Bytes(texels.iter().flat_map(|w| w.to_le_bytes()).collect()));
         }
         _ => return Err(format!("unknown job {job}: 0 catalog, 1 maps, 2 shaders")),
     }
