@@ -8,7 +8,7 @@
 //   n: periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
 //   lo: Wang: local indices < lo are in the zone of the tile's own west/north edge line
 //   hi: Wang: local indices >= c - hi are in the zone of the next edge line
-//   k: Wang: K, colours per edge
+//   k: Wang: K, colors per edge
 // For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
 // ---------------------------------------------------------------------------------------------
 
@@ -25,7 +25,7 @@ const WN_ADDR_PERIODIC: u32 = 1u;
 const WN_ADDR_WANG_MAP: u32 = 2u;
 const WN_ADDR_WANG_PLANE: u32 = 3u;
 
-// Colour of the vertical edge line ex beside tile row ty.
+// Color of the vertical edge line ex beside tile row ty.
 fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
@@ -33,7 +33,7 @@ fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
     return wn_plane_edge(ex, ty, 0u);
 }
 
-// Colour of the horizontal edge line ey above tile column tx.
+// Color of the horizontal edge line ey above tile column tx.
 fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
@@ -41,7 +41,7 @@ fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
     return wn_plane_edge(tx, ey, 1u);
 }
 
-// Map position of the tile whose colours the map or the plane gives at (tx, ty).
+// Map position of the tile whose colors the map or the plane gives at (tx, ty).
 fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
     if a.kind == WN_ADDR_WANG_MAP {
         let side = a.k * a.k;
@@ -54,8 +54,8 @@ fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
 //
 // Wang keys (see address.rs): along each axis an index is in the zone of an edge line (offset
 // d from it) or inner (local index l in tile t). Corner: (d_x mod c, d_y mod c); vertical edge
-// of colour k: (d_x mod c, k c + l_y); horizontal edge: (k c + l_x, d_y mod c); inner: the key
-// of the same position in the map tile with the plane's colours.
+// of color k: (d_x mod c, k c + l_y); horizontal edge: (k c + l_x, d_y mod c); inner: the key
+// of the same position in the map tile with the plane's colors.
 fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
     if a.kind == WN_ADDR_UNBOUNDED {
         return vec2<i32>(i, j);
@@ -94,13 +94,13 @@ fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
 
 // ---- The four corners of a lattice cell at once (the Perlin family) ---------------------------
 // Under Wang addressing every key of the corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)
-// of cell (i, j) follows from the four edge colours of the cell's own tile (tx, ty): a corner
+// of cell (i, j) follows from the four edge colors of the cell's own tile (tx, ty): a corner
 // outside it has local index 0 in the next tile, which is in the zone of the next edge line
 // (lo >= 1 for lattice noise), i.e. of the tile's own E or S edge. So one tile lookup serves the
 // four keys, where wn_key would hash up to six edges a corner. Equal to wn_key (tests: every
 // addressing, band and mapping against the CPU).
 
-// The edge colours (W, E, N, S) of tile (tx, ty) and its map position.
+// The edge colors (W, E, N, S) of tile (tx, ty) and its map position.
 struct WnTileEdges {
     w: u32,
     e: u32,

@@ -7,7 +7,7 @@
 // parameter a constant and the noise, tile mapping and octaves chosen at generation time.
 //
 // Blob header:  [0] offset of the field   [1] offset of the tile mapping
-//               [2] K, colours per edge   [3] S, tile size in pixels
+//               [2] K, colors per edge   [3] S, tile size in pixels
 //               [4 ..] the tables (wn_table(i) is word 4 + i)
 // Tile mapping: the 7 fields of WnMapping (tiling.wgsl), in order.
 // Field:        [0] L, number of layers (octaves)  [1] mode: 0 none, 1 fBm, 2 turbulence
@@ -34,7 +34,7 @@ fn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {
     return wn_edge(wn_mapping_load(wn_u32(1u)), tx, ty, axis);
 }
 
-fn wn_plane_colours() -> u32 {
+fn wn_plane_colors() -> u32 {
     return wn_u32(2u);
 }
 

@@ -23,10 +23,10 @@ fn wn_hash_main(@builtin(global_invocation_id) gid: vec3<u32>) {
             r = wn_md5_words(a);
         }
         case 3u: {
-            r = vec4<u32>(wn_bbs(a.x, a.y), wn_wrap(bitcast<i32>(a.z), a.w), wn_hash_colour(a.x, a.w), 0u);
+            r = vec4<u32>(wn_bbs(a.x, a.y), wn_wrap(bitcast<i32>(a.z), a.w), wn_hash_color(a.x, a.w), 0u);
         }
         case 4u: {
-            // Edge colours of the baked mapping, and the tile's Wei position.
+            // Edge colors of the baked mapping, and the tile's Wei position.
             let tx = bitcast<i32>(a.x);
             let ty = bitcast<i32>(a.y);
             let t = wn_plane_tile_at(tx, ty);

@@ -3,7 +3,7 @@
 //
 // Plane uv is measured in map widths: the plain texture sampled at uv repeats every 1.0, the
 // Wang plane at the same uv shows tiles of the same size in a non-periodic arrangement. Plane
-// uv -> tile (tx, ty) = floor(uv K^2) -> edge colours from the mapping -> Wei position
+// uv -> tile (tx, ty) = floor(uv K^2) -> edge colors from the mapping -> Wei position
 // (col, row) -> map uv = ((col, row) + fract(uv K^2)) / K^2. The map uv is the plane uv plus
 // a piecewise constant offset, so its true derivatives equal the plane uv's: sampling with
 // those (textureSampleGrad) lets mip selection and anisotropic filtering see the footprint,
@@ -13,7 +13,7 @@
 
 // Map uv of plane uv under the plane's tile mapping.
 fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
-    let k = wn_plane_colours();
+    let k = wn_plane_colors();
     let side = f32(k * k);
     let t = uv * side;
     let tile = floor(t);
@@ -30,13 +30,13 @@ fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
 // ---- Mip chains (docs/design.md, "Mip chains"): the tile-aware sampler's helpers. ----------
 // Level l of a chain is a Wang map of tiles of S / 2^l texels; a filter must read each texel
 // of the *plane* through the mapping (the map's neighbour across a border shares only the edge
-// colour). These two functions carry the arithmetic; each language's texture functions around
+// color). These two functions carry the arithmetic; each language's texture functions around
 // them only load texels (WGSL: sample_texture.wgsl; others: the exported include).
 
 // Map texel, in a level of `side` texels square, of plane texel `p` of that level under the
 // baked mapping.
 fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
-    let k = i32(wn_plane_colours());
+    let k = i32(wn_plane_colors());
     let s = side / (k * k);
     let q = p / s;
     // Floor division: one less where the truncated remainder is negative.

@@ -6,12 +6,12 @@
 // the data module (a bound texture, a constant array or the runner's storage buffer). A tile
 // mapping is a WnMapping:
 //   kind: 0 pcg, 1 md5, 2 perm:N, 3 bbs:OFFSET:MODULUS, 4 stochastic:WxH
-//   k: K, colours per edge           seed: the mixed seed
+//   k: K, colors per edge           seed: the mixed seed
 //   a: perm: N | bbs: OFFSET (already reduced mod MODULUS) | stochastic: W
 //   b: bbs: MODULUS | stochastic: H
 //   tv, th: perm/stochastic: wn_table offsets of the vertical- and horizontal-edge tables
 // The data module also defines the plane's own mapping: wn_plane_edge(tx, ty, axis) and
-// wn_plane_colours().
+// wn_plane_colors().
 // ---------------------------------------------------------------------------------------------
 
 struct WnMapping {
@@ -30,7 +30,7 @@ const WN_MAPPING_PERM: u32 = 2u;
 const WN_MAPPING_BBS: u32 = 3u;
 const WN_MAPPING_STOCHASTIC: u32 = 4u;
 
-// Wei's index of the ordered colour pair (a, b).
+// Wei's index of the ordered color pair (a, b).
 fn wn_pair_index(a: u32, b: u32) -> u32 {
     if a == 0u && b == 0u {
         return 0u;
@@ -68,21 +68,21 @@ fn wn_pair_at(p: u32) -> vec2<u32> {
     return vec2<u32>(s, (r + 1u) / 2u);
 }
 
-// A colour from the high 16 bits of a 32-bit hash, by multiply-shift.
-fn wn_hash_colour(h: u32, k: u32) -> u32 {
+// A color from the high 16 bits of a 32-bit hash, by multiply-shift.
+fn wn_hash_color(h: u32, k: u32) -> u32 {
     return ((h >> 16u) * k) >> 16u;
 }
 
-// Colour of an edge of the plane under mapping m: axis 0 is v(tx, ty), the vertical edge at
+// Color of an edge of the plane under mapping m: axis 0 is v(tx, ty), the vertical edge at
 // x = tx*S beside tile row ty; axis 1 is h(tx, ty), the horizontal edge at y = ty*S above tile
 // column tx. One function per kind (a specialised shader calls its own; wn_edge dispatches).
 fn wn_edge_pcg(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
     let o = wn_pcg3d(vec3<u32>(bitcast<u32>(tx), bitcast<u32>(ty), m.seed));
-    return wn_hash_colour(select(o.x, o.y, axis == 1u), m.k);
+    return wn_hash_color(select(o.x, o.y, axis == 1u), m.k);
 }
 
 fn wn_edge_md5(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
-    return wn_hash_colour(wn_md5_words(vec4<u32>(bitcast<u32>(tx), bitcast<u32>(ty), axis, m.seed)).x, m.k);
+    return wn_hash_color(wn_md5_words(vec4<u32>(bitcast<u32>(tx), bitcast<u32>(ty), axis, m.seed)).x, m.k);
 }
 
 fn wn_edge_perm(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
@@ -128,7 +128,7 @@ fn wn_edge(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
     }
 }
 
-// The tile laid at (tx, ty) of the plane: its colours (W, E, N, S).
+// The tile laid at (tx, ty) of the plane: its colors (W, E, N, S).
 fn wn_plane_tile_at(tx: i32, ty: i32) -> vec4<u32> {
     return vec4<u32>(wn_plane_edge(tx, ty, 0u), wn_plane_edge(tx + 1, ty, 0u), wn_plane_edge(tx, ty, 1u), wn_plane_edge(tx, ty + 1, 1u));
 }

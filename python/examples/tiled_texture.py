@@ -3,9 +3,9 @@
     python examples/tiled_texture.py                 # opens a window
     python examples/tiled_texture.py --out tex.png   # writes a picture instead
 
-Left: the Wang map, all 16 tiles of two edge colours in Wei's layout (512 x 512 pixels).
+Left: the Wang map, all 16 tiles of two edge colors in Wei's layout (512 x 512 pixels).
 Middle: 16 x 8 tiles of the infinite plane laid from that map by a hash, never repeating, with
-each tile's edge colours drawn along its edges. Right: the same noise as an ordinary periodic
+each tile's edge colors drawn along its edges. Right: the same noise as an ordinary periodic
 texture of the map's size, tiled the same way: its repetition is plain to see.
 """
 
@@ -22,7 +22,7 @@ TILES = (16, 8)
 
 
 def make_textures():
-    """The map, the plane laid from it, its tiles' edge colours, and a periodic texture."""
+    """The map, the plane laid from it, its tiles' edge colors, and a periodic texture."""
     tiles, meta = wangnoise.generate("perlin", **NOISE)  # 512 x 512 map, 128 px tiles
     plane = wangnoise.plane(tiles, meta, tiles=TILES, mapping="md5")
     edges = wangnoise.tile_edges(meta, tiles=TILES, mapping="md5")
@@ -32,7 +32,7 @@ def make_textures():
 
 
 def edge_overlay(edges: np.ndarray, tile: int, strip: int = 3) -> np.ndarray:
-    """An RGBA image with each tile's W, E, N, S colours as strips inside its edges."""
+    """An RGBA image with each tile's W, E, N, S colors as strips inside its edges."""
     palette = np.array([[0.9, 0.3, 0.15, 0.6], [0.15, 0.65, 0.9, 0.6]])
     th, tw, _ = edges.shape
     out = np.zeros((th * tile, tw * tile, 4))
@@ -68,7 +68,7 @@ def main():
     ax[0].set_title("Wang map: 16 tiles, 512 px")
     ax[1].imshow(plane, cmap="gray", vmin=lo, vmax=hi)
     ax[1].imshow(edge_overlay(edges, meta["tile_size"]))
-    ax[1].set_title("plane from the map (md5 tile mapping): no repetition; strips = edge colours")
+    ax[1].set_title("plane from the map (md5 tile mapping): no repetition; strips = edge colors")
     ax[2].imshow(periodic, cmap="gray", vmin=lo, vmax=hi)
     ax[2].set_title("the same noise as a periodic 512 px texture: repeats")
     for a in ax:

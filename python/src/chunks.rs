@@ -40,10 +40,10 @@ pub(crate) fn region_attrs<'py>(py: Python<'py>, noise: &str, kwargs: Option<&Bo
     check_region(&field, x0, y0, w.min(i64::MAX as u64) as usize, h.min(i64::MAX as u64) as usize).map_err(core_err)?;
     let band = |t: &TilingSpec| t.band.unwrap_or(spec.noise.reach().min_band());
     let (tiling, mapping) = match &addr {
-        Addressing::WangMap(t) => (Some((t.colours, t.tile_size, band(t))), None),
+        Addressing::WangMap(t) => (Some((t.colors, t.tile_size, band(t))), None),
         Addressing::WangPlane(t, _) => {
             let m: MappingSpec = mapping_name.parse().map_err(core_err)?;
-            (Some((t.colours, t.tile_size, band(t))), Some((m.to_string(), mapping_seed.unwrap_or(spec.seed))))
+            (Some((t.colors, t.tile_size, band(t))), Some((m.to_string(), mapping_seed.unwrap_or(spec.seed))))
         }
         _ => (None, None),
     };
@@ -110,7 +110,7 @@ pub(crate) fn map_region<'py>(
         return Ok((None, attrs));
     }
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
-    let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
     let data = map.as_slice()?;
     let sampler = WangSampler::new(data, ch, &tiling, &mapping).map_err(core_err)?;
     let (w, h) = (w as usize, h as usize);

@@ -38,7 +38,7 @@ pub(crate) fn generate<'py>(
     let mut sidecar = Sidecar::new(
         noise_json(&spec),
         spec.seed,
-        tiling.colours,
+        tiling.colors,
         tiling.tile_size,
         spec.cell_size,
         band,
@@ -105,7 +105,7 @@ pub(crate) fn plane<'py>(
     let (w, h) = (tw as u64 * tiling.tile_size as u64, th as u64 * tiling.tile_size as u64);
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, 1, limit).map_err(core_err)?;
-    let mapping = mapping(&o, tiling.colours, spec.seed)?;
+    let mapping = mapping(&o, tiling.colors, spec.seed)?;
     o.finish()?;
     let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping)).map_err(core_err)?;
     let t = tiling.tile_size as i64;
@@ -150,7 +150,7 @@ pub(crate) fn plane_from_map<'py>(
     o.refuse_noise_params()?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
     let (s, ch) = map_and_sidecar(map.shape(), meta)?;
-    let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
     let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
@@ -164,7 +164,7 @@ pub(crate) fn plane_from_map<'py>(
     grey_or_rgb(py, out, w, h, ch)
 }
 
-/// The edge colours of a region of tiles: shape (th, tw, 4), columns W, E, N, S.
+/// The edge colors of a region of tiles: shape (th, tw, 4), columns W, E, N, S.
 #[pyfunction]
 #[pyo3(signature = (**kwargs))]
 pub(crate) fn tile_edges<'py>(
@@ -173,9 +173,9 @@ pub(crate) fn tile_edges<'py>(
 ) -> PyResult<Bound<'py, PyArray3<u32>>> {
     let o = Opts::new(py, "tile_edges", kwargs)?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
-    let colours = o.u32("colors", TilingSpec::default().colours)?;
+    let colors = o.u32("colors", TilingSpec::default().colors)?;
     let seed = o.u32("seed", 0)?;
-    let mapping = mapping(&o, colours, seed)?;
+    let mapping = mapping(&o, colors, seed)?;
     o.finish()?;
     let (tw, th) = (tw as usize, th as usize);
     if (tw as u64) * (th as u64) > 1 << 26 {

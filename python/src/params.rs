@@ -48,7 +48,7 @@ pub(crate) fn noise_spec(noise: &str, o: &Opts<'_>) -> PyResult<NoiseSpec> {
 pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
     let d = TilingSpec::default();
     let t = TilingSpec {
-        colours: o.u32("colors", d.colours)?,
+        colors: o.u32("colors", d.colors)?,
         tile_size: o.u32("tile_size", d.tile_size)?,
         band: o.opt_u32("band")?,
     };
@@ -57,10 +57,10 @@ pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
 }
 
 /// The CLI's `MappingArgs::build`.
-pub(crate) fn mapping(o: &Opts<'_>, colours: u32, default_seed: u32) -> PyResult<TileMapping> {
+pub(crate) fn mapping(o: &Opts<'_>, colors: u32, default_seed: u32) -> PyResult<TileMapping> {
     let spec: MappingSpec = o.string("mapping", &MappingSpec::default().to_string())?.parse().map_err(core_err)?;
     let seed = o.opt_u32("mapping_seed")?.unwrap_or(default_seed);
-    TileMapping::new(&spec, colours, seed).map_err(core_err)
+    TileMapping::new(&spec, colors, seed).map_err(core_err)
 }
 
 pub(crate) fn render_path(o: &Opts<'_>) -> PyResult<RenderPath> {
@@ -89,7 +89,7 @@ pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing
         }
     }
     let t = if name.has_tiles() { tiling(o)? } else { TilingSpec::default() };
-    let m = if name.has_mapping() { Some(mapping(o, t.colours, spec.seed)?) } else { None };
+    let m = if name.has_mapping() { Some(mapping(o, t.colors, spec.seed)?) } else { None };
     let (a2, a3) = name.build(t, m).map_err(core_err)?;
     Ok((a2, a3, text))
 }

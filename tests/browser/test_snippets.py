@@ -196,7 +196,7 @@ struct WnTestVs { @builtin(position) pos: vec4<f32>, @location(2) uv: vec2<f32> 
   device.queue.submit([enc.finish()]);
   await read.mapAsync(GPUMapMode.READ);
   const px = new Float32Array(read.getMappedRange().slice(0));
-  window.wnResult = { compileMs, colour: g.toBase64(g.channel(px, 0)) };
+  window.wnResult = { compileMs, color: g.toBase64(g.channel(px, 0)) };
   window.wnDone = true;
 } catch (e) { window.wnError = String(e.stack || e); }
 </script></body></html>"""
@@ -214,7 +214,7 @@ def test_wgsl_snippet_as_written_in_webgpu(site_page, server, site):
     r = open_page(site_page, server, body)
     want = plane(site, origin_tile)
     # The snippet displays 0.5 + 0.5 v; inverted here (within one rounding, 6e-8).
-    got = (floats(r["colour"], 512, 512).astype(np.float64) - 0.5) * 2.0
+    got = (floats(r["color"], 512, 512).astype(np.float64) - 0.5) * 2.0
     err = np.abs(got - want).max()
     assert err <= 1.2e-7, f"map sampling differs by {err}"
     print(f"WebGPU: pipeline {r['compileMs']:.0f} ms")

@@ -51,7 +51,7 @@ function buildRequest() {
     noise: readNoise($("params"), $("noise").value, fractal),
     cell_size: Number($("cell_size").value),
     seed: Number($("seed").value),
-    colours: Number($("colours").value),
+    colors: Number($("colors").value),
     tile_size: Number($("tile_size").value),
     band: optionalNumber("band"),
     mapping: $("mapping").value.trim(),
@@ -183,7 +183,7 @@ function showInfo() {
   const mib = (i.texture_bytes / 1048576).toFixed(2);
   $("info").textContent =
     `${state.backend.name} on ${state.backend.renderer} | map ${i.side} x ${i.side}, ${i.levels} levels, ` +
-    `K = ${i.colours}, tiles ${i.tile_size} px, band ${i.band}, mapping ${i.mapping} (seed ${i.mapping_seed}) | ` +
+    `K = ${i.colors}, tiles ${i.tile_size} px, band ${i.band}, mapping ${i.mapping} (seed ${i.mapping_seed}) | ` +
     `memory: Wang chain ${mib} MiB, periodic chain ${mib} MiB | ` +
     `map ${t.map_ms.toFixed(0)} ms, shader export ${t.shader_export_ms.toFixed(0)} ms, ` +
     `compile + first frame ${t.compile_first_frame_ms.toFixed(0)} ms` +
@@ -307,7 +307,7 @@ function fromQuery() {
       else e.value = query.get(key);
     }
   };
-  ["cell_size", "seed", "colours", "tile_size", "band", "mapping", "mapping_seed", "fractal", "octaves",
+  ["cell_size", "seed", "colors", "tile_size", "band", "mapping", "mapping_seed", "fractal", "octaves",
     "lacunarity", "gain", "layout", "sampling", "edges", "continuous"].forEach((k) => set(k));
   if (query.has("size")) {
     const [w, h] = query.get("size").split("x").map(Number);
@@ -350,7 +350,7 @@ async function start() {
     }
   }
   noise.addEventListener("change", () => { showParams(noise.value); apply(); });
-  for (const id of ["cell_size", "seed", "colours", "tile_size", "band", "mapping", "mapping_seed", "fractal",
+  for (const id of ["cell_size", "seed", "colors", "tile_size", "band", "mapping", "mapping_seed", "fractal",
     "octaves", "lacunarity", "gain"]) {
     $(id).addEventListener("change", () => apply());
   }

@@ -50,7 +50,7 @@ uniform float u_height;
 uniform int u_edges;
 uniform int u_raw;
 uniform int u_levels;
-out vec4 out_colour;
+out vec4 out_color;
 
 const vec3 WN_VIEW_PALETTE[8] = vec3[8](
     ${glslPalette}
@@ -130,7 +130,7 @@ float wn_view_periodic(vec2 p) {
 #endif
 }
 
-// Tile edges: a strip along each border in the colour of that edge (W, E, N, S).
+// Tile edges: a strip along each border in the color of that edge (W, E, N, S).
 vec3 wn_view_edges(vec2 p, vec3 c) {
     float s = float(WN_TILE_SIZE);
     float w = 3.0 * u_scale;
@@ -154,7 +154,7 @@ void main() {
     vec2 p = u_centre + (q - 0.5 * u_panel) * u_scale;
     float v = wang ? wn_view_wang(p) : wn_view_periodic(p);
     if (u_raw != 0) {
-        out_colour = vec4(v, 0.0, 0.0, 1.0);
+        out_color = vec4(v, 0.0, 0.0, 1.0);
         return;
     }
     vec3 c = vec3(clamp((v - u_range.x) / (u_range.y - u_range.x), 0.0, 1.0));
@@ -167,7 +167,7 @@ void main() {
         }
     }
     if (!wang && q.x < 2.0) c = vec3(0.0);
-    out_colour = vec4(c, 1.0);
+    out_color = vec4(c, 1.0);
 }
 `;
 }

@@ -75,7 +75,7 @@ def test_the_filtered_program_links(open_viewer, backend):
     the linker for WebGL2, Dawn's pipeline creation for WebGPU). Not drawn: SwiftShader would
     compile it for minutes (docs/viewer.md, "Compile cost")."""
     v = open_viewer(backend, size="64x32")
-    v.configure(noise="perlin", cell_size=16, seed=1, colours=3, tile_size=32, mapping="md5")
+    v.configure(noise="perlin", cell_size=16, seed=1, colors=3, tile_size=32, mapping="md5")
     if backend == "webgl2":
         ok = v.page.evaluate("(() => { const b = window.wnViewer.state.backend; b.link(1); return b.ready(1); })()")
     else:
@@ -85,7 +85,7 @@ def test_the_filtered_program_links(open_viewer, backend):
 
 def test_query_parameters_preset_the_controls(open_viewer):
     v = open_viewer("webgl2", size="64x32", noise="worley", cell_size="8", tile_size="64", metric="chebyshev",
-                    points="3", colours="3", mapping="md5")
+                    points="3", colors="3", mapping="md5")
     r = v.request()
     assert (r["noise"]["kind"], r["noise"]["metric"], r["noise"]["points"]) == ("worley", "chebyshev", 3)
-    assert (r["cell_size"], r["tile_size"], r["colours"], r["mapping"]) == (8, 64, 3, "md5")
+    assert (r["cell_size"], r["tile_size"], r["colors"], r["mapping"]) == (8, 64, 3, "md5")

@@ -15,13 +15,13 @@ except ImportError:  # the periodic reference needs the Python package (scripts/
 
 # One config a noise, small maps (the wasm module runs on one thread).
 CONFIGS = [
-    dict(noise="perlin", cell_size=16, seed=5, colours=2, tile_size=64, fractal="fbm", octaves=3),
-    dict(noise="perlin-xor", cell_size=8, seed=1, colours=3, tile_size=32),
-    dict(noise="olano", cell_size=16, seed=2, colours=2, tile_size=32, gradients="cube"),
-    dict(noise="gabor", cell_size=16, seed=3, colours=2, tile_size=32, f0=0.1),
-    dict(noise="gabor-isotropic", cell_size=16, seed=4, colours=2, tile_size=32),
-    dict(noise="worley", cell_size=8, seed=6, colours=2, tile_size=64, metric="manhattan", output="f2-f1"),
-    dict(noise="better-gradient", cell_size=8, seed=7, colours=2, tile_size=32, fractal="turbulence", octaves=2),
+    dict(noise="perlin", cell_size=16, seed=5, colors=2, tile_size=64, fractal="fbm", octaves=3),
+    dict(noise="perlin-xor", cell_size=8, seed=1, colors=3, tile_size=32),
+    dict(noise="olano", cell_size=16, seed=2, colors=2, tile_size=32, gradients="cube"),
+    dict(noise="gabor", cell_size=16, seed=3, colors=2, tile_size=32, f0=0.1),
+    dict(noise="gabor-isotropic", cell_size=16, seed=4, colors=2, tile_size=32),
+    dict(noise="worley", cell_size=8, seed=6, colors=2, tile_size=64, metric="manhattan", output="f2-f1"),
+    dict(noise="better-gradient", cell_size=8, seed=7, colors=2, tile_size=32, fractal="turbulence", octaves=2),
 ]
 
 
@@ -57,17 +57,17 @@ def test_wasm_maps_equal_the_native_core_bit_for_bit(open_viewer, tmp_path):
         # The chain is the core's box reduction (what `generate --mips` writes), bit for bit.
         for l in range(1, levels):
             assert got[l].tobytes() == box_reduce(got[l - 1]).tobytes(), (noise, l)
-        params = {k: val for k, val in config.items() if k not in ("noise", "colours", "tile_size")}
+        params = {k: val for k, val in config.items() if k not in ("noise", "colors", "tile_size")}
         ref = wangnoise.render(noise, (side, side), addressing=f"periodic:{side}", **params)
         assert_same(chain_levels(periodic, side, levels)[0], ref, noise, f"{noise} periodic texture")
 
 
 # Regions of the plane: (config, mapping, origin tile, tiles).
 PLANES = [
-    (dict(noise="perlin", cell_size=16, seed=5, colours=2, tile_size=64, fractal="fbm", octaves=3), "pcg", (-3, 2), (4, 2)),
-    (dict(noise="worley", cell_size=8, seed=6, colours=3, tile_size=64), "md5", (1000, -7), (4, 3)),
+    (dict(noise="perlin", cell_size=16, seed=5, colors=2, tile_size=64, fractal="fbm", octaves=3), "pcg", (-3, 2), (4, 2)),
+    (dict(noise="worley", cell_size=8, seed=6, colors=3, tile_size=64), "md5", (1000, -7), (4, 3)),
     # A mapping that reads its permutation tables from the bound table texture.
-    (dict(noise="perlin-xor", cell_size=16, seed=2, colours=2, tile_size=32), "perm:8", (5, -9), (4, 3)),
+    (dict(noise="perlin-xor", cell_size=16, seed=2, colors=2, tile_size=32), "perm:8", (5, -9), (4, 3)),
 ]
 
 
@@ -96,7 +96,7 @@ def test_nearest_view_equals_the_cpu_plane(open_viewer, tmp_path, backend, plane
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_periodic_panel_is_the_same_noise_repeated(open_viewer, backend):
     v = open_viewer(backend)
-    info = v.configure(noise="perlin", cell_size=16, seed=9, colours=2, tile_size=32)
+    info = v.configure(noise="perlin", cell_size=16, seed=9, colors=2, tile_size=32)
     _, wang, periodic = v.maps(v.request())
     side = info["side"]
     tex = chain_levels(periodic, side, info["levels"])[0]
@@ -118,7 +118,7 @@ def strip_source_line(text):
 
 def test_shaders_are_the_cli_exports_of_the_same_parameters(open_viewer, tmp_path):
     v = open_viewer("webgl2")
-    config = dict(noise="perlin", cell_size=16, seed=5, colours=3, tile_size=32, fractal="fbm", octaves=2)
+    config = dict(noise="perlin", cell_size=16, seed=5, colors=3, tile_size=32, fractal="fbm", octaves=2)
     v.configure(**config, mapping="md5", mapping_seed=11)
     sh = v.shaders(v.request())
     _, json_path = native_map(tmp_path, config)
@@ -133,14 +133,14 @@ def test_shaders_are_the_cli_exports_of_the_same_parameters(open_viewer, tmp_pat
 def test_a_changed_parameter_changes_the_picture(open_viewer, backend):
     v = open_viewer(backend)
     view = dict(width=128, height=64, layout="pair", mode="nearest", scale=1, origin=[0, 0])
-    v.configure(noise="perlin", cell_size=16, seed=1, colours=2, tile_size=32)
+    v.configure(noise="perlin", cell_size=16, seed=1, colors=2, tile_size=32)
     first = v.read(**view)
     assert first[..., :3].std() > 10, "a flat picture"
     v.set(seed=2)
     assert not np.array_equal(v.read(**view), first)
     v.set(seed=1)
     assert np.array_equal(v.read(**view), first), "the same parameters draw the same picture"
-    v.set(colours=3)
+    v.set(colors=3)
     k3 = v.read(**view)
     assert not np.array_equal(k3, first)
     with_edges = v.read(**view, edges=True)

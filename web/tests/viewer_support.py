@@ -145,7 +145,7 @@ def open_viewer(browser, server):
 
 def cli_flags(config):
     """The `wangnoise generate` flags of a viewer config (control ids as keys)."""
-    names = {"colours": "colors"}
+    names = {"colors": "colors"}
     skip = {"noise", "mapping", "mapping_seed"}
     flags = []
     fractal = config.get("fractal", "none") != "none"

@@ -122,7 +122,7 @@ impl Setup {
     pub fn new(size: usize) -> Setup {
         let tile = (size / 4) as u32;
         let cell = [32, 16, 8, 4, 2].into_iter().find(|&c| tile % c == 0 && c * 5 <= tile).unwrap_or(1);
-        Setup { size, cell, tiling: TilingSpec { colours: 2, tile_size: tile, band: None } }
+        Setup { size, cell, tiling: TilingSpec { colors: 2, tile_size: tile, band: None } }
     }
 
     /// Octaves of the fBm groups: 4 (cells 32, 16, 8, 4), fewer where the cell is smaller.
@@ -217,7 +217,7 @@ fn lagae(s: &Setup, impulses: f64, rows: usize) -> Case {
 /// and a check that the batch call equals per-point `sample`.
 fn point_group(s: &Setup, name: &str, kind: NoiseKind, pts: &Arc<Points>, peer: Option<Noise>) -> Group {
     let spec = NoiseSpec::new(kind, s.cell, SEED);
-    let mapping = TileMapping::new(&MappingSpec::Pcg, s.tiling.colours, SEED).expect("pcg mapping");
+    let mapping = TileMapping::new(&MappingSpec::Pcg, s.tiling.colors, SEED).expect("pcg mapping");
     let n = pts.xs.len();
     let mut cases = Vec::new();
     let mut extra_checks: Vec<ExtraCheck> = Vec::new();

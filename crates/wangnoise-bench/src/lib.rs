@@ -143,7 +143,7 @@ pub struct Step<'a> {
 pub struct Settings {
     pub size: usize,
     pub cell: u32,
-    pub colours: u32,
+    pub colors: u32,
     pub tile_size: u32,
     pub fbm_octaves: u32,
     pub points: usize,
@@ -235,7 +235,7 @@ pub fn run(o: &Options, progress: &mut dyn FnMut(Step)) -> Result<Report, String
         settings: Settings {
             size: setup.size,
             cell: setup.cell,
-            colours: setup.tiling.colours,
+            colors: setup.tiling.colors,
             tile_size: setup.tiling.tile_size,
             fbm_octaves: setup.fbm_octaves(),
             points: setup.points(),

@@ -212,7 +212,7 @@ pub fn text(r: &Report) -> String {
          median (min) of {6} interleaved rounds after {7} warm-up runs{8}",
         st.size,
         st.cell,
-        st.colours,
+        st.colors,
         st.tile_size,
         st.fbm_octaves,
         st.points,

@@ -182,7 +182,7 @@ pub fn radial_svg(title: &str, spectra: &[(&str, &RadialSpectrum)]) -> String {
         .enumerate()
         .map(|(i, (label, r))| Series {
             label: label.to_string(),
-            colour: plot::COLOURS[i % plot::COLOURS.len()],
+            color: plot::COLORS[i % plot::COLORS.len()],
             xs: r.freq[1..].to_vec(),
             ys: r.power[1..].to_vec(),
             steps: false,
@@ -198,7 +198,7 @@ pub fn histogram_svg(title: &str, hists: &[(&str, &Histogram)]) -> String {
         .enumerate()
         .map(|(i, (label, h))| Series {
             label: label.to_string(),
-            colour: plot::COLOURS[i % plot::COLOURS.len()],
+            color: plot::COLORS[i % plot::COLORS.len()],
             xs: h.centres(),
             ys: h.probabilities(),
             steps: true,
@@ -408,7 +408,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
 
     let (surface, tile) = match (&input.sidecar, &mapping) {
         (Some(s), Some((spec, mapping))) => {
-            let t = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let t = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             let map_seams = seam_stats(ImageRef::new(&input.data, w, h)?, s.tile_size as usize, 0, 0)?;
             report.insert("map_seams".into(), seams_json(&map_seams));
             let plane = WangSampler::new(&input.data, 1, &t, mapping)?.region(0, 0, sw, sh);

@@ -163,11 +163,11 @@ pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band"];
 /// Ids of the tile mapping flags.
 pub const MAPPING_FLAGS: &[&str] = &["mapping", "mapping_seed"];
 
-/// The Wang tile set: colours, tile size, band.
+/// The Wang tile set: colors, tile size, band.
 #[derive(Debug, Clone, Args)]
 pub struct TilingArgs {
-    /// Edge colours K (the map holds K^4 tiles in a K^2 x K^2 grid).
-    #[arg(long, default_value_t = TilingSpec::default().colours)]
+    /// Edge colors K (the map holds K^4 tiles in a K^2 x K^2 grid).
+    #[arg(long, default_value_t = TilingSpec::default().colors)]
     pub colors: u32,
     /// Tile side in pixels (a multiple of the cell size).
     #[arg(long, default_value_t = TilingSpec::default().tile_size)]
@@ -179,7 +179,7 @@ pub struct TilingArgs {
 
 impl TilingArgs {
     pub fn spec(&self) -> Result<TilingSpec, CliError> {
-        let t = TilingSpec { colours: self.colors, tile_size: self.tile_size, band: self.band };
+        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band };
         t.layout()?;
         if self.tile_size == 0 {
             return Err(CliError(
@@ -202,9 +202,9 @@ pub struct MappingArgs {
 }
 
 impl MappingArgs {
-    pub fn build(&self, colours: u32, default_seed: u32) -> Result<(MappingSpec, TileMapping), CliError> {
+    pub fn build(&self, colors: u32, default_seed: u32) -> Result<(MappingSpec, TileMapping), CliError> {
         let spec: MappingSpec = self.mapping.parse()?;
-        let m = TileMapping::new(&spec, colours, self.mapping_seed.unwrap_or(default_seed))?;
+        let m = TileMapping::new(&spec, colors, self.mapping_seed.unwrap_or(default_seed))?;
         Ok((spec, m))
     }
 }

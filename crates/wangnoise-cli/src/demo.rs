@@ -29,7 +29,7 @@ pub struct DemoArgs {
 }
 
 /// The demo's tile set: the paper's 16 tiles of 128 pixels (a 512^2 map).
-const TILING: TilingSpec = TilingSpec { colours: 2, tile_size: 128, band: None };
+const TILING: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None };
 
 struct Ctx {
     dir: PathBuf,
@@ -94,7 +94,7 @@ fn nominal(spec: &NoiseSpec) -> Result<ValueRange, CliError> {
     Ok(ValueRange::new(lo as f64, hi as f64)?)
 }
 
-/// A map of `spec`, written as PNG + sidecar, a copy with its tiles' edge colours drawn, and a
+/// A map of `spec`, written as PNG + sidecar, a copy with its tiles' edge colors drawn, and a
 /// plane laid from it. Returns the figure entries.
 fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Section) -> Result<(), CliError> {
     let t = TILING;
@@ -109,7 +109,7 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     // Every picture is drawn over its own range (the map file keeps the nominal one).
     let shown = Shown::of(spec, &map)?;
     let preview_rel = ctx.png_grey(&format!("maps/{name}-preview.png"), side, side, &shown.grey8(&map))?;
-    let layout = WeiLayout::new(t.colours)?;
+    let layout = WeiLayout::new(t.colors)?;
     let mut rgb = grey_rgb(&map, &shown.range);
     draw_edges(&mut rgb, side, side, 0, 0, t.tile_size, &|x, y| {
         layout.tile_at(x as u32 % layout.side(), y as u32 % layout.side())
@@ -122,8 +122,8 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
     let unb_shown = Shown::of(spec, &unb)?;
     let unb_rel = ctx.png_grey(&format!("maps/{name}-unbounded.png"), side, side, &unb_shown.grey8(&unb))?;
 
-    // A plane of 12 x 6 tiles laid by the default mapping, and its edge colours.
-    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, spec.seed)?;
+    // A plane of 12 x 6 tiles laid by the default mapping, and its edge colors.
+    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, spec.seed)?;
     let sampler = WangSampler::new(&map, 1, &t, &mapping)?;
     let (pw, ph) = (12 * t.tile_size as usize, 6 * t.tile_size as usize);
     let plane = sampler.region(0, 0, pw, ph);
@@ -136,7 +136,7 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
 
     let params = serde_json::to_string_pretty(&serde_json::json!({
         "noise": noise_json(spec), "seed": spec.seed, "cell_size": spec.cell_size,
-        "colors": t.colours, "tile_size": t.tile_size, "band": band, "mapping": "pcg",
+        "colors": t.colors, "tile_size": t.tile_size, "band": band, "mapping": "pcg",
     }))
     .expect("json");
     let (lo, hi) = (range.min(), range.max());
@@ -151,12 +151,12 @@ fn map_and_plane(ctx: &mut Ctx, name: &str, spec: &NoiseSpec, section: &mut Sect
             shown.note()
         ),
     );
-    section.figure(&tiles_rel, &format!("{name}: the map's tiles with their edge colours"));
+    section.figure(&tiles_rel, &format!("{name}: the map's tiles with their edge colors"));
     section.wide_figure(
         &plane_rel,
         &format!("{name}: 12x6 tiles of the plane laid from the map by pcg; {}", plane_shown.note()),
     );
-    section.wide_figure(&edges_rel, &format!("{name}: the same plane with each tile's edge colours"));
+    section.wide_figure(&edges_rel, &format!("{name}: the same plane with each tile's edge colors"));
     section.params(&params);
     section.row(&[
         name.to_string(),
@@ -195,7 +195,7 @@ fn noises(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut sec = Section::new(
         "Noises as Wang maps",
         "Each noise unbounded, as a Wang map of the complete 16-tile set in Wei's layout (tile edges drawn in their \
-         edge colours: orange = 0, blue = 1), and as a plane laid from the map. The table gives the mean jump \
+         edge colors: orange = 0, blue = 1), and as a plane laid from the map. The table gives the mean jump \
          between neighbouring pixels across tile seams and inside tiles: equal means seamless.",
     );
     sec.table_header(&["noise", "mean jump across seams", "mean jump inside tiles", "ratio"]);

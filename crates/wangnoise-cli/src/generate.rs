@@ -32,7 +32,7 @@ pub struct GenerateArgs {
     pub noise: Option<String>,
     /// Compose the map from a recipe instead of one noise: a built-in one by name (marble,
     /// bricks, cobblestone) or a TOML file (docs/recipes.md). The recipe fixes the noises,
-    /// colours and tile size.
+    /// colors and tile size.
     #[arg(long, value_name = "NAME|FILE", conflicts_with_all = ["noise", "colors", "tile_size", "band"])]
     pub recipe: Option<PathBuf>,
     #[command(flatten)]

@@ -149,7 +149,7 @@ pub fn map_sidecar(
 ) -> Result<Sidecar, CliError> {
     let side = tiling.map_side() as u32;
     let (seed, cell) = (spec.seed, spec.cell_size);
-    Ok(Sidecar::new(noise_json(spec), seed, tiling.colours, tiling.tile_size, cell, band, side, side, format, range)?)
+    Ok(Sidecar::new(noise_json(spec), seed, tiling.colors, tiling.tile_size, cell, band, side, side, format, range)?)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -170,7 +170,7 @@ pub fn write_map_files(
     Ok(wangnoise_io::sidecar_path_for(path))
 }
 
-/// Palette for edge colours in overlays (up to 16 colours).
+/// Palette for edge colors in overlays (up to 16 colors).
 pub const EDGE_PALETTE: [[u8; 3]; 16] = [
     [230, 80, 40],
     [40, 170, 230],
@@ -200,7 +200,7 @@ pub fn grey_rgb(data: &[f32], range: &ValueRange) -> Vec<u8> {
         .collect()
 }
 
-/// Draw the edge colours of a region whose top-left pixel is `(x0, y0)` as strips inside each
+/// Draw the edge colors of a region whose top-left pixel is `(x0, y0)` as strips inside each
 /// tile along its edges; `tile_at` gives the tile at tile coordinates.
 pub fn draw_edges(
     rgb: &mut [u8],
@@ -222,7 +222,7 @@ pub fn draw_edges(
                 continue;
             }
             let t = tile_at(px.div_euclid(s) as i32, py.div_euclid(s) as i32);
-            let colour = if lx < strip {
+            let color = if lx < strip {
                 t.w
             } else if lx >= s - strip {
                 t.e
@@ -232,7 +232,7 @@ pub fn draw_edges(
                 t.s
             };
             let i = (y * width + x) * 3;
-            rgb[i..i + 3].copy_from_slice(&EDGE_PALETTE[colour as usize % 16]);
+            rgb[i..i + 3].copy_from_slice(&EDGE_PALETTE[color as usize % 16]);
         }
     }
 }

@@ -46,7 +46,7 @@ pub struct PlaneArgs {
     /// tile-size / 2^L pixels; docs/design.md, "Mip chains"); 0 to trailing_zeros(tile size).
     #[arg(long, value_name = "L", default_value_t = 0)]
     pub level: u32,
-    /// Draw each tile's edge colours over the image (writes an 8-bit RGB PNG).
+    /// Draw each tile's edge colors over the image (writes an 8-bit RGB PNG).
     #[arg(long)]
     pub show_edges: bool,
     /// Output image (.png, .exr, .npy), or a Zarr v3 store (.zarr), written chunk by chunk.
@@ -131,7 +131,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                     map.image.channels
                 )));
             }
-            let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             check_level(a.level, &tiling)?;
             let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
             let data = if a.level == 0 {
@@ -156,7 +156,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
             check_level(a.level, &tiling)?;
             let (w, h) = (tw as u64 * tiling.tile_size as u64, th as u64 * tiling.tile_size as u64);
             check_memory("a plane", w, h, 1, format, a.limit.bytes())?;
-            let (_, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
+            let (_, mapping) = a.mapping.build(tiling.colors, spec.seed)?;
             let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping.clone()))?;
             let t = tiling.tile_size as i64;
             wangnoise::raster::check_region(&field, ox as i64 * t, oy as i64 * t, w as usize, h as usize)

@@ -88,7 +88,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
                 )));
             }
             let spec = spec_from_sidecar(s, from)?;
-            let tiling = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             let (mspec, mapping) = a.mapping.build(s.colors, s.seed)?;
             map_mapping = mapping;
             let seed = a.mapping.mapping_seed.unwrap_or(s.seed);
@@ -107,7 +107,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
             if chunk_bytes > limit {
                 return Err(too_large(cw, ch, threads, limit));
             }
-            let (mspec, mapping) = a.mapping.build(tiling.colours, spec.seed)?;
+            let (mspec, mapping) = a.mapping.build(tiling.colors, spec.seed)?;
             let seed = a.mapping.mapping_seed.unwrap_or(spec.seed);
             let field = Field::new(&spec, &Addressing::WangPlane(tiling, mapping))?;
             let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
@@ -201,7 +201,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
     let record = PlaneRecord {
         spec,
         addressing: "wang-plane".into(),
-        tiling: Some((tiling.colours, tiling.tile_size, band)),
+        tiling: Some((tiling.colors, tiling.tile_size, band)),
         mapping: Some((mapping_name, mapping_seed)),
         origin: (x0, y0),
         value,

@@ -6,15 +6,15 @@ use std::fmt::Write;
 /// One line of a plot.
 pub struct Series {
     pub label: String,
-    pub colour: &'static str,
+    pub color: &'static str,
     pub xs: Vec<f64>,
     pub ys: Vec<f64>,
     /// Draw as steps (a histogram) instead of a polyline.
     pub steps: bool,
 }
 
-/// Colours of the series, in order: the paper's "no tiling" first, the Wang map second.
-pub const COLOURS: [&str; 4] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"];
+/// Colors of the series, in order: the paper's "no tiling" first, the Wang map second.
+pub const COLORS: [&str; 4] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"];
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
@@ -152,10 +152,10 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Series], l
             "<polyline points=\"{pts}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.4\"/>\
              <rect x=\"{}\" y=\"{}\" width=\"12\" height=\"3\" fill=\"{}\"/>\
              <text x=\"{}\" y=\"{}\">{}</text>",
-            s.colour,
+            s.color,
             w - r - 170.0,
             t + 10.0 + 14.0 * i as f64,
-            s.colour,
+            s.color,
             w - r - 154.0,
             t + 14.0 + 14.0 * i as f64,
             esc(&s.label)
@@ -173,7 +173,7 @@ mod tests {
     fn plots_are_well_formed_svg() {
         let s = Series {
             label: "a <b>".into(),
-            colour: COLOURS[0],
+            color: COLORS[0],
             xs: vec![0.0, 0.1, 0.2],
             ys: vec![1.0, 1e-3, 0.0],
             steps: false,

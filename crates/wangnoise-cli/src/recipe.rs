@@ -53,7 +53,7 @@ pub fn noise_object(c: &Composer) -> serde_json::Value {
             let band = band.unwrap_or(spec.noise.reach().min_band());
             let v = serde_json::json!({
                 "noise": noise_json(spec), "seed": spec.seed, "cell_size": spec.cell_size, "band": band,
-                "tile_size": t.tile_size, "colors": t.colours,
+                "tile_size": t.tile_size, "colors": t.colors,
             });
             (name.clone(), v)
         })
@@ -74,7 +74,7 @@ pub fn sidecar(c: &Composer, format: Format, range: ValueRange) -> Result<Sideca
     let mut s = Sidecar::new(
         noise_object(c),
         c.recipe().seed,
-        t.colours,
+        t.colors,
         t.tile_size,
         c.common_cell(),
         0,

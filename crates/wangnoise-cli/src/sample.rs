@@ -126,7 +126,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         refuse_given(MAPPING_FLAGS, "with --addressing wang-map (no tile mapping)")?;
     }
     let tiling = if name.has_tiles() { a.tiling.spec()? } else { TilingSpec::default() };
-    let mapping = if name.has_mapping() { Some(a.mapping.build(tiling.colours, spec.seed)?.1) } else { None };
+    let mapping = if name.has_mapping() { Some(a.mapping.build(tiling.colors, spec.seed)?.1) } else { None };
     let (addressing, addressing3) = name.build(tiling, mapping)?;
     let field = Field::new(&spec, &addressing)?;
     let limit = wangnoise::raster::coordinate_limit(&field);

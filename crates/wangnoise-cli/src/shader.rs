@@ -78,18 +78,18 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
         Some(path) => {
             let s = wangnoise_io::read_sidecar(path)?;
             let spec = spec_from_sidecar(&s, path)?;
-            let t = TilingSpec { colours: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let t = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
             let image = s.image.clone().unwrap_or_else(|| "the image beside it".into());
             (spec, t, format!("map {} (image {image})", path.display()))
         }
         None => (
             NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 0),
-            TilingSpec { colours: 2, tile_size: 128, band: None },
+            TilingSpec { colors: 2, tile_size: 128, band: None },
             "the defaults of `wangnoise generate perlin`".to_string(),
         ),
     };
     let mapping_seed = a.mapping.mapping_seed.unwrap_or(spec.seed);
-    let mapping = MappingParams::new(a.mapping.mapping.parse()?, tiling.colours, mapping_seed);
+    let mapping = MappingParams::new(a.mapping.mapping.parse()?, tiling.colors, mapping_seed);
     let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source, tables).map_err(CliError)?;
     if let Some(p) = &a.tables_out {
         let program = plane_program(&spec, tiling, &mapping).map_err(CliError)?;

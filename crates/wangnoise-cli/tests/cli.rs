@@ -39,7 +39,7 @@ fn generate_writes_map_and_sidecar_with_the_design_fields() {
     // The written map reads back and matches the library's own render within PNG16 quantisation.
     let map = wangnoise_io::read_map(d.join("perlin.json")).unwrap();
     let spec = wangnoise::field::NoiseSpec::new(wangnoise::field::NoiseKind::by_name("perlin").unwrap(), 16, 7);
-    let t = wangnoise::field::TilingSpec { colours: 2, tile_size: 64, band: None };
+    let t = wangnoise::field::TilingSpec { colors: 2, tile_size: 64, band: None };
     let f = wangnoise::field::Field::new(&spec, &wangnoise::field::Addressing::WangMap(t)).unwrap();
     let want = wangnoise::raster::render_map(&f, &t, wangnoise::field::RenderPath::Default, None);
     let step = 2.0 / 65535.0;
@@ -182,7 +182,7 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
     let o = d.join("x.png");
     let o = o.to_str().unwrap();
     refused(&["generate", "perlin", "--tile-size", "100", "--cell-size", "16", "-o", o], &["tile size 100"]);
-    refused(&["generate", "perlin", "--colors", "1", "-o", o], &["colour count 1"]);
+    refused(&["generate", "perlin", "--colors", "1", "-o", o], &["color count 1"]);
     refused(&["generate", "nope", "-o", o], &["'nope'"]);
     refused(&["generate", "perlin", "--fractal", "fbm", "--octaves", "6", "--cell-size", "16", "-o", o], &["octave 5"]);
     refused(&["generate", "perlin", "--tile-size", "65536", "--cell-size", "16", "-o", o], &["MiB"]);
@@ -204,7 +204,7 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
         ],
         &["256"],
     );
-    refused(&["plane", "perlin", "--mapping", "perm:33", "-o", o], &["multiple of the colour count"]);
+    refused(&["plane", "perlin", "--mapping", "perm:33", "-o", o], &["multiple of the color count"]);
     refused(&["plane", "perlin", "--mapping", "zigzag", "-o", o], &["'zigzag'"]);
     refused(&["plane", "--from", d.join("missing.json").to_str().unwrap(), "-o", o], &["missing.json"]);
     refused(&["plane", "perlin", "--tiles", "0x3", "-o", o], &["--tiles"]);
@@ -250,7 +250,7 @@ fn shader_writes_a_specialised_include_and_its_tables() {
     let words: Vec<u32> =
         bytes[10 + header_len..].chunks(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
     let spec = wangnoise::field::NoiseSpec::new(wangnoise::field::NoiseKind::by_name("perlin").unwrap(), 16, 3);
-    let t = wangnoise::field::TilingSpec { colours: 2, tile_size: 64, band: Some(0) };
+    let t = wangnoise::field::TilingSpec { colors: 2, tile_size: 64, band: Some(0) };
     let m = wangnoise_shaders::MappingParams::new(wangnoise::tiling::MappingSpec::Pcg, 2, 3);
     let tables = wangnoise_shaders::export::plane_program(&spec, t, &m).unwrap().tables;
     assert_eq!(&words[..tables.len()], &tables[..]);

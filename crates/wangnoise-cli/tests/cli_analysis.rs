@@ -166,11 +166,14 @@ fn demo_reproduces_the_paper_on_a_self_contained_page() {
     ] {
         assert!(html.contains(needle), "page lacks {needle:?}");
     }
-    // Self-contained: every link is relative and names a file that exists.
+    // Self-contained: every link is relative and names a file that exists, but the one to the
+    // browser viewer, which `wangnoise view` serves on this machine.
     let l = links(&html);
     assert!(l.len() > 50, "{}", l.len());
+    let viewer = l.iter().filter(|l| l.starts_with("http://127.0.0.1:8765/?")).count();
+    assert_eq!(viewer, 1, "one link to the viewer");
     for link in &l {
-        if link.starts_with('#') {
+        if link.starts_with('#') || link.starts_with("http://127.0.0.1:8765/?") {
             continue;
         }
         assert!(!link.contains("://") && !link.starts_with('/'), "not relative: {link}");

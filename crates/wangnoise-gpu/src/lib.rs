@@ -53,8 +53,8 @@ pub enum HashMode {
     Pcg2d = 1,
     /// in 4 words -> md5_words.
     Md5 = 2,
-    /// in (x, m, y, n) -> (bbs(x, m), wrap(y as i32, n), hash_colour(x, n)).
-    BbsWrapColour = 3,
+    /// in (x, m, y, n) -> (bbs(x, m), wrap(y as i32, n), hash_color(x, n)).
+    BbsWrapColor = 3,
     /// in (tx, ty, axis) -> (W | E << 8 | N << 16 | S << 24, col, row, edge(tx, ty, axis)) under the
     /// blob's mapping.
     Tile = 4,

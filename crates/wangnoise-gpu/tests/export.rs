@@ -29,7 +29,7 @@ fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> St
 fn inline_case() -> (NoiseSpec, TilingSpec, MappingParams) {
     (
         NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
-        TilingSpec { colours: 3, tile_size: 96, band: None },
+        TilingSpec { colors: 3, tile_size: 96, band: None },
         MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
     )
 }
@@ -42,7 +42,7 @@ fn table_cases() -> [(&'static str, Tables, (NoiseSpec, TilingSpec, MappingParam
 fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
     let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 7);
     spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-    (spec, TilingSpec { colours: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+    (spec, TilingSpec { colors: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
 }
 
 /// glslangValidator, or a clear failure (unless WANGNOISE_GPU_TESTS=skip).
@@ -79,13 +79,13 @@ pub fn glslang_check(name: &str, src: &str, args: &[&str]) {
 
 const GLSL_MAIN: &str = "
 uniform sampler2D wn_map;
-out vec4 colour;
+out vec4 color;
 void main() {
     vec2 p = gl_FragCoord.xy;
     float n = wn_noise(p) + wn_noise_pixel(ivec2(p));
     vec2 uv = p / float(WN_MAP_SIDE);
     uvec4 t = wn_plane_tile(ivec2(p) / int(WN_TILE_SIZE));
-    colour = vec4(n) + wn_texture(wn_map, uv) + wn_texture_lod(wn_map, uv, 0.0)
+    color = vec4(n) + wn_texture(wn_map, uv) + wn_texture_lod(wn_map, uv, 0.0)
         + wn_texture_grad(wn_map, uv, dFdx(uv), dFdy(uv)) + vec4(wn_map_uv(uv), float(t.x), 1.0);
 }
 ";
@@ -154,35 +154,35 @@ fn msl_and_wgsl_export_through_naga() {
 }
 
 /// The WGSL include pasted into a user's compute shader renders the CPU's plane (what
-/// `wangnoise plane` writes), for several noises, mappings and colour counts.
+/// `wangnoise plane` writes), for several noises, mappings and color counts.
 #[test]
 fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
     let Some(g) = gpu() else { return };
     let cases = [
         (
             NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 11),
-            TilingSpec { colours: 2, tile_size: 128, band: None },
+            TilingSpec { colors: 2, tile_size: 128, band: None },
             MappingParams::new(MappingSpec::Pcg, 2, 11),
         ),
         (
             NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 16, 4),
-            TilingSpec { colours: 2, tile_size: 96, band: None },
+            TilingSpec { colors: 2, tile_size: 96, band: None },
             MappingParams::new(MappingSpec::Stochastic { width: 5, height: 3 }, 2, 4),
         ),
         {
             let mut spec = NoiseSpec::new(NoiseKind::by_name("olano").unwrap(), 16, 7);
             spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-            (spec, TilingSpec { colours: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+            (spec, TilingSpec { colors: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
         },
         (
             NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
             // 6 cells a tile: Worley at 2 points per cell reaches 2 (5 at least).
-            TilingSpec { colours: 3, tile_size: 96, band: None },
+            TilingSpec { colors: 3, tile_size: 96, band: None },
             MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
         ),
         (
             NoiseSpec::new(NoiseKind::by_name("gabor").unwrap(), 16, 5),
-            TilingSpec { colours: 2, tile_size: 32, band: Some(1) },
+            TilingSpec { colors: 2, tile_size: 32, band: Some(1) },
             MappingParams::new(MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 2),
         ),
     ];

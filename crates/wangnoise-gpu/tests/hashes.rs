@@ -5,7 +5,7 @@ mod common;
 use common::{gpu, Rng};
 use wangnoise::field::{NoiseKind, NoiseSpec};
 use wangnoise::hash::{bbs, md5_words, pcg2d, pcg3d, wrap};
-use wangnoise::tiling::mapping::hash_colour;
+use wangnoise::tiling::mapping::hash_color;
 use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
 use wangnoise_gpu::{build_blob, GpuAddressing, HashMode, MappingParams};
 
@@ -69,10 +69,10 @@ fn md5_bit_exact() {
 }
 
 #[test]
-fn bbs_wrap_and_colour_bit_exact() {
+fn bbs_wrap_and_color_bit_exact() {
     let Some(g) = gpu() else { return };
     let mut r = Rng::new(3);
-    // bbs moduli below 2^16; wrap moduli up to 2^24 (periods) and small ones; colours 2..=16.
+    // bbs moduli below 2^16; wrap moduli up to 2^24 (periods) and small ones; colors 2..=16.
     let input: Vec<[u32; 4]> = words(3, N)
         .into_iter()
         .map(|w| {
@@ -86,18 +86,18 @@ fn bbs_wrap_and_colour_bit_exact() {
         })
         .collect();
     let b = blob(MappingParams::new(MappingSpec::Pcg, 2, 0));
-    let got = g.hash(HashMode::BbsWrapColour, &input, &b);
-    // Colours are compared where n is a colour count the CPU accepts (2..=16).
+    let got = g.hash(HashMode::BbsWrapColor, &input, &b);
+    // Colors are compared where n is a color count the CPU accepts (2..=16).
     let got: Vec<[u32; 3]> =
         got.iter().zip(&input).map(|(o, w)| [o[0], o[1], if (2..=16).contains(&w[3]) { o[2] } else { 0 }]).collect();
     let want: Vec<[u32; 3]> = input
         .iter()
         .map(|w| {
-            let c = if (2..=16).contains(&w[3]) { hash_colour(w[0], w[3]) } else { 0 };
+            let c = if (2..=16).contains(&w[3]) { hash_color(w[0], w[3]) } else { 0 };
             [bbs(w[0], w[1]), wrap(w[2] as i32, w[3]), c]
         })
         .collect();
-    first_mismatch("bbs / wrap / hash_colour", &input, &got, &want);
+    first_mismatch("bbs / wrap / hash_color", &input, &got, &want);
 }
 
 #[test]
@@ -143,7 +143,7 @@ fn wei_pairs_match() {
     first_mismatch("Wei pairs", &input, &got, &want);
 }
 
-/// Every mapping: edge colours, tiles and Wei positions over a million tile coordinates
+/// Every mapping: edge colors, tiles and Wei positions over a million tile coordinates
 /// (random over the whole i32 range, and a dense block around the origin).
 #[test]
 fn tile_mappings_bit_exact() {

@@ -37,7 +37,7 @@ fn kinds() -> Vec<(&'static str, NoiseKind)> {
 /// Tiles of at least 4 cells of `cell` pixels, and as many as the noise's reach needs (its
 /// band along both edges and a cell between).
 fn tiling_for(kind: &NoiseKind, cell: u32) -> TilingSpec {
-    TilingSpec { colours: 2, tile_size: cell * (2 * kind.reach().min_band() + 1).max(4), band: None }
+    TilingSpec { colors: 2, tile_size: cell * (2 * kind.reach().min_band() + 1).max(4), band: None }
 }
 
 fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {
@@ -117,7 +117,7 @@ fn cell_ids_agree_except_at_ties() {
 }
 
 #[test]
-fn every_mapping_and_colour_count_on_the_plane() {
+fn every_mapping_and_color_count_on_the_plane() {
     if gpu().is_none() {
         return;
     }
@@ -136,7 +136,7 @@ fn every_mapping_and_colour_count_on_the_plane() {
             (2, NoiseKind::by_name("worley").unwrap()),
         ] {
             let band = kind.reach().min_band().max(1) + i as u32 % 2;
-            let t = TilingSpec { colours: k, tile_size: 64, band: Some(band) };
+            let t = TilingSpec { colors: k, tile_size: 64, band: Some(band) };
             let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
             let m = MappingParams::new(ms.clone(), k, rng.u32());
             let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 2000.0, rng.next_u64());
@@ -150,7 +150,7 @@ fn fbm_and_turbulence() {
     if gpu().is_none() {
         return;
     }
-    let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
     for (mode, kind, cell) in [
         (FractalMode::Fbm, NoiseKind::by_name("perlin").unwrap(), 32),
         (FractalMode::Turbulence, NoiseKind::by_name("perlin-xor").unwrap(), 32),
@@ -173,7 +173,7 @@ fn non_power_of_two_cells_within_tolerance() {
     if gpu().is_none() {
         return;
     }
-    let t = TilingSpec { colours: 2, tile_size: 96, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 96, band: None };
     for kind in [NoiseKind::by_name("perlin-xor").unwrap(), NoiseKind::BetterGradient] {
         let spec = NoiseSpec::new(kind.clone(), 12, 4);
         let m = MappingParams::new(MappingSpec::Pcg, 2, 1);

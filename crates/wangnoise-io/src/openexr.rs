@@ -1,4 +1,4 @@
-//! OpenEXR: raw 32-bit float values, channel "Y" for grey and "R", "G", "B" for colour.
+//! OpenEXR: raw 32-bit float values, channel "Y" for grey and "R", "G", "B" for color.
 //! (Named `openexr` so the module does not shadow the `exr` crate.)
 
 use std::io::{Cursor, Seek, Write};

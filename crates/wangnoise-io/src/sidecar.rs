@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-use wangnoise::tiling::{WeiLayout, MAX_COLOURS};
+use wangnoise::tiling::{WeiLayout, MAX_COLORS};
 
 use crate::error::{IoError, Result};
 use crate::format::Format;
@@ -78,7 +78,7 @@ impl ValueInfo {
     }
 }
 
-/// One tile of the map: its place (column, row) and its edge colours.
+/// One tile of the map: its place (column, row) and its edge colors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TileEntry {
     pub col: u32,
@@ -342,7 +342,7 @@ impl Sidecar {
 }
 
 fn wei_layout(colors: u32) -> Result<WeiLayout> {
-    WeiLayout::new(colors).map_err(|_| IoError::field("colors", colors, format!("2 to {MAX_COLOURS} edge colours")))
+    WeiLayout::new(colors).map_err(|_| IoError::field("colors", colors, format!("2 to {MAX_COLORS} edge colors")))
 }
 
 /// A JSON value, shortened for an error message.

@@ -24,7 +24,7 @@ pub struct PlaneRecord {
     pub spec: NoiseSpec,
     /// `unbounded`, `periodic:P`, `wang-map` or `wang-plane`, as the faces spell it.
     pub addressing: String,
-    /// Colours, tile size and band, with Wang addressing.
+    /// Colors, tile size and band, with Wang addressing.
     pub tiling: Option<(u32, u32, u32)>,
     /// Tile mapping and its seed, with `wang-plane`.
     pub mapping: Option<(String, u32)>,

@@ -9,7 +9,7 @@ use wangnoise_io::engine::{encode_levels, ktx2_read, write_texture_map, TextureF
 use wangnoise_io::{read_sidecar, Format, Sidecar, ValueRange};
 
 fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
-    let t = TilingSpec { colours: k, tile_size: tile, band: None };
+    let t = TilingSpec { colors: k, tile_size: tile, band: None };
     let side = t.map_side() as usize;
     // A smooth test pattern in [-1, 1].
     let data: Vec<f32> = (0..side * side * channels)
@@ -26,7 +26,7 @@ fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
 fn sidecar(t: &TilingSpec) -> Sidecar {
     let side = t.map_side() as u32;
     let range = ValueRange::new(-1.0, 1.0).unwrap();
-    Sidecar::new(json!({"kind": "test"}), 1, t.colours, t.tile_size, 8, 0, side, side, Format::Npy, range).unwrap()
+    Sidecar::new(json!({"kind": "test"}), 1, t.colors, t.tile_size, 8, 0, side, side, Format::Npy, range).unwrap()
 }
 
 #[test]

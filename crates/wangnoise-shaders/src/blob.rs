@@ -87,17 +87,17 @@ impl Tag {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MappingParams {
     pub spec: MappingSpec,
-    pub colours: u32,
+    pub colors: u32,
     pub seed: u32,
 }
 
 impl MappingParams {
-    pub fn new(spec: MappingSpec, colours: u32, seed: u32) -> Self {
-        MappingParams { spec, colours, seed }
+    pub fn new(spec: MappingSpec, colors: u32, seed: u32) -> Self {
+        MappingParams { spec, colors, seed }
     }
     /// The CPU's mapping.
     pub fn build(&self) -> Result<TileMapping> {
-        TileMapping::new(&self.spec, self.colours, self.seed)
+        TileMapping::new(&self.spec, self.colors, self.seed)
     }
 }
 
@@ -191,8 +191,8 @@ pub struct GpuLayer {
 /// A field and the plane's tile mapping, lowered for the GPU (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GpuProgram {
-    /// K, colours per edge.
-    pub colours: u32,
+    /// K, colors per edge.
+    pub colors: u32,
     /// S, tile size in pixels (0 without Wang addressing).
     pub tile_size: u32,
     pub mapping: GpuPart,
@@ -212,7 +212,7 @@ impl GpuProgram {
     /// The runner's parameter blob (layout: shaders/interpret.wgsl).
     pub fn blob(&self) -> Vec<u32> {
         let mut w = vec![0u32; TABLE_BASE as usize];
-        w[2] = self.colours;
+        w[2] = self.colors;
         w[3] = self.tile_size;
         w.extend_from_slice(&self.tables);
         w[1] = w.len() as u32;
@@ -258,11 +258,11 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
-        if t.colours != mapping.colours {
+        if t.colors != mapping.colors {
             return Err(Error::invalid(
-                "tile mapping colour count",
-                mapping.colours,
-                format!("must equal the map's colour count {}", t.colours),
+                "tile mapping color count",
+                mapping.colors,
+                format!("must equal the map's color count {}", t.colors),
             ));
         }
     }
@@ -284,7 +284,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         })
         .collect();
     Ok(GpuProgram {
-        colours: mapping.colours,
+        colors: mapping.colors,
         tile_size,
         mapping: mapping_part,
         mode: fractal_mode(&lowered),
@@ -329,7 +329,7 @@ fn lower_mapping(tables: &mut Tables, m: &MappingParams, cpu: &TileMapping) -> G
         "WnMapping",
         vec![
             ("kind", Word::U(tag.word())),
-            ("k", Word::U(m.colours)),
+            ("k", Word::U(m.colors)),
             ("seed", Word::U(cpu.hash_seed())),
             ("a", Word::U(a)),
             ("b", Word::U(b)),
@@ -345,9 +345,9 @@ fn lower_address(a: LoweredAddress) -> GpuStruct {
     let (tag, n, lo, hi, k) = match a {
         LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0),
         LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0),
-        LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colours } => {
+        LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colors } => {
             let tag = if plane { Tag::AddrWangPlane } else { Tag::AddrWangMap };
-            (tag, cells_per_tile, zone_lo as i32, zone_hi as i32, colours)
+            (tag, cells_per_tile, zone_lo as i32, zone_hi as i32, colors)
         }
     };
     GpuStruct::new(
@@ -466,7 +466,7 @@ mod tests {
     #[test]
     fn header_points_at_field_and_mapping() {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
         let p = lower(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
         let b = p.blob();
@@ -486,7 +486,7 @@ mod tests {
     #[test]
     fn parameter_structs_match_the_wgsl() {
         let wgsl = crate::compute_module();
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
         let mut seen = Vec::new();
         for name in NoiseKind::NAMES {
@@ -578,7 +578,7 @@ mod tests {
     #[test]
     fn refuses_what_the_cpu_refuses() {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 12, 3);
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         let m = MappingParams::new(MappingSpec::Pcg, 2, 5);
         let e = build_blob(&spec, &GpuAddressing::WangMap(t), &m).unwrap_err().to_string();
         assert!(e.contains("tile size 128"), "{e}");

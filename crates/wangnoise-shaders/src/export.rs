@@ -70,7 +70,7 @@ pub struct ExportOptions {
     pub tables: Tables,
     /// Lines describing where the constants came from (written as comments).
     pub description: Vec<String>,
-    /// Named `u32` constants (colours, tile size, map side...), as `WN_NAME`.
+    /// Named `u32` constants (colors, tile size, map side...), as `WN_NAME`.
     pub constants: Vec<(String, u32)>,
 }
 
@@ -106,7 +106,7 @@ centres at +0.5; rows grow downward):
                                           plane the CLI renders with `wangnoise plane`)
   wn_noise_pixel(px: vec2 int) -> float   the same at the centre of pixel px (bit-exact keys)
   wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map widths) -> uv in the Wang map texture
-  wn_plane_tile(t: vec2 int) -> uvec4     edge colours (W, E, N, S) of plane tile t
+  wn_plane_tile(t: vec2 int) -> uvec4     edge colors (W, E, N, S) of plane tile t
 Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
 the plane uv's derivatives so mip selection and anisotropic filtering see the true footprint):";
 
@@ -378,11 +378,11 @@ pub fn export_plane(
     let description = vec![
         format!("Specialised to {source}:"),
         format!(
-            "  noise {}, seed {}, cell size {} px, {octaves} octave(s); K = {} colours, tile size S = {} px, band {band}, map {side} x {side} px",
+            "  noise {}, seed {}, cell size {} px, {octaves} octave(s); K = {} colors, tile size S = {} px, band {band}, map {side} x {side} px",
             spec.noise.name(),
             spec.seed,
             spec.cell_size,
-            tiling.colours,
+            tiling.colors,
             tiling.tile_size,
         ),
         format!("  tile mapping {mapping_name}, seed {}", mapping.seed),
@@ -390,7 +390,7 @@ pub fn export_plane(
         "Sample the map image with Repeat addressing; plane uv is in map widths (uv = pixel / WN_MAP_SIDE).".into(),
     ];
     let constants = vec![
-        ("COLOURS".to_string(), tiling.colours),
+        ("COLORS".to_string(), tiling.colors),
         ("TILE_SIZE".to_string(), tiling.tile_size),
         ("MAP_SIDE".to_string(), side),
         ("CELL_SIZE".to_string(), spec.cell_size),
@@ -543,7 +543,7 @@ mod tests {
 
     fn export_perlin(lang: Lang, tables: Tables) -> String {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         export_plane(lang, &spec, t, &MappingParams::new(MappingSpec::Pcg, 2, 0), "pcg", "a test", tables).unwrap()
     }
 

@@ -9,7 +9,7 @@
 //! gradients are a table.)
 //!
 //! The module defines what the library asks of a data module: `wn_table`, `wn_plane_edge`,
-//! `wn_plane_colours`, `wn_noise` and `wn_noise_pixel`.
+//! `wn_plane_colors`, `wn_noise` and `wn_noise_pixel`.
 
 use crate::blob::{GpuPart, GpuProgram, GpuStruct, Word};
 use std::fmt::Write as _;
@@ -120,13 +120,13 @@ fn tables_module(p: &GpuProgram, tables: Tables) -> String {
     s
 }
 
-fn mapping_module(m: &GpuPart, colours: u32) -> String {
+fn mapping_module(m: &GpuPart, colors: u32) -> String {
     format!(
-        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_colours() -> u32 {{\n    return {};\n}}\n",
+        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n",
         described(&m.params),
         m.tag.function(),
         constructor(&m.params),
-        u32_lit(colours)
+        u32_lit(colors)
     )
 }
 
@@ -170,7 +170,7 @@ pub fn specialise(p: &GpuProgram, tables: Tables) -> String {
     let mut s = String::from("// ===== specialised data module (crates/wangnoise-shaders/src/specialise.rs) =====\n");
     s.push_str(&tables_module(p, tables));
     s.push('\n');
-    s.push_str(&mapping_module(&p.mapping, p.colours));
+    s.push_str(&mapping_module(&p.mapping, p.colors));
     s.push('\n');
     s.push_str(&field_module(p));
     s
@@ -187,7 +187,7 @@ mod tests {
     fn program(name: &str, mapping: MappingSpec) -> GpuProgram {
         let mut spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 3);
         spec.fractal = Fractal { mode: FractalMode::Turbulence, octaves: 2, lacunarity: 2, gain: 0.5 };
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         lower(&spec, &GpuAddressing::WangPlane(t), &MappingParams::new(mapping, 2, 5)).unwrap()
     }
 

@@ -72,7 +72,7 @@ pub fn run(job: u32, request: &str) -> Result<(), String> {
                 "levels": m.levels,
                 "range": [m.range.0, m.range.1],
                 "nominal": [lo, hi],
-                "colours": plan.tiling.colours,
+                "colors": plan.tiling.colors,
                 "tile_size": plan.tiling.tile_size,
                 "band": plan.tiling.band.unwrap_or(plan.spec.noise.reach().min_band()),
                 "mapping": plan.mapping_name,
@@ -156,7 +156,7 @@ mod tests {
 
     const PERLIN: &str = r#"{"noise": {"kind": "perlin", "table": "seeded", "gradients": "isotropic",
         "fractal": {"mode": "fbm", "octaves": 2, "lacunarity": 2, "gain": 0.5}},
-        "cell_size": 8, "seed": 3, "colours": 2, "tile_size": 32, "mapping": "md5"}"#;
+        "cell_size": 8, "seed": 3, "colors": 2, "tile_size": 32, "mapping": "md5"}"#;
 
     fn floats(slot: u32) -> Vec<f32> {
         let (p, n) = (wn_out_ptr(slot), wn_out_len(slot));
@@ -204,7 +204,7 @@ mod tests {
         bad("{", "request:");
         bad(&PERLIN.replace("\"perlin\"", "\"fractal-dust\""), "a known noise");
         bad(&PERLIN.replace("\"md5\"", "\"nonsense\""), "tile mapping");
-        bad(&PERLIN.replace("\"colours\": 2, \"tile_size\": 32", "\"colours\": 5, \"tile_size\": 256"), "4096");
+        bad(&PERLIN.replace("\"colors\": 2, \"tile_size\": 32", "\"colors\": 5, \"tile_size\": 256"), "4096");
         bad(&PERLIN.replace("\"cell_size\": 8", "\"cell_size\": 48"), "multiple of the cell size");
         bad(&PERLIN.replace("\"seed\": 3", "\"seed\": 3, \"extra\": 1"), "unknown field");
         assert!(run(7, "").unwrap_err().contains("unknown job"));

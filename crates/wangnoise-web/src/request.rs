@@ -20,7 +20,7 @@ pub struct Request {
     pub noise: serde_json::Value,
     pub cell_size: u32,
     pub seed: u32,
-    pub colours: u32,
+    pub colors: u32,
     pub tile_size: u32,
     #[serde(default)]
     pub band: Option<u32>,
@@ -70,7 +70,7 @@ pub fn parse(json: &str) -> Result<Plan, String> {
         None => Fractal::default(),
     };
     let spec = NoiseSpec { noise: kind, cell_size: r.cell_size, seed: r.seed, fractal };
-    let tiling = TilingSpec { colours: r.colours, tile_size: r.tile_size, band: r.band };
+    let tiling = TilingSpec { colors: r.colors, tile_size: r.tile_size, band: r.band };
     tiling.layout().map_err(|e| e.to_string())?;
     if r.tile_size == 0 {
         return Err("tile_size 0: accepted: at least 1 pixel, a multiple of the cell size".into());
@@ -78,12 +78,12 @@ pub fn parse(json: &str) -> Result<Plan, String> {
     let side = tiling.map_side();
     if side > MAX_SIDE {
         return Err(format!(
-            "a map of {side} x {side} pixels (K = {}, tile size {}) is more than the viewer's {MAX_SIDE} x {MAX_SIDE}: fewer colours or smaller tiles",
-            r.colours, r.tile_size
+            "a map of {side} x {side} pixels (K = {}, tile size {}) is more than the viewer's {MAX_SIDE} x {MAX_SIDE}: fewer colors or smaller tiles",
+            r.colors, r.tile_size
         ));
     }
     let mapping_spec: MappingSpec = r.mapping.parse().map_err(|e: wangnoise::Error| e.to_string())?;
-    let mapping = MappingParams::new(mapping_spec, r.colours, r.mapping_seed.unwrap_or(r.seed));
+    let mapping = MappingParams::new(mapping_spec, r.colors, r.mapping_seed.unwrap_or(r.seed));
     let plan = Plan { spec, tiling, mapping_name: r.mapping, mapping };
     plan.tile_mapping()?;
     Ok(plan)

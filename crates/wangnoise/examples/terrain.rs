@@ -12,7 +12,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         _ => return Err("usage: terrain [X Y] (pixel coordinates of the chunk's corner)".into()),
     };
 
-    // One field for the whole world: 64-pixel cells, tiles of 256 pixels, 2 edge colours.
+    // One field for the whole world: 64-pixel cells, tiles of 256 pixels, 2 edge colors.
     let mut noise = NoiseSpec::new(NoiseKind::by_name("perlin")?, 64, 2024);
     noise.fractal = Fractal { mode: FractalMode::Fbm, octaves: 4, lacunarity: 2, gain: 0.5 };
     let tiling = TilingSpec { tile_size: 256, ..TilingSpec::default() };

@@ -11,10 +11,10 @@
 //!
 //! | x \ y | zone (offset dy) | inner (local jt) |
 //! |---|---|---|
-//! | zone (dx) | corner: `(dx mod c, dy mod c)` | vertical edge of colour k: `(dx mod c, k*c + jt)` |
-//! | inner (it) | horizontal edge of colour k: `(k*c + it, dy mod c)` | inner: `(col*c + it, row*c + jt)` |
+//! | zone (dx) | corner: `(dx mod c, dy mod c)` | vertical edge of color k: `(dx mod c, k*c + jt)` |
+//! | inner (it) | horizontal edge of color k: `(k*c + it, dy mod c)` | inner: `(col*c + it, row*c + jt)` |
 //!
-//! `(col, row)` is the map position of the tile whose colours the plane gives here, so inner
+//! `(col, row)` is the map position of the tile whose colors the plane gives here, so inner
 //! points of the plane share keys with the same positions in the map. Edge groups live at local
 //! coordinates inner points never use, so no two groups share a key; every key lies in
 //! `[0, K^2 c)^2`. For lattice noise with band 0 this is exactly the paper's `T_PerlinW` with
@@ -191,24 +191,24 @@ impl Address3 for Periodic {
     }
 }
 
-/// Where edge colours come from: the map's own layout, or a tile mapping of the plane.
-pub trait EdgeColours: Sync + Send {
-    /// Colour of the vertical edge line `ex` beside tile row `ty`.
+/// Where edge colors come from: the map's own layout, or a tile mapping of the plane.
+pub trait EdgeColors: Sync + Send {
+    /// Color of the vertical edge line `ex` beside tile row `ty`.
     fn v(&self, ex: i32, ty: i32) -> u32;
-    /// Colour of the horizontal edge line `ey` above tile column `tx`.
+    /// Color of the horizontal edge line `ey` above tile column `tx`.
     fn h(&self, tx: i32, ey: i32) -> u32;
     /// Map position of the tile at `(tx, ty)`.
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
-    /// The edge-tile layout of `K` colours (its colour count and map side).
+    /// The edge-tile layout of `K` colors (its color count and map side).
     fn layout(&self) -> WeiLayout;
-    /// Colour of the tile vertex `(ex, ey)` with corner tiles; 0 with edge tiles, whose corners
+    /// Color of the tile vertex `(ex, ey)` with corner tiles; 0 with edge tiles, whose corners
     /// are all alike.
     #[inline]
     fn corner(&self, _ex: i32, _ey: i32) -> u32 {
         0
     }
-    /// Whether the tiles are corner tiles ([`crate::tiling::corner`]): then an edge's "colour"
-    /// is the pair of its corner colours, `a K + b`, in `0..K^2`.
+    /// Whether the tiles are corner tiles ([`crate::tiling::corner`]): then an edge's "color"
+    /// is the pair of its corner colors, `a K + b`, in `0..K^2`.
     fn corner_tiles(&self) -> bool {
         false
     }
@@ -224,9 +224,9 @@ pub trait EdgeColours: Sync + Send {
 /// The Wang map itself: tile `(tx, ty)` of the map is the tile at map position
 /// `(tx mod K^2, ty mod K^2)`.
 #[derive(Debug, Clone)]
-pub struct MapColours {
+pub struct MapColors {
     layout: WeiLayout,
-    /// First colour of each pair, by Wei index: W of a column, N of a row.
+    /// First color of each pair, by Wei index: W of a column, N of a row.
     first: Vec<u32>,
     /// Division by the map's side in tiles.
     side: Divisor,
@@ -234,17 +234,17 @@ pub struct MapColours {
     corners: Option<Arc<CornerLayout>>,
 }
 
-impl MapColours {
+impl MapColors {
     /// The map of the complete edge tile set in Wei's layout.
     pub fn new(layout: WeiLayout) -> Self {
         let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
-        MapColours { layout, first, side: Divisor::new(layout.side()), corners: None }
+        MapColors { layout, first, side: Divisor::new(layout.side()), corners: None }
     }
 
     /// The map of the complete corner tile set in `corners`' layout.
     pub fn corner_tiles(corners: CornerLayout) -> Result<Self> {
-        let layout = WeiLayout::new(corners.colours())?;
-        Ok(MapColours { corners: Some(Arc::new(corners)), ..MapColours::new(layout) })
+        let layout = WeiLayout::new(corners.colors())?;
+        Ok(MapColors { corners: Some(Arc::new(corners)), ..MapColors::new(layout) })
     }
 
     #[inline]
@@ -253,19 +253,19 @@ impl MapColours {
     }
 }
 
-impl EdgeColours for MapColours {
+impl EdgeColors for MapColors {
     #[inline]
     fn v(&self, ex: i32, ty: i32) -> u32 {
         match &self.corners {
             None => self.first[self.wrap(ex) as usize],
-            Some(l) => l.vertex(ex, ty) * l.colours() + l.vertex(ex, ty.wrapping_add(1)),
+            Some(l) => l.vertex(ex, ty) * l.colors() + l.vertex(ex, ty.wrapping_add(1)),
         }
     }
     #[inline]
     fn h(&self, tx: i32, ey: i32) -> u32 {
         match &self.corners {
             None => self.first[self.wrap(ey) as usize],
-            Some(l) => l.vertex(tx, ey) * l.colours() + l.vertex(tx.wrapping_add(1), ey),
+            Some(l) => l.vertex(tx, ey) * l.colors() + l.vertex(tx.wrapping_add(1), ey),
         }
     }
     #[inline]
@@ -284,33 +284,33 @@ impl EdgeColours for MapColours {
     }
 }
 
-/// The infinite plane, coloured by a tile mapping.
+/// The infinite plane, colored by a tile mapping.
 #[derive(Debug, Clone)]
-pub struct PlaneColours {
+pub struct PlaneColors {
     layout: WeiLayout,
     mapping: TileMapping,
-    /// With corner tiles, their layout: vertex `(x, y)` then takes the colour the mapping
+    /// With corner tiles, their layout: vertex `(x, y)` then takes the color the mapping
     /// gives the vertical edge line `x` beside tile row `y`.
     corners: Option<Arc<CornerLayout>>,
 }
 
-impl PlaneColours {
+impl PlaneColors {
     /// The plane of edge tiles laid by `mapping`.
     pub fn new(mapping: TileMapping) -> Self {
-        let layout = WeiLayout::new(mapping.colours()).expect("mapping has a valid colour count");
-        PlaneColours { layout, mapping, corners: None }
+        let layout = WeiLayout::new(mapping.colors()).expect("mapping has a valid color count");
+        PlaneColors { layout, mapping, corners: None }
     }
 
     /// The plane of corner tiles laid by `mapping`'s hash of each tile vertex.
     pub fn corner_tiles(mapping: TileMapping, corners: CornerLayout) -> Result<Self> {
-        if corners.colours() != mapping.colours() {
+        if corners.colors() != mapping.colors() {
             return Err(Error::invalid(
-                "corner colour count",
-                corners.colours(),
-                format!("the tile mapping has {} colours", mapping.colours()),
+                "corner color count",
+                corners.colors(),
+                format!("the tile mapping has {} colors", mapping.colors()),
             ));
         }
-        Ok(PlaneColours { corners: Some(Arc::new(corners)), ..PlaneColours::new(mapping) })
+        Ok(PlaneColors { corners: Some(Arc::new(corners)), ..PlaneColors::new(mapping) })
     }
 
     /// The corner tile laid at `(tx, ty)`.
@@ -326,19 +326,19 @@ impl PlaneColours {
     }
 }
 
-impl EdgeColours for PlaneColours {
+impl EdgeColors for PlaneColors {
     #[inline]
     fn v(&self, ex: i32, ty: i32) -> u32 {
         match &self.corners {
             None => self.mapping.v(ex, ty),
-            Some(_) => self.mapping.v(ex, ty) * self.layout.colours() + self.mapping.v(ex, ty.wrapping_add(1)),
+            Some(_) => self.mapping.v(ex, ty) * self.layout.colors() + self.mapping.v(ex, ty.wrapping_add(1)),
         }
     }
     #[inline]
     fn h(&self, tx: i32, ey: i32) -> u32 {
         match &self.corners {
             None => self.mapping.h(tx, ey),
-            Some(_) => self.mapping.v(tx, ey) * self.layout.colours() + self.mapping.v(tx.wrapping_add(1), ey),
+            Some(_) => self.mapping.v(tx, ey) * self.layout.colors() + self.mapping.v(tx.wrapping_add(1), ey),
         }
     }
     #[inline]
@@ -383,7 +383,7 @@ enum AxisPos {
     Inner { tile: i32, l: i32 },
 }
 
-/// Wang addressing: the map when `C = MapColours`, the plane when `C = PlaneColours`.
+/// Wang addressing: the map when `C = MapColors`, the plane when `C = PlaneColors`.
 #[derive(Debug, Clone)]
 pub struct Wang<C> {
     c: i32,
@@ -392,17 +392,17 @@ pub struct Wang<C> {
     /// Local indices `>= c - hi` are in the zone of the next edge line.
     hi: i32,
     band: u32,
-    colours: C,
+    colors: C,
     /// Division by `c`.
     div: Divisor,
 }
 
 /// Wang addressing of the map itself.
-pub type WangMap = Wang<MapColours>;
+pub type WangMap = Wang<MapColors>;
 /// Wang addressing of the infinite plane.
-pub type WangPlane = Wang<PlaneColours>;
+pub type WangPlane = Wang<PlaneColors>;
 
-impl<C: EdgeColours> Wang<C> {
+impl<C: EdgeColors> Wang<C> {
     /// The key zones' widths in cells: local indices `< lo` take their key from the tile's own
     /// (west/north) edge line, those `>= cells_per_tile - hi` from the next one.
     pub fn zone_bounds(&self) -> (u32, u32) {
@@ -410,7 +410,7 @@ impl<C: EdgeColours> Wang<C> {
     }
 
     /// `cells_per_tile` lattice steps or cells per tile side; `band` as in the module docs.
-    pub fn new(colours: C, cells_per_tile: u32, band: u32, reach: Reach) -> Result<Self> {
+    pub fn new(colors: C, cells_per_tile: u32, band: u32, reach: Reach) -> Result<Self> {
         let c = cells_per_tile;
         if c == 0 || c > 1 << 20 {
             return Err(Error::invalid("cells per tile", c, "accepted: 1 to 1048576 (tile size / cell size)"));
@@ -452,12 +452,12 @@ impl<C: EdgeColours> Wang<C> {
                 ),
             ));
         }
-        let k = colours.layout().colours();
+        let k = colors.layout().colors();
         let extent = k as u64 * k as u64 * c as u64;
         if extent > i32::MAX as u64 {
             return Err(Error::invalid("cells per tile", c, "accepted: K^2 * cells per tile below 2^31"));
         }
-        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colours, div: Divisor::new(c) })
+        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colors, div: Divisor::new(c) })
     }
 
     /// Lattice steps or cells per tile side.
@@ -468,9 +468,9 @@ impl<C: EdgeColours> Wang<C> {
     pub fn band(&self) -> u32 {
         self.band
     }
-    /// Where the edge colours come from.
-    pub fn colours(&self) -> &C {
-        &self.colours
+    /// Where the edge colors come from.
+    pub fn colors(&self) -> &C {
+        &self.colors
     }
 
     #[inline(always)]
@@ -486,9 +486,9 @@ impl<C: EdgeColours> Wang<C> {
     }
 }
 
-/// Edge colours and tile positions, looked up through `C` (the per-point path) or through a
-/// [`ColourMemo`] of the last answers (blocks of points, where neighbours share tiles).
-trait Colours {
+/// Edge colors and tile positions, looked up through `C` (the per-point path) or through a
+/// [`ColorMemo`] of the last answers (blocks of points, where neighbours share tiles).
+trait Colors {
     fn v(&mut self, ex: i32, ty: i32) -> u32;
     fn h(&mut self, tx: i32, ey: i32) -> u32;
     fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32);
@@ -497,7 +497,7 @@ trait Colours {
 
 struct Direct<'a, C>(&'a C);
 
-impl<C: EdgeColours> Colours for Direct<'_, C> {
+impl<C: EdgeColors> Colors for Direct<'_, C> {
     #[inline]
     fn v(&mut self, ex: i32, ty: i32) -> u32 {
         self.0.v(ex, ty)
@@ -518,8 +518,8 @@ impl<C: EdgeColours> Colours for Direct<'_, C> {
 
 /// The last answer of each lookup: along a row of lattice points, runs of points share their
 /// tile and edge line, so most lookups (hashes or integer divisions) are skipped.
-struct ColourMemo<'a, C> {
-    colours: &'a C,
+struct ColorMemo<'a, C> {
+    colors: &'a C,
     v: Option<((i32, i32), u32)>,
     h: Option<((i32, i32), u32)>,
     tile: Option<((i32, i32), (u32, u32))>,
@@ -537,25 +537,25 @@ fn memo<K: PartialEq + Copy, V: Copy>(slot: &mut Option<(K, V)>, key: K, f: impl
     }
 }
 
-impl<C: EdgeColours> Colours for ColourMemo<'_, C> {
+impl<C: EdgeColors> Colors for ColorMemo<'_, C> {
     #[inline]
     fn v(&mut self, ex: i32, ty: i32) -> u32 {
-        let c = self.colours;
+        let c = self.colors;
         memo(&mut self.v, (ex, ty), || c.v(ex, ty))
     }
     #[inline]
     fn h(&mut self, tx: i32, ey: i32) -> u32 {
-        let c = self.colours;
+        let c = self.colors;
         memo(&mut self.h, (tx, ey), || c.h(tx, ey))
     }
     #[inline]
     fn map_tile(&mut self, tx: i32, ty: i32) -> (u32, u32) {
-        let c = self.colours;
+        let c = self.colors;
         memo(&mut self.tile, (tx, ty), || c.map_tile(tx, ty))
     }
     #[inline]
     fn corner(&mut self, ex: i32, ey: i32) -> u32 {
-        self.colours.corner(ex, ey)
+        self.colors.corner(ex, ey)
     }
 }
 
@@ -579,7 +579,7 @@ impl TileScratch {
     }
 }
 
-/// `[W, E, N, S, map column, map row]` in one word: colours below 16 take 4 bits each, map
+/// `[W, E, N, S, map column, map row]` in one word: colors below 16 take 4 bits each, map
 /// positions below 256 (`K^2`, K <= 16) 8 bits each.
 fn pack_context(ctx: [i32; 6]) -> u32 {
     let [w, e, n, s, col, row] = ctx.map(|v| v as u32);
@@ -652,7 +652,7 @@ crate::multiversion!(fn tile_relative_keys => tile_relative_keys_kernel(
     lx: &[i32], ly: &[i32], packed: &[u32], d: [i32; 2], band: [i32; 3], x: &mut [i32], y: &mut [i32],
 ));
 
-/// A direct-mapped cache of [`EdgeColours::tile_context`]: a batch of points touches few tiles.
+/// A direct-mapped cache of [`EdgeColors::tile_context`]: a batch of points touches few tiles.
 struct TileCache {
     tags: [(i32, i32); 64],
     packed: [u32; 64],
@@ -666,12 +666,12 @@ impl TileCache {
 
     /// [`pack_context`] of tile `(tx, ty)`.
     #[inline]
-    fn get<C: EdgeColours>(&mut self, tx: i32, ty: i32, colours: &C) -> u32 {
+    fn get<C: EdgeColors>(&mut self, tx: i32, ty: i32, colors: &C) -> u32 {
         let s = ((tx as u32).wrapping_mul(0x9e37_79b1) ^ (ty as u32).wrapping_mul(0x85eb_ca77)) >> 26;
         let s = s as usize;
         if self.filled >> s & 1 == 0 || self.tags[s] != (tx, ty) {
             self.tags[s] = (tx, ty);
-            self.packed[s] = pack_context(colours.tile_context(tx, ty));
+            self.packed[s] = pack_context(colors.tile_context(tx, ty));
             self.filled |= 1 << s;
         }
         self.packed[s]
@@ -689,52 +689,52 @@ fn wrap_offset(d: i32, c: i32) -> i32 {
     }
 }
 
-impl<C: EdgeColours> Wang<C> {
+impl<C: EdgeColors> Wang<C> {
     /// The key of the point whose axes are classified as `x` and `y` (see [`Wang::axis`]).
     #[inline(always)]
-    fn key_of(&self, x: AxisPos, y: AxisPos, colours: &mut impl Colours) -> [i32; 2] {
+    fn key_of(&self, x: AxisPos, y: AxisPos, colors: &mut impl Colors) -> [i32; 2] {
         let c = self.c;
         match (x, y) {
-            // Corner tiles: a corner zone's content depends on its vertex colour q (0 for edge
+            // Corner tiles: a corner zone's content depends on its vertex color q (0 for edge
             // tiles, so their keys are as before).
             (AxisPos::Zone { line: ex, d: dx }, AxisPos::Zone { line: ey, d: dy }) => {
-                let q = colours.corner(ex, ey) as i32;
+                let q = colors.corner(ex, ey) as i32;
                 [q * c + wrap_offset(dx, c), wrap_offset(dy, c)]
             }
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
-                let k = colours.v(line, tile) as i32;
+                let k = colors.v(line, tile) as i32;
                 [wrap_offset(d, c), k * c + l]
             }
             (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
-                let k = colours.h(tile, line) as i32;
+                let k = colors.h(tile, line) as i32;
                 [k * c + l, wrap_offset(d, c)]
             }
             (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
-                let (col, row) = colours.map_tile(tx, ty);
+                let (col, row) = colors.map_tile(tx, ty);
                 [col as i32 * c + it, row as i32 * c + jt]
             }
         }
     }
 }
 
-impl<C: EdgeColours> Address2 for Wang<C> {
+impl<C: EdgeColors> Address2 for Wang<C> {
     #[inline(always)]
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
-        self.key_of(self.axis(i), self.axis(j), &mut Direct(&self.colours))
+        self.key_of(self.axis(i), self.axis(j), &mut Direct(&self.colors))
     }
 
     fn key_extent(&self) -> Option<u32> {
-        Some(self.colours.layout().side() * self.c as u32)
+        Some(self.colors.layout().side() * self.c as u32)
     }
 
-    /// Each point's tile is found once, its edge colours and map position come from a small
+    /// Each point's tile is found once, its edge colors and map position come from a small
     /// cache of tiles, and every key is then a few branch-free integer operations relative to
     /// the tile, which vectorize across points. Points whose offsets reach past the band (which
     /// no noise asks for) take the per-point path.
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         let (lo, hi, c) = (self.lo, self.hi, self.c);
-        // Corner tiles key corners by their vertex colour, which the packed context lacks.
-        if self.colours.corner_tiles() || offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
+        // Corner tiles key corners by their vertex color, which the packed context lacks.
+        if self.colors.corner_tiles() || offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
             return keys_around_per_point(self, i, j, offsets, out);
         }
         let n = i.len();
@@ -746,7 +746,7 @@ impl<C: EdgeColours> Address2 for Wang<C> {
             split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
             let mut cache = TileCache::new();
             for k in 0..n {
-                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colours);
+                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
             }
             let band = [c, lo, hi];
             for (o, &d) in offsets.iter().enumerate() {
@@ -757,14 +757,14 @@ impl<C: EdgeColours> Address2 for Wang<C> {
     }
 
     /// Classifies each column and each row once (two integer divisions each), not every point,
-    /// and reuses colour lookups between neighbours.
+    /// and reuses color lookups between neighbours.
     fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
         let xs: Vec<AxisPos> = (0..width).map(|a| self.axis(i0 + a as i32)).collect();
-        let mut colours = ColourMemo { colours: &self.colours, v: None, h: None, tile: None };
+        let mut colors = ColorMemo { colors: &self.colors, v: None, h: None, tile: None };
         for b in 0..height {
             let y = self.axis(j0 + b as i32);
             for (a, &x) in xs.iter().enumerate() {
-                f(a, b, self.key_of(x, y, &mut colours));
+                f(a, b, self.key_of(x, y, &mut colors));
             }
         }
     }
@@ -777,19 +777,19 @@ mod tests {
     use std::collections::HashMap;
 
     /// Which group a key belongs to, told from the index itself (independently of `key`).
-    fn group<C: EdgeColours>(w: &Wang<C>, i: i32, j: i32) -> String {
+    fn group<C: EdgeColors>(w: &Wang<C>, i: i32, j: i32) -> String {
         match (w.axis(i), w.axis(j)) {
             (AxisPos::Zone { line: ex, d: dx }, AxisPos::Zone { line: ey, d: dy }) => {
-                format!("C{}:{dx},{dy}", w.colours.corner(ex, ey))
+                format!("C{}:{dx},{dy}", w.colors.corner(ex, ey))
             }
             (AxisPos::Zone { line, d }, AxisPos::Inner { tile, l }) => {
-                format!("V{}:{d},{l}", w.colours.v(line, tile))
+                format!("V{}:{d},{l}", w.colors.v(line, tile))
             }
             (AxisPos::Inner { tile, l }, AxisPos::Zone { line, d }) => {
-                format!("H{}:{d},{l}", w.colours.h(tile, line))
+                format!("H{}:{d},{l}", w.colors.h(tile, line))
             }
             (AxisPos::Inner { tile: tx, l: it }, AxisPos::Inner { tile: ty, l: jt }) => {
-                let (col, row) = w.colours.map_tile(tx, ty);
+                let (col, row) = w.colors.map_tile(tx, ty);
                 format!("I{col},{row}:{it},{jt}")
             }
         }
@@ -804,7 +804,7 @@ mod tests {
                 for reach in [Reach::Lattice { rows: 0 }, Reach::Cells { cells: 1 }] {
                     for band in 0..=c / 2 {
                         let layout = WeiLayout::new(k).unwrap();
-                        let Ok(w) = Wang::new(MapColours::new(layout), c, band, reach) else {
+                        let Ok(w) = Wang::new(MapColors::new(layout), c, band, reach) else {
                             continue;
                         };
                         let n = (k * k * c) as i32;
@@ -832,15 +832,15 @@ mod tests {
     }
 
     /// Corner tiles: the same for the corner tile map (K = 2, 3), whose corner zones differ by
-    /// their vertex colour and whose edges are keyed by the pair of their corners.
+    /// their vertex color and whose edges are keyed by the pair of their corners.
     #[test]
     fn corner_tile_keys_never_collide_between_groups() {
         for k in [2, 3] {
             for c in [2u32, 3, 5, 8] {
                 for reach in [Reach::Lattice { rows: 0 }, Reach::Cells { cells: 1 }] {
                     for band in 0..=c / 2 {
-                        let colours = MapColours::corner_tiles(CornerLayout::new(k).unwrap()).unwrap();
-                        let Ok(w) = Wang::new(colours, c, band, reach) else { continue };
+                        let colors = MapColors::corner_tiles(CornerLayout::new(k).unwrap()).unwrap();
+                        let Ok(w) = Wang::new(colors, c, band, reach) else { continue };
                         let n = (k * k * c) as i32;
                         let ext = w.key_extent().unwrap() as i32;
                         let mut by_key: HashMap<[i32; 2], String> = HashMap::new();
@@ -876,10 +876,10 @@ mod tests {
                 (5, 2, Reach::Cells { cells: 1 }),
             ] {
                 let mapping = TileMapping::new(&MappingSpec::Pcg, k, 11).unwrap();
-                let plane = PlaneColours::corner_tiles(mapping, CornerLayout::new(k).unwrap()).unwrap();
+                let plane = PlaneColors::corner_tiles(mapping, CornerLayout::new(k).unwrap()).unwrap();
                 let plane = Wang::new(plane, c, band, reach).unwrap();
-                let map = Wang::new(MapColours::corner_tiles(CornerLayout::new(k).unwrap()).unwrap(), c, band, reach)
-                    .unwrap();
+                let map =
+                    Wang::new(MapColors::corner_tiles(CornerLayout::new(k).unwrap()).unwrap(), c, band, reach).unwrap();
                 let (c, r) = (c as i32, band as i32);
                 let last = match reach {
                     Reach::Lattice { .. } => c + r,
@@ -887,8 +887,8 @@ mod tests {
                 };
                 let mut wrong = 0;
                 for (tx, ty) in [(0, 0), (-3, 7), (1000, -999), (5, 5)] {
-                    let t = plane.colours().corner_tile(tx, ty);
-                    let (col, row) = map.colours().corners.as_ref().unwrap().position(t);
+                    let t = plane.colors().corner_tile(tx, ty);
+                    let (col, row) = map.colors().corners.as_ref().unwrap().position(t);
                     let (col, row) = (col as i32, row as i32);
                     for jt in -r..=last {
                         for it in -r..=last {
@@ -914,8 +914,8 @@ mod tests {
     #[test]
     fn for_each_key_gives_the_keys_of_key() {
         let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
-        let plane = Wang::new(PlaneColours::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
-        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 5, 0, Reach::Lattice { rows: 0 }).unwrap();
+        let plane = Wang::new(PlaneColors::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
+        let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 5, 0, Reach::Lattice { rows: 0 }).unwrap();
         let check = |a: &dyn Fn(i32, i32) -> [i32; 2], block: &dyn Fn(&mut dyn FnMut(usize, usize, [i32; 2]))| {
             let mut n = 0;
             block(&mut |x, y, k| {
@@ -939,8 +939,8 @@ mod tests {
                 for reach in [Reach::Lattice { rows: 0 }, Reach::Lattice { rows: 1 }, Reach::Cells { cells: 1 }] {
                     for band in reach.min_band()..=c / 2 {
                         let m = TileMapping::new(&MappingSpec::Pcg, k, 9).unwrap();
-                        let Ok(plane) = Wang::new(PlaneColours::new(m), c, band, reach) else { continue };
-                        let map = Wang::new(MapColours::new(WeiLayout::new(k).unwrap()), c, band, reach).unwrap();
+                        let Ok(plane) = Wang::new(PlaneColors::new(m), c, band, reach) else { continue };
+                        let map = Wang::new(MapColors::new(WeiLayout::new(k).unwrap()), c, band, reach).unwrap();
                         let n = 300;
                         let i: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
                         let j: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
@@ -988,8 +988,7 @@ mod tests {
     fn band_zero_is_the_papers_t_perlin_w() {
         // T_PerlinW with c0=c1=h0=h1=v0=v1=0 and o_h = o_v = c (K = 2).
         let c = 4;
-        let w =
-            Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), c as u32, 0, Reach::Lattice { rows: 0 }).unwrap();
+        let w = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), c as u32, 0, Reach::Lattice { rows: 0 }).unwrap();
         let layout = WeiLayout::new(2).unwrap();
         for j in 0..=16 {
             for i in 0..=16 {
@@ -1009,7 +1008,7 @@ mod tests {
     #[test]
     fn plane_keys_stay_in_map_key_space() {
         let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
-        let w = Wang::new(PlaneColours::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
+        let w = Wang::new(PlaneColors::new(m), 6, 1, Reach::Cells { cells: 1 }).unwrap();
         let ext = w.key_extent().unwrap() as i32;
         for j in -100..100 {
             for i in -100..100 {
@@ -1020,7 +1019,7 @@ mod tests {
 
     #[test]
     fn rejects_bad_bands() {
-        let mc = || MapColours::new(WeiLayout::new(2).unwrap());
+        let mc = || MapColors::new(WeiLayout::new(2).unwrap());
         let e = Wang::new(mc(), 4, 0, Reach::Cells { cells: 1 }).unwrap_err().to_string();
         assert!(e.contains("band 0") && e.contains("at least 1"), "{e}");
         let e = Wang::new(mc(), 4, 2, Reach::Lattice { rows: 0 }).unwrap_err().to_string();

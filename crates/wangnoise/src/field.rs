@@ -5,8 +5,8 @@
 //! Each octave `o` has cell size `w / lacunarity^o` and obeys the Wang rule at its own cell
 //! size, so an fBm of Wang maps is itself a Wang map with the same layout.
 
-use crate::address::MapColours;
-use crate::address::{Address2, BatchKeys, Periodic, PlaneColours, Reach, Unbounded, Wang, WangMap, WangPlane};
+use crate::address::MapColors;
+use crate::address::{Address2, BatchKeys, Periodic, PlaneColors, Reach, Unbounded, Wang, WangMap, WangPlane};
 use crate::error::{Error, Param, Result};
 use crate::hash::{mix_seed, pcg3d};
 use crate::noise::perlin::OLANO_MODULUS;
@@ -362,32 +362,32 @@ impl NoiseSpec {
     }
 }
 
-/// Colours, tile size and band of a Wang map or plane.
+/// Colors, tile size and band of a Wang map or plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TilingSpec {
-    /// Edge colours per direction `K`, 2 to [`crate::tiling::MAX_COLOURS`]: the map holds `K^4` tiles.
-    pub colours: u32,
+    /// Edge colors per direction `K`, 2 to [`crate::tiling::MAX_COLORS`]: the map holds `K^4` tiles.
+    pub colors: u32,
     /// Side of a tile in pixels; every octave's cell size must divide it.
     pub tile_size: u32,
     /// Band width in cells of each octave; `None` takes the noise's minimum.
     pub band: Option<u32>,
 }
 
-/// The command's defaults: 2 colours (16 tiles), tiles of 128 pixels, the noise's minimum band.
+/// The command's defaults: 2 colors (16 tiles), tiles of 128 pixels, the noise's minimum band.
 impl Default for TilingSpec {
     fn default() -> Self {
-        TilingSpec { colours: 2, tile_size: 128, band: None }
+        TilingSpec { colors: 2, tile_size: 128, band: None }
     }
 }
 
 impl TilingSpec {
-    /// Wei's layout of the map's `K^4` tiles for this colour count.
+    /// Wei's layout of the map's `K^4` tiles for this color count.
     pub fn layout(&self) -> Result<WeiLayout> {
-        WeiLayout::new(self.colours)
+        WeiLayout::new(self.colors)
     }
     /// Side of the map in pixels: `K^2 * S`.
     pub fn map_side(&self) -> u64 {
-        self.colours as u64 * self.colours as u64 * self.tile_size as u64
+        self.colors as u64 * self.colors as u64 * self.tile_size as u64
     }
 }
 
@@ -408,10 +408,10 @@ pub enum Addressing {
 }
 
 impl Addressing {
-    /// The infinite plane of `tiling`'s tiles laid by `mapping` (seeded with `seed`): the colour
+    /// The infinite plane of `tiling`'s tiles laid by `mapping` (seeded with `seed`): the color
     /// count is taken from the tiling, so it is given once.
     pub fn wang_plane(tiling: TilingSpec, mapping: &MappingSpec, seed: u32) -> Result<Self> {
-        Ok(Addressing::WangPlane(tiling, TileMapping::new(mapping, tiling.colours, seed)?))
+        Ok(Addressing::WangPlane(tiling, TileMapping::new(mapping, tiling.colors, seed)?))
     }
 }
 
@@ -554,18 +554,18 @@ impl Addressing {
             }
             Addressing::WangMap(t) => {
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Map(Wang::new(MapColours::new(t.layout()?), cells_per(t)?, band, reach)?)
+                AnyAddress::Map(Wang::new(MapColors::new(t.layout()?), cells_per(t)?, band, reach)?)
             }
             Addressing::WangPlane(t, mapping) => {
-                if mapping.colours() != t.colours {
+                if mapping.colors() != t.colors {
                     return Err(Error::invalid(
-                        "tile mapping colour count",
-                        mapping.colours(),
-                        format!("must equal the map's colour count {}", t.colours),
+                        "tile mapping color count",
+                        mapping.colors(),
+                        format!("must equal the map's color count {}", t.colors),
                     ));
                 }
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Plane(Wang::new(PlaneColours::new(mapping.clone()), cells_per(t)?, band, reach)?)
+                AnyAddress::Plane(Wang::new(PlaneColors::new(mapping.clone()), cells_per(t)?, band, reach)?)
             }
         })
     }
@@ -774,8 +774,8 @@ pub enum LoweredAddress {
         zone_lo: u32,
         /// See `zone_lo`.
         zone_hi: u32,
-        /// Edge colours per direction `K`.
-        colours: u32,
+        /// Edge colors per direction `K`.
+        colors: u32,
     },
 }
 
@@ -790,14 +790,14 @@ impl AnyAddress {
     }
 }
 
-fn wang_lowered<C: crate::address::EdgeColours>(w: &crate::address::Wang<C>, plane: bool) -> LoweredAddress {
+fn wang_lowered<C: crate::address::EdgeColors>(w: &crate::address::Wang<C>, plane: bool) -> LoweredAddress {
     let (zone_lo, zone_hi) = w.zone_bounds();
     LoweredAddress::Wang {
         plane,
         cells_per_tile: w.cells_per_tile(),
         zone_lo,
         zone_hi,
-        colours: w.colours().layout().colours(),
+        colors: w.colors().layout().colors(),
     }
 }
 
@@ -819,7 +819,7 @@ mod tests {
     fn lowered_field_holds_what_the_evaluation_reads() {
         let mut s = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
         s.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-        let t = TilingSpec { colours: 3, tile_size: 64, band: Some(1) };
+        let t = TilingSpec { colors: 3, tile_size: 64, band: Some(1) };
         let f = Field::new(&s, &Addressing::WangMap(t)).unwrap();
         let l = f.lowered();
         assert_eq!(l.mode, FractalMode::Fbm);
@@ -828,7 +828,7 @@ mod tests {
         // Perlin reads lattice points: the west/north zone is one wider than the band.
         let zones: Vec<LoweredAddress> = l.layers.iter().map(|l| l.address).collect();
         for (z, cells) in zones.iter().zip([4, 8, 16]) {
-            let want = LoweredAddress::Wang { plane: false, cells_per_tile: cells, zone_lo: 2, zone_hi: 1, colours: 3 };
+            let want = LoweredAddress::Wang { plane: false, cells_per_tile: cells, zone_lo: 2, zone_hi: 1, colors: 3 };
             assert_eq!(*z, want);
         }
         // Each octave's noise is the CPU's own, with its own seed.
@@ -849,7 +849,7 @@ mod tests {
     #[test]
     fn refuses_tiles_that_are_not_whole_cells() {
         let s = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 12, 0);
-        let t = TilingSpec { colours: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
         let e = Field::new(&s, &Addressing::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
     }
@@ -868,7 +868,7 @@ mod tests {
             })
             .collect();
         let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
-        let tiling = TilingSpec { colours: 3, tile_size: 96, band: None };
+        let tiling = TilingSpec { colors: 3, tile_size: 96, band: None };
         let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
         for name in NoiseKind::NAMES {
             for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {

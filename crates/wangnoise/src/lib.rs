@@ -37,7 +37,7 @@
 //! let (noise, tiling) = (NoiseSpec::new(NoiseKind::by_name("perlin")?, 32, 7), TilingSpec::default());
 //! let map = render_map(&Field::new(&noise, &Addressing::WangMap(tiling))?, &tiling, RenderPath::Optimized, None);
 //! assert_eq!(map.len(), 512 * 512); // 16 tiles of 128 x 128 pixels
-//! let mapping = TileMapping::new(&MappingSpec::Pcg, tiling.colours, 7)?;
+//! let mapping = TileMapping::new(&MappingSpec::Pcg, tiling.colors, 7)?;
 //! let texture = WangSampler::new(&map, 1, &tiling, &mapping)?;
 //! let direct = Field::new(&noise, &Addressing::WangPlane(tiling, mapping.clone()))?;
 //! assert_eq!(texture.nearest(1_000_000, -43, 0), direct.sample(1_000_000.5, -42.5));

@@ -2,7 +2,7 @@
 //! "Invariants"): the Wang map keeps the spectrum and the histogram of the unbounded noise, within
 //! thresholds derived in `docs/analysis.md`, and a wrong addressing fails the same check.
 
-use wangnoise::address::{Address2, EdgeColours, MapColours, Wang};
+use wangnoise::address::{Address2, EdgeColors, MapColors, Wang};
 use wangnoise::analysis::*;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::hash::SplitMix64;
@@ -201,7 +201,7 @@ fn repetition_index_orders_periodic_wang_and_unbounded_noise() {
     );
     let unbounded =
         render_region(&Field::new(&spec, &Addressing::Unbounded).unwrap(), 0, 0, w, h, RenderPath::Optimized, None);
-    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: None };
     let m = render_map(&Field::new(&spec, &Addressing::WangMap(t)).unwrap(), &t, RenderPath::Optimized, None);
     let mapping = TileMapping::new(&MappingSpec::Pcg, 2, 1).unwrap();
     let wang = WangSampler::new(&m, 1, &t, &mapping).unwrap().region(0, 0, w, h);
@@ -226,7 +226,7 @@ fn analysis_is_the_same_on_one_thread() {
 // ---- Invariant 6 ------------------------------------------------------------------------
 
 /// The paper's setting: K = 2, 16 tiles of 128 pixels, cell 16, a 512^2 map.
-const T: TilingSpec = TilingSpec { colours: 2, tile_size: 128, band: None };
+const T: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None };
 const SIDE: usize = 512;
 const CELL: u32 = 16;
 /// Seeds of the maps and of the independent unbounded references: arbitrary large values.
@@ -250,12 +250,12 @@ fn kind(name: &str) -> NoiseKind {
     k
 }
 
-/// Map colours taken from the wrong tile: the zone of each edge line is keyed by the colour of
+/// Map colors taken from the wrong tile: the zone of each edge line is keyed by the color of
 /// the next line over. The map is still a continuous noise image, but its edges no longer
-/// carry the colours Wei's layout says, so a plane laid from it has seams.
-struct WrongTile(MapColours);
+/// carry the colors Wei's layout says, so a plane laid from it has seams.
+struct WrongTile(MapColors);
 
-impl EdgeColours for WrongTile {
+impl EdgeColors for WrongTile {
     fn v(&self, ex: i32, ty: i32) -> u32 {
         self.0.v(ex + 1, ty)
     }
@@ -274,7 +274,7 @@ impl EdgeColours for WrongTile {
 fn wrong_tile_map(kind: &NoiseKind, seed: u32) -> Vec<f32> {
     let reach = kind.reach();
     let w =
-        Wang::new(WrongTile(MapColours::new(WeiLayout::new(2).unwrap())), T.tile_size / CELL, reach.min_band(), reach)
+        Wang::new(WrongTile(MapColors::new(WeiLayout::new(2).unwrap())), T.tile_size / CELL, reach.min_band(), reach)
             .unwrap();
     let e = w.key_extent();
     let g = Grid { x0: 0, y0: 0, width: SIDE, cell: CELL };

@@ -37,7 +37,7 @@ fn map_equals_plane() {
             for mapping in mappings(k) {
                 for (band, octaves) in [(0, 1), (1, 2)] {
                     case += 1;
-                    let t = TilingSpec { colours: k, tile_size: 32, band: Some(band) };
+                    let t = TilingSpec { colors: k, tile_size: 32, band: Some(band) };
                     let s = spec(&kind, 8, case * 7919, octaves);
                     let m = TileMapping::new(&mapping, k, case).unwrap();
                     let path = if case % 2 == 0 { RenderPath::Default } else { RenderPath::Optimized };
@@ -55,7 +55,7 @@ fn map_equals_plane() {
 fn seamless_and_a_broken_map_is_caught() {
     for kind in perlin_family() {
         for k in 2..=4u32 {
-            let t = TilingSpec { colours: k, tile_size: 32, band: None };
+            let t = TilingSpec { colors: k, tile_size: 32, band: None };
             let s = spec(&kind, 4, 11, 1);
             let m = map(&s, &t);
             let (w, h) = (32 * 12, 32 * 10);
@@ -81,14 +81,14 @@ fn seamless_and_a_broken_map_is_caught() {
 
 /// Invariant 3: with band r > 0, Perlin pixels whose 2x2 lattice footprint lies in the band
 /// (r cells along each edge, away from the corners) are bit-identical in every map tile that
-/// shares the edge colour.
+/// shares the edge color.
 #[test]
 fn band_identity() {
     for kind in perlin_family() {
         for k in [2u32, 3] {
             for band in [1u32, 2] {
                 let (w, c) = (4u32, 8u32);
-                let t = TilingSpec { colours: k, tile_size: w * c, band: Some(band) };
+                let t = TilingSpec { colors: k, tile_size: w * c, band: Some(band) };
                 let s = spec(&kind, w, 3, 1);
                 let m = map(&s, &t);
                 let layout = WeiLayout::new(k).unwrap();
@@ -98,7 +98,7 @@ fn band_identity() {
                 // Along-edge pixel range whose lattice rows are inner: cells band+1 ..= c-band-2.
                 let along = (band as usize + 1) * w as usize..(c as usize - band as usize - 1) * w as usize;
                 assert!(!along.is_empty());
-                // For each edge side, a function giving (colour, strip pixel values) of a tile.
+                // For each edge side, a function giving (color, strip pixel values) of a tile.
                 let strip = |col: u32, row: u32, edge: usize| -> (u32, Vec<f32>) {
                     let tile = layout.tile_at(col, row);
                     let (ox, oy) = (col as usize * ts, row as usize * ts);
@@ -114,20 +114,20 @@ fn band_identity() {
                             v.push(m[(oy + y) * side + ox + x]);
                         }
                     }
-                    let colour = [tile.w, tile.e, tile.n, tile.s][edge];
-                    (colour, v)
+                    let color = [tile.w, tile.e, tile.n, tile.s][edge];
+                    (color, v)
                 };
                 for edge in 0..4 {
                     let mut first: Vec<Option<Vec<f32>>> = vec![None; k as usize];
                     for (col, row, _) in layout.tiles() {
-                        let (colour, v) = strip(col, row, edge);
-                        match &first[colour as usize] {
-                            None => first[colour as usize] = Some(v),
-                            Some(f) => assert!(f == &v, "{kind:?} K={k} band={band} edge {edge} colour {colour}"),
+                        let (color, v) = strip(col, row, edge);
+                        match &first[color as usize] {
+                            None => first[color as usize] = Some(v),
+                            Some(f) => assert!(f == &v, "{kind:?} K={k} band={band} edge {edge} color {color}"),
                         }
                     }
-                    // Non-trivial: different colours give different strips.
-                    assert!(first[0] != first[1], "{kind:?} K={k} band={band} edge {edge}: colours 0 and 1 alike");
+                    // Non-trivial: different colors give different strips.
+                    assert!(first[0] != first[1], "{kind:?} K={k} band={band} edge {edge}: colors 0 and 1 alike");
                 }
             }
         }
@@ -216,7 +216,7 @@ fn periods_are_measured() {
 fn deterministic_across_thread_counts() {
     for kind in perlin_family() {
         for k in [2u32, 4] {
-            let t = TilingSpec { colours: k, tile_size: 64, band: Some(1) };
+            let t = TilingSpec { colors: k, tile_size: 64, band: Some(1) };
             let s = spec(&kind, 16, 9, 3);
             let mapping = TileMapping::new(&MappingSpec::Md5, k, 3).unwrap();
             let run = || {
@@ -235,7 +235,7 @@ fn deterministic_across_thread_counts() {
 /// The default and the optimized map paths give identical output under every addressing.
 #[test]
 fn default_and_optimized_paths_agree() {
-    let t = TilingSpec { colours: 3, tile_size: 24, band: Some(1) };
+    let t = TilingSpec { colors: 3, tile_size: 24, band: Some(1) };
     // Cell sizes 8, 4, 2: 3, 6 and 12 cells per tile, each fitting the band.
     let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 2).unwrap();
     for kind in perlin_family() {
@@ -266,7 +266,7 @@ fn periodic_texture_and_map_wrap() {
     let b = render_region(&f, 64, -128, 64, 64, RenderPath::Optimized, None);
     assert!(a == b);
     // The map tiled 3x3 onto itself (torus) is seamless: Wei's layout matches across the wrap.
-    let t = TilingSpec { colours: 2, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: None };
     let m = map(&s, &t);
     let side = t.map_side() as usize;
     let big: Vec<f32> = (0..3 * side)

@@ -42,7 +42,7 @@ fn render(noise: &NoiseKind, seed: u32, surface: Surface) -> Vec<f32> {
             render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
         }
         Surface::WangMap => {
-            let t = TilingSpec { colours: 2, tile_size: SIDE as u32 / 4, band: None };
+            let t = TilingSpec { colors: 2, tile_size: SIDE as u32 / 4, band: None };
             let f = Field::new(&spec, &Addressing::WangMap(t)).expect("map field");
             render_map(&f, &t, RenderPath::Optimized, None)
         }
@@ -163,7 +163,7 @@ fn failures(noise: &NoiseKind, isotropic: bool) -> Vec<String> {
         let all: Vec<(u32, Stats)> = seeds().into_iter().map(|s| (s, stats(&render(noise, s, surface)))).collect();
         // 10 % on the unbounded noise. A 4x4-tile map holds fewer independent cells (its edge
         // bands are shared between tiles: Worley's band of 2 cells keys half of each 8-cell
-        // tile by colour), so its spread over seeds is wider: 15 % (measured up to 13 %).
+        // tile by color), so its spread over seeds is wider: 15 % (measured up to 13 %).
         let spread = if surface == Surface::Unbounded { 0.10 } else { 0.15 };
         out.extend(judge(&format!("{} on the {surface:?}", noise.name()), &all, isotropic, spread));
     }

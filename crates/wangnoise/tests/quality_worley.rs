@@ -7,7 +7,7 @@
 //! path (`fill_rows`; the other paths equal it bit for bit, tested in `noise::worley`). The old
 //! 3x3 search, kept here as a reference, fails the same check.
 
-use wangnoise::address::{Address2, Periodic, PlaneColours, Reach, Unbounded, Wang};
+use wangnoise::address::{Address2, Periodic, PlaneColors, Reach, Unbounded, Wang};
 use wangnoise::noise::{Grid, Noise2, WorleyMetric, WorleyNoise, WorleyOutput};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
@@ -146,7 +146,7 @@ fn check<N: Noise2>(
                         Addr::WangPlane => {
                             let c = 2 * r + 2;
                             let m = TileMapping::new(&MappingSpec::Pcg, 2, seed).unwrap();
-                            let wang = Wang::new(PlaneColours::new(m), c, r, Reach::Cells { cells: r }).unwrap();
+                            let wang = Wang::new(PlaneColors::new(m), c, r, Reach::Cells { cells: r }).unwrap();
                             // Around a tile corner that moves with the seed.
                             let tile = (c * d.cell) as i64;
                             let corner = (off.rem_euclid(5) + 1) * tile;

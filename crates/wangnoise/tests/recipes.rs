@@ -39,7 +39,7 @@ fn every_example_is_a_wang_map_invariants_1_and_2() {
         assert!(map.data.iter().all(|v| v.is_finite()), "{name}");
         let s = t.tile_size as i64;
         for (spec, seed) in [(MappingSpec::Pcg, 3), (MappingSpec::Perm { n: 32 }, 4)] {
-            let mapping = TileMapping::new(&spec, t.colours, seed).unwrap();
+            let mapping = TileMapping::new(&spec, t.colors, seed).unwrap();
             // Invariant 1, bit for bit, on a region that straddles the origin.
             let (x0, y0, w, h) = (-3 * s, -2 * s, 6 * s as usize, 5 * s as usize);
             let assembled = WangSampler::new(&map.data, 3, &t, &mapping).unwrap().region(x0, y0, w, h);
@@ -65,7 +65,7 @@ fn unbounded_target_is_the_texture_without_tiling() {
     let m = c.evaluate(Target::Map).unwrap();
     assert_eq!(u.data.len(), m.data.len());
     // Inner lattice points keep their own keys, so most pixels agree; the edge-keyed ones do
-    // not (the map's edges are keyed by colour).
+    // not (the map's edges are keyed by color).
     let differ = u.data.iter().zip(&m.data).filter(|(a, b)| a != b).count();
     assert!(differ > 0 && differ < u.data.len(), "{differ}");
 }
@@ -102,10 +102,10 @@ fn expressions_are_typed_and_names_resolved() {
     for (out, needle) in [
         ("q", "'q'"),
         ("r", "is a ramp"),
-        ("r(#ffffff)", "scalar, not a colour"),
+        ("r(#ffffff)", "scalar, not a color"),
         ("sin(1, 2)", "takes 1 argument"),
         ("foo(n)", "is not a function"),
-        ("luma(n)", "takes a colour"),
+        ("luma(n)", "takes a color"),
         ("n +", "ends where a value"),
     ] {
         let e = error(&with_output(out));

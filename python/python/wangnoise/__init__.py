@@ -80,7 +80,7 @@ _NOISE_PARAMS_DOC = """
 
 _TILING_DOC = """
     colors : int, default 2
-        Edge colours K (the map holds K**4 tiles in a K**2 x K**2 grid).
+        Edge colors K (the map holds K**4 tiles in a K**2 x K**2 grid).
     tile_size : int, default 128
         Tile side in pixels (a multiple of the cell size).
     band : int, optional
@@ -375,10 +375,10 @@ def tile_edges(meta=None, **params):
 
 
 tile_edges.__doc__ = _doc(
-    """The edge colours of the tiles a tile mapping lays on a region of the plane.
+    """The edge colors of the tiles a tile mapping lays on a region of the plane.
 
     Returns a uint32 array of shape ``(tiles[1], tiles[0], 4)``: for each tile its west, east,
-    north and south edge colours. Neighbouring tiles agree: ``e[:, :-1] == w[:, 1:]`` and
+    north and south edge colors. Neighbouring tiles agree: ``e[:, :-1] == w[:, 1:]`` and
     ``s[:-1] == n[1:]``. Useful to draw seams, or to look tiles up in the sidecar's ``tiles``.
 
     Parameters

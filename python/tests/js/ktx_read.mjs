@@ -1,5 +1,5 @@
 // Reads KTX2 files with ktx-parse (Don McCurdy's parser, used by three.js and glTF-Transform)
-// and prints what it finds as JSON: the header, the DFD's colour model and each level's bytes.
+// and prints what it finds as JSON: the header, the DFD's color model and each level's bytes.
 import { read } from 'ktx-parse';
 import { readFileSync } from 'fs';
 const out = {};

@@ -74,7 +74,7 @@ pub(super) fn horizon(ctx: &mut Ctx) -> Result<(), CliError> {
     let side = t.map_side() as usize;
     let map = render_map(&Field::new(&spec, &Addressing::WangMap(t))?, &t, RenderPath::Optimized, None);
     let chain = MipChain::new(map, 1, &t, None)?;
-    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, spec.seed)?;
+    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, spec.seed)?;
     let sampler = ChainSampler::new(&chain, &mapping)?;
     let periodic = Field::new(&spec, &Addressing::Periodic { period: side as u32 })?;
     let mut plain = vec![render_region(&periodic, 0, 0, side, side, RenderPath::Optimized, None)];

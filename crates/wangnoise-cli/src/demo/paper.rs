@@ -156,7 +156,7 @@ pub(super) fn tables(ctx: &mut Ctx) -> Result<(), CliError> {
         let tv = hm.total_variation(&hu)?;
         let std = |p: &Periodogram| (p.total() / (side * side) as f64).sqrt();
         // Seams of a plane laid from the map (invariant 2).
-        let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, 7)?;
+        let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, 7)?;
         let plane = WangSampler::new(&map, 1, &t, &mapping)?.region(0, 0, 8 * 128, 4 * 128);
         let seams = seam_stats(ImageRef::new(&plane, 8 * 128, 4 * 128)?, 128, 0, 0)?;
         numbers.push(vec![
@@ -240,7 +240,7 @@ pub(super) fn tables(ctx: &mut Ctx) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The paper's Fig. 6: 128 x 64 tiles per mapping, each tile coloured by its place in the map,
+/// The paper's Fig. 6: 128 x 64 tiles per mapping, each tile colored by its place in the map,
 /// with each mapping's tile-frequency chi-square and measured period.
 pub(super) fn fig6(ctx: &mut Ctx) -> Result<(), CliError> {
     let (tw, th, px) = (128usize, 64usize, 4usize);
@@ -248,8 +248,8 @@ pub(super) fn fig6(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut sec = Section::new(
         "Fig. 6: tile patterns",
         &format!(
-            "128 x 64 tiles per mapping, each drawn as 4x4 pixels coloured by its map position (16 tiles, 16 \
-             colours): (a) stochastic (Cohen et al. 2003, a 256x256 torus), (b) permutation table of 32 and (c) of \
+            "128 x 64 tiles per mapping, each drawn as 4x4 pixels colored by its map position (16 tiles, 16 \
+             colors): (a) stochastic (Cohen et al. 2003, a 256x256 torus), (b) permutation table of 32 and (c) of \
              64 entries (Wei 2004), (d) the BBS hash with offset K = 3 and modulus N = 201 (Kirillov 2018, §5), (e) \
              MD5, and this project's default, pcg3d. Chi-square of the tile frequencies over the window, {df} \
              degrees of freedom (p = 0.001 at {:.1}), and the period measured as the smallest shift (up to 300 \
@@ -335,7 +335,7 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
         let map_rel = format!("textures/{name}.png");
         crate::recipe::write(&ctx.path(&map_rel), &c, map.clone(), Format::Png16, ValueRange::new(lo, hi)?)?;
         let s = t.tile_size as usize;
-        let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, 5)?;
+        let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, 5)?;
         let sampler = WangSampler::new(&map.data, 3, &t, &mapping)?;
         let (pw, ph) = (16 * s, 8 * s);
         let plane = sampler.region(0, 0, pw, ph);
@@ -403,7 +403,7 @@ pub(super) fn fig7(ctx: &mut Ctx) -> Result<(), CliError> {
 }
 
 /// An autocorrelation reduced 4x by keeping, in each 4x4 block, the value of largest magnitude
-/// (so that single-offset peaks survive), coloured orange/blue with `|r| >= 0.35` saturated.
+/// (so that single-offset peaks survive), colored orange/blue with `|r| >= 0.35` saturated.
 fn acf_picture(ctx: &Ctx, rel: &str, acf: &Autocorrelation) -> Result<String, CliError> {
     let f = 4;
     let (w, h) = (acf.width(), acf.height());
@@ -427,7 +427,7 @@ const FEATURE: f64 = 32.0;
 /// The paper's Fig. 8: a 512^2 map of 16 tiles laid by the hash beside a periodic texture
 /// tiled plainly over the same 2048 x 1024 area: a 512^2 one (equal memory) in the pictures, and
 /// in the table also the paper's 1024^2 one (four times the memory). With the repetition index
-/// of every surface, of the map under every mapping, and of maps with more colours at (at most)
+/// of every surface, of the map under every mapping, and of maps with more colors at (at most)
 /// equal memory.
 pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 11);
@@ -448,7 +448,7 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let map = render_map(&Field::new(&spec, &Addressing::WangMap(t))?, &t, RenderPath::Optimized, None);
     write_map_files(&ctx.path("fig8/wang-map.png"), map.clone(), &spec, &t, 0, Format::Png16, range)?;
     let plane_of = |m: &[f32], t: &TilingSpec, mapping: &str| -> Result<Vec<f32>, CliError> {
-        let mapping = TileMapping::new(&mapping.parse()?, t.colours, 1)?;
+        let mapping = TileMapping::new(&mapping.parse()?, t.colors, 1)?;
         Ok(WangSampler::new(m, 1, t, &mapping)?.region(0, 0, w, h))
     };
     let wang = plane_of(&map, &t, "pcg")?;
@@ -465,8 +465,8 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     for m in ["md5", "perm:32", "perm:64", "bbs", "stochastic"] {
         surfaces.push((format!("Wang tiling, K = 2, 16 tiles of 128 px, {m}"), mb(512), plane_of(&map, &t, m)?));
     }
-    for (k, s, why) in [(3u32, 48u32, "more colours"), (4, 32, "more colours"), (2, 64, "smaller tiles")] {
-        let tk = TilingSpec { colours: k, tile_size: s, band: None };
+    for (k, s, why) in [(3u32, 48u32, "more colors"), (4, 32, "more colors"), (2, 64, "smaller tiles")] {
+        let tk = TilingSpec { colors: k, tile_size: s, band: None };
         let mk = render_map(&Field::new(&spec, &Addressing::WangMap(tk))?, &tk, RenderPath::Optimized, None);
         let n = k * k * k * k;
         surfaces.push((

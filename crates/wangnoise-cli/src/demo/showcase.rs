@@ -28,7 +28,7 @@ pub(super) fn showcase(ctx: &mut Ctx) -> Result<(), CliError> {
     let t = TILING;
     let side = t.map_side() as usize;
     let map = render_map(&Field::new(&spec, &Addressing::WangMap(t))?, &t, RenderPath::Optimized, None);
-    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colours, spec.seed)?;
+    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, spec.seed)?;
     let wang = WangSampler::new(&map, 1, &t, &mapping)?.region(0, 0, W, H);
     let periodic = Field::new(&spec, &Addressing::Periodic { period: side as u32 })?;
     let texture = render_region(&periodic, 0, 0, side, side, RenderPath::Optimized, None);
@@ -92,13 +92,13 @@ pub(super) fn showcase(ctx: &mut Ctx) -> Result<(), CliError> {
 /// pair, panned and zoomed live, every parameter at hand.
 fn viewer_link(spec: &wangnoise::NoiseSpec, t: &wangnoise::TilingSpec) -> String {
     let url = format!(
-        "http://127.0.0.1:8765/?noise={}&cell_size={}&seed={}&fractal=fbm&octaves={}&gain={}&colours={}&tile_size={}&mapping=pcg",
+        "http://127.0.0.1:8765/?noise={}&cell_size={}&seed={}&fractal=fbm&octaves={}&gain={}&colors={}&tile_size={}&mapping=pcg",
         spec.noise.name(),
         spec.cell_size,
         spec.seed,
         spec.fractal.octaves,
         spec.fractal.gain,
-        t.colours,
+        t.colors,
         t.tile_size
     );
     format!(

@@ -62,7 +62,7 @@ impl<'a> ImageRef<'a> {
     }
 }
 
-/// Rec. 709 luma of interleaved RGB (what the analysis of a colour map reads).
+/// Rec. 709 luma of interleaved RGB (what the analysis of a color map reads).
 pub fn luma(rgb: &[f32]) -> Vec<f32> {
     rgb.chunks_exact(3).map(|p| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]).collect()
 }

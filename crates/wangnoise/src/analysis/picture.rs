@@ -1,5 +1,5 @@
 //! Pictures of analysis results as 8-bit RGB buffers (no I/O): log-scaled periodograms, signed
-//! differences coloured orange (positive) and blue (negative) as in the paper's Tables 1 and 2,
+//! differences colored orange (positive) and blue (negative) as in the paper's Tables 1 and 2,
 //! and bar charts of histograms.
 
 /// Orange of positive differences.
@@ -21,17 +21,17 @@ pub fn grey(values: &[f32]) -> Vec<u8> {
     values.iter().flat_map(|&v| [(v.clamp(0.0, 1.0) * 255.0).round() as u8; 3]).collect()
 }
 
-/// A signed value as a colour on black: `|v| / scale` (clamped to 1, then gamma 1/2 so small
+/// A signed value as a color on black: `|v| / scale` (clamped to 1, then gamma 1/2 so small
 /// differences stay visible) of orange where `v > 0`, of blue where `v < 0`.
-pub fn signed_colour(v: f64, scale: f64) -> [u8; 3] {
+pub fn signed_color(v: f64, scale: f64) -> [u8; 3] {
     let t = if scale > 0.0 { (v.abs() / scale).min(1.0).sqrt() } else { 0.0 };
     let c = if v >= 0.0 { ORANGE } else { BLUE };
     c.map(|x| (x as f64 * t).round() as u8)
 }
 
-/// Signed values as an RGB image (see [`signed_colour`]).
+/// Signed values as an RGB image (see [`signed_color`]).
 pub fn signed_rgb(values: &[f64], scale: f64) -> Vec<u8> {
-    values.iter().flat_map(|&v| signed_colour(v, scale)).collect()
+    values.iter().flat_map(|&v| signed_color(v, scale)).collect()
 }
 
 /// The `q`-quantile (0..=1) of `|values|`, a robust scale for [`signed_rgb`] ("difference
@@ -70,7 +70,7 @@ pub fn bars_rgb(values: &[f64], bar_w: usize, height: usize, signed: bool) -> Ve
     let base = if signed { height / 2 } else { height };
     for (i, &v) in values.iter().enumerate() {
         let v = if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 };
-        let (colour, range) = if signed {
+        let (color, range) = if signed {
             let len = (v.abs() * (height / 2) as f64).round() as usize;
             if v >= 0.0 {
                 (ORANGE, base - len.min(base)..base)
@@ -84,7 +84,7 @@ pub fn bars_rgb(values: &[f64], bar_w: usize, height: usize, signed: bool) -> Ve
         for y in range {
             for x in i * bar_w..(i + 1) * bar_w {
                 let p = (y * w + x) * 3;
-                rgb[p..p + 3].copy_from_slice(&colour);
+                rgb[p..p + 3].copy_from_slice(&color);
             }
         }
     }

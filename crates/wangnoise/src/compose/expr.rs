@@ -7,10 +7,10 @@
 //! atom  := NUMBER | '#rrggbb' | NAME | NAME '(' expr (',' expr)* ')' | '(' expr ')'
 //! ```
 //!
-//! A value is a scalar or a colour (three channels); arithmetic between a scalar and a colour
+//! A value is a scalar or a color (three channels); arithmetic between a scalar and a color
 //! applies the scalar to every channel. Functions: `sin cos abs sqrt floor fract` (per
 //! channel), `min max pow` (two arguments), `clamp(x, lo, hi)`, `mix(a, b, t)`,
-//! `smoothstep(e0, e1, x)`, `rgb(r, g, b)`, `luma(colour)`, and every colour ramp of the
+//! `smoothstep(e0, e1, x)`, `rgb(r, g, b)`, `luma(color)`, and every color ramp of the
 //! recipe, called with a scalar. Every function is pointwise: no expression can read another
 //! pixel or the pixel's position, which is why a recipe's result keeps the Wang map's layout.
 
@@ -21,15 +21,15 @@ use crate::error::{Error, Result};
 pub enum Expr {
     /// A number.
     Num(f32),
-    /// A colour `#rrggbb`, each channel in `[0, 1]`.
-    Colour([f32; 3]),
+    /// A color `#rrggbb`, each channel in `[0, 1]`.
+    Color([f32; 3]),
     /// A map, value or pattern by name.
     Name(String),
     /// `-e`.
     Neg(Box<Expr>),
     /// `a op b`.
     Bin(BinOp, Box<Expr>, Box<Expr>),
-    /// `f(args...)`: a built-in function ([`FUNCTIONS`]) or a colour ramp.
+    /// `f(args...)`: a built-in function ([`FUNCTIONS`]) or a color ramp.
     Call(String, Vec<Expr>),
 }
 
@@ -67,7 +67,7 @@ pub const FUNCTIONS: &[(&str, usize)] = &[
 #[derive(Debug, Clone, PartialEq)]
 enum Tok {
     Num(f32),
-    Colour([f32; 3]),
+    Color([f32; 3]),
     Name(String),
     Op(char),
 }
@@ -128,8 +128,8 @@ fn lex(src: &str) -> Result<Vec<Tok>> {
             out.push(Tok::Num(v));
         } else if c == '#' {
             let hex = src.get(i + 1..i + 7).unwrap_or("");
-            out.push(Tok::Colour(
-                parse_hex(hex).ok_or_else(|| bad(src, "a colour is # and six hex digits, e.g. #ff8800"))?,
+            out.push(Tok::Color(
+                parse_hex(hex).ok_or_else(|| bad(src, "a color is # and six hex digits, e.g. #ff8800"))?,
             ));
             i += 7;
         } else if c.is_ascii_alphabetic() || c == '_' {
@@ -244,7 +244,7 @@ impl Parser<'_> {
         self.pos += 1;
         match t {
             Tok::Num(v) => Ok((Expr::Num(v), 1)),
-            Tok::Colour(c) => Ok((Expr::Colour(c), 1)),
+            Tok::Color(c) => Ok((Expr::Color(c), 1)),
             Tok::Op('(') => {
                 let e = self.nested(Self::expr)?;
                 if !self.eat(')') {
@@ -288,7 +288,7 @@ impl Expr {
     /// Every name the expression reads (maps, values) and calls (functions, ramps).
     pub fn names(&self, out: &mut Vec<String>) {
         match self {
-            Expr::Num(_) | Expr::Colour(_) => {}
+            Expr::Num(_) | Expr::Color(_) => {}
             Expr::Name(n) => out.push(n.clone()),
             Expr::Neg(e) => e.names(out),
             Expr::Bin(_, a, b) => {

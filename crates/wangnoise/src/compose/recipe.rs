@@ -1,8 +1,8 @@
 //! Recipes: textures composed of maps that share one Wang layout (the paper's §6 and Fig. 7).
 //!
 //! A recipe names noises (each with its own kind, cell size, fractal sum and parameters),
-//! periodic patterns, colour ramps and intermediate values, and gives the result as an
-//! expression of them ([`super::expr`]). Every noise is rendered with the recipe's colours and
+//! periodic patterns, color ramps and intermediate values, and gives the result as an
+//! expression of them ([`super::expr`]). Every noise is rendered with the recipe's colors and
 //! tile size, every pattern's period divides the tile size, and every operation is pointwise,
 //! so the result is itself a Wang map with the same layout: read through a tile mapping it
 //! equals the recipe evaluated directly on the plane (invariant 1), and it is seamless
@@ -33,12 +33,12 @@ pub struct Recipe {
     /// Seed of the whole recipe; each noise's seed derives from it.
     #[serde(default)]
     pub seed: u32,
-    /// The result: an expression giving a scalar (a grey map) or a colour (an RGB map).
+    /// The result: an expression giving a scalar (a grey map) or a color (an RGB map).
     pub output: String,
     /// The value range a PNG stores, `[min, max]` (default `[0, 1]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range: Option<[f64; 2]>,
-    /// The tile set every map shares (default: 2 colours, 128-pixel tiles).
+    /// The tile set every map shares (default: 2 colors, 128-pixel tiles).
     #[serde(default)]
     pub tiling: RecipeTiling,
     /// The noise maps, by the names expressions read them by.
@@ -47,7 +47,7 @@ pub struct Recipe {
     /// The periodic patterns, by name.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub patterns: BTreeMap<String, Pattern>,
-    /// The colour ramps, by the names expressions call them by.
+    /// The color ramps, by the names expressions call them by.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub ramps: BTreeMap<String, Ramp>,
     /// Named intermediate expressions.
@@ -59,7 +59,7 @@ pub struct Recipe {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RecipeTiling {
-    /// Edge colours per direction (default 2).
+    /// Edge colors per direction (default 2).
     #[serde(default = "default_colors")]
     pub colors: u32,
     /// Side of a tile in pixels (default 128).
@@ -68,7 +68,7 @@ pub struct RecipeTiling {
 }
 
 fn default_colors() -> u32 {
-    TilingSpec::default().colours
+    TilingSpec::default().colors
 }
 fn default_tile() -> u32 {
     TilingSpec::default().tile_size
@@ -100,7 +100,7 @@ pub struct NoiseLayer {
     pub params: Given,
 }
 
-/// A colour ramp: piecewise-linear between stops, constant beyond the first and last.
+/// A color ramp: piecewise-linear between stops, constant beyond the first and last.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ramp {
@@ -108,11 +108,11 @@ pub struct Ramp {
     pub stops: Vec<Stop>,
 }
 
-/// One stop of a [`Ramp`]: the colour at a value.
+/// One stop of a [`Ramp`]: the color at a value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {
-    /// The value (the ramp's argument) where the colour applies.
+    /// The value (the ramp's argument) where the color applies.
     pub at: f64,
     /// `#rrggbb`.
     pub color: String,
@@ -143,7 +143,7 @@ impl NoiseLayer {
 #[derive(Debug, Clone)]
 struct CompiledRamp {
     at: Vec<f32>,
-    colour: Vec<[f32; 3]>,
+    color: Vec<[f32; 3]>,
 }
 
 impl CompiledRamp {
@@ -152,7 +152,7 @@ impl CompiledRamp {
             return Err(recipe_err("recipe ramp", name, "needs at least one stop"));
         }
         let mut at = Vec::new();
-        let mut colour = Vec::new();
+        let mut color = Vec::new();
         for s in &r.stops {
             if !s.at.is_finite() || at.last().is_some_and(|&p| (s.at as f32) < p) {
                 return Err(recipe_err("recipe ramp", name, "stop positions must be finite and in increasing order"));
@@ -161,25 +161,25 @@ impl CompiledRamp {
                 .color
                 .strip_prefix('#')
                 .and_then(parse_hex)
-                .ok_or_else(|| recipe_err("recipe ramp", name, format!("colour \"{}\" is not #rrggbb", s.color)))?;
+                .ok_or_else(|| recipe_err("recipe ramp", name, format!("color \"{}\" is not #rrggbb", s.color)))?;
             at.push(s.at as f32);
-            colour.push(c);
+            color.push(c);
         }
-        Ok(CompiledRamp { at, colour })
+        Ok(CompiledRamp { at, color })
     }
 
     fn apply(&self, t: f32) -> [f32; 3] {
         let n = self.at.len();
         if t.is_nan() || t <= self.at[0] {
-            return self.colour[0];
+            return self.color[0];
         }
         if t >= self.at[n - 1] {
-            return self.colour[n - 1];
+            return self.color[n - 1];
         }
         let i = self.at.partition_point(|&p| p <= t).clamp(1, n - 1);
         let (a, b) = (self.at[i - 1], self.at[i]);
         let f = if b > a { (t - a) / (b - a) } else { 1.0 };
-        let (c0, c1) = (self.colour[i - 1], self.colour[i]);
+        let (c0, c1) = (self.color[i - 1], self.color[i]);
         [c0[0] + (c1[0] - c0[0]) * f, c0[1] + (c1[1] - c0[1]) * f, c0[2] + (c1[2] - c0[2]) * f]
     }
 }
@@ -191,7 +191,7 @@ pub enum Target<'a> {
     Map,
     /// A region of the plane, every noise evaluated with Wang-plane addressing under `mapping`.
     Plane {
-        /// The tile mapping; its colour count must be the recipe's.
+        /// The tile mapping; its color count must be the recipe's.
         mapping: &'a TileMapping,
         /// Plane pixel column of the region's left edge.
         x0: i64,
@@ -281,7 +281,7 @@ pub const MAX_VALUE_NESTING: usize = 32;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Ty {
     Scalar,
-    Colour,
+    Color,
 }
 
 /// A recipe checked and ready to evaluate.
@@ -309,7 +309,7 @@ impl Composer {
     /// periods divide the tile size), ramps, and the expressions' names and types.
     pub fn new(recipe: &Recipe) -> Result<Composer> {
         let t = recipe.tiling;
-        let tiling = TilingSpec { colours: t.colors, tile_size: t.tile_size, band: None };
+        let tiling = TilingSpec { colors: t.colors, tile_size: t.tile_size, band: None };
         tiling.layout()?;
         if t.tile_size == 0 {
             return Err(Error::invalid("recipe tile size", 0, "accepted: at least 1 pixel"));
@@ -384,7 +384,7 @@ impl Composer {
         let out = c.output.clone();
         c.channels = match c.ty(&out, &mut stack)? {
             Ty::Scalar => 1,
-            Ty::Colour => 3,
+            Ty::Color => 3,
         };
         Ok(c)
     }
@@ -426,10 +426,10 @@ impl Composer {
     }
 
     fn ty(&self, e: &Expr, stack: &mut Vec<String>) -> Result<Ty> {
-        let join = |a: Ty, b: Ty| if a == Ty::Colour || b == Ty::Colour { Ty::Colour } else { Ty::Scalar };
+        let join = |a: Ty, b: Ty| if a == Ty::Color || b == Ty::Color { Ty::Color } else { Ty::Scalar };
         Ok(match e {
             Expr::Num(_) => Ty::Scalar,
-            Expr::Colour(_) => Ty::Colour,
+            Expr::Color(_) => Ty::Color,
             Expr::Name(n) => self.ty_of_name(n, stack)?,
             Expr::Neg(a) => self.ty(a, stack)?,
             Expr::Bin(_, a, b) => join(self.ty(a, stack)?, self.ty(b, stack)?),
@@ -448,9 +448,9 @@ impl Composer {
                 if self.ramps.contains_key(f) {
                     arity(1)?;
                     if tys[0] != Ty::Scalar {
-                        return Err(recipe_err("recipe expression", f, "a ramp maps a scalar, not a colour"));
+                        return Err(recipe_err("recipe expression", f, "a ramp maps a scalar, not a color"));
                     }
-                    return Ok(Ty::Colour);
+                    return Ok(Ty::Color);
                 }
                 let Some(&(_, n)) = FUNCTIONS.iter().find(|(name, _)| name == f) else {
                     return Err(recipe_err(
@@ -468,11 +468,11 @@ impl Composer {
                         if tys.iter().any(|&t| t != Ty::Scalar) {
                             return Err(recipe_err("recipe expression", f, "takes three scalars"));
                         }
-                        Ty::Colour
+                        Ty::Color
                     }
                     "luma" => {
-                        if tys[0] != Ty::Colour {
-                            return Err(recipe_err("recipe expression", f, "takes a colour"));
+                        if tys[0] != Ty::Color {
+                            return Err(recipe_err("recipe expression", f, "takes a color"));
                         }
                         Ty::Scalar
                     }
@@ -490,7 +490,7 @@ impl Composer {
     pub fn tiling(&self) -> TilingSpec {
         self.tiling
     }
-    /// 1 for a scalar result, 3 for a colour.
+    /// 1 for a scalar result, 3 for a color.
     pub fn channels(&self) -> usize {
         self.channels
     }
@@ -544,10 +544,10 @@ impl Composer {
         }
     }
 
-    /// Planes of an expression's value (3 for a colour; constants count as full planes).
+    /// Planes of an expression's value (3 for a color; constants count as full planes).
     fn planes(&self, e: &Expr) -> usize {
         match self.ty(e, &mut Vec::new()) {
-            Ok(Ty::Colour) => 3,
+            Ok(Ty::Color) => 3,
             _ => 1,
         }
     }
@@ -557,7 +557,7 @@ impl Composer {
     fn peak_planes(&self, e: &Expr) -> usize {
         let own = self.planes(e);
         match e {
-            Expr::Num(_) | Expr::Colour(_) | Expr::Name(_) => own,
+            Expr::Num(_) | Expr::Color(_) | Expr::Name(_) => own,
             Expr::Neg(a) => self.peak_planes(a) + own,
             Expr::Bin(_, a, b) => {
                 let pa = self.planes(a);
@@ -643,7 +643,7 @@ impl Eval<'_> {
     fn eval(&mut self, e: &Expr) -> Result<Val> {
         Ok(match e {
             Expr::Num(v) => Val::constant(&[*v]),
-            Expr::Colour(c) => Val::constant(c),
+            Expr::Color(c) => Val::constant(c),
             Expr::Name(n) => self.name(n)?,
             Expr::Neg(a) => self.eval(a)?.map(|v| -v),
             Expr::Bin(op, a, b) => {

@@ -74,7 +74,7 @@ impl BetterGradientNoise {
             return Err(Error::invalid(
                 "key range",
                 need,
-                format!("a permutation table covers at most {MAX_TABLE} lattice points per axis; use fewer colours or cells per tile"),
+                format!("a permutation table covers at most {MAX_TABLE} lattice points per axis; use fewer colors or cells per tile"),
             ));
         }
         let size = need.next_power_of_two();
@@ -406,7 +406,7 @@ mod tests {
     /// the Wang plane and map (points on cell and tile borders included).
     #[test]
     fn eval_many_equals_eval_at_every_level() {
-        use crate::address::{MapColours, PlaneColours, Wang};
+        use crate::address::{MapColors, PlaneColors, Wang};
         use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
         let mut rng = SplitMix64::new(9);
         let n = 700;
@@ -417,8 +417,8 @@ mod tests {
             (0..n).map(|k| (rng.below(1 << 20) as f64 - 5e5) / if k % 5 == 0 { 2.0 } else { 256.0 }).collect();
         p.split(&xs, &ys, 1.0);
         let m = TileMapping::new(&MappingSpec::Pcg, 3, 4).unwrap();
-        let plane = Wang::new(PlaneColours::new(m), 7, 1, Reach::Lattice { rows: 1 }).unwrap();
-        let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Lattice { rows: 1 }).unwrap();
+        let plane = Wang::new(PlaneColors::new(m), 7, 1, Reach::Lattice { rows: 1 }).unwrap();
+        let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Lattice { rows: 1 }).unwrap();
         let periodic = Periodic::new(40).unwrap();
         fn check<A: Address2>(noise: &BetterGradientNoise, a: &A, p: &Points) {
             for level in crate::simd::available() {

@@ -263,7 +263,7 @@ impl GaborNoise {
             return Err(Error::invalid(
                 "key range",
                 e,
-                format!("Gabor cells are keyed by 32-bit Morton codes, which repeat every {MAX_KEY_EXTENT} cells per axis; use fewer colours or cells per tile"),
+                format!("Gabor cells are keyed by 32-bit Morton codes, which repeat every {MAX_KEY_EXTENT} cells per axis; use fewer colors or cells per tile"),
             ));
         }
         let zoom = zoom as f64;

@@ -184,7 +184,7 @@ fn table_size(extent: Option<u32>) -> Result<u32> {
         return Err(Error::invalid(
             "key range",
             need,
-            format!("a permutation table covers at most {MAX_TABLE} lattice points per axis; use fewer colours or cells per tile"),
+            format!("a permutation table covers at most {MAX_TABLE} lattice points per axis; use fewer colors or cells per tile"),
         ));
     }
     Ok(need.next_power_of_two())

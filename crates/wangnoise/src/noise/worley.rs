@@ -912,7 +912,7 @@ mod tests {
     /// The map fast paths equal the per-pixel path bit for bit, unbounded and on the plane.
     #[test]
     fn fast_paths_equal_per_pixel_for_every_metric() {
-        use crate::address::{PlaneColours, Wang};
+        use crate::address::{PlaneColors, Wang};
         use crate::noise::{fill_rows_per_pixel, Grid};
         use crate::tiling::{MappingSpec, TileMapping};
         fn check<A: Address2>(n: &WorleyNoise, a: &A) {
@@ -928,7 +928,7 @@ mod tests {
                 for (points, poisson) in [(0.05, true), (0.3, true), (2.0, true), (3.0, false)] {
                     let n = WorleyNoise::new(points, poisson, metric, output, 4).unwrap();
                     check(&n, &Unbounded);
-                    check(&n, &Wang::new(PlaneColours::new(m.clone()), 2 * n.reach, n.reach, n.reach()).unwrap());
+                    check(&n, &Wang::new(PlaneColors::new(m.clone()), 2 * n.reach, n.reach, n.reach()).unwrap());
                 }
             }
         }
@@ -938,7 +938,7 @@ mod tests {
     /// Poisson and fixed counts, unbounded and on the Wang plane and map.
     #[test]
     fn eval_many_equals_eval_at_every_level() {
-        use crate::address::{MapColours, PlaneColours, Wang};
+        use crate::address::{MapColors, PlaneColors, Wang};
         use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
         let mut rng = SplitMix64::new(8);
         let n = 600;
@@ -965,8 +965,8 @@ mod tests {
                     let noise = WorleyNoise::new(points, poisson, metric, output, 5).unwrap();
                     // The smallest tiles the reach allows, and a band one wider than it.
                     let (r, reach) = (noise.reach, noise.reach());
-                    let plane = Wang::new(PlaneColours::new(m.clone()), 2 * r + 1, r, reach).unwrap();
-                    let map = Wang::new(MapColours::new(WeiLayout::new(2).unwrap()), 2 * r + 2, r + 1, reach).unwrap();
+                    let plane = Wang::new(PlaneColors::new(m.clone()), 2 * r + 1, r, reach).unwrap();
+                    let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 2 * r + 2, r + 1, reach).unwrap();
                     check(&noise, &Unbounded, &p);
                     check(&noise, &plane, &p);
                     check(&noise, &map, &p);

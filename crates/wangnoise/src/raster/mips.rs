@@ -9,7 +9,7 @@
 //! last level `S` is divisible by, [`mip_level_count`]).
 //!
 //! A filter that reads across a tile border at level `l` must not read the map's neighbour:
-//! the map's neighbour shares only the edge colour with the plane's neighbour, so their texels
+//! the map's neighbour shares only the edge color with the plane's neighbour, so their texels
 //! agree only within the band identity strip (`band - reach` cells of level-0 pixels), which a
 //! level-`l` texel outgrows as soon as `2^l` exceeds it. [`ChainSampler`] therefore addresses
 //! every texel through the tile mapping (the plane's texel, not the map's), which makes
@@ -88,8 +88,8 @@ impl MipChain {
                 "map buffer length",
                 map.len(),
                 format!(
-                    "expected {side}x{side}x{channels} samples for {} colours and tile size {}",
-                    tiling.colours, tiling.tile_size
+                    "expected {side}x{side}x{channels} samples for {} colors and tile size {}",
+                    tiling.colors, tiling.tile_size
                 ),
             ));
         }
@@ -181,13 +181,13 @@ pub struct ChainSampler<'a> {
 pub const MAX_ANISOTROPY: u32 = 16;
 
 impl<'a> ChainSampler<'a> {
-    /// The sampler of `chain` laid by `mapping`; refuses a mapping of another colour count.
+    /// The sampler of `chain` laid by `mapping`; refuses a mapping of another color count.
     pub fn new(chain: &'a MipChain, mapping: &'a TileMapping) -> Result<Self> {
-        if mapping.colours() != chain.tiling.colours {
+        if mapping.colors() != chain.tiling.colors {
             return Err(Error::invalid(
-                "tile mapping colour count",
-                mapping.colours(),
-                format!("must equal the map's colour count {}", chain.tiling.colours),
+                "tile mapping color count",
+                mapping.colors(),
+                format!("must equal the map's color count {}", chain.tiling.colors),
             ));
         }
         Ok(ChainSampler { chain, layout: chain.tiling.layout()?, mapping })
@@ -342,7 +342,7 @@ mod tests {
 
     #[test]
     fn refuses_levels_beyond_a_texel_per_tile() {
-        let t = TilingSpec { colours: 2, tile_size: 12, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 12, band: None };
         let side = t.map_side() as usize;
         let e = MipChain::new(vec![0.0; side * side], 1, &t, Some(4)).unwrap_err().to_string();
         assert!(e.contains("1 to 3"), "{e}");

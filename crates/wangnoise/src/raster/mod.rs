@@ -223,16 +223,16 @@ impl<'a> WangSampler<'a> {
                 "map buffer length",
                 map.len(),
                 format!(
-                    "expected {side}x{side}x{channels} samples for {} colours and tile size {}",
-                    tiling.colours, tiling.tile_size
+                    "expected {side}x{side}x{channels} samples for {} colors and tile size {}",
+                    tiling.colors, tiling.tile_size
                 ),
             ));
         }
-        if mapping.colours() != tiling.colours {
+        if mapping.colors() != tiling.colors {
             return Err(Error::invalid(
-                "tile mapping colour count",
-                mapping.colours(),
-                format!("must equal the map's colour count {}", tiling.colours),
+                "tile mapping color count",
+                mapping.colors(),
+                format!("must equal the map's color count {}", tiling.colors),
             ));
         }
         Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, side, layout, mapping })
@@ -303,7 +303,7 @@ mod tests {
     /// tails in every row block) equals the same region rendered in strips small enough not to.
     #[test]
     fn streamed_regions_equal_cached_ones() {
-        let t = TilingSpec { colours: 2, tile_size: 64, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 64, band: None };
         let f =
             Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3), &Addressing::WangMap(t)).unwrap();
         let (w, h) = (1537, 1400);

@@ -1,10 +1,10 @@
-//! Corner tiles (Lagae & Dutré 2006): tiles whose four corners carry colours, and their layout
+//! Corner tiles (Lagae & Dutré 2006): tiles whose four corners carry colors, and their layout
 //! in one `K^2 x K^2` map.
 //!
 //! A corner tile is `(NW, NE, SW, SE)`; its edges are the pairs of corners they join, so an
-//! edge's content depends on two corner colours and a corner's on one. The complete set has
-//! `K^4` tiles. On the plane, each tile vertex takes a colour from a hash of its coordinates
-//! (a tile mapping's vertical-edge hash at the vertex), and a tile's corners are the colours
+//! edge's content depends on two corner colors and a corner's on one. The complete set has
+//! `K^4` tiles. On the plane, each tile vertex takes a color from a hash of its coordinates
+//! (a tile mapping's vertical-edge hash at the vertex), and a tile's corners are the colors
 //! of its four vertices.
 //!
 //! **The layout.** Map tile `(col, row)` has the corners `A(col, row)`, `A(col + 1, row)`,
@@ -14,7 +14,7 @@
 //! in Wei's layout of edge tiles. Every tile appears once exactly when every 2x2 window of `A`
 //! (cyclically) is different: `A` is a de Bruijn torus with 2x2 windows over `K` symbols.
 //! - Odd `K`: `A(x, y) = d((x + y (y - 1) / 2) mod K^2)`, with `d` a de Bruijn sequence of order
-//!   2 (every ordered pair of colours once, cyclically). A window's top pair sits at position
+//!   2 (every ordered pair of colors once, cyclically). A window's top pair sits at position
 //!   `p = x + y (y - 1) / 2` of `d` and its bottom pair at `p + y`; `(p, y)` runs over every
 //!   pair of positions and shifts, and the shifts `0 + 1 + ... + (K^2 - 1)` sum to a multiple
 //!   of `K^2` when `K` is odd, which closes the torus along `y`.
@@ -28,20 +28,20 @@ use crate::error::{Error, Result};
 /// A 4x4 de Bruijn torus with 2x2 windows over two symbols, row by row.
 const TORUS_2: [u8; 16] = [0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 1, 1, 0, 1, 1, 1];
 
-/// The four corner colours of a tile.
+/// The four corner colors of a tile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct CornerTile {
-    /// North-west corner colour.
+    /// North-west corner color.
     pub nw: u32,
-    /// North-east corner colour.
+    /// North-east corner color.
     pub ne: u32,
-    /// South-west corner colour.
+    /// South-west corner color.
     pub sw: u32,
-    /// South-east corner colour.
+    /// South-east corner color.
     pub se: u32,
 }
 
-/// The vertex array of the complete corner tile set for `K` colours, and its inverse.
+/// The vertex array of the complete corner tile set for `K` colors, and its inverse.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CornerLayout {
     k: u32,
@@ -68,12 +68,12 @@ fn de_bruijn_pairs(k: u32) -> Vec<u8> {
 }
 
 impl CornerLayout {
-    /// The layout for `colours` corner colours: 2 or an odd number up to 15.
-    pub fn new(colours: u32) -> Result<Self> {
-        let k = colours;
+    /// The layout for `colors` corner colors: 2 or an odd number up to 15.
+    pub fn new(colors: u32) -> Result<Self> {
+        let k = colors;
         if !(k == 2 || (k % 2 == 1 && (3..=15).contains(&k))) {
             return Err(Error::invalid(
-                "corner colour count",
+                "corner color count",
                 k,
                 "accepted: 2 or an odd count from 3 to 15 (no corner-tile layout for other even counts yet)",
             ));
@@ -103,8 +103,8 @@ impl CornerLayout {
         Ok(layout)
     }
 
-    /// Corner colours `K`.
-    pub fn colours(&self) -> u32 {
+    /// Corner colors `K`.
+    pub fn colors(&self) -> u32 {
         self.k
     }
 
@@ -113,7 +113,7 @@ impl CornerLayout {
         self.k * self.k
     }
 
-    /// The colour of map vertex `(x, y)` (the north-west corner of map tile `(x, y)`), on the
+    /// The color of map vertex `(x, y)` (the north-west corner of map tile `(x, y)`), on the
     /// torus: any integers.
     #[inline]
     pub fn vertex(&self, x: i32, y: i32) -> u32 {
@@ -185,10 +185,7 @@ mod tests {
     fn other_even_counts_are_refused_by_name() {
         for k in [0, 1, 4, 6, 16, 17] {
             let e = CornerLayout::new(k).unwrap_err().to_string();
-            assert!(
-                e.contains(&format!("corner colour count {k}")) && e.contains("accepted: 2 or an odd count"),
-                "{e}"
-            );
+            assert!(e.contains(&format!("corner color count {k}")) && e.contains("accepted: 2 or an odd count"), "{e}");
         }
     }
 }

@@ -1,44 +1,44 @@
 //! Wei's (2004) layout of the complete Wang tile set in one `K^2 x K^2` map.
 //!
-//! Column `P(W, E)`, row `P(N, S)`, where `P` numbers the `K^2` ordered colour pairs along a
-//! cycle in which each pair's second colour is the next pair's first. Neighbouring tiles in the
+//! Column `P(W, E)`, row `P(N, S)`, where `P` numbers the `K^2` ordered color pairs along a
+//! cycle in which each pair's second color is the next pair's first. Neighbouring tiles in the
 //! map therefore match, across the wrap-around too.
 
 use crate::error::{Error, Result};
 
-/// Largest colour count accepted (the map grows as `K^4` tiles).
-pub const MAX_COLOURS: u32 = 16;
+/// Largest color count accepted (the map grows as `K^4` tiles).
+pub const MAX_COLORS: u32 = 16;
 
-/// The four edge colours of a tile: west, east, north, south.
+/// The four edge colors of a tile: west, east, north, south.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Tile {
-    /// West edge colour.
+    /// West edge color.
     pub w: u32,
-    /// East edge colour.
+    /// East edge color.
     pub e: u32,
-    /// North edge colour.
+    /// North edge color.
     pub n: u32,
-    /// South edge colour.
+    /// South edge color.
     pub s: u32,
 }
 
-/// Wei's pair numbering for `K` colours.
+/// Wei's pair numbering for `K` colors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct WeiLayout {
     k: u32,
 }
 
 impl WeiLayout {
-    /// The layout for `colours` edge colours, 2 to [`MAX_COLOURS`].
-    pub fn new(colours: u32) -> Result<Self> {
-        if !(2..=MAX_COLOURS).contains(&colours) {
-            return Err(Error::invalid("colour count", colours, format!("accepted: 2 to {MAX_COLOURS} edge colours")));
+    /// The layout for `colors` edge colors, 2 to [`MAX_COLORS`].
+    pub fn new(colors: u32) -> Result<Self> {
+        if !(2..=MAX_COLORS).contains(&colors) {
+            return Err(Error::invalid("color count", colors, format!("accepted: 2 to {MAX_COLORS} edge colors")));
         }
-        Ok(WeiLayout { k: colours })
+        Ok(WeiLayout { k: colors })
     }
 
-    /// Edge colours `K`.
-    pub fn colours(&self) -> u32 {
+    /// Edge colors `K`.
+    pub fn colors(&self) -> u32 {
         self.k
     }
 
@@ -47,7 +47,7 @@ impl WeiLayout {
         self.k * self.k
     }
 
-    /// Wei's index of the ordered colour pair `(a, b)`.
+    /// Wei's index of the ordered color pair `(a, b)`.
     pub fn pair_index(&self, a: u32, b: u32) -> u32 {
         debug_assert!(a < self.k && b < self.k);
         if a == 0 && b == 0 {
@@ -129,7 +129,7 @@ mod tests {
 
     #[test]
     fn numbering_is_a_bijection_and_a_cycle() {
-        for k in 2..=MAX_COLOURS {
+        for k in 2..=MAX_COLORS {
             let l = WeiLayout::new(k).unwrap();
             let mut seen = vec![false; (k * k) as usize];
             for a in 0..k {
@@ -141,7 +141,7 @@ mod tests {
                     assert_eq!(l.pair_at(p), (a, b));
                 }
             }
-            // Each pair's second colour is the next pair's first, cyclically.
+            // Each pair's second color is the next pair's first, cyclically.
             for p in 0..k * k {
                 let (_, b) = l.pair_at(p);
                 let (a2, _) = l.pair_at((p + 1) % (k * k));
@@ -165,8 +165,8 @@ mod tests {
     }
 
     #[test]
-    fn rejects_bad_colour_counts() {
-        assert!(WeiLayout::new(1).unwrap_err().to_string().contains("colour count 1"));
+    fn rejects_bad_color_counts() {
+        assert!(WeiLayout::new(1).unwrap_err().to_string().contains("color count 1"));
         assert!(WeiLayout::new(17).is_err());
     }
 }

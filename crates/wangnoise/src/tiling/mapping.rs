@@ -1,6 +1,6 @@
-//! Tile mappings: the edge colours of the infinite plane.
+//! Tile mappings: the edge colors of the infinite plane.
 //!
-//! `v(tx, ty)` colours the vertical edge at `x = tx*S` beside tile row `ty`; `h(tx, ty)` the
+//! `v(tx, ty)` colors the vertical edge at `x = tx*S` beside tile row `ty`; `h(tx, ty)` the
 //! horizontal edge at `y = ty*S` above tile column `tx`. Tile `(tx, ty)` has
 //! `W = v(tx,ty), E = v(tx+1,ty), N = h(tx,ty), S = h(tx,ty+1)`. All hash mappings use 32-bit
 //! unsigned arithmetic only, so shaders reproduce them bit for bit.
@@ -17,14 +17,14 @@ use std::sync::Arc;
 pub enum MappingSpec {
     /// Wei 2004: a hash through an `n`-entry permutation table; the pattern repeats every `n` tiles.
     Perm {
-        /// Table entries, a multiple of the colour count.
+        /// Table entries, a multiple of the color count.
         n: u32,
     },
     /// Kirillov 2018 §5: offset the input, apply Blum Blum Shub (`x^2 mod modulus`) twice.
     Bbs {
         /// Added to the coordinates before hashing.
         offset: u32,
-        /// The modulus M of `x^2 mod M`, 2 to 65535, coprime to the colour count.
+        /// The modulus M of `x^2 mod M`, 2 to 65535, coprime to the color count.
         modulus: u32,
     },
     /// MD5 of the edge coordinates and the seed (Tzeng & Wei 2008).
@@ -41,7 +41,7 @@ pub enum MappingSpec {
 }
 
 /// What the mapping names accept, for messages.
-pub const MAPPING_HELP: &str = "accepted: pcg, md5, perm:N (N a multiple of the colour count, 2..=65536), \
+pub const MAPPING_HELP: &str = "accepted: pcg, md5, perm:N (N a multiple of the color count, 2..=65536), \
      bbs[:OFFSET:MODULUS] (modulus 2..=65535), stochastic[:WxH] (each 1..=4096)";
 
 impl Default for MappingSpec {
@@ -86,7 +86,7 @@ impl FromStr for MappingSpec {
     }
 }
 
-/// A tile mapping ready to answer edge-colour queries.
+/// A tile mapping ready to answer edge-color queries.
 #[derive(Debug, Clone)]
 pub struct TileMapping {
     k: u32,
@@ -104,10 +104,10 @@ enum Kind {
 }
 
 impl TileMapping {
-    /// The mapping `spec` of `colours` edge colours, seeded with `seed`.
-    pub fn new(spec: &MappingSpec, colours: u32, seed: u32) -> Result<Self> {
-        WeiLayout::new(colours)?;
-        let k = colours;
+    /// The mapping `spec` of `colors` edge colors, seeded with `seed`.
+    pub fn new(spec: &MappingSpec, colors: u32, seed: u32) -> Result<Self> {
+        WeiLayout::new(colors)?;
+        let k = colors;
         // Every hash below takes the mixed seed, so that no user seed is special.
         let seed = mix_seed(seed);
         let kind = match *spec {
@@ -116,7 +116,7 @@ impl TileMapping {
                     return Err(Error::invalid(
                         "permutation table size",
                         n,
-                        format!("accepted: 2..=65536 and a multiple of the colour count {k}, so every colour is equally frequent"),
+                        format!("accepted: 2..=65536 and a multiple of the color count {k}, so every color is equally frequent"),
                     ));
                 }
                 Kind::Perm { v: Arc::new(permutation(n, seed, 101)), h: Arc::new(permutation(n, seed, 102)) }
@@ -134,7 +134,7 @@ impl TileMapping {
                     return Err(Error::invalid(
                         "bbs modulus",
                         modulus,
-                        format!("it shares the factor {g} with the colour count {k}, so colours would depend only on the coordinates modulo {g}; choose a modulus coprime to {k} (e.g. 209 = 11*19)"),
+                        format!("it shares the factor {g} with the color count {k}, so colors would depend only on the coordinates modulo {g}; choose a modulus coprime to {k} (e.g. 209 = 11*19)"),
                     ));
                 }
                 Kind::Bbs { offset: offset % modulus, modulus }
@@ -169,30 +169,30 @@ impl TileMapping {
         }
     }
 
-    /// Edge colours `K`.
-    pub fn colours(&self) -> u32 {
+    /// Edge colors `K`.
+    pub fn colors(&self) -> u32 {
         self.k
     }
 
-    /// Colour of the vertical edge at `x = tx*S` beside tile row `ty`.
+    /// Color of the vertical edge at `x = tx*S` beside tile row `ty`.
     #[inline]
     pub fn v(&self, tx: i32, ty: i32) -> u32 {
         self.edge(tx, ty, 0)
     }
 
-    /// Colour of the horizontal edge at `y = ty*S` above tile column `tx`.
+    /// Color of the horizontal edge at `y = ty*S` above tile column `tx`.
     #[inline]
     pub fn h(&self, tx: i32, ty: i32) -> u32 {
         self.edge(tx, ty, 1)
     }
 
-    /// Both edge colours owned by tile `(tx, ty)`: its west `v` and its north `h`.
+    /// Both edge colors owned by tile `(tx, ty)`: its west `v` and its north `h`.
     #[inline]
     pub fn edges(&self, tx: i32, ty: i32) -> (u32, u32) {
         match &self.kind {
             Kind::Pcg => {
                 let o = pcg3d([tx as u32, ty as u32, self.seed]);
-                (hash_colour(o[0], self.k), hash_colour(o[1], self.k))
+                (hash_color(o[0], self.k), hash_color(o[1], self.k))
             }
             _ => (self.edge(tx, ty, 0), self.edge(tx, ty, 1)),
         }
@@ -202,8 +202,8 @@ impl TileMapping {
     fn edge(&self, tx: i32, ty: i32, axis: u32) -> u32 {
         let k = self.k;
         match &self.kind {
-            Kind::Pcg => hash_colour(pcg3d([tx as u32, ty as u32, self.seed])[axis as usize], k),
-            Kind::Md5 => hash_colour(md5_words([tx as u32, ty as u32, axis, self.seed])[0], k),
+            Kind::Pcg => hash_color(pcg3d([tx as u32, ty as u32, self.seed])[axis as usize], k),
+            Kind::Md5 => hash_color(md5_words([tx as u32, ty as u32, axis, self.seed])[0], k),
             Kind::Perm { v, h } => {
                 // The first lookup runs along the axis across which the tile's two edges of this
                 // orientation lie (x for W/E, y for N/S), so a tile's opposite edges come from
@@ -251,16 +251,16 @@ impl TileMapping {
     }
 }
 
-/// A colour from the high 16 bits of a 32-bit hash, by multiply-shift. The low bits of pcg3d
+/// A color from the high 16 bits of a 32-bit hash, by multiply-shift. The low bits of pcg3d
 /// are weak (its last step is a multiply-add), so `h % K` would bias the tile frequencies.
 #[inline]
-pub fn hash_colour(h: u32, k: u32) -> u32 {
+pub fn hash_color(h: u32, k: u32) -> u32 {
     ((h >> 16) * k) >> 16
 }
 
 /// Cohen et al. 2003: tiles laid in scan-line order, each chosen uniformly among the tiles whose
 /// west and north edges match the already placed neighbours. With a complete set that means its
-/// east and south colours are free choices, except in the last column and row, which must also
+/// east and south colors are free choices, except in the last column and row, which must also
 /// match the first (the stored region wraps as a torus, so it tiles the plane).
 fn stochastic_scan(width: u32, height: u32, k: u32, seed: u32) -> (Vec<u8>, Vec<u8>) {
     let mut rng = SplitMix64::new(seed as u64 ^ 0x53_54_4f_43_48_41_53_54);
@@ -310,7 +310,7 @@ mod tests {
     }
 
     #[test]
-    fn bbs_modulus_must_be_coprime_to_colours() {
+    fn bbs_modulus_must_be_coprime_to_colors() {
         let e = TileMapping::new(&MappingSpec::Bbs { offset: 3, modulus: 201 }, 3, 0).unwrap_err().to_string();
         assert!(e.contains("201") && e.contains("factor 3"), "{e}");
         assert!(TileMapping::new(&MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 0).is_ok());

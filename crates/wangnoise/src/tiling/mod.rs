@@ -1,4 +1,4 @@
-//! Edge colours, Wei's layout and tile mappings; corner tiles and their layout.
+//! Edge colors, Wei's layout and tile mappings; corner tiles and their layout.
 
 pub mod corner;
 pub mod layout;
@@ -6,5 +6,5 @@ pub mod mapping;
 pub mod pattern;
 
 pub use corner::{CornerLayout, CornerTile};
-pub use layout::{Tile, WeiLayout, MAX_COLOURS};
+pub use layout::{Tile, WeiLayout, MAX_COLORS};
 pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};

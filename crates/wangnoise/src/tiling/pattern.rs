@@ -6,7 +6,7 @@ use super::mapping::TileMapping;
 /// How often each tile (by map position, `row * K^2 + col`) appears in a `width x height`
 /// window of tiles starting at `(x0, y0)`.
 pub fn tile_counts(mapping: &TileMapping, x0: i32, y0: i32, width: u32, height: u32) -> Vec<u64> {
-    let layout = WeiLayout::new(mapping.colours()).expect("valid colours");
+    let layout = WeiLayout::new(mapping.colors()).expect("valid colors");
     let side = layout.side();
     let mut counts = vec![0u64; (side * side) as usize];
     for ty in 0..height as i32 {
