@@ -38,6 +38,18 @@ pub(crate) struct Job {
     pub(crate) pad: u32,
 }
 
+impl Job {
+    /// `count` points, dispatched in rows of `row_stride` threads.
+    pub(crate) fn points(count: usize, row_stride: u32) -> Job {
+        Job { mode: 0, count: count as u32, width: 0, height: 0, origin: [0, 0], row_stride, pad: 0 }
+    }
+
+    /// A `width x height` region of pixels whose top-left pixel is `origin`.
+    pub(crate) fn region(width: u32, height: u32, origin: [i32; 2]) -> Job {
+        Job { mode: 0, count: 0, width, height, origin, row_stride: 0, pad: 0 }
+    }
+}
+
 /// The compute module; each pipeline is compiled on first use (a driver compiles only what
 /// its entry point reaches, so the hash kernel alone is quick to build).
 pub(crate) struct Compute {
@@ -203,15 +215,7 @@ impl Gpu {
     /// The blob's field at points in plane pixel coordinates (`wn_noise`).
     pub fn points(&self, blob: &[u32], points: &[[f32; 2]]) -> Vec<f32> {
         let (groups, stride) = Self::linear_groups(points.len());
-        let job = Job {
-            mode: 0,
-            count: points.len() as u32,
-            width: 0,
-            height: 0,
-            origin: [0, 0],
-            row_stride: stride,
-            pad: 0,
-        };
+        let job = Job::points(points.len(), stride);
         let flat: Vec<u32> = points.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]).collect();
         let out = self.run_kernel(self.kernel(Kernel::Points), job, blob, &flat, groups, points.len());
         out.iter().take(points.len()).map(|&w| f32::from_bits(w)).collect()
@@ -220,7 +224,7 @@ impl Gpu {
     /// `width x height` pixels of the blob's field whose top-left pixel is `(x0, y0)`, row by
     /// row: with Wang-map addressing and origin (0, 0), the Wang map itself.
     pub fn region(&self, blob: &[u32], x0: i32, y0: i32, width: u32, height: u32) -> Vec<f32> {
-        let job = Job { mode: 0, count: 0, width, height, origin: [x0, y0], row_stride: 0, pad: 0 };
+        let job = Job::region(width, height, [x0, y0]);
         let groups = [width.div_ceil(8), height.div_ceil(8)];
         let n = (width * height) as usize;
         let out = self.run_kernel(self.kernel(Kernel::Region), job, blob, &[], groups, n);
@@ -244,7 +248,7 @@ impl Gpu {
 
     /// Median wall time of one dispatch of the region kernel (`width x height` pixels).
     pub fn time_region(&self, blob: &[u32], width: u32, height: u32, warmup: u32, runs: u32) -> Duration {
-        let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
+        let job = Job::region(width, height, [0, 0]);
         let (_out, bind) = self.job_bindings(job, blob, &[0], (width * height * 4) as u64, wgpu::BufferUsages::empty());
         let groups = [width.div_ceil(8), height.div_ceil(8)];
         self.median_submit(warmup, runs, || self.dispatch(self.kernel(Kernel::Region), &bind, groups))

@@ -134,15 +134,7 @@ impl Gpu {
     /// The specialised field at points in plane pixel coordinates (`wn_noise`).
     pub fn points_specialised(&self, s: &Specialised, points: &[[f32; 2]]) -> Vec<f32> {
         let (groups, stride) = Self::linear_groups(points.len());
-        let job = Job {
-            mode: 0,
-            count: points.len() as u32,
-            width: 0,
-            height: 0,
-            origin: [0, 0],
-            row_stride: stride,
-            pad: 0,
-        };
+        let job = Job::points(points.len(), stride);
         let flat: Vec<u32> = points.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]).collect();
         let size = (points.len().max(1) * 4) as u64;
         let (out, bind) = self.specialised_bindings(s, job, &flat, size);
@@ -152,7 +144,7 @@ impl Gpu {
 
     /// `width x height` pixels of the specialised field from top-left pixel `(x0, y0)`.
     pub fn region_specialised(&self, s: &Specialised, x0: i32, y0: i32, width: u32, height: u32) -> Vec<f32> {
-        let job = Job { mode: 0, count: 0, width, height, origin: [x0, y0], row_stride: 0, pad: 0 };
+        let job = Job::region(width, height, [x0, y0]);
         let n = (width * height) as usize;
         let size = (n.max(1) * 4) as u64;
         let (out, bind) = self.specialised_bindings(s, job, &[], size);
@@ -169,7 +161,7 @@ impl Gpu {
         warmup: u32,
         runs: u32,
     ) -> Duration {
-        let job = Job { mode: 0, count: 0, width, height, origin: [0, 0], row_stride: 0, pad: 0 };
+        let job = Job::region(width, height, [0, 0]);
         let (_out, bind) = self.specialised_bindings(s, job, &[0], (width * height * 4) as u64);
         let groups = [width.div_ceil(8), height.div_ceil(8)];
         self.median_submit(warmup, runs, || self.dispatch(&s.region, &bind, groups))
