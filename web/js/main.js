@@ -365,9 +365,9 @@ async function start() {
   $("backend").textContent = state.backend.name;
   if (!query.has("sampling")) {
     // WebGPU on a GPU builds the filtered pipeline in the background (nearest texels
-    // meanwhile). WebGL2 compiles at a draw, blocking the page, and software renderers
-    // (SwiftShader, llvmpipe) take minutes over today's chain sampler: those start with nearest
-    // texels (docs/viewer.md, "Compile cost").
+    // meanwhile). WebGL2 compiles at a draw, blocking the page; software renderers
+    // (SwiftShader, llvmpipe) start with nearest texels, a default from before the exports were
+    // specialised (docs/viewer.md, "Compile cost").
     const software = /swiftshader|llvmpipe|lavapipe|software/i.test(state.backend.renderer);
     $("sampling").value = state.backend.name === "webgpu" && !software ? "filtered" : "nearest";
   }

@@ -147,9 +147,6 @@ const OFFSETS: [[i32; 2]; 16] = {
 /// Points per pass of `eval_many` (its scratch stays in L1).
 const CHUNK: usize = 256;
 
-/// Pixels per run of `fill_rows`' lane loops (the run's arrays stay in L1).
-const ROW_RUN: usize = 256;
-
 thread_local!(static KEYS: std::cell::RefCell<BatchKeys> = std::cell::RefCell::new(BatchKeys::default()));
 
 /// One lattice point's term; shared by both 2D paths so they agree bit for bit.
@@ -222,17 +219,11 @@ impl Noise2 for BetterGradientNoise {
                     }))
                 });
             }
-            // All 16 terms of a run of pixels before the next run, so the run's arrays stay
-            // in L1; per pixel the terms are added in `eval`'s order.
-            for start in (0..w).step_by(ROW_RUN) {
-                let run = start..(start + ROW_RUN).min(w);
-                for dj in 0..4 {
-                    let dy = fy - (dj as f32 - 1.0);
-                    let g = spread[first + dj].as_ref().expect("spread above");
-                    for di in 0..4 {
-                        let (gx, gy) = (&g[2 * di][run.clone()], &g[2 * di + 1][run.clone()]);
-                        row_terms(level, gx, gy, &dx[di][run.clone()], dy, &mut row[run.clone()]);
-                    }
+            for dj in 0..4 {
+                let dy = fy - (dj as f32 - 1.0);
+                let g = spread[first + dj].as_ref().expect("spread above");
+                for di in 0..4 {
+                    row_terms(level, &g[2 * di], &g[2 * di + 1], &dx[di], dy, row);
                 }
             }
             for o in row.iter_mut() {
