@@ -118,7 +118,9 @@ fn text_report_with_scaling_and_memory_and_the_json_file() {
     assert_eq!(r["settings"]["threads"], serde_json::json!([1]));
     let s = &r["scaling"];
     assert_eq!(s["sizes"].as_array().unwrap().len(), 2);
-    positive(&s["slope_ns_per_pixel"], "slope");
+    // The slope is a timing: on a loaded machine two one-rep runs can even give a negative one,
+    // so only its presence as a number is a property of the report.
+    assert!(s["slope_ns_per_pixel"].as_f64().unwrap().is_finite(), "slope {}", s["slope_ns_per_pixel"]);
     assert!(s["r2"].as_f64().unwrap().is_finite());
     let m = &r["rss"];
     assert_eq!(m["output_bytes"], 512 * 512 * 4);
