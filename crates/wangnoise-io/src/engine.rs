@@ -1,10 +1,9 @@
 //! Engine texture files (feature `engine`): a map's mip chain in a KTX2 container (written by
-//! Khronos' libktx) or a DDS file (ddsfile), uncompressed or block-compressed (Intel's ISPC
+//! `ktx2.rs`, checked against Khronos' libktx in the tests) or a DDS file (ddsfile), uncompressed or block-compressed (Intel's ISPC
 //! texture compressor), with the sidecar beside it (docs/formats.md, "Engine textures").
 
-use std::io::{Cursor, Write};
+use std::io::Write;
 use std::path::Path;
-use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -285,79 +284,7 @@ fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, 
     }
 }
 
-fn ktx_error(what: &str, e: impl std::fmt::Debug) -> IoError {
-    IoError::invalid("KTX2 texture", what.to_string(), format!("libktx refused it: {e:?}"))
-}
-
-/// A KTX2 file of the encoded levels (level 0 `side` square), written by libktx.
-pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Result<Vec<u8>> {
-    use libktx_rs::sinks::StreamSink;
-    use libktx_rs::sources::{CommonCreateInfo, Ktx2CreateInfo};
-    use libktx_rs::{CreateStorage, RustKtxStream, Texture};
-    let info = Ktx2CreateInfo {
-        vk_format: format.vk_format(),
-        dfd: None,
-        common: CommonCreateInfo {
-            create_storage: CreateStorage::AllocStorage,
-            base_width: side,
-            base_height: side,
-            base_depth: 1,
-            num_dimensions: 2,
-            num_levels: levels.len() as u32,
-            num_layers: 1,
-            num_faces: 1,
-            is_array: false,
-            generate_mipmaps: false,
-        },
-    };
-    let mut tex = Texture::new(info).map_err(|e| ktx_error("create", e))?;
-    for (l, bytes) in levels.iter().enumerate() {
-        let off = tex.get_image_offset(l as u32, 0, 0).map_err(|e| ktx_error("image offset", e))?;
-        let size = tex.get_image_size(l as u32).map_err(|e| ktx_error("image size", e))?;
-        if size != bytes.len() {
-            return Err(IoError::invalid(
-                "KTX2 level size",
-                bytes.len(),
-                format!("libktx expects {size} bytes for level {l}"),
-            ));
-        }
-        tex.data_mut()[off..off + size].copy_from_slice(bytes);
-    }
-    // Room for the whole file up front: a growing buffer would double past it.
-    let room = levels.iter().map(Vec::len).sum::<usize>() + 4096;
-    let stream = RustKtxStream::new(Box::new(Cursor::new(Vec::<u8>::with_capacity(room))))
-        .map_err(|e| ktx_error("stream", e))?;
-    let stream = Arc::new(Mutex::new(stream));
-    let mut sink = StreamSink::new(stream.clone());
-    tex.write_to(&mut sink).map_err(|e| ktx_error("write", e))?;
-    drop(sink);
-    drop(tex);
-    let stream = Arc::try_unwrap(stream).map_err(|_| ktx_error("stream", "still shared"))?;
-    let cursor = stream.into_inner().map_err(|_| ktx_error("stream", "poisoned"))?.into_inner();
-    Ok(cursor.into_inner())
-}
-
-/// What libktx (Khronos' reader) finds in a KTX2 file: (vkFormat, width, height, level count,
-/// the bytes of each level).
-pub fn ktx2_read(bytes: &[u8]) -> Result<(u32, u32, u32, Vec<Vec<u8>>)> {
-    use libktx_rs::sources::StreamSource;
-    use libktx_rs::{RustKtxStream, Texture, TextureCreateFlags};
-    let stream = RustKtxStream::new(Box::new(Cursor::new(bytes.to_vec()))).map_err(|e| ktx_error("stream", e))?;
-    let source = StreamSource::new(Arc::new(Mutex::new(stream)), TextureCreateFlags::LOAD_IMAGE_DATA);
-    let mut tex = Texture::new(source).map_err(|e| ktx_error("read", e))?;
-    let (w, h, n) = unsafe {
-        let t = &*tex.handle();
-        (t.baseWidth, t.baseHeight, t.numLevels)
-    };
-    let vk = tex.ktx2().map(|k| k.vk_format()).ok_or_else(|| ktx_error("read", "not a KTX2 file"))?;
-    let mut levels = Vec::new();
-    for l in 0..n {
-        let off = tex.get_image_offset(l, 0, 0).map_err(|e| ktx_error("image offset", e))?;
-        let size = tex.get_image_size(l).map_err(|e| ktx_error("image size", e))?;
-        levels.push(tex.data()[off..off + size].to_vec());
-    }
-    Ok((vk, w, h, levels))
-}
+pub use crate::ktx2::ktx2_bytes;
 
 /// A DDS file (DX10 header) of the encoded levels, written by ddsfile.
 pub fn dds_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Result<Vec<u8>> {

@@ -27,6 +27,8 @@ mod format;
 #[doc(hidden)]
 pub mod fuzz;
 mod image;
+#[cfg(feature = "engine")]
+mod ktx2;
 mod map;
 mod noise_spec;
 mod npy;

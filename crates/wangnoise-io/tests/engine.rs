@@ -1,11 +1,15 @@
 //! Engine textures read back by Khronos' libktx (KTX2) and the ddsfile crate (DDS): the
-//! levels, formats and bytes written, and the sidecar beside them. (Outside decoders of the BC
-//! blocks: python/tests/test_engine_files.py.)
+//! levels, formats and bytes written, and the sidecar beside them; our KTX2 writer against the
+//! file libktx writes of the same levels. (Outside decoders of the BC blocks:
+//! python/tests/test_engine_files.py.)
+
+use std::io::Cursor;
+use std::sync::{Arc, Mutex};
 
 use serde_json::json;
 use wangnoise::field::TilingSpec;
 use wangnoise::raster::MipChain;
-use wangnoise_io::engine::{encode_levels, ktx2_read, write_texture_map, TextureFormat};
+use wangnoise_io::engine::{encode_levels, ktx2_bytes, write_texture_map, TextureFormat};
 use wangnoise_io::{read_sidecar, Format, Sidecar, ValueRange};
 
 fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
@@ -21,6 +25,147 @@ fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
         .collect();
     let c = MipChain::new(data, channels, &t, None).unwrap();
     (t, c)
+}
+
+/// What Khronos' libktx reads from a KTX2 file: (vkFormat, width, height, the bytes of each
+/// level).
+fn libktx_read(bytes: &[u8]) -> (u32, u32, u32, Vec<Vec<u8>>) {
+    use libktx_rs::sources::StreamSource;
+    use libktx_rs::{RustKtxStream, Texture, TextureCreateFlags};
+    let stream = RustKtxStream::new(Box::new(Cursor::new(bytes.to_vec()))).unwrap();
+    let source = StreamSource::new(Arc::new(Mutex::new(stream)), TextureCreateFlags::LOAD_IMAGE_DATA);
+    let mut tex = Texture::new(source).expect("libktx reads the file");
+    let (w, h, n) = unsafe {
+        let t = &*tex.handle();
+        (t.baseWidth, t.baseHeight, t.numLevels)
+    };
+    let vk = tex.ktx2().expect("a KTX2 file").vk_format();
+    let levels = (0..n)
+        .map(|l| {
+            let off = tex.get_image_offset(l, 0, 0).unwrap();
+            let size = tex.get_image_size(l).unwrap();
+            tex.data()[off..off + size].to_vec()
+        })
+        .collect();
+    (vk, w, h, levels)
+}
+
+/// The KTX2 file libktx writes of the same levels (its descriptor derived from the vkFormat).
+fn libktx_write(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Vec<u8> {
+    use libktx_rs::sinks::StreamSink;
+    use libktx_rs::sources::{CommonCreateInfo, Ktx2CreateInfo};
+    use libktx_rs::{CreateStorage, RustKtxStream, Texture};
+    let info = Ktx2CreateInfo {
+        vk_format: format.vk_format(),
+        dfd: None,
+        common: CommonCreateInfo {
+            create_storage: CreateStorage::AllocStorage,
+            base_width: side,
+            base_height: side,
+            base_depth: 1,
+            num_dimensions: 2,
+            num_levels: levels.len() as u32,
+            num_layers: 1,
+            num_faces: 1,
+            is_array: false,
+            generate_mipmaps: false,
+        },
+    };
+    let mut tex = Texture::new(info).unwrap();
+    for (l, bytes) in levels.iter().enumerate() {
+        let off = tex.get_image_offset(l as u32, 0, 0).unwrap();
+        assert_eq!(tex.get_image_size(l as u32).unwrap(), bytes.len(), "libktx's size of level {l}");
+        tex.data_mut()[off..off + bytes.len()].copy_from_slice(bytes);
+    }
+    let stream = Arc::new(Mutex::new(RustKtxStream::new(Box::new(Cursor::new(Vec::<u8>::new()))).unwrap()));
+    let mut sink = StreamSink::new(stream.clone());
+    tex.write_to(&mut sink).unwrap();
+    drop(sink);
+    drop(tex);
+    let stream = Arc::try_unwrap(stream).ok().unwrap();
+    stream.into_inner().unwrap().into_inner().into_inner()
+}
+
+/// A KTX2 file's parts, parsed by the specification (header, level index, descriptor, key/value
+/// data, each level with its offset).
+#[derive(Debug)]
+struct Parts {
+    header: Vec<u32>,
+    dfd: Vec<u8>,
+    kvd: Vec<u8>,
+    levels: Vec<(u64, Vec<u8>)>,
+    file_len: usize,
+}
+
+fn parts(f: &[u8]) -> Parts {
+    let u32_at = |o: usize| u32::from_le_bytes(f[o..o + 4].try_into().unwrap());
+    let u64_at = |o: usize| u64::from_le_bytes(f[o..o + 8].try_into().unwrap());
+    assert_eq!(&f[..12], b"\xABKTX 20\xBB\r\n\x1A\n");
+    let header: Vec<u32> = (0..9).map(|i| u32_at(12 + 4 * i)).collect();
+    let (dfd_at, dfd_len, kvd_at, kvd_len) =
+        (u32_at(48) as usize, u32_at(52) as usize, u32_at(56) as usize, u32_at(60) as usize);
+    assert_eq!((u64_at(64), u64_at(72)), (0, 0), "supercompression global data");
+    let levels = (0..header[7] as usize)
+        .map(|l| {
+            let (at, len, raw) = (u64_at(80 + 24 * l), u64_at(88 + 24 * l), u64_at(96 + 24 * l));
+            assert_eq!(len, raw, "uncompressed length of level {l}");
+            (at, f[at as usize..(at + len) as usize].to_vec())
+        })
+        .collect();
+    Parts {
+        header,
+        dfd: f[dfd_at..dfd_at + dfd_len].to_vec(),
+        kvd: f[kvd_at..kvd_at + kvd_len].to_vec(),
+        levels,
+        file_len: f.len(),
+    }
+}
+
+/// Our writer against Khronos': the same header, the same data format descriptor byte for byte,
+/// the same levels, smallest first and aligned as the specification asks, and libktx reads our
+/// file back to the bytes written.
+#[test]
+fn ktx2_files_match_what_libktx_writes() {
+    let range = ValueRange::new(-1.0, 1.0).unwrap();
+    for (k, tile, channels, formats) in [
+        (2, 32, 1, vec![TextureFormat::R16, TextureFormat::R32f, TextureFormat::Rgba8, TextureFormat::Bc4]),
+        (3, 24, 1, vec![TextureFormat::Bc6h, TextureFormat::Bc7]),
+        (2, 16, 3, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
+    ] {
+        let (t, c) = chain(k, tile, channels);
+        let side = t.map_side() as u32;
+        // BC6H holds non-negative values only.
+        let levels: Vec<Vec<f32>> = c.levels().iter().map(|l| l.iter().map(|v| v.abs()).collect()).collect();
+        for f in formats {
+            let encoded = encode_levels(&levels, side as usize, channels, f, range).unwrap();
+            let ours = ktx2_bytes(&encoded, side, f).unwrap();
+            let theirs = libktx_write(&encoded, side, f);
+            let (a, b) = (parts(&ours), parts(&theirs));
+            assert_eq!(a.header, b.header, "{f:?} header");
+            assert_eq!(a.dfd, b.dfd, "{f:?} data format descriptor");
+            assert_eq!(a.levels.len(), encoded.len());
+            // lcm(bytes of a texel block, 4), as the specification asks of every level.
+            let align = match f {
+                TextureFormat::R16 | TextureFormat::R32f | TextureFormat::Rgba8 => 4,
+                TextureFormat::Bc4 => 8,
+                TextureFormat::Bc6h | TextureFormat::Bc7 => 16,
+            };
+            for (l, ((at, bytes), (_, their_bytes))) in a.levels.iter().zip(&b.levels).enumerate() {
+                assert_eq!(bytes, &encoded[l], "{f:?} level {l}");
+                assert_eq!(bytes, their_bytes, "{f:?} level {l} in libktx's file");
+                assert_eq!(at % align, 0, "{f:?} level {l} at {at}, not a multiple of {align}");
+                if l > 0 {
+                    assert!(*at < a.levels[l - 1].0, "{f:?}: level {l} is stored before level {}", l - 1);
+                }
+            }
+            assert_eq!(a.file_len as u64, a.levels[0].0 + encoded[0].len() as u64, "{f:?}: the file ends at level 0");
+            let writer = String::from_utf8_lossy(&a.kvd).into_owned();
+            assert!(writer.contains("KTXwriter\0wangnoise "), "{writer:?}");
+            let (vk, w, h, read) = libktx_read(&ours);
+            assert_eq!((vk, w, h), (f.vk_format(), side, side), "{f:?}");
+            assert!(read == encoded, "{f:?}: libktx reads other bytes from our file");
+        }
+    }
 }
 
 fn sidecar(t: &TilingSpec) -> Sidecar {
@@ -48,7 +193,7 @@ fn ktx2_and_dds_hold_every_level_in_their_format() {
             }
             let ktx = dir.join(format!("m{k}_{}.ktx2", f.name()));
             write_texture_map(&ktx, c.levels(), channels, &sidecar(&t), f, range).unwrap();
-            let (vk, w, h, levels) = ktx2_read(&std::fs::read(&ktx).unwrap()).unwrap();
+            let (vk, w, h, levels) = libktx_read(&std::fs::read(&ktx).unwrap());
             assert_eq!((vk, w, h), (f.vk_format(), side, side), "{f:?}");
             assert_eq!(levels, encoded, "{f:?}: libktx reads other bytes than were written");
             if f == TextureFormat::R32f {
