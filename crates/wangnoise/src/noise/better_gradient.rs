@@ -179,11 +179,10 @@ impl Noise2 for BetterGradientNoise {
     }
 
     /// Precomputes the gradients of the lattice under the rows (one point before, two after
-    /// each covered cell), and each pixel column's x offset from each of the 4 lattice columns
-    /// around it. For each lattice line and column offset `di` it spreads the gradients over
-    /// the row (every pixel's gradient, piecewise constant), once per line rather than per
-    /// row; then, row by row and lattice offset by lattice offset in `eval`'s order, one lane
-    /// loop over the row's pixels adds the term: identical output, vectorized across pixels.
+    /// each covered cell) and each pixel column's offset in its cell. A run of a row's pixels
+    /// in one lattice cell shares its 16 gradients and 4 y offsets, so one lane loop over the
+    /// run sums the 16 terms with those as constants, in `eval`'s order: identical output,
+    /// vectorized across pixels, with nothing but the offsets read per pixel.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
@@ -191,6 +190,15 @@ impl Noise2 for BetterGradientNoise {
         }
         let w = grid.width;
         let cols: Vec<(i32, f32)> = (0..w).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let fx: Vec<f32> = cols.iter().map(|c| c.1).collect();
+        // The row's runs of pixels in one lattice column: (first pixel, end, lattice column).
+        let mut runs: Vec<(usize, usize, i32)> = Vec::new();
+        for (c, &(cx, _)) in cols.iter().enumerate() {
+            match runs.last_mut() {
+                Some(run) if run.2 == cx => run.1 = c + 1,
+                _ => runs.push((c, c + 1, cx)),
+            }
+        }
         let cx0 = cols[0].0 - 1;
         let lw = (cols[w - 1].0 + 2 - cx0 + 1) as usize;
         let cy0 = split_pixel(y, grid.cell).0 - 1;
@@ -198,62 +206,48 @@ impl Noise2 for BetterGradientNoise {
         let lh = (cy1 - cy0 + 1) as usize;
         let mut lattice = Vec::with_capacity(lw * lh);
         addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
-        let dx: Vec<Vec<f32>> = (0..4).map(|di| cols.iter().map(|&(_, fx)| fx - (di as f32 - 1.0)).collect()).collect();
-        // Lattice line l's gradients spread over the row, per di: x components at `2 di`, y at
-        // `2 di + 1`. Lines are used in increasing order, so older ones are dropped.
-        let mut spread: Vec<Option<Box<[Vec<f32>; 8]>>> = vec![None; lh];
         let level = crate::simd::level();
         for (r, row) in out.chunks_mut(w).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             let first = (cy - 1 - cy0) as usize;
-            for old in spread.iter_mut().take(first) {
-                *old = None;
-            }
-            row.fill(0.0);
-            for dj in 0..4 {
-                let line = first + dj;
-                spread[line].get_or_insert_with(|| {
-                    Box::new(std::array::from_fn(|c| {
-                        let (di, comp) = (c / 2, c % 2);
-                        cols.iter().map(|&(cx, _)| lattice[line * lw + (cx - 1 - cx0) as usize + di][comp]).collect()
-                    }))
-                });
-            }
-            for dj in 0..4 {
-                let dy = fy - (dj as f32 - 1.0);
-                let g = spread[first + dj].as_ref().expect("spread above");
-                for di in 0..4 {
-                    row_terms(level, &g[2 * di], &g[2 * di + 1], &dx[di], dy, row);
-                }
-            }
-            for o in row.iter_mut() {
-                *o *= SCALE2;
+            let dy: [f32; 4] = std::array::from_fn(|dj| fy - (dj as f32 - 1.0));
+            for &(start, end, cx) in &runs {
+                let col = (cx - 1 - cx0) as usize;
+                let g: [[f32; 2]; 16] = std::array::from_fn(|o| lattice[(first + o / 4) * lw + col + o % 4]);
+                cell_run(level, &g, &dy, &fx[start..end], &mut row[start..end]);
             }
         }
     }
 }
 
-/// `acc[k] += term((gx[k], gy[k]), dx[k], dy)`: one lattice offset's term for a row of pixels
-/// ([`term`] with the kernel's branch as a select: the same bits).
+/// `out[k]` = the 2D noise at x offset `fx[k]` of one lattice cell whose 16 gradients (rows
+/// `dj`, then `di`) and y offsets from its 4 lattice rows are `g` and `dy`: [`term`] with the
+/// kernel's branch as a select, added in `eval`'s order (the same bits).
 #[inline(always)]
-fn row_terms_kernel(gx: &[f32], gy: &[f32], dx: &[f32], dy: f32, acc: &mut [f32]) {
-    let n = acc.len();
-    let (gx, gy, dx) = (&gx[..n], &gy[..n], &dx[..n]);
-    let dy2 = dy * dy;
-    for k in 0..n {
-        let d = dx[k];
-        let d2 = d * d + dy2;
-        let t = 1.0 - 0.25 * d2;
-        let t2 = t * t;
-        let w = t2 * t2 * (4.0 * t - 3.0);
-        let w = if d2 < 4.0 { w } else { 0.0 };
-        acc[k] += w * (gx[k] * d + gy[k] * dy);
+fn cell_run_kernel(g: &[[f32; 2]; 16], dy: &[f32; 4], fx: &[f32], out: &mut [f32]) {
+    let fx = &fx[..out.len()];
+    for (o, &f) in out.iter_mut().zip(fx) {
+        let dx: [f32; 4] = [f + 1.0, f, f - 1.0, f - 2.0];
+        let mut acc = 0.0f32;
+        for dj in 0..4 {
+            let dyj = dy[dj];
+            let dy2 = dyj * dyj;
+            for di in 0..4 {
+                let d = dx[di];
+                let d2 = d * d + dy2;
+                let t = 1.0 - 0.25 * d2;
+                let t2 = t * t;
+                let w = t2 * t2 * (4.0 * t - 3.0);
+                let w = if d2 < 4.0 { w } else { 0.0 };
+                let gr = g[dj * 4 + di];
+                acc += w * (gr[0] * d + gr[1] * dyj);
+            }
+        }
+        *o = acc * SCALE2;
     }
 }
 
-crate::multiversion!(fn row_terms => row_terms_kernel(
-    gx: &[f32], gy: &[f32], dx: &[f32], dy: f32, acc: &mut [f32],
-));
+crate::multiversion!(fn cell_run => cell_run_kernel(g: &[[f32; 2]; 16], dy: &[f32; 4], fx: &[f32], out: &mut [f32]));
 
 impl BetterGradientNoise {
     /// [`Noise2::eval_many`] with its kernel compiled for `level`.
