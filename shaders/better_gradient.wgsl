@@ -37,7 +37,9 @@ fn wn_better_gradient(n: WnBetterGradient, a: WnAddr, cell: vec2<i32>, f: vec2<f
         for (var di = -1; di <= 2; di++) {
             let g = wn_bg_gradient(n, wn_key(a, cell.x + di, cell.y + dj));
             let dx = f.x - f32(di);
-            acc += wn_bg_kernel(dx * dx + dy * dy) * (g.x * dx + g.y * dy);
+            // w (g . d) as gx (w dx) + gy (w dy), the CPU's order.
+            let w = wn_bg_kernel(dx * dx + dy * dy);
+            acc += g.x * (w * dx) + g.y * (w * dy);
         }
     }
     return acc * WN_BETTER_GRADIENT_SCALE;

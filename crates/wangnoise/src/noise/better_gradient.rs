@@ -149,10 +149,14 @@ const CHUNK: usize = 256;
 
 thread_local!(static KEYS: std::cell::RefCell<BatchKeys> = std::cell::RefCell::new(BatchKeys::default()));
 
-/// One lattice point's term; shared by both 2D paths so they agree bit for bit.
+/// One lattice point's term, `w (g . d)` as `gx (w dx) + gy (w dy)`: the weighted offset
+/// `w d` depends on the pixel's place in its cell only, so the map's rows compute it once per
+/// place and row rather than per pixel (`fill_rows`). Every 2D path (and the WGSL library)
+/// computes it in this order, so they agree bit for bit.
 #[inline]
 fn term(g: [f32; 2], dx: f32, dy: f32) -> f32 {
-    kernel(dx * dx + dy * dy) * (g[0] * dx + g[1] * dy)
+    let w = kernel(dx * dx + dy * dy);
+    g[0] * (w * dx) + g[1] * (w * dy)
 }
 
 impl Noise2 for BetterGradientNoise {
@@ -179,10 +183,12 @@ impl Noise2 for BetterGradientNoise {
     }
 
     /// Precomputes the gradients of the lattice under the rows (one point before, two after
-    /// each covered cell) and each pixel column's offset in its cell. A run of a row's pixels
-    /// in one lattice cell shares its 16 gradients and 4 y offsets, so one lane loop over the
-    /// run sums the 16 terms with those as constants, in `eval`'s order: identical output,
-    /// vectorized across pixels, with nothing but the offsets read per pixel.
+    /// each covered cell). A pixel's offsets from its 16 lattice points depend only on its
+    /// place in its cell (`split_pixel`), so for each row the weighted offsets `w dx`, `w dy`
+    /// of every lattice offset are computed once per place in the cell (or per pixel column,
+    /// when the row is narrower than a cell); a run of the row's pixels in one lattice cell
+    /// then shares its 16 gradients, and one lane loop over the run adds `gx (w dx) + gy (w dy)`
+    /// in `eval`'s order: identical output, 4 operations a term.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
@@ -190,7 +196,16 @@ impl Noise2 for BetterGradientNoise {
         }
         let w = grid.width;
         let cols: Vec<(i32, f32)> = (0..w).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
-        let fx: Vec<f32> = cols.iter().map(|c| c.1).collect();
+        // Where each pixel's weighted offsets sit in the row's tables: its place in the cell, or
+        // its column when a cell is wider than the row.
+        let by_place = grid.cell as usize <= w;
+        let places: Vec<f32> = if by_place {
+            (0..grid.cell as i64).map(|m| split_pixel(m, grid.cell).1).collect()
+        } else {
+            cols.iter().map(|c| c.1).collect()
+        };
+        let slot = |c: usize| if by_place { (grid.x0 + c as i64).rem_euclid(grid.cell as i64) as usize } else { c };
+        let n = places.len();
         // The row's runs of pixels in one lattice column: (first pixel, end, lattice column).
         let mut runs: Vec<(usize, usize, i32)> = Vec::new();
         for (c, &(cx, _)) in cols.iter().enumerate() {
@@ -207,47 +222,93 @@ impl Noise2 for BetterGradientNoise {
         let mut lattice = Vec::with_capacity(lw * lh);
         addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
         let level = crate::simd::level();
+        // Lattice offset o's weighted offsets: x at `wd[2 o n..]`, y at `wd[(2 o + 1) n..]`.
+        let mut wd = vec![0.0f32; 32 * n];
+        // Each run's 16 gradients, gathered again only when the rows enter another lattice row.
+        let mut gathered: Option<(usize, Vec<[[f32; 2]; 16]>)> = None;
         for (r, row) in out.chunks_mut(w).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             let first = (cy - 1 - cy0) as usize;
-            let dy: [f32; 4] = std::array::from_fn(|dj| fy - (dj as f32 - 1.0));
-            for &(start, end, cx) in &runs {
-                let col = (cx - 1 - cx0) as usize;
-                let g: [[f32; 2]; 16] = std::array::from_fn(|o| lattice[(first + o / 4) * lw + col + o % 4]);
-                cell_run(level, &g, &dy, &fx[start..end], &mut row[start..end]);
+            weighted_offsets(level, &places, fy, &mut wd);
+            if gathered.as_ref().map_or(true, |g| g.0 != first) {
+                let lines = &lattice[first * lw..(first + 4) * lw];
+                let gs = runs
+                    .iter()
+                    .map(|&(_, _, cx)| {
+                        let col = (cx - 1 - cx0) as usize;
+                        std::array::from_fn(|o| lines[(o / 4) * lw + col + o % 4])
+                    })
+                    .collect();
+                gathered = Some((first, gs));
+            }
+            let gs = &gathered.as_ref().expect("gathered above").1;
+            for (&(start, end, _), g) in runs.iter().zip(gs) {
+                cell_run(level, g, &wd, n, slot(start), &mut row[start..end]);
             }
         }
     }
 }
 
-/// `out[k]` = the 2D noise at x offset `fx[k]` of one lattice cell whose 16 gradients (rows
-/// `dj`, then `di`) and y offsets from its 4 lattice rows are `g` and `dy`: [`term`] with the
-/// kernel's branch as a select, added in `eval`'s order (the same bits).
+/// For each lattice offset `o` (rows `dj`, then `di`) and each x offset `fx[s]` in a cell at
+/// y offset `fy`: `w dx` at `wd[2 o n + s]` and `w dy` at `wd[(2 o + 1) n + s]`, with `d` the
+/// offset from the lattice point and `w` the kernel ([`term`]'s operations, the branch a select).
 #[inline(always)]
-fn cell_run_kernel(g: &[[f32; 2]; 16], dy: &[f32; 4], fx: &[f32], out: &mut [f32]) {
-    let fx = &fx[..out.len()];
-    for (o, &f) in out.iter_mut().zip(fx) {
-        let dx: [f32; 4] = [f + 1.0, f, f - 1.0, f - 2.0];
-        let mut acc = 0.0f32;
-        for dj in 0..4 {
-            let dyj = dy[dj];
-            let dy2 = dyj * dyj;
-            for di in 0..4 {
-                let d = dx[di];
-                let d2 = d * d + dy2;
-                let t = 1.0 - 0.25 * d2;
-                let t2 = t * t;
-                let w = t2 * t2 * (4.0 * t - 3.0);
-                let w = if d2 < 4.0 { w } else { 0.0 };
-                let gr = g[dj * 4 + di];
-                acc += w * (gr[0] * d + gr[1] * dyj);
-            }
+fn weighted_offsets_kernel(fx: &[f32], fy: f32, wd: &mut [f32]) {
+    let n = fx.len();
+    for (o, wd) in wd.chunks_exact_mut(2 * n).take(16).enumerate() {
+        let (ox, oy) = ((o % 4) as f32 - 1.0, (o / 4) as f32 - 1.0);
+        let dy = fy - oy;
+        let dy2 = dy * dy;
+        let (wx, wy) = wd.split_at_mut(n);
+        for s in 0..n {
+            let dx = fx[s] - ox;
+            let d2 = dx * dx + dy2;
+            let t = 1.0 - 0.25 * d2;
+            let t2 = t * t;
+            let w = t2 * t2 * (4.0 * t - 3.0);
+            let w = if d2 < 4.0 { w } else { 0.0 };
+            wx[s] = w * dx;
+            wy[s] = w * dy;
         }
-        *o = acc * SCALE2;
     }
 }
 
-crate::multiversion!(fn cell_run => cell_run_kernel(g: &[[f32; 2]; 16], dy: &[f32; 4], fx: &[f32], out: &mut [f32]));
+crate::multiversion!(fn weighted_offsets => weighted_offsets_kernel(fx: &[f32], fy: f32, wd: &mut [f32]));
+
+/// `out[k]` = the 2D noise at the pixel whose weighted offsets sit at slot `s + k` of `wd`
+/// ([`weighted_offsets`], `n` slots a table), in a lattice cell with gradients `g`: the terms
+/// added in `eval`'s order (the same bits).
+#[inline(always)]
+fn cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]) {
+    const LANES: usize = 16;
+    let len = out.len();
+    // Every slot read below is `t n + s + k` with `t < 32`, `k < len`.
+    assert!(s + len <= n && wd.len() >= 32 * n, "run of {len} at slot {s} of {n}");
+    // SAFETY: in bounds by the assertion above.
+    let at = |t: usize, k: usize| unsafe { *wd.get_unchecked(t * n + s + k) };
+    // Blocks of LANES pixels, their sums held in registers through the 16 terms.
+    let full = len / LANES * LANES;
+    for k0 in (0..full).step_by(LANES) {
+        let mut acc = [0.0f32; LANES];
+        for (o, gr) in g.iter().enumerate() {
+            for (l, a) in acc.iter_mut().enumerate() {
+                *a += gr[0] * at(2 * o, k0 + l) + gr[1] * at(2 * o + 1, k0 + l);
+            }
+        }
+        for (v, a) in out[k0..k0 + LANES].iter_mut().zip(acc) {
+            *v = a * SCALE2;
+        }
+    }
+    for k in full..len {
+        let mut acc = 0.0f32;
+        for (o, gr) in g.iter().enumerate() {
+            acc += gr[0] * at(2 * o, k) + gr[1] * at(2 * o + 1, k);
+        }
+        out[k] = acc * SCALE2;
+    }
+}
+
+crate::multiversion!(fn cell_run => cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]));
 
 impl BetterGradientNoise {
     /// [`Noise2::eval_many`] with its kernel compiled for `level`.
@@ -298,7 +359,7 @@ fn points_kernel(
             let t2 = t * t;
             let w = t2 * t2 * (4.0 * t - 3.0);
             let w = if d2 < 4.0 { w } else { 0.0 };
-            out[k] += w * (gr[0] * dx + gr[1] * dy);
+            out[k] += gr[0] * (w * dx) + gr[1] * (w * dy);
         }
     }
     for o in out.iter_mut() {
@@ -421,6 +482,31 @@ mod tests {
             check(&BetterGradientNoise::new(seed, Some(40)).unwrap(), &periodic, &p);
             check(&BetterGradientNoise::new(seed, plane.key_extent()).unwrap(), &plane, &p);
             check(&BetterGradientNoise::new(seed, map.key_extent()).unwrap(), &map, &p);
+        }
+    }
+
+    /// The map rows' path equals per-pixel evaluation bit for bit: rows wider than a cell
+    /// (weighted offsets per place in the cell) and narrower (per column), starting anywhere in
+    /// a cell, on the Wang map and unbounded.
+    #[test]
+    fn fill_rows_equals_per_pixel_evaluation() {
+        use crate::address::{MapColors, Wang};
+        use crate::tiling::WeiLayout;
+        let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Lattice { rows: 1 }).unwrap();
+        let noise = BetterGradientNoise::new(3, map.key_extent()).unwrap();
+        for (x0, width, cell, y) in [(0, 96, 8, 0), (-13, 70, 16, 5), (3, 5, 16, -9), (-40, 33, 64, 17), (7, 1, 3, 2)] {
+            let grid = Grid { x0, y0: y, width, cell };
+            let rows = 3;
+            let (mut fast, mut slow) = (vec![0.0; width * rows], vec![0.0; width * rows]);
+            noise.fill_rows(&map, &grid, y, &mut fast);
+            crate::noise::fill_rows_per_pixel(&noise, &map, &grid, y, &mut slow);
+            assert!(
+                fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "x0 {x0} width {width} cell {cell}"
+            );
+            noise.fill_rows(&Unbounded, &grid, y, &mut fast);
+            crate::noise::fill_rows_per_pixel(&noise, &Unbounded, &grid, y, &mut slow);
+            assert!(fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()), "unbounded x0 {x0} cell {cell}");
         }
     }
 
