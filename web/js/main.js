@@ -364,12 +364,11 @@ async function start() {
   state.backend = await chooseBackend(canvas);
   $("backend").textContent = state.backend.name;
   if (!query.has("sampling")) {
-    // WebGPU on a GPU builds the filtered pipeline in the background (nearest texels
-    // meanwhile). WebGL2 compiles at a draw, blocking the page; software renderers
-    // (SwiftShader, llvmpipe) start with nearest texels, a default from before the exports were
-    // specialised (docs/viewer.md, "Compile cost").
+    // The mip chain (filtered, alias-free) on a GPU, on both backends: its program compiles in
+    // well under a second (docs/viewer.md, "Compile cost"). Software renderers (SwiftShader,
+    // llvmpipe) start with nearest texels: there a filtered frame costs about 7x a nearest one.
     const software = /swiftshader|llvmpipe|lavapipe|software/i.test(state.backend.renderer);
-    $("sampling").value = state.backend.name === "webgpu" && !software ? "filtered" : "nearest";
+    $("sampling").value = software ? "nearest" : "filtered";
   }
   resetView();
   bindPointer();

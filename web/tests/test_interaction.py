@@ -72,8 +72,7 @@ def test_software_renderers_start_with_nearest_texels(open_viewer, backend):
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_the_filtered_program_links(open_viewer, backend):
     """The chain-sampler program is valid GLSL ES / WGSL for the include (ANGLE's translator and
-    the linker for WebGL2, Dawn's pipeline creation for WebGPU). Not drawn: SwiftShader would
-    compile it for minutes (docs/viewer.md, "Compile cost")."""
+    the linker for WebGL2, Dawn's pipeline creation for WebGPU); test_viewer.py draws it."""
     v = open_viewer(backend, size="64x32")
     v.configure(noise="perlin", cell_size=16, seed=1, colors=3, tile_size=32, mapping="md5")
     if backend == "webgl2":

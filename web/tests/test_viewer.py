@@ -94,6 +94,30 @@ def test_nearest_view_equals_the_cpu_plane(open_viewer, tmp_path, backend, plane
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+def test_filtered_view_at_a_level_equals_the_cpu_plane_of_that_level(open_viewer, tmp_path, backend):
+    """The chain sampler (trilinear with explicit gradients) drawn in the page: at scale 2^L every
+    pixel's footprint is one texel of level L and its centre a texel centre, so the filtered view
+    is the plane read from level L (the CLI's `plane --from --level L`, through the core's
+    ChainSampler) up to float rounding of the bilinear weights."""
+    config, mapping, (tx, ty), (w, h) = PLANES[0]
+    v = open_viewer(backend)
+    v.configure(**config, mapping=mapping)
+    _, json_path = native_map(tmp_path, config)
+    s = config["tile_size"]
+    for level in (0, 1, 2):
+        out = tmp_path / f"filtered{level}.npy"
+        cli("plane", "--from", json_path, "--mapping", mapping, "--tiles", f"{w}x{h}", "--origin", f"{tx},{ty}",
+            "--level", level, "-o", out)
+        want = np.load(out).astype(np.float32)
+        scale = 2**level
+        got = v.read(raw=True, width=w * s // scale, height=h * s // scale, layout="wang", mode="filtered",
+                     scale=scale, origin=[tx * s, ty * s], edges=False)
+        assert got.shape == want.shape
+        diff = float(np.abs(got - want).max())
+        assert diff <= 1e-5, f"level {level}: max difference {diff}"
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_periodic_panel_is_the_same_noise_repeated(open_viewer, backend):
     v = open_viewer(backend)
     info = v.configure(noise="perlin", cell_size=16, seed=9, colors=2, tile_size=32)
