@@ -14,7 +14,7 @@ use std::sync::Arc;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::hash::SplitMix64;
 use wangnoise::noise::{WorleyMetric, WorleyOutput};
-use wangnoise::raster::{render_region, render_region_into, sample_points};
+use wangnoise::raster::{render_map, render_region, render_region_into, sample_points, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
 /// The seed of every noise in the suite.
@@ -261,12 +261,51 @@ fn fbm_name(s: &Setup) -> String {
     format!("perlin fbm, {octaves} octaves (cells {})", cells.join(","))
 }
 
+/// The group of `plane --from`: a plane region assembled from a Perlin map.
+const PLANE_FROM_MAP: &str = "plane from a map (perlin)";
+
+/// `plane --from`'s work, a `size x size` region of the Wang plane (pcg mapping) copied tile
+/// by tile from the map, beside its write bound (a copy of as many samples into a fresh buffer,
+/// and into the reused one) and the same region evaluated directly; the assembled plane must
+/// equal the direct one bit for bit (invariant 1).
+fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
+    let n = s.size;
+    let mapping = TileMapping::new(&MappingSpec::Pcg, s.tiling.colors, SEED).expect("valid benchmark mapping");
+    let map_field = Field::new(spec, &Addressing::WangMap(s.tiling)).expect("valid benchmark field");
+    let map = Arc::new(render_map(&map_field, &s.tiling, RenderPath::Optimized, None));
+    let plane = Arc::new(Field::new(spec, &Addressing::WangPlane(s.tiling, mapping.clone())).expect("valid field"));
+    let source = Arc::new(vec![0.5f32; n * n]);
+    let (tiling, m) = (s.tiling, Arc::new(mapping));
+    let mut cases = Vec::new();
+    let (map2, m2) = (map.clone(), m.clone());
+    cases.push(ours_case(
+        "assembled from the map".into(),
+        n * n,
+        Box::new(move |out| {
+            let sampler = WangSampler::new(&map2, 1, &tiling, &m2).expect("benchmark map");
+            *out = sampler.region(0, 0, n, n);
+        }),
+    ));
+    let src = source.clone();
+    cases.push(ours_case("copy into a fresh buffer".into(), n * n, Box::new(move |out| *out = src.to_vec())));
+    let src = source.clone();
+    cases.push(ours_case("copy into the reused buffer".into(), n * n, Box::new(move |out| out.copy_from_slice(&src))));
+    let f = plane.clone();
+    cases.push(ours_case(
+        "evaluated directly".into(),
+        n * n,
+        Box::new(move |out| render_region_into(&f, 0, 0, n, out, RenderPath::Optimized, None)),
+    ));
+    map_group(s, PLANE_FROM_MAP, n, cases)
+}
+
 /// The names of [`groups`], in run order, without building them.
 pub fn group_names(s: &Setup) -> Vec<String> {
     let mut v: Vec<String> = vec!["perlin".into(), fbm_name(s)];
     v.extend(
         [
             "better-gradient",
+            PLANE_FROM_MAP,
             "gabor, 0 impulses",
             "gabor, 64 impulses",
             "worley F1, Poisson mean 2",
@@ -303,6 +342,7 @@ pub fn groups(s: &Setup) -> Vec<Group> {
     v.push(map_group(s, &name, full, c));
 
     v.push(map_group(s, "better-gradient", full, ours(s, &spec(NoiseKind::BetterGradient), full, false)));
+    v.push(plane_from_map(s, &spec(perlin.clone())));
 
     for (impulses, name, rows) in
         [(ZERO_IMPULSES, "gabor, 0 impulses", full), (DEFAULT_IMPULSES, "gabor, 64 impulses", part)]
@@ -371,6 +411,14 @@ pub fn checks(g: &Group, o: &Outputs) -> Vec<Check> {
     }
     if let (Some(f), Some(r)) = (o.get("wang optimized, fresh buffer"), o.get("wang optimized")) {
         v.push(check("wang optimized: fresh buffer equals reused buffer, bit for bit".into(), f, r, true));
+    }
+    if let (Some(a), Some(d)) = (o.get("assembled from the map"), o.get("evaluated directly")) {
+        v.push(check(
+            "the plane assembled from the map equals the plane evaluated directly, bit for bit".into(),
+            a,
+            d,
+            true,
+        ));
     }
     if let (Some(l), Some(d)) = (o.get("per-pixel Lagae"), o.get("unbounded default")) {
         v.push(check("per-pixel Lagae equals our unbounded default path, bit for bit".into(), l, d, true));

@@ -125,6 +125,17 @@ fn ratios(kind: GroupKind, cases: &[CaseReport]) -> Vec<Ratio> {
             rule("optimized / default, unbounded", "unbounded optimized", "unbounded default");
             rule("optimized / default, Wang", "wang optimized", "wang default");
             rule("fresh buffer / reused buffer, Wang optimized", "wang optimized, fresh buffer", "wang optimized");
+            rule(
+                "assembled from the map / copy into a fresh buffer",
+                "assembled from the map",
+                "copy into a fresh buffer",
+            );
+            rule(
+                "assembled from the map / copy into the reused buffer",
+                "assembled from the map",
+                "copy into the reused buffer",
+            );
+            rule("assembled from the map / evaluated directly", "assembled from the map", "evaluated directly");
             rule("our unbounded default / per-pixel Lagae", "unbounded default", "per-pixel Lagae");
             rule("our Wang optimized / per-pixel Lagae", "wang optimized", "per-pixel Lagae");
             for p in &peers {

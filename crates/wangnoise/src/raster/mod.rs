@@ -277,17 +277,24 @@ impl<'a> WangSampler<'a> {
 
     /// A `width x height` region of the plane with top-left pixel `(x0, y0)`, nearest, all
     /// channels.
+    /// Rows in parallel; each tile's part of a row is one contiguous run of a map row, so it is
+    /// copied whole (one tile lookup a run, not a pixel).
     pub fn region(&self, x0: i64, y0: i64, width: usize, height: usize) -> Vec<f32> {
         let ch = self.channels;
-        let mut out = vec![0.0f32; width * height * ch];
+        let mut out = alloc_output(width * height * ch);
         if width == 0 {
             return out;
         }
         out.par_chunks_mut(width * ch).enumerate().for_each(|(r, row)| {
-            for c in 0..width {
-                let (mx, my) = self.map_pixel(x0 + c as i64, y0 + r as i64);
+            let y = y0 + r as i64;
+            let mut c = 0;
+            while c < width {
+                let x = x0 + c as i64;
+                let run = ((self.tile - x.rem_euclid(self.tile)) as usize).min(width - c);
+                let (mx, my) = self.map_pixel(x, y);
                 let src = ((my * self.side + mx) as usize) * ch;
-                row[c * ch..(c + 1) * ch].copy_from_slice(&self.map[src..src + ch]);
+                row[c * ch..(c + run) * ch].copy_from_slice(&self.map[src..src + run * ch]);
+                c += run;
             }
         });
         out
@@ -315,6 +322,28 @@ mod tests {
             assert!((r1 - r0) * w * 4 < STREAM_BYTES);
             let part = render_region(&f, -5, 3 + r0 as i64, w, r1 - r0, RenderPath::Optimized, None);
             assert!(part.iter().zip(&whole[r0 * w..r1 * w]).all(|(a, b)| a.to_bits() == b.to_bits()), "strip {s}");
+        }
+    }
+
+    /// A region copied in tile runs equals the plane read pixel by pixel, for origins and sizes
+    /// that cut tiles anywhere, one and three channels.
+    #[test]
+    fn region_equals_nearest_pixel_by_pixel() {
+        use crate::tiling::{MappingSpec, TileMapping};
+        let t = TilingSpec { colors: 3, tile_size: 8, band: None };
+        let side = t.map_side() as usize;
+        let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 5).unwrap();
+        for ch in [1, 3] {
+            let map: Vec<f32> = (0..side * side * ch).map(|k| k as f32).collect();
+            let sampler = WangSampler::new(&map, ch, &t, &mapping).unwrap();
+            for (x0, y0, w, h) in [(0, 0, 16, 8), (-13, 5, 37, 3), (7, -9, 1, 2), (-1, 0, 3, 1)] {
+                let got = sampler.region(x0, y0, w, h);
+                for (k, v) in got.iter().enumerate() {
+                    let (p, c) = (k / ch, k % ch);
+                    let want = sampler.nearest(x0 + (p % w) as i64, y0 + (p / w) as i64, c);
+                    assert_eq!(*v, want, "channels {ch}, region {x0},{y0} {w}x{h}, sample {k}");
+                }
+            }
         }
     }
 
