@@ -1,6 +1,7 @@
 //! Turning rendered buffers into files: maps with sidecars, plain images, edge overlays.
 
 use crate::CliError;
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use wangnoise::field::{NoiseSpec, TilingSpec};
 use wangnoise::tiling::Tile;
@@ -114,6 +115,11 @@ pub fn check_memory(
 
 /// Refuse a buffer with a non-finite value: no noise may write one without an error.
 pub fn check_finite(data: &[f32], what: &str) -> Result<(), CliError> {
+    // A branch-free pass over blocks first (it vectorises; `position` stops per sample).
+    let finite = |c: &[f32]| c.iter().fold(true, |ok, v| ok & v.is_finite());
+    if data.par_chunks(1 << 16).all(finite) {
+        return Ok(());
+    }
     match data.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(CliError(format!(
