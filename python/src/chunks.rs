@@ -110,7 +110,7 @@ pub(crate) fn map_region<'py>(
         return Ok((None, attrs));
     }
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
-    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
     let data = map.as_slice()?;
     let sampler = WangSampler::new(data, ch, &tiling, &mapping).map_err(core_err)?;
     let (w, h) = (w as usize, h as usize);

@@ -51,6 +51,7 @@ pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
         colors: o.u32("colors", d.colors)?,
         tile_size: o.u32("tile_size", d.tile_size)?,
         band: o.opt_u32("band")?,
+        ..TilingSpec::default()
     };
     t.layout().map_err(core_err)?;
     Ok(t)

@@ -122,7 +122,7 @@ impl Setup {
     pub fn new(size: usize) -> Setup {
         let tile = (size / 4) as u32;
         let cell = [32, 16, 8, 4, 2].into_iter().find(|&c| tile % c == 0 && c * 5 <= tile).unwrap_or(1);
-        Setup { size, cell, tiling: TilingSpec { colors: 2, tile_size: tile, band: None } }
+        Setup { size, cell, tiling: TilingSpec { colors: 2, tile_size: tile, band: None, ..TilingSpec::default() } }
     }
 
     /// Octaves of the fBm groups: 4 (cells 32, 16, 8, 4), fewer where the cell is smaller.

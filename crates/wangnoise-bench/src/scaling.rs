@@ -87,7 +87,7 @@ pub fn run(
     for size in sizes(max) {
         progress(size);
         // Cell 32 at every size (tiles of 64 px at 256^2 hold 2 cells).
-        let tiling = TilingSpec { colors: 2, tile_size: (size / 4) as u32, band: None };
+        let tiling = TilingSpec { colors: 2, tile_size: (size / 4) as u32, band: None, ..TilingSpec::default() };
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").expect("perlin"), CELL, SEED);
         let field = Field::new(&spec, &Addressing::WangMap(tiling)).expect("valid benchmark field");
         let mut buf = vec![0.0f32; size * size];

@@ -179,7 +179,7 @@ pub struct TilingArgs {
 
 impl TilingArgs {
     pub fn spec(&self) -> Result<TilingSpec, CliError> {
-        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band };
+        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band, ..TilingSpec::default() };
         t.layout()?;
         if self.tile_size == 0 {
             return Err(CliError(

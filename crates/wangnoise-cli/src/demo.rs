@@ -29,7 +29,8 @@ pub struct DemoArgs {
 }
 
 /// The demo's tile set: the paper's 16 tiles of 128 pixels (a 512^2 map).
-const TILING: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None };
+const TILING: TilingSpec =
+    TilingSpec { colors: 2, tile_size: 128, band: None, kind: wangnoise::tiling::TileKind::Edge };
 
 struct Ctx {
     dir: PathBuf,

@@ -131,7 +131,8 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                     map.image.channels
                 )));
             }
-            let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let tiling =
+                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
             check_level(a.level, &tiling)?;
             let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
             let data = if a.level == 0 {

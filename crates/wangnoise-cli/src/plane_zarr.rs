@@ -88,7 +88,8 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
                 )));
             }
             let spec = spec_from_sidecar(s, from)?;
-            let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let tiling =
+                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
             let (mspec, mapping) = a.mapping.build(s.colors, s.seed)?;
             map_mapping = mapping;
             let seed = a.mapping.mapping_seed.unwrap_or(s.seed);

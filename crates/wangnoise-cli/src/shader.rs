@@ -78,13 +78,14 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
         Some(path) => {
             let s = wangnoise_io::read_sidecar(path)?;
             let spec = spec_from_sidecar(&s, path)?;
-            let t = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let t =
+                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
             let image = s.image.clone().unwrap_or_else(|| "the image beside it".into());
             (spec, t, format!("map {} (image {image})", path.display()))
         }
         None => (
             NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 0),
-            TilingSpec { colors: 2, tile_size: 128, band: None },
+            TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() },
             "the defaults of `wangnoise generate perlin`".to_string(),
         ),
     };

@@ -65,7 +65,7 @@ fn every_noise_generates_reads_back_and_records_its_parameters() {
         let kind: NoiseKind = serde_json::from_value(noise.clone()).unwrap();
         assert_eq!(kind.name(), name);
         let spec = NoiseSpec::new(kind, 8, 5);
-        let t = TilingSpec { colors: 2, tile_size: 32, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() };
         let f = Field::new(&spec, &Addressing::WangMap(t)).unwrap();
         let want = wangnoise::raster::render_map(&f, &t, RenderPath::Default, None);
         assert!(map.image.data.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()), "{name}: map differs");

@@ -53,7 +53,7 @@ fn main() {
     println!("target {size}x{size} for sampling, {eval}x{eval} for direct evaluation; median of {runs} runs after 2 warm-ups\n");
 
     // A 512 x 512 Perlin map (K = 2, 128-pixel tiles), mipmapped, bilinear + linear mips.
-    let tiling = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let tiling = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 1);
     let mapping = MappingParams::new(MappingSpec::Pcg, 2, 1);
     let field = Field::new(&spec, &Addressing::WangMap(tiling)).unwrap();

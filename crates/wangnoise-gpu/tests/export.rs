@@ -29,7 +29,7 @@ fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> St
 fn inline_case() -> (NoiseSpec, TilingSpec, MappingParams) {
     (
         NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
-        TilingSpec { colors: 3, tile_size: 96, band: None },
+        TilingSpec { colors: 3, tile_size: 96, band: None, ..TilingSpec::default() },
         MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
     )
 }
@@ -42,7 +42,11 @@ fn table_cases() -> [(&'static str, Tables, (NoiseSpec, TilingSpec, MappingParam
 fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
     let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 16, 7);
     spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-    (spec, TilingSpec { colors: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+    (
+        spec,
+        TilingSpec { colors: 2, tile_size: 64, band: None, ..TilingSpec::default() },
+        MappingParams::new(MappingSpec::Md5, 2, 7),
+    )
 }
 
 /// glslangValidator, or a clear failure (unless WANGNOISE_GPU_TESTS=skip).
@@ -161,28 +165,32 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
     let cases = [
         (
             NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 11),
-            TilingSpec { colors: 2, tile_size: 128, band: None },
+            TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Pcg, 2, 11),
         ),
         (
             NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 16, 4),
-            TilingSpec { colors: 2, tile_size: 96, band: None },
+            TilingSpec { colors: 2, tile_size: 96, band: None, ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Stochastic { width: 5, height: 3 }, 2, 4),
         ),
         {
             let mut spec = NoiseSpec::new(NoiseKind::by_name("olano").unwrap(), 16, 7);
             spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-            (spec, TilingSpec { colors: 2, tile_size: 64, band: None }, MappingParams::new(MappingSpec::Md5, 2, 7))
+            (
+                spec,
+                TilingSpec { colors: 2, tile_size: 64, band: None, ..TilingSpec::default() },
+                MappingParams::new(MappingSpec::Md5, 2, 7),
+            )
         },
         (
             NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 16, 3),
             // 6 cells a tile: Worley at 2 points per cell reaches 2 (5 at least).
-            TilingSpec { colors: 3, tile_size: 96, band: None },
+            TilingSpec { colors: 3, tile_size: 96, band: None, ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Perm { n: 30 }, 3, 1),
         ),
         (
             NoiseSpec::new(NoiseKind::by_name("gabor").unwrap(), 16, 5),
-            TilingSpec { colors: 2, tile_size: 32, band: Some(1) },
+            TilingSpec { colors: 2, tile_size: 32, band: Some(1), ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 2),
         ),
     ];

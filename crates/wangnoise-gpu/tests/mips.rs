@@ -41,7 +41,7 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
     for k in [2u32, 3] {
         // Tiles of 128 px keep 4 texels a tile at 32x minification (level 5): with fewer, a tile
         // holds too few distinct inner pairs for the largest jumps to compare.
-        let tiling = TilingSpec { colors: k, tile_size: 128, band: None };
+        let tiling = TilingSpec { colors: k, tile_size: 128, band: None, ..TilingSpec::default() };
         let side = tiling.map_side() as u32;
         let mut pooled: Vec<Jumps> = views.iter().map(|_| Jumps::default()).collect();
         for seed in 0..3u32 {

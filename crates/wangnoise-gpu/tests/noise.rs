@@ -136,7 +136,7 @@ fn every_mapping_and_color_count_on_the_plane() {
             (2, NoiseKind::by_name("worley").unwrap()),
         ] {
             let band = kind.reach().min_band().max(1) + i as u32 % 2;
-            let t = TilingSpec { colors: k, tile_size: 64, band: Some(band) };
+            let t = TilingSpec { colors: k, tile_size: 64, band: Some(band), ..TilingSpec::default() };
             let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
             let m = MappingParams::new(ms.clone(), k, rng.u32());
             let (e, _) = max_error(&spec, &GpuAddressing::WangPlane(t), &m, 3000, 2000.0, rng.next_u64());
@@ -150,7 +150,7 @@ fn fbm_and_turbulence() {
     if gpu().is_none() {
         return;
     }
-    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     for (mode, kind, cell) in [
         (FractalMode::Fbm, NoiseKind::by_name("perlin").unwrap(), 32),
         (FractalMode::Turbulence, NoiseKind::by_name("perlin-xor").unwrap(), 32),
@@ -173,7 +173,7 @@ fn non_power_of_two_cells_within_tolerance() {
     if gpu().is_none() {
         return;
     }
-    let t = TilingSpec { colors: 2, tile_size: 96, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 96, band: None, ..TilingSpec::default() };
     for kind in [NoiseKind::by_name("perlin-xor").unwrap(), NoiseKind::BetterGradient] {
         let spec = NoiseSpec::new(kind.clone(), 12, 4);
         let m = MappingParams::new(MappingSpec::Pcg, 2, 1);

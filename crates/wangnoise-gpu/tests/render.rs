@@ -18,7 +18,7 @@ struct Case {
 }
 
 fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
-    let tiling = TilingSpec { colors: k, tile_size: tile, band: None };
+    let tiling = TilingSpec { colors: k, tile_size: tile, band: None, ..TilingSpec::default() };
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, seed);
     let mapping = MappingParams::new(mapping, k, seed ^ 0x55);
     let a = GpuAddressing::WangMap(tiling);

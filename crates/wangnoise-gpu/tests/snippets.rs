@@ -26,7 +26,7 @@ fn snippets() -> Vec<(String, String)> {
 
 fn include(lang: Lang) -> String {
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
-    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     export_plane(
         lang,
         &spec,
@@ -111,7 +111,7 @@ fn wgsl_snippet_renders_the_cpus_plane() {
     let Some(g) = common::gpu() else { return };
     let wgsl = &snippets().into_iter().find(|(t, _)| t == "wgsl").expect("the wgsl snippet").1;
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
-    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     let m = MappingParams::new(MappingSpec::Pcg, 2, 0);
     let side = t.map_side() as u32;
     let (tx, ty, n) = (3i32, -7i32, 256u32);

@@ -9,7 +9,7 @@ use wangnoise_io::engine::{encode_levels, ktx2_read, write_texture_map, TextureF
 use wangnoise_io::{read_sidecar, Format, Sidecar, ValueRange};
 
 fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
-    let t = TilingSpec { colors: k, tile_size: tile, band: None };
+    let t = TilingSpec { colors: k, tile_size: tile, band: None, ..TilingSpec::default() };
     let side = t.map_side() as usize;
     // A smooth test pattern in [-1, 1].
     let data: Vec<f32> = (0..side * side * channels)

@@ -258,6 +258,14 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
+        if t.kind != wangnoise::tiling::TileKind::Edge {
+            // The WGSL library addresses edge tiles only (corner tiles: issue 16).
+            return Err(Error::invalid(
+                "tile kind",
+                t.kind,
+                "accepted on the GPU: edge (corner tiles run on the CPU only for now)",
+            ));
+        }
         if t.colors != mapping.colors {
             return Err(Error::invalid(
                 "tile mapping color count",
@@ -466,7 +474,7 @@ mod tests {
     #[test]
     fn header_points_at_field_and_mapping() {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
         let p = lower(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
         let b = p.blob();
@@ -486,7 +494,7 @@ mod tests {
     #[test]
     fn parameter_structs_match_the_wgsl() {
         let wgsl = crate::compute_module();
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         let m = MappingParams::new(MappingSpec::Perm { n: 32 }, 2, 5);
         let mut seen = Vec::new();
         for name in NoiseKind::NAMES {
@@ -578,7 +586,7 @@ mod tests {
     #[test]
     fn refuses_what_the_cpu_refuses() {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 12, 3);
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         let m = MappingParams::new(MappingSpec::Pcg, 2, 5);
         let e = build_blob(&spec, &GpuAddressing::WangMap(t), &m).unwrap_err().to_string();
         assert!(e.contains("tile size 128"), "{e}");

@@ -543,7 +543,7 @@ mod tests {
 
     fn export_perlin(lang: Lang, tables: Tables) -> String {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         export_plane(lang, &spec, t, &MappingParams::new(MappingSpec::Pcg, 2, 0), "pcg", "a test", tables).unwrap()
     }
 

@@ -187,7 +187,7 @@ mod tests {
     fn program(name: &str, mapping: MappingSpec) -> GpuProgram {
         let mut spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 3);
         spec.fractal = Fractal { mode: FractalMode::Turbulence, octaves: 2, lacunarity: 2, gain: 0.5 };
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         lower(&spec, &GpuAddressing::WangPlane(t), &MappingParams::new(mapping, 2, 5)).unwrap()
     }
 

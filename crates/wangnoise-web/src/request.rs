@@ -70,7 +70,7 @@ pub fn parse(json: &str) -> Result<Plan, String> {
         None => Fractal::default(),
     };
     let spec = NoiseSpec { noise: kind, cell_size: r.cell_size, seed: r.seed, fractal };
-    let tiling = TilingSpec { colors: r.colors, tile_size: r.tile_size, band: r.band };
+    let tiling = TilingSpec { colors: r.colors, tile_size: r.tile_size, band: r.band, ..TilingSpec::default() };
     tiling.layout().map_err(|e| e.to_string())?;
     if r.tile_size == 0 {
         return Err("tile_size 0: accepted: at least 1 pixel, a multiple of the cell size".into());

@@ -316,9 +316,7 @@ impl PlaneColors {
     /// The corner tile laid at `(tx, ty)`.
     #[inline]
     pub fn corner_tile(&self, tx: i32, ty: i32) -> CornerTile {
-        let (x1, y1) = (tx.wrapping_add(1), ty.wrapping_add(1));
-        let m = &self.mapping;
-        CornerTile { nw: m.v(tx, ty), ne: m.v(x1, ty), sw: m.v(tx, y1), se: m.v(x1, y1) }
+        crate::tiling::Placement::corner_tile(&self.mapping, tx, ty)
     }
     /// The tile mapping that lays the plane.
     pub fn mapping(&self) -> &TileMapping {

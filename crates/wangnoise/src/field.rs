@@ -17,7 +17,7 @@ use crate::noise::{
     worley, worley_search, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise,
     WorleyOutput,
 };
-use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
+use crate::tiling::{CornerLayout, MappingSpec, Placement, TileKind, TileMapping, WeiLayout};
 use serde::{Deserialize, Serialize};
 
 /// A noise function and the parameters that shape its values.
@@ -362,28 +362,49 @@ impl NoiseSpec {
     }
 }
 
-/// Colors, tile size and band of a Wang map or plane.
+/// Colors, tile size and band of a Wang map or plane, and which tiles it holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TilingSpec {
-    /// Edge colors per direction `K`, 2 to [`crate::tiling::MAX_COLORS`]: the map holds `K^4` tiles.
+    /// Colors `K`, 2 to [`crate::tiling::MAX_COLORS`] (corner tiles: 2 or odd, at most 15): the
+    /// map holds `K^4` tiles.
     pub colors: u32,
     /// Side of a tile in pixels; every octave's cell size must divide it.
     pub tile_size: u32,
     /// Band width in cells of each octave; `None` takes the noise's minimum.
     pub band: Option<u32>,
+    /// Edge tiles (the default) or corner tiles.
+    #[serde(default)]
+    pub kind: TileKind,
 }
 
-/// The command's defaults: 2 colors (16 tiles), tiles of 128 pixels, the noise's minimum band.
+/// The command's defaults: 2 colors (16 tiles), tiles of 128 pixels, the noise's minimum band,
+/// edge tiles.
 impl Default for TilingSpec {
     fn default() -> Self {
-        TilingSpec { colors: 2, tile_size: 128, band: None }
+        TilingSpec { colors: 2, tile_size: 128, band: None, kind: TileKind::Edge }
     }
 }
 
 impl TilingSpec {
-    /// Wei's layout of the map's `K^4` tiles for this color count.
+    /// Edge tiles of `colors` colors and `tile_size` pixels, the noise's minimum band.
+    pub fn edge(colors: u32, tile_size: u32) -> Self {
+        TilingSpec { colors, tile_size, band: None, kind: TileKind::Edge }
+    }
+
+    /// Wei's layout for this color count: the map's side in tiles (`K^2`) for either kind of
+    /// tile, and the edge tiles' places. Refuses a color count the tile kind has no layout for.
     pub fn layout(&self) -> Result<WeiLayout> {
-        WeiLayout::new(self.colors)
+        let layout = WeiLayout::new(self.colors)?;
+        if self.kind == TileKind::Corner {
+            CornerLayout::new(self.colors)?;
+        }
+        Ok(layout)
+    }
+
+    /// Where a mapping's tiles sit in the map, for this kind of tile.
+    pub fn placement(&self) -> Result<Placement> {
+        WeiLayout::new(self.colors)?;
+        Placement::new(self.kind, self.colors)
     }
     /// Side of the map in pixels: `K^2 * S`.
     pub fn map_side(&self) -> u64 {
@@ -554,7 +575,11 @@ impl Addressing {
             }
             Addressing::WangMap(t) => {
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Map(Wang::new(MapColors::new(t.layout()?), cells_per(t)?, band, reach)?)
+                let colors = match t.kind {
+                    TileKind::Edge => MapColors::new(t.layout()?),
+                    TileKind::Corner => MapColors::corner_tiles(CornerLayout::new(t.colors)?)?,
+                };
+                AnyAddress::Map(Wang::new(colors, cells_per(t)?, band, reach)?)
             }
             Addressing::WangPlane(t, mapping) => {
                 if mapping.colors() != t.colors {
@@ -565,7 +590,11 @@ impl Addressing {
                     ));
                 }
                 let band = t.band.unwrap_or(reach.min_band());
-                AnyAddress::Plane(Wang::new(PlaneColors::new(mapping.clone()), cells_per(t)?, band, reach)?)
+                let colors = match t.kind {
+                    TileKind::Edge => PlaneColors::new(mapping.clone()),
+                    TileKind::Corner => PlaneColors::corner_tiles(mapping.clone(), CornerLayout::new(t.colors)?)?,
+                };
+                AnyAddress::Plane(Wang::new(colors, cells_per(t)?, band, reach)?)
             }
         })
     }
@@ -819,7 +848,7 @@ mod tests {
     fn lowered_field_holds_what_the_evaluation_reads() {
         let mut s = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3);
         s.fractal = Fractal { mode: FractalMode::Fbm, octaves: 3, lacunarity: 2, gain: 0.5 };
-        let t = TilingSpec { colors: 3, tile_size: 64, band: Some(1) };
+        let t = TilingSpec { colors: 3, tile_size: 64, band: Some(1), ..TilingSpec::default() };
         let f = Field::new(&s, &Addressing::WangMap(t)).unwrap();
         let l = f.lowered();
         assert_eq!(l.mode, FractalMode::Fbm);
@@ -849,7 +878,7 @@ mod tests {
     #[test]
     fn refuses_tiles_that_are_not_whole_cells() {
         let s = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 12, 0);
-        let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
         let e = Field::new(&s, &Addressing::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("tile size 128") && e.contains("12"), "{e}");
     }
@@ -868,7 +897,7 @@ mod tests {
             })
             .collect();
         let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
-        let tiling = TilingSpec { colors: 3, tile_size: 96, band: None };
+        let tiling = TilingSpec { colors: 3, tile_size: 96, band: None, ..TilingSpec::default() };
         let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
         for name in NoiseKind::NAMES {
             for mode in [FractalMode::None, FractalMode::Fbm, FractalMode::Turbulence] {

@@ -201,7 +201,7 @@ fn repetition_index_orders_periodic_wang_and_unbounded_noise() {
     );
     let unbounded =
         render_region(&Field::new(&spec, &Addressing::Unbounded).unwrap(), 0, 0, w, h, RenderPath::Optimized, None);
-    let t = TilingSpec { colors: 2, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() };
     let m = render_map(&Field::new(&spec, &Addressing::WangMap(t)).unwrap(), &t, RenderPath::Optimized, None);
     let mapping = TileMapping::new(&MappingSpec::Pcg, 2, 1).unwrap();
     let wang = WangSampler::new(&m, 1, &t, &mapping).unwrap().region(0, 0, w, h);
@@ -226,7 +226,7 @@ fn analysis_is_the_same_on_one_thread() {
 // ---- Invariant 6 ------------------------------------------------------------------------
 
 /// The paper's setting: K = 2, 16 tiles of 128 pixels, cell 16, a 512^2 map.
-const T: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None };
+const T: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
 const SIDE: usize = 512;
 const CELL: u32 = 16;
 /// Seeds of the maps and of the independent unbounded references: arbitrary large values.

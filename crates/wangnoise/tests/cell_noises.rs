@@ -244,7 +244,7 @@ fn gabor_spectra_peak_at_f0() {
 #[test]
 fn worley_distances_are_ordered() {
     // 16 cells a tile: the reach at 0.5 points per cell is up to 5 cells.
-    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     for metric in [WorleyMetric::Euclidean, WorleyMetric::Manhattan, WorleyMetric::Chebyshev] {
         for (points, poisson) in [(0.5, true), (2.0, true), (1.0, false)] {
             for addressing in [Addressing::Unbounded, Addressing::WangMap(t)] {
@@ -336,7 +336,7 @@ fn better_gradient_is_better_band_limited_than_perlin() {
 #[test]
 fn default_and_optimized_paths_agree() {
     // 8 cells a tile: Manhattan Worley at 2 points per cell reaches 3 (7 at least).
-    let t = TilingSpec { colors: 3, tile_size: 64, band: None };
+    let t = TilingSpec { colors: 3, tile_size: 64, band: None, ..TilingSpec::default() };
     let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 2).unwrap();
     let mut kinds = cell_kinds();
     kinds.push(worley(WorleyOutput::CellId, WorleyMetric::Chebyshev));
@@ -378,7 +378,12 @@ fn map_equals_plane() {
             for band in [min, min + 1] {
                 case += 1;
                 // At least 6 cells a tile, and room for both bands and a cell between.
-                let t = TilingSpec { colors: k, tile_size: 8 * (2 * band + 1).max(6), band: Some(band) };
+                let t = TilingSpec {
+                    colors: k,
+                    tile_size: 8 * (2 * band + 1).max(6),
+                    band: Some(band),
+                    ..TilingSpec::default()
+                };
                 let s = NoiseSpec::new(kind.clone(), 8, case * 7919);
                 let maps = mappings(k);
                 let m = TileMapping::new(&maps[case as usize % maps.len()], k, case).unwrap();
@@ -409,7 +414,7 @@ fn seamless_and_a_band_too_narrow_is_caught() {
         for k in [2u32, 3] {
             let cell = 16u32;
             let tile = cell * (2 * kind.reach().min_band() + 1).max(4);
-            let t = TilingSpec { colors: k, tile_size: tile, band: None };
+            let t = TilingSpec { colors: k, tile_size: tile, band: None, ..TilingSpec::default() };
             let s = NoiseSpec::new(kind.clone(), cell, 11);
             let mapping = TileMapping::new(&MappingSpec::Pcg, k, 5).unwrap();
             let (w, h) = (tile as usize * 10, tile as usize * 8);
@@ -492,7 +497,12 @@ fn band_identity() {
         let worley = matches!(kind, NoiseKind::Worley { .. });
         for k in [2u32, 3] {
             for band in q..q + 3 {
-                let t = TilingSpec { colors: k, tile_size: (w * c) as u32, band: Some(band as u32) };
+                let t = TilingSpec {
+                    colors: k,
+                    tile_size: (w * c) as u32,
+                    band: Some(band as u32),
+                    ..TilingSpec::default()
+                };
                 let m = map(&NoiseSpec::new(kind.clone(), w as u32, 3), &t);
                 let layout = WeiLayout::new(k).unwrap();
                 let (side, ts) = (t.map_side() as usize, t.tile_size as usize);
@@ -547,7 +557,8 @@ fn deterministic_across_thread_counts() {
     let mapping = TileMapping::new(&MappingSpec::Md5, 2, 3).unwrap();
     for kind in cell_kinds() {
         let band = kind.reach().min_band().max(2);
-        let t = TilingSpec { colors: 2, tile_size: 8 * (2 * band + 1).max(6), band: Some(band) };
+        let t =
+            TilingSpec { colors: 2, tile_size: 8 * (2 * band + 1).max(6), band: Some(band), ..TilingSpec::default() };
         let s = NoiseSpec::new(kind.clone(), 8, 9);
         let run = || {
             let a = map(&s, &t);
@@ -571,6 +582,6 @@ fn kinds_are_named_and_checked() {
     let e = Field::new(&NoiseSpec::new(kind, 16, 0), &Addressing::Unbounded).unwrap_err().to_string();
     assert!(e.contains("cell size 20"), "{e}");
     // Better gradient noise needs band 1.
-    let t = TilingSpec { colors: 2, tile_size: 32, band: Some(0) };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: Some(0), ..TilingSpec::default() };
     assert!(Field::new(&NoiseSpec::new(NoiseKind::BetterGradient, 8, 0), &Addressing::WangMap(t)).is_err());
 }

@@ -37,7 +37,7 @@ fn map_equals_plane() {
             for mapping in mappings(k) {
                 for (band, octaves) in [(0, 1), (1, 2)] {
                     case += 1;
-                    let t = TilingSpec { colors: k, tile_size: 32, band: Some(band) };
+                    let t = TilingSpec { colors: k, tile_size: 32, band: Some(band), ..TilingSpec::default() };
                     let s = spec(&kind, 8, case * 7919, octaves);
                     let m = TileMapping::new(&mapping, k, case).unwrap();
                     let path = if case % 2 == 0 { RenderPath::Default } else { RenderPath::Optimized };
@@ -55,7 +55,7 @@ fn map_equals_plane() {
 fn seamless_and_a_broken_map_is_caught() {
     for kind in perlin_family() {
         for k in 2..=4u32 {
-            let t = TilingSpec { colors: k, tile_size: 32, band: None };
+            let t = TilingSpec { colors: k, tile_size: 32, band: None, ..TilingSpec::default() };
             let s = spec(&kind, 4, 11, 1);
             let m = map(&s, &t);
             let (w, h) = (32 * 12, 32 * 10);
@@ -88,7 +88,7 @@ fn band_identity() {
         for k in [2u32, 3] {
             for band in [1u32, 2] {
                 let (w, c) = (4u32, 8u32);
-                let t = TilingSpec { colors: k, tile_size: w * c, band: Some(band) };
+                let t = TilingSpec { colors: k, tile_size: w * c, band: Some(band), ..TilingSpec::default() };
                 let s = spec(&kind, w, 3, 1);
                 let m = map(&s, &t);
                 let layout = WeiLayout::new(k).unwrap();
@@ -216,7 +216,7 @@ fn periods_are_measured() {
 fn deterministic_across_thread_counts() {
     for kind in perlin_family() {
         for k in [2u32, 4] {
-            let t = TilingSpec { colors: k, tile_size: 64, band: Some(1) };
+            let t = TilingSpec { colors: k, tile_size: 64, band: Some(1), ..TilingSpec::default() };
             let s = spec(&kind, 16, 9, 3);
             let mapping = TileMapping::new(&MappingSpec::Md5, k, 3).unwrap();
             let run = || {
@@ -235,7 +235,7 @@ fn deterministic_across_thread_counts() {
 /// The default and the optimized map paths give identical output under every addressing.
 #[test]
 fn default_and_optimized_paths_agree() {
-    let t = TilingSpec { colors: 3, tile_size: 24, band: Some(1) };
+    let t = TilingSpec { colors: 3, tile_size: 24, band: Some(1), ..TilingSpec::default() };
     // Cell sizes 8, 4, 2: 3, 6 and 12 cells per tile, each fitting the band.
     let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 2).unwrap();
     for kind in perlin_family() {
@@ -266,7 +266,7 @@ fn periodic_texture_and_map_wrap() {
     let b = render_region(&f, 64, -128, 64, 64, RenderPath::Optimized, None);
     assert!(a == b);
     // The map tiled 3x3 onto itself (torus) is seamless: Wei's layout matches across the wrap.
-    let t = TilingSpec { colors: 2, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() };
     let m = map(&s, &t);
     let side = t.map_side() as usize;
     let big: Vec<f32> = (0..3 * side)

@@ -233,7 +233,7 @@ fn tile_aware_filtering_is_seamless_where_the_map_filter_is_not() {
         for extra in [0u32, 1] {
             let cell = 16;
             let band = kind.reach().min_band() + extra;
-            let t = TilingSpec { colors: 2, tile_size: 128, band: Some(band) };
+            let t = TilingSpec { colors: 2, tile_size: 128, band: Some(band), ..TilingSpec::default() };
             let s = spec(&kind, cell, 3, octaves);
             let chain = chain_of(&s, &t);
             let m = TileMapping::new(&MappingSpec::Pcg, 2, 9).unwrap();
@@ -274,7 +274,7 @@ fn tile_aware_filtering_is_seamless_where_the_map_filter_is_not() {
 /// but leaves the border problem: the GPU's filter on the map still reads the map's neighbour.
 #[test]
 fn band_limited_levels_keep_the_border_error() {
-    let t = TilingSpec { colors: 2, tile_size: 128, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
     let (cell, octaves) = (32u32, 5u32);
     let side = t.map_side() as usize;
     let box_chain = chain_of(&spec(&NoiseKind::by_name("perlin").unwrap(), cell, 3, octaves), &t);
@@ -317,7 +317,7 @@ fn minified_and_anisotropic_views_are_seamless() {
     let cell = 4u32;
     for (kind, octaves) in [(NoiseKind::by_name("perlin").unwrap(), 3), (NoiseKind::by_name("olano").unwrap(), 1)] {
         for k in [2u32, 3] {
-            let t = TilingSpec { colors: k, tile_size: 64, band: None };
+            let t = TilingSpec { colors: k, tile_size: 64, band: None, ..TilingSpec::default() };
             // Coarse levels hold few distinct texels (K = 2: 16 tiles of 2 x 2 at level 5), so
             // the jumps are pooled over several seeds of noise and mapping.
             let chains: Vec<(MipChain, TileMapping)> = (0..4u32)
@@ -364,7 +364,7 @@ fn minified_and_anisotropic_views_are_seamless() {
 /// Invariant 7 for chains: the same bytes on one thread and on many.
 #[test]
 fn chains_are_deterministic_across_thread_counts() {
-    let t = TilingSpec { colors: 3, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 3, tile_size: 32, band: None, ..TilingSpec::default() };
     let s = spec(&NoiseKind::by_name("perlin").unwrap(), 4, 5, 3);
     let m = map(&s, &t);
     let run = || MipChain::new(m.clone(), 1, &t, None).unwrap().into_levels();

@@ -42,7 +42,7 @@ fn render(noise: &NoiseKind, seed: u32, surface: Surface) -> Vec<f32> {
             render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
         }
         Surface::WangMap => {
-            let t = TilingSpec { colors: 2, tile_size: SIDE as u32 / 4, band: None };
+            let t = TilingSpec { colors: 2, tile_size: SIDE as u32 / 4, band: None, ..TilingSpec::default() };
             let f = Field::new(&spec, &Addressing::WangMap(t)).expect("map field");
             render_map(&f, &t, RenderPath::Optimized, None)
         }

@@ -466,7 +466,7 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
         surfaces.push((format!("Wang tiling, K = 2, 16 tiles of 128 px, {m}"), mb(512), plane_of(&map, &t, m)?));
     }
     for (k, s, why) in [(3u32, 48u32, "more colors"), (4, 32, "more colors"), (2, 64, "smaller tiles")] {
-        let tk = TilingSpec { colors: k, tile_size: s, band: None };
+        let tk = TilingSpec { colors: k, tile_size: s, band: None, ..TilingSpec::default() };
         let mk = render_map(&Field::new(&spec, &Addressing::WangMap(tk))?, &tk, RenderPath::Optimized, None);
         let n = k * k * k * k;
         surfaces.push((

@@ -309,7 +309,7 @@ impl Composer {
     /// periods divide the tile size), ramps, and the expressions' names and types.
     pub fn new(recipe: &Recipe) -> Result<Composer> {
         let t = recipe.tiling;
-        let tiling = TilingSpec { colors: t.colors, tile_size: t.tile_size, band: None };
+        let tiling = TilingSpec { colors: t.colors, tile_size: t.tile_size, band: None, ..TilingSpec::default() };
         tiling.layout()?;
         if t.tile_size == 0 {
             return Err(Error::invalid("recipe tile size", 0, "accepted: at least 1 pixel"));

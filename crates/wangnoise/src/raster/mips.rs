@@ -19,7 +19,7 @@
 
 use crate::error::{Error, Result};
 use crate::field::TilingSpec;
-use crate::tiling::{TileMapping, WeiLayout};
+use crate::tiling::{Placement, TileMapping};
 use rayon::prelude::*;
 
 /// How many levels a chain of tiles of `tile_size` pixels has: level 0 and every halving that
@@ -172,7 +172,7 @@ impl MipChain {
 /// map's neighbour across a tile border).
 pub struct ChainSampler<'a> {
     chain: &'a MipChain,
-    layout: WeiLayout,
+    placement: Placement,
     mapping: &'a TileMapping,
 }
 
@@ -190,7 +190,7 @@ impl<'a> ChainSampler<'a> {
                 format!("must equal the map's color count {}", chain.tiling.colors),
             ));
         }
-        Ok(ChainSampler { chain, layout: chain.tiling.layout()?, mapping })
+        Ok(ChainSampler { chain, placement: chain.tiling.placement()?, mapping })
     }
 
     /// Index (first channel) of plane texel `(x, y)` of level `l` in that level's buffer.
@@ -199,7 +199,7 @@ impl<'a> ChainSampler<'a> {
         let s = self.chain.tile(l) as i64;
         let (tx, lx) = (x.div_euclid(s), x.rem_euclid(s));
         let (ty, ly) = (y.div_euclid(s), y.rem_euclid(s));
-        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
+        let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         let (mx, my) = (col as i64 * s + lx, row as i64 * s + ly);
         (my as usize * self.chain.side(l) + mx as usize) * self.chain.channels
     }
@@ -257,7 +257,7 @@ impl<'a> ChainSampler<'a> {
         let s = self.chain.tile(l) as i64;
         let side = self.chain.side(l) as i64;
         let (tx, ty) = ((u as f64 / s as f64).floor() as i64, (v as f64 / s as f64).floor() as i64);
-        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
+        let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         let mx = u - (tx * s) as f32 + (col as i64 * s) as f32 - 0.5;
         let my = v - (ty * s) as f32 + (row as i64 * s) as f32 - 0.5;
         let (x0, y0) = (mx.floor(), my.floor());
@@ -342,7 +342,7 @@ mod tests {
 
     #[test]
     fn refuses_levels_beyond_a_texel_per_tile() {
-        let t = TilingSpec { colors: 2, tile_size: 12, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 12, band: None, ..TilingSpec::default() };
         let side = t.map_side() as usize;
         let e = MipChain::new(vec![0.0; side * side], 1, &t, Some(4)).unwrap_err().to_string();
         assert!(e.contains("1 to 3"), "{e}");

@@ -4,7 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::field::{Field, RenderPath, TilingSpec};
-use crate::tiling::{TileMapping, WeiLayout};
+use crate::tiling::{Placement, TileMapping};
 use rayon::prelude::*;
 
 pub mod mips;
@@ -209,14 +209,14 @@ pub struct WangSampler<'a> {
     channels: usize,
     tile: i64,
     side: i64,
-    layout: WeiLayout,
+    placement: Placement,
     mapping: &'a TileMapping,
 }
 
 impl<'a> WangSampler<'a> {
     /// `map` is `K^2 S` pixels square with `channels` interleaved channels.
     pub fn new(map: &'a [f32], channels: usize, tiling: &TilingSpec, mapping: &'a TileMapping) -> Result<Self> {
-        let layout = tiling.layout()?;
+        let placement = tiling.placement()?;
         let side = tiling.map_side() as i64;
         if channels == 0 || map.len() as i64 != side * side * channels as i64 {
             return Err(Error::invalid(
@@ -235,7 +235,7 @@ impl<'a> WangSampler<'a> {
                 format!("must equal the map's color count {}", tiling.colors),
             ));
         }
-        Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, side, layout, mapping })
+        Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, side, placement, mapping })
     }
 
     /// Map pixel that plane pixel `(x, y)` reads (nearest).
@@ -243,7 +243,7 @@ impl<'a> WangSampler<'a> {
     pub fn map_pixel(&self, x: i64, y: i64) -> (i64, i64) {
         let (tx, lx) = (x.div_euclid(self.tile), x.rem_euclid(self.tile));
         let (ty, ly) = (y.div_euclid(self.tile), y.rem_euclid(self.tile));
-        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
+        let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         (col as i64 * self.tile + lx, row as i64 * self.tile + ly)
     }
 
@@ -257,10 +257,11 @@ impl<'a> WangSampler<'a> {
     /// Channel `ch` bilinearly filtered at plane pixel coordinates `(x, y)` the way a GPU
     /// filters inside the map: the tile and its position come from the sample point, and the
     /// four texels are read around the mapped point with the map's wrap-around. Wei's layout
-    /// makes the texel across a tile border in the map a valid neighbour on the plane.
+    /// (and the corner tiles' torus) makes the texel across a tile border in the map a valid
+    /// neighbour on the plane.
     pub fn bilinear(&self, x: f64, y: f64, ch: usize) -> f32 {
         let (tx, ty) = ((x / self.tile as f64).floor() as i64, (y / self.tile as f64).floor() as i64);
-        let (col, row) = self.layout.position(self.mapping.tile(tx as i32, ty as i32));
+        let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         let mx = x - (tx * self.tile) as f64 + (col as i64 * self.tile) as f64 - 0.5;
         let my = y - (ty * self.tile) as f64 + (row as i64 * self.tile) as f64 - 0.5;
         let (x0, y0) = (mx.floor(), my.floor());
@@ -303,7 +304,7 @@ mod tests {
     /// tails in every row block) equals the same region rendered in strips small enough not to.
     #[test]
     fn streamed_regions_equal_cached_ones() {
-        let t = TilingSpec { colors: 2, tile_size: 64, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 64, band: None, ..TilingSpec::default() };
         let f =
             Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3), &Addressing::WangMap(t)).unwrap();
         let (w, h) = (1537, 1400);

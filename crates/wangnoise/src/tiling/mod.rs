@@ -4,7 +4,9 @@ pub mod corner;
 pub mod layout;
 pub mod mapping;
 pub mod pattern;
+pub mod placement;
 
 pub use corner::{CornerLayout, CornerTile};
 pub use layout::{Tile, WeiLayout, MAX_COLORS};
 pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};
+pub use placement::{Placement, TileKind};
