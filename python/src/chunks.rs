@@ -38,12 +38,12 @@ pub(crate) fn region_attrs<'py>(py: Python<'py>, noise: &str, kwargs: Option<&Bo
     o.finish()?;
     let field = Field::new(&spec, &addr).map_err(core_err)?;
     check_region(&field, x0, y0, w.min(i64::MAX as u64) as usize, h.min(i64::MAX as u64) as usize).map_err(core_err)?;
-    let band = |t: &TilingSpec| t.band.unwrap_or(spec.noise.reach().min_band());
+    let band = |t: &TilingSpec| TilingSpec { band: Some(t.band.unwrap_or(spec.noise.reach().min_band())), ..*t };
     let (tiling, mapping) = match &addr {
-        Addressing::WangMap(t) => (Some((t.colors, t.tile_size, band(t))), None),
+        Addressing::WangMap(t) => (Some(band(t)), None),
         Addressing::WangPlane(t, _) => {
             let m: MappingSpec = mapping_name.parse().map_err(core_err)?;
-            (Some((t.colors, t.tile_size, band(t))), Some((m.to_string(), mapping_seed.unwrap_or(spec.seed))))
+            (Some(band(t)), Some((m.to_string(), mapping_seed.unwrap_or(spec.seed))))
         }
         _ => (None, None),
     };
@@ -94,7 +94,7 @@ pub(crate) fn map_region<'py>(
     let record = PlaneRecord {
         spec,
         addressing: "wang-plane".into(),
-        tiling: Some((s.colors, s.tile_size, s.band)),
+        tiling: Some(s.tiling()),
         mapping: Some((mapping_name.to_string(), seed)),
         origin: (x0, y0),
         value: (s.value.min, s.value.max, "map"),
@@ -110,7 +110,7 @@ pub(crate) fn map_region<'py>(
         return Ok((None, attrs));
     }
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
-    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+    let tiling = s.tiling();
     let data = map.as_slice()?;
     let sampler = WangSampler::new(data, ch, &tiling, &mapping).map_err(core_err)?;
     let (w, h) = (w as usize, h as usize);

@@ -150,7 +150,7 @@ pub(crate) fn plane_from_map<'py>(
     o.refuse_noise_params()?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
     let (s, ch) = map_and_sidecar(map.shape(), meta)?;
-    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+    let tiling = s.tiling();
     let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;

@@ -408,8 +408,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
 
     let (surface, tile) = match (&input.sidecar, &mapping) {
         (Some(s), Some((spec, mapping))) => {
-            let t =
-                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+            let t = s.tiling();
             let map_seams = seam_stats(ImageRef::new(&input.data, w, h)?, s.tile_size as usize, 0, 0)?;
             report.insert("map_seams".into(), seams_json(&map_seams));
             let plane = WangSampler::new(&input.data, 1, &t, mapping)?.region(0, 0, sw, sh);

@@ -12,7 +12,7 @@ use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
 use std::sync::RwLock;
 use wangnoise::field::{NoiseSpec, TilingSpec};
 use wangnoise::params::{self, Given, ParamDef, ParamType, ParamValue, Spelling, PARAMS};
-use wangnoise::tiling::{MappingSpec, TileMapping};
+use wangnoise::tiling::{CornerLayout, MappingSpec, TileKind, TileMapping, WeiLayout};
 
 use crate::CliError;
 
@@ -159,7 +159,7 @@ pub fn refuse_given(ids: &[&str], why: &str) -> Result<(), CliError> {
 }
 
 /// Ids of the tiling flags.
-pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band"];
+pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band", "tiles_kind"];
 /// Ids of the tile mapping flags.
 pub const MAPPING_FLAGS: &[&str] = &["mapping", "mapping_seed"];
 
@@ -175,12 +175,19 @@ pub struct TilingArgs {
     /// Band width in cells along each edge (default: the least the noise needs).
     #[arg(long)]
     pub band: Option<u32>,
+    /// Tile kind: edge (colored edges, Wei's layout) or corner (colored corners: K = 2 or odd).
+    #[arg(long, value_name = "KIND", default_value = "edge", value_parser = clap::builder::PossibleValuesParser::new(TileKind::NAMES))]
+    pub tiles_kind: String,
 }
 
 impl TilingArgs {
     pub fn spec(&self) -> Result<TilingSpec, CliError> {
-        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band, ..TilingSpec::default() };
-        t.layout()?;
+        let kind = self.tiles_kind.parse().map_err(|e: wangnoise::Error| CliError(format!("{e} (--tiles-kind)")))?;
+        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band, kind };
+        WeiLayout::new(t.colors)?;
+        if t.kind == TileKind::Corner {
+            CornerLayout::new(t.colors).map_err(|e| CliError(format!("{e} (--colors with --tiles-kind corner)")))?;
+        }
         if self.tile_size == 0 {
             return Err(CliError(
                 "invalid tile size 0 (--tile-size): accepted: at least 1 pixel, a multiple of the cell size".into(),

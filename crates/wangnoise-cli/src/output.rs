@@ -149,7 +149,9 @@ pub fn map_sidecar(
 ) -> Result<Sidecar, CliError> {
     let side = tiling.map_side() as u32;
     let (seed, cell) = (spec.seed, spec.cell_size);
-    Ok(Sidecar::new(noise_json(spec), seed, tiling.colors, tiling.tile_size, cell, band, side, side, format, range)?)
+    let sidecar =
+        Sidecar::new(noise_json(spec), seed, tiling.colors, tiling.tile_size, cell, band, side, side, format, range)?;
+    Ok(sidecar.with_tile_kind(tiling.kind)?)
 }
 
 #[allow(clippy::too_many_arguments)]

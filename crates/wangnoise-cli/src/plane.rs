@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use wangnoise::field::{Addressing, Field, NoiseKind, RenderPath, TilingSpec};
 use wangnoise::raster::mips::reduce_box_rect;
 use wangnoise::raster::{mip_level_count, render_region, ChainSampler, MipChain, WangSampler};
+use wangnoise::tiling::{Placement, Tile, TileKind};
 use wangnoise_io::{write_image, write_png_rgb8, Format, MapImage, ValueRange};
 
 #[derive(Debug, Args)]
@@ -131,8 +132,7 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
                     map.image.channels
                 )));
             }
-            let tiling =
-                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+            let tiling = s.tiling();
             check_level(a.level, &tiling)?;
             let (_, mapping) = a.mapping.build(s.colors, s.seed)?;
             let data = if a.level == 0 {
@@ -196,7 +196,15 @@ pub fn run(a: &PlaneArgs) -> Result<(), CliError> {
     if a.show_edges {
         let mut rgb = grey_rgb(&data, &range);
         let t = tile as i64;
-        draw_edges(&mut rgb, w, h, ox as i64 * t, oy as i64 * t, tile, &|x, y| mapping.tile(x, y));
+        // Corner tiles: an edge's color is the pair of its corner colors (as the sidecar lists).
+        let tile_at = |x: i32, y: i32| match tiling.kind {
+            TileKind::Edge => mapping.tile(x, y),
+            TileKind::Corner => {
+                let (k, c) = (tiling.colors, Placement::corner_tile(&mapping, x, y));
+                Tile { w: c.nw * k + c.sw, e: c.ne * k + c.se, n: c.nw * k + c.ne, s: c.sw * k + c.se }
+            }
+        };
+        draw_edges(&mut rgb, w, h, ox as i64 * t, oy as i64 * t, tile, &tile_at);
         write_png_rgb8(&a.output, w, h, &rgb)?;
     } else {
         write_image(&a.output, &MapImage::grey(w, h, data)?, format, range)?;

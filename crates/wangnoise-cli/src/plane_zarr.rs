@@ -88,8 +88,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
                 )));
             }
             let spec = spec_from_sidecar(s, from)?;
-            let tiling =
-                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+            let tiling = s.tiling();
             let (mspec, mapping) = a.mapping.build(s.colors, s.seed)?;
             map_mapping = mapping;
             let seed = a.mapping.mapping_seed.unwrap_or(s.seed);
@@ -202,7 +201,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
     let record = PlaneRecord {
         spec,
         addressing: "wang-plane".into(),
-        tiling: Some((tiling.colors, tiling.tile_size, band)),
+        tiling: Some(TilingSpec { band: Some(band), ..tiling }),
         mapping: Some((mapping_name, mapping_seed)),
         origin: (x0, y0),
         value,

@@ -78,8 +78,7 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
         Some(path) => {
             let s = wangnoise_io::read_sidecar(path)?;
             let spec = spec_from_sidecar(&s, path)?;
-            let t =
-                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
+            let t = s.tiling();
             let image = s.image.clone().unwrap_or_else(|| "the image beside it".into());
             (spec, t, format!("map {} (image {image})", path.display()))
         }

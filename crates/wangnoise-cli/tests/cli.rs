@@ -39,7 +39,12 @@ fn generate_writes_map_and_sidecar_with_the_design_fields() {
     // The written map reads back and matches the library's own render within PNG16 quantisation.
     let map = wangnoise_io::read_map(d.join("perlin.json")).unwrap();
     let spec = wangnoise::field::NoiseSpec::new(wangnoise::field::NoiseKind::by_name("perlin").unwrap(), 16, 7);
-    let t = wangnoise::field::TilingSpec { colors: 2, tile_size: 64, band: None, ..TilingSpec::default() };
+    let t = wangnoise::field::TilingSpec {
+        colors: 2,
+        tile_size: 64,
+        band: None,
+        ..wangnoise::field::TilingSpec::default()
+    };
     let f = wangnoise::field::Field::new(&spec, &wangnoise::field::Addressing::WangMap(t)).unwrap();
     let want = wangnoise::raster::render_map(&f, &t, wangnoise::field::RenderPath::Default, None);
     let step = 2.0 / 65535.0;
@@ -250,7 +255,12 @@ fn shader_writes_a_specialised_include_and_its_tables() {
     let words: Vec<u32> =
         bytes[10 + header_len..].chunks(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
     let spec = wangnoise::field::NoiseSpec::new(wangnoise::field::NoiseKind::by_name("perlin").unwrap(), 16, 3);
-    let t = wangnoise::field::TilingSpec { colors: 2, tile_size: 64, band: Some(0), ..TilingSpec::default() };
+    let t = wangnoise::field::TilingSpec {
+        colors: 2,
+        tile_size: 64,
+        band: Some(0),
+        ..wangnoise::field::TilingSpec::default()
+    };
     let m = wangnoise_shaders::MappingParams::new(wangnoise::tiling::MappingSpec::Pcg, 2, 3);
     let tables = wangnoise_shaders::export::plane_program(&spec, t, &m).unwrap().tables;
     assert_eq!(&words[..tables.len()], &tables[..]);

@@ -23,12 +23,7 @@ fn small_map(d: &Path, stem: &str, seed: &str) -> std::path::PathBuf {
 fn render_from_sidecar(map: &wangnoise_io::LoadedMap) -> Vec<f32> {
     let sc = &map.sidecar;
     let spec = wangnoise_io::spec_from_sidecar(sc).unwrap();
-    let t = wangnoise::field::TilingSpec {
-        colors: sc.colors,
-        tile_size: sc.tile_size,
-        band: Some(sc.band),
-        ..TilingSpec::default()
-    };
+    let t = sc.tiling();
     let f = wangnoise::field::Field::new(&spec, &wangnoise::field::Addressing::WangMap(t)).unwrap();
     wangnoise::raster::render_map(&f, &t, wangnoise::field::RenderPath::Optimized, None)
 }

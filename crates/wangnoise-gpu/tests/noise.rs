@@ -37,7 +37,7 @@ fn kinds() -> Vec<(&'static str, NoiseKind)> {
 /// Tiles of at least 4 cells of `cell` pixels, and as many as the noise's reach needs (its
 /// band along both edges and a cell between).
 fn tiling_for(kind: &NoiseKind, cell: u32) -> TilingSpec {
-    TilingSpec { colors: 2, tile_size: cell * (2 * kind.reach().min_band() + 1).max(4), band: None }
+    TilingSpec::edge(2, cell * (2 * kind.reach().min_band() + 1).max(4))
 }
 
 fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {

@@ -50,7 +50,8 @@ pub use map::{
 pub use noise_spec::{noise_json, spec_from_json, spec_from_sidecar};
 pub use png::{write_png_grey8, write_png_rgb8};
 pub use sidecar::{
-    tile_entries, Sidecar, TileEntry, ValueInfo, LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,
+    corner_tile_entries, tile_entries, CornerColors, Sidecar, TileEntry, ValueInfo, LAYOUT_CORNER_TORUS,
+    LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,
 };
 pub use value::ValueRange;
 #[cfg(feature = "zarr")]

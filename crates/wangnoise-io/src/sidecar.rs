@@ -7,7 +7,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-use wangnoise::tiling::{WeiLayout, MAX_COLORS};
+use wangnoise::field::TilingSpec;
+use wangnoise::tiling::{CornerLayout, TileKind, WeiLayout, MAX_COLORS};
 
 use crate::error::{IoError, Result};
 use crate::format::Format;
@@ -25,8 +26,11 @@ const VERSION_ACCEPTED: &str = "2, the only version this program knows (a versio
      older wangnoise whose noise values for the same seed differ: generate it again)";
 /// `layout` of every map: Wei's (2004) arrangement of the complete tile set.
 pub const LAYOUT_WEI2004: &str = "wei2004";
+/// `layout` of a map of corner tiles: the de Bruijn torus of vertex colors
+/// (`wangnoise::tiling::corner`).
+pub const LAYOUT_CORNER_TORUS: &str = "corner-torus";
 /// The fields the design fixes (and `image`, `image_crc32`); `extra` must not repeat them.
-pub const STANDARD_FIELDS: [&str; 15] = [
+pub const STANDARD_FIELDS: [&str; 16] = [
     "format",
     "version",
     "image",
@@ -42,6 +46,7 @@ pub const STANDARD_FIELDS: [&str; 15] = [
     "height",
     "value",
     "tiles",
+    "tile_kind",
 ];
 
 /// How stored numbers map back to noise values.
@@ -78,7 +83,9 @@ impl ValueInfo {
     }
 }
 
-/// One tile of the map: its place (column, row) and its edge colors.
+/// One tile of the map: its place (column, row) and its edge colors; for corner tiles also
+/// its corner colors, and then an edge's color is the pair of its corners `a K + b` (north to
+/// south, west to east), as the addressing keys it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TileEntry {
     pub col: u32,
@@ -87,17 +94,50 @@ pub struct TileEntry {
     pub e: u32,
     pub n: u32,
     pub s: u32,
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub corners: Option<CornerColors>,
+}
+
+/// The four corner colors of a corner tile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CornerColors {
+    pub nw: u32,
+    pub ne: u32,
+    pub sw: u32,
+    pub se: u32,
 }
 
 impl fmt::Display for TileEntry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{{col {}, row {}, w {}, e {}, n {}, s {}}}", self.col, self.row, self.w, self.e, self.n, self.s)
+        write!(f, "{{col {}, row {}, w {}, e {}, n {}, s {}", self.col, self.row, self.w, self.e, self.n, self.s)?;
+        if let Some(c) = self.corners {
+            write!(f, ", nw {}, ne {}, sw {}, se {}", c.nw, c.ne, c.sw, c.se)?;
+        }
+        f.write_str("}")
     }
 }
 
 /// Every tile of the complete set at its place in Wei's layout, row by row.
 pub fn tile_entries(layout: &WeiLayout) -> Vec<TileEntry> {
-    layout.tiles().into_iter().map(|(col, row, t)| TileEntry { col, row, w: t.w, e: t.e, n: t.n, s: t.s }).collect()
+    layout
+        .tiles()
+        .into_iter()
+        .map(|(col, row, t)| TileEntry { col, row, w: t.w, e: t.e, n: t.n, s: t.s, corners: None })
+        .collect()
+}
+
+/// Every corner tile at its place in the corner layout, row by row.
+pub fn corner_tile_entries(layout: &CornerLayout) -> Vec<TileEntry> {
+    let (k, side) = (layout.colors(), layout.side());
+    (0..side)
+        .flat_map(|row| (0..side).map(move |col| (col, row)))
+        .map(|(col, row)| {
+            let t = layout.tile_at(col, row);
+            let corners = Some(CornerColors { nw: t.nw, ne: t.ne, sw: t.sw, se: t.se });
+            let (w, e, n, s) = (t.nw * k + t.sw, t.ne * k + t.se, t.nw * k + t.ne, t.sw * k + t.se);
+            TileEntry { col, row, w, e, n, s, corners }
+        })
+        .collect()
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -120,6 +160,9 @@ pub struct Sidecar {
     pub cell_size: u32,
     pub band: u32,
     pub layout: String,
+    /// Edge tiles (absent) or corner tiles (`"corner"`).
+    #[serde(default, skip_serializing_if = "is_edge")]
+    pub tile_kind: TileKind,
     pub width: u32,
     pub height: u32,
     pub value: ValueInfo,
@@ -159,6 +202,7 @@ impl Sidecar {
             cell_size,
             band,
             layout: LAYOUT_WEI2004.into(),
+            tile_kind: TileKind::Edge,
             width,
             height,
             value: ValueInfo { encoding: encoding.encoding().into(), min: range.min(), max: range.max() },
@@ -167,6 +211,22 @@ impl Sidecar {
         };
         sidecar.validate()?;
         Ok(sidecar)
+    }
+
+    /// The same sidecar for a map of `kind` tiles: its layout, tile kind and tile list.
+    pub fn with_tile_kind(mut self, kind: TileKind) -> Result<Sidecar> {
+        self.tile_kind = kind;
+        (self.layout, self.tiles) = match kind {
+            TileKind::Edge => (LAYOUT_WEI2004.into(), tile_entries(&wei_layout(self.colors)?)),
+            TileKind::Corner => (LAYOUT_CORNER_TORUS.into(), corner_tile_entries(&corner_layout(self.colors)?)),
+        };
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// The tiling the map was made with.
+    pub fn tiling(&self) -> TilingSpec {
+        TilingSpec { colors: self.colors, tile_size: self.tile_size, band: Some(self.band), kind: self.tile_kind }
     }
 
     /// Check every fact a consumer relies on. Errors name the field, its value and what is
@@ -178,10 +238,22 @@ impl Sidecar {
         if self.version != SIDECAR_VERSION {
             return Err(IoError::field("version", self.version, VERSION_ACCEPTED));
         }
-        if self.layout != LAYOUT_WEI2004 {
-            return Err(IoError::field("layout", format!("{:?}", self.layout), format!("{LAYOUT_WEI2004:?}")));
+        let want = match self.tile_kind {
+            TileKind::Edge => LAYOUT_WEI2004,
+            TileKind::Corner => LAYOUT_CORNER_TORUS,
+        };
+        if self.layout != want {
+            return Err(IoError::field(
+                "layout",
+                format!("{:?}", self.layout),
+                format!("{want:?} for tile_kind {:?}", self.tile_kind.name()),
+            ));
         }
         let layout = wei_layout(self.colors)?;
+        let entries = match self.tile_kind {
+            TileKind::Edge => tile_entries(&layout),
+            TileKind::Corner => corner_tile_entries(&corner_layout(self.colors)?),
+        };
         if !self.noise.is_object() {
             return Err(IoError::field(
                 "noise",
@@ -273,11 +345,11 @@ impl Sidecar {
         if let Some(key) = self.extra.keys().find(|k| STANDARD_FIELDS.contains(&k.as_str())) {
             return Err(IoError::field(key.clone(), "given twice (also in `extra`)", "each standard field once"));
         }
-        self.validate_tiles(&layout)
+        self.validate_tiles(layout.side(), &entries)
     }
 
-    fn validate_tiles(&self, layout: &WeiLayout) -> Result<()> {
-        let side = layout.side();
+    /// `want` holds the layout's entries row by row.
+    fn validate_tiles(&self, side: u32, want: &[TileEntry]) -> Result<()> {
         let count = (side * side) as usize;
         if self.tiles.len() != count {
             return Err(IoError::field(
@@ -296,16 +368,13 @@ impl Sidecar {
                     format!("col and row below {side} (the map is {side}x{side} tiles)"),
                 ));
             }
-            let want = layout.tile_at(t.col, t.row);
-            if (t.w, t.e, t.n, t.s) != (want.w, want.e, want.n, want.s) {
-                return Err(IoError::field(
-                    name,
-                    t,
-                    format!(
-                        "w {} e {} n {} s {} at col {} row {} (Wei 2004)",
-                        want.w, want.e, want.n, want.s, t.col, t.row
-                    ),
-                ));
+            let want = &want[(t.row * side + t.col) as usize];
+            if t != want {
+                let whose = match self.tile_kind {
+                    TileKind::Edge => "Wei 2004",
+                    TileKind::Corner => "the corner tiles' torus",
+                };
+                return Err(IoError::field(name, t, format!("{want} at col {} row {} ({whose})", t.col, t.row)));
             }
             let slot = &mut seen[(t.row * side + t.col) as usize];
             if *slot {
@@ -339,6 +408,16 @@ impl Sidecar {
         check_shape(&v)?;
         serde_json::from_value(v).map_err(|e| IoError::field("(sidecar)", e, "the fields of docs/formats.md"))
     }
+}
+
+fn is_edge(kind: &TileKind) -> bool {
+    *kind == TileKind::Edge
+}
+
+fn corner_layout(colors: u32) -> Result<CornerLayout> {
+    CornerLayout::new(colors).map_err(|_| {
+        IoError::field("colors", colors, "2 or an odd count from 3 to 15 corner colors (tile_kind \"corner\")")
+    })
 }
 
 fn wei_layout(colors: u32) -> Result<WeiLayout> {
@@ -429,6 +508,11 @@ fn check_shape(v: &Value) -> Result<()> {
             ("tiles", Arr),
         ],
     )?;
+    if let Some(kind) = obj.get("tile_kind") {
+        if !kind.as_str().is_some_and(|k| TileKind::NAMES.contains(&k)) {
+            return Err(IoError::field("tile_kind", short_json(kind), "\"edge\" or \"corner\""));
+        }
+    }
     if let Some(img) = obj.get("image") {
         if !img.is_string() {
             return Err(IoError::field("image", short_json(img), Str.describe()));
@@ -448,6 +532,9 @@ fn check_shape(v: &Value) -> Result<()> {
                 t.as_object().ok_or_else(|| IoError::field(format!("tiles[{i}]"), short_json(t), Obj.describe()))?;
             let fields = ["col", "row", "w", "e", "n", "s"].map(|f| (f, U32));
             check_fields(t, &format!("tiles[{i}]."), &fields)?;
+            if obj.get("tile_kind").and_then(Value::as_str) == Some("corner") {
+                check_fields(t, &format!("tiles[{i}]."), &["nw", "ne", "sw", "se"].map(|f| (f, U32)))?;
+            }
         }
     }
     Ok(())
@@ -579,8 +666,57 @@ mod tests {
         let s = sample();
         assert_eq!(s.tiles.len(), 16);
         // K = 2: pair order 00, 01, 11, 10; column P(W, E), row P(N, S).
-        assert_eq!(s.tiles[1], TileEntry { col: 1, row: 0, w: 0, e: 1, n: 0, s: 0 });
-        assert_eq!(s.tiles[4 * 3 + 2], TileEntry { col: 2, row: 3, w: 1, e: 1, n: 1, s: 0 });
+        assert_eq!(s.tiles[1], TileEntry { col: 1, row: 0, w: 0, e: 1, n: 0, s: 0, corners: None });
+        assert_eq!(s.tiles[4 * 3 + 2], TileEntry { col: 2, row: 3, w: 1, e: 1, n: 1, s: 0, corners: None });
+    }
+
+    /// A corner-tile sidecar lists every corner tile once with its four corner colors, as the
+    /// corner layout holds them, and its edges as corner pairs; it round-trips, and a wrong
+    /// corner or a tile kind the layout does not match is refused by field.
+    #[test]
+    fn corner_tiles_are_the_corner_layout() {
+        for k in [2u32, 3] {
+            let side = k * k * 32;
+            let s =
+                Sidecar::new(json!({}), 1, k, 32, 8, 0, side, side, Format::Npy, ValueRange::new(-1.0, 1.0).unwrap())
+                    .unwrap()
+                    .with_tile_kind(TileKind::Corner)
+                    .unwrap();
+            assert_eq!((s.layout.as_str(), s.tiles.len()), (LAYOUT_CORNER_TORUS, k.pow(4) as usize));
+            let layout = CornerLayout::new(k).unwrap();
+            let mut seen = std::collections::HashSet::new();
+            for t in &s.tiles {
+                let c = t.corners.unwrap();
+                let want = layout.tile_at(t.col, t.row);
+                assert_eq!([c.nw, c.ne, c.sw, c.se], [want.nw, want.ne, want.sw, want.se]);
+                assert_eq!([t.w, t.n], [c.nw * k + c.sw, c.nw * k + c.ne]);
+                assert!(seen.insert([c.nw, c.ne, c.sw, c.se]), "K={k}: {t} twice");
+            }
+            let text = s.to_json_string().unwrap();
+            assert!(text.contains("\"tile_kind\": \"corner\"") && text.contains("\"nw\": "), "{text}");
+            assert_eq!(Sidecar::from_json_str(&text).unwrap(), s);
+            assert_eq!(s.tiling().kind, TileKind::Corner);
+            let mut bad = s.clone();
+            bad.tiles[3].corners.as_mut().unwrap().se ^= 1;
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains("`tiles[3]`") && e.contains("corner tiles' torus"), "{e}");
+            let mut bad = s.clone();
+            bad.layout = LAYOUT_WEI2004.into();
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains("`layout`") && e.contains("corner-torus"), "{e}");
+            let v: Value = serde_json::from_str(&text.replace("\"corner\"", "\"corners\"")).unwrap();
+            let e = Sidecar::from_json_value(v).unwrap_err().to_string();
+            assert!(e.contains("`tile_kind`") && e.contains("\"edge\" or \"corner\""), "{e}");
+        }
+        // Edge-tile sidecars carry neither the kind nor corner colors.
+        let text = sample().to_json_string().unwrap();
+        assert!(!text.contains("tile_kind") && !text.contains("\"nw\""), "{text}");
+        let e = Sidecar::new(json!({}), 1, 4, 32, 8, 0, 512, 512, Format::Npy, ValueRange::new(-1.0, 1.0).unwrap())
+            .unwrap()
+            .with_tile_kind(TileKind::Corner)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`colors` is 4") && e.contains("2 or an odd count"), "{e}");
     }
 
     #[test]

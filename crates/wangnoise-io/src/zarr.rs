@@ -9,7 +9,8 @@
 //! removed. A store is a folder this module creates; the folder it goes in must exist.
 
 use serde_json::{json, Map, Value};
-use wangnoise::field::NoiseSpec;
+use wangnoise::field::{NoiseSpec, TilingSpec};
+use wangnoise::tiling::TileKind;
 
 use crate::noise_spec::noise_json;
 
@@ -24,8 +25,8 @@ pub struct PlaneRecord {
     pub spec: NoiseSpec,
     /// `unbounded`, `periodic:P`, `wang-map` or `wang-plane`, as the faces spell it.
     pub addressing: String,
-    /// Colors, tile size and band, with Wang addressing.
-    pub tiling: Option<(u32, u32, u32)>,
+    /// The tiling with its band resolved (`Some`), with Wang addressing.
+    pub tiling: Option<TilingSpec>,
     /// Tile mapping and its seed, with `wang-plane`.
     pub mapping: Option<(String, u32)>,
     /// Plane pixel (x, y) of the array's element [0, 0].
@@ -47,10 +48,13 @@ impl PlaneRecord {
         m.insert("seed".into(), json!(self.spec.seed));
         m.insert("cell_size".into(), json!(self.spec.cell_size));
         m.insert("addressing".into(), json!(self.addressing));
-        if let Some((colors, tile_size, band)) = self.tiling {
-            m.insert("colors".into(), json!(colors));
-            m.insert("tile_size".into(), json!(tile_size));
-            m.insert("band".into(), json!(band));
+        if let Some(t) = self.tiling {
+            m.insert("colors".into(), json!(t.colors));
+            m.insert("tile_size".into(), json!(t.tile_size));
+            m.insert("band".into(), json!(t.band));
+            if t.kind != TileKind::Edge {
+                m.insert("tile_kind".into(), json!(t.kind.name()));
+            }
         }
         if let Some((mapping, seed)) = &self.mapping {
             m.insert("mapping".into(), json!(mapping));

@@ -387,7 +387,7 @@ impl Default for TilingSpec {
 
 impl TilingSpec {
     /// Edge tiles of `colors` colors and `tile_size` pixels, the noise's minimum band.
-    pub fn edge(colors: u32, tile_size: u32) -> Self {
+    pub const fn edge(colors: u32, tile_size: u32) -> Self {
         TilingSpec { colors, tile_size, band: None, kind: TileKind::Edge }
     }
 

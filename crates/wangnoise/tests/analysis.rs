@@ -226,7 +226,7 @@ fn analysis_is_the_same_on_one_thread() {
 // ---- Invariant 6 ------------------------------------------------------------------------
 
 /// The paper's setting: K = 2, 16 tiles of 128 pixels, cell 16, a 512^2 map.
-const T: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
+const T: TilingSpec = TilingSpec::edge(2, 128);
 const SIDE: usize = 512;
 const CELL: u32 = 16;
 /// Seeds of the maps and of the independent unbounded references: arbitrary large values.

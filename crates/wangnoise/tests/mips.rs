@@ -58,7 +58,7 @@ fn every_level_is_the_reduction_of_the_plane() {
             for mapping in mappings(k) {
                 case += 1;
                 let cell = 4;
-                let t = TilingSpec { colors: k, tile_size: tile_for(&kind, cell), band: None };
+                let t = TilingSpec::edge(k, tile_for(&kind, cell));
                 let s = spec(&kind, cell, case * 131, octaves);
                 let chain = chain_of(&s, &t);
                 assert_eq!(chain.level_count(), mip_level_count(t.tile_size));
@@ -95,7 +95,7 @@ fn every_level_is_seamless_and_a_broken_map_is_caught() {
     for (kind, octaves) in kinds() {
         for k in [2u32, 3] {
             let cell = 4;
-            let t = TilingSpec { colors: k, tile_size: tile_for(&kind, cell), band: None };
+            let t = TilingSpec::edge(k, tile_for(&kind, cell));
             let s = spec(&kind, cell, 17, octaves);
             let chain = chain_of(&s, &t);
             let tiles = 24usize;
@@ -126,7 +126,7 @@ fn every_level_is_seamless_and_a_broken_map_is_caught() {
             // cells of 16 px so that levels 0 to 2 keep 4 texels or more a cell (coarser texels
             // average over whole cells, where no seam can show).
             let cell = 16;
-            let t = TilingSpec { colors: k, tile_size: tile_for(&kind, cell), band: None };
+            let t = TilingSpec::edge(k, tile_for(&kind, cell));
             let f = Field::new(&spec(&kind, cell, 17, octaves), &Addressing::Unbounded).unwrap();
             let side = t.map_side() as usize;
             let broken =
