@@ -47,6 +47,7 @@ pub(crate) fn generate<'py>(
         format,
         range,
     )
+    .and_then(|s| s.with_tile_kind(tiling.kind))
     .map_err(io_err)?;
     sidecar.extra.insert("channels".into(), Value::from(1u32));
     let json = sidecar.to_json_string().map_err(io_err)?;

@@ -51,7 +51,7 @@ pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
         colors: o.u32("colors", d.colors)?,
         tile_size: o.u32("tile_size", d.tile_size)?,
         band: o.opt_u32("band")?,
-        ..TilingSpec::default()
+        kind: o.string("tiles_kind", d.kind.name())?.parse().map_err(core_err)?,
     };
     t.layout().map_err(core_err)?;
     Ok(t)
@@ -82,7 +82,9 @@ pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing
     let name: AddressingName = text.parse().map_err(core_err)?;
     let tiled = if name.has_tiles() { None } else { Some("wang-map and wang-plane") };
     let mapped = if name.has_mapping() { None } else { Some("wang-plane") };
-    for (keys, applies) in [(&["colors", "tile_size", "band"][..], tiled), (&["mapping", "mapping_seed"][..], mapped)] {
+    for (keys, applies) in
+        [(&["colors", "tile_size", "band", "tiles_kind"][..], tiled), (&["mapping", "mapping_seed"][..], mapped)]
+    {
         for key in keys {
             if let (Some(only), true) = (applies, o.has(key)?) {
                 return Err(PyTypeError::new_err(format!("{key} applies to addressing {only} only, not {text}")));

@@ -67,6 +67,30 @@ def test_invariant_1_map_equals_plane(noise, colors):
 
 
 @pytest.mark.parametrize("noise", wangnoise.NOISES)
+@pytest.mark.parametrize("colors", [2, 3])
+def test_corner_tiles_map_equals_plane(noise, colors):
+    """Corner tiles (tiles_kind="corner"): the sidecar lists every corner tile with its corner
+    colors, and the plane read from the map equals the directly evaluated corner plane and its
+    points; the edge-tile plane of the same noise is another surface."""
+    params = dict(small(noise), colors=colors, seed=3 + colors, tiles_kind="corner")
+    m, meta = wangnoise.generate(noise, **params)
+    assert meta["tile_kind"] == "corner" and meta["layout"] == "corner-torus"
+    corners = {(t["nw"], t["ne"], t["sw"], t["se"]) for t in meta["tiles"]}
+    assert len(corners) == colors**4 == len(meta["tiles"])
+    region = dict(tiles=(4, 3), origin=(-2, 5), mapping="md5")
+    assembled = wangnoise.plane(m, meta, **region)
+    direct = wangnoise.plane(noise, **params, **region)
+    np.testing.assert_array_equal(assembled, direct, err_msg=f"{noise} K={colors}")
+    edge = wangnoise.plane(noise, **dict(params, tiles_kind="edge"), **region)
+    assert not np.array_equal(edge, direct)
+    h, w = direct.shape
+    xs = -2 * 32 + np.arange(w) + 0.5
+    ys = 5 * 32 + np.arange(h)[:, None] + 0.5
+    pts = wangnoise.sample(noise, xs, ys, addressing="wang-plane", mapping="md5", **params)
+    np.testing.assert_allclose(pts, direct, rtol=0, atol=2e-6)
+
+
+@pytest.mark.parametrize("noise", wangnoise.NOISES)
 def test_invariant_1_through_points(noise):
     """Points at pixel centres, Wang-plane addressing, equal the plane read from the map."""
     m, meta = wangnoise.generate(noise, **small(noise), seed=5)
@@ -305,6 +329,9 @@ BAD = [
     (lambda: wangnoise.generate("worley", poisson="no"), TypeError, "poisson must be a bool, not str"),
     (lambda: wangnoise.generate("olano", modulus=70000), ValueError, "invalid olano modulus 70000 (modulus=...)"),
     (lambda: wangnoise.generate("perlin", colors=17), ValueError, "invalid color count 17"),
+    (lambda: wangnoise.generate("perlin", tiles_kind="corners"), ValueError, "invalid tile kind 'corners': accepted: edge, corner"),
+    (lambda: wangnoise.generate("perlin", tiles_kind="corner", colors=4), ValueError, "invalid corner color count 4"),
+    (lambda: wangnoise.render("perlin", (8, 8), tiles_kind="corner"), TypeError, "tiles_kind applies to addressing wang-map"),
     (lambda: wangnoise.generate("perlin", format="tif"), ValueError, 'invalid image format "tif"'),
     (lambda: wangnoise.generate("perlin", range="auto"), ValueError, "invalid range 'auto'"),
     (lambda: wangnoise.generate("perlin", path="fast"), ValueError, "invalid path 'fast'"),

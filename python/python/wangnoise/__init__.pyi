@@ -44,6 +44,7 @@ def generate(
     colors: int = 2,
     tile_size: int = 128,
     band: Optional[int] = None,
+    tiles_kind: Literal["edge", "corner"] = "edge",
     format: Format = "npy",
     range: Literal["nominal", "measured"] = "nominal",
     path: Literal["optimized", "default"] = "optimized",
@@ -82,6 +83,7 @@ def plane(
     colors: int = 2,
     tile_size: int = 128,
     band: Optional[int] = None,
+    tiles_kind: Literal["edge", "corner"] = "edge",
 ) -> F32: ...
 @overload
 def plane(
@@ -123,6 +125,7 @@ def render(
     colors: int = 2,
     tile_size: int = 128,
     band: Optional[int] = None,
+    tiles_kind: Literal["edge", "corner"] = "edge",
     mapping: str = "pcg",
     mapping_seed: Optional[int] = None,
     path: Literal["optimized", "default"] = "optimized",
@@ -155,6 +158,7 @@ def sample(
     colors: int = 2,
     tile_size: int = 128,
     band: Optional[int] = None,
+    tiles_kind: Literal["edge", "corner"] = "edge",
     mapping: str = "pcg",
     mapping_seed: Optional[int] = None,
 ) -> Union[F32, np.float32]: ...
