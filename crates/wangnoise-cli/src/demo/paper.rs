@@ -20,7 +20,7 @@ use wangnoise::compose::Target;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
 use wangnoise::tiling::pattern::{chi_square_quantile, chi_square_uniform, measure_period, tile_counts};
-use wangnoise::tiling::{MappingSpec, TileMapping, WeiLayout};
+use wangnoise::tiling::{MappingSpec, TileKind, TileMapping, WeiLayout};
 use wangnoise_io::{Format, ValueRange};
 
 fn esc(s: &str) -> String {
@@ -465,12 +465,25 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     for m in ["md5", "perm:32", "perm:64", "bbs", "stochastic"] {
         surfaces.push((format!("Wang tiling, K = 2, 16 tiles of 128 px, {m}"), mb(512), plane_of(&map, &t, m)?));
     }
-    for (k, s, why) in [(3u32, 48u32, "more colors"), (4, 32, "more colors"), (2, 64, "smaller tiles")] {
-        let tk = TilingSpec { colors: k, tile_size: s, band: None, ..TilingSpec::default() };
+    // Edge and corner tiles against memory (issue 16): the same sizes for both kinds.
+    let sets = [
+        (TileKind::Edge, 3u32, 48u32, "more colors"),
+        (TileKind::Edge, 4, 32, "more colors"),
+        (TileKind::Edge, 2, 64, "smaller tiles"),
+        (TileKind::Corner, 2, 128, "corner tiles"),
+        (TileKind::Corner, 3, 48, "corner tiles"),
+        (TileKind::Corner, 2, 64, "corner tiles, smaller"),
+        (TileKind::Edge, 2, 256, "4x the memory"),
+        (TileKind::Corner, 2, 256, "corner tiles, 4x the memory"),
+        (TileKind::Edge, 3, 112, "4x the memory"),
+        (TileKind::Corner, 3, 112, "corner tiles, 4x the memory"),
+    ];
+    for (kind, k, s, why) in sets {
+        let tk = TilingSpec { colors: k, tile_size: s, band: None, kind };
         let mk = render_map(&Field::new(&spec, &Addressing::WangMap(tk))?, &tk, RenderPath::Optimized, None);
         let n = k * k * k * k;
         surfaces.push((
-            format!("Wang tiling, K = {k}, {n} tiles of {s} px, pcg ({why})"),
+            format!("Wang tiling, {kind} tiles, K = {k}, {n} tiles of {s} px, pcg ({why})"),
             mb(tk.map_side()),
             plane_of(&mk, &tk, "pcg")?,
         ));
@@ -484,6 +497,11 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let reps = acfs.iter().map(|a| repetition_in(a, w, h, params)).collect::<Result<Vec<_>, _>>()?;
     let acf_periodic = acf_picture(ctx, "fig8/autocorrelation-periodic.png", &acfs[0])?;
     let acf_wang = acf_picture(ctx, "fig8/autocorrelation-wang.png", &acfs[1])?;
+    let at = |label: &str| surfaces.iter().position(|s| s.0.contains(label)).expect("listed");
+    let acf_corner =
+        acf_picture(ctx, "fig8/autocorrelation-corner.png", &acfs[at("corner tiles, K = 2, 16 tiles of 128")])?;
+    let acf_corner3 =
+        acf_picture(ctx, "fig8/autocorrelation-corner3.png", &acfs[at("corner tiles, K = 3, 81 tiles of 48")])?;
 
     let mut sec = Section::new(
         "Fig. 8: equal area, equal memory, and how repetitive each surface looks",
@@ -498,7 +516,10 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
              exact repeat. Below: the autocorrelation r(dx, dy) over that window (orange positive, blue negative, \
              offset 0 in the middle, |r| >= 0.35 saturated, each pixel the strongest of 4x4 offsets) of both \
              surfaces: plain tiling peaks (r = 1) at every multiple of 512 px in x and y; Wang tiling shows a \
-             faint grid at multiples of the tile size.",
+             faint grid at multiples of the tile size, and so do corner tiles of two colors (each tile \
+             vertex matches another with probability 1/2); corner tiles of three colors (81 tiles of 48 px) \
+             keep only a faint fine grid at their 48-px period (peaks near 0.1, the index a third of the edge \
+             tiles' of the same size).",
             w / 512,
             h / 512,
             params.max_dx,
@@ -527,8 +548,21 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
         ),
     );
     sec.html(&image_grid(
-        &["autocorrelation, plain tiling", "autocorrelation, Wang tiling"],
-        &[("r(dx, dy)".into(), vec![(acf_periodic, "plain tiling".into()), (acf_wang, "Wang tiling (pcg)".into())])],
+        &[
+            "autocorrelation, plain tiling",
+            "autocorrelation, Wang tiling",
+            "autocorrelation, corner tiles K = 2",
+            "autocorrelation, corner tiles K = 3",
+        ],
+        &[(
+            "r(dx, dy)".into(),
+            vec![
+                (acf_periodic, "plain tiling".into()),
+                (acf_wang, "Wang tiling (pcg)".into()),
+                (acf_corner, "corner tiles, K = 2, 1 MiB (pcg)".into()),
+                (acf_corner3, "corner tiles, K = 3, 0.71 MiB (pcg)".into()),
+            ],
+        )],
         480,
     ));
     sec.table_header(&["surface (2048x1024)", "texture memory (float32)", "repetition index", "at offset (dx, dy)"]);
