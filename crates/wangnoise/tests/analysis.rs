@@ -398,6 +398,49 @@ fn invariant_6_better_gradient() {
     invariant_6("better-gradient");
 }
 
+/// Invariant 6 for corner tiles (issue 16), every noise: the K = 2 map (16 tiles of 128 px) and
+/// the planes laid from it, and planes of K = 3 corner tiles of 48 px for the lattice noises
+/// (the configuration of docs/analysis.md's lowest repetition index; 96 px for cell noises),
+/// against the same unbounded references.
+#[test]
+fn invariant_6_corner_tiles() {
+    use wangnoise::tiling::TileKind;
+    for name in NoiseKind::NAMES {
+        let k = kind(name);
+        let render = |seed: u32, addressing: &Addressing, side: usize| {
+            let f = Field::new(&NoiseSpec::new(k.clone(), CELL, seed), addressing).unwrap();
+            render_region(&f, 0, 0, side, side, RenderPath::Optimized, None)
+        };
+        let refs: Vec<Vec<f32>> = REF_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded, SIDE)).collect();
+        let rs = spectrum(&refs);
+        // Cell noises need more than 3 cells a tile: Gabor's 48-px planes leave the thresholds
+        // with corner tiles (L2 0.49 against 0.375) and further with edge tiles (0.81);
+        // Worley's reach does not fit them at all.
+        let small = if matches!(k.reach(), wangnoise::address::Reach::Lattice { .. }) { 48 } else { 96 };
+        for (colors, tile) in [(2u32, 128u32), (3, small)] {
+            let t = TilingSpec { colors, tile_size: tile, band: None, kind: TileKind::Corner };
+            let side = t.map_side() as usize;
+            let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(t), side)).collect();
+            let planes: Vec<Vec<f32>> = maps
+                .iter()
+                .zip(MAP_SEEDS)
+                .map(|(m, s)| {
+                    let mapping = TileMapping::new(&MappingSpec::Pcg, colors, s).unwrap();
+                    WangSampler::new(m, 1, &t, &mapping).unwrap().region(0, 0, SIDE, SIDE)
+                })
+                .collect();
+            if side == SIDE {
+                let c = check(&maps, &refs, &rs);
+                eprintln!("{name} corner K={colors} map: {c:?}");
+                assert!(c.passes(), "{name} corner K={colors}: the map's statistics left the thresholds: {c:?}");
+            }
+            let c = check(&planes, &refs, &rs);
+            eprintln!("{name} corner K={colors} plane: {c:?}");
+            assert!(c.passes(), "{name} corner K={colors}: the plane's statistics left the thresholds: {c:?}");
+        }
+    }
+}
+
 /// The measurements behind the thresholds (docs/analysis.md): for every noise, the distance
 /// between two independent unbounded sets (the null), and the map, plane and mutants against
 /// the references. Run with `cargo test -p wangnoise --test analysis -- --ignored --nocapture`.
