@@ -2,13 +2,19 @@
 // address.wgsl: the addressing of crates/wangnoise/src/address.rs, the function from a lattice
 // point or grid cell (i, j) to the integer key its random content is hashed from.
 //
-// An addressing is a WnAddr (5 words in the runner's blob, in this order):
+// An addressing is a WnAddr (7 words in the runner's blob, in this order):
 //   kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane (under the plane's tile mapping,
 //         wn_plane_edge of the data module)
 //   n: periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
 //   lo: Wang: local indices < lo are in the zone of the tile's own west/north edge line
 //   hi: Wang: local indices >= c - hi are in the zone of the next edge line
 //   k: Wang: K, colors per edge
+//   corner: 1 for corner tiles (tiling/corner.rs): a corner zone is keyed by its vertex color
+//         q, (q c + d_x mod c, d_y mod c), and an edge by the pair of its corner colors a K + b
+//         in place of an edge color; 0 for edge tiles
+//   ct: corner tiles: wn_table offset of the corner layout (CornerLayout::table): the K^4
+//         vertex colors A(x, y) row by row, then each tile's map position col | row << 16 at
+//         ((nw K + ne) K + sw) K + se
 // For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
 // ---------------------------------------------------------------------------------------------
 
@@ -18,6 +24,8 @@ struct WnAddr {
     lo: i32,
     hi: i32,
     k: u32,
+    corner: u32,
+    ct: u32,
 }
 
 const WN_ADDR_UNBOUNDED: u32 = 0u;
@@ -25,16 +33,51 @@ const WN_ADDR_PERIODIC: u32 = 1u;
 const WN_ADDR_WANG_MAP: u32 = 2u;
 const WN_ADDR_WANG_PLANE: u32 = 3u;
 
-// Color of the vertical edge line ex beside tile row ty.
+// Corner tiles: color of tile vertex (ex, ey): the map's vertex array, or the plane mapping's
+// vertical-edge hash at the vertex. 0 with edge tiles (their corners are all alike).
+fn wn_addr_corner(a: WnAddr, ex: i32, ey: i32) -> u32 {
+    if a.corner == 0u {
+        return 0u;
+    }
+    if a.kind == WN_ADDR_WANG_MAP {
+        let side = a.k * a.k;
+        return wn_table(a.ct + wn_wrap(ey, side) * side + wn_wrap(ex, side));
+    }
+    return wn_plane_edge(ex, ey, 0u);
+}
+
+// Corner tiles: map position of the tile with these corners.
+fn wn_corner_position(a: WnAddr, q: vec4<u32>) -> vec2<u32> {
+    let p = wn_table(a.ct + a.k * a.k * a.k * a.k + ((q.x * a.k + q.y) * a.k + q.z) * a.k + q.w);
+    return vec2<u32>(p & 0xffffu, p >> 16u);
+}
+
+// Corner tiles: the corners (NW, NE, SW, SE) of tile (tx, ty).
+fn wn_addr_corners(a: WnAddr, tx: i32, ty: i32) -> vec4<u32> {
+    return vec4<u32>(
+        wn_addr_corner(a, tx, ty),
+        wn_addr_corner(a, tx + 1, ty),
+        wn_addr_corner(a, tx, ty + 1),
+        wn_addr_corner(a, tx + 1, ty + 1),
+    );
+}
+
+// Color of the vertical edge line ex beside tile row ty (corner tiles: its corner pair).
 fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
+    if a.corner != 0u {
+        return wn_addr_corner(a, ex, ty) * a.k + wn_addr_corner(a, ex, ty + 1);
+    }
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
     }
     return wn_plane_edge(ex, ty, 0u);
 }
 
-// Color of the horizontal edge line ey above tile column tx.
+// Color of the horizontal edge line ey above tile column tx (corner tiles: its corner pair).
 fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
+    if a.corner != 0u {
+        return wn_addr_corner(a, tx, ey) * a.k + wn_addr_corner(a, tx + 1, ey);
+    }
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
     }
@@ -46,6 +89,9 @@ fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
     if a.kind == WN_ADDR_WANG_MAP {
         let side = a.k * a.k;
         return vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+    }
+    if a.corner != 0u {
+        return wn_corner_position(a, wn_addr_corners(a, tx, ty));
     }
     return wn_tile_position(wn_plane_tile_at(tx, ty));
 }
@@ -78,7 +124,8 @@ fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
     let mi = select(di, di + c, di < 0);
     let mj = select(dj, dj + c, dj < 0);
     if zi && zj {
-        return vec2<i32>(mi, mj);
+        let q = i32(wn_addr_corner(a, line_i, line_j));
+        return vec2<i32>(q * c + mi, mj);
     }
     if zi {
         let k = i32(wn_addr_v(a, line_i, tj));
@@ -100,16 +147,28 @@ fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
 // four keys, where wn_key would hash up to six edges a corner. Equal to wn_key (tests: every
 // addressing, band and mapping against the CPU).
 
-// The edge colors (W, E, N, S) of tile (tx, ty) and its map position.
+// The edge colors (W, E, N, S) of tile (tx, ty), its map position and its corner colors
+// (NW, NE, SW, SE; all 0 with edge tiles).
 struct WnTileEdges {
     w: u32,
     e: u32,
     n: u32,
     s: u32,
     pos: vec2<u32>,
+    q: vec4<u32>,
 }
 
 fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
+    if a.corner != 0u {
+        let q = wn_addr_corners(a, tx, ty);
+        let k = a.k;
+        var cpos = wn_corner_position(a, q);
+        if a.kind == WN_ADDR_WANG_MAP {
+            let side = k * k;
+            cpos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+        }
+        return WnTileEdges(q.x * k + q.z, q.y * k + q.w, q.x * k + q.y, q.z * k + q.w, cpos, q);
+    }
     let w = wn_addr_v(a, tx, ty);
     let e = wn_addr_v(a, tx + 1, ty);
     let n = wn_addr_h(a, tx, ty);
@@ -119,7 +178,7 @@ fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
         let side = a.k * a.k;
         pos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
     }
-    return WnTileEdges(w, e, n, s, pos);
+    return WnTileEdges(w, e, n, s, pos, vec4<u32>(0u));
 }
 
 // wn_key of lattice point (i, j) whose local indices in tile t are in [0, c] (c: the next tile's
@@ -135,7 +194,8 @@ fn wn_key_in_tile(a: WnAddr, t: vec2<i32>, edges: WnTileEdges, i: i32, j: i32) -
     let mi = select(di, di + c, di < 0);
     let mj = select(dj, dj + c, dj < 0);
     if zi && zj {
-        return vec2<i32>(mi, mj);
+        let q = i32(edges.q[select(1u, 0u, li < a.lo) + select(2u, 0u, lj < a.lo)]);
+        return vec2<i32>(q * c + mi, mj);
     }
     if zi {
         let k = i32(select(edges.e, edges.w, li < a.lo));

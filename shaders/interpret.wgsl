@@ -12,8 +12,8 @@
 // Tile mapping: the 7 fields of WnMapping (tiling.wgsl), in order.
 // Field:        [0] L, number of layers (octaves)  [1] mode: 0 none, 1 fBm, 2 turbulence
 //               [2] norm (f32)  [3 .. 3 + L] offsets of the layers
-// Layer:        [0] cell size w in pixels  [1] amp (f32)  [2 .. 7] the 5 fields of WnAddr
-//               [7] the noise kind (WN_NOISE_*)  [8 ..] the fields of its parameter struct
+// Layer:        [0] cell size w in pixels  [1] amp (f32)  [2 .. 9] the 7 fields of WnAddr
+//               [9] the noise kind (WN_NOISE_*)  [10 ..] the fields of its parameter struct
 // ---------------------------------------------------------------------------------------------
 
 const WN_TABLE_BASE: u32 = 4u;
@@ -39,7 +39,7 @@ fn wn_plane_colors() -> u32 {
 }
 
 fn wn_addr_load(o: u32) -> WnAddr {
-    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u));
+    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u));
 }
 
 // Value of the noise at `no` (its kind, then its fields) at offset f inside cell `cell`.
@@ -75,7 +75,7 @@ fn wn_field_at(fo: u32, p: vec2<f32>) -> f32 {
     for (var l = 0u; l < layers; l++) {
         let lo = wn_u32(fo + 3u + l);
         let c = wn_pos_at(p, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 7u, wn_addr_load(lo + 2u), c.cell, c.f));
+        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 9u, wn_addr_load(lo + 2u), c.cell, c.f));
     }
     return acc * wn_f32(fo + 2u);
 }
@@ -88,7 +88,7 @@ fn wn_field_pixel(fo: u32, px: vec2<i32>) -> f32 {
     for (var l = 0u; l < layers; l++) {
         let lo = wn_u32(fo + 3u + l);
         let c = wn_pos_pixel(px, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 7u, wn_addr_load(lo + 2u), c.cell, c.f));
+        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 9u, wn_addr_load(lo + 2u), c.cell, c.f));
     }
     return acc * wn_f32(fo + 2u);
 }

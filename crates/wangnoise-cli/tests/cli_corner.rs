@@ -88,8 +88,11 @@ fn corner_tiles_refused_where_they_do_not_apply() {
     );
     refused(&["generate", "perlin", "--tiles-kind", "corners", "-o", o], &["'corners'", "edge, corner"]);
     refused(&["sample", "perlin", "--tiles-kind", "corner", "1,2"], &["--tiles-kind", "no effect"]);
-    // The shader library has no corner tiles yet: a corner map is refused by name.
+    // The exported map samplers place edge tiles only: a corner map is refused by name.
     ok(&["generate", "perlin", "--tiles-kind", "corner", "--tile-size", "32", "-o", o]);
     let sidecar = d.join("x.json");
-    refused(&["shader", "--from", sidecar.to_str().unwrap()], &["tile kind corner", "accepted on the GPU: edge"]);
+    refused(
+        &["shader", "--from", sidecar.to_str().unwrap()],
+        &["tile kind corner", "accepted for the exported map sampler: edge"],
+    );
 }

@@ -211,3 +211,48 @@ fn gpu_map_and_plane_region_equal_the_cpu() {
         }
     }
 }
+
+/// Corner tiles (issue 16): the GPU's keys of corner zones (by vertex color) and edges (by
+/// corner pair) equal the CPU's, for the four kinds of key use (the Perlin family's four keys
+/// a cell from its tile, better gradient's and the cell noises' per-key lookups), K = 2 and 3,
+/// at random points on both paths, a plane region, and the whole K = 2 corner map.
+#[test]
+fn corner_tiles_equal_the_cpu() {
+    let Some(g) = gpu() else { return };
+    let mut rng = Rng::new(16);
+    for name in ["perlin", "better-gradient", "gabor", "worley"] {
+        let kind = NoiseKind::by_name(name).unwrap();
+        for (k, ms) in [(2u32, MappingSpec::Pcg), (3, MappingSpec::Md5)] {
+            let t = TilingSpec { colors: k, kind: wangnoise::tiling::TileKind::Corner, ..tiling_for(&kind, 8) };
+            let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
+            let m = MappingParams::new(ms, k, rng.u32());
+            for a in [GpuAddressing::WangMap(t), GpuAddressing::WangPlane(t)] {
+                let (e, at) = max_error(&spec, &a, &m, 2000, 1500.0, rng.next_u64());
+                assert!(e <= TOL, "{name} K={k} {a:?}: max |GPU - CPU| = {e} (point {at})");
+            }
+            // The whole map for K = 2 (Gabor's K = 3 map alone takes minutes on lavapipe).
+            if k == 2 {
+                let a = GpuAddressing::WangMap(t);
+                let f = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+                let cpu = render_map(&f, &t, RenderPath::Optimized, None);
+                let gpu_map = g.generate_map(&build_blob(&spec, &a, &m).unwrap());
+                let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+                assert!(cpu.len() == gpu_map.len() && e <= TOL, "{name} K={k}: corner map differs by {e}");
+            }
+            let a = GpuAddressing::WangPlane(t);
+            let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+            let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
+            let program = lower(&spec, &a, &m).unwrap();
+            let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
+            let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(e <= TOL, "{name} K={k}: corner plane region differs by {e}");
+            // Non-trivial: the edge-tile field differs on the same region.
+            let edge = Field::new(
+                &spec,
+                &GpuAddressing::WangPlane(TilingSpec { kind: Default::default(), ..t }).cpu(&m.build().unwrap()),
+            )
+            .unwrap();
+            assert!(render_region(&edge, -150, 77, 96, 64, RenderPath::Optimized, None) != cpu);
+        }
+    }
+}

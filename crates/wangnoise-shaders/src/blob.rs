@@ -12,7 +12,7 @@
 
 use wangnoise::field::{Addressing, AnyNoise, Field, FractalMode, LoweredAddress, LoweredField, NoiseSpec, TilingSpec};
 use wangnoise::noise::{GradientNoise, LatticeHash, WorleyMetric, WorleyOutput};
-use wangnoise::tiling::{MappingSpec, TileMapping};
+use wangnoise::tiling::{CornerLayout, MappingSpec, TileKind, TileMapping};
 use wangnoise::{Error, Result};
 
 /// The tags the shader library dispatches on, each named once here with the WGSL constant
@@ -258,14 +258,6 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
-        if t.kind != wangnoise::tiling::TileKind::Edge {
-            // The WGSL library addresses edge tiles only (corner tiles: issue 16).
-            return Err(Error::invalid(
-                "tile kind",
-                t.kind,
-                "accepted on the GPU: edge (corner tiles run on the CPU only for now)",
-            ));
-        }
         if t.colors != mapping.colors {
             return Err(Error::invalid(
                 "tile mapping color count",
@@ -281,13 +273,18 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
     let mut tables = Tables(Vec::new());
     let tile_size = addressing.tiling().map(|t| t.tile_size).unwrap_or(0);
     let mapping_part = lower_mapping(&mut tables, mapping, &cpu_mapping);
+    // One corner layout serves every octave (all have the same K).
+    let corners = match addressing.tiling() {
+        Some(t) if t.kind == TileKind::Corner => tables.add(&CornerLayout::new(t.colors)?.table()),
+        _ => Word::U(0),
+    };
     let layers = lowered
         .layers
         .iter()
         .map(|l| GpuLayer {
             cell: l.cell,
             amp: l.amp,
-            address: lower_address(l.address),
+            address: lower_address(l.address, corners),
             noise: lower_noise(&mut tables, l.noise),
         })
         .collect();
@@ -349,13 +346,14 @@ fn lower_mapping(tables: &mut Tables, m: &MappingParams, cpu: &TileMapping) -> G
 }
 
 /// The addressing as a `WnAddr` (address.wgsl).
-fn lower_address(a: LoweredAddress) -> GpuStruct {
-    let (tag, n, lo, hi, k) = match a {
-        LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0),
-        LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0),
-        LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colors } => {
+/// `corners`: the wn_table offset of the corner layout's table (`CornerLayout::table`).
+fn lower_address(a: LoweredAddress, corners: Word) -> GpuStruct {
+    let (tag, n, lo, hi, k, corner) = match a {
+        LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0, false),
+        LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0, false),
+        LoweredAddress::Wang { plane, cells_per_tile, zone_lo, zone_hi, colors, corner } => {
             let tag = if plane { Tag::AddrWangPlane } else { Tag::AddrWangMap };
-            (tag, cells_per_tile, zone_lo as i32, zone_hi as i32, colors)
+            (tag, cells_per_tile, zone_lo as i32, zone_hi as i32, colors, corner)
         }
     };
     GpuStruct::new(
@@ -366,6 +364,8 @@ fn lower_address(a: LoweredAddress) -> GpuStruct {
             ("lo", Word::I(lo)),
             ("hi", Word::I(hi)),
             ("k", Word::U(k)),
+            ("corner", Word::U(corner as u32)),
+            ("ct", if corner { corners } else { Word::U(0) }),
         ],
     )
 }
@@ -470,6 +470,28 @@ fn lower_gradient(tables: &mut Tables, n: &GradientNoise) -> GpuPart {
 mod tests {
     use super::*;
     use wangnoise::field::NoiseKind;
+
+    /// Corner tiles lower with the corner layout's table (the CPU's own, `CornerLayout::table`)
+    /// and each octave's `WnAddr` pointing at it; edge tiles carry no table.
+    #[test]
+    fn corner_tiles_carry_their_layout() {
+        let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 1);
+        spec.fractal = wangnoise::field::Fractal { mode: FractalMode::Fbm, octaves: 2, lacunarity: 2, gain: 0.5 };
+        let m = MappingParams::new(MappingSpec::Pcg, 3, 1);
+        let t = TilingSpec { colors: 3, kind: TileKind::Corner, ..TilingSpec::default() };
+        let want = CornerLayout::new(3).unwrap().table();
+        for a in [GpuAddressing::WangMap(t), GpuAddressing::WangPlane(t)] {
+            let p = lower(&spec, &a, &m).unwrap();
+            for l in &p.layers {
+                let field = |n: &str| l.address.fields.iter().find(|f| f.0 == n).unwrap().1;
+                assert_eq!(field("corner"), Word::U(1));
+                let Word::U(ct) = field("ct") else { panic!("ct is a u32") };
+                assert_eq!(&p.tables[ct as usize..ct as usize + want.len()], &want[..]);
+            }
+        }
+        let p = lower(&spec, &GpuAddressing::WangPlane(TilingSpec { colors: 3, ..TilingSpec::default() }), &m).unwrap();
+        assert!(p.layers.iter().all(|l| l.address.fields.iter().any(|f| *f == ("corner", Word::U(0)))));
+    }
 
     #[test]
     fn header_points_at_field_and_mapping() {

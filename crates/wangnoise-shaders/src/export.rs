@@ -403,6 +403,15 @@ pub fn export_plane(
 /// The Wang plane of `spec` on `tiling` under `mapping`, lowered for the GPU: what
 /// [`export_plane`] specialises to, and whose `tables` its table texture holds.
 pub fn plane_program(spec: &NoiseSpec, tiling: TilingSpec, mapping: &MappingParams) -> Result<GpuProgram, String> {
+    if tiling.kind != wangnoise::tiling::TileKind::Edge {
+        // The map samplers (sample_map.wgsl, sample_texture.wgsl) place edge tiles only; the
+        // direct evaluation has corner tiles (issue 16).
+        return Err(format!(
+            "invalid tile kind {}: accepted for the exported map sampler: edge (corner tiles are evaluated \
+             directly on the GPU, but the map samplers do not place them yet)",
+            tiling.kind
+        ));
+    }
     lower(spec, &GpuAddressing::WangPlane(tiling), mapping).map_err(|e| e.to_string())
 }
 

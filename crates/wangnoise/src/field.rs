@@ -805,6 +805,8 @@ pub enum LoweredAddress {
         zone_hi: u32,
         /// Edge colors per direction `K`.
         colors: u32,
+        /// Corner tiles: corner zones keyed by their vertex color, edges by their corner pair.
+        corner: bool,
     },
 }
 
@@ -827,6 +829,7 @@ fn wang_lowered<C: crate::address::EdgeColors>(w: &crate::address::Wang<C>, plan
         zone_lo,
         zone_hi,
         colors: w.colors().layout().colors(),
+        corner: w.colors().corner_tiles(),
     }
 }
 
@@ -857,7 +860,14 @@ mod tests {
         // Perlin reads lattice points: the west/north zone is one wider than the band.
         let zones: Vec<LoweredAddress> = l.layers.iter().map(|l| l.address).collect();
         for (z, cells) in zones.iter().zip([4, 8, 16]) {
-            let want = LoweredAddress::Wang { plane: false, cells_per_tile: cells, zone_lo: 2, zone_hi: 1, colors: 3 };
+            let want = LoweredAddress::Wang {
+                plane: false,
+                cells_per_tile: cells,
+                zone_lo: 2,
+                zone_hi: 1,
+                colors: 3,
+                corner: false,
+            };
             assert_eq!(*z, want);
         }
         // Each octave's noise is the CPU's own, with its own seed.

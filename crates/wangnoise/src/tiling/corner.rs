@@ -137,6 +137,13 @@ impl CornerLayout {
         (((t.nw * k + t.ne) * k + t.sw) * k + t.se) as usize
     }
 
+    /// The layout as one table for the shaders: the `K^4` vertex colors `A(x, y)` row by row,
+    /// then each tile's map position `col | row << 16` at index `((nw K + ne) K + sw) K + se`.
+    pub fn table(&self) -> Vec<u32> {
+        let vertices = self.vertex.iter().map(|&v| v as u32);
+        vertices.chain(self.position.iter().map(|&(c, r)| c | r << 16)).collect()
+    }
+
     /// Map position `(col, row)` of a tile.
     #[inline]
     pub fn position(&self, t: CornerTile) -> (u32, u32) {
