@@ -1,6 +1,7 @@
 //! Maps and planes: generate, render, plane, tile edges, files.
 
 use crate::prelude::*;
+use wangnoise::tiling::{CornerLayout, Placement, Tile, TileKind};
 
 /// Generate a Wang map: (float32 array, sidecar JSON text).
 #[pyfunction]
@@ -177,6 +178,10 @@ pub(crate) fn tile_edges<'py>(
     let colors = o.u32("colors", TilingSpec::default().colors)?;
     let seed = o.u32("seed", 0)?;
     let mapping = mapping(&o, colors, seed)?;
+    let kind: TileKind = o.string("tiles_kind", TileKind::Edge.name())?.parse().map_err(core_err)?;
+    if kind == TileKind::Corner {
+        CornerLayout::new(colors).map_err(core_err)?;
+    }
     o.finish()?;
     let (tw, th) = (tw as usize, th as usize);
     if (tw as u64) * (th as u64) > 1 << 26 {
@@ -185,7 +190,15 @@ pub(crate) fn tile_edges<'py>(
     let mut out = Vec::with_capacity(tw * th * 4);
     for y in 0..th {
         for x in 0..tw {
-            let t = mapping.tile(ox.wrapping_add(x as i32), oy.wrapping_add(y as i32));
+            let (tx, ty) = (ox.wrapping_add(x as i32), oy.wrapping_add(y as i32));
+            // Corner tiles: each edge is the pair of its corners, as the sidecar's entries.
+            let t = match kind {
+                TileKind::Edge => mapping.tile(tx, ty),
+                TileKind::Corner => {
+                    let c = Placement::corner_tile(&mapping, tx, ty);
+                    Tile { w: c.nw * colors + c.sw, e: c.ne * colors + c.se, n: c.nw * colors + c.ne, s: c.sw * colors + c.se }
+                }
+            };
             out.extend_from_slice(&[t.w, t.e, t.n, t.s]);
         }
     }

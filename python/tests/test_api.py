@@ -83,6 +83,13 @@ def test_corner_tiles_map_equals_plane(noise, colors):
     np.testing.assert_array_equal(assembled, direct, err_msg=f"{noise} K={colors}")
     edge = wangnoise.plane(noise, **dict(params, tiles_kind="edge"), **region)
     assert not np.array_equal(edge, direct)
+    # tile_edges(meta) gives the corner-pair edges of the tiles the plane reads: each one an
+    # entry of the sidecar, and neighbours agree.
+    e = wangnoise.tile_edges(meta, tiles=(4, 3), origin=(-2, 5), mapping="md5")
+    listed = {(t["w"], t["e"], t["n"], t["s"]) for t in meta["tiles"]}
+    assert all(tuple(int(v) for v in e[y, x]) in listed for y in range(3) for x in range(4))
+    assert (e[:, :-1, 1] == e[:, 1:, 0]).all() and (e[:-1, :, 3] == e[1:, :, 2]).all()
+    assert e.max() >= colors  # corner pairs, not edge colors
     h, w = direct.shape
     xs = -2 * 32 + np.arange(w) + 0.5
     ys = 5 * 32 + np.arange(h)[:, None] + 0.5

@@ -364,13 +364,13 @@ sample.__doc__ = _doc(
 
 def tile_edges(meta=None, **params):
     if meta is not None:
-        for key in ("colors", "seed"):
+        for key in ("colors", "seed", "tiles_kind"):
             if key in params:
                 raise TypeError(f"{key} cannot be used with meta: the map's sidecar fixes it")
         if not isinstance(meta, dict):
             raise TypeError(f"meta must be a dict (a map's sidecar), not {type(meta).__name__}")
         _core.check_sidecar(_meta_json(meta))
-        params = dict(params, colors=meta["colors"], seed=meta["seed"])
+        params = dict(params, colors=meta["colors"], seed=meta["seed"], tiles_kind=meta.get("tile_kind", "edge"))
     return _core.tile_edges(**params)
 
 
@@ -380,16 +380,19 @@ tile_edges.__doc__ = _doc(
     Returns a uint32 array of shape ``(tiles[1], tiles[0], 4)``: for each tile its west, east,
     north and south edge colors. Neighbouring tiles agree: ``e[:, :-1] == w[:, 1:]`` and
     ``s[:-1] == n[1:]``. Useful to draw seams, or to look tiles up in the sidecar's ``tiles``.
+    With corner tiles an edge's color is the pair of its corner colors ``a * colors + b``, as in
+    the sidecar.
 
     Parameters
     ----------
     meta : dict, optional
-        A map's sidecar: takes ``colors`` and ``seed`` from it.
+        A map's sidecar: takes ``colors``, ``seed`` and the tile kind from it.
     tiles : (int, int) or int, default (8, 8)
     origin : (int, int), default (0, 0)
     colors : int, default 2
     seed : int, default 0
         The noise seed (the mapping's default seed, as in :func:`plane`).
+    tiles_kind : {"edge", "corner"}, default "edge"
 {MAPPING}
 
     Examples

@@ -169,6 +169,7 @@ def tile_edges(
     origin: Pair = (0, 0),
     colors: int = 2,
     seed: int = 0,
+    tiles_kind: Literal["edge", "corner"] = "edge",
     mapping: str = "pcg",
     mapping_seed: Optional[int] = None,
 ) -> npt.NDArray[np.uint32]: ...
