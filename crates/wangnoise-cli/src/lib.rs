@@ -98,7 +98,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Write a Wang map (all K^4 tiles in Wei's layout) and its JSON sidecar.
+    /// Write a Wang map (all K^4 tiles, in Wei's layout or as corner tiles) and its JSON sidecar.
     Generate(generate::GenerateArgs),
     /// Render a region of the infinite plane, from a map or by direct evaluation.
     Plane(plane::PlaneArgs),
