@@ -1,6 +1,7 @@
 //! Maps and planes: generate, render, plane, tile edges, files.
 
 use crate::prelude::*;
+use wangnoise::tiling::{CornerLayout, Placement, Tile, TileKind};
 
 /// Generate a Wang map: (float32 array, sidecar JSON text).
 #[pyfunction]
@@ -47,6 +48,7 @@ pub(crate) fn generate<'py>(
         format,
         range,
     )
+    .and_then(|s| s.with_tile_kind(tiling.kind))
     .map_err(io_err)?;
     sidecar.extra.insert("channels".into(), Value::from(1u32));
     let json = sidecar.to_json_string().map_err(io_err)?;
@@ -150,7 +152,7 @@ pub(crate) fn plane_from_map<'py>(
     o.refuse_noise_params()?;
     let ((tw, th), (ox, oy)) = tiles_and_origin(&o)?;
     let (s, ch) = map_and_sidecar(map.shape(), meta)?;
-    let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+    let tiling = s.tiling();
     let (w, h) = (tw as u64 * s.tile_size as u64, th as u64 * s.tile_size as u64);
     let limit = memory_limit(&o)?;
     check_memory("a plane", w, h, ch as u64, limit).map_err(core_err)?;
@@ -176,6 +178,10 @@ pub(crate) fn tile_edges<'py>(
     let colors = o.u32("colors", TilingSpec::default().colors)?;
     let seed = o.u32("seed", 0)?;
     let mapping = mapping(&o, colors, seed)?;
+    let kind: TileKind = o.string("tiles_kind", TileKind::Edge.name())?.parse().map_err(core_err)?;
+    if kind == TileKind::Corner {
+        CornerLayout::new(colors).map_err(core_err)?;
+    }
     o.finish()?;
     let (tw, th) = (tw as usize, th as usize);
     if (tw as u64) * (th as u64) > 1 << 26 {
@@ -184,7 +190,15 @@ pub(crate) fn tile_edges<'py>(
     let mut out = Vec::with_capacity(tw * th * 4);
     for y in 0..th {
         for x in 0..tw {
-            let t = mapping.tile(ox.wrapping_add(x as i32), oy.wrapping_add(y as i32));
+            let (tx, ty) = (ox.wrapping_add(x as i32), oy.wrapping_add(y as i32));
+            // Corner tiles: each edge is the pair of its corners, as the sidecar's entries.
+            let t = match kind {
+                TileKind::Edge => mapping.tile(tx, ty),
+                TileKind::Corner => {
+                    let c = Placement::corner_tile(&mapping, tx, ty);
+                    Tile { w: c.nw * colors + c.sw, e: c.ne * colors + c.se, n: c.nw * colors + c.ne, s: c.sw * colors + c.se }
+                }
+            };
             out.extend_from_slice(&[t.w, t.e, t.n, t.s]);
         }
     }

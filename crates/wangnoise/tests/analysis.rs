@@ -201,7 +201,7 @@ fn repetition_index_orders_periodic_wang_and_unbounded_noise() {
     );
     let unbounded =
         render_region(&Field::new(&spec, &Addressing::Unbounded).unwrap(), 0, 0, w, h, RenderPath::Optimized, None);
-    let t = TilingSpec { colors: 2, tile_size: 32, band: None };
+    let t = TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() };
     let m = render_map(&Field::new(&spec, &Addressing::WangMap(t)).unwrap(), &t, RenderPath::Optimized, None);
     let mapping = TileMapping::new(&MappingSpec::Pcg, 2, 1).unwrap();
     let wang = WangSampler::new(&m, 1, &t, &mapping).unwrap().region(0, 0, w, h);
@@ -226,7 +226,7 @@ fn analysis_is_the_same_on_one_thread() {
 // ---- Invariant 6 ------------------------------------------------------------------------
 
 /// The paper's setting: K = 2, 16 tiles of 128 pixels, cell 16, a 512^2 map.
-const T: TilingSpec = TilingSpec { colors: 2, tile_size: 128, band: None };
+const T: TilingSpec = TilingSpec::edge(2, 128);
 const SIDE: usize = 512;
 const CELL: u32 = 16;
 /// Seeds of the maps and of the independent unbounded references: arbitrary large values.
@@ -396,6 +396,49 @@ fn invariant_6_worley() {
 #[test]
 fn invariant_6_better_gradient() {
     invariant_6("better-gradient");
+}
+
+/// Invariant 6 for corner tiles (issue 16), every noise: the K = 2 map (16 tiles of 128 px) and
+/// the planes laid from it, and planes of K = 3 corner tiles of 48 px for the lattice noises
+/// (the configuration of docs/analysis.md's lowest repetition index; 96 px for cell noises),
+/// against the same unbounded references.
+#[test]
+fn invariant_6_corner_tiles() {
+    use wangnoise::tiling::TileKind;
+    for name in NoiseKind::NAMES {
+        let k = kind(name);
+        let render = |seed: u32, addressing: &Addressing, side: usize| {
+            let f = Field::new(&NoiseSpec::new(k.clone(), CELL, seed), addressing).unwrap();
+            render_region(&f, 0, 0, side, side, RenderPath::Optimized, None)
+        };
+        let refs: Vec<Vec<f32>> = REF_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded, SIDE)).collect();
+        let rs = spectrum(&refs);
+        // Cell noises need more than 3 cells a tile: Gabor's 48-px planes leave the thresholds
+        // with corner tiles (L2 0.49 against 0.375) and further with edge tiles (0.81);
+        // Worley's reach does not fit them at all.
+        let small = if matches!(k.reach(), wangnoise::address::Reach::Lattice { .. }) { 48 } else { 96 };
+        for (colors, tile) in [(2u32, 128u32), (3, small)] {
+            let t = TilingSpec { colors, tile_size: tile, band: None, kind: TileKind::Corner };
+            let side = t.map_side() as usize;
+            let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(t), side)).collect();
+            let planes: Vec<Vec<f32>> = maps
+                .iter()
+                .zip(MAP_SEEDS)
+                .map(|(m, s)| {
+                    let mapping = TileMapping::new(&MappingSpec::Pcg, colors, s).unwrap();
+                    WangSampler::new(m, 1, &t, &mapping).unwrap().region(0, 0, SIDE, SIDE)
+                })
+                .collect();
+            if side == SIDE {
+                let c = check(&maps, &refs, &rs);
+                eprintln!("{name} corner K={colors} map: {c:?}");
+                assert!(c.passes(), "{name} corner K={colors}: the map's statistics left the thresholds: {c:?}");
+            }
+            let c = check(&planes, &refs, &rs);
+            eprintln!("{name} corner K={colors} plane: {c:?}");
+            assert!(c.passes(), "{name} corner K={colors}: the plane's statistics left the thresholds: {c:?}");
+        }
+    }
 }
 
 /// The measurements behind the thresholds (docs/analysis.md): for every noise, the distance
