@@ -331,7 +331,7 @@ mod tests {
     #[test]
     fn region_equals_nearest_pixel_by_pixel() {
         use crate::tiling::{MappingSpec, TileMapping};
-        let t = TilingSpec { colors: 3, tile_size: 8, band: None };
+        let t = TilingSpec::edge(3, 8);
         let side = t.map_side() as usize;
         let mapping = TileMapping::new(&MappingSpec::Pcg, 3, 5).unwrap();
         for ch in [1, 3] {
