@@ -21,6 +21,22 @@ pub fn pcg3d(v: [u32; 3]) -> [u32; 3] {
     [x, y, z]
 }
 
+/// pcg4d of Jarzynski & Olano (2020): the 3D tile mapping hashes `(x, y, z, seed)` with it.
+#[inline]
+pub fn pcg4d(v: [u32; 4]) -> [u32; 4] {
+    let [mut x, mut y, mut z, mut w] = v.map(|c| c.wrapping_mul(1664525).wrapping_add(1013904223));
+    x = x.wrapping_add(y.wrapping_mul(w));
+    y = y.wrapping_add(z.wrapping_mul(x));
+    z = z.wrapping_add(x.wrapping_mul(y));
+    w = w.wrapping_add(y.wrapping_mul(z));
+    [x, y, z, w] = [x ^ x >> 16, y ^ y >> 16, z ^ z >> 16, w ^ w >> 16];
+    x = x.wrapping_add(y.wrapping_mul(w));
+    y = y.wrapping_add(z.wrapping_mul(x));
+    z = z.wrapping_add(x.wrapping_mul(y));
+    w = w.wrapping_add(y.wrapping_mul(z));
+    [x, y, z, w]
+}
+
 /// pcg2d of Jarzynski & Olano (2020).
 #[inline]
 pub fn pcg2d(v: [u32; 2]) -> [u32; 2] {

@@ -1,10 +1,12 @@
-//! Edge colors, Wei's layout and tile mappings; corner tiles and their layout.
+//! Edge colors, Wei's layout and tile mappings; corner tiles and their layout; Wang cubes.
 
 pub mod corner;
+pub mod cube;
 pub mod layout;
 pub mod mapping;
 pub mod pattern;
 
 pub use corner::{CornerLayout, CornerTile};
+pub use cube::{Cube, CubeLayout, CubeMapping};
 pub use layout::{Tile, WeiLayout, MAX_COLORS};
 pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};
