@@ -108,7 +108,7 @@ impl BatchKeys {
     }
 }
 
-/// Addressing of a 3D noise (unbounded and periodic only, until Wang cubes come).
+/// Addressing of a 3D noise (Wang cubes: [`crate::address3`]).
 pub trait Address3: Sync + Send {
     /// The key of lattice point `(i, j, k)`.
     fn key(&self, i: i32, j: i32, k: i32) -> [i32; 3];

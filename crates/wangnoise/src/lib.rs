@@ -50,6 +50,7 @@
 #![warn(missing_docs)]
 
 pub mod address;
+pub mod address3;
 #[cfg(feature = "analysis")]
 pub mod analysis;
 #[cfg(feature = "recipes")]
