@@ -10,6 +10,7 @@ mod cell_block;
 pub mod gabor;
 pub mod perlin;
 pub mod worley;
+pub mod worley3;
 pub mod worley_search;
 
 use crate::address::{Address2, Address3, Reach};
@@ -32,6 +33,7 @@ pub(crate) fn circle_gradients(order: Vec<u32>, radius: f64) -> Vec<[f32; 2]> {
 pub use gabor::{GaborConstants, GaborNoise, GaborParams};
 pub use perlin::{GradientNoise, Gradients2, LatticeHash, PerlinTable, OLANO_MODULUS};
 pub use worley::{WorleyConstants, WorleyMetric, WorleyNoise, WorleyOutput};
+pub use worley3::WorleyNoise3;
 
 /// A regular pixel grid: pixel `(px, py)` samples the noise at its centre.
 #[derive(Debug, Clone, Copy)]

@@ -145,7 +145,7 @@ pub(super) struct Feature {
 }
 
 /// The point generator: LCG state, PCG RXS-M-XS output.
-struct Pcg(u32);
+pub(super) struct Pcg(pub(super) u32);
 
 /// The generator's state step.
 #[inline(always)]
@@ -169,13 +169,13 @@ fn unit24(word: u32) -> f32 {
 
 impl Pcg {
     #[inline]
-    fn next(&mut self) -> u32 {
+    pub(super) fn next(&mut self) -> u32 {
         self.0 = lcg(self.0);
         rxs_m_xs(self.0)
     }
     /// Uniform in `[0, 1)`, 24 bits, exact in f32.
     #[inline]
-    fn uniform(&mut self) -> f32 {
+    pub(super) fn uniform(&mut self) -> f32 {
         unit24(self.next())
     }
 }

@@ -104,7 +104,7 @@ pub fn check_tile(
 }
 
 /// `P(N < n)` for `N` Poisson with mean `mu`.
-fn poisson_below(mu: f64, n: usize) -> f64 {
+pub(super) fn poisson_below(mu: f64, n: usize) -> f64 {
     let (mut sum, mut term) = (0.0, 1.0);
     for k in 0..n {
         sum += term;
