@@ -35,6 +35,7 @@ mod openexr;
 mod png;
 mod sidecar;
 mod value;
+mod volume;
 mod zarr;
 
 pub use atomic::{
@@ -53,6 +54,11 @@ pub use sidecar::{
     tile_entries, Sidecar, TileEntry, ValueInfo, LAYOUT_WEI2004, SIDECAR_FORMAT, SIDECAR_VERSION, STANDARD_FIELDS,
 };
 pub use value::ValueRange;
+pub use volume::{
+    cube_entries, cube_sidecar_path, encode_volume, read_cube_map, read_volume_npy, volume_read_estimate,
+    write_cube_map, write_volume_npy, CubeEntry, CubeSidecar, CubeValues, Volume, CUBE_SIDECAR_FORMAT,
+    CUBE_SIDECAR_VERSION, LAYOUT_WEI2004_3D,
+};
 #[cfg(feature = "zarr")]
 pub use zarr::{check_store_output, ZarrWriter};
 pub use zarr::{zarr_array_json, PlaneRecord, ZARR_ATTRS_FORMAT, ZARR_ATTRS_VERSION};

@@ -31,6 +31,11 @@ pub fn encode_u32(height: usize, width: usize, data: &[u32]) -> Vec<u8> {
 
 fn header_of(descr: &str, height: usize, width: usize, channels: usize) -> Vec<u8> {
     let shape = if channels == 1 { format!("({height}, {width})") } else { format!("({height}, {width}, {channels})") };
+    header_with_shape(descr, &shape)
+}
+
+/// The complete header of an array of dtype `descr` and `shape` (a Python tuple literal).
+pub(crate) fn header_with_shape(descr: &str, shape: &str) -> Vec<u8> {
     let mut dict = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // 10 bytes of preamble, the dict, padding spaces and the final newline.
     let unpadded = 10 + dict.len() + 1;
@@ -133,7 +138,7 @@ pub(crate) enum Lit {
     Tuple(Vec<Lit>),
 }
 
-fn show(v: Option<&Lit>) -> String {
+pub(crate) fn show(v: Option<&Lit>) -> String {
     match v {
         None => "missing".into(),
         Some(Lit::Str(s)) => format!("'{s}'"),
