@@ -23,6 +23,7 @@ mod sample;
 mod shader;
 mod texture;
 mod view;
+mod volume;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
@@ -81,6 +82,7 @@ const EXAMPLES: &str = "Examples:
   wangnoise plane perlin --tiles 8x8 --show-edges -o direct.png
   wangnoise plane perlin --tiles 4x4 -o maps/perlin-plane.npy
   wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
+  wangnoise volume perlin --tile-size 16 --cell-size 4 --cubes 2x2x2 -o solid.npy   # solid noise
   wangnoise analyze maps/perlin.json --against maps/perlin-plane.npy -o perlin-analysis
   wangnoise generate --recipe marble -o marble.png
   wangnoise demo -o demo-out
@@ -104,6 +106,10 @@ enum Command {
     Plane(plane::PlaneArgs),
     /// Evaluate a noise at points given as arguments or on stdin (`x,y[,z]` a line).
     Sample(sample::SampleArgs),
+    /// Write the map of all K^6 Wang cubes (Wei's layout on each axis) as a volume and its sidecar.
+    CubeMap(volume::CubeMapArgs),
+    /// Render a block of the infinite Wang solid (solid noise), from a cube map or directly.
+    Volume(volume::VolumeArgs),
     /// Periodogram, radial spectrum, histogram, seams and repetition index of a map or plane,
     /// and its differences against a second image (the paper's Tables 1 and 2).
     Analyze(analyze::AnalyzeArgs),
@@ -172,6 +178,8 @@ where
         Command::Generate(a) => generate::run(&a),
         Command::Plane(a) => plane::run(&a),
         Command::Sample(a) => sample::run(&a),
+        Command::CubeMap(a) => volume::run_cube_map(&a),
+        Command::Volume(a) => volume::run_volume(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Shader(a) => shader::run(&a),

@@ -6,7 +6,7 @@ use clap::builder::PossibleValuesParser;
 use clap::Args;
 use std::io::{BufRead, BufReader, Read, Write};
 use wangnoise::field::{AddressingName, Field, NoiseKind, TilingSpec};
-use wangnoise::solid::Field3;
+use wangnoise::solid::{Addressing3, Field3};
 
 #[derive(Debug, Args)]
 #[command(after_help = "Points are in pixels: the noise's lattice spacing is --cell-size pixels.
@@ -15,10 +15,12 @@ A map's pixel (px, py) is the point (px + 0.5, py + 0.5).
 Examples:
   wangnoise sample perlin --table reference --cell-size 1 3.14,42,7
   wangnoise sample perlin --addressing wang-map --tile-size 64 --cell-size 16 10.5,3.5
-  printf '0.5,0.5\\n1000.5,-20.5\\n' | wangnoise sample olano --addressing wang-plane --mapping md5")]
+  printf '0.5,0.5\\n1000.5,-20.5\\n' | wangnoise sample olano --addressing wang-plane --mapping md5
+  wangnoise sample perlin --addressing wang-plane --tile-size 32 --cell-size 8 4.5,7.5,100.5   # the Wang solid")]
 pub struct SampleArgs {
     /// The noise (parameters: see "Noise parameters" below). 3D points: perlin, perlin-xor,
-    /// olano and better-gradient.
+    /// olano, better-gradient and worley (with wang-map the cube map, with wang-plane the Wang
+    /// solid laid by --mapping: pcg, md5 or perm:N).
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: String,
     /// Points `x,y` or `x,y,z`; read from stdin (one a line) when none are given.
@@ -126,8 +128,12 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         refuse_given(MAPPING_FLAGS, "with --addressing wang-map (no tile mapping)")?;
     }
     let tiling = if name.has_tiles() { a.tiling.spec()? } else { TilingSpec::default() };
-    let mapping = if name.has_mapping() { Some(a.mapping.build(tiling.colors, spec.seed)?.1) } else { None };
-    let (addressing, addressing3) = name.build(tiling, mapping)?;
+    let mapping = if name.has_mapping() { Some(a.mapping.build(tiling.colors, spec.seed)?) } else { None };
+    let (addressing, _) = name.build(tiling, mapping.as_ref().map(|m| m.1.clone()))?;
+    // 3D points: wang-map is the cube map, wang-plane the Wang solid laid by the same mapping
+    // (built at the first 3D point, so a 2D-only mapping such as bbs is refused only then).
+    let mapping_seed = a.mapping.mapping_seed.unwrap_or(spec.seed);
+    let addressing3 = || Addressing3::for_name(name, tiling, mapping.as_ref().map(|m| (&m.0, mapping_seed)));
     let field = Field::new(&spec, &addressing)?;
     let limit = wangnoise::raster::coordinate_limit(&field);
     let mut field3: Option<Field3> = None;
@@ -159,10 +165,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
             Some(p) => {
                 batch.flush(&field, &mut out)?;
                 if field3.is_none() {
-                    let a3 = addressing3.clone().ok_or_else(|| {
-                        CliError(format!("3D points need unbounded or periodic addressing, not {}", a.addressing))
-                    })?;
-                    field3 = Some(Field3::new(&spec, a3)?);
+                    field3 = Some(Field3::new(&spec, addressing3()?)?);
                 }
                 let v = field3.as_ref().expect("built above").sample(p[0], p[1], p[2]);
                 if !v.is_finite() {

@@ -138,7 +138,9 @@ fn every_noise_samples_its_map_pixels_and_3d_points_where_it_has_them() {
     assert_eq!(v[0], v[1]);
     assert!(v[0].abs() <= 1.0 && v[0] != 0.0, "{v:?}");
     refused(&["sample", "gabor", "1,2,3"], &["gabor", "better-gradient"]);
-    refused(&["sample", "worley", "1,2,3"], &["worley", "better-gradient"]);
+    // Worley has a 3D form (issue 17): distances within its 3D reach (2 cells by default).
+    let v: f32 = ok(&["sample", "worley", "1,2,3"]).trim().parse().unwrap();
+    assert!(v > 0.0 && v <= 2.0, "{v}");
 }
 
 #[test]

@@ -1,0 +1,117 @@
+//! `wangnoise cube-map`, `wangnoise volume` and `sample` on the Wang solid, end to end.
+
+mod common;
+
+use common::*;
+
+fn s(p: &std::path::Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A block of the solid read from the cube map (`volume --from`) equals the same block
+/// evaluated directly, byte for byte, for every mapping with a 3D form (invariant 1); the
+/// sidecar describes the map; `sample` at a voxel's centre gives the volume's value.
+#[test]
+fn the_solid_from_the_cube_map_is_the_direct_solid() {
+    let d = tmp("volume-map");
+    for noise in ["perlin", "better-gradient", "worley"] {
+        let (tile, cell) = if noise == "worley" { ("20", "4") } else { ("16", "4") };
+        let map = d.join(format!("{noise}.npy"));
+        ok(&["cube-map", noise, "--tile-size", tile, "--cell-size", cell, "--seed", "3", "-o", s(&map)]);
+        let (side, vol) = wangnoise_io::read_cube_map(&map, 1 << 30).unwrap();
+        assert_eq!((side.side, side.colors, side.cubes.len()), (4 * tile.parse::<u32>().unwrap(), 2, 64));
+        assert_eq!(vol.size, [side.side as usize; 3]);
+        for mapping in ["pcg", "md5", "perm:8"] {
+            let (a, b) = (d.join("a.npy"), d.join("b.npy"));
+            let block = ["--cubes", "3x2x2", "--origin", "-1,5,-7", "--mapping", mapping];
+            let json = map.with_extension("json");
+            ok(&[&["volume", "--from", s(&json)][..], &block, &["-o", s(&a)]].concat());
+            let direct = [noise, "--tile-size", tile, "--cell-size", cell, "--seed", "3"];
+            ok(&[&["volume"][..], &direct, &block, &["-o", s(&b)]].concat());
+            assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "{noise} {mapping}");
+        }
+    }
+    // sample: voxel (x, y, z) of the block is the point at its centre (cells of 4 voxels split
+    // exactly, so the values are equal).
+    let v = d.join("v.npy");
+    ok(&[
+        "volume",
+        "perlin",
+        "--tile-size",
+        "16",
+        "--cell-size",
+        "4",
+        "--cubes",
+        "2x2x2",
+        "--mapping",
+        "md5",
+        "-o",
+        s(&v),
+    ]);
+    let vol = wangnoise_io::read_volume_npy(&v, 1 << 30).unwrap();
+    let out = ok(&[
+        "sample",
+        "perlin",
+        "--addressing",
+        "wang-plane",
+        "--tile-size",
+        "16",
+        "--cell-size",
+        "4",
+        "--mapping",
+        "md5",
+        "0.5,0.5,0.5",
+        "20.5,3.5,9.5",
+        "31.5,17.5,30.5",
+    ]);
+    let got: Vec<f32> = out.lines().map(|l| l.parse().unwrap()).collect();
+    let at = |x: usize, y: usize, z: usize| vol.data[(z * 32 + y) * 32 + x];
+    assert_eq!(got, vec![at(0, 0, 0), at(20, 3, 9), at(31, 17, 30)]);
+    // The cube map through sample's wang-map is the cube map's voxels.
+    let map = wangnoise_io::read_cube_map(d.join("perlin.json"), 1 << 30).unwrap().1;
+    let out = ok(&[
+        "sample",
+        "perlin",
+        "--addressing",
+        "wang-map",
+        "--tile-size",
+        "16",
+        "--cell-size",
+        "4",
+        "--seed",
+        "3",
+        "5.5,40.5,63.5",
+    ]);
+    assert_eq!(out.trim().parse::<f32>().unwrap(), map.data[(63 * 64 + 40) * 64 + 5]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Refusals name the value and what is accepted, before any work: huge volumes with their
+/// memory estimate and the flag that raises the limit, outputs that are not .npy, mappings
+/// without a 3D form, noises without one, cubes too small for the band, bad block sizes.
+#[test]
+fn refusals_are_clear() {
+    let d = tmp("volume-refusals");
+    let out = d.join("x.npy");
+    refused(
+        &["volume", "perlin", "--cubes", "1000x1000x1000", "-o", s(&out)],
+        &["32000x32000x32000 voxels", "MiB", "--max-memory-mib"],
+    );
+    refused(
+        &["cube-map", "perlin", "--colors", "4", "--tile-size", "64", "-o", s(&out)],
+        &["1024x1024x1024 voxels", "--max-memory-mib"],
+    );
+    refused(&["volume", "perlin", "-o", s(&d.join("x.png"))], &["x.png", ".npy"]);
+    refused(&["volume", "perlin", "--mapping", "bbs", "-o", s(&out)], &["bbs", "Wang cubes", "pcg, md5, perm:N"]);
+    refused(
+        &["sample", "perlin", "--addressing", "wang-plane", "--mapping", "stochastic", "1,2,3"],
+        &["stochastic", "Wang cubes"],
+    );
+    refused(&["volume", "gabor", "-o", s(&out)], &["gabor", "better-gradient, worley"]);
+    refused(&["volume", "worley", "-o", s(&out)], &["cells per tile 2", "at least 5"]);
+    refused(&["volume", "perlin", "--cubes", "2x0x2", "-o", s(&out)], &["--cubes '2x0x2'", "WxHxD"]);
+    refused(&["volume", "perlin", "--addressing", "wang-plane", "-o", s(&out)], &["wang-plane", "wang-solid"]);
+    refused(&["volume", "perlin", "--addressing", "unbounded", "--mapping", "md5", "-o", s(&out)], &["--mapping"]);
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
