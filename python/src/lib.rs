@@ -16,6 +16,7 @@ mod maps;
 mod params;
 mod points;
 mod threads;
+mod volumes;
 
 /// What every module uses: the crates' items and each module's own.
 mod prelude {
@@ -43,10 +44,11 @@ mod prelude {
     pub(crate) use crate::params::*;
     pub(crate) use crate::points::*;
     pub(crate) use crate::threads::*;
+    pub(crate) use crate::volumes::*;
+    pub(crate) use wangnoise::error::NotAccepted;
     pub(crate) use wangnoise::field::{
         Addressing, AddressingName, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec,
     };
-    pub(crate) use wangnoise::error::NotAccepted;
     pub(crate) use wangnoise::params::{Given, ParamDef, ParamDefault, ParamType, ParamValue, Spelling, PARAMS};
     pub(crate) use wangnoise::raster::{check_memory, check_region, render_map, render_region, WangSampler};
     pub(crate) use wangnoise::solid::{Addressing3, Field3};
@@ -67,6 +69,8 @@ fn _wangnoise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plane_from_map, m)?)?;
     m.add_function(wrap_pyfunction!(tile_edges, m)?)?;
     m.add_function(wrap_pyfunction!(sample, m)?)?;
+    m.add_function(wrap_pyfunction!(volume, m)?)?;
+    m.add_function(wrap_pyfunction!(cube_map, m)?)?;
     m.add_function(wrap_pyfunction!(load_map, m)?)?;
     m.add_function(wrap_pyfunction!(save_map, m)?)?;
     m.add_function(wrap_pyfunction!(noise_defaults, m)?)?;

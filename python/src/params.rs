@@ -58,9 +58,19 @@ pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
 
 /// The CLI's `MappingArgs::build`.
 pub(crate) fn mapping(o: &Opts<'_>, colors: u32, default_seed: u32) -> PyResult<TileMapping> {
+    Ok(mapping_with_spec(o, colors, default_seed)?.2)
+}
+
+/// [`mapping`] with the spec and seed it was built from (a cube mapping is built from them).
+pub(crate) fn mapping_with_spec(
+    o: &Opts<'_>,
+    colors: u32,
+    default_seed: u32,
+) -> PyResult<(MappingSpec, u32, TileMapping)> {
     let spec: MappingSpec = o.string("mapping", &MappingSpec::default().to_string())?.parse().map_err(core_err)?;
     let seed = o.opt_u32("mapping_seed")?.unwrap_or(default_seed);
-    TileMapping::new(&spec, colors, seed).map_err(core_err)
+    let m = TileMapping::new(&spec, colors, seed).map_err(core_err)?;
+    Ok((spec, seed, m))
 }
 
 pub(crate) fn render_path(o: &Opts<'_>) -> PyResult<RenderPath> {
@@ -75,8 +85,13 @@ pub(crate) fn memory_limit(o: &Opts<'_>) -> PyResult<u64> {
     Ok(o.u64("max_memory_mib", wangnoise::raster::DEFAULT_MEMORY_LIMIT >> 20)?.saturating_mul(1 << 20))
 }
 
-/// The CLI's `--addressing`; tiling and mapping parameters only where they apply.
-pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing, Option<Addressing3>, String)> {
+/// The 3D addressing of the same name, or why there is none (a mapping without a 3D form):
+/// refused only when 3D points come.
+pub(crate) type Addressing3Or = std::result::Result<Addressing3, wangnoise::Error>;
+
+/// The CLI's `--addressing`; tiling and mapping parameters only where they apply. With
+/// wang-map the 3D addressing is the cube map, with wang-plane the Wang solid.
+pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing, Addressing3Or, String)> {
     let text = o.string("addressing", "unbounded")?;
     let name: AddressingName = text.parse().map_err(core_err)?;
     let tiled = if name.has_tiles() { None } else { Some("wang-map and wang-plane") };
@@ -89,8 +104,9 @@ pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing
         }
     }
     let t = if name.has_tiles() { tiling(o)? } else { TilingSpec::default() };
-    let m = if name.has_mapping() { Some(mapping(o, t.colors, spec.seed)?) } else { None };
-    let (a2, a3) = name.build(t, m).map_err(core_err)?;
+    let m = if name.has_mapping() { Some(mapping_with_spec(o, t.colors, spec.seed)?) } else { None };
+    let a3 = Addressing3::for_name(name, t, m.as_ref().map(|(s, seed, _)| (s, *seed)));
+    let (a2, _) = name.build(t, m.map(|m| m.2)).map_err(core_err)?;
     Ok((a2, a3, text))
 }
 

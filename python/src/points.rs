@@ -15,7 +15,7 @@ pub(crate) fn sample<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f32>>> {
     let o = Opts::new(py, "sample", kwargs)?;
     let spec = noise_spec(noise, &o)?;
-    let (addr, addr3, name) = addressing(&o, &spec)?;
+    let (addr, addr3, _) = addressing(&o, &spec)?;
     o.finish()?;
     let (cx, shape) = Coord::new(x, "x")?;
     let (cy, shape_y) = Coord::new(y, "y")?;
@@ -30,11 +30,7 @@ pub(crate) fn sample<'py>(
     let field = Field::new(&spec, &addr).map_err(core_err)?;
     let field3 = match cz {
         None => None,
-        Some(_) => {
-            let a3 = addr3
-                .ok_or_else(|| value_err(format!("3D points need unbounded or periodic addressing, not {name}")))?;
-            Some(Field3::new(&spec, a3).map_err(core_err)?)
-        }
+        Some(_) => Some(Field3::new(&spec, addr3.map_err(core_err)?).map_err(core_err)?),
     };
     let dims = if cz.is_some() { 3 } else { 2 };
     let reader = {

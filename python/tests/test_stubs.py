@@ -75,7 +75,8 @@ def test_stub_noise_parameters_are_the_cores_table():
     spec.loader.exec_module(stub_params)
     table = json.loads(wangnoise._wangnoise.param_table())
     text = STUB.read_text()
-    assert len(stub_params.PATTERN.findall(text)) == 4
+    # generate, render, plane, sample, volume, cube_map
+    assert len(stub_params.PATTERN.findall(text)) == 6
     assert stub_params.render(text, table) == text, "run: python python/tools/stub_params.py"
     # The table names every parameter of every noise's sidecar object.
     for noise in wangnoise.NOISES:

@@ -206,18 +206,7 @@ pub fn run_volume(a: &VolumeArgs) -> Result<(), CliError> {
             let spec = a.noise_args.spec(noise)?;
             reach3_of(&spec.noise)?;
             let tiling = a.tiling.spec()?;
-            let name = match a.addressing.as_str() {
-                "wang-solid" => AddressingName::WangPlane,
-                "wang-map" => AddressingName::WangMap,
-                other => match other.parse::<AddressingName>() {
-                    Ok(n @ (AddressingName::Unbounded | AddressingName::Periodic(_))) => n,
-                    _ => {
-                        return Err(CliError(format!(
-                            "invalid --addressing '{other}': accepted: wang-solid, wang-map, unbounded, periodic:P (P voxels)"
-                        )))
-                    }
-                },
-            };
+            let name = Addressing3::parse_volume_name(&a.addressing)?;
             if name != AddressingName::WangPlane {
                 refuse_given(MAPPING_FLAGS, &format!("with --addressing {} (no cube mapping)", a.addressing))?;
             }

@@ -37,6 +37,8 @@ __all__ = [
     "plane",
     "render",
     "sample",
+    "volume",
+    "cube_map",
     "tile_edges",
     "load_map",
     "save_map",
@@ -319,7 +321,9 @@ sample.__doc__ = _doc(
     ``sample(noise, x, y)`` and ``sample(noise, x, y, z)`` take coordinate arrays that
     broadcast together. Points are in pixels (the lattice spacing is ``cell_size`` pixels);
     a map's pixel ``(px, py)`` is the point ``(px + 0.5, py + 0.5)``. 3D points: perlin,
-    perlin-xor, olano and better-gradient, with unbounded or periodic addressing.
+    perlin-xor, olano, better-gradient and worley, under every addressing: wang-map reads the
+    cube map, wang-plane the infinite Wang solid laid by ``mapping`` (pcg, md5 or perm:N), as
+    :func:`volume` (whose voxel ``(x, y, z)`` is the point at its centre).
 
     Parameters
     ----------
@@ -358,6 +362,96 @@ sample.__doc__ = _doc(
     >>> float(wangnoise.sample("olano", 10.0, 20.0, addressing="wang-plane", mapping="md5")) == float(
     ...     wangnoise.sample("olano", [10.0, 20.0], addressing="wang-plane", mapping="md5"))
     True
+    """
+)
+
+
+def volume(noise: str, **params):
+    return _core.volume(noise, **params)
+
+
+volume.__doc__ = _doc(
+    """A block of solid noise: ``cubes`` Wang cubes from cube ``origin`` of the infinite Wang
+    solid (the CLI's ``wangnoise volume``), or of the cube map, unbounded or periodic space.
+
+    Returns a float32 array of shape ``(z, y, x)``, ``cubes * tile_size`` voxels along each axis.
+
+    Parameters
+    ----------
+    noise : str
+        perlin, perlin-xor, olano, better-gradient or worley (the noises with a 3D form).
+    cubes : (int, int, int), default (2, 2, 2)
+        Block size in cubes along x, y, z.
+    origin : (int, int, int), default (0, 0, 0)
+        Cube coordinates of the block's first cube (may be negative).
+    addressing : str, default "wang-solid"
+        wang-solid (laid by ``mapping``), wang-map (the cube map, a torus), unbounded,
+        periodic:P (P voxels).
+{NOISE_PARAMS}
+    colors : int, default 2
+        Face colors K (the cube map holds K**6 cubes).
+    tile_size : int, default 32
+        Cube side in voxels (a multiple of the cell size).
+    band : int, optional
+        Band width in cells along each face (default: the least the noise needs).
+    mapping : str, default "pcg"
+        Cube mapping (wang-solid only): pcg, md5 or perm:N.
+    mapping_seed : int, optional
+        Seed of the cube mapping (default: the noise seed).
+    max_memory_mib : int, default 4096
+        Refuse volumes whose memory estimate (8 bytes a voxel) exceeds this.
+
+    Examples
+    --------
+    >>> v = wangnoise.volume("perlin", cubes=(2, 2, 1), tile_size=16, cell_size=4, mapping="md5")
+    >>> v.shape, v.dtype
+    ((16, 32, 32), dtype('float32'))
+    >>> p = wangnoise.sample("perlin", 5.5, 7.5, 3.5, addressing="wang-plane", tile_size=16, cell_size=4,
+    ...                      mapping="md5")
+    >>> bool(p == v[3, 7, 5])
+    True
+    """
+)
+
+
+def cube_map(noise: str, **params):
+    data, meta = _core.cube_map(noise, **params)
+    meta = _json.loads(meta)
+    # A sidecar names its volume file and its CRC; an array in memory has neither.
+    meta.pop("image", None)
+    meta.pop("image_crc32", None)
+    return data, meta
+
+
+cube_map.__doc__ = _doc(
+    """The cube map: all ``colors**6`` Wang cubes in Wei's layout on every axis, and its
+    sidecar (the CLI's ``wangnoise cube-map``; docs/formats.md, "Cube maps").
+
+    Returns ``(map, meta)``: a float32 array of shape ``(S, S, S)`` (z, y, x) with ``S =
+    colors**2 * tile_size``, and a dict equal to the sidecar the CLI writes, less its ``image``
+    and ``image_crc32`` fields (which describe a file). Cube ``meta["cubes"][i]`` with faces
+    ``[W, E, N, S, F, B]`` lies at ``at = [col, row, layer]``: voxels
+    ``map[layer*T:(layer+1)*T, row*T:(row+1)*T, col*T:(col+1)*T]`` with ``T = tile_size``.
+
+    Parameters
+    ----------
+    noise : str
+        perlin, perlin-xor, olano, better-gradient or worley.
+{NOISE_PARAMS}
+    colors : int, default 2
+        Face colors K.
+    tile_size : int, default 32
+        Cube side in voxels (a multiple of the cell size).
+    band : int, optional
+        Band width in cells along each face.
+    max_memory_mib : int, default 4096
+        Refuse maps whose memory estimate (8 bytes a voxel) exceeds this.
+
+    Examples
+    --------
+    >>> m, meta = wangnoise.cube_map("perlin", tile_size=8, cell_size=4)
+    >>> m.shape, len(meta["cubes"]), meta["layout"]
+    ((32, 32, 32), 64, 'wei2004-3d')
     """
 )
 

@@ -49,6 +49,22 @@ impl Addressing3 {
         })
     }
 
+    /// What [`Addressing3::parse_volume_name`] accepts, for messages.
+    pub const VOLUME_HELP: &'static str = "accepted: wang-solid, wang-map, unbounded, periodic:P (P voxels)";
+
+    /// The faces' volume addressing names: `wang-solid` (the Wang solid: [`AddressingName::WangPlane`]'s
+    /// 3D form), `wang-map`, `unbounded`, `periodic:P`.
+    pub fn parse_volume_name(text: &str) -> Result<AddressingName> {
+        Ok(match text {
+            "wang-solid" => AddressingName::WangPlane,
+            "wang-map" => AddressingName::WangMap,
+            t => match t.parse::<AddressingName>() {
+                Ok(n @ (AddressingName::Unbounded | AddressingName::Periodic(_))) => n,
+                _ => return Err(Error::invalid("addressing", format!("'{t}'"), Self::VOLUME_HELP)),
+            },
+        })
+    }
+
     /// The tiling of the cube map or the solid.
     pub fn tiling(&self) -> Option<&TilingSpec> {
         match self {
