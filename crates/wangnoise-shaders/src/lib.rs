@@ -53,6 +53,11 @@ pub const LIBRARY: [Source; 10] = [
     source!("sample_texture.wgsl"),
 ];
 
+/// Solid noise on Wang cubes (issue 17): cube mappings, the 3D key scheme, 3D Perlin noise and
+/// the cube map's 3D-texture sampler. After `hash.wgsl` and `tiling.wgsl`; not yet in
+/// [`LIBRARY`] (nor in the exports): `crates/wangnoise-gpu/tests/solid.rs` runs it.
+pub const SOLID: Source = source!("solid.wgsl");
+
 /// The library without the texture-taking functions of `sample_texture.wgsl` (which the
 /// non-WGSL exports write in their own syntax).
 pub fn library_without_textures() -> impl Iterator<Item = &'static Source> {

@@ -125,6 +125,11 @@ impl<C: FaceColors> Wang3<C> {
         let c = cells_per_tile;
         Ok(Wang3 { c: c as i32, lo: lo as i32, hi: hi as i32, band, colors, div: Divisor::new(c) })
     }
+    /// The key zones' widths (as [`Wang::zone_bounds`]): local indices `< lo` take their key
+    /// from the cube's own face line, those `>= cells_per_tile - hi` from the next one.
+    pub fn zone_bounds(&self) -> (u32, u32) {
+        (self.lo as u32, self.hi as u32)
+    }
     /// Lattice steps or cells per cube side.
     pub fn cells_per_tile(&self) -> u32 {
         self.c as u32

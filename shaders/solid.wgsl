@@ -1,0 +1,190 @@
+// ---------------------------------------------------------------------------------------------
+// solid.wgsl: solid noise on Wang cubes (issue 17), the CPU's crates/wangnoise/src/tiling/cube.rs
+// (cube mappings pcg and md5, the cube map), address3.rs (the 3D key scheme) and the 3D Perlin
+// noise of noise/perlin.rs (Perlin's improved noise with his 16 cube gradients, permutation hash),
+// and a sampler of the cube map as a 3D texture with explicit gradients (the solid read from the
+// map, as the CPU's solid::volume::CubeSampler). Needs hash.wgsl and tiling.wgsl before it and
+// wn_table from a data module; not yet part of the exported library (wangnoise shader).
+// ---------------------------------------------------------------------------------------------
+
+// The solid's addressing: K colors, the mapping's mixed seed, c cells per cube side, the zone
+// bounds lo/hi of Wang3::new, and what colors the faces (0 pcg, 1 md5, 2 the cube map).
+struct WnSolid {
+    k: u32,
+    seed: u32,
+    c: i32,
+    lo: i32,
+    hi: i32,
+    mapping: u32,
+}
+
+const WN_SOLID_PCG: u32 = 0u;
+const WN_SOLID_MD5: u32 = 1u;
+const WN_SOLID_MAP: u32 = 2u;
+
+// pcg4d of Jarzynski & Olano (2020).
+fn wn_pcg4d(v_in: vec4<u32>) -> vec4<u32> {
+    var v = v_in * 1664525u + vec4<u32>(1013904223u);
+    v.x = v.x + v.y * v.w;
+    v.y = v.y + v.z * v.x;
+    v.z = v.z + v.x * v.y;
+    v.w = v.w + v.y * v.z;
+    v = v ^ (v >> vec4<u32>(16u));
+    v.x = v.x + v.y * v.w;
+    v.y = v.y + v.z * v.x;
+    v.z = v.z + v.x * v.y;
+    v.w = v.w + v.y * v.z;
+    return v;
+}
+
+// Color of the face across `axis` at face line p[axis], beside cube p on the other axes.
+fn wn_solid_face(s: WnSolid, axis: u32, p: vec3<i32>) -> u32 {
+    if s.mapping == WN_SOLID_MAP {
+        return wn_pair_at(wn_wrap(p[axis], s.k * s.k)).x;
+    }
+    let w = vec4<u32>(bitcast<vec3<u32>>(p), s.seed);
+    var h: vec4<u32>;
+    if s.mapping == WN_SOLID_PCG {
+        h = wn_pcg4d(w);
+    } else {
+        h = wn_md5_words(w);
+    }
+    return wn_hash_color(h[axis], s.k);
+}
+
+// Map position of cube t: (P(W, E), P(N, S), P(F, B)).
+fn wn_solid_cube_position(s: WnSolid, t: vec3<i32>) -> vec3<u32> {
+    let side = s.k * s.k;
+    if s.mapping == WN_SOLID_MAP {
+        return vec3<u32>(wn_wrap(t.x, side), wn_wrap(t.y, side), wn_wrap(t.z, side));
+    }
+    var pos = vec3<u32>(0u);
+    for (var a = 0u; a < 3u; a = a + 1u) {
+        var q = t;
+        q[a] = q[a] + 1;
+        pos[a] = wn_pair_index(wn_solid_face(s, a, t), wn_solid_face(s, a, q));
+    }
+    return pos;
+}
+
+// The key of lattice point or cell i (address3.rs): per axis h c + l, h the cube's map position
+// (inner), the face color on the two in-face axes (one zone axis), or 0 (cube edges, corners).
+fn wn_solid_key(s: WnSolid, i: vec3<i32>) -> vec3<i32> {
+    var at = vec3<i32>(0);
+    var l = vec3<i32>(0);
+    var zones = 0u;
+    var za = 0u;
+    for (var a = 0u; a < 3u; a = a + 1u) {
+        let t = wn_floor_div(i[a], s.c);
+        let r = i[a] - t * s.c;
+        l[a] = r;
+        at[a] = t;
+        if r < s.lo {
+            zones = zones + 1u;
+            za = a;
+        } else if r >= s.c - s.hi {
+            at[a] = t + 1;
+            zones = zones + 1u;
+            za = a;
+        }
+    }
+    var high = vec3<i32>(0);
+    if zones == 0u {
+        high = vec3<i32>(wn_solid_cube_position(s, at));
+    } else if zones == 1u {
+        high = vec3<i32>(i32(wn_solid_face(s, za, at)));
+        high[za] = 0;
+    }
+    return high * s.c + l;
+}
+
+// Perlin's 2002 gradient rule as vectors (noise/perlin.rs GRADIENTS).
+fn wn_grad3(i: u32) -> vec3<f32> {
+    switch i {
+        case 0u, 12u: { return vec3<f32>(1.0, 1.0, 0.0); }
+        case 1u, 14u: { return vec3<f32>(-1.0, 1.0, 0.0); }
+        case 2u: { return vec3<f32>(1.0, -1.0, 0.0); }
+        case 3u: { return vec3<f32>(-1.0, -1.0, 0.0); }
+        case 4u: { return vec3<f32>(1.0, 0.0, 1.0); }
+        case 5u: { return vec3<f32>(-1.0, 0.0, 1.0); }
+        case 6u: { return vec3<f32>(1.0, 0.0, -1.0); }
+        case 7u: { return vec3<f32>(-1.0, 0.0, -1.0); }
+        case 8u: { return vec3<f32>(0.0, 1.0, 1.0); }
+        case 9u, 13u: { return vec3<f32>(0.0, -1.0, 1.0); }
+        case 10u: { return vec3<f32>(0.0, 1.0, -1.0); }
+        default: { return vec3<f32>(0.0, -1.0, -1.0); }
+    }
+}
+
+// P[(P[(P[x] + y) & m] + z) & m] & 15, the table at wn_table offset p of mask + 1 entries.
+fn wn_perm3_index(p: u32, mask: u32, key: vec3<i32>) -> u32 {
+    let k = bitcast<vec3<u32>>(key);
+    let a = wn_table(p + (k.x & mask));
+    let b = wn_table(p + ((a + k.y) & mask));
+    return wn_table(p + ((b + k.z) & mask)) & 15u;
+}
+
+fn wn_solid_corner(s: WnSolid, p: u32, mask: u32, cell: vec3<i32>, d: vec3<i32>, f: vec3<f32>) -> f32 {
+    let g = wn_grad3(wn_perm3_index(p, mask, wn_solid_key(s, cell + d)));
+    let q = f - vec3<f32>(d);
+    // The CPU's order: (gx x + gy y) + gz z.
+    return (g.x * q.x + g.y * q.y) + g.z * q.z;
+}
+
+fn wn_solid_fade(t: f32) -> f32 {
+    return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
+
+fn wn_solid_lerp(t: f32, a: f32, b: f32) -> f32 {
+    return a + t * (b - a);
+}
+
+// Improved Perlin noise of the Wang solid at offset f in lattice cell `cell` (eval3_real).
+fn wn_solid_perlin(s: WnSolid, p: u32, mask: u32, cell: vec3<i32>, f: vec3<f32>) -> f32 {
+    let u = wn_solid_fade(f.x);
+    let v = wn_solid_fade(f.y);
+    let w = wn_solid_fade(f.z);
+    let n000 = wn_solid_corner(s, p, mask, cell, vec3<i32>(0, 0, 0), f);
+    let n100 = wn_solid_corner(s, p, mask, cell, vec3<i32>(1, 0, 0), f);
+    let n010 = wn_solid_corner(s, p, mask, cell, vec3<i32>(0, 1, 0), f);
+    let n110 = wn_solid_corner(s, p, mask, cell, vec3<i32>(1, 1, 0), f);
+    let n001 = wn_solid_corner(s, p, mask, cell, vec3<i32>(0, 0, 1), f);
+    let n101 = wn_solid_corner(s, p, mask, cell, vec3<i32>(1, 0, 1), f);
+    let n011 = wn_solid_corner(s, p, mask, cell, vec3<i32>(0, 1, 1), f);
+    let n111 = wn_solid_corner(s, p, mask, cell, vec3<i32>(1, 1, 1), f);
+    let z0 = wn_solid_lerp(v, wn_solid_lerp(u, n000, n100), wn_solid_lerp(u, n010, n110));
+    let z1 = wn_solid_lerp(v, wn_solid_lerp(u, n001, n101), wn_solid_lerp(u, n011, n111));
+    return wn_solid_lerp(w, z0, z1);
+}
+
+// Voxel centre (x, y, z) split into cell and offset as the CPU's split_pixel: a voxel of the
+// solid and the same voxel of its map cube get the same offsets.
+fn wn_solid_perlin_voxel(s: WnSolid, p: u32, mask: u32, cell_size: i32, voxel: vec3<i32>) -> f32 {
+    var cell = vec3<i32>(0);
+    var f = vec3<f32>(0.0);
+    for (var a = 0u; a < 3u; a = a + 1u) {
+        cell[a] = wn_floor_div(voxel[a], cell_size);
+        f[a] = (f32(voxel[a] - cell[a] * cell_size) + 0.5) / f32(cell_size);
+    }
+    return wn_solid_perlin(s, p, mask, cell, f);
+}
+
+// The cube map (cubes of `tile` voxels, K^2 tile a side) sampled as a 3D texture at the solid's
+// point `pos` (voxels), with explicit gradients in voxels per pixel: the texture coordinates of
+// the point's own cube at its map position, so the hardware's filter reads the map there (as the
+// 2D wn_texture_sample; exact with a nearest sampler, within a cube with a linear one).
+fn wn_solid_texture_sample(
+    map: texture_3d<f32>,
+    smp: sampler,
+    s: WnSolid,
+    tile: f32,
+    pos: vec3<f32>,
+    ddx: vec3<f32>,
+    ddy: vec3<f32>,
+) -> vec4<f32> {
+    let t = floor(pos / tile);
+    let at = vec3<f32>(wn_solid_cube_position(s, vec3<i32>(t)));
+    let side = f32(s.k * s.k) * tile;
+    let uvw = (at * tile + (pos - t * tile)) / side;
+    return textureSampleGrad(map, smp, uvw, ddx / side, ddy / side);
+}
