@@ -19,6 +19,7 @@ mod compute;
 mod custom;
 mod render;
 mod specialised;
+mod volume;
 
 pub use compute::HashMode;
 use compute::{Compute, Job};

@@ -97,3 +97,65 @@ fn solid_keys_faces_and_perlin_equal_the_cpu() {
     check("md5", 1, m.hash_seed(), SolidColors::new(m.clone()));
     check("cube map", 2, 0, CubeMapColors::new(CubeLayout::new(2).unwrap()));
 }
+
+/// The 3D-texture sampler: the cube map (CPU) as a texture, sampled at voxel centres of the
+/// solid with explicit (zero) gradients and a nearest sampler, equals the CPU's solid read from
+/// the map (`CubeSampler`) bit for bit, across cube faces at negative and positive coordinates;
+/// and so the direct Wang solid (invariant 1, tests/cubes.rs).
+#[test]
+fn the_cube_map_texture_sampler_reads_the_solid() {
+    use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
+    use wangnoise::solid::volume::{render_cube_map, CubeSampler};
+    use wangnoise::solid::{Addressing3, Field3};
+    let Some(g) = gpu() else { return };
+    let tiling = TilingSpec { colors: 2, tile_size: 16, band: None };
+    let spec = NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 4, 2);
+    let map = render_cube_map(&Field3::new(&spec, Addressing3::WangMap(tiling)).unwrap(), &tiling);
+    let m = CubeMapping::new(&MappingSpec::Pcg, 2, 8).unwrap();
+    let src = format!(
+        "{}
+fn wn_table(i: u32) -> u32 {{
+    return 0u;
+}}
+fn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{
+    return 0u;
+}}
+fn wn_plane_colors() -> u32 {{
+    return 2u;
+}}
+@group(0) @binding(0) var<storage, read_write> out: array<u32>;
+@group(0) @binding(1) var cubes: texture_3d<f32>;
+@group(0) @binding(2) var nearest: sampler;
+@compute @workgroup_size(8, 8, 1)
+fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let s = WnSolid(2u, {}u, 4, 1, 0, 0u);
+    let v = vec3<i32>(id) + vec3<i32>({}, {}, {});
+    let k = (id.z * {}u + id.y) * {}u + id.x;
+    let zero = vec3<f32>(0.0);
+    out[k] = bitcast<u32>(wn_solid_texture_sample(cubes, nearest, s, 16.0, vec3<f32>(v) + 0.5, zero, zero).x);
+}}
+",
+        concat([&LIBRARY[0], &LIBRARY[1], &SOLID]),
+        m.hash_seed(),
+        ORIGIN[0],
+        ORIGIN[1],
+        ORIGIN[2],
+        SIZE[1],
+        SIZE[0],
+    );
+    let n = (SIZE[0] * SIZE[1] * SIZE[2]) as usize;
+    let got =
+        g.run_custom_volume(&src, "volume_main", n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], &map, 64);
+    let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
+    let mut differ = 0;
+    for z in 0..SIZE[2] {
+        for y in 0..SIZE[1] {
+            for x in 0..SIZE[0] {
+                let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
+                let want = sampler.voxel((x + ORIGIN[0]) as i64, (y + ORIGIN[1]) as i64, (z + ORIGIN[2]) as i64);
+                differ += (got[k] != want.to_bits()) as u32;
+            }
+        }
+    }
+    assert_eq!(differ, 0, "{differ} of {n} voxels differ from the CPU's solid read from the map");
+}
