@@ -1,6 +1,6 @@
 //! `wangnoise demo`: the main job on an embedded default. Writes fBm on the Wang plane beside a
 //! periodic texture of equal memory (`demo/showcase.rs`), maps and planes for every noise, the
-//! paper's Tables 1-2 and Figs. 6-8 (`demo/paper.rs`), the README's pictures (`readme/`), and an
+//! paper's Tables 1-2 and Figs. 6-8 (`demo/paper.rs`), solid noise on Wang cubes (`demo/solid.rs`), the README's pictures (`readme/`), and an
 //! `index.html` gallery that shows them with their parameters and measured numbers.
 
 mod cells;
@@ -9,6 +9,7 @@ mod horizon;
 mod paper;
 mod picture;
 mod showcase;
+mod solid;
 
 use crate::output::{draw_edges, grey_rgb, noise_json, write_map_files};
 use crate::CliError;
@@ -53,12 +54,12 @@ impl Ctx {
 }
 
 pub fn run(a: &DemoArgs) -> Result<(), CliError> {
-    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures", "showcase", "readme", "mips"] {
+    for sub in ["", "maps", "planes", "fig8", "patterns", "tables", "textures", "showcase", "readme", "mips", "solid"] {
         let d = a.output.join(sub);
         std::fs::create_dir_all(&d).map_err(|e| CliError(format!("cannot create {}: {e}", d.display())))?;
     }
     let mut ctx = Ctx { dir: a.output.clone(), gallery: Gallery::new("wangnoise demo"), numbers: Vec::new() };
-    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 10] = [
+    let steps: [(&str, fn(&mut Ctx) -> Result<(), CliError>); 11] = [
         ("plane at a glance", showcase::showcase),
         ("mip chains", horizon::horizon),
         ("Fig. 7", paper::fig7),
@@ -68,6 +69,7 @@ pub fn run(a: &DemoArgs) -> Result<(), CliError> {
         ("Tables 1-2", paper::tables),
         ("Fig. 6", paper::fig6),
         ("Fig. 8", paper::fig8),
+        ("solid noise", solid::solid),
         ("every number", paper::numbers),
     ];
     let bar = indicatif::ProgressBar::new(steps.len() as u64);
