@@ -209,7 +209,8 @@ fn bad_input_is_refused_with_exit_2_and_no_file() {
     refused(&["plane", "--from", d.join("missing.json").to_str().unwrap(), "-o", o], &["missing.json"]);
     refused(&["plane", "perlin", "--tiles", "0x3", "-o", o], &["--tiles"]);
     refused(&["sample", "perlin", "1,2,3,4"], &["invalid point"]);
-    refused(&["sample", "perlin", "--addressing", "wang-map", "1,2,3"], &["3D points"]);
+    // 3D points take the Wang solid (issue 17), with a cube mapping only.
+    refused(&["sample", "perlin", "--addressing", "wang-plane", "--mapping", "bbs", "1,2,3"], &["bbs", "Wang cubes"]);
     // A corrupt sidecar and an image that does not match its sidecar.
     std::fs::write(d.join("bad.json"), "{not json").unwrap();
     refused(&["plane", "--from", d.join("bad.json").to_str().unwrap(), "-o", o], &["bad.json"]);
