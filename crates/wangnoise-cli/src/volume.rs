@@ -181,11 +181,15 @@ pub fn run_volume(a: &VolumeArgs) -> Result<(), CliError> {
     check_npy(&a.output)?;
     let (data, size) = match (&a.from, &a.noise) {
         (Some(from), _) => {
-            if !a.noise_args.given_flags().is_empty() || crate::args::given("addressing") {
+            let mut given = a.noise_args.given_flags();
+            if crate::args::given("addressing") {
+                given.push("--addressing".into());
+            }
+            if !given.is_empty() {
                 return Err(CliError(format!(
                     "--from {} reads a cube map: its noise, tiling and addressing are the map's (given: {})",
                     from.display(),
-                    a.noise_args.given_flags().join(", ")
+                    given.join(", ")
                 )));
             }
             refuse_given(&["colors", "tile_size", "band"], "with --from (the cube map's own)")?;

@@ -112,6 +112,15 @@ fn refusals_are_clear() {
     refused(&["volume", "perlin", "--cubes", "2x0x2", "-o", s(&out)], &["--cubes '2x0x2'", "WxHxD"]);
     refused(&["volume", "perlin", "--addressing", "wang-plane", "-o", s(&out)], &["wang-plane", "wang-solid"]);
     refused(&["volume", "perlin", "--addressing", "unbounded", "--mapping", "md5", "-o", s(&out)], &["--mapping"]);
+    let map = d.join("m.npy");
+    ok(&["cube-map", "perlin", "--tile-size", "8", "--cell-size", "4", "-o", s(&map)]);
+    let json = map.with_extension("json");
+    refused(&["volume", "--from", s(&json), "--cell-size", "8", "-o", s(&out)], &["--from", "given: --cell-size"]);
+    refused(&["volume", "--from", s(&json), "--addressing", "unbounded", "-o", s(&out)], &["given: --addressing"]);
+    refused(&["volume", "--from", s(&json), "--colors", "3", "-o", s(&out)], &["--colors"]);
+    // A volume replaced under its sidecar is refused by the recorded CRC.
+    std::fs::write(&map, std::fs::read(&map).unwrap().iter().map(|b| b ^ 1).collect::<Vec<u8>>()).unwrap();
+    refused(&["volume", "--from", s(&json), "-o", s(&out)], &["CRC"]);
     assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
