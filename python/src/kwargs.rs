@@ -116,7 +116,9 @@ impl<'py> Opts<'py> {
         let mut given = Vec::new();
         for (k, v) in self.d.iter() {
             let k: String = k.extract()?;
-            if !v.is_none() && (["colors", "tile_size", "band"].contains(&k.as_str()) || wangnoise::params::def(&k).is_some()) {
+            if !v.is_none()
+                && (["colors", "tile_size", "band"].contains(&k.as_str()) || wangnoise::params::def(&k).is_some())
+            {
                 given.push(k);
             }
         }

@@ -129,3 +129,17 @@ pub(crate) fn cube_map<'py>(
     let json = serde_json::to_string_pretty(&s).map_err(|e| value_err(e.to_string()))?;
     to_array(py, [side as usize; 3], data).map(|a| (a, json))
 }
+
+/// Read a cube map the CLI wrote (its `.json` sidecar or its `.npy`): (float32 array of shape
+/// `(z, y, x)`, sidecar JSON text), the volume checked against the sidecar (size, CRC).
+#[pyfunction]
+pub(crate) fn load_cube_map<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    max_memory_mib: u64,
+) -> PyResult<(Bound<'py, PyArray3<f32>>, String)> {
+    let limit = max_memory_mib.saturating_mul(1 << 20);
+    let (s, v) = compute(py, || wangnoise_io::read_cube_map(&path, limit))?.map_err(io_err)?;
+    let json = serde_json::to_string_pretty(&s).map_err(|e| value_err(e.to_string()))?;
+    to_array(py, v.size, v.data).map(|a| (a, json))
+}

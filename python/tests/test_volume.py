@@ -68,6 +68,12 @@ def test_volumes_and_cube_maps_equal_the_cli(cli, tmp_path):
     side = json.loads(out.with_suffix(".json").read_text())
     assert side.pop("image") == "cubes.npy" and isinstance(side.pop("image_crc32"), int)
     assert side == meta
+    # load_cube_map reads the CLI's files, checked against each other.
+    m2, meta2 = wangnoise.load_cube_map(out.with_suffix(".json"))
+    assert np.array_equal(m2, m) and meta2["image"] == "cubes.npy"
+    out.write_bytes(out.read_bytes()[:-4] + b"\0\0\0\0")
+    with pytest.raises(ValueError, match="CRC"):
+        wangnoise.load_cube_map(out)
 
 
 @pytest.mark.parametrize(

@@ -39,6 +39,7 @@ __all__ = [
     "sample",
     "volume",
     "cube_map",
+    "load_cube_map",
     "tile_edges",
     "load_map",
     "save_map",
@@ -454,6 +455,24 @@ cube_map.__doc__ = _doc(
     ((32, 32, 32), 64, 'wei2004-3d')
     """
 )
+
+
+def load_cube_map(path, max_memory_mib=4096):
+    """Read a cube map that ``wangnoise cube-map`` wrote (give its ``.json`` sidecar or its
+    ``.npy``).
+
+    Returns ``(map, meta)``: float32 of shape ``(S, S, S)`` (z, y, x) and the sidecar as a dict
+    (docs/formats.md, "Cube maps"); the volume is checked against the sidecar (its size and the
+    CRC-32 it records). Raises :class:`FileNotFoundError` for missing files and
+    :class:`ValueError` for files that are not what their sidecar says, or whose reading would
+    need more than ``max_memory_mib`` MiB.
+
+    >>> m, meta = wangnoise.cube_map("perlin", tile_size=8, cell_size=4)
+    >>> meta["side"], meta["cubes"][1]
+    (32, {'at': [1, 0, 0], 'faces': [0, 1, 0, 0, 0, 0]})
+    """
+    data, meta = _core.load_cube_map(_os.fspath(path), max_memory_mib)
+    return data, _json.loads(meta)
 
 
 def tile_edges(meta=None, **params):
