@@ -65,8 +65,8 @@ pub(crate) fn encode(mut w: impl Write, path: &Path, img: &MapImage) -> Result<(
     Ok(())
 }
 
-pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
-    let path = size.path;
+/// The header's dict and where the data starts, after the magic, version and length checks.
+pub(crate) fn read_header(bytes: &[u8], path: &Path) -> Result<(Vec<(String, Lit)>, usize)> {
     let bad = |problem: String| IoError::bad_file(path, problem);
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(bad("not an NPY file (no \\x93NUMPY magic)".into()));
@@ -84,6 +84,13 @@ pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
         .ok_or_else(|| bad(format!("NPY header of {len} bytes runs past the end of the file")))?;
     let text = std::str::from_utf8(&bytes[start..end]).map_err(|_| bad("NPY header is not text".into()))?;
     let dict = parse_dict(text).ok_or_else(|| bad(format!("NPY header is not a dict: {text:?}")))?;
+    Ok((dict, end))
+}
+
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
+    let path = size.path;
+    let bad = |problem: String| IoError::bad_file(path, problem);
+    let (dict, end) = read_header(bytes, path)?;
     let get = |key: &str| dict.iter().find(|(k, _)| k == key).map(|(_, v)| v);
 
     match get("descr") {

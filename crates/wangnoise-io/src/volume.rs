@@ -11,7 +11,7 @@ use wangnoise::tiling::CubeLayout;
 
 use crate::atomic::{write_bytes_atomic, write_text_atomic};
 use crate::error::{IoError, Result};
-use crate::npy::{header_with_shape, parse_dict, show, Lit, MAGIC};
+use crate::npy::{header_with_shape, read_header, show, Lit};
 use crate::value::ValueRange;
 
 /// A block of voxels, x fastest, then y, then z.
@@ -69,22 +69,7 @@ pub fn read_volume_npy(path: impl AsRef<Path>, limit: u64) -> Result<Volume> {
 
 fn decode_volume(bytes: &[u8], path: &Path) -> Result<Volume> {
     let bad = |problem: String| IoError::bad_file(path, problem);
-    if bytes.len() < 10 || &bytes[..6] != MAGIC {
-        return Err(bad("not an NPY file (no \\x93NUMPY magic)".into()));
-    }
-    let (len, start) = match (bytes[6], bytes[7]) {
-        (1, 0) => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10usize),
-        (2, 0) | (3, 0) if bytes.len() >= 12 => {
-            (u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize, 12)
-        }
-        (a, b) => return Err(bad(format!("NPY version {a}.{b}; accepted: 1.0, 2.0, 3.0"))),
-    };
-    let end = start
-        .checked_add(len)
-        .filter(|&e| e <= bytes.len())
-        .ok_or_else(|| bad("NPY header runs past the end".into()))?;
-    let text = std::str::from_utf8(&bytes[start..end]).map_err(|_| bad("NPY header is not text".into()))?;
-    let dict = parse_dict(text).ok_or_else(|| bad(format!("NPY header is not a dict: {text:?}")))?;
+    let (dict, end) = read_header(bytes, path)?;
     let get = |key: &str| dict.iter().find(|(k, _)| k == key).map(|(_, v)| v);
     if !matches!(get("descr"), Some(Lit::Str(d)) if d == "<f4") {
         return Err(bad(format!("NPY dtype {}; accepted: '<f4' (little-endian float32)", show(get("descr")))));

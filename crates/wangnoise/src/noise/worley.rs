@@ -167,6 +167,24 @@ fn unit24(word: u32) -> f32 {
     ((word >> 8) as i32) as f32 * (1.0 / 16777216.0)
 }
 
+/// A cell's number of feature points: the fixed `count`, or a Poisson count by Knuth's product
+/// method with threshold `exp(-mean)` (at most 1024), from the cell's generator (2D and 3D).
+#[inline]
+pub(super) fn point_count(rng: &mut Pcg, exp_neg_mean: Option<f64>, count: u32) -> u32 {
+    match exp_neg_mean {
+        None => count,
+        Some(g) => {
+            let mut n = 0;
+            let mut t = rng.next() as f64 / 4294967296.0;
+            while t > g && n < 1024 {
+                n += 1;
+                t *= rng.next() as f64 / 4294967296.0;
+            }
+            n
+        }
+    }
+}
+
 impl Pcg {
     #[inline]
     pub(super) fn next(&mut self) -> u32 {
@@ -274,18 +292,7 @@ impl WorleyNoise {
     fn features(&self, key: [i32; 2], out: &mut Vec<Feature>) {
         let h = pcg3d([key[0] as u32, key[1] as u32, self.seed]);
         let mut rng = Pcg(h[0]);
-        let n = match self.exp_neg_mean {
-            None => self.count,
-            Some(g) => {
-                let mut n = 0;
-                let mut t = rng.next() as f64 / 4294967296.0;
-                while t > g && n < 1024 {
-                    n += 1;
-                    t *= rng.next() as f64 / 4294967296.0;
-                }
-                n
-            }
-        };
+        let n = point_count(&mut rng, self.exp_neg_mean, self.count);
         for k in 0..n {
             let x = rng.uniform();
             let y = rng.uniform();

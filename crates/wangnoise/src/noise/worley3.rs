@@ -8,7 +8,7 @@
 //! distance may exceed the shell's gap (`worley_search::ring_gap_sides`, which bounds every
 //! metric). Distances are in cell units.
 
-use super::worley::{Pcg, WorleyMetric, WorleyNoise, WorleyOutput, MAX_POINTS, MIN_POINTS};
+use super::worley::{point_count, Pcg, WorleyMetric, WorleyNoise, WorleyOutput, MAX_POINTS, MIN_POINTS};
 use super::worley_search::{may_improve, nth, poisson_below, ring_gap_sides, CLAMP_PROBABILITY};
 use super::Noise3;
 use crate::address::{Address3, Reach};
@@ -90,19 +90,7 @@ impl WorleyNoise3 {
     fn features(&self, key: [i32; 3], out: &mut Vec<Feature3>) {
         let h = pcg4d([key[0] as u32, key[1] as u32, key[2] as u32, self.seed]);
         let mut rng = Pcg(h[0]);
-        let n = match self.exp_neg_mean {
-            None => self.count,
-            Some(g) => {
-                // Knuth's product method, as in 2D.
-                let mut n = 0;
-                let mut t = rng.next() as f64 / 4294967296.0;
-                while t > g && n < 1024 {
-                    n += 1;
-                    t *= rng.next() as f64 / 4294967296.0;
-                }
-                n
-            }
-        };
+        let n = point_count(&mut rng, self.exp_neg_mean, self.count);
         for k in 0..n {
             let p = [rng.uniform(), rng.uniform(), rng.uniform()];
             let id = (pcg2d([h[1], k])[0] >> 8) as f32 * (1.0 / 16777216.0);
