@@ -31,6 +31,11 @@ pub fn encode_u32(height: usize, width: usize, data: &[u32]) -> Vec<u8> {
 
 fn header_of(descr: &str, height: usize, width: usize, channels: usize) -> Vec<u8> {
     let shape = if channels == 1 { format!("({height}, {width})") } else { format!("({height}, {width}, {channels})") };
+    header_with_shape(descr, &shape)
+}
+
+/// The complete header of an array of dtype `descr` and `shape` (a Python tuple literal).
+pub(crate) fn header_with_shape(descr: &str, shape: &str) -> Vec<u8> {
     let mut dict = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // 10 bytes of preamble, the dict, padding spaces and the final newline.
     let unpadded = 10 + dict.len() + 1;
@@ -60,8 +65,8 @@ pub(crate) fn encode(mut w: impl Write, path: &Path, img: &MapImage) -> Result<(
     Ok(())
 }
 
-pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
-    let path = size.path;
+/// The header's dict and where the data starts, after the magic, version and length checks.
+pub(crate) fn read_header(bytes: &[u8], path: &Path) -> Result<(Vec<(String, Lit)>, usize)> {
     let bad = |problem: String| IoError::bad_file(path, problem);
     if bytes.len() < 10 || &bytes[..6] != MAGIC {
         return Err(bad("not an NPY file (no \\x93NUMPY magic)".into()));
@@ -79,6 +84,13 @@ pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
         .ok_or_else(|| bad(format!("NPY header of {len} bytes runs past the end of the file")))?;
     let text = std::str::from_utf8(&bytes[start..end]).map_err(|_| bad("NPY header is not text".into()))?;
     let dict = parse_dict(text).ok_or_else(|| bad(format!("NPY header is not a dict: {text:?}")))?;
+    Ok((dict, end))
+}
+
+pub(crate) fn decode(bytes: &[u8], size: &SizeCheck) -> Result<MapImage> {
+    let path = size.path;
+    let bad = |problem: String| IoError::bad_file(path, problem);
+    let (dict, end) = read_header(bytes, path)?;
     let get = |key: &str| dict.iter().find(|(k, _)| k == key).map(|(_, v)| v);
 
     match get("descr") {
@@ -133,7 +145,7 @@ pub(crate) enum Lit {
     Tuple(Vec<Lit>),
 }
 
-fn show(v: Option<&Lit>) -> String {
+pub(crate) fn show(v: Option<&Lit>) -> String {
     match v {
         None => "missing".into(),
         Some(Lit::Str(s)) => format!("'{s}'"),
