@@ -196,7 +196,12 @@ pub(crate) fn tile_edges<'py>(
                 TileKind::Edge => mapping.tile(tx, ty),
                 TileKind::Corner => {
                     let c = Placement::corner_tile(&mapping, tx, ty);
-                    Tile { w: c.nw * colors + c.sw, e: c.ne * colors + c.se, n: c.nw * colors + c.ne, s: c.sw * colors + c.se }
+                    Tile {
+                        w: c.nw * colors + c.sw,
+                        e: c.ne * colors + c.se,
+                        n: c.nw * colors + c.ne,
+                        s: c.sw * colors + c.se,
+                    }
                 }
             };
             out.extend_from_slice(&[t.w, t.e, t.n, t.s]);

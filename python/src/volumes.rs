@@ -27,7 +27,12 @@ fn triple(o: &Opts<'_>, key: &str, default: [i64; 3], lo: i64, hi: i64) -> PyRes
 
 /// The cube set, the CLI's `cube-map`/`volume` defaults (2 colors, cubes of 32 voxels).
 fn cube_tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
-    let t = TilingSpec { colors: o.u32("colors", 2)?, tile_size: o.u32("tile_size", 32)?, band: o.opt_u32("band")? };
+    let t = TilingSpec {
+        colors: o.u32("colors", 2)?,
+        tile_size: o.u32("tile_size", 32)?,
+        band: o.opt_u32("band")?,
+        ..TilingSpec::default()
+    };
     t.layout().map_err(core_err)?;
     if t.tile_size == 0 {
         return Err(value_err("invalid tile size 0 (tile_size): accepted: at least 1 voxel"));

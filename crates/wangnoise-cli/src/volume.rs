@@ -32,7 +32,7 @@ pub struct CubeTilingArgs {
 
 impl CubeTilingArgs {
     fn spec(&self) -> Result<TilingSpec, CliError> {
-        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band };
+        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band, ..TilingSpec::default() };
         t.layout()?;
         if self.tile_size == 0 {
             return Err(CliError("invalid tile size 0 (--tile-size): accepted: at least 1 voxel".into()));
@@ -199,7 +199,8 @@ pub fn run_volume(a: &VolumeArgs) -> Result<(), CliError> {
             let t = s.tile_size as u64;
             let size = n.map(|c| c as u64 * t);
             check_volume_memory("a volume", size, a.limit.bytes())?;
-            let tiling = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band) };
+            let tiling =
+                TilingSpec { colors: s.colors, tile_size: s.tile_size, band: Some(s.band), ..TilingSpec::default() };
             let spec: wangnoise::MappingSpec = a.mapping.mapping.parse()?;
             let m = CubeMapping::new(&spec, s.colors, a.mapping.mapping_seed.unwrap_or(s.seed))?;
             let sampler = CubeSampler::new(&map.data, &tiling, &m)?;

@@ -108,7 +108,7 @@ fn the_cube_map_texture_sampler_reads_the_solid() {
     use wangnoise::solid::volume::{render_cube_map, CubeSampler};
     use wangnoise::solid::{Addressing3, Field3};
     let Some(g) = gpu() else { return };
-    let tiling = TilingSpec { colors: 2, tile_size: 16, band: None };
+    let tiling = TilingSpec::edge(2, 16);
     let spec = NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 4, 2);
     let map = render_cube_map(&Field3::new(&spec, Addressing3::WangMap(tiling)).unwrap(), &tiling);
     let m = CubeMapping::new(&MappingSpec::Pcg, 2, 8).unwrap();

@@ -43,9 +43,9 @@ fn map_of(s: &NoiseSpec, tiling: TilingSpec) -> Vec<f32> {
 fn the_solid_read_from_the_map_is_the_direct_solid() {
     let mut runs = Vec::new();
     for (s, tile) in cases() {
-        runs.push((s, TilingSpec { colors: 2, tile_size: tile, band: None }));
+        runs.push((s, TilingSpec { colors: 2, tile_size: tile, band: None, ..TilingSpec::default() }));
     }
-    runs.push((spec("perlin", 4, 9), TilingSpec { colors: 3, tile_size: 8, band: None }));
+    runs.push((spec("perlin", 4, 9), TilingSpec { colors: 3, tile_size: 8, band: None, ..TilingSpec::default() }));
     for (s, tiling) in runs {
         let map = map_of(&s, tiling);
         for mapping in ["pcg".to_string(), "md5".into(), format!("perm:{}", 8 * tiling.colors)] {
@@ -110,7 +110,7 @@ fn jumps(
 #[test]
 fn the_assembled_solid_is_seamless_and_unmatched_cubes_are_not() {
     for (s, tile) in cases() {
-        let tiling = TilingSpec { colors: 2, tile_size: tile, band: None };
+        let tiling = TilingSpec { colors: 2, tile_size: tile, band: None, ..TilingSpec::default() };
         let (t, cell, n) = (tile as i64, s.cell_size as i64, 5 * tile as i64);
         let (mut matched, mut unmatched) = ([0.0; 3], [0.0; 3]);
         let add = |acc: &mut [f64; 3], (f, i, m): (f64, f64, f64)| *acc = [acc[0] + f, acc[1] + i, acc[2].max(m)];
@@ -166,7 +166,7 @@ fn face_band_identity() {
         [("perlin", 2u32, 0u32, 24u32), ("better-gradient", 2, 1, 24), ("worley", 3, 2, 28)]
     {
         let s = spec(noise, 4, 8);
-        let tiling = TilingSpec { colors: 2, tile_size: tile, band: Some(band) };
+        let tiling = TilingSpec { colors: 2, tile_size: tile, band: Some(band), ..TilingSpec::default() };
         let map = map_of(&s, tiling);
         let (t, side) = (tile as usize, 4 * tile as usize);
         let layout = CubeLayout::new(2).unwrap();
@@ -247,7 +247,7 @@ fn the_wang_solid_keeps_the_unbounded_statistics() {
             }
             stats(&all, n)
         };
-        let tiling = TilingSpec { colors: 2, tile_size: 2 * tile, band: None };
+        let tiling = TilingSpec { colors: 2, tile_size: 2 * tile, band: None, ..TilingSpec::default() };
         let free = pooled(&|_| Addressing3::Unbounded);
         let wang = pooled(&|seed| Addressing3::wang_solid(tiling, &MappingSpec::Pcg, seed).unwrap());
         let close = |st: &[f64]| {
@@ -265,7 +265,7 @@ fn the_wang_solid_keeps_the_unbounded_statistics() {
 /// Invariant 7 in 3D: one thread and many give the same bytes.
 #[test]
 fn volumes_are_the_same_on_any_thread_count() {
-    let tiling = TilingSpec { colors: 2, tile_size: 20, band: None };
+    let tiling = TilingSpec { colors: 2, tile_size: 20, band: None, ..TilingSpec::default() };
     let s = spec("worley", 4, 3);
     let f = Field3::new(&s, Addressing3::wang_solid(tiling, &MappingSpec::Md5, 1).unwrap()).unwrap();
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
@@ -281,9 +281,9 @@ fn the_reference_table_fits_small_cube_sets() {
     let mut s = spec("perlin", 4, 0);
     s.noise =
         NoiseKind::Perlin { table: PerlinTable::Reference, gradients: PerlinTable::Reference.default_gradients() };
-    let ok = TilingSpec { colors: 2, tile_size: 256, band: None };
+    let ok = TilingSpec { colors: 2, tile_size: 256, band: None, ..TilingSpec::default() };
     assert!(Field3::new(&s, Addressing3::wang_solid(ok, &MappingSpec::Pcg, 1).unwrap()).is_ok());
-    let big = TilingSpec { colors: 2, tile_size: 264, band: None };
+    let big = TilingSpec { colors: 2, tile_size: 264, band: None, ..TilingSpec::default() };
     let e = Field3::new(&s, Addressing3::wang_solid(big, &MappingSpec::Pcg, 1).unwrap()).unwrap_err();
     assert!(e.to_string().contains("264"), "{e}");
 }

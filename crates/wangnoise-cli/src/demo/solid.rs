@@ -13,7 +13,7 @@ use wangnoise::solid::{Addressing3, Field3};
 use wangnoise::tiling::{CubeMapping, MappingSpec};
 
 /// 64 cubes of 32 voxels: a 128^3 cube map, as much memory as a 128^3 periodic block.
-const TILING: TilingSpec = TilingSpec { colors: 2, tile_size: 32, band: None };
+const TILING: TilingSpec = TilingSpec::edge(2, 32);
 /// Each slice: 512 x 512 voxels, 4 x 4 periods of the periodic block.
 const N: usize = 512;
 

@@ -306,7 +306,7 @@ mod tests {
     fn the_cube_map_is_a_torus_and_refuses_small_cubes() {
         for noise in ["perlin", "better-gradient", "worley"] {
             let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 8, 3);
-            let t = TilingSpec { colors: 2, tile_size: 48, band: None };
+            let t = TilingSpec { colors: 2, tile_size: 48, band: None, ..TilingSpec::default() };
             let f = Field3::new(&spec, Addressing3::WangMap(t)).unwrap();
             for (x, y, z) in [(3, 5, 7), (47, 48, 0), (100, 191, 2)] {
                 let v = f.sample_voxel(x, y, z);
@@ -314,7 +314,7 @@ mod tests {
             }
         }
         let spec = NoiseSpec::new(NoiseKind::by_name("worley").unwrap(), 8, 3);
-        let t = TilingSpec { colors: 2, tile_size: 32, band: None };
+        let t = TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() };
         let e = Field3::new(&spec, Addressing3::WangMap(t)).unwrap_err().to_string();
         assert!(e.contains("cells per tile 4") && e.contains("at least 5"), "{e}");
         let e = Addressing3::wang_solid(t, &MappingSpec::Bbs { offset: 3, modulus: 201 }, 1).unwrap_err();
