@@ -63,7 +63,8 @@ def test_frame_time_shows_while_frames_run(open_viewer):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_software_renderers_start_with_nearest_texels(open_viewer, backend):
-    # The default the page keeps for software renderers (docs/viewer.md, "Compile cost").
+    # The default the page keeps for software renderers, where a filtered frame costs about 7x a
+    # nearest one (docs/viewer.md, the paragraph before "Compile cost").
     v = open_viewer(backend, sampling=None, size="64x32")
     assert "SwiftShader" in v.page.inner_text("#info") or "swiftshader" in v.page.inner_text("#info")
     assert v.page.input_value("#sampling") == "nearest"
