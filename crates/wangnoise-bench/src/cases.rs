@@ -9,12 +9,13 @@
 use crate::fill::BLOCK_ROWS;
 use crate::lagae::LagaeGabor;
 use crate::peers::{self, Noise};
+use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::Arc;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::hash::SplitMix64;
 use wangnoise::noise::{WorleyMetric, WorleyOutput};
-use wangnoise::raster::{render_map, render_region, render_region_into, sample_points, WangSampler};
+use wangnoise::raster::{alloc_output, render_map, render_region, render_region_into, sample_points, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
 /// The seed of every noise in the suite.
@@ -265,8 +266,8 @@ fn fbm_name(s: &Setup) -> String {
 const PLANE_FROM_MAP: &str = "plane from a map (perlin)";
 
 /// `plane --from`'s work, a `size x size` region of the Wang plane (pcg mapping) copied tile
-/// by tile from the map, beside its write bound (a copy of as many samples into a fresh buffer,
-/// and into the reused one) and the same region evaluated directly; the assembled plane must
+/// by tile from the map, beside its write bound (a copy of as many samples into a fresh buffer
+/// made and filled the same way, and into the reused one) and the same region evaluated directly; the assembled plane must
 /// equal the direct one bit for bit (invariant 1).
 fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
     let n = s.size;
@@ -287,7 +288,16 @@ fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
         }),
     ));
     let src = source.clone();
-    cases.push(ours_case("copy into a fresh buffer".into(), n * n, Box::new(move |out| *out = src.to_vec())));
+    // Like the assembled plane: a buffer from `alloc_output`, rows copied in parallel.
+    cases.push(ours_case(
+        "copy into a fresh buffer".into(),
+        n * n,
+        Box::new(move |out| {
+            let mut fresh = alloc_output(n * n);
+            fresh.par_chunks_mut(n).zip(src.par_chunks(n)).for_each(|(d, s)| d.copy_from_slice(s));
+            *out = fresh;
+        }),
+    ));
     let src = source.clone();
     cases.push(ours_case("copy into the reused buffer".into(), n * n, Box::new(move |out| out.copy_from_slice(&src))));
     let f = plane.clone();
