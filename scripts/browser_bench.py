@@ -15,7 +15,7 @@ import tempfile
 import threading
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "browser"))
-import conftest  # noqa: E402
+import browser_support as conftest  # noqa: E402
 from pages import run_bench  # noqa: E402
 
 
@@ -64,6 +64,8 @@ def report(r, version):
     print("\n| ratio | value | target |")
     print("|---|---|---|")
     print(f"| our direct Perlin / glsl-noise cnoise | {ratio(ours, 'direct Perlin, glsl-noise cnoise'):.2f} | <= 1.5 |")
+    hashed = "direct perlin-hash (arithmetic hash, nothing bound), ours"
+    print(f"| our direct perlin-hash / glsl-noise cnoise | {ratio(hashed, 'direct Perlin, glsl-noise cnoise'):.2f} | <= 1.5 |")
     print(f"| Gabor / our Perlin | {ratio('direct Gabor, ours', ours):.2f} | <= 4 |")
     print(f"| Worley / our Perlin | {ratio('direct Worley, ours', ours):.2f} | <= 4 |")
     print(f"| Wang sampler / textureGrad, 1 read | {ratio('Wang sampler wn_texture_grad, 1 read', 'textureGrad(), 1 read'):.2f} | <= 1.5 |")

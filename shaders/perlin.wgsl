@@ -11,6 +11,8 @@
 //   perlin (kind 0):     mask (table size - 1), p: offset of the permutation table
 //   perlin-xor (kind 1): mask, px, py, pz: offsets of the x, y, z tables
 //   olano (kind 2):      m, the modulus; o, the offset (from the mixed seed, mod m)
+//   perlin-hash (kind 6): seed, the mixed seed; no table: the hash is arithmetic and the 16
+//                        gradients are built from four literals (wn_hash_gradient)
 // ---------------------------------------------------------------------------------------------
 
 const WN_NOISE_PERLIN: u32 = 0u;
@@ -19,6 +21,7 @@ const WN_NOISE_OLANO: u32 = 2u;
 const WN_NOISE_GABOR: u32 = 3u;
 const WN_NOISE_WORLEY: u32 = 4u;
 const WN_NOISE_BETTER_GRADIENT: u32 = 5u;
+const WN_NOISE_PERLIN_HASH: u32 = 6u;
 
 struct WnPermHash {
     grads: u32,
@@ -34,6 +37,10 @@ struct WnXorHash {
     px: u32,
     py: u32,
     pz: u32,
+}
+
+struct WnArithHash {
+    seed: u32,
 }
 
 struct WnBbsHash {
@@ -64,6 +71,29 @@ fn wn_index_bbs(h: WnBbsHash, key: vec2<i32>) -> u32 {
     let b = wn_bbs((a + wn_wrap(key.y, m) + h.o) % m, m);
     let c = wn_bbs((b + wn_wrap(key.x, m) + h.o) % m, m);
     return c * (h.gm + 1u) / m;
+}
+
+// perlin-hash: lattice_hash of crates/wangnoise/src/hash.rs at (x, y, 0): each coordinate
+// times an odd constant, xor the seed, then MurmurHash3's finalizer.
+fn wn_lattice_hash(key: vec2<i32>, seed: u32) -> u32 {
+    var h = (bitcast<u32>(key.x) * 0x8da6b343u) ^ (bitcast<u32>(key.y) * 0xd8163841u) ^ seed;
+    h ^= h >> 16u;
+    h *= 0x85ebca6bu;
+    h ^= h >> 13u;
+    h *= 0xc2b2ae35u;
+    return h ^ (h >> 16u);
+}
+
+// perlin-hash's gradient of hash h: direction (2k + 1) pi / 16 for its top 4 bits k, length
+// sqrt(2); the four first-quadrant x components are HASH_GRADIENT_COS of perlin.rs (the y
+// components the same reversed), then quarter turns, as the CPU builds its table.
+fn wn_hash_gradient(h: u32) -> vec2<f32> {
+    let k = h >> 28u;
+    let j = k & 3u;
+    let c = vec4<f32>(1.3870399, 1.17587554, 0.785694957, 0.27589938);
+    var g = vec2<f32>(c[j], c[3u - j]);
+    g = select(g, vec2<f32>(-g.y, g.x), (k & 4u) != 0u);
+    return select(g, -g, (k & 8u) != 0u);
 }
 
 fn wn_gradient_at(grads: u32, index: u32) -> vec2<f32> {
@@ -125,6 +155,17 @@ fn wn_olano(h: WnBbsHash, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
         wn_gradient_at(h.grads, wn_index_bbs(h, k[1])),
         wn_gradient_at(h.grads, wn_index_bbs(h, k[2])),
         wn_gradient_at(h.grads, wn_index_bbs(h, k[3])),
+        f,
+    );
+}
+
+fn wn_perlin_hash(h: WnArithHash, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    let k = wn_corner_keys(a, cell);
+    return wn_perlin_mix(
+        wn_hash_gradient(wn_lattice_hash(k[0], h.seed)),
+        wn_hash_gradient(wn_lattice_hash(k[1], h.seed)),
+        wn_hash_gradient(wn_lattice_hash(k[2], h.seed)),
+        wn_hash_gradient(wn_lattice_hash(k[3], h.seed)),
         f,
     );
 }

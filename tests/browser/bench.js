@@ -1,5 +1,6 @@
 // The browser benchmark (scripts/browser_bench.py at full size; tests/browser/test_bench.py small):
-// in one WebGL2 context, side by side, our specialised direct Perlin against glsl-noise's classic
+// in one WebGL2 context, side by side, our specialised direct Perlin (permutation table, and the
+// table-free perlin-hash) against glsl-noise's classic
 // 2D Perlin (Stefan Gustavson's `cnoise`, from npm), Gabor and Worley, a plain texture read, and
 // the Wang sampler against texture()/textureGrad() on the same texture at 1 and 16 reads a
 // pixel; each program's first draw (WebGL2 compiles there) and its median frame. Then the
@@ -31,8 +32,9 @@ const reads = (n, read) =>
   outColor = acc;`;
 
 export async function runBench({ width, height, runs }) {
-  const [perlin, olano, gabor, worley, peer, map, tables] = await Promise.all([
+  const [perlin, perlinHash, olano, gabor, worley, peer, map, tables] = await Promise.all([
     g.fetchText('/bench/perlin.glsl'),
+    g.fetchText('/bench/perlin-hash.glsl'),
     g.fetchText('/bench/olano.glsl'),
     g.fetchText('/bench/gabor.glsl'),
     g.fetchText('/bench/worley.glsl'),
@@ -44,6 +46,7 @@ export async function runBench({ width, height, runs }) {
   const peerSrc = peer.replace(/#pragma glslify.*$/m, '') + '\nconst uint WN_MAP_SIDE = 512u;\n';
   const cases = [
     ['direct Perlin, ours (specialised)', perlin, 'outColor = vec4(wn_noise(planePx));'],
+    ['direct perlin-hash (arithmetic hash, nothing bound), ours', perlinHash, 'outColor = vec4(wn_noise(planePx));'],
     ['direct Perlin, glsl-noise cnoise', peerSrc, 'outColor = vec4(cnoise(planePx / 16.0));'],
     ['direct Olano (arithmetic hash), ours', olano, 'outColor = vec4(wn_noise(planePx));'],
     ['direct Gabor, ours', gabor, 'outColor = vec4(wn_noise(planePx));'],

@@ -2,7 +2,7 @@
 
 from browser_support import wangnoise
 
-BENCH_NOISES = ("perlin", "olano", "gabor", "worley")
+BENCH_NOISES = ("perlin", "perlin-hash", "olano", "gabor", "worley")
 
 
 def bench_files(site):

@@ -128,21 +128,24 @@ def test_webgl2_snippet_as_written(site_page, server, site):
     print(f"WebGL2: first frame {r['ms']:.0f} ms")
 
 
-def test_gabor_direct_evaluation_within_1e5_in_chromium(site_page, server, site):
-    """SwiftShader's cos errs 1.9e-4 at Gabor's arguments; the library's own wn_cos (the CPU's
-    cos_f32) keeps direct evaluation within 1e-5 of the CPU."""
-    d = site / "gabor"
+@pytest.mark.parametrize("noise", ["gabor", "perlin-hash"])
+def test_direct_evaluation_within_1e5_in_chromium(site_page, server, site, noise):
+    """Gabor: SwiftShader's cos errs 1.9e-4 at Gabor's arguments; the library's own wn_cos (the
+    CPU's cos_f32) keeps direct evaluation within 1e-5 of the CPU. perlin-hash: the table-free
+    hash and gradients (nothing bound but the map this page draws beside them)."""
+    d = site / noise
     d.mkdir(exist_ok=True)
-    wangnoise(site, "generate", "gabor", "--tile-size", "64", "-o", "gabor/map.npy")
-    wangnoise(site, "shader", "--lang", "glsl-es", "--from", "gabor/map.json", "-o", "gabor/wangnoise.glsl",
-              "--tables-out", "gabor/tables.npy")
-    wangnoise(site, "plane", "--from", "gabor/map.json", "--tiles", "8x8", "--origin", "-3,5", "-o", "gabor/plane.npy")
-    body = webgl2_page([-192.0, 320.0], "gabor/wangnoise.glsl", "gabor/map.npy", "gabor/tables.npy")
+    wangnoise(site, "generate", noise, "--tile-size", "64", "-o", f"{noise}/map.npy")
+    wangnoise(site, "shader", "--lang", "glsl-es", "--from", f"{noise}/map.json", "-o", f"{noise}/wangnoise.glsl",
+              "--tables-out", f"{noise}/tables.npy")
+    wangnoise(site, "plane", "--from", f"{noise}/map.json", "--tiles", "8x8", "--origin", "-3,5",
+              "-o", f"{noise}/plane.npy")
+    body = webgl2_page([-192.0, 320.0], f"{noise}/wangnoise.glsl", f"{noise}/map.npy", f"{noise}/tables.npy")
     r = open_page(site_page, server, body)
     want = np.load(d / "plane.npy")
     err = np.abs(floats(r["direct"], 512, 512)[::-1] - want).max()
-    print(f"Gabor in Chromium: max |GPU - CPU| = {err:.2e}")
-    assert err <= 1e-5, f"Gabor direct evaluation differs by {err}"
+    print(f"{noise} in Chromium: max |GPU - CPU| = {err:.2e}")
+    assert err <= 1e-5, f"{noise} direct evaluation differs by {err}"
 
 
 WEBGPU_PAGE = """<!doctype html><html><body><script type="module">

@@ -46,7 +46,7 @@ impl CubeTilingArgs {
   wangnoise cube-map perlin --tile-size 16 --cell-size 4 -o cubes.npy   # 64^3 voxels + cubes.json
   wangnoise cube-map worley --tile-size 20 --cell-size 4 -o worley-cubes.npy")]
 pub struct CubeMapArgs {
-    /// The noise: perlin, perlin-xor, olano, better-gradient or worley (parameters: see "Noise
+    /// The noise: perlin, perlin-xor, perlin-hash, olano, better-gradient or worley (parameters: see "Noise
     /// parameters" below).
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: String,
@@ -68,7 +68,7 @@ pub struct CubeMapArgs {
   wangnoise volume --from cubes.json --cubes 4x4x2 --mapping md5 -o from-map.npy
   wangnoise volume perlin --addressing periodic:64 --tile-size 16 --cell-size 4 --cubes 8x8x1 -o periodic.npy")]
 pub struct VolumeArgs {
-    /// Noise to evaluate directly (perlin, perlin-xor, olano, better-gradient, worley); omit
+    /// Noise to evaluate directly (perlin, perlin-xor, perlin-hash, olano, better-gradient, worley); omit
     /// with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: Option<String>,

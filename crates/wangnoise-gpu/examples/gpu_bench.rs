@@ -85,7 +85,7 @@ fn main() {
 
     println!("\n| direct evaluation on the Wang plane (compute) | interpreter ns/px | specialised ns/px | interpreter / specialised | specialised compile ms |");
     println!("|---|---|---|---|---|");
-    for name in ["perlin", "perlin-xor", "olano", "better-gradient", "gabor", "worley"] {
+    for name in ["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "gabor", "worley"] {
         let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 1);
         let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
         let ti = gpu.time_region(&program.blob(), eval, eval, 2, runs);
@@ -106,6 +106,18 @@ fn main() {
     let n = (eval * eval) as usize;
     let tables = Tables::Texture { group: 0, binding: 1 };
     let ours = export_plane(Lang::Wgsl, &spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap();
+    // perlin-hash: the arithmetic hash, nothing bound (no tables under pcg).
+    let hash_spec = NoiseSpec::new(NoiseKind::PerlinHash, 16, 1);
+    let ours_hash = export_plane(
+        Lang::Wgsl,
+        &hash_spec,
+        tiling,
+        &mapping,
+        "pcg",
+        "the benchmark",
+        Tables::Inline { private: true },
+    )
+    .unwrap();
     let peer = include_str!("peer_cnoise.wgsl");
     let mut rows = Vec::new();
     for (what, src, with_tables) in [
@@ -113,6 +125,11 @@ fn main() {
             "our Perlin (WGSL export, Wang plane)",
             format!("{ours}{}", region_kernel(eval, "wn_noise(p)")),
             Some(&program),
+        ),
+        (
+            "our perlin-hash (WGSL export, Wang plane, nothing bound)",
+            format!("{ours_hash}{}", region_kernel(eval, "wn_noise(p)")),
+            None,
         ),
         (
             "glsl-noise cnoise (WGSL transliteration)",
@@ -125,5 +142,5 @@ fn main() {
         rows.push(per);
         println!("| {what} | {:.0} | {per:.1} |", ms(c));
     }
-    println!("\nour Perlin / peer: {:.2}", rows[0] / rows[1]);
+    println!("\nour Perlin / peer: {:.2}; our perlin-hash / peer: {:.2}", rows[0] / rows[2], rows[1] / rows[2]);
 }

@@ -193,11 +193,22 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
             TilingSpec { colors: 2, tile_size: 32, band: Some(1), ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Bbs { offset: 3, modulus: 201 }, 2, 2),
         ),
+        // The arithmetic hash under pcg reads no table at all.
+        (
+            NoiseSpec::new(NoiseKind::PerlinHash, 16, 9),
+            TilingSpec { colors: 3, tile_size: 64, band: None, ..TilingSpec::default() },
+            MappingParams::new(MappingSpec::Pcg, 3, 9),
+        ),
     ];
     // Worley reads its mapping's two 30-word tables from constant arrays instead (nothing
-    // bound). Inline tables compile slowly: the olano fBm's 1,536 words took 121 s on lavapipe.
+    // bound), and perlin-hash has none. Inline tables compile slowly: the olano fBm's 1,536
+    // words took 121 s on lavapipe.
     for (i, (spec, t, m)) in cases.into_iter().enumerate() {
-        let tables = if i == 3 { INLINE } else { TEXTURE };
+        let tables = if i == 3 || spec.noise == NoiseKind::PerlinHash { INLINE } else { TEXTURE };
+        if spec.noise == NoiseKind::PerlinHash {
+            let program = plane_program(&spec, t, &m).unwrap();
+            assert!(program.tables.is_empty(), "perlin-hash under pcg lowers with tables: {}", program.tables.len());
+        }
         let t0 = std::time::Instant::now();
         let (x0, y0, w, h) = (-77i32, 130i32, 64u32, 48u32);
         let src = format!(

@@ -21,6 +21,7 @@ fn kinds() -> Vec<(&'static str, NoiseKind)> {
         ("perlin-cube", NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Cube }),
         ("perlin-xor", NoiseKind::by_name("perlin-xor").unwrap()),
         ("olano", NoiseKind::by_name("olano").unwrap()),
+        ("perlin-hash", NoiseKind::PerlinHash),
         ("better-gradient", NoiseKind::BetterGradient),
         ("gabor", NoiseKind::by_name("gabor").unwrap()),
         ("gabor-isotropic", NoiseKind::by_name("gabor-isotropic").unwrap()),

@@ -26,6 +26,7 @@ pub enum Tag {
     NoiseGabor = 3,
     NoiseWorley = 4,
     NoiseBetterGradient = 5,
+    NoisePerlinHash = 6,
     AddrUnbounded = 100,
     AddrPeriodic = 101,
     AddrWangMap = 102,
@@ -40,13 +41,14 @@ pub enum Tag {
 impl Tag {
     /// Every tag with its WGSL constant.
     #[cfg(test)]
-    pub(crate) const ALL: [(Tag, &'static str); 15] = [
+    pub(crate) const ALL: [(Tag, &'static str); 16] = [
         (Tag::NoisePerlin, "WN_NOISE_PERLIN"),
         (Tag::NoisePerlinXor, "WN_NOISE_PERLIN_XOR"),
         (Tag::NoiseOlano, "WN_NOISE_OLANO"),
         (Tag::NoiseGabor, "WN_NOISE_GABOR"),
         (Tag::NoiseWorley, "WN_NOISE_WORLEY"),
         (Tag::NoiseBetterGradient, "WN_NOISE_BETTER_GRADIENT"),
+        (Tag::NoisePerlinHash, "WN_NOISE_PERLIN_HASH"),
         (Tag::AddrUnbounded, "WN_ADDR_UNBOUNDED"),
         (Tag::AddrPeriodic, "WN_ADDR_PERIODIC"),
         (Tag::AddrWangMap, "WN_ADDR_WANG_MAP"),
@@ -73,6 +75,7 @@ impl Tag {
             Tag::NoiseGabor => "wn_gabor",
             Tag::NoiseWorley => "wn_worley",
             Tag::NoiseBetterGradient => "wn_better_gradient",
+            Tag::NoisePerlinHash => "wn_perlin_hash",
             Tag::MappingPcg => "wn_edge_pcg",
             Tag::MappingMd5 => "wn_edge_md5",
             Tag::MappingPerm => "wn_edge_perm",
@@ -441,6 +444,13 @@ fn lower_noise(tables: &mut Tables, noise: &AnyNoise) -> GpuPart {
 }
 
 fn lower_gradient(tables: &mut Tables, n: &GradientNoise) -> GpuPart {
+    // The arithmetic hash builds its gradients in the shader: no table at all.
+    if let LatticeHash::Arith { seed } = n.hash() {
+        return GpuPart {
+            tag: Tag::NoisePerlinHash,
+            params: GpuStruct::new("WnArithHash", vec![("seed", Word::U(*seed))]),
+        };
+    }
     // The 2D gradient table, entry h's x and y at 2h and 2h + 1, as f32 bits.
     let [tx, ty] = n.gradient_table();
     let grads: Vec<u32> = tx.iter().zip(ty).flat_map(|(x, y)| [x.to_bits(), y.to_bits()]).collect();
@@ -462,6 +472,7 @@ fn lower_gradient(tables: &mut Tables, n: &GradientNoise) -> GpuPart {
         LatticeHash::Bbs { m, offset } => {
             (Tag::NoiseOlano, "WnBbsHash", vec![("grads", g), ("gm", gm), ("m", Word::U(*m)), ("o", Word::U(*offset))])
         }
+        LatticeHash::Arith { .. } => unreachable!("lowered above"),
     };
     GpuPart { tag, params: GpuStruct::new(name, fields) }
 }
@@ -541,7 +552,7 @@ mod tests {
                 seen.push(s.name);
             }
         }
-        for s in ["WnPermHash", "WnXorHash", "WnBbsHash", "WnGabor", "WnWorley", "WnBetterGradient"] {
+        for s in ["WnPermHash", "WnXorHash", "WnBbsHash", "WnArithHash", "WnGabor", "WnWorley", "WnBetterGradient"] {
             assert!(seen.contains(&s), "{s} not lowered by any noise");
         }
     }
@@ -589,6 +600,19 @@ mod tests {
                 }
             })
             .collect()
+    }
+
+    /// `wn_hash_gradient` writes `HASH_GRADIENT_COS` as literals: they must parse to its bits.
+    #[test]
+    fn hash_gradient_literals_are_the_cpus() {
+        let wgsl = crate::compute_module();
+        let at = wgsl.find("fn wn_hash_gradient").expect("wn_hash_gradient in the library");
+        let lit = &wgsl[at..];
+        let lit = &lit[lit.find("vec4<f32>(").unwrap() + 10..];
+        let lit = &lit[..lit.find(')').unwrap()];
+        let got: Vec<u32> = lit.split(", ").map(|v| v.parse::<f32>().unwrap().to_bits()).collect();
+        let want: Vec<u32> = wangnoise::noise::perlin::HASH_GRADIENT_COS.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(got, want, "{lit}");
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub enum NoiseKind {
         #[serde(default)]
         gradients: Gradients2,
     },
+    /// Improved Perlin noise with an arithmetic lattice hash and 16 gradients, no tables
+    /// (`crate::hash::lattice_hash`): what a shader evaluates with nothing bound.
+    PerlinHash,
     /// Olano's modified noise (Olano 2005), BBS hash with this modulus.
     Olano {
         /// The modulus `M` of the hash `t^2 mod M`, 2 to 65535: its period in lattice points.
@@ -97,13 +100,14 @@ pub enum NoiseKind {
 impl NoiseKind {
     /// The names accepted on the command line.
     pub const NAMES: &'static [&'static str] =
-        &["perlin", "perlin-xor", "olano", "gabor", "gabor-isotropic", "worley", "better-gradient"];
+        &["perlin", "perlin-xor", "perlin-hash", "olano", "gabor", "gabor-isotropic", "worley", "better-gradient"];
 
     /// The kind with default parameters, by name.
     pub fn by_name(name: &str) -> Result<Self> {
         Ok(match name {
             "perlin" => NoiseKind::Perlin { table: PerlinTable::Seeded, gradients: Gradients2::Isotropic },
             "perlin-xor" => NoiseKind::PerlinXor { gradients: Gradients2::Isotropic },
+            "perlin-hash" => NoiseKind::PerlinHash,
             "olano" => NoiseKind::Olano { modulus: OLANO_MODULUS, gradients: Gradients2::Isotropic },
             "gabor" | "gabor-isotropic" => {
                 let d = GaborParams::default();
@@ -141,6 +145,7 @@ impl NoiseKind {
         match self {
             NoiseKind::Perlin { .. } => "perlin",
             NoiseKind::PerlinXor { .. } => "perlin-xor",
+            NoiseKind::PerlinHash => "perlin-hash",
             NoiseKind::Olano { .. } => "olano",
             NoiseKind::Gabor { .. } => "gabor",
             NoiseKind::GaborIsotropic { .. } => "gabor-isotropic",
@@ -155,6 +160,7 @@ impl NoiseKind {
             NoiseKind::Perlin { table, gradients } => GradientNoise::perlin(table, gradients, seed, key_extent),
             NoiseKind::PerlinXor { gradients } => GradientNoise::kensler_xor(gradients, seed, key_extent),
             NoiseKind::Olano { modulus, gradients } => GradientNoise::olano(gradients, seed, modulus, key_extent),
+            NoiseKind::PerlinHash => Ok(GradientNoise::perlin_hash(seed)),
             _ => Err(Error::invalid("noise", self.name(), "not of the Perlin family")),
         }
     }
@@ -162,9 +168,10 @@ impl NoiseKind {
     /// How far the noise reaches across a tile edge: the smallest legal band.
     pub fn reach(&self) -> Reach {
         match self {
-            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
-                Reach::Lattice { rows: 0 }
-            }
+            NoiseKind::Perlin { .. }
+            | NoiseKind::PerlinXor { .. }
+            | NoiseKind::PerlinHash
+            | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
             NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
             NoiseKind::Worley { points, poisson, metric, .. } => {
                 Reach::Cells { cells: worley_search::reach(*points, *poisson, *metric) }
@@ -194,9 +201,10 @@ impl NoiseKind {
             Ok(AnyNoise::Gabor(GaborNoise::new(&p, seed, key_extent, cell, zoom)?))
         };
         Ok(match *self {
-            NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
-                AnyNoise::Gradient(self.gradient_noise(seed, key_extent)?)
-            }
+            NoiseKind::Perlin { .. }
+            | NoiseKind::PerlinXor { .. }
+            | NoiseKind::PerlinHash
+            | NoiseKind::Olano { .. } => AnyNoise::Gradient(self.gradient_noise(seed, key_extent)?),
             NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
                 gabor(magnitude, a, f0, omega0, impulses, false)?
             }

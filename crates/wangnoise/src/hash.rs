@@ -53,6 +53,22 @@ pub fn pcg2d(v: [u32; 2]) -> [u32; 2] {
     [x, y]
 }
 
+/// The lattice hash of `perlin-hash`: each coordinate times a large odd constant, xor'd with
+/// the mixed seed, then MurmurHash3's 32-bit finalizer. Table-free and cheap (3 to 4 multiplies),
+/// so a shader needs nothing bound; 2D noise hashes `(x, y, 0)`. Period 2^32 on every axis.
+#[inline]
+pub fn lattice_hash(x: i32, y: i32, z: i32, seed: u32) -> u32 {
+    let mut h = (x as u32).wrapping_mul(0x8da6_b343)
+        ^ (y as u32).wrapping_mul(0xd816_3841)
+        ^ (z as u32).wrapping_mul(0xcb1a_b31f)
+        ^ seed;
+    h ^= h >> 16;
+    h = h.wrapping_mul(0x85eb_ca6b);
+    h ^= h >> 13;
+    h = h.wrapping_mul(0xc2b2_ae35);
+    h ^ (h >> 16)
+}
+
 /// Full-avalanche mixer for user seeds: a constant added (so that seed 0 does not stay 0), then
 /// MurmurHash3's 32-bit finalizer (xor-shift, multiply, twice, then xor-shift). Every output bit depends on every input bit, so neighbouring seeds
 /// (0, 1, 2...) give unrelated values. A bijection of `u32`: distinct seeds stay distinct.

@@ -283,7 +283,7 @@ fn wrong_tile_map(kind: &NoiseKind, seed: u32) -> Vec<f32> {
         GaborNoise::new(&GaborParams { magnitude, a, f0, omega0, impulses, isotropic }, seed, e, CELL, 1).unwrap()
     };
     match kind.clone() {
-        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => {
+        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::PerlinHash | NoiseKind::Olano { .. } => {
             kind.gradient_noise(seed, e).unwrap().fill_rows(&w, &g, 0, &mut out)
         }
         NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {

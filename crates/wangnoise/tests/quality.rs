@@ -222,6 +222,11 @@ fn perlin_xor_looks_right_for_every_seed() {
 }
 
 #[test]
+fn perlin_hash_looks_right_for_every_seed() {
+    check("perlin-hash", true);
+}
+
+#[test]
 fn olano_looks_right_for_every_seed() {
     check("olano", true);
 }

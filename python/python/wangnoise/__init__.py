@@ -141,7 +141,7 @@ generate.__doc__ = _doc(
     Parameters
     ----------
     noise : str
-        One of :data:`NOISES`: perlin, perlin-xor, olano, gabor, gabor-isotropic, worley,
+        One of :data:`NOISES`: perlin, perlin-xor, perlin-hash, olano, gabor, gabor-isotropic, worley,
         better-gradient.
 {NOISE_PARAMS}
 {TILING}
@@ -321,7 +321,7 @@ sample.__doc__ = _doc(
     ``sample(noise, points)`` takes an array of shape ``(..., 2)`` or ``(..., 3)``;
     ``sample(noise, x, y)`` and ``sample(noise, x, y, z)`` take coordinate arrays that
     broadcast together. Points are in pixels (the lattice spacing is ``cell_size`` pixels);
-    a map's pixel ``(px, py)`` is the point ``(px + 0.5, py + 0.5)``. 3D points: perlin,
+    a map's pixel ``(px, py)`` is the point ``(px + 0.5, py + 0.5)``. 3D points: perlin, perlin-hash,
     perlin-xor, olano, better-gradient and worley, under every addressing: wang-map reads the
     cube map, wang-plane the infinite Wang solid laid by ``mapping`` (pcg, md5 or perm:N), as
     :func:`volume` (whose voxel ``(x, y, z)`` is the point at its centre).
@@ -380,7 +380,7 @@ volume.__doc__ = _doc(
     Parameters
     ----------
     noise : str
-        perlin, perlin-xor, olano, better-gradient or worley (the noises with a 3D form).
+        perlin, perlin-xor, perlin-hash, olano, better-gradient or worley (the noises with a 3D form).
     cubes : (int, int, int), default (2, 2, 2)
         Block size in cubes along x, y, z.
     origin : (int, int, int), default (0, 0, 0)
@@ -437,7 +437,7 @@ cube_map.__doc__ = _doc(
     Parameters
     ----------
     noise : str
-        perlin, perlin-xor, olano, better-gradient or worley.
+        perlin, perlin-xor, perlin-hash, olano, better-gradient or worley.
 {NOISE_PARAMS}
     colors : int, default 2
         Face colors K.

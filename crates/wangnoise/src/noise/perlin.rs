@@ -2,7 +2,9 @@
 //! improved Perlin noise (Perlin 2002: quintic fade, his 16 gradients, his permutation table or
 //! a seeded one), Perlin noise with Kensler's xor hash (Kensler, Knoll & Shirley 2008: one
 //! permutation per axis, combined by xor) and Olano's modified noise (Olano 2005: the Blum Blum
-//! Shub step `x^2 mod M` as the hash, here in integer arithmetic).
+//! Shub step `x^2 mod M` as the hash, here in integer arithmetic), and `perlin-hash`: improved
+//! Perlin noise with a table-free arithmetic hash ([`lattice_hash`]) and 16 gradients a shader
+//! builds from four constants, so that a GPU needs nothing bound.
 //!
 //! 2D noise is the `z = 0` slice of the 3D noise (the same value up to float rounding: the 2D
 //! interpolation is factored for a regular grid), the usual way Perlin's 2002 noise is used in
@@ -13,7 +15,7 @@ use super::{Grid, Noise2, Noise3, Octave, Points};
 use crate::address::BatchKeys;
 use crate::address::{Address2, Address3, Reach};
 use crate::error::{Error, Param, Result};
-use crate::hash::{bbs, permutation, wrap};
+use crate::hash::{bbs, lattice_hash, mix_seed, permutation, wrap};
 use std::ops::{Add, Mul, Sub};
 
 mod points;
@@ -88,6 +90,27 @@ impl Gradients2 {
     }
 }
 
+/// `perlin-hash`'s gradients are 16 directions at angles `(2k + 1) pi / 16`, of length `sqrt(2)`
+/// (as the isotropic set): these four first-quadrant ones (`k` = 0 to 3, x components; the y
+/// components are the same four reversed), then quarter turns of them. The shader writes these
+/// four literals and the same quarter turns (`shaders/perlin.wgsl`, `wn_hash_gradient`), so
+/// CPU and GPU gradients are the same bits.
+pub const HASH_GRADIENT_COS: [f32; 4] = [1.3870399, 1.17587554, 0.785694957, 0.27589938];
+
+/// `perlin-hash`'s gradient for the hash's top 4 bits `k`: direction `(2k + 1) pi / 16`.
+#[inline]
+pub fn hash_gradient(k: u32) -> [f32; 2] {
+    let j = (k & 3) as usize;
+    let mut g = [HASH_GRADIENT_COS[j], HASH_GRADIENT_COS[3 - j]];
+    if k & 4 != 0 {
+        g = [-g[1], g[0]];
+    }
+    if k & 8 != 0 {
+        g = [-g[0], -g[1]];
+    }
+    g
+}
+
 /// Largest seeded permutation table (the hash period grows with the key range it must cover).
 pub const MAX_TABLE: u32 = 1 << 20;
 
@@ -142,6 +165,12 @@ pub enum LatticeHash {
         /// Added at each step, from the seed (`seed % m`).
         offset: u32,
     },
+    /// [`lattice_hash`] of the key and the mixed seed (`perlin-hash`): arithmetic only; the
+    /// gradient index is the hash's top bits.
+    Arith {
+        /// The mixed seed.
+        seed: u32,
+    },
 }
 
 impl LatticeHash {
@@ -165,14 +194,17 @@ impl LatticeHash {
                 let b = bbs((a + wrap(y, m) + o) % m, m);
                 bbs((b + wrap(x, m) + o) % m, m)
             }
+            LatticeHash::Arith { seed } => lattice_hash(x, y, z, *seed),
         }
     }
 
-    /// The key range per axis within which keys never alias.
+    /// The key range per axis within which keys never alias (the arithmetic hash: 2^32,
+    /// reported as `u32::MAX`).
     pub fn period(&self) -> u32 {
         match self {
             LatticeHash::Perm { mask, .. } | LatticeHash::Xor { mask, .. } => mask + 1,
             LatticeHash::Bbs { m, .. } => *m,
+            LatticeHash::Arith { .. } => u32::MAX,
         }
     }
 }
@@ -271,6 +303,16 @@ impl GradientNoise {
         })
     }
 
+    /// Improved Perlin noise with the arithmetic hash (`perlin-hash`): no table, any key range.
+    pub fn perlin_hash(seed: u32) -> Self {
+        let g: Vec<[f32; 2]> = (0..16).map(hash_gradient).collect();
+        GradientNoise {
+            hash: LatticeHash::Arith { seed: mix_seed(seed) },
+            grad2: [g.iter().map(|g| g[0]).collect(), g.iter().map(|g| g[1]).collect()],
+            last_lookups: Vec::new(),
+        }
+    }
+
     /// The lattice hash (shaders read its tables from the blob).
     pub fn hash(&self) -> &LatticeHash {
         &self.hash
@@ -293,6 +335,8 @@ impl GradientNoise {
         let h = self.hash.hash3(x, y, z);
         match self.hash {
             LatticeHash::Bbs { m, .. } => (h * n / m) as usize,
+            // The finalizer's top bits are its best mixed.
+            LatticeHash::Arith { .. } => (h >> (32 - n.trailing_zeros())) as usize,
             _ => (h & (n - 1)) as usize,
         }
     }
@@ -433,7 +477,7 @@ impl Noise2 for GradientNoise {
                 LatticeHash::Xor { px, py, pz, mask } => {
                     xor_gradients(level, [px, py], pz[0], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
                 }
-                LatticeHash::Bbs { .. } => {
+                LatticeHash::Bbs { .. } | LatticeHash::Arith { .. } => {
                     for k in 0..m {
                         [gx[k], gy[k]] = self.gradient2([keys.x[k], keys.y[k]]);
                     }
@@ -520,6 +564,10 @@ mod tests {
         for (x, y) in [(3, 5), (-7, 100), (511, 2)] {
             assert_eq!(n.hash().hash3(x, y, 0), n.hash().hash3(x + p, y - p, 0));
         }
+        // The arithmetic hash has no period below 2^32 and takes any key range.
+        let a = GradientNoise::perlin_hash(1);
+        assert_eq!(a.hash().period(), u32::MAX);
+        assert_ne!(a.hash().hash3(3, 5, 0), a.hash().hash3(3 + 512, 5, 0));
         let e = GradientNoise::perlin(PerlinTable::Reference, Gradients2::Cube, 0, Some(512)).unwrap_err().to_string();
         assert!(e.contains("512") && e.contains("256"), "{e}");
         assert!(GradientNoise::olano(Gradients2::Isotropic, 0, 61, Some(62)).is_err());
@@ -551,6 +599,14 @@ mod tests {
             assert_eq!(n.grad2, Gradients2::Isotropic.table(1));
         }
         assert_ne!(Gradients2::Isotropic.table(1), Gradients2::Isotropic.table(2));
+        // perlin-hash's 16, in angle order: entry k at (2k + 1) pi / 16.
+        let h = GradientNoise::perlin_hash(3).grad2;
+        for k in 0..16 {
+            let (x, y) = (h[0][k] as f64, h[1][k] as f64);
+            assert!(((x * x + y * y).sqrt() - 2f64.sqrt()).abs() < 1e-6, "length of entry {k}");
+            let a = y.atan2(x).rem_euclid(std::f64::consts::TAU);
+            assert!((a - (2 * k + 1) as f64 * std::f64::consts::PI / 16.0).abs() < 1e-6, "angle of entry {k}");
+        }
         // The cube set's 2D part: 10 of 16 entries along an axis (what made the bars).
         let cube = Gradients2::Cube.table(0);
         assert_eq!((0..16).filter(|&h| cube[0][h] == 0.0 || cube[1][h] == 0.0).count(), 10);
@@ -574,6 +630,7 @@ mod tests {
             GradientNoise::kensler_xor(Gradients2::Isotropic, 4, None).unwrap(),
             GradientNoise::kensler_xor(Gradients2::Cube, 4, None).unwrap(),
             GradientNoise::olano(Gradients2::Isotropic, 4, OLANO_MODULUS, None).unwrap(),
+            GradientNoise::perlin_hash(4),
         ] {
             let mut got = vec![0.0; n];
             noise.eval_many(&Unbounded, &p, &mut got);
@@ -600,7 +657,7 @@ mod tests {
                     LatticeHash::Xor { px, py, pz, mask } => {
                         xor_gradients(level, [px, py], pz[0], *mask, &noise.grad2, &keys.x, &keys.y, &mut gx, &mut gy)
                     }
-                    LatticeHash::Bbs { .. } => continue,
+                    LatticeHash::Bbs { .. } | LatticeHash::Arith { .. } => continue,
                 }
                 let mut out = vec![0.0; n];
                 interpolate_points(level, &p.fx, &p.fy, &gx, &gy, &mut out);

@@ -181,12 +181,14 @@ impl Noise3Any {
 }
 
 /// The noise names that [`Field3`] accepts.
-pub const NAMES_3D: &[&str] = &["perlin", "perlin-xor", "olano", "better-gradient", "worley"];
+pub const NAMES_3D: &[&str] = &["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "worley"];
 
 /// How far a noise reaches across a cube face in 3D (Worley's 3D reach differs from its 2D one).
 pub fn reach3_of(noise: &NoiseKind) -> Result<Reach> {
     Ok(match *noise {
-        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
+        NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::PerlinHash | NoiseKind::Olano { .. } => {
+            Reach::Lattice { rows: 0 }
+        }
         NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         NoiseKind::Worley { points, poisson, metric, .. } => Reach::Cells { cells: reach3(points, poisson, metric) },
         NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => {
