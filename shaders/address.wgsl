@@ -184,28 +184,26 @@ fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
 // wn_key of lattice point (i, j) whose local indices in tile t are in [0, c] (c: the next tile's
 // local 0), from the tile's edges.
 fn wn_key_in_tile(a: WnAddr, t: vec2<i32>, edges: WnTileEdges, i: i32, j: i32) -> vec2<i32> {
+    // Selects only, no branches and no dynamically indexed vector: SwiftShader (Chromium's
+    // software WebGL2) ran the branchy form at 1.5x the cost.
     let c = i32(a.n);
     let li = i - t.x * c;
     let lj = j - t.y * c;
-    let zi = li < a.lo || li >= c - a.hi;
-    let zj = lj < a.lo || lj >= c - a.hi;
-    let di = select(li - c, li, li < a.lo);
-    let dj = select(lj - c, lj, lj < a.lo);
-    let mi = select(di, di + c, di < 0);
-    let mj = select(dj, dj + c, dj < 0);
-    if zi && zj {
-        let q = i32(edges.q[select(1u, 0u, li < a.lo) + select(2u, 0u, lj < a.lo)]);
-        return vec2<i32>(q * c + mi, mj);
-    }
-    if zi {
-        let k = i32(select(edges.e, edges.w, li < a.lo));
-        return vec2<i32>(mi, k * c + lj);
-    }
-    if zj {
-        let k = i32(select(edges.s, edges.n, lj < a.lo));
-        return vec2<i32>(k * c + li, mj);
-    }
-    return vec2<i32>(i32(edges.pos.x) * c + li, i32(edges.pos.y) * c + lj);
+    let wi = li < a.lo;
+    let nj = lj < a.lo;
+    let zi = wi || li >= c - a.hi;
+    let zj = nj || lj >= c - a.hi;
+    // Offsets from the zone's line (local indices run 0..=c: c is the next line's 0).
+    let mi = select(li, 0, li == c);
+    let mj = select(lj, 0, lj == c);
+    // Corner tiles key a corner zone by its vertex color (NW, NE, SW, SE); edge tiles' are 0.
+    let qv = select(select(edges.q.w, edges.q.z, wi), select(edges.q.y, edges.q.x, wi), nj);
+    let q = i32(select(0u, qv, a.corner != 0u));
+    let kv = i32(select(edges.e, edges.w, wi));
+    let kh = i32(select(edges.s, edges.n, nj));
+    let x = select(select(i32(edges.pos.x), kh, zj) * c + li, select(mi, q * c + mi, zj), zi);
+    let y = select(select(i32(edges.pos.y), kv, zi) * c + lj, mj, zj);
+    return vec2<i32>(x, y);
 }
 
 // The keys of the corners 00, 10, 01, 11 of lattice cell `cell`.

@@ -84,16 +84,18 @@ fn wn_lattice_hash(key: vec2<i32>, seed: u32) -> u32 {
     return h ^ (h >> 16u);
 }
 
-// perlin-hash's gradient of hash h: direction (2k + 1) pi / 16 for its top 4 bits k, length
-// sqrt(2); the four first-quadrant x components are HASH_GRADIENT_COS of perlin.rs (the y
-// components the same reversed), then quarter turns, as the CPU builds its table.
+// perlin-hash's gradient of hash h, as hash_gradient of perlin.rs builds it from its top 4
+// bits k: bit 0 picks the first-octant direction (pi / 16 or 3 pi / 16; the four literals are
+// HASH_GRADIENT_COS), bit 1 swaps x and y, bits 2 and 3 flip the signs of x and y. Selects and
+// a sign-bit xor only: a dynamically indexed vector cost SwiftShader more than the hash.
 fn wn_hash_gradient(h: u32) -> vec2<f32> {
     let k = h >> 28u;
-    let j = k & 3u;
-    let c = vec4<f32>(1.3870399, 1.17587554, 0.785694957, 0.27589938);
-    var g = vec2<f32>(c[j], c[3u - j]);
-    g = select(g, vec2<f32>(-g.y, g.x), (k & 4u) != 0u);
-    return select(g, -g, (k & 8u) != 0u);
+    let odd = (k & 1u) != 0u;
+    let a = select(1.3870399, 1.17587554, odd);
+    let b = select(0.27589938, 0.785694957, odd);
+    let swap = (k & 2u) != 0u;
+    let g = vec2<f32>(select(a, b, swap), select(b, a, swap));
+    return bitcast<vec2<f32>>(bitcast<vec2<u32>>(g) ^ vec2<u32>((k & 4u) << 29u, (k & 8u) << 28u));
 }
 
 fn wn_gradient_at(grads: u32, index: u32) -> vec2<f32> {

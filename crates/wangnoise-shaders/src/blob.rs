@@ -607,12 +607,17 @@ mod tests {
     fn hash_gradient_literals_are_the_cpus() {
         let wgsl = crate::compute_module();
         let at = wgsl.find("fn wn_hash_gradient").expect("wn_hash_gradient in the library");
-        let lit = &wgsl[at..];
-        let lit = &lit[lit.find("vec4<f32>(").unwrap() + 10..];
-        let lit = &lit[..lit.find(')').unwrap()];
-        let got: Vec<u32> = lit.split(", ").map(|v| v.parse::<f32>().unwrap().to_bits()).collect();
-        let want: Vec<u32> = wangnoise::noise::perlin::HASH_GRADIENT_COS.iter().map(|v| v.to_bits()).collect();
-        assert_eq!(got, want, "{lit}");
+        let body = &wgsl[at..at + wgsl[at..].find("\n}").unwrap()];
+        let mut got: Vec<u32> = body
+            .split("select(")
+            .skip(1)
+            .take(2)
+            .flat_map(|call| call.split(", ").take(2).map(|v| v.parse::<f32>().unwrap().to_bits()).collect::<Vec<_>>())
+            .collect();
+        got.sort();
+        let mut want: Vec<u32> = wangnoise::noise::perlin::HASH_GRADIENT_COS.iter().map(|v| v.to_bits()).collect();
+        want.sort();
+        assert_eq!(got, want, "{body}");
     }
 
     #[test]

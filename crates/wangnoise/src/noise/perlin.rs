@@ -91,24 +91,21 @@ impl Gradients2 {
 }
 
 /// `perlin-hash`'s gradients are 16 directions at angles `(2k + 1) pi / 16`, of length `sqrt(2)`
-/// (as the isotropic set): these four first-quadrant ones (`k` = 0 to 3, x components; the y
-/// components are the same four reversed), then quarter turns of them. The shader writes these
-/// four literals and the same quarter turns (`shaders/perlin.wgsl`, `wn_hash_gradient`), so
-/// CPU and GPU gradients are the same bits.
+/// (as the isotropic set), built from these four constants, `sqrt(2) cos((2j + 1) pi / 16)` for
+/// `j` = 0 to 3, by reflections: the hash's top 4 bits pick the first-octant direction (bit 0:
+/// `pi / 16` or `3 pi / 16`), a swap of x and y (bit 1: the reflection across the diagonal) and
+/// the signs of x (bit 2) and y (bit 3). The shader does the same with two selects a component
+/// and a sign-bit xor (`shaders/perlin.wgsl`, `wn_hash_gradient`), so CPU and GPU gradients are
+/// the same bits.
 pub const HASH_GRADIENT_COS: [f32; 4] = [1.3870399, 1.17587554, 0.785694957, 0.27589938];
 
-/// `perlin-hash`'s gradient for the hash's top 4 bits `k`: direction `(2k + 1) pi / 16`.
+/// `perlin-hash`'s gradient for the hash's top 4 bits `k`.
 #[inline]
 pub fn hash_gradient(k: u32) -> [f32; 2] {
-    let j = (k & 3) as usize;
-    let mut g = [HASH_GRADIENT_COS[j], HASH_GRADIENT_COS[3 - j]];
-    if k & 4 != 0 {
-        g = [-g[1], g[0]];
-    }
-    if k & 8 != 0 {
-        g = [-g[0], -g[1]];
-    }
-    g
+    let c = HASH_GRADIENT_COS;
+    let (a, b) = if k & 1 != 0 { (c[1], c[2]) } else { (c[0], c[3]) };
+    let (x, y) = if k & 2 != 0 { (b, a) } else { (a, b) };
+    [f32::from_bits(x.to_bits() ^ (k & 4) << 29), f32::from_bits(y.to_bits() ^ (k & 8) << 28)]
 }
 
 /// Largest seeded permutation table (the hash period grows with the key range it must cover).
@@ -599,13 +596,14 @@ mod tests {
             assert_eq!(n.grad2, Gradients2::Isotropic.table(1));
         }
         assert_ne!(Gradients2::Isotropic.table(1), Gradients2::Isotropic.table(2));
-        // perlin-hash's 16, in angle order: entry k at (2k + 1) pi / 16.
+        // perlin-hash's 16: every angle (2k + 1) pi / 16 once, from constants that are
+        // sqrt(2) cos((2j + 1) pi / 16) rounded to f32.
+        for (j, c) in HASH_GRADIENT_COS.iter().enumerate() {
+            assert_eq!(*c, (2f64.sqrt() * ((2 * j + 1) as f64 * std::f64::consts::PI / 16.0).cos()) as f32);
+        }
         let h = GradientNoise::perlin_hash(3).grad2;
-        for k in 0..16 {
-            let (x, y) = (h[0][k] as f64, h[1][k] as f64);
-            assert!(((x * x + y * y).sqrt() - 2f64.sqrt()).abs() < 1e-6, "length of entry {k}");
-            let a = y.atan2(x).rem_euclid(std::f64::consts::TAU);
-            assert!((a - (2 * k + 1) as f64 * std::f64::consts::PI / 16.0).abs() < 1e-6, "angle of entry {k}");
+        for (k, a) in angles(&h).iter().enumerate() {
+            assert!((a - (2 * k + 1) as f64 * std::f64::consts::PI / 16.0).abs() < 1e-6, "angle {k}: {a}");
         }
         // The cube set's 2D part: 10 of 16 entries along an axis (what made the bars).
         let cube = Gradients2::Cube.table(0);
