@@ -321,6 +321,7 @@ pub fn group_names(s: &Setup) -> Vec<String> {
             "worley F1, Poisson mean 2",
             "worley F1, 1 point/cell",
             "points: perlin",
+            "points: table-free perlin-hash",
             "points: worley F1, Poisson mean 2",
             "points: worley F1, 1 point/cell",
             "points: better-gradient",
@@ -372,6 +373,8 @@ pub fn groups(s: &Setup) -> Vec<Group> {
 
     let pts = Arc::new(Points::new(s.points(), s.size, 0x706f_696e_7473));
     v.push(point_group(s, "points: perlin", perlin, &pts, Some(Noise::Perlin)));
+    // The arithmetic hash: no gathers, FastNoise2's way of hashing.
+    v.push(point_group(s, "points: table-free perlin-hash", NoiseKind::PerlinHash, &pts, Some(Noise::Perlin)));
     v.push(point_group(s, "points: worley F1, Poisson mean 2", worley(2.0, true), &pts, Some(Noise::Cellular)));
     v.push(point_group(s, "points: worley F1, 1 point/cell", worley(1.0, false), &pts, Some(Noise::Cellular)));
     v.push(point_group(s, "points: better-gradient", NoiseKind::BetterGradient, &pts, None));

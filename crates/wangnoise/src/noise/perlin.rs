@@ -21,7 +21,7 @@ use std::ops::{Add, Mul, Sub};
 mod points;
 mod rows;
 
-use points::{interpolate_points, perm_gradients, xor_gradients, CORNERS};
+use points::{arith_gradients, interpolate_points, perm_gradients, xor_gradients, CORNERS};
 
 /// Perlin's reference permutation (Perlin 2002, "Improving Noise").
 pub const PERLIN_PERMUTATION: [u8; 256] = [
@@ -474,7 +474,8 @@ impl Noise2 for GradientNoise {
                 LatticeHash::Xor { px, py, pz, mask } => {
                     xor_gradients(level, [px, py], pz[0], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
                 }
-                LatticeHash::Bbs { .. } | LatticeHash::Arith { .. } => {
+                LatticeHash::Arith { seed } => arith_gradients(level, *seed, &keys.x, &keys.y, gx, gy),
+                LatticeHash::Bbs { .. } => {
                     for k in 0..m {
                         [gx[k], gy[k]] = self.gradient2([keys.x[k], keys.y[k]]);
                     }
@@ -655,7 +656,8 @@ mod tests {
                     LatticeHash::Xor { px, py, pz, mask } => {
                         xor_gradients(level, [px, py], pz[0], *mask, &noise.grad2, &keys.x, &keys.y, &mut gx, &mut gy)
                     }
-                    LatticeHash::Bbs { .. } | LatticeHash::Arith { .. } => continue,
+                    LatticeHash::Arith { seed } => arith_gradients(level, *seed, &keys.x, &keys.y, &mut gx, &mut gy),
+                    LatticeHash::Bbs { .. } => continue,
                 }
                 let mut out = vec![0.0; n];
                 interpolate_points(level, &p.fx, &p.fy, &gx, &gy, &mut out);

@@ -1,7 +1,8 @@
 //! Perlin-family noise at arbitrary points: the keys of every point's four corners at once,
 //! gradients by vectorised table lookups (gathers), then the interpolation across points.
 
-use super::{fade, interpolate};
+use super::{fade, hash_gradient, interpolate};
+use crate::hash::lattice_hash;
 
 /// A cell's corners in the order [`interpolate`] takes them.
 pub(super) const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
@@ -61,6 +62,21 @@ fn xor_gradients_kernel(
 
 crate::multiversion!(pub(super) fn xor_gradients => xor_gradients_kernel(
     pxy: [&Vec<u32>; 2], pz0: u32, mask: u32, grad: &[Vec<f32>; 2], kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
+));
+
+/// [`GradientNoise::gradient2`] with the arithmetic hash (`perlin-hash`) at every key: no
+/// table, so the loop is lane-wise multiplies, shifts and selects (no gathers).
+#[inline(always)]
+fn arith_gradients_kernel(seed: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32]) {
+    let n = kx.len();
+    let (ky, gx, gy) = (&ky[..n], &mut gx[..n], &mut gy[..n]);
+    for k in 0..n {
+        [gx[k], gy[k]] = hash_gradient(lattice_hash(kx[k], ky[k], 0, seed) >> 28);
+    }
+}
+
+crate::multiversion!(pub(super) fn arith_gradients => arith_gradients_kernel(
+    seed: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
