@@ -9,7 +9,8 @@
 // Blob header:  [0] offset of the field   [1] offset of the tile mapping
 //               [2] K, colors per edge   [3] S, tile size in pixels
 //               [4 ..] the tables (wn_table(i) is word 4 + i)
-// Tile mapping: the 7 fields of WnMapping (tiling.wgsl), in order.
+// Tile mapping: the 7 fields of WnMapping (tiling.wgsl), in order, then the plane's tiling
+//               (wn_plane_layout): the 7 fields of a WnAddr (address.wgsl) of kind Wang plane.
 // Field:        [0] L, number of layers (octaves)  [1] mode: 0 none, 1 fBm, 2 turbulence
 //               [2] norm (f32)  [3 .. 3 + L] offsets of the layers
 // Layer:        [0] cell size w in pixels  [1] amp (f32)  [2 .. 9] the 7 fields of WnAddr
@@ -40,6 +41,10 @@ fn wn_plane_colors() -> u32 {
 
 fn wn_addr_load(o: u32) -> WnAddr {
     return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u));
+}
+
+fn wn_plane_layout() -> WnAddr {
+    return wn_addr_load(wn_u32(1u) + 7u);
 }
 
 // Value of the noise at `no` (its kind, then its fields) at offset f inside cell `cell`.

@@ -3,8 +3,10 @@
 //
 // Plane uv is measured in map widths: the plain texture sampled at uv repeats every 1.0, the
 // Wang plane at the same uv shows tiles of the same size in a non-periodic arrangement. Plane
-// uv -> tile (tx, ty) = floor(uv K^2) -> edge colors from the mapping -> Wei position
-// (col, row) -> map uv = ((col, row) + fract(uv K^2)) / K^2. The map uv is the plane uv plus
+// uv -> tile (tx, ty) = floor(uv K^2) -> the tile's colors from the mapping (edge tiles: its
+// edges, Wei's layout; corner tiles: its four vertices, the corner layout; wn_addr_map_tile
+// under the data module's wn_plane_layout) -> map position (col, row) -> map uv =
+// ((col, row) + fract(uv K^2)) / K^2. The map uv is the plane uv plus
 // a piecewise constant offset, so its true derivatives equal the plane uv's: sampling with
 // those (textureSampleGrad) lets mip selection and anisotropic filtering see the footprint,
 // not the jump at tile borders. (With plane coordinates in other units, scale the derivatives
@@ -18,12 +20,17 @@ fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
     let t = uv * side;
     let tile = floor(t);
     let local = t - tile;
-    let pos = wn_tile_position(wn_plane_tile_at(i32(tile.x), i32(tile.y)));
+    let pos = wn_addr_map_tile(wn_plane_layout(), i32(tile.x), i32(tile.y));
     return (vec2<f32>(pos) + local) / side;
 }
 
-// The tile (W, E, N, S) at tile coordinates (tx, ty) of the plane.
+// The colors of the tile at tile coordinates (tx, ty) of the plane: edge tiles (W, E, N, S),
+// corner tiles (NW, NE, SW, SE).
 fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
+    let a = wn_plane_layout();
+    if a.corner != 0u {
+        return wn_addr_corners(a, t.x, t.y);
+    }
     return wn_plane_tile_at(t.x, t.y);
 }
 
@@ -41,7 +48,7 @@ fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
     let q = p / s;
     // Floor division: one less where the truncated remainder is negative.
     let t = q - vec2<i32>((p - q * s) < vec2<i32>(0));
-    let pos = vec2<i32>(wn_tile_position(wn_plane_tile_at(t.x, t.y)));
+    let pos = vec2<i32>(wn_addr_map_tile(wn_plane_layout(), t.x, t.y));
     return pos * s + (p - t * s);
 }
 

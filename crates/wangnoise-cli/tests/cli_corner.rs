@@ -88,11 +88,19 @@ fn corner_tiles_refused_where_they_do_not_apply() {
     );
     refused(&["generate", "perlin", "--tiles-kind", "corners", "-o", o], &["'corners'", "edge, corner"]);
     refused(&["sample", "perlin", "--tiles-kind", "corner", "1,2"], &["--tiles-kind", "no effect"]);
-    // The exported map samplers place edge tiles only: a corner map is refused by name.
-    ok(&["generate", "perlin", "--tiles-kind", "corner", "--tile-size", "32", "-o", o]);
+}
+
+#[test]
+fn shader_from_a_corner_map() {
+    let d = tmp("corner-shader");
+    let out = d.join("x.npy");
+    let o = out.to_str().unwrap();
+    // The exported map samplers place corner tiles: `shader --from` takes a corner map and
+    // bakes in its tile kind and the corner layout's table.
+    ok(&["generate", "perlin", "--tiles-kind", "corner", "--colors", "3", "--tile-size", "32", "-o", o]);
     let sidecar = d.join("x.json");
-    refused(
-        &["shader", "--from", sidecar.to_str().unwrap()],
-        &["tile kind corner", "accepted for the exported map sampler: edge"],
-    );
+    let tables = d.join("t.npy");
+    let s = ok(&["shader", "--from", sidecar.to_str().unwrap(), "--tables-out", tables.to_str().unwrap()]);
+    assert!(s.contains("corner tiles, K = 3 colors") && s.contains("fn wn_plane_layout() -> WnAddr"), "{s}");
+    assert!(s.contains("WnAddr(3u, 0u, 0i, 0i, 3u, 1u, "), "the layout is a corner plane's: {s}");
 }

@@ -8,8 +8,8 @@ use common::gpu;
 use std::path::PathBuf;
 use std::process::Command;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
-use wangnoise::raster::render_region;
-use wangnoise::tiling::MappingSpec;
+use wangnoise::raster::{render_region, WangSampler};
+use wangnoise::tiling::{MappingSpec, TileKind};
 use wangnoise_shaders::export::plane_program;
 use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables};
 
@@ -34,9 +34,18 @@ fn inline_case() -> (NoiseSpec, TilingSpec, MappingParams) {
     )
 }
 
-/// The default case with its tables in a texture, and the inline case.
-fn table_cases() -> [(&'static str, Tables, (NoiseSpec, TilingSpec, MappingParams)); 2] {
-    [("texture", TEXTURE, default_case()), ("inline", INLINE, inline_case())]
+/// Corner tiles: the map samplers read the corner layout's table too.
+fn corner_case() -> (NoiseSpec, TilingSpec, MappingParams) {
+    (
+        NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 2),
+        TilingSpec { colors: 3, tile_size: 64, band: None, kind: TileKind::Corner, ..TilingSpec::default() },
+        MappingParams::new(MappingSpec::Pcg, 3, 2),
+    )
+}
+
+/// The default case with its tables in a texture, the inline case, and corner tiles.
+fn table_cases() -> [(&'static str, Tables, (NoiseSpec, TilingSpec, MappingParams)); 3] {
+    [("texture", TEXTURE, default_case()), ("inline", INLINE, inline_case()), ("corner", TEXTURE, corner_case())]
 }
 
 fn default_case() -> (NoiseSpec, TilingSpec, MappingParams) {
@@ -157,6 +166,20 @@ fn msl_and_wgsl_export_through_naga() {
     assert!(wgsl.contains("// hash.wgsl: the integer hashes"));
 }
 
+/// A user's compute shader around the WGSL include: `body` runs for each invocation `id` of an
+/// 8x8 grid, writing `out`.
+fn user_kernel(include: &str, body: &str) -> String {
+    format!(
+        "{include}
+@group(0) @binding(0) var<storage, read_write> out: array<u32>;
+@compute @workgroup_size(8, 8)
+fn user_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    {body}
+}}
+"
+    )
+}
+
 /// The WGSL include pasted into a user's compute shader renders the CPU's plane (what
 /// `wangnoise plane` writes), for several noises, mappings and color counts.
 #[test]
@@ -200,17 +223,9 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
         let tables = if i == 3 { INLINE } else { TEXTURE };
         let t0 = std::time::Instant::now();
         let (x0, y0, w, h) = (-77i32, 130i32, 64u32, 48u32);
-        let src = format!(
-            "{}
-@group(0) @binding(0) var<storage, read_write> out: array<u32>;
-@compute @workgroup_size(8, 8)
-fn user_main(@builtin(global_invocation_id) id: vec3<u32>) {{
-    if id.x < {w}u && id.y < {h}u {{
-        out[id.y * {w}u + id.x] = bitcast<u32>(wn_noise_pixel(vec2<i32>({x0} + i32(id.x), {y0} + i32(id.y))));
-    }}
-}}
-",
-            include_with(Lang::Wgsl, &spec, t, &m, tables)
+        let src = user_kernel(
+            &include_with(Lang::Wgsl, &spec, t, &m, tables),
+            &format!("out[id.y * {w}u + id.x] = bitcast<u32>(wn_noise_pixel(vec2<i32>({x0} + i32(id.x), {y0} + i32(id.y))));"),
         );
         let program = plane_program(&spec, t, &m).unwrap();
         let got = g.run_custom(
@@ -225,5 +240,40 @@ fn user_main(@builtin(global_invocation_id) id: vec3<u32>) {{
         let worst = got.iter().zip(&want).map(|(a, b)| (f32::from_bits(*a) - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5, "{:?}: include differs from the CPU plane by {worst}", spec.noise);
         eprintln!("{:?} ({tables:?}): {:?}", spec.noise, t0.elapsed());
+    }
+}
+
+/// The WGSL include's map samplers place corner tiles where the CPU's `WangSampler` does: the
+/// map texel `wn_level_texel` gives each plane pixel is `map_pixel`'s, for K = 2 and 3 under
+/// pcg and md5 (the same tile placement `wn_map_uv` uses).
+#[test]
+fn wgsl_include_places_corner_tiles_as_the_cpu() {
+    let Some(g) = gpu() else { return };
+    for (k, m) in [(2, MappingSpec::Pcg), (3, MappingSpec::Md5)] {
+        let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 4, 1);
+        let t = TilingSpec { colors: k, tile_size: 16, band: None, kind: TileKind::Corner, ..TilingSpec::default() };
+        let m = MappingParams::new(m, k, 9);
+        let side = t.map_side() as i32;
+        let (x0, y0, w, h) = (-203i32, 77i32, 64u32, 64u32);
+        let src = user_kernel(
+            &include_with(Lang::Wgsl, &spec, t, &m, TEXTURE),
+            &format!(
+                "let q = wn_level_texel({side}, vec2<i32>({x0} + i32(id.x), {y0} + i32(id.y)));
+    out[id.y * {w}u + id.x] = u32(q.x) | (u32(q.y) << 16u);"
+            ),
+        );
+        let program = plane_program(&spec, t, &m).unwrap();
+        let got = g.run_custom(&src, "user_main", (w * h) as usize, [w / 8, h / 8, 1], Some(&program));
+        let map = vec![0.0f32; (side * side) as usize];
+        let mapping = m.build().unwrap();
+        let s = WangSampler::new(&map, 1, &t, &mapping).unwrap();
+        let mut bad = 0;
+        for j in 0..h as i64 {
+            for i in 0..w as i64 {
+                let (mx, my) = s.map_pixel(x0 as i64 + i, y0 as i64 + j);
+                bad += (got[(j * w as i64 + i) as usize] != (mx as u32 | (my as u32) << 16)) as usize;
+            }
+        }
+        assert_eq!(bad, 0, "corner K={k} {}: {bad} of {} plane pixels read another map texel", m.spec, w * h);
     }
 }

@@ -1,13 +1,14 @@
 //! The tile-aware chain sampler (`wn_texture_sample_mips_grad`, shaders/sample_texture.wgsl)
-//! on lavapipe: strongly minified (trilinear) and anisotropic views of the Wang plane equal the
-//! CPU reference of the same footprint (`ChainSampler::sample_grad`), and show no seam lines at
-//! the tile borders of any level (seam/inner jump ratios within 1.25).
+//! on lavapipe, edge tiles K = 2, 3 and corner tiles K = 2: strongly minified (trilinear) and
+//! anisotropic views of the Wang plane equal the CPU reference of the same footprint
+//! (`ChainSampler::sample_grad`), and show no seam lines at the tile borders of any level
+//! (seam/inner jump ratios within 1.25).
 
 mod common;
 use common::gpu;
 use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, ChainSampler, MipChain};
-use wangnoise::tiling::MappingSpec;
+use wangnoise::tiling::{MappingSpec, TileKind};
 use wangnoise_gpu::{build_blob, Filter, Fragment, GpuAddressing, MappingParams, View};
 
 /// Jumps between neighbouring target pixels whose plane positions lie in different tiles
@@ -38,13 +39,15 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
     // anisotropic footprints (4 and 6 taps).
     let views = [(8.0f32, 8.0f32), (11.3, 11.3), (32.0, 32.0), (16.0, 4.0), (3.0, 18.0)];
     let mut worst = 0.0f32;
-    for k in [2u32, 3] {
+    // Corner tiles: the chain read through the corner layout (K = 2, one seed: small and quick;
+    // the render tests place K = 3 too).
+    for (kind, k, seeds) in [(TileKind::Edge, 2u32, 3u32), (TileKind::Edge, 3, 3), (TileKind::Corner, 2, 1)] {
         // Tiles of 128 px keep 4 texels a tile at 32x minification (level 5): with fewer, a tile
         // holds too few distinct inner pairs for the largest jumps to compare.
-        let tiling = TilingSpec { colors: k, tile_size: 128, band: None, ..TilingSpec::default() };
+        let tiling = TilingSpec { colors: k, tile_size: 128, band: None, kind, ..TilingSpec::default() };
         let side = tiling.map_side() as u32;
         let mut pooled: Vec<Jumps> = views.iter().map(|_| Jumps::default()).collect();
-        for seed in 0..3u32 {
+        for seed in 0..seeds {
             let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 4, 40 + seed);
             spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 2, lacunarity: 2, gain: 0.5 };
             let mapping = MappingParams::new(MappingSpec::Pcg, k, 7 + seed);
@@ -86,11 +89,11 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
                 }
             }
         }
-        eprintln!("K={k}: largest GPU - CPU difference so far {worst:e}");
+        eprintln!("{kind} K={k}: largest GPU - CPU difference so far {worst:e}");
         for (v, &(sx, sy)) in views.iter().enumerate() {
             let (mean, max) = pooled[v].ratios();
-            eprintln!("K={k} view {sx}x{sy} px per pixel: seam/inner jump ratios mean {mean:.3}, max {max:.3}");
-            assert!(mean <= 1.25 && max <= 1.25, "K={k} view {sx}x{sy}: seam ratios {mean:.3}, {max:.3}");
+            eprintln!("{kind} K={k} view {sx}x{sy} px per pixel: seam/inner jump ratios mean {mean:.3}, max {max:.3}");
+            assert!(mean <= 1.25 && max <= 1.25, "{kind} K={k} view {sx}x{sy}: seam ratios {mean:.3}, {max:.3}");
         }
     }
     eprintln!("largest GPU - CPU difference {worst:e}");

@@ -1,5 +1,5 @@
 //! The plane rendered by a fragment shader that reads the Wang map through the tile mapping
-//! (nearest and bilinear) equals the CPU's `WangSampler`; the explicit plane-uv gradients give
+//! (nearest and bilinear; edge and corner tiles) equals the CPU's `WangSampler`; the explicit plane-uv gradients give
 //! every fragment the mip level of its true footprint, at tile borders too; direct evaluation
 //! in a fragment shader equals the CPU's plane.
 
@@ -7,7 +7,7 @@ mod common;
 use common::gpu;
 use wangnoise::field::{Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
-use wangnoise::tiling::MappingSpec;
+use wangnoise::tiling::{MappingSpec, TileKind};
 use wangnoise_gpu::{build_blob, downsample, Filter, Fragment, GpuAddressing, MappingParams, View};
 
 struct Case {
@@ -18,7 +18,11 @@ struct Case {
 }
 
 fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
-    let tiling = TilingSpec { colors: k, tile_size: tile, band: None, ..TilingSpec::default() };
+    case_of(TileKind::Edge, k, tile, mapping, seed)
+}
+
+fn case_of(kind: TileKind, k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
+    let tiling = TilingSpec { colors: k, tile_size: tile, band: None, kind, ..TilingSpec::default() };
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, seed);
     let mapping = MappingParams::new(mapping, k, seed ^ 0x55);
     let a = GpuAddressing::WangMap(tiling);
@@ -28,35 +32,39 @@ fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
     Case { tiling, mapping, map, blob }
 }
 
+/// A view of `width x height` plane pixels from `(x0, y0)`, one a target pixel, nearest.
+fn nearest_view(x0: i32, y0: i32, width: u32, height: u32) -> View {
+    View { origin: [x0 as f32, y0 as f32], scale: 1.0, width, height, filter: Filter::Nearest, samples: 1 }
+}
+
 #[test]
 fn nearest_plane_equals_the_cpu_for_every_mapping() {
     let Some(g) = gpu() else { return };
-    for (k, tile, m) in [
-        (2, 32, MappingSpec::Pcg),
-        (2, 32, MappingSpec::Md5),
-        (2, 16, MappingSpec::Perm { n: 16 }),
-        (2, 16, MappingSpec::Bbs { offset: 3, modulus: 201 }),
-        (2, 16, MappingSpec::Stochastic { width: 5, height: 3 }),
-        (3, 16, MappingSpec::Pcg),
+    let (edge, corner) = (TileKind::Edge, TileKind::Corner);
+    for (kind, k, tile, m) in [
+        (edge, 2, 32, MappingSpec::Pcg),
+        (edge, 2, 32, MappingSpec::Md5),
+        (edge, 2, 16, MappingSpec::Perm { n: 16 }),
+        (edge, 2, 16, MappingSpec::Bbs { offset: 3, modulus: 201 }),
+        (edge, 2, 16, MappingSpec::Stochastic { width: 5, height: 3 }),
+        (edge, 3, 16, MappingSpec::Pcg),
+        // Corner tiles: the vertex colors' tile in the corner layout.
+        (corner, 2, 16, MappingSpec::Pcg),
+        (corner, 2, 16, MappingSpec::Md5),
+        (corner, 3, 16, MappingSpec::Pcg),
+        (corner, 3, 16, MappingSpec::Md5),
     ] {
-        let c = case(k, tile, m.clone(), 3);
+        let c = case_of(kind, k, tile, m.clone(), 3);
         let side = c.tiling.map_side() as u32;
         let tex = g.map_texture(&c.map, side, 1);
         let (x0, y0) = (-5 * tile as i32 - 7, 3 * tile as i32 + 5);
-        let view = View {
-            origin: [x0 as f32, y0 as f32],
-            scale: 1.0,
-            width: 160,
-            height: 96,
-            filter: Filter::Nearest,
-            samples: 1,
-        };
+        let view = nearest_view(x0, y0, 160, 96);
         let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
         let cpu_mapping = c.mapping.build().unwrap();
         let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
         let want = s.region(x0 as i64, y0 as i64, 160, 96);
         let bad = got.iter().zip(&want).filter(|(a, b)| a != b).count();
-        assert_eq!(bad, 0, "{m} K={k}: {bad} of {} pixels differ", want.len());
+        assert_eq!(bad, 0, "{kind} {m} K={k}: {bad} of {} pixels differ", want.len());
     }
 }
 
@@ -64,7 +72,12 @@ fn nearest_plane_equals_the_cpu_for_every_mapping() {
 fn bilinear_plane_equals_the_cpu() {
     let Some(g) = gpu() else { return };
     assert!(g.filterable_f32(), "adapter {} cannot filter R32Float", g.adapter_name());
-    let c = case(2, 32, MappingSpec::Pcg, 11);
+    for (kind, k) in [(TileKind::Edge, 2), (TileKind::Corner, 2), (TileKind::Corner, 3)] {
+        bilinear_case(g, case_of(kind, k, 32, MappingSpec::Pcg, 11));
+    }
+}
+
+fn bilinear_case(g: &wangnoise_gpu::Gpu, c: Case) {
     let side = c.tiling.map_side() as u32;
     let tex = g.map_texture(&c.map, side, 1);
     // Quarter-pixel offsets: the filter weights 1/4 and 3/4 are exact at any filter precision.
@@ -81,7 +94,8 @@ fn bilinear_plane_equals_the_cpu() {
             worst = worst.max((got[(j * w + i) as usize] - want).abs());
         }
     }
-    assert!(worst <= 1e-5, "bilinear plane differs by {worst}");
+    let (kind, k) = (c.tiling.kind, c.tiling.colors);
+    assert!(worst <= 1e-5, "{kind} K={k}: bilinear plane differs by {worst}");
 }
 
 /// At 2 plane pixels per screen pixel every fragment must read mip level 1, including the
@@ -121,26 +135,21 @@ fn explicit_gradients_select_the_true_mip_level_at_tile_borders() {
 #[test]
 fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
     let Some(g) = gpu() else { return };
-    let c = case(2, 32, MappingSpec::Pcg, 8);
-    let side = c.tiling.map_side() as u32;
-    let tex = g.map_texture(&c.map, side, 1);
-    let (x0, y0) = (-40, 200);
-    let view = View {
-        origin: [x0 as f32, y0 as f32],
-        scale: 1.0,
-        width: 128,
-        height: 64,
-        filter: Filter::Nearest,
-        samples: 1,
-    };
-    let got = g.render_plane(Fragment::Noise, &c.blob, &tex, side, &view);
-    let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 8);
-    let field = Field::new(&spec, &GpuAddressing::WangPlane(c.tiling).cpu(&c.mapping.build().unwrap())).unwrap();
-    let want = render_region(&field, x0, y0, 128, 64, RenderPath::Optimized, None);
-    let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-    assert!(worst <= 1e-5, "{worst}");
-    // And the map read through the mapping gives the same plane (invariant 1, docs/design.md).
-    let through_map = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
-    let worst = through_map.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-    assert!(worst <= 1e-5, "map through the mapping vs direct: {worst}");
+    for (kind, k) in [(TileKind::Edge, 2), (TileKind::Corner, 3)] {
+        let c = case_of(kind, k, 32, MappingSpec::Pcg, 8);
+        let side = c.tiling.map_side() as u32;
+        let tex = g.map_texture(&c.map, side, 1);
+        let (x0, y0) = (-40i32, 200i32);
+        let view = nearest_view(x0, y0, 128, 64);
+        let got = g.render_plane(Fragment::Noise, &c.blob, &tex, side, &view);
+        let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 8);
+        let field = Field::new(&spec, &GpuAddressing::WangPlane(c.tiling).cpu(&c.mapping.build().unwrap())).unwrap();
+        let want = render_region(&field, x0 as i64, y0 as i64, 128, 64, RenderPath::Optimized, None);
+        let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst <= 1e-5, "{kind} K={k}: {worst}");
+        // And the map read through the mapping gives the same plane (invariant 1, docs/design.md).
+        let through_map = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+        let worst = through_map.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst <= 1e-5, "{kind} K={k}: map through the mapping vs direct: {worst}");
+    }
 }

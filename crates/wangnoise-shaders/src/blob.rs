@@ -196,6 +196,9 @@ pub struct GpuProgram {
     /// S, tile size in pixels (0 without Wang addressing).
     pub tile_size: u32,
     pub mapping: GpuPart,
+    /// The plane's tiling as a `WnAddr` of kind Wang plane (its K, tile kind and corner
+    /// layout): what the map samplers place tiles by (`wn_plane_layout`, `wn_addr_map_tile`).
+    pub layout: GpuStruct,
     /// 0 none, 1 fBm, 2 turbulence.
     pub mode: u32,
     /// `1 / sum amp`.
@@ -217,6 +220,7 @@ impl GpuProgram {
         w.extend_from_slice(&self.tables);
         w[1] = w.len() as u32;
         w.extend(self.mapping.params.fields.iter().map(|f| f.1.bits()));
+        w.extend(self.layout.fields.iter().map(|f| f.1.bits()));
         let mut layers = Vec::new();
         for l in &self.layers {
             layers.push(w.len() as u32);
@@ -278,6 +282,18 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         Some(t) if t.kind == TileKind::Corner => tables.add(&CornerLayout::new(t.colors)?.table()),
         _ => Word::U(0),
     };
+    let kind = addressing.tiling().map(|t| t.kind).unwrap_or_default();
+    let layout = lower_address(
+        LoweredAddress::Wang {
+            plane: true,
+            cells_per_tile: 0,
+            zone_lo: 0,
+            zone_hi: 0,
+            colors: mapping.colors,
+            corner: kind == TileKind::Corner,
+        },
+        corners,
+    );
     let layers = lowered
         .layers
         .iter()
@@ -292,6 +308,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         colors: mapping.colors,
         tile_size,
         mapping: mapping_part,
+        layout,
         mode: fractal_mode(&lowered),
         norm: lowered.norm,
         layers,

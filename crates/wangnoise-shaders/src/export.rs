@@ -106,7 +106,8 @@ centres at +0.5; rows grow downward):
                                           plane the CLI renders with `wangnoise plane`)
   wn_noise_pixel(px: vec2 int) -> float   the same at the centre of pixel px (bit-exact keys)
   wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map widths) -> uv in the Wang map texture
-  wn_plane_tile(t: vec2 int) -> uvec4     edge colors (W, E, N, S) of plane tile t
+  wn_plane_tile(t: vec2 int) -> uvec4     colors of plane tile t: edge tiles (W, E, N, S), corner
+                                          tiles (NW, NE, SW, SE)
 Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
 the plane uv's derivatives so mip selection and anisotropic filtering see the true footprint):";
 
@@ -378,10 +379,11 @@ pub fn export_plane(
     let description = vec![
         format!("Specialised to {source}:"),
         format!(
-            "  noise {}, seed {}, cell size {} px, {octaves} octave(s); K = {} colors, tile size S = {} px, band {band}, map {side} x {side} px",
+            "  noise {}, seed {}, cell size {} px, {octaves} octave(s); {} tiles, K = {} colors, tile size S = {} px, band {band}, map {side} x {side} px",
             spec.noise.name(),
             spec.seed,
             spec.cell_size,
+            tiling.kind,
             tiling.colors,
             tiling.tile_size,
         ),
@@ -403,15 +405,6 @@ pub fn export_plane(
 /// The Wang plane of `spec` on `tiling` under `mapping`, lowered for the GPU: what
 /// [`export_plane`] specialises to, and whose `tables` its table texture holds.
 pub fn plane_program(spec: &NoiseSpec, tiling: TilingSpec, mapping: &MappingParams) -> Result<GpuProgram, String> {
-    if tiling.kind != wangnoise::tiling::TileKind::Edge {
-        // The map samplers (sample_map.wgsl, sample_texture.wgsl) place edge tiles only; the
-        // direct evaluation has corner tiles (issue 16).
-        return Err(format!(
-            "invalid tile kind {}: accepted for the exported map sampler: edge (corner tiles are evaluated \
-             directly on the GPU, but the map samplers do not place them yet)",
-            tiling.kind
-        ));
-    }
     lower(spec, &GpuAddressing::WangPlane(tiling), mapping).map_err(|e| e.to_string())
 }
 

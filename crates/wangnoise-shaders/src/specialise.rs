@@ -9,9 +9,9 @@
 //! gradients are a table.)
 //!
 //! The module defines what the library asks of a data module: `wn_table`, `wn_plane_edge`,
-//! `wn_plane_colors`, `wn_noise` and `wn_noise_pixel`.
+//! `wn_plane_colors`, `wn_plane_layout`, `wn_noise` and `wn_noise_pixel`.
 
-use crate::blob::{GpuPart, GpuProgram, GpuStruct, Word};
+use crate::blob::{GpuProgram, GpuStruct, Word};
 use std::fmt::Write as _;
 
 /// Texels a row of the table texture (a power of two: the shader splits an index with a mask
@@ -120,13 +120,16 @@ fn tables_module(p: &GpuProgram, tables: Tables) -> String {
     s
 }
 
-fn mapping_module(m: &GpuPart, colors: u32) -> String {
+fn mapping_module(p: &GpuProgram) -> String {
+    let m = &p.mapping;
     format!(
-        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n",
+        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
         described(&m.params),
         m.tag.function(),
         constructor(&m.params),
-        u32_lit(colors)
+        u32_lit(p.colors),
+        described(&p.layout),
+        constructor(&p.layout)
     )
 }
 
@@ -170,7 +173,7 @@ pub fn specialise(p: &GpuProgram, tables: Tables) -> String {
     let mut s = String::from("// ===== specialised data module (crates/wangnoise-shaders/src/specialise.rs) =====\n");
     s.push_str(&tables_module(p, tables));
     s.push('\n');
-    s.push_str(&mapping_module(&p.mapping, p.colors));
+    s.push_str(&mapping_module(p));
     s.push('\n');
     s.push_str(&field_module(p));
     s
