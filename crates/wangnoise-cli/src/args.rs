@@ -159,7 +159,7 @@ pub fn refuse_given(ids: &[&str], why: &str) -> Result<(), CliError> {
 }
 
 /// Ids of the tiling flags.
-pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band", "tiles_kind"];
+pub const TILING_FLAGS: &[&str] = &["colors", "tile_size", "band", "tiles_kind", "variants"];
 /// Ids of the tile mapping flags.
 pub const MAPPING_FLAGS: &[&str] = &["mapping", "mapping_seed"];
 
@@ -178,13 +178,24 @@ pub struct TilingArgs {
     /// Tile kind: edge (colored edges, Wei's layout) or corner (colored corners: K = 2 or odd).
     #[arg(long, value_name = "KIND", default_value = "edge", value_parser = clap::builder::PossibleValuesParser::new(TileKind::NAMES))]
     pub tiles_kind: String,
+    /// Tile variants V (1 to 64): the map holds V copies of the tile set side by side, alike on
+    /// their edges and corners, different inside; the mapping picks one per tile.
+    #[arg(long, default_value_t = 1)]
+    pub variants: u32,
 }
 
 impl TilingArgs {
     pub fn spec(&self) -> Result<TilingSpec, CliError> {
         let kind = self.tiles_kind.parse().map_err(|e: wangnoise::Error| CliError(format!("{e} (--tiles-kind)")))?;
-        let t = TilingSpec { colors: self.colors, tile_size: self.tile_size, band: self.band, kind };
+        let t = TilingSpec {
+            colors: self.colors,
+            tile_size: self.tile_size,
+            band: self.band,
+            kind,
+            variants: self.variants,
+        };
         WeiLayout::new(t.colors)?;
+        wangnoise::tiling::check_variants(t.variants).map_err(|e| CliError(format!("{e} (--variants)")))?;
         if t.kind == TileKind::Corner {
             CornerLayout::new(t.colors).map_err(|e| CliError(format!("{e} (--colors with --tiles-kind corner)")))?;
         }

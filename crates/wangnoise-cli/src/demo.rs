@@ -30,8 +30,7 @@ pub struct DemoArgs {
 }
 
 /// The demo's tile set: the paper's 16 tiles of 128 pixels (a 512^2 map).
-const TILING: TilingSpec =
-    TilingSpec { colors: 2, tile_size: 128, band: None, kind: wangnoise::tiling::TileKind::Edge };
+const TILING: TilingSpec = TilingSpec::edge(2, 128);
 
 struct Ctx {
     dir: PathBuf,

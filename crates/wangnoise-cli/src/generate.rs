@@ -81,7 +81,7 @@ pub fn run(a: &GenerateArgs) -> Result<(), CliError> {
     let format = crate::texture::image_format(&a.output, a.format)?;
     let note = check_sidecar_slot(&a.output, a.force)?;
     let side = tiling.map_side();
-    check_memory("a Wang map", side, side, 1, format, a.limit.bytes())?;
+    check_memory("a Wang map", tiling.map_width(), side, 1, format, a.limit.bytes())?;
     let field = Field::new(&spec, &Addressing::WangMap(tiling))?;
     let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
     let bar = progress::rows(side, "generate");

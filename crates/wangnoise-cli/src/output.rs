@@ -157,7 +157,7 @@ pub fn map_sidecar(
     let (seed, cell) = (spec.seed, spec.cell_size);
     let sidecar =
         Sidecar::new(noise_json(spec), seed, tiling.colors, tiling.tile_size, cell, band, side, side, format, range)?;
-    Ok(sidecar.with_tile_kind(tiling.kind)?)
+    Ok(sidecar.with_tile_kind(tiling.kind)?.with_variants(tiling.variants)?)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -170,8 +170,7 @@ pub fn write_map_files(
     format: Format,
     range: ValueRange,
 ) -> Result<PathBuf, CliError> {
-    let side = tiling.map_side() as usize;
-    let img = MapImage::grey(side, side, data)?;
+    let img = MapImage::grey(tiling.map_width() as usize, tiling.map_side() as usize, data)?;
     let sidecar = map_sidecar(spec, tiling, band, format, range)?;
     create_parent(path)?;
     wangnoise_io::write_map(path, &img, &sidecar, format)?;

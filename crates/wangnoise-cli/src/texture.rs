@@ -63,6 +63,13 @@ pub fn plan(a: &MipArgs, output: &Path, tiling: &TilingSpec, channels: usize, li
             output.display()
         )));
     }
+    if tiling.variants != 1 && crate::texture::is_texture(output) {
+        return Err(CliError(format!(
+            "--variants {} with output {}: engine textures (.ktx2, .dds) hold one copy of the tile set: use --variants 1 or an image output",
+            tiling.variants,
+            output.display()
+        )));
+    }
     let most = mip_level_count(tiling.tile_size);
     let levels = if a.mips { a.mip_levels.unwrap_or(most) } else { 1 };
     if levels == 0 || levels > most {

@@ -38,7 +38,7 @@ fn corner_map_sidecar_plane_and_sample() {
         assert_eq!(seen.len(), k.pow(4) as usize);
         // The image is the library's corner map.
         let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 8, 5);
-        let t = TilingSpec { colors: k, tile_size: 64, band: None, kind: TileKind::Corner };
+        let t = TilingSpec { colors: k, tile_size: 64, band: None, kind: TileKind::Corner, variants: 1 };
         let f = Field::new(&spec, &Addressing::WangMap(t)).unwrap();
         assert!(loaded.image.data == wangnoise::raster::render_map(&f, &t, RenderPath::Optimized, None), "K={k}");
         // The edge map of the same noise differs (the corners carry colors now).

@@ -30,7 +30,7 @@ pub const LAYOUT_WEI2004: &str = "wei2004";
 /// (`wangnoise::tiling::corner`).
 pub const LAYOUT_CORNER_TORUS: &str = "corner-torus";
 /// The fields the design fixes (and `image`, `image_crc32`); `extra` must not repeat them.
-pub const STANDARD_FIELDS: [&str; 16] = [
+pub const STANDARD_FIELDS: [&str; 17] = [
     "format",
     "version",
     "image",
@@ -47,6 +47,7 @@ pub const STANDARD_FIELDS: [&str; 16] = [
     "value",
     "tiles",
     "tile_kind",
+    "variants",
 ];
 
 /// How stored numbers map back to noise values.
@@ -96,6 +97,34 @@ pub struct TileEntry {
     pub s: u32,
     #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
     pub corners: Option<CornerColors>,
+    /// With tile variants, which copy of the tile set holds this entry (absent: 0); `col`
+    /// counts across all copies.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub variant: u32,
+}
+
+fn is_zero(v: &u32) -> bool {
+    *v == 0
+}
+
+fn is_one(v: &u32) -> bool {
+    *v == 1
+}
+
+fn one() -> u32 {
+    1
+}
+
+/// `entries` (one copy's, row by row) for `variants` copies side by side: row by row across
+/// the copies, each entry's `col` moved to its copy.
+pub fn variant_entries(entries: &[TileEntry], side: u32, variants: u32) -> Vec<TileEntry> {
+    entries
+        .chunks(side as usize)
+        .flat_map(|row| {
+            (0..variants)
+                .flat_map(move |v| row.iter().map(move |t| TileEntry { col: t.col + v * side, variant: v, ..*t }))
+        })
+        .collect()
 }
 
 /// The four corner colors of a corner tile.
@@ -113,6 +142,9 @@ impl fmt::Display for TileEntry {
         if let Some(c) = self.corners {
             write!(f, ", nw {}, ne {}, sw {}, se {}", c.nw, c.ne, c.sw, c.se)?;
         }
+        if self.variant > 0 {
+            write!(f, ", variant {}", self.variant)?;
+        }
         f.write_str("}")
     }
 }
@@ -122,7 +154,7 @@ pub fn tile_entries(layout: &WeiLayout) -> Vec<TileEntry> {
     layout
         .tiles()
         .into_iter()
-        .map(|(col, row, t)| TileEntry { col, row, w: t.w, e: t.e, n: t.n, s: t.s, corners: None })
+        .map(|(col, row, t)| TileEntry { col, row, w: t.w, e: t.e, n: t.n, s: t.s, corners: None, variant: 0 })
         .collect()
 }
 
@@ -135,7 +167,7 @@ pub fn corner_tile_entries(layout: &CornerLayout) -> Vec<TileEntry> {
             let t = layout.tile_at(col, row);
             let corners = Some(CornerColors { nw: t.nw, ne: t.ne, sw: t.sw, se: t.se });
             let (w, e, n, s) = (t.nw * k + t.sw, t.ne * k + t.se, t.nw * k + t.ne, t.sw * k + t.se);
-            TileEntry { col, row, w, e, n, s, corners }
+            TileEntry { col, row, w, e, n, s, corners, variant: 0 }
         })
         .collect()
 }
@@ -163,6 +195,10 @@ pub struct Sidecar {
     /// Edge tiles (absent) or corner tiles (`"corner"`).
     #[serde(default, skip_serializing_if = "is_edge")]
     pub tile_kind: TileKind,
+    /// Tile variants `V` (absent: 1): the map holds `V` copies of the tile set side by side,
+    /// `width = V K^2 S`.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub variants: u32,
     pub width: u32,
     pub height: u32,
     pub value: ValueInfo,
@@ -203,6 +239,7 @@ impl Sidecar {
             band,
             layout: LAYOUT_WEI2004.into(),
             tile_kind: TileKind::Edge,
+            variants: 1,
             width,
             height,
             value: ValueInfo { encoding: encoding.encoding().into(), min: range.min(), max: range.max() },
@@ -216,17 +253,46 @@ impl Sidecar {
     /// The same sidecar for a map of `kind` tiles: its layout, tile kind and tile list.
     pub fn with_tile_kind(mut self, kind: TileKind) -> Result<Sidecar> {
         self.tile_kind = kind;
-        (self.layout, self.tiles) = match kind {
-            TileKind::Edge => (LAYOUT_WEI2004.into(), tile_entries(&wei_layout(self.colors)?)),
-            TileKind::Corner => (LAYOUT_CORNER_TORUS.into(), corner_tile_entries(&corner_layout(self.colors)?)),
+        self.layout = match kind {
+            TileKind::Edge => LAYOUT_WEI2004.into(),
+            TileKind::Corner => LAYOUT_CORNER_TORUS.into(),
         };
+        self.tiles = self.expected_tiles()?;
         self.validate()?;
         Ok(self)
     }
 
+    /// The same sidecar for a map of `variants` copies of the tile set: its width and tiles.
+    pub fn with_variants(mut self, variants: u32) -> Result<Sidecar> {
+        self.variants = variants;
+        self.width = variants.saturating_mul(self.height);
+        self.tiles = self.expected_tiles()?;
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// The entries of every tile of the map, row by row, for its kind and variants.
+    fn expected_tiles(&self) -> Result<Vec<TileEntry>> {
+        let layout = wei_layout(self.colors)?;
+        wangnoise::tiling::check_variants(self.variants).map_err(|_| {
+            IoError::field("variants", self.variants, format!("1 to {}", wangnoise::tiling::MAX_VARIANTS))
+        })?;
+        let one = match self.tile_kind {
+            TileKind::Edge => tile_entries(&layout),
+            TileKind::Corner => corner_tile_entries(&corner_layout(self.colors)?),
+        };
+        Ok(variant_entries(&one, layout.side(), self.variants))
+    }
+
     /// The tiling the map was made with.
     pub fn tiling(&self) -> TilingSpec {
-        TilingSpec { colors: self.colors, tile_size: self.tile_size, band: Some(self.band), kind: self.tile_kind }
+        TilingSpec {
+            colors: self.colors,
+            tile_size: self.tile_size,
+            band: Some(self.band),
+            kind: self.tile_kind,
+            variants: self.variants,
+        }
     }
 
     /// Check every fact a consumer relies on. Errors name the field, its value and what is
@@ -250,10 +316,7 @@ impl Sidecar {
             ));
         }
         let layout = wei_layout(self.colors)?;
-        let entries = match self.tile_kind {
-            TileKind::Edge => tile_entries(&layout),
-            TileKind::Corner => corner_tile_entries(&corner_layout(self.colors)?),
-        };
+        let entries = self.expected_tiles()?;
         if !self.noise.is_object() {
             return Err(IoError::field(
                 "noise",
@@ -283,12 +346,16 @@ impl Sidecar {
             ));
         }
         let side = self.colors as u64 * self.colors as u64 * self.tile_size as u64;
-        for (name, v) in [("width", self.width), ("height", self.height)] {
-            if v as u64 != side {
+        let v = self.variants as u64;
+        for (name, got, want, what) in [
+            ("width", self.width, v * side, format!("variants * colors^2 * tile_size = {v} * ")),
+            ("height", self.height, side, "colors^2 * tile_size = ".to_string()),
+        ] {
+            if got as u64 != want {
                 return Err(IoError::field(
                     name,
-                    v,
-                    format!("colors^2 * tile_size = {}^2 * {} = {side}", self.colors, self.tile_size),
+                    got,
+                    format!("{what}{}^2 * {} = {want}", self.colors, self.tile_size),
                 ));
             }
         }
@@ -348,27 +415,31 @@ impl Sidecar {
         self.validate_tiles(layout.side(), &entries)
     }
 
-    /// `want` holds the layout's entries row by row.
+    /// `want` holds the map's entries row by row (`V K^2` a row with variants).
     fn validate_tiles(&self, side: u32, want: &[TileEntry]) -> Result<()> {
-        let count = (side * side) as usize;
+        let columns = side * self.variants;
+        let count = (columns * side) as usize;
         if self.tiles.len() != count {
             return Err(IoError::field(
                 "tiles",
                 format!("a list of {} entries", self.tiles.len()),
-                format!("{count} entries, one per tile of the complete set of {}^4", self.colors),
+                format!(
+                    "{count} entries, one per tile of {} copies of the complete set of {}^4",
+                    self.variants, self.colors
+                ),
             ));
         }
         let mut seen = vec![false; count];
         for (i, t) in self.tiles.iter().enumerate() {
             let name = format!("tiles[{i}]");
-            if t.col >= side || t.row >= side {
+            if t.col >= columns || t.row >= side {
                 return Err(IoError::field(
                     name,
                     t,
-                    format!("col and row below {side} (the map is {side}x{side} tiles)"),
+                    format!("col below {columns} and row below {side} (the map is {columns}x{side} tiles)"),
                 ));
             }
-            let want = &want[(t.row * side + t.col) as usize];
+            let want = &want[(t.row * columns + t.col) as usize];
             if t != want {
                 let whose = match self.tile_kind {
                     TileKind::Edge => "Wei 2004",
@@ -376,7 +447,7 @@ impl Sidecar {
                 };
                 return Err(IoError::field(name, t, format!("{want} at col {} row {} ({whose})", t.col, t.row)));
             }
-            let slot = &mut seen[(t.row * side + t.col) as usize];
+            let slot = &mut seen[(t.row * columns + t.col) as usize];
             if *slot {
                 return Err(IoError::field(name, t, "each map place listed once"));
             }
@@ -666,8 +737,30 @@ mod tests {
         let s = sample();
         assert_eq!(s.tiles.len(), 16);
         // K = 2: pair order 00, 01, 11, 10; column P(W, E), row P(N, S).
-        assert_eq!(s.tiles[1], TileEntry { col: 1, row: 0, w: 0, e: 1, n: 0, s: 0, corners: None });
-        assert_eq!(s.tiles[4 * 3 + 2], TileEntry { col: 2, row: 3, w: 1, e: 1, n: 1, s: 0, corners: None });
+        assert_eq!(s.tiles[1], TileEntry { col: 1, row: 0, w: 0, e: 1, n: 0, s: 0, corners: None, variant: 0 });
+        assert_eq!(s.tiles[4 * 3 + 2], TileEntry { col: 2, row: 3, w: 1, e: 1, n: 1, s: 0, corners: None, variant: 0 });
+    }
+
+    /// A sidecar of a map with tile variants lists every copy's tiles (the second copy's
+    /// columns after the first's, each entry with its variant), round-trips, and refuses a
+    /// width that is not `V K^2 S`, a missing variant and a variant count out of range.
+    #[test]
+    fn variants_list_every_copy() {
+        let s = sample().with_tile_kind(TileKind::Corner).unwrap().with_variants(3).unwrap();
+        assert_eq!((s.variants, s.width, s.height, s.tiles.len()), (3, 3 * 512, 512, 48));
+        assert_eq!((s.tiles[5].col, s.tiles[5].variant), (5, 1));
+        assert_eq!(s.tiles[5].corners, s.tiles[1].corners, "the copies hold the same tiles");
+        let back = Sidecar::from_json_str(&s.to_json_string().unwrap()).unwrap();
+        assert_eq!(back, s);
+        let mut wide = s.clone();
+        wide.width = 512;
+        let e = wide.validate().unwrap_err().to_string();
+        assert!(e.contains("width") && e.contains("variants * colors^2 * tile_size = 3 * 2^2 * 128 = 1536"), "{e}");
+        let mut unmarked = s.clone();
+        unmarked.tiles[5].variant = 0;
+        assert!(unmarked.validate().unwrap_err().to_string().contains("tiles[5]"));
+        let e = sample().with_variants(0).unwrap_err().to_string();
+        assert!(e.contains("variants") && e.contains("1 to 64"), "{e}");
     }
 
     /// A corner-tile sidecar lists every corner tile once with its four corner colors, as the

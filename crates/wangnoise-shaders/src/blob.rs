@@ -262,6 +262,14 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
+        if t.variants != 1 {
+            // The WGSL library's addressing and map samplers know one copy of the tile set.
+            return Err(Error::invalid(
+                "tile variant count",
+                t.variants,
+                "accepted on the GPU: 1 (tile variants are CPU-only so far)",
+            ));
+        }
         if t.colors != mapping.colors {
             return Err(Error::invalid(
                 "tile mapping color count",

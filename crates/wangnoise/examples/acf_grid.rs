@@ -35,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (w, h) = (2048usize, 1024usize);
     let mut surfaces = vec![];
     for (kind, k, s) in [(TileKind::Corner, 3u32, 48u32), (TileKind::Corner, 3, 112), (TileKind::Edge, 3, 48)] {
-        let t = TilingSpec { colors: k, tile_size: s, band: None, kind };
+        let t = TilingSpec { colors: k, tile_size: s, band: None, kind, variants: 1 };
         let map = render_map(&Field::new(&spec, &Addressing::WangMap(t))?, &t, RenderPath::Optimized, None);
         let m = TileMapping::new(&MappingSpec::Pcg, k, 1)?;
         let plane = WangSampler::new(&map, 1, &t, &m)?.region(0, 0, w, h);

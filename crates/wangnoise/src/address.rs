@@ -201,6 +201,11 @@ pub trait EdgeColors: Sync + Send {
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32);
     /// The edge-tile layout of `K` colors (its color count and map side).
     fn layout(&self) -> WeiLayout;
+    /// Tile columns of the map: `V K^2` with `V` tile variants side by side (inner keys run
+    /// over them; edges and corners do not depend on the variant).
+    fn map_columns(&self) -> u32 {
+        self.layout().side()
+    }
     /// Color of the tile vertex `(ex, ey)` with corner tiles; 0 with edge tiles, whose corners
     /// are all alike.
     #[inline]
@@ -232,13 +237,24 @@ pub struct MapColors {
     side: Divisor,
     /// With corner tiles, their layout (then `first` is unused).
     corners: Option<Arc<CornerLayout>>,
+    /// Tile variants `V`, and division by the map's `V K^2` tile columns.
+    variants: u32,
+    columns: Divisor,
 }
 
 impl MapColors {
     /// The map of the complete edge tile set in Wei's layout.
     pub fn new(layout: WeiLayout) -> Self {
         let first = (0..layout.side()).map(|p| layout.pair_at(p).0).collect();
-        MapColors { layout, first, side: Divisor::new(layout.side()), corners: None }
+        let side = Divisor::new(layout.side());
+        MapColors { layout, first, side, corners: None, variants: 1, columns: side }
+    }
+
+    /// The map of `variants` copies of the tile set side by side along x (tile column `tx`
+    /// holds variant `tx / K^2`).
+    pub fn with_variants(self, variants: u32) -> Result<Self> {
+        crate::tiling::check_variants(variants)?;
+        Ok(MapColors { variants, columns: Divisor::new(variants * self.layout.side()), ..self })
     }
 
     /// The map of the complete corner tile set in `corners`' layout.
@@ -277,10 +293,13 @@ impl EdgeColors for MapColors {
     }
     #[inline]
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
-        (self.wrap(tx), self.wrap(ty))
+        (self.columns.div_rem(tx).1 as u32, self.wrap(ty))
     }
     fn layout(&self) -> WeiLayout {
         self.layout
+    }
+    fn map_columns(&self) -> u32 {
+        self.variants * self.layout.side()
     }
 }
 
@@ -292,13 +311,27 @@ pub struct PlaneColors {
     /// With corner tiles, their layout: vertex `(x, y)` then takes the color the mapping
     /// gives the vertical edge line `x` beside tile row `y`.
     corners: Option<Arc<CornerLayout>>,
+    /// Tile variants `V`: the mapping's variant of a tile picks its copy in the map.
+    variants: u32,
 }
 
 impl PlaneColors {
     /// The plane of edge tiles laid by `mapping`.
     pub fn new(mapping: TileMapping) -> Self {
         let layout = WeiLayout::new(mapping.colors()).expect("mapping has a valid color count");
-        PlaneColors { layout, mapping, corners: None }
+        PlaneColors { layout, mapping, corners: None, variants: 1 }
+    }
+
+    /// The plane laid from a map of `variants` copies of the tile set.
+    pub fn with_variants(self, variants: u32) -> Result<Self> {
+        crate::tiling::check_variants(variants)?;
+        Ok(PlaneColors { variants, ..self })
+    }
+
+    /// Map column of variant `variant`'s copy of the tile at copy column `col`.
+    #[inline]
+    fn in_copy(&self, tx: i32, ty: i32, col: u32) -> u32 {
+        self.mapping.variant(tx, ty, self.variants) * self.layout.side() + col
     }
 
     /// The plane of corner tiles laid by `mapping`'s hash of each tile vertex.
@@ -341,13 +374,17 @@ impl EdgeColors for PlaneColors {
     }
     #[inline]
     fn map_tile(&self, tx: i32, ty: i32) -> (u32, u32) {
-        match &self.corners {
+        let (col, row) = match &self.corners {
             None => self.layout.position(self.mapping.tile(tx, ty)),
             Some(l) => l.position(self.corner_tile(tx, ty)),
-        }
+        };
+        (self.in_copy(tx, ty, col), row)
     }
     fn layout(&self) -> WeiLayout {
         self.layout
+    }
+    fn map_columns(&self) -> u32 {
+        self.variants * self.layout.side()
     }
     #[inline]
     fn corner(&self, ex: i32, ey: i32) -> u32 {
@@ -368,7 +405,7 @@ impl EdgeColors for PlaneColors {
         }
         let t = self.mapping.tile(tx, ty);
         let (col, row) = self.layout.position(t);
-        [t.w, t.e, t.n, t.s, col, row].map(|c| c as i32)
+        [t.w, t.e, t.n, t.s, self.in_copy(tx, ty, col), row].map(|c| c as i32)
     }
 }
 
@@ -450,10 +487,9 @@ impl<C: EdgeColors> Wang<C> {
                 ),
             ));
         }
-        let k = colors.layout().colors();
-        let extent = k as u64 * k as u64 * c as u64;
+        let extent = colors.map_columns() as u64 * c as u64;
         if extent > i32::MAX as u64 {
-            return Err(Error::invalid("cells per tile", c, "accepted: K^2 * cells per tile below 2^31"));
+            return Err(Error::invalid("cells per tile", c, "accepted: V K^2 * cells per tile below 2^31"));
         }
         Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colors, div: Divisor::new(c) })
     }
@@ -722,7 +758,7 @@ impl<C: EdgeColors> Address2 for Wang<C> {
     }
 
     fn key_extent(&self) -> Option<u32> {
-        Some(self.colors.layout().side() * self.c as u32)
+        Some(self.colors.map_columns() * self.c as u32)
     }
 
     /// Each point's tile is found once, its edge colors and map position come from a small
@@ -732,7 +768,11 @@ impl<C: EdgeColors> Address2 for Wang<C> {
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         let (lo, hi, c) = (self.lo, self.hi, self.c);
         // Corner tiles key corners by their vertex color, which the packed context lacks.
-        if self.colors.corner_tiles() || offsets.iter().flatten().any(|&d| d < -hi || d > lo) {
+        // (So do map columns past the packed context's 8 bits: many variants.)
+        if self.colors.corner_tiles()
+            || self.colors.map_columns() > 256
+            || offsets.iter().flatten().any(|&d| d < -hi || d > lo)
+        {
             return keys_around_per_point(self, i, j, offsets, out);
         }
         let n = i.len();

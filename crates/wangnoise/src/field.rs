@@ -375,26 +375,35 @@ pub struct TilingSpec {
     /// Edge tiles (the default) or corner tiles.
     #[serde(default)]
     pub kind: TileKind,
+    /// Tile variants `V` (1 to [`crate::tiling::MAX_VARIANTS`]): the map holds `V` copies of the
+    /// tile set side by side along x, alike on their edges and corners, different inside.
+    #[serde(default = "one_variant")]
+    pub variants: u32,
+}
+
+fn one_variant() -> u32 {
+    1
 }
 
 /// The command's defaults: 2 colors (16 tiles), tiles of 128 pixels, the noise's minimum band,
 /// edge tiles.
 impl Default for TilingSpec {
     fn default() -> Self {
-        TilingSpec { colors: 2, tile_size: 128, band: None, kind: TileKind::Edge }
+        TilingSpec { colors: 2, tile_size: 128, band: None, kind: TileKind::Edge, variants: 1 }
     }
 }
 
 impl TilingSpec {
     /// Edge tiles of `colors` colors and `tile_size` pixels, the noise's minimum band.
     pub const fn edge(colors: u32, tile_size: u32) -> Self {
-        TilingSpec { colors, tile_size, band: None, kind: TileKind::Edge }
+        TilingSpec { colors, tile_size, band: None, kind: TileKind::Edge, variants: 1 }
     }
 
     /// Wei's layout for this color count: the map's side in tiles (`K^2`) for either kind of
     /// tile, and the edge tiles' places. Refuses a color count the tile kind has no layout for.
     pub fn layout(&self) -> Result<WeiLayout> {
         let layout = WeiLayout::new(self.colors)?;
+        crate::tiling::check_variants(self.variants)?;
         if self.kind == TileKind::Corner {
             CornerLayout::new(self.colors)?;
         }
@@ -404,11 +413,16 @@ impl TilingSpec {
     /// Where a mapping's tiles sit in the map, for this kind of tile.
     pub fn placement(&self) -> Result<Placement> {
         WeiLayout::new(self.colors)?;
-        Placement::new(self.kind, self.colors)
+        Placement::with_variants(self.kind, self.colors, self.variants)
     }
-    /// Side of the map in pixels: `K^2 * S`.
+    /// Side of the map in pixels: `K^2 * S` (its height; with variants its width is
+    /// [`TilingSpec::map_width`]).
     pub fn map_side(&self) -> u64 {
         self.colors as u64 * self.colors as u64 * self.tile_size as u64
+    }
+    /// Width of the map in pixels: `V K^2 S`, the variants' copies side by side.
+    pub fn map_width(&self) -> u64 {
+        self.variants.max(1) as u64 * self.map_side()
     }
 }
 
@@ -578,7 +592,8 @@ impl Addressing {
                 let colors = match t.kind {
                     TileKind::Edge => MapColors::new(t.layout()?),
                     TileKind::Corner => MapColors::corner_tiles(CornerLayout::new(t.colors)?)?,
-                };
+                }
+                .with_variants(t.variants)?;
                 AnyAddress::Map(Wang::new(colors, cells_per(t)?, band, reach)?)
             }
             Addressing::WangPlane(t, mapping) => {
@@ -593,7 +608,8 @@ impl Addressing {
                 let colors = match t.kind {
                     TileKind::Edge => PlaneColors::new(mapping.clone()),
                     TileKind::Corner => PlaneColors::corner_tiles(mapping.clone(), CornerLayout::new(t.colors)?)?,
-                };
+                }
+                .with_variants(t.variants)?;
                 AnyAddress::Plane(Wang::new(colors, cells_per(t)?, band, reach)?)
             }
         })

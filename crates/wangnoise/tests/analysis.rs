@@ -418,7 +418,7 @@ fn invariant_6_corner_tiles() {
         // Worley's reach does not fit them at all.
         let small = if matches!(k.reach(), wangnoise::address::Reach::Lattice { .. }) { 48 } else { 96 };
         for (colors, tile) in [(2u32, 128u32), (3, small)] {
-            let t = TilingSpec { colors, tile_size: tile, band: None, kind: TileKind::Corner };
+            let t = TilingSpec { colors, tile_size: tile, band: None, kind: TileKind::Corner, variants: 1 };
             let side = t.map_side() as usize;
             let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(t), side)).collect();
             let planes: Vec<Vec<f32>> = maps

@@ -10,7 +10,7 @@ use wangnoise::tiling::pattern::{chi_square_quantile, chi_square_uniform, placed
 use wangnoise::tiling::{CornerLayout, MappingSpec, Placement, TileKind, TileMapping};
 
 fn corner(colors: u32, tile_size: u32, band: Option<u32>) -> TilingSpec {
-    TilingSpec { colors, tile_size, band, kind: TileKind::Corner }
+    TilingSpec { colors, tile_size, band, kind: TileKind::Corner, variants: 1 }
 }
 
 /// Every noise kind with default parameters (Gabor with fewer impulses, to keep this quick).

@@ -479,7 +479,7 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
         (TileKind::Corner, 3, 112, "corner tiles, 4x the memory"),
     ];
     for (kind, k, s, why) in sets {
-        let tk = TilingSpec { colors: k, tile_size: s, band: None, kind };
+        let tk = TilingSpec { colors: k, tile_size: s, band: None, kind, variants: 1 };
         let mk = render_map(&Field::new(&spec, &Addressing::WangMap(tk))?, &tk, RenderPath::Optimized, None);
         let n = k * k * k * k;
         surfaces.push((

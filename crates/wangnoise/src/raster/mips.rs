@@ -32,6 +32,18 @@ pub fn mip_level_count(tile_size: u32) -> u32 {
     tile_size.trailing_zeros() + 1
 }
 
+/// Mip chains hold square maps: one copy of the tile set.
+fn one_variant(tiling: &TilingSpec) -> Result<()> {
+    if tiling.variants != 1 {
+        return Err(Error::invalid(
+            "tile variant count",
+            tiling.variants,
+            "accepted for mip chains: 1 (a chain of a map with tile variants is not built yet)",
+        ));
+    }
+    Ok(())
+}
+
 /// Samples (all channels) of every level of a chain of `levels` levels over a `side x side` map:
 /// `side^2 (1 + 1/4 + ...)`.
 pub fn chain_samples(side: u64, channels: u64, levels: u32) -> u64 {
@@ -82,6 +94,7 @@ impl MipChain {
     /// The chain of `map` (`K^2 S` square, `channels` interleaved) with `levels` levels (`None`:
     /// all of [`mip_level_count`]). Refuses a level count outside `1..=mip_level_count(S)`.
     pub fn new(map: Vec<f32>, channels: usize, tiling: &TilingSpec, levels: Option<u32>) -> Result<Self> {
+        one_variant(tiling)?;
         let side = tiling.map_side() as usize;
         if channels == 0 || map.len() != side * side * channels {
             return Err(Error::invalid(
@@ -119,6 +132,7 @@ impl MipChain {
     /// A chain of levels made elsewhere (`levels[l]` of `(K^2 S) >> l` texels square), e.g.
     /// evaluated level by level from band-limited noise; refuses other sizes or too many levels.
     pub fn from_levels(levels: Vec<Vec<f32>>, channels: usize, tiling: &TilingSpec) -> Result<Self> {
+        one_variant(tiling)?;
         let side = tiling.map_side() as usize;
         let most = mip_level_count(tiling.tile_size) as usize;
         if channels == 0 || levels.is_empty() || levels.len() > most {

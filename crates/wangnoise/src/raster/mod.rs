@@ -198,8 +198,8 @@ pub fn render_map(
     path: RenderPath,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Vec<f32> {
-    let side = tiling.map_side() as usize;
-    render_region(field, 0, 0, side, side, path, progress)
+    let (width, height) = (tiling.map_width() as usize, tiling.map_side() as usize);
+    render_region(field, 0, 0, width, height, path, progress)
 }
 
 /// Reads a Wang map through a tile mapping: the plane assembled from the map's tiles.
@@ -208,23 +208,25 @@ pub struct WangSampler<'a> {
     map: &'a [f32],
     channels: usize,
     tile: i64,
-    side: i64,
+    /// The map's width (`V K^2 S`, the row stride) and height (`K^2 S`) in pixels.
+    width: i64,
+    height: i64,
     placement: Placement,
     mapping: &'a TileMapping,
 }
 
 impl<'a> WangSampler<'a> {
-    /// `map` is `K^2 S` pixels square with `channels` interleaved channels.
+    /// `map` is `V K^2 S x K^2 S` pixels with `channels` interleaved channels.
     pub fn new(map: &'a [f32], channels: usize, tiling: &TilingSpec, mapping: &'a TileMapping) -> Result<Self> {
         let placement = tiling.placement()?;
-        let side = tiling.map_side() as i64;
-        if channels == 0 || map.len() as i64 != side * side * channels as i64 {
+        let (width, height) = (tiling.map_width() as i64, tiling.map_side() as i64);
+        if channels == 0 || map.len() as i64 != width * height * channels as i64 {
             return Err(Error::invalid(
                 "map buffer length",
                 map.len(),
                 format!(
-                    "expected {side}x{side}x{channels} samples for {} colors and tile size {}",
-                    tiling.colors, tiling.tile_size
+                    "expected {width}x{height}x{channels} samples for {} colors, {} variant(s) and tile size {}",
+                    tiling.colors, tiling.variants, tiling.tile_size
                 ),
             ));
         }
@@ -235,7 +237,7 @@ impl<'a> WangSampler<'a> {
                 format!("must equal the map's color count {}", tiling.colors),
             ));
         }
-        Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, side, placement, mapping })
+        Ok(WangSampler { map, channels, tile: tiling.tile_size as i64, width, height, placement, mapping })
     }
 
     /// Map pixel that plane pixel `(x, y)` reads (nearest).
@@ -251,14 +253,15 @@ impl<'a> WangSampler<'a> {
     #[inline]
     pub fn nearest(&self, x: i64, y: i64, ch: usize) -> f32 {
         let (mx, my) = self.map_pixel(x, y);
-        self.map[((my * self.side + mx) as usize) * self.channels + ch]
+        self.map[((my * self.width + mx) as usize) * self.channels + ch]
     }
 
     /// Channel `ch` bilinearly filtered at plane pixel coordinates `(x, y)` the way a GPU
     /// filters inside the map: the tile and its position come from the sample point, and the
     /// four texels are read around the mapped point with the map's wrap-around. Wei's layout
     /// (and the corner tiles' torus) makes the texel across a tile border in the map a valid
-    /// neighbour on the plane.
+    /// neighbour on the plane; the variants' copies, side by side, agree on their borders, so
+    /// across a copy's east edge the next copy's first column reads as its own would.
     pub fn bilinear(&self, x: f64, y: f64, ch: usize) -> f32 {
         let (tx, ty) = ((x / self.tile as f64).floor() as i64, (y / self.tile as f64).floor() as i64);
         let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
@@ -267,8 +270,8 @@ impl<'a> WangSampler<'a> {
         let (x0, y0) = (mx.floor(), my.floor());
         let (fx, fy) = ((mx - x0) as f32, (my - y0) as f32);
         let at = |i: i64, j: i64| {
-            let (i, j) = (i.rem_euclid(self.side), j.rem_euclid(self.side));
-            self.map[((j * self.side + i) as usize) * self.channels + ch]
+            let (i, j) = (i.rem_euclid(self.width), j.rem_euclid(self.height));
+            self.map[((j * self.width + i) as usize) * self.channels + ch]
         };
         let (x0, y0) = (x0 as i64, y0 as i64);
         let top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
@@ -293,7 +296,7 @@ impl<'a> WangSampler<'a> {
                 let x = x0 + c as i64;
                 let run = ((self.tile - x.rem_euclid(self.tile)) as usize).min(width - c);
                 let (mx, my) = self.map_pixel(x, y);
-                let src = ((my * self.side + mx) as usize) * ch;
+                let src = ((my * self.width + mx) as usize) * ch;
                 row[c * ch..(c + run) * ch].copy_from_slice(&self.map[src..src + run * ch]);
                 c += run;
             }

@@ -229,6 +229,25 @@ impl TileMapping {
         }
     }
 
+    /// Which of `variants` tile variants is laid at `(tx, ty)` ([`crate::tiling::Placement`]):
+    /// md5's word for axis 2, or pcg3d's third output at the tile position (reduced modulo the
+    /// mapping's period where it has one, so the plane keeps that period). 0 for one variant.
+    #[inline]
+    pub fn variant(&self, tx: i32, ty: i32, variants: u32) -> u32 {
+        if variants <= 1 {
+            return 0;
+        }
+        let h = match (&self.kind, self.period()) {
+            (Kind::Md5, _) => md5_words([tx as u32, ty as u32, 2, self.seed])[0],
+            (_, Some((px, py))) => {
+                pcg3d([(tx as i64).rem_euclid(px as i64) as u32, (ty as i64).rem_euclid(py as i64) as u32, self.seed])
+                    [2]
+            }
+            (_, None) => pcg3d([tx as u32, ty as u32, self.seed])[2],
+        };
+        hash_color(h, variants)
+    }
+
     /// The tile laid at `(tx, ty)`.
     #[inline]
     pub fn tile(&self, tx: i32, ty: i32) -> Tile {

@@ -11,4 +11,4 @@ pub use corner::{CornerLayout, CornerTile};
 pub use cube::{Cube, CubeLayout, CubeMapping};
 pub use layout::{Tile, WeiLayout, MAX_COLORS};
 pub use mapping::{MappingSpec, TileMapping, MAPPING_HELP};
-pub use placement::{Placement, TileKind};
+pub use placement::{check_variants, Placement, TileKind, MAX_VARIANTS};

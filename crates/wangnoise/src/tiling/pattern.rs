@@ -1,18 +1,17 @@
 //! Statistics of a tile mapping's pattern: tile frequencies and the measured period.
 
-use super::layout::WeiLayout;
 use super::mapping::TileMapping;
 use super::placement::Placement;
 
 /// How often each tile (by map position, `row * K^2 + col`) appears in a `width x height`
 /// window of tiles starting at `(x0, y0)`.
 pub fn tile_counts(mapping: &TileMapping, x0: i32, y0: i32, width: u32, height: u32) -> Vec<u64> {
-    let placement = Placement::Edge(WeiLayout::new(mapping.colors()).expect("valid colors"));
+    let placement = Placement::new(super::TileKind::Edge, mapping.colors()).expect("valid colors");
     placed_tile_counts(&placement, mapping, x0, y0, width, height)
 }
 
-/// [`tile_counts`] for either kind of tile: each map position counted where `placement` puts
-/// the tile `mapping` lays.
+/// [`tile_counts`] for either kind of tile and any number of variants: each map position
+/// (`row * V K^2 + col`) counted where `placement` puts the tile `mapping` lays.
 pub fn placed_tile_counts(
     placement: &Placement,
     mapping: &TileMapping,
@@ -22,11 +21,12 @@ pub fn placed_tile_counts(
     height: u32,
 ) -> Vec<u64> {
     let side = mapping.colors() * mapping.colors();
-    let mut counts = vec![0u64; (side * side) as usize];
+    let columns = placement.variants() * side;
+    let mut counts = vec![0u64; (columns * side) as usize];
     for ty in 0..height as i32 {
         for tx in 0..width as i32 {
             let (col, row) = placement.map_tile(mapping, x0 + tx, y0 + ty);
-            counts[(row * side + col) as usize] += 1;
+            counts[(row * columns + col) as usize] += 1;
         }
     }
     counts
