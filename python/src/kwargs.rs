@@ -117,7 +117,7 @@ impl<'py> Opts<'py> {
         for (k, v) in self.d.iter() {
             let k: String = k.extract()?;
             if !v.is_none()
-                && (["colors", "tile_size", "band", "tiles_kind"].contains(&k.as_str())
+                && (["colors", "tile_size", "band", "tiles_kind", "variants"].contains(&k.as_str())
                     || wangnoise::params::def(&k).is_some())
             {
                 given.push(k);

@@ -23,8 +23,8 @@ pub(crate) fn generate<'py>(
     let limit = memory_limit(&o)?;
     o.finish()?;
 
-    let side = tiling.map_side();
-    check_memory("a Wang map", side, side, 1, limit).map_err(core_err)?;
+    let (side, width) = (tiling.map_side(), tiling.map_width());
+    check_memory("a Wang map", width, side, 1, limit).map_err(core_err)?;
     let field = Field::new(&spec, &Addressing::WangMap(tiling)).map_err(core_err)?;
     let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
     let data = compute(py, || render_map(&field, &tiling, path, None))?;
@@ -49,10 +49,11 @@ pub(crate) fn generate<'py>(
         range,
     )
     .and_then(|s| s.with_tile_kind(tiling.kind))
+    .and_then(|s| s.with_variants(tiling.variants))
     .map_err(io_err)?;
     sidecar.extra.insert("channels".into(), Value::from(1u32));
     let json = sidecar.to_json_string().map_err(io_err)?;
-    let arr = Array2::from_shape_vec((side as usize, side as usize), data).map_err(|e| value_err(e.to_string()))?;
+    let arr = Array2::from_shape_vec((side as usize, width as usize), data).map_err(|e| value_err(e.to_string()))?;
     Ok((arr.into_pyarray(py), json))
 }
 

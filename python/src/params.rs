@@ -52,6 +52,7 @@ pub(crate) fn tiling(o: &Opts<'_>) -> PyResult<TilingSpec> {
         tile_size: o.u32("tile_size", d.tile_size)?,
         band: o.opt_u32("band")?,
         kind: o.string("tiles_kind", d.kind.name())?.parse().map_err(core_err)?,
+        variants: o.u32("variants", d.variants)?,
     };
     t.layout().map_err(core_err)?;
     Ok(t)
@@ -97,9 +98,10 @@ pub(crate) fn addressing(o: &Opts<'_>, spec: &NoiseSpec) -> PyResult<(Addressing
     let name: AddressingName = text.parse().map_err(core_err)?;
     let tiled = if name.has_tiles() { None } else { Some("wang-map and wang-plane") };
     let mapped = if name.has_mapping() { None } else { Some("wang-plane") };
-    for (keys, applies) in
-        [(&["colors", "tile_size", "band", "tiles_kind"][..], tiled), (&["mapping", "mapping_seed"][..], mapped)]
-    {
+    for (keys, applies) in [
+        (&["colors", "tile_size", "band", "tiles_kind", "variants"][..], tiled),
+        (&["mapping", "mapping_seed"][..], mapped),
+    ] {
         for key in keys {
             if let (Some(only), true) = (applies, o.has(key)?) {
                 return Err(PyTypeError::new_err(format!("{key} applies to addressing {only} only, not {text}")));

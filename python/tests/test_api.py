@@ -463,3 +463,20 @@ def test_the_gil_is_released_while_computing():
     t.join()
     lo, hi = t0 + 0.25 * (t1 - t0), t0 + 0.75 * (t1 - t0)
     assert any(lo < tick < hi for tick in ticks), f"no other Python thread ran during a {t1 - t0:.3f} s call"
+
+
+@pytest.mark.parametrize("noise", ["perlin", "worley"])
+def test_tile_variants_map_equals_plane(noise):
+    """Tile variants (variants=2): the map holds two copies of the tile set side by side, the
+    sidecar lists both, and the plane read from the map equals the directly evaluated plane."""
+    params = dict(small(noise), colors=2, seed=5, variants=2)
+    m, meta = wangnoise.generate(noise, **params)
+    assert meta["variants"] == 2 and m.shape == (meta["height"], 2 * meta["height"]) == (meta["height"], meta["width"])
+    assert len(meta["tiles"]) == 32 and {t.get("variant", 0) for t in meta["tiles"]} == {0, 1}
+    region = dict(tiles=(4, 3), origin=(-2, 5), mapping="md5")
+    assembled = wangnoise.plane(m, meta, **region)
+    direct = wangnoise.plane(noise, **params, **region)
+    np.testing.assert_array_equal(assembled, direct, err_msg=noise)
+    assert not np.array_equal(direct, wangnoise.plane(noise, **dict(params, variants=1), **region))
+    with pytest.raises(ValueError, match="tile variant count 0: accepted: 1 to 64"):
+        wangnoise.generate(noise, **dict(params, variants=0))

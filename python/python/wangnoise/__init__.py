@@ -88,6 +88,9 @@ _TILING_DOC = """
         Tile side in pixels (a multiple of the cell size).
     band : int, optional
         Band width in cells along each edge (default: the least the noise needs).
+    variants : int, default 1
+        Tile variants V (1 to 64): the map holds V copies of the tile set side by side (its
+        width is V times its height), alike on their edges and corners, different inside.
 """
 
 _MAPPING_DOC = """

@@ -45,6 +45,7 @@ def generate(
     tile_size: int = 128,
     band: Optional[int] = None,
     tiles_kind: Literal["edge", "corner"] = "edge",
+    variants: int = 1,
     format: Format = "npy",
     range: Literal["nominal", "measured"] = "nominal",
     path: Literal["optimized", "default"] = "optimized",
@@ -84,6 +85,7 @@ def plane(
     tile_size: int = 128,
     band: Optional[int] = None,
     tiles_kind: Literal["edge", "corner"] = "edge",
+    variants: int = 1,
 ) -> F32: ...
 @overload
 def plane(
@@ -126,6 +128,7 @@ def render(
     tile_size: int = 128,
     band: Optional[int] = None,
     tiles_kind: Literal["edge", "corner"] = "edge",
+    variants: int = 1,
     mapping: str = "pcg",
     mapping_seed: Optional[int] = None,
     path: Literal["optimized", "default"] = "optimized",
@@ -159,6 +162,7 @@ def sample(
     tile_size: int = 128,
     band: Optional[int] = None,
     tiles_kind: Literal["edge", "corner"] = "edge",
+    variants: int = 1,
     mapping: str = "pcg",
     mapping_seed: Optional[int] = None,
 ) -> Union[F32, np.float32]: ...

@@ -466,25 +466,33 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
         surfaces.push((format!("Wang tiling, K = 2, 16 tiles of 128 px, {m}"), mb(512), plane_of(&map, &t, m)?));
     }
     // Edge and corner tiles against memory (issue 16): the same sizes for both kinds.
+    // Then tile variants (V copies of the tile set, a map V times as wide).
     let sets = [
-        (TileKind::Edge, 3u32, 48u32, "more colors"),
-        (TileKind::Edge, 4, 32, "more colors"),
-        (TileKind::Edge, 2, 64, "smaller tiles"),
-        (TileKind::Corner, 2, 128, "corner tiles"),
-        (TileKind::Corner, 3, 48, "corner tiles"),
-        (TileKind::Corner, 2, 64, "corner tiles, smaller"),
-        (TileKind::Edge, 2, 256, "4x the memory"),
-        (TileKind::Corner, 2, 256, "corner tiles, 4x the memory"),
-        (TileKind::Edge, 3, 112, "4x the memory"),
-        (TileKind::Corner, 3, 112, "corner tiles, 4x the memory"),
+        (TileKind::Edge, 3u32, 48u32, 1u32, "more colors"),
+        (TileKind::Edge, 4, 32, 1, "more colors"),
+        (TileKind::Edge, 2, 64, 1, "smaller tiles"),
+        (TileKind::Corner, 2, 128, 1, "corner tiles"),
+        (TileKind::Corner, 3, 48, 1, "corner tiles"),
+        (TileKind::Corner, 2, 64, 1, "corner tiles, smaller"),
+        (TileKind::Edge, 2, 256, 1, "4x the memory"),
+        (TileKind::Corner, 2, 256, 1, "corner tiles, 4x the memory"),
+        (TileKind::Edge, 3, 112, 1, "4x the memory"),
+        (TileKind::Corner, 3, 112, 1, "corner tiles, 4x the memory"),
+        (TileKind::Edge, 2, 128, 2, "2 variants"),
+        (TileKind::Edge, 2, 128, 4, "4 variants"),
+        (TileKind::Corner, 2, 128, 2, "corner tiles, 2 variants"),
+        (TileKind::Corner, 2, 128, 4, "corner tiles, 4 variants"),
+        (TileKind::Corner, 3, 48, 2, "corner tiles, 2 variants"),
+        (TileKind::Corner, 3, 48, 4, "corner tiles, 4 variants"),
     ];
-    for (kind, k, s, why) in sets {
-        let tk = TilingSpec { colors: k, tile_size: s, band: None, kind, variants: 1 };
+    for (kind, k, s, variants, why) in sets {
+        let tk = TilingSpec { colors: k, tile_size: s, band: None, kind, variants };
         let mk = render_map(&Field::new(&spec, &Addressing::WangMap(tk))?, &tk, RenderPath::Optimized, None);
-        let n = k * k * k * k;
+        let n = variants * k * k * k * k;
+        let (mw, mh) = (tk.map_width(), tk.map_side());
         surfaces.push((
             format!("Wang tiling, {kind} tiles, K = {k}, {n} tiles of {s} px, pcg ({why})"),
-            mb(tk.map_side()),
+            format!("{:.2} MiB ({mw}x{mh})", (mw * mh * 4) as f64 / 1048576.0),
             plane_of(&mk, &tk, "pcg")?,
         ));
     }
@@ -519,7 +527,9 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
              faint grid at multiples of the tile size, and so do corner tiles of two colors (each tile \
              vertex matches another with probability 1/2); corner tiles of three colors (81 tiles of 48 px) \
              keep only a faint fine grid at their 48-px period (peaks near 0.1, the index a third of the edge \
-             tiles' of the same size).",
+             tiles' of the same size). Tile variants (the table's last rows: V copies of the tile set, V times \
+             the memory) share their edges and corners, so they lower the repetition of large tiles and not of \
+             small ones, whose content is mostly edges.",
             w / 512,
             h / 512,
             params.max_dx,
