@@ -2,7 +2,7 @@
 // address.wgsl: the addressing of crates/wangnoise/src/address.rs, the function from a lattice
 // point or grid cell (i, j) to the integer key its random content is hashed from.
 //
-// An addressing is a WnAddr (7 words in the runner's blob, in this order):
+// An addressing is a WnAddr (8 words in the runner's blob, in this order):
 //   kind: 0 unbounded, 1 periodic, 2 Wang map, 3 Wang plane (under the plane's tile mapping,
 //         wn_plane_edge of the data module)
 //   n: periodic: the period N in cells | Wang: c, cells (lattice steps) per tile
@@ -15,6 +15,8 @@
 //   ct: corner tiles: wn_table offset of the corner layout (CornerLayout::table): the K^4
 //         vertex colors A(x, y) row by row, then each tile's map position col | row << 16 at
 //         ((nw K + ne) K + sw) K + se
+//   v: tile variants V (1: none): the map holds V copies of the tile set side by side; an inner
+//         key's column runs over all V K^2 (the plane's copy: the mapping's wn_plane_variant)
 // For lattice noise with band r, lo = r + 1 and hi = r; for cell noise lo = hi = r.
 // ---------------------------------------------------------------------------------------------
 
@@ -26,6 +28,7 @@ struct WnAddr {
     k: u32,
     corner: u32,
     ct: u32,
+    v: u32,
 }
 
 const WN_ADDR_UNBOUNDED: u32 = 0u;
@@ -87,13 +90,22 @@ fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
 // Map position of the tile whose colors the map or the plane gives at (tx, ty).
 fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
     if a.kind == WN_ADDR_WANG_MAP {
-        let side = a.k * a.k;
-        return vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
+        return wn_addr_copy(a, tx, ty, vec2<u32>(0u));
     }
     if a.corner != 0u {
-        return wn_corner_position(a, wn_addr_corners(a, tx, ty));
+        return wn_addr_copy(a, tx, ty, wn_corner_position(a, wn_addr_corners(a, tx, ty)));
     }
-    return wn_tile_position(wn_plane_tile_at(tx, ty));
+    return wn_addr_copy(a, tx, ty, wn_tile_position(wn_plane_tile_at(tx, ty)));
+}
+
+// Map position of plane tile (tx, ty) whose tile sits at `pos` of one copy of the layout: in
+// the copy the mapping's variant picks. Map tile (tx, ty) itself: on the V K^2 x K^2 torus.
+fn wn_addr_copy(a: WnAddr, tx: i32, ty: i32, pos: vec2<u32>) -> vec2<u32> {
+    let side = a.k * a.k;
+    if a.kind == WN_ADDR_WANG_MAP {
+        return vec2<u32>(wn_wrap(tx, side * a.v), wn_wrap(ty, side));
+    }
+    return vec2<u32>(wn_plane_variant(tx, ty, a.v) * side + pos.x, pos.y);
 }
 
 // The key of lattice point or cell (i, j).
@@ -162,22 +174,14 @@ fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
     if a.corner != 0u {
         let q = wn_addr_corners(a, tx, ty);
         let k = a.k;
-        var cpos = wn_corner_position(a, q);
-        if a.kind == WN_ADDR_WANG_MAP {
-            let side = k * k;
-            cpos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
-        }
+        let cpos = wn_addr_copy(a, tx, ty, wn_corner_position(a, q));
         return WnTileEdges(q.x * k + q.z, q.y * k + q.w, q.x * k + q.y, q.z * k + q.w, cpos, q);
     }
     let w = wn_addr_v(a, tx, ty);
     let e = wn_addr_v(a, tx + 1, ty);
     let n = wn_addr_h(a, tx, ty);
     let s = wn_addr_h(a, tx, ty + 1);
-    var pos = wn_tile_position(vec4<u32>(w, e, n, s));
-    if a.kind == WN_ADDR_WANG_MAP {
-        let side = a.k * a.k;
-        pos = vec2<u32>(wn_wrap(tx, side), wn_wrap(ty, side));
-    }
+    let pos = wn_addr_copy(a, tx, ty, wn_tile_position(vec4<u32>(w, e, n, s)));
     return WnTileEdges(w, e, n, s, pos, vec4<u32>(0u));
 }
 

@@ -10,11 +10,11 @@
 //               [2] K, colors per edge   [3] S, tile size in pixels
 //               [4 ..] the tables (wn_table(i) is word 4 + i)
 // Tile mapping: the 7 fields of WnMapping (tiling.wgsl), in order, then the plane's tiling
-//               (wn_plane_layout): the 7 fields of a WnAddr (address.wgsl) of kind Wang plane.
+//               (wn_plane_layout): the 8 fields of a WnAddr (address.wgsl) of kind Wang plane.
 // Field:        [0] L, number of layers (octaves)  [1] mode: 0 none, 1 fBm, 2 turbulence
 //               [2] norm (f32)  [3 .. 3 + L] offsets of the layers
-// Layer:        [0] cell size w in pixels  [1] amp (f32)  [2 .. 9] the 7 fields of WnAddr
-//               [9] the noise kind (WN_NOISE_*)  [10 ..] the fields of its parameter struct
+// Layer:        [0] cell size w in pixels  [1] amp (f32)  [2 .. 10] the 8 fields of WnAddr
+//               [10] the noise kind (WN_NOISE_*)  [11 ..] the fields of its parameter struct
 // ---------------------------------------------------------------------------------------------
 
 const WN_TABLE_BASE: u32 = 4u;
@@ -35,12 +35,16 @@ fn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {
     return wn_edge(wn_mapping_load(wn_u32(1u)), tx, ty, axis);
 }
 
+fn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {
+    return wn_variant(wn_mapping_load(wn_u32(1u)), tx, ty, v);
+}
+
 fn wn_plane_colors() -> u32 {
     return wn_u32(2u);
 }
 
 fn wn_addr_load(o: u32) -> WnAddr {
-    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u));
+    return WnAddr(wn_u32(o), wn_u32(o + 1u), i32(wn_u32(o + 2u)), i32(wn_u32(o + 3u)), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u), wn_u32(o + 7u));
 }
 
 fn wn_plane_layout() -> WnAddr {
@@ -80,7 +84,7 @@ fn wn_field_at(fo: u32, p: vec2<f32>) -> f32 {
     for (var l = 0u; l < layers; l++) {
         let lo = wn_u32(fo + 3u + l);
         let c = wn_pos_at(p, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 9u, wn_addr_load(lo + 2u), c.cell, c.f));
+        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 10u, wn_addr_load(lo + 2u), c.cell, c.f));
     }
     return acc * wn_f32(fo + 2u);
 }
@@ -93,7 +97,7 @@ fn wn_field_pixel(fo: u32, px: vec2<i32>) -> f32 {
     for (var l = 0u; l < layers; l++) {
         let lo = wn_u32(fo + 3u + l);
         let c = wn_pos_pixel(px, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 9u, wn_addr_load(lo + 2u), c.cell, c.f));
+        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 10u, wn_addr_load(lo + 2u), c.cell, c.f));
     }
     return acc * wn_f32(fo + 2u);
 }

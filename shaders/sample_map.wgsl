@@ -10,18 +10,25 @@
 // a piecewise constant offset, so its true derivatives equal the plane uv's: sampling with
 // those (textureSampleGrad) lets mip selection and anisotropic filtering see the footprint,
 // not the jump at tile borders. (With plane coordinates in other units, scale the derivatives
-// by the same factor as the coordinates.)
+// by the same factor as the coordinates.) With V tile variants the map is V copies of the
+// layout side by side, V times as wide as high: plane uv is then measured in map heights, map
+// uv.x and its derivatives (wn_map_grad) are divided by V.
 // ---------------------------------------------------------------------------------------------
 
 // Map uv of plane uv under the plane's tile mapping.
 fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
-    let k = wn_plane_colors();
-    let side = f32(k * k);
+    let a = wn_plane_layout();
+    let side = f32(a.k * a.k);
     let t = uv * side;
     let tile = floor(t);
     let local = t - tile;
-    let pos = wn_addr_map_tile(wn_plane_layout(), i32(tile.x), i32(tile.y));
-    return (vec2<f32>(pos) + local) / side;
+    let pos = wn_addr_map_tile(a, i32(tile.x), i32(tile.y));
+    return (vec2<f32>(pos) + local) / vec2<f32>(side * f32(a.v), side);
+}
+
+// Map-uv derivatives of plane-uv derivatives `d` (equal without tile variants).
+fn wn_map_grad(d: vec2<f32>) -> vec2<f32> {
+    return d / vec2<f32>(f32(wn_plane_layout().v), 1.0);
 }
 
 // The colors of the tile at tile coordinates (tx, ty) of the plane: edge tiles (W, E, N, S),

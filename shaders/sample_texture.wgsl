@@ -8,12 +8,12 @@
 fn wn_texture_sample(t: texture_2d<f32>, s: sampler, uv: vec2<f32>) -> vec4<f32> {
     let ddx = dpdx(uv);
     let ddy = dpdy(uv);
-    return textureSampleGrad(t, s, wn_map_uv(uv), ddx, ddy);
+    return textureSampleGrad(t, s, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
 
 // Any stage: explicit plane-uv derivatives.
 fn wn_texture_sample_grad(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>) -> vec4<f32> {
-    return textureSampleGrad(t, s, wn_map_uv(uv), ddx, ddy);
+    return textureSampleGrad(t, s, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
 
 // Any stage: an explicit mip level.

@@ -10,8 +10,8 @@
 //   a: perm: N | bbs: OFFSET (already reduced mod MODULUS) | stochastic: W
 //   b: bbs: MODULUS | stochastic: H
 //   tv, th: perm/stochastic: wn_table offsets of the vertical- and horizontal-edge tables
-// The data module also defines the plane's own mapping: wn_plane_edge(tx, ty, axis) and
-// wn_plane_colors().
+// The data module also defines the plane's own mapping: wn_plane_edge(tx, ty, axis),
+// wn_plane_variant(tx, ty, v) and wn_plane_colors().
 // ---------------------------------------------------------------------------------------------
 
 struct WnMapping {
@@ -126,6 +126,36 @@ fn wn_edge(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
             return wn_edge_stochastic(m, tx, ty, axis);
         }
     }
+}
+
+// Which of `v` tile variants mapping m lays at tile (tx, ty) (TileMapping::variant): md5's word
+// for axis 2, otherwise pcg3d's third output at the tile position (modulo the mapping's period
+// where it has one: perm N x N, bbs M (M/2 for even M) x M, stochastic W x H); 0 for one.
+fn wn_variant(m: WnMapping, tx: i32, ty: i32, v: u32) -> u32 {
+    if v <= 1u {
+        return 0u;
+    }
+    var x = bitcast<u32>(tx);
+    var y = bitcast<u32>(ty);
+    switch m.kind {
+        case 1u: {
+            return wn_hash_color(wn_md5_words(vec4<u32>(x, y, 2u, m.seed)).x, v);
+        }
+        case 2u: {
+            x = wn_wrap(tx, m.a);
+            y = wn_wrap(ty, m.a);
+        }
+        case 3u: {
+            x = wn_wrap(tx, select(m.b / 2u, m.b, m.b % 2u == 1u));
+            y = wn_wrap(ty, m.b);
+        }
+        case 4u: {
+            x = wn_wrap(tx, m.a);
+            y = wn_wrap(ty, m.b);
+        }
+        default: {}
+    }
+    return wn_hash_color(wn_pcg3d(vec3<u32>(x, y, m.seed)).z, v);
 }
 
 // The tile laid at (tx, ty) of the plane: its colors (W, E, N, S).

@@ -1,7 +1,7 @@
 //! Tile variants through the command (issue 16): `generate --variants V` writes a map of V
 //! copies of the tile set side by side and a sidecar that lists every copy's tiles; `plane`
-//! from that map equals the plane evaluated directly; bad counts and what cannot hold
-//! variants are refused by name.
+//! from that map equals the plane evaluated directly; bad counts and engine textures are
+//! refused by name; `shader --from` bakes the variants in.
 
 mod common;
 
@@ -56,7 +56,7 @@ fn variant_map_sidecar_and_plane() {
 }
 
 #[test]
-fn bad_variant_counts_and_places_without_variants_are_refused() {
+fn bad_variant_counts_and_textures_are_refused_and_shaders_take_variants() {
     let d = tmp("variants-refused");
     let o = d.join("x.npy");
     let o = o.to_str().unwrap();
@@ -76,8 +76,7 @@ fn bad_variant_counts_and_places_without_variants_are_refused() {
         &["--variants 2", ".ktx2"],
     );
     ok(&["generate", "perlin", "--variants", "2", "--tile-size", "32", "-o", o]);
-    refused(
-        &["shader", "--from", d.join("x.json").to_str().unwrap()],
-        &["tile variant count 2", "accepted on the GPU: 1"],
-    );
+    // The shader library places variants too: the export bakes their count in.
+    let wgsl = ok(&["shader", "--from", d.join("x.json").to_str().unwrap()]);
+    assert!(wgsl.contains("const WN_VARIANTS: u32 = 2u;") && wgsl.contains("fn wn_plane_variant("), "{wgsl}");
 }

@@ -168,33 +168,49 @@ impl Gpu {
         }
     }
 
-    /// A single-channel map as an R32Float texture with `levels` mip levels (level 0 is `map`,
-    /// each further level the 2x2 box average of the one before).
-    pub fn map_texture(&self, map: &[f32], side: u32, levels: u32) -> wgpu::Texture {
-        let tex = self.device.create_texture(&wgpu::TextureDescriptor {
+    /// A single-channel `width x height` map (tile variants: `V` copies side by side) as an
+    /// R32Float texture of one level.
+    pub fn map_texture_rect(&self, map: &[f32], width: u32, height: u32) -> wgpu::Texture {
+        let tex = self.map_texture_desc(width, height, 1);
+        self.write_level(&tex, 0, map, width, height);
+        tex
+    }
+
+    fn write_level(&self, tex: &wgpu::Texture, level: u32, data: &[f32], width: u32, height: u32) {
+        self.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: tex,
+                mip_level: level,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytemuck::cast_slice(data),
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(width * 4), rows_per_image: Some(height) },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+    }
+
+    fn map_texture_desc(&self, width: u32, height: u32, levels: u32) -> wgpu::Texture {
+        self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("wang map"),
-            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
             mip_level_count: levels,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::R32Float,
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
-        });
+        })
+    }
+
+    /// A single-channel map as an R32Float texture with `levels` mip levels (level 0 is `map`,
+    /// each further level the 2x2 box average of the one before).
+    pub fn map_texture(&self, map: &[f32], side: u32, levels: u32) -> wgpu::Texture {
+        let tex = self.map_texture_desc(side, side, levels);
         let mut level = map.to_vec();
         let mut s = side;
         for l in 0..levels {
-            self.queue.write_texture(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &tex,
-                    mip_level: l,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                bytemuck::cast_slice(&level),
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(s * 4), rows_per_image: Some(s) },
-                wgpu::Extent3d { width: s, height: s, depth_or_array_layers: 1 },
-            );
+            self.write_level(&tex, l, &level, s, s);
             if l + 1 < levels {
                 level = downsample(&level, s as usize);
                 s /= 2;

@@ -256,3 +256,48 @@ fn corner_tiles_equal_the_cpu() {
         }
     }
 }
+
+/// Tile variants (issue 16): the GPU's inner keys over the `V K^2` map columns (the map's own,
+/// and the plane's from the mapping's variant) equal the CPU's, at random points on both paths,
+/// for a whole map of two copies, and for a plane region; edge and corner tiles, the Perlin
+/// family's keys from the tile and better gradient's per-key lookups (the cell noises' path;
+/// they cost minutes on lavapipe).
+#[test]
+fn tile_variants_equal_the_cpu() {
+    let Some(g) = gpu() else { return };
+    let mut rng = Rng::new(17);
+    for (name, tk, k, v, ms) in [
+        ("perlin", wangnoise::tiling::TileKind::Edge, 2u32, 2u32, MappingSpec::Pcg),
+        ("better-gradient", wangnoise::tiling::TileKind::Corner, 3, 2, MappingSpec::Md5),
+        ("perlin-xor", wangnoise::tiling::TileKind::Corner, 2, 4, MappingSpec::Stochastic { width: 5, height: 3 }),
+    ] {
+        let kind = NoiseKind::by_name(name).unwrap();
+        let t = TilingSpec { colors: k, kind: tk, variants: v, ..tiling_for(&kind, 8) };
+        let spec = NoiseSpec::new(kind.clone(), 8, rng.u32());
+        let m = MappingParams::new(ms, k, rng.u32());
+        for a in [GpuAddressing::WangMap(t), GpuAddressing::WangPlane(t)] {
+            let (e, at) = max_error(&spec, &a, &m, 1000, 1500.0, rng.next_u64());
+            assert!(e <= TOL, "{name} V={v} {a:?}: max |GPU - CPU| = {e} (point {at})");
+        }
+        let a = GpuAddressing::WangPlane(t);
+        let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+        let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
+        let program = lower(&spec, &a, &m).unwrap();
+        let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
+        let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(e <= TOL, "{name} V={v}: plane region differs by {e}");
+        // The specialised module and the whole map once (each costs seconds on lavapipe).
+        if name == "perlin" {
+            let specialised = g.region_specialised(&g.specialised(&program), -150, 77, 96, 64);
+            let e = cpu.iter().zip(&specialised).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(e <= TOL, "{name} V={v}: specialised plane region differs by {e}");
+            let a = GpuAddressing::WangMap(t);
+            let f = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
+            let cpu = render_map(&f, &t, RenderPath::Optimized, None);
+            let (w, h) = (t.map_width() as u32, t.map_side() as u32);
+            let gpu_map = g.region(&build_blob(&spec, &a, &m).unwrap(), 0, 0, w, h);
+            let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            assert!(cpu.len() == gpu_map.len() && e <= TOL, "{name}: variant map differs by {e}");
+        }
+    }
+}

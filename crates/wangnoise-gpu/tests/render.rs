@@ -153,3 +153,50 @@ fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
         assert!(worst <= 1e-5, "{kind} K={k}: map through the mapping vs direct: {worst}");
     }
 }
+
+/// Tile variants (issue 16): a map of `V` copies side by side read through the mapping (the
+/// variant picks the copy; map uv.x and its derivatives divided by V) equals the CPU's
+/// `WangSampler`, nearest bit for bit and bilinear within 1e-5, and direct evaluation equals it.
+#[test]
+fn variant_maps_equal_the_cpu() {
+    let Some(g) = gpu() else { return };
+    for (kind, k, v, m) in [
+        (TileKind::Edge, 2, 2, MappingSpec::Pcg),
+        (TileKind::Corner, 3, 2, MappingSpec::Md5),
+        (TileKind::Edge, 2, 3, MappingSpec::Perm { n: 16 }),
+    ] {
+        let tiling = TilingSpec { colors: k, tile_size: 16, band: None, kind, variants: v };
+        let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 6);
+        let mapping = MappingParams::new(m.clone(), k, 21);
+        let cpu_mapping = mapping.build().unwrap();
+        let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&cpu_mapping)).unwrap();
+        let map = render_map(&field, &tiling, RenderPath::Optimized, None);
+        let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+        let side = tiling.map_side() as u32;
+        let tex = g.map_texture_rect(&map, tiling.map_width() as u32, side);
+        let s = WangSampler::new(&map, 1, &tiling, &cpu_mapping).unwrap();
+        let (x0, y0, w, h) = (-93i32, 41i32, 160u32, 96u32);
+        let got = g.render_plane(Fragment::Wang, &blob, &tex, side, &nearest_view(x0, y0, w, h));
+        let want = s.region(x0 as i64, y0 as i64, w as usize, h as usize);
+        let bad = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+        assert_eq!(bad, 0, "{kind} K={k} V={v} {m}: {bad} of {} pixels differ", want.len());
+        let direct = g.render_plane(Fragment::Noise, &blob, &tex, side, &nearest_view(x0, y0, w, h));
+        let worst = direct.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(worst <= 1e-5, "{kind} K={k} V={v} {m}: direct vs the map through the mapping: {worst}");
+        let view = View {
+            origin: [x0 as f32 + 0.25, y0 as f32 - 0.75],
+            filter: Filter::Bilinear,
+            ..nearest_view(x0, y0, w, h)
+        };
+        let got = g.render_plane(Fragment::Wang, &blob, &tex, side, &view);
+        let mut worst = 0.0f32;
+        for j in 0..h {
+            for i in 0..w {
+                let want =
+                    s.bilinear(view.origin[0] as f64 + i as f64 + 0.5, view.origin[1] as f64 + j as f64 + 0.5, 0);
+                worst = worst.max((got[(j * w + i) as usize] - want).abs());
+            }
+        }
+        assert!(worst <= 1e-5, "{kind} K={k} V={v} {m}: bilinear plane differs by {worst}");
+    }
+}

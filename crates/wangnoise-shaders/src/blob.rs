@@ -262,14 +262,6 @@ pub fn build_blob(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &Mappin
 pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingParams) -> Result<GpuProgram> {
     let cpu_mapping = mapping.build()?;
     if let Some(t) = addressing.tiling() {
-        if t.variants != 1 {
-            // The WGSL library's addressing and map samplers know one copy of the tile set.
-            return Err(Error::invalid(
-                "tile variant count",
-                t.variants,
-                "accepted on the GPU: 1 (tile variants are CPU-only so far)",
-            ));
-        }
         if t.colors != mapping.colors {
             return Err(Error::invalid(
                 "tile mapping color count",
@@ -291,6 +283,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         _ => Word::U(0),
     };
     let kind = addressing.tiling().map(|t| t.kind).unwrap_or_default();
+    let variants = addressing.tiling().map_or(1, |t| t.variants);
     let layout = lower_address(
         LoweredAddress::Wang {
             plane: true,
@@ -301,6 +294,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
             corner: kind == TileKind::Corner,
         },
         corners,
+        variants,
     );
     let layers = lowered
         .layers
@@ -308,7 +302,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         .map(|l| GpuLayer {
             cell: l.cell,
             amp: l.amp,
-            address: lower_address(l.address, corners),
+            address: lower_address(l.address, corners, variants),
             noise: lower_noise(&mut tables, l.noise),
         })
         .collect();
@@ -371,8 +365,9 @@ fn lower_mapping(tables: &mut Tables, m: &MappingParams, cpu: &TileMapping) -> G
 }
 
 /// The addressing as a `WnAddr` (address.wgsl).
-/// `corners`: the wn_table offset of the corner layout's table (`CornerLayout::table`).
-fn lower_address(a: LoweredAddress, corners: Word) -> GpuStruct {
+/// `corners`: the wn_table offset of the corner layout's table (`CornerLayout::table`);
+/// `variants`: the tiling's tile variants (1 without tiles).
+fn lower_address(a: LoweredAddress, corners: Word, variants: u32) -> GpuStruct {
     let (tag, n, lo, hi, k, corner) = match a {
         LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0, false),
         LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0, false),
@@ -391,6 +386,7 @@ fn lower_address(a: LoweredAddress, corners: Word) -> GpuStruct {
             ("k", Word::U(k)),
             ("corner", Word::U(corner as u32)),
             ("ct", if corner { corners } else { Word::U(0) }),
+            ("v", Word::U(variants)),
         ],
     )
 }

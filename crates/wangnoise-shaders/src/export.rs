@@ -105,7 +105,7 @@ centres at +0.5; rows grow downward):
                                           directly (Wang-plane addressing: the same non-repeating
                                           plane the CLI renders with `wangnoise plane`)
   wn_noise_pixel(px: vec2 int) -> float   the same at the centre of pixel px (bit-exact keys)
-  wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map widths) -> uv in the Wang map texture
+  wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map heights) -> uv in the Wang map texture
   wn_plane_tile(t: vec2 int) -> uvec4     colors of plane tile t: edge tiles (W, E, N, S), corner
                                           tiles (NW, NE, SW, SE)
 Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
@@ -194,7 +194,7 @@ fn tables_note(lang: Lang, opts: &ExportOptions) -> String {
 const GLSL_SAMPLER: &str = "
 // ---- Wang map sampler: the same call shape as texture(map, uv) ----
 vec4 wn_texture_grad(sampler2D map, vec2 uv, vec2 ddx, vec2 ddy) {
-    return textureGrad(map, wn_map_uv(uv), ddx, ddy);
+    return textureGrad(map, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
 vec4 wn_texture_lod(sampler2D map, vec2 uv, float lod) {
     return textureLod(map, wn_map_uv(uv), lod);
@@ -203,7 +203,7 @@ vec4 wn_texture_lod(sampler2D map, vec2 uv, float lod) {
 vec4 wn_texture(sampler2D map, vec2 uv) {
     vec2 ddx = dFdx(uv);
     vec2 ddy = dFdy(uv);
-    return textureGrad(map, wn_map_uv(uv), ddx, ddy);
+    return textureGrad(map, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
 #endif
 // ---- Tile-aware chain sampler: seamless at every mip level (texelFetch through the mapping) ----
@@ -252,13 +252,13 @@ vec4 wn_texture_mips(sampler2D map, int levels, vec2 uv) {
 const HLSL_SAMPLER: &str = "
 // ---- Wang map sampler: the same call shape as tex.Sample(samp, uv) ----
 float4 wn_sample_grad(Texture2D<float4> tex, SamplerState samp, float2 uv, float2 dx, float2 dy) {
-    return tex.SampleGrad(samp, wn_map_uv(uv), dx, dy);
+    return tex.SampleGrad(samp, wn_map_uv(uv), wn_map_grad(dx), wn_map_grad(dy));
 }
 float4 wn_sample_level(Texture2D<float4> tex, SamplerState samp, float2 uv, float lod) {
     return tex.SampleLevel(samp, wn_map_uv(uv), lod);
 }
 float4 wn_sample(Texture2D<float4> tex, SamplerState samp, float2 uv) {
-    return tex.SampleGrad(samp, wn_map_uv(uv), ddx(uv), ddy(uv));
+    return tex.SampleGrad(samp, wn_map_uv(uv), wn_map_grad(ddx(uv)), wn_map_grad(ddy(uv)));
 }
 // ---- Tile-aware chain sampler: seamless at every mip level (Load through the mapping) ----
 float4 wn_chain_bilinear(Texture2D<float4> tex, float2 uv, int l) {
@@ -310,13 +310,13 @@ float4 wn_sample_mips(Texture2D<float4> tex, float2 uv) {
 const MSL_SAMPLER: &str = "
 // ---- Wang map sampler: the same call shape as tex.sample(samp, uv) ----
 float4 wn_sample_grad(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
-    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(dx, dy));
+    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(wn_map_grad(dx), wn_map_grad(dy)));
 }
 float4 wn_sample_level(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, float lod) {
     return tex.sample(samp, wn_map_uv(uv), metal::level(lod));
 }
 float4 wn_sample(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv) {
-    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(metal::dfdx(uv), metal::dfdy(uv)));
+    return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(wn_map_grad(metal::dfdx(uv)), wn_map_grad(metal::dfdy(uv))));
 }
 // ---- Tile-aware chain sampler: seamless at every mip level (read through the mapping) ----
 float4 wn_chain_bilinear(metal::texture2d<float> tex, metal::float2 uv, int l) {
@@ -389,12 +389,13 @@ pub fn export_plane(
         ),
         format!("  tile mapping {mapping_name}, seed {}", mapping.seed),
         "Every parameter is a constant in the code below; regenerate it for another noise, seed or mapping.".into(),
-        "Sample the map image with Repeat addressing; plane uv is in map widths (uv = pixel / WN_MAP_SIDE).".into(),
+        "Sample the map image with Repeat addressing; plane uv is in map heights (uv = pixel / WN_MAP_SIDE; the map is WN_VARIANTS times as wide).".into(),
     ];
     let constants = vec![
         ("COLORS".to_string(), tiling.colors),
         ("TILE_SIZE".to_string(), tiling.tile_size),
         ("MAP_SIDE".to_string(), side),
+        ("VARIANTS".to_string(), tiling.variants),
         ("CELL_SIZE".to_string(), spec.cell_size),
         ("SEED".to_string(), spec.seed),
         ("MAPPING_SEED".to_string(), mapping.seed),

@@ -9,7 +9,7 @@
 //! gradients are a table.)
 //!
 //! The module defines what the library asks of a data module: `wn_table`, `wn_plane_edge`,
-//! `wn_plane_colors`, `wn_plane_layout`, `wn_noise` and `wn_noise_pixel`.
+//! `wn_plane_variant`, `wn_plane_colors`, `wn_plane_layout`, `wn_noise` and `wn_noise_pixel`.
 
 use crate::blob::{GpuProgram, GpuStruct, Word};
 use std::fmt::Write as _;
@@ -123,7 +123,7 @@ fn tables_module(p: &GpuProgram, tables: Tables) -> String {
 fn mapping_module(p: &GpuProgram) -> String {
     let m = &p.mapping;
     format!(
-        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
+        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{\n    return wn_variant({2}, tx, ty, v);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
         described(&m.params),
         m.tag.function(),
         constructor(&m.params),
