@@ -10,7 +10,7 @@ use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, Render
 use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
-use wangnoise_gpu::{build_blob, lower, GpuAddressing, MappingParams};
+use wangnoise_gpu::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
 
 const TOL: f32 = 1e-5;
 
@@ -212,6 +212,23 @@ fn gpu_map_and_plane_region_equal_the_cpu() {
     }
 }
 
+/// The CPU's Wang-plane region of 96x64 pixels from (-150, 77), the lowered program, and the
+/// interpreter's largest difference from it.
+fn plane_region(
+    g: &wangnoise_gpu::Gpu,
+    spec: &NoiseSpec,
+    t: TilingSpec,
+    m: &MappingParams,
+) -> (Vec<f32>, GpuProgram, f32) {
+    let a = GpuAddressing::WangPlane(t);
+    let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
+    let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
+    let program = lower(spec, &a, m).unwrap();
+    let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
+    let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+    (cpu, program, e)
+}
+
 /// Corner tiles (issue 16): the GPU's keys of corner zones (by vertex color) and edges (by
 /// corner pair) equal the CPU's, for the four kinds of key use (the Perlin family's four keys
 /// a cell from its tile, better gradient's and the cell noises' per-key lookups), K = 2 and 3,
@@ -239,12 +256,7 @@ fn corner_tiles_equal_the_cpu() {
                 let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
                 assert!(cpu.len() == gpu_map.len() && e <= TOL, "{name} K={k}: corner map differs by {e}");
             }
-            let a = GpuAddressing::WangPlane(t);
-            let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
-            let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
-            let program = lower(&spec, &a, &m).unwrap();
-            let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
-            let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+            let (cpu, _, e) = plane_region(g, &spec, t, &m);
             assert!(e <= TOL, "{name} K={k}: corner plane region differs by {e}");
             // Non-trivial: the edge-tile field differs on the same region.
             let edge = Field::new(
@@ -279,12 +291,7 @@ fn tile_variants_equal_the_cpu() {
             let (e, at) = max_error(&spec, &a, &m, 1000, 1500.0, rng.next_u64());
             assert!(e <= TOL, "{name} V={v} {a:?}: max |GPU - CPU| = {e} (point {at})");
         }
-        let a = GpuAddressing::WangPlane(t);
-        let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
-        let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
-        let program = lower(&spec, &a, &m).unwrap();
-        let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
-        let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        let (cpu, program, e) = plane_region(g, &spec, t, &m);
         assert!(e <= TOL, "{name} V={v}: plane region differs by {e}");
         // The specialised module and the whole map once (each costs seconds on lavapipe).
         if name == "perlin" {
