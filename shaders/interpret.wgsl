@@ -51,6 +51,10 @@ fn wn_plane_layout() -> WnAddr {
     return wn_addr_load(wn_u32(1u) + 7u);
 }
 
+fn wn_plane_map_tile(tx: i32, ty: i32) -> vec2<u32> {
+    return wn_addr_map_tile(wn_plane_layout(), tx, ty);
+}
+
 // Value of the noise at `no` (its kind, then its fields) at offset f inside cell `cell`.
 fn wn_noise_eval(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
     let o = no + 1u;

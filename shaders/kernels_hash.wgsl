@@ -26,12 +26,14 @@ fn wn_hash_main(@builtin(global_invocation_id) gid: vec3<u32>) {
             r = vec4<u32>(wn_bbs(a.x, a.y), wn_wrap(bitcast<i32>(a.z), a.w), wn_hash_color(a.x, a.w), 0u);
         }
         case 4u: {
-            // Edge colors of the baked mapping, and the tile's Wei position.
+            // Edge colors of the baked mapping, and the tile's Wei position; with a.w > 0 the
+            // tile's variant among a.w in place of the edge color.
             let tx = bitcast<i32>(a.x);
             let ty = bitcast<i32>(a.y);
             let t = wn_plane_tile_at(tx, ty);
             let p = wn_tile_position(t);
-            r = vec4<u32>(t.x | (t.y << 8u) | (t.z << 16u) | (t.w << 24u), p.x, p.y, wn_plane_edge(tx, ty, a.z));
+            let last = select(wn_plane_edge(tx, ty, a.z), wn_plane_variant(tx, ty, a.w), a.w > 0u);
+            r = vec4<u32>(t.x | (t.y << 8u) | (t.z << 16u) | (t.w << 24u), p.x, p.y, last);
         }
         case 5u: {
             r = vec4<u32>(wn_pair_index(a.x, a.y), wn_pair_at(a.z).x, wn_pair_at(a.z).y, 0u);

@@ -1,18 +1,18 @@
 // ---------------------------------------------------------------------------------------------
 // sample_map.wgsl: reading a Wang map through the tile mapping (paper §4-§5, Wei 2004).
 //
-// Plane uv is measured in map widths: the plain texture sampled at uv repeats every 1.0, the
-// Wang plane at the same uv shows tiles of the same size in a non-periodic arrangement. Plane
-// uv -> tile (tx, ty) = floor(uv K^2) -> the tile's colors from the mapping (edge tiles: its
-// edges, Wei's layout; corner tiles: its four vertices, the corner layout; wn_addr_map_tile
-// under the data module's wn_plane_layout) -> map position (col, row) -> map uv =
-// ((col, row) + fract(uv K^2)) / K^2. The map uv is the plane uv plus
-// a piecewise constant offset, so its true derivatives equal the plane uv's: sampling with
-// those (textureSampleGrad) lets mip selection and anisotropic filtering see the footprint,
-// not the jump at tile borders. (With plane coordinates in other units, scale the derivatives
-// by the same factor as the coordinates.) With V tile variants the map is V copies of the
-// layout side by side, V times as wide as high: plane uv is then measured in map heights, map
-// uv.x and its derivatives (wn_map_grad) are divided by V.
+// Plane uv is measured in map heights (the map's widths without tile variants): the plain
+// texture sampled at uv repeats every 1.0, the Wang plane at the same uv shows tiles of the
+// same size in a non-periodic arrangement. Plane uv -> tile (tx, ty) = floor(uv K^2) -> the
+// tile's colors from the mapping (edge tiles: its edges, Wei's layout; corner tiles: its four
+// vertices, the corner layout: the data module's wn_plane_map_tile, in the variant's copy) ->
+// map position (col, row) -> map uv = ((col, row) + fract(uv K^2)) / K^2. The map uv is the
+// plane uv plus a piecewise constant offset, so its true derivatives equal the plane uv's:
+// sampling with those (textureSampleGrad) lets mip selection and anisotropic filtering see the
+// footprint, not the jump at tile borders. (With plane coordinates in other units, scale the
+// derivatives by the same factor as the coordinates.) With V tile variants the map is V copies
+// of the layout side by side, V times as wide as high, so map uv.x and its derivatives
+// (wn_map_grad) are divided by V.
 // ---------------------------------------------------------------------------------------------
 
 // Map uv of plane uv under the plane's tile mapping.
@@ -22,7 +22,7 @@ fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
     let t = uv * side;
     let tile = floor(t);
     let local = t - tile;
-    let pos = wn_addr_map_tile(a, i32(tile.x), i32(tile.y));
+    let pos = wn_plane_map_tile(i32(tile.x), i32(tile.y));
     return (vec2<f32>(pos) + local) / vec2<f32>(side * f32(a.v), side);
 }
 
@@ -34,9 +34,10 @@ fn wn_map_grad(d: vec2<f32>) -> vec2<f32> {
 // The colors of the tile at tile coordinates (tx, ty) of the plane: edge tiles (W, E, N, S),
 // corner tiles (NW, NE, SW, SE).
 fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
-    let a = wn_plane_layout();
-    if a.corner != 0u {
-        return wn_addr_corners(a, t.x, t.y);
+    if wn_plane_layout().corner != 0u {
+        let x1 = t.x + 1;
+        let y1 = t.y + 1;
+        return vec4<u32>(wn_plane_edge(t.x, t.y, 0u), wn_plane_edge(x1, t.y, 0u), wn_plane_edge(t.x, y1, 0u), wn_plane_edge(x1, y1, 0u));
     }
     return wn_plane_tile_at(t.x, t.y);
 }
@@ -55,7 +56,7 @@ fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
     let q = p / s;
     // Floor division: one less where the truncated remainder is negative.
     let t = q - vec2<i32>((p - q * s) < vec2<i32>(0));
-    let pos = vec2<i32>(wn_addr_map_tile(wn_plane_layout(), t.x, t.y));
+    let pos = vec2<i32>(wn_plane_map_tile(t.x, t.y));
     return pos * s + (p - t * s);
 }
 

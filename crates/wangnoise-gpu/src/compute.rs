@@ -15,8 +15,8 @@ pub enum HashMode {
     Md5 = 2,
     /// in (x, m, y, n) -> (bbs(x, m), wrap(y as i32, n), hash_color(x, n)).
     BbsWrapColor = 3,
-    /// in (tx, ty, axis) -> (W | E << 8 | N << 16 | S << 24, col, row, edge(tx, ty, axis)) under the
-    /// blob's mapping.
+    /// in (tx, ty, axis, v) -> (W | E << 8 | N << 16 | S << 24, col, row, edge(tx, ty, axis)) under
+    /// the blob's mapping; with v > 0 the tile's variant among v in place of the edge.
     Tile = 4,
     /// in (a, b, p) -> (pair_index(a, b), pair_at(p)).
     Pairs = 5,

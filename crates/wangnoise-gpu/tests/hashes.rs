@@ -143,8 +143,8 @@ fn wei_pairs_match() {
     first_mismatch("Wei pairs", &input, &got, &want);
 }
 
-/// Every mapping: edge colors, tiles and Wei positions over a million tile coordinates
-/// (random over the whole i32 range, and a dense block around the origin).
+/// Every mapping: edge colors, tiles, Wei positions and tile variants over a million tile
+/// coordinates (random over the whole i32 range, and a dense block around the origin).
 #[test]
 fn tile_mappings_bit_exact() {
     let Some(g) = gpu() else { return };
@@ -169,7 +169,8 @@ fn tile_mappings_bit_exact() {
                 } else {
                     (r.range(-300, 300), r.range(-300, 300))
                 };
-                [tx as u32, ty as u32, r.below(2), 0]
+                // Every fourth input asks for the tile's variant among 2 to 64.
+                [tx as u32, ty as u32, r.below(2), if j % 4 == 3 { 2 + r.below(63) } else { 0 }]
             })
             .collect();
         let params = MappingParams::new(spec.clone(), k, seed);
@@ -182,7 +183,11 @@ fn tile_mappings_bit_exact() {
                 let (tx, ty) = (w[0] as i32, w[1] as i32);
                 let t = m.tile(tx, ty);
                 let (col, row) = layout.position(t);
-                let e = if w[2] == 0 { m.v(tx, ty) } else { m.h(tx, ty) };
+                let e = match (w[3], w[2]) {
+                    (0, 0) => m.v(tx, ty),
+                    (0, _) => m.h(tx, ty),
+                    (v, _) => m.variant(tx, ty, v),
+                };
                 [t.w | t.e << 8 | t.n << 16 | t.s << 24, col, row, e]
             })
             .collect();

@@ -9,7 +9,8 @@
 //! gradients are a table.)
 //!
 //! The module defines what the library asks of a data module: `wn_table`, `wn_plane_edge`,
-//! `wn_plane_variant`, `wn_plane_colors`, `wn_plane_layout`, `wn_noise` and `wn_noise_pixel`.
+//! `wn_plane_variant`, `wn_plane_colors`, `wn_plane_layout`, `wn_plane_map_tile`, `wn_noise` and
+//! `wn_noise_pixel`.
 
 use crate::blob::{GpuProgram, GpuStruct, Word};
 use std::fmt::Write as _;
@@ -122,7 +123,19 @@ fn tables_module(p: &GpuProgram, tables: Tables) -> String {
 
 fn mapping_module(p: &GpuProgram) -> String {
     let m = &p.mapping;
-    format!(
+    // The tile kind is chosen here, so a sampler of edge tiles reads no table (the corner
+    // layout's is a table: with corner tiles even a pcg sampler binds the tables).
+    let corner = p.layout.fields.iter().any(|f| *f == ("corner", Word::U(1)));
+    let place = if corner {
+        "wn_corner_position(a, wn_addr_corners(a, tx, ty))"
+    } else {
+        "wn_tile_position(wn_plane_tile_at(tx, ty))"
+    };
+    let map_tile = format!(
+        "// Map position of the tile laid at plane tile (tx, ty), in its variant's copy.\nfn wn_plane_map_tile(tx: i32, ty: i32) -> vec2<u32> {{\n    let a = wn_plane_layout();\n    return wn_addr_copy(a, tx, ty, {place});\n}}\n"
+    );
+    map_tile
+        + &format!(
         "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{\n    return wn_variant({2}, tx, ty, v);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
         described(&m.params),
         m.tag.function(),
