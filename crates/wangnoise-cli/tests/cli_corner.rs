@@ -38,7 +38,7 @@ fn corner_map_sidecar_plane_and_sample() {
         assert_eq!(seen.len(), k.pow(4) as usize);
         // The image is the library's corner map.
         let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 8, 5);
-        let t = TilingSpec { colors: k, tile_size: 64, band: None, kind: TileKind::Corner };
+        let t = TilingSpec { colors: k, tile_size: 64, band: None, kind: TileKind::Corner, variants: 1 };
         let f = Field::new(&spec, &Addressing::WangMap(t)).unwrap();
         assert!(loaded.image.data == wangnoise::raster::render_map(&f, &t, RenderPath::Optimized, None), "K={k}");
         // The edge map of the same noise differs (the corners carry colors now).
@@ -88,11 +88,19 @@ fn corner_tiles_refused_where_they_do_not_apply() {
     );
     refused(&["generate", "perlin", "--tiles-kind", "corners", "-o", o], &["'corners'", "edge, corner"]);
     refused(&["sample", "perlin", "--tiles-kind", "corner", "1,2"], &["--tiles-kind", "no effect"]);
-    // The exported map samplers place edge tiles only: a corner map is refused by name.
-    ok(&["generate", "perlin", "--tiles-kind", "corner", "--tile-size", "32", "-o", o]);
+}
+
+#[test]
+fn shader_from_a_corner_map() {
+    let d = tmp("corner-shader");
+    let out = d.join("x.npy");
+    let o = out.to_str().unwrap();
+    // The exported map samplers place corner tiles: `shader --from` takes a corner map and
+    // bakes in its tile kind and the corner layout's table.
+    ok(&["generate", "perlin", "--tiles-kind", "corner", "--colors", "3", "--tile-size", "32", "-o", o]);
     let sidecar = d.join("x.json");
-    refused(
-        &["shader", "--from", sidecar.to_str().unwrap()],
-        &["tile kind corner", "accepted for the exported map sampler: edge"],
-    );
+    let tables = d.join("t.npy");
+    let s = ok(&["shader", "--from", sidecar.to_str().unwrap(), "--tables-out", tables.to_str().unwrap()]);
+    assert!(s.contains("corner tiles, K = 3 colors") && s.contains("fn wn_plane_layout() -> WnAddr"), "{s}");
+    assert!(s.contains("WnAddr(3u, 0u, 0i, 0i, 3u, 1u, "), "the layout is a corner plane's: {s}");
 }

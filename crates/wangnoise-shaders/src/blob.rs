@@ -199,6 +199,9 @@ pub struct GpuProgram {
     /// S, tile size in pixels (0 without Wang addressing).
     pub tile_size: u32,
     pub mapping: GpuPart,
+    /// The plane's tiling as a `WnAddr` of kind Wang plane (its K, tile kind and corner
+    /// layout): what the map samplers place tiles by (`wn_plane_layout`, `wn_addr_map_tile`).
+    pub layout: GpuStruct,
     /// 0 none, 1 fBm, 2 turbulence.
     pub mode: u32,
     /// `1 / sum amp`.
@@ -220,6 +223,7 @@ impl GpuProgram {
         w.extend_from_slice(&self.tables);
         w[1] = w.len() as u32;
         w.extend(self.mapping.params.fields.iter().map(|f| f.1.bits()));
+        w.extend(self.layout.fields.iter().map(|f| f.1.bits()));
         let mut layers = Vec::new();
         for l in &self.layers {
             layers.push(w.len() as u32);
@@ -281,13 +285,27 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         Some(t) if t.kind == TileKind::Corner => tables.add(&CornerLayout::new(t.colors)?.table()),
         _ => Word::U(0),
     };
+    let kind = addressing.tiling().map(|t| t.kind).unwrap_or_default();
+    let variants = addressing.tiling().map_or(1, |t| t.variants);
+    let layout = lower_address(
+        LoweredAddress::Wang {
+            plane: true,
+            cells_per_tile: 0,
+            zone_lo: 0,
+            zone_hi: 0,
+            colors: mapping.colors,
+            corner: kind == TileKind::Corner,
+        },
+        corners,
+        variants,
+    );
     let layers = lowered
         .layers
         .iter()
         .map(|l| GpuLayer {
             cell: l.cell,
             amp: l.amp,
-            address: lower_address(l.address, corners),
+            address: lower_address(l.address, corners, variants),
             noise: lower_noise(&mut tables, l.noise),
         })
         .collect();
@@ -295,6 +313,7 @@ pub fn lower(spec: &NoiseSpec, addressing: &GpuAddressing, mapping: &MappingPara
         colors: mapping.colors,
         tile_size,
         mapping: mapping_part,
+        layout,
         mode: fractal_mode(&lowered),
         norm: lowered.norm,
         layers,
@@ -349,8 +368,9 @@ fn lower_mapping(tables: &mut Tables, m: &MappingParams, cpu: &TileMapping) -> G
 }
 
 /// The addressing as a `WnAddr` (address.wgsl).
-/// `corners`: the wn_table offset of the corner layout's table (`CornerLayout::table`).
-fn lower_address(a: LoweredAddress, corners: Word) -> GpuStruct {
+/// `corners`: the wn_table offset of the corner layout's table (`CornerLayout::table`);
+/// `variants`: the tiling's tile variants (1 without tiles).
+fn lower_address(a: LoweredAddress, corners: Word, variants: u32) -> GpuStruct {
     let (tag, n, lo, hi, k, corner) = match a {
         LoweredAddress::Unbounded => (Tag::AddrUnbounded, 0, 0, 0, 0, false),
         LoweredAddress::Periodic { cells } => (Tag::AddrPeriodic, cells, 0, 0, 0, false),
@@ -369,6 +389,7 @@ fn lower_address(a: LoweredAddress, corners: Word) -> GpuStruct {
             ("k", Word::U(k)),
             ("corner", Word::U(corner as u32)),
             ("ct", if corner { corners } else { Word::U(0) }),
+            ("v", Word::U(variants)),
         ],
     )
 }
