@@ -1,14 +1,17 @@
 // ---------------------------------------------------------------------------------------------
 // solid.wgsl: solid noise on Wang cubes (issue 17), the CPU's crates/wangnoise/src/tiling/cube.rs
-// (cube mappings pcg and md5, the cube map), address3.rs (the 3D key scheme) and the 3D Perlin
-// noise of noise/perlin.rs (Perlin's improved noise with his 16 cube gradients, permutation hash),
-// and a sampler of the cube map as a 3D texture with explicit gradients (the solid read from the
-// map, as the CPU's solid::volume::CubeSampler). Needs hash.wgsl and tiling.wgsl before it and
-// wn_table from a data module; not yet part of the exported library (wangnoise shader).
+// (cube mappings pcg, md5 and perm:N, the cube map), address3.rs (the 3D key scheme), the 3D
+// noises of noise/perlin.rs (Perlin's improved noise with his 16 cube gradients, permutation
+// hash), noise/better_gradient.rs (Kensler et al.'s 4x4x4 kernel sum) and noise/worley3.rs
+// (Worley's cells in 3D), and a sampler of the cube map as a 3D texture with explicit gradients
+// (the solid read from the map, as the CPU's solid::volume::CubeSampler). Needs hash.wgsl,
+// tiling.wgsl and worley.wgsl before it and wn_table from a data module.
 // ---------------------------------------------------------------------------------------------
 
 // The solid's addressing: K colors, the mapping's mixed seed, c cells per cube side, the zone
-// bounds lo/hi of Wang3::new, and what colors the faces (0 pcg, 1 md5, 2 the cube map).
+// bounds lo/hi of Wang3::new, what colors the faces (0 pcg, 1 md5, 2 the cube map, 3 perm:N),
+// and for perm:N its N and the wn_table offset of its x-, y- and z-face tables (N words each,
+// one after the other).
 struct WnSolid {
     k: u32,
     seed: u32,
@@ -16,11 +19,14 @@ struct WnSolid {
     lo: i32,
     hi: i32,
     mapping: u32,
+    n: u32,
+    tp: u32,
 }
 
 const WN_SOLID_PCG: u32 = 0u;
 const WN_SOLID_MD5: u32 = 1u;
 const WN_SOLID_MAP: u32 = 2u;
+const WN_SOLID_PERM: u32 = 3u;
 
 // pcg4d of Jarzynski & Olano (2020).
 fn wn_pcg4d(v_in: vec4<u32>) -> vec4<u32> {
@@ -41,6 +47,13 @@ fn wn_pcg4d(v_in: vec4<u32>) -> vec4<u32> {
 fn wn_solid_face(s: WnSolid, axis: u32, p: vec3<i32>) -> u32 {
     if s.mapping == WN_SOLID_MAP {
         return wn_pair_at(wn_wrap(p[axis], s.k * s.k)).x;
+    }
+    if s.mapping == WN_SOLID_PERM {
+        // Wei's lookup nested once more, first along `axis` (tiling/cube.rs).
+        let t = s.tp + axis * s.n;
+        let first = wn_table(t + wn_wrap(p[axis], s.n));
+        let second = wn_table(t + (first + wn_wrap(p[(axis + 1u) % 3u], s.n)) % s.n);
+        return wn_table(t + (second + wn_wrap(p[(axis + 2u) % 3u], s.n)) % s.n) % s.k;
     }
     let w = vec4<u32>(bitcast<vec3<u32>>(p), s.seed);
     var h: vec4<u32>;
@@ -157,16 +170,126 @@ fn wn_solid_perlin(s: WnSolid, p: u32, mask: u32, cell: vec3<i32>, f: vec3<f32>)
     return wn_solid_lerp(w, z0, z1);
 }
 
+// A voxel centre as lattice cell and offset in it.
+struct WnSolidPoint {
+    cell: vec3<i32>,
+    f: vec3<f32>,
+}
+
 // Voxel centre (x, y, z) split into cell and offset as the CPU's split_pixel: a voxel of the
 // solid and the same voxel of its map cube get the same offsets.
-fn wn_solid_perlin_voxel(s: WnSolid, p: u32, mask: u32, cell_size: i32, voxel: vec3<i32>) -> f32 {
-    var cell = vec3<i32>(0);
-    var f = vec3<f32>(0.0);
+fn wn_solid_split(cell_size: i32, voxel: vec3<i32>) -> WnSolidPoint {
+    var q: WnSolidPoint;
     for (var a = 0u; a < 3u; a = a + 1u) {
-        cell[a] = wn_floor_div(voxel[a], cell_size);
-        f[a] = (f32(voxel[a] - cell[a] * cell_size) + 0.5) / f32(cell_size);
+        q.cell[a] = wn_floor_div(voxel[a], cell_size);
+        q.f[a] = (f32(voxel[a] - q.cell[a] * cell_size) + 0.5) / f32(cell_size);
     }
-    return wn_solid_perlin(s, p, mask, cell, f);
+    return q;
+}
+
+fn wn_solid_perlin_voxel(s: WnSolid, p: u32, mask: u32, cell_size: i32, voxel: vec3<i32>) -> f32 {
+    let q = wn_solid_split(cell_size, voxel);
+    return wn_solid_perlin(s, p, mask, q.cell, q.f);
+}
+
+// Better gradient noise in 3D (noise/better_gradient.rs): xor hash Px[x] ^ Py[y] ^ Pz[z] into
+// 256 unit gradients, the radius-2 kernel over the 4x4x4 nearest lattice points, scaled by 0.5.
+// Parameters: mask; px, py, pz: wn_table offsets of the three tables; grads: offset of the 256
+// gradients (x, y, z as f32 bits).
+struct WnSolidBetterGradient {
+    mask: u32,
+    px: u32,
+    py: u32,
+    pz: u32,
+    grads: u32,
+}
+
+const WN_SOLID_BETTER_GRADIENT_SCALE: f32 = 0.5;
+
+fn wn_solid_bg_gradient(n: WnSolidBetterGradient, key: vec3<i32>) -> vec3<f32> {
+    let k = bitcast<vec3<u32>>(key) & vec3<u32>(n.mask);
+    let h = wn_table(n.px + k.x) ^ wn_table(n.py + k.y) ^ wn_table(n.pz + k.z);
+    let t = n.grads + 3u * (h & 255u);
+    return vec3<f32>(bitcast<f32>(wn_table(t)), bitcast<f32>(wn_table(t + 1u)), bitcast<f32>(wn_table(t + 2u)));
+}
+
+fn wn_solid_better_gradient(n: WnSolidBetterGradient, s: WnSolid, cell: vec3<i32>, f: vec3<f32>) -> f32 {
+    var acc = 0.0;
+    for (var dk = -1; dk <= 2; dk++) {
+        let dz = f.z - f32(dk);
+        for (var dj = -1; dj <= 2; dj++) {
+            let dy = f.y - f32(dj);
+            for (var di = -1; di <= 2; di++) {
+                let dx = f.x - f32(di);
+                let d2 = dx * dx + dy * dy + dz * dz;
+                if d2 < 4.0 {
+                    let g = wn_solid_bg_gradient(n, wn_solid_key(s, cell + vec3<i32>(di, dj, dk)));
+                    // The CPU's order: w ((gx dx + gy dy) + gz dz).
+                    acc += wn_bg_kernel(d2) * (g.x * dx + g.y * dy + g.z * dz);
+                }
+            }
+        }
+    }
+    return acc * WN_SOLID_BETTER_GRADIENT_SCALE;
+}
+
+// Folds the feature points of the cell at offset d (its points from pcg4d(key, seed)) into the
+// four nearest and the nearest point's id.
+fn wn_solid_worley_cell(
+    w: WnWorley,
+    s: WnSolid,
+    cell: vec3<i32>,
+    f: vec3<f32>,
+    d: vec3<i32>,
+    best: ptr<function, vec4<f32>>,
+    id: ptr<function, f32>,
+) {
+    let key = wn_solid_key(s, cell + d);
+    let h = wn_pcg4d(vec4<u32>(bitcast<vec3<u32>>(key), w.seed));
+    let x = f - vec3<f32>(d);
+    var state = h.x;
+    let n = wn_worley_count(w, &state);
+    for (var k = 0u; k < n; k++) {
+        let px = wn_worley_unit(&state);
+        let py = wn_worley_unit(&state);
+        let pz = wn_worley_unit(&state);
+        let q = x - vec3<f32>(px, py, pz);
+        var dist: f32;
+        if w.metric == 0u {
+            dist = sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+        } else if w.metric == 1u {
+            dist = abs(q.x) + abs(q.y) + abs(q.z);
+        } else {
+            dist = max(max(abs(q.x), abs(q.y)), abs(q.z));
+        }
+        wn_worley_insert(dist, h.y, k, best, id);
+    }
+}
+
+// Worley noise in 3D (noise/worley3.rs) on the Wang solid: the point's own cell, then shell
+// r = 1..=R (the cells r away, z, y, x ascending) while, from r = 2 on, the needed distance
+// exceeds the shell's gap; distances start at R.
+fn wn_solid_worley(w: WnWorley, s: WnSolid, cell: vec3<i32>, f: vec3<f32>) -> f32 {
+    var best = vec4<f32>(f32(w.reach));
+    var id = 0.0;
+    wn_solid_worley_cell(w, s, cell, f, vec3<i32>(0), &best, &id);
+    let nth = wn_worley_nth(w.output);
+    let side = min(f, vec3<f32>(1.0) - f);
+    let gap = min(side.x, min(side.y, side.z));
+    for (var r = 1; r <= i32(w.reach); r++) {
+        if r >= 2 && !(best[nth] > f32(r - 1) + gap - 0.0009765625) {
+            break;
+        }
+        for (var dk = -r; dk <= r; dk++) {
+            for (var dj = -r; dj <= r; dj++) {
+                let step = select(2 * r, 1, abs(dk) == r || abs(dj) == r);
+                for (var di = -r; di <= r; di += step) {
+                    wn_solid_worley_cell(w, s, cell, f, vec3<i32>(di, dj, dk), &best, &id);
+                }
+            }
+        }
+    }
+    return wn_worley_output(w.output, best, id);
 }
 
 // The cube map (cubes of `tile` voxels, K^2 tile a side) sampled as a 3D texture at the solid's

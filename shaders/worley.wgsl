@@ -40,6 +40,62 @@ fn wn_worley_dist(metric: u32, dx: f32, dy: f32) -> f32 {
     return max(abs(dx), abs(dy));
 }
 
+// A cell's point count: Knuth's Poisson draw (exact f64) or the fixed count.
+fn wn_worley_count(w: WnWorley, state: ptr<function, u32>) -> u32 {
+    if w.poisson == 0u {
+        return w.count;
+    }
+    var n = 0u;
+    let g = vec2<u32>(w.g_hi, w.g_lo);
+    var t = wn_f64_unit(wn_worley_next(state));
+    while wn_f64_gt(t, g) && n < 1024u {
+        n += 1u;
+        t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(state)));
+    }
+    return n;
+}
+
+// Uniform in [0, 1), 24 bits (exact in f32).
+fn wn_worley_unit(state: ptr<function, u32>) -> f32 {
+    return f32(wn_worley_next(state) >> 8u) * 5.9604644775390625e-8;
+}
+
+// Folds point k's distance into the four nearest, ascending; the nearest point's id from the
+// cell hash's second word.
+fn wn_worley_insert(dist: f32, h1: u32, k: u32, d: ptr<function, vec4<f32>>, id: ptr<function, f32>) {
+    let e = *d;
+    if dist < e.w {
+        if dist < e.x {
+            *d = vec4<f32>(dist, e.x, e.y, e.z);
+            *id = f32(wn_pcg2d(vec2<u32>(h1, k)).x >> 8u) * 5.9604644775390625e-8;
+        } else if dist < e.y {
+            *d = vec4<f32>(e.x, dist, e.y, e.z);
+        } else if dist < e.z {
+            *d = vec4<f32>(e.x, e.y, dist, e.z);
+        } else {
+            (*d).w = dist;
+        }
+    }
+}
+
+// The distance the output needs, as an index into the four nearest: F1 (and the cell id), F2
+// (and F2 - F1), F3, F4.
+fn wn_worley_nth(output: u32) -> u32 {
+    return select(select(output, 1u, output == 4u), 0u, output == 5u);
+}
+
+// The output from the four nearest distances and the nearest point's id.
+fn wn_worley_output(output: u32, d: vec4<f32>, id: f32) -> f32 {
+    switch output {
+        case 0u: { return d.x; }
+        case 1u: { return d.y; }
+        case 2u: { return d.z; }
+        case 3u: { return d.w; }
+        case 4u: { return d.y - d.x; }
+        default: { return id; }
+    }
+}
+
 // Folds the feature points of the cell at offset (di, dj) into the four nearest, ascending,
 // and the nearest point's id.
 fn wn_worley_cell(
@@ -57,33 +113,11 @@ fn wn_worley_cell(
     let y = f.y - f32(dj);
     let h = wn_pcg3d(vec3<u32>(bitcast<u32>(key.x), bitcast<u32>(key.y), w.seed));
     var state = h.x;
-    var n = w.count;
-    if w.poisson != 0u {
-        n = 0u;
-        let g = vec2<u32>(w.g_hi, w.g_lo);
-        var t = wn_f64_unit(wn_worley_next(&state));
-        while wn_f64_gt(t, g) && n < 1024u {
-            n += 1u;
-            t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(&state)));
-        }
-    }
+    let n = wn_worley_count(w, &state);
     for (var k = 0u; k < n; k++) {
-        let px = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
-        let py = f32(wn_worley_next(&state) >> 8u) * 5.9604644775390625e-8;
-        let dist = wn_worley_dist(w.metric, x - px, y - py);
-        let e = *d;
-        if dist < e.w {
-            if dist < e.x {
-                *d = vec4<f32>(dist, e.x, e.y, e.z);
-                *id = f32(wn_pcg2d(vec2<u32>(h.y, k)).x >> 8u) * 5.9604644775390625e-8;
-            } else if dist < e.y {
-                *d = vec4<f32>(e.x, dist, e.y, e.z);
-            } else if dist < e.z {
-                *d = vec4<f32>(e.x, e.y, dist, e.z);
-            } else {
-                (*d).w = dist;
-            }
-        }
+        let px = wn_worley_unit(&state);
+        let py = wn_worley_unit(&state);
+        wn_worley_insert(wn_worley_dist(w.metric, x - px, y - py), h.y, k, d, id);
     }
 }
 
@@ -97,8 +131,7 @@ fn wn_worley(w: WnWorley, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
             wn_worley_cell(w, a, cell, f, di, dj, &d, &id);
         }
     }
-    // The distance the output needs: F1 (and the cell id), F2 (and F2 - F1), F3, F4.
-    let nth = select(select(output, 1u, output == 4u), 0u, output == 5u);
+    let nth = wn_worley_nth(output);
     let side = min(min(f.x, 1.0 - f.x), min(f.y, 1.0 - f.y));
     for (var r = 2u; r <= reach; r++) {
         // Ring r is at least (r - 1) + side away (less a margin for rounding).
@@ -113,12 +146,5 @@ fn wn_worley(w: WnWorley, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
             }
         }
     }
-    switch output {
-        case 0u: { return d.x; }
-        case 1u: { return d.y; }
-        case 2u: { return d.z; }
-        case 3u: { return d.w; }
-        case 4u: { return d.y - d.x; }
-        default: { return id; }
-    }
+    return wn_worley_output(output, d, id);
 }

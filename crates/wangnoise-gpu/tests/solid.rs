@@ -1,25 +1,33 @@
 //! Invariant 8 in 3D (issue 17): `shaders/solid.wgsl` computes the CPU's cube-face colors and
-//! Wang-solid keys bit for bit (pcg4d and MD5 mappings, the cube map) and its 3D Perlin noise of
-//! the Wang solid within 1e-5, over a block of lattice points that crosses cube faces, edges and
-//! corners at negative and positive coordinates.
+//! Wang-solid keys bit for bit (pcg4d, MD5 and perm:N mappings, the cube map) and its 3D noises
+//! of the Wang solid (Perlin, better gradient, Worley) within 1e-5, over a block of voxels that
+//! crosses cube faces, edges and corners at negative and positive coordinates.
 
 mod common;
 use common::gpu;
 use wangnoise::address::{Address3, Reach};
 use wangnoise::address3::{CubeMapColors, FaceColors, SolidColors, Wang3};
-use wangnoise::noise::{GradientNoise, Gradients2, LatticeHash, Noise3, PerlinTable};
+use wangnoise::noise::worley3::WorleyNoise3;
+use wangnoise::noise::{
+    BetterGradientNoise, GradientNoise, Gradients2, LatticeHash, Noise3, PerlinTable, WorleyMetric, WorleyOutput,
+};
 use wangnoise::tiling::{CubeLayout, CubeMapping, MappingSpec};
 use wangnoise_shaders::{concat, LIBRARY, SOLID};
 
 const SIZE: [i32; 3] = [32, 32, 8];
 const ORIGIN: [i32; 3] = [-37, 1000, -5];
 const CELL: i32 = 4;
+const TOL: f32 = 1e-5;
 
-/// hash.wgsl, tiling.wgsl and solid.wgsl over a data module of one inline table (the perm
-/// table), and a kernel writing each voxel's key, its x-face color and its Perlin value.
-fn module(table: &[u32], mapping: u32, seed: u32, c: i32, lo: u32, hi: u32) -> String {
+/// The library up to worley.wgsl and solid.wgsl over a data module of one inline table, and a
+/// kernel that binds `s` (the solid), `v` (the voxel) and the `prelude`'s names, and writes the
+/// `outputs` (u32 expressions) of each voxel.
+fn module(table: &[u32], prelude: &str, outputs: &[&str]) -> String {
     let words: Vec<String> = table.iter().map(|w| format!("{w}u")).collect();
-    let n = table.len();
+    let n = table.len().max(1);
+    let m = outputs.len();
+    let writes: String = outputs.iter().enumerate().map(|(i, e)| format!("    out[{m}u * k + {i}u] = {e};\n")).collect();
+    let through_worley = LIBRARY.iter().take_while(|s| s.name != "fbm.wgsl");
     format!(
         "var<private> WN_TABLES: array<u32, {n}> = array<u32, {n}>({});
 fn wn_table(i: u32) -> u32 {{
@@ -35,67 +43,167 @@ fn wn_plane_colors() -> u32 {{
 @group(0) @binding(0) var<storage, read_write> out: array<u32>;
 @compute @workgroup_size(8, 8, 1)
 fn solid_main(@builtin(global_invocation_id) id: vec3<u32>) {{
-    let s = WnSolid(2u, {seed}u, {c}, {lo}, {hi}, {mapping}u);
     let v = vec3<i32>(id) + vec3<i32>({}, {}, {});
     let k = (id.z * {}u + id.y) * {}u + id.x;
-    let key = wn_solid_key(s, v);
-    out[5u * k] = bitcast<u32>(key.x);
-    out[5u * k + 1u] = bitcast<u32>(key.y);
-    out[5u * k + 2u] = bitcast<u32>(key.z);
-    out[5u * k + 3u] = wn_solid_face(s, 0u, v);
-    out[5u * k + 4u] = bitcast<u32>(wn_solid_perlin_voxel(s, 0u, {}u, {CELL}, v));
-}}
+{prelude}
+{writes}}}
 ",
-        words.join(", "),
-        concat([&LIBRARY[0], &LIBRARY[1], &SOLID]),
+        if words.is_empty() { "0u".to_string() } else { words.join(", ") },
+        concat(through_worley.chain([&SOLID])),
         ORIGIN[0],
         ORIGIN[1],
         ORIGIN[2],
         SIZE[1],
         SIZE[0],
-        n - 1,
     )
 }
 
-fn check<C: FaceColors>(name: &str, mapping: u32, seed: u32, colors: C) {
-    let Some(g) = gpu() else { return };
-    let cells = 16 / CELL as u32;
-    let w = Wang3::new(colors, cells, 0, Reach::Lattice { rows: 0 }).unwrap();
+/// The WGSL constructor of the solid `w` (K = 2) under mapping kind `mapping` (solid.wgsl's
+/// WN_SOLID_*), perm:N tables at wn_table offset `tp`.
+fn solid<C: FaceColors>(w: &Wang3<C>, mapping: u32, seed: u32, n: usize, tp: usize) -> String {
     let (lo, hi) = w.zone_bounds();
-    let noise = GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 9, w.key_extent()).unwrap();
-    let LatticeHash::Perm { p, .. } = noise.hash() else { panic!("seeded perlin has a perm hash") };
-    let src = module(p, mapping, seed, cells as i32, lo, hi);
+    let c = w.cells_per_tile();
+    format!("    let s = WnSolid(2u, {seed}u, {c}, {lo}, {hi}, {mapping}u, {n}u, {tp}u);")
+}
+
+/// Runs a kernel of `m` outputs a voxel over the block; `each(voxel, outputs)` checks one.
+fn run(src: &str, m: usize, mut each: impl FnMut([i32; 3], &[u32])) -> bool {
+    let Some(g) = gpu() else { return false };
     let n = (SIZE[0] * SIZE[1] * SIZE[2]) as usize;
-    let t0 = std::time::Instant::now();
-    let got = g.run_custom(&src, "solid_main", 5 * n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], None);
-    let (mut keys, mut worst) = (0, 0.0f32);
+    let got = g.run_custom(src, "solid_main", m * n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], None);
     for z in 0..SIZE[2] {
         for y in 0..SIZE[1] {
             for x in 0..SIZE[0] {
                 let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
-                let v = [x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]];
-                let key = w.key(v[0], v[1], v[2]);
-                let gpu_key = [got[5 * k], got[5 * k + 1], got[5 * k + 2]].map(|u| u as i32);
-                assert_eq!(gpu_key, key, "{name}: key of {v:?}");
-                assert_eq!(got[5 * k + 3], w.colors().face(0, v), "{name}: face at {v:?}");
-                keys += 1;
-                let split = v.map(|q| wangnoise::noise::split_pixel(q as i64, CELL as u32));
-                let want = noise.eval3(&w, split.map(|s| s.0), split.map(|s| s.1));
-                worst = worst.max((f32::from_bits(got[5 * k + 4]) - want).abs());
+                each([x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]], &got[m * k..m * (k + 1)]);
             }
         }
     }
-    assert!(worst <= 1e-5, "{name}: 3D Perlin differs from the CPU by {worst}");
-    eprintln!("{name}: {keys} keys equal, Perlin within {worst:e} ({:?})", t0.elapsed());
+    true
+}
+
+/// A voxel's lattice cell and offset, as the CPU's volumes split it.
+fn split(v: [i32; 3], cell: i32) -> ([i32; 3], [f32; 3]) {
+    let s = v.map(|q| wangnoise::noise::split_pixel(q as i64, cell as u32));
+    (s.map(|s| s.0), s.map(|s| s.1))
+}
+
+fn check<C: FaceColors>(name: &str, mapping: u32, seed: u32, colors: C, perm: &[u32]) {
+    let cells = 16 / CELL as u32;
+    let w = Wang3::new(colors, cells, 0, Reach::Lattice { rows: 0 }).unwrap();
+    let noise = GradientNoise::perlin(PerlinTable::Seeded, Gradients2::Isotropic, 9, w.key_extent()).unwrap();
+    let LatticeHash::Perm { p, .. } = noise.hash() else { panic!("seeded perlin has a perm hash") };
+    let table = [p, perm].concat();
+    // The key bound once: each call of wn_solid_key inlines its hashes (slow to compile).
+    let prelude = format!("{}\n    let key = wn_solid_key(s, v);", solid(&w, mapping, seed, perm.len() / 3, p.len()));
+    let perlin = format!("bitcast<u32>(wn_solid_perlin_voxel(s, 0u, {}u, {CELL}, v))", p.len() - 1);
+    let outputs = ["bitcast<u32>(key.x)", "bitcast<u32>(key.y)", "bitcast<u32>(key.z)", "wn_solid_face(s, 0u, v)", &perlin];
+    let src = module(&table, &prelude, &outputs);
+    let (mut keys, mut worst) = (0, 0.0f32);
+    let ran = run(&src, outputs.len(), |v, got| {
+        let gpu_key = [got[0], got[1], got[2]].map(|u| u as i32);
+        assert_eq!(gpu_key, w.key(v[0], v[1], v[2]), "{name}: key of {v:?}");
+        assert_eq!(got[3], w.colors().face(0, v), "{name}: face at {v:?}");
+        keys += 1;
+        let (c, f) = split(v, CELL);
+        worst = worst.max((f32::from_bits(got[4]) - noise.eval3(&w, c, f)).abs());
+    });
+    if ran {
+        assert!(worst <= TOL, "{name}: 3D Perlin differs from the CPU by {worst}");
+        eprintln!("{name}: {keys} keys equal, Perlin within {worst:e}");
+    }
 }
 
 #[test]
 fn solid_keys_faces_and_perlin_equal_the_cpu() {
     let m = CubeMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
-    check("pcg", 0, m.hash_seed(), SolidColors::new(m.clone()));
+    check("pcg", 0, m.hash_seed(), SolidColors::new(m.clone()), &[]);
     let m = CubeMapping::new(&MappingSpec::Md5, 2, 5).unwrap();
-    check("md5", 1, m.hash_seed(), SolidColors::new(m.clone()));
-    check("cube map", 2, 0, CubeMapColors::new(CubeLayout::new(2).unwrap()));
+    check("md5", 1, m.hash_seed(), SolidColors::new(m.clone()), &[]);
+    check("cube map", 2, 0, CubeMapColors::new(CubeLayout::new(2).unwrap()), &[]);
+    // perm:N with N small enough that the block crosses a period (N cubes of 16 voxels).
+    let m = CubeMapping::new(&MappingSpec::Perm { n: 4 }, 2, 6).unwrap();
+    let tables = m.perm_tables().unwrap().concat();
+    check("perm:4", 3, m.hash_seed(), SolidColors::new(m.clone()), &tables);
+}
+
+/// The noise `want` of voxels of the pcg solid (cubes of `cells` cells, reach `reach`) against
+/// the GPU's `expr` (an f32 expression of `s`, `q` (the split voxel) and the prelude's names).
+fn check_noise(
+    name: &str,
+    cells: u32,
+    reach: Reach,
+    table: &[u32],
+    prelude: &str,
+    expr: &str,
+    want: impl Fn(&Wang3<SolidColors>, [i32; 3], [f32; 3]) -> f32,
+) {
+    let m = CubeMapping::new(&MappingSpec::Pcg, 2, 11).unwrap();
+    let w = Wang3::new(SolidColors::new(m.clone()), cells, reach.min_band(), reach).unwrap();
+    let prelude = format!("{}\n    let q = wn_solid_split({CELL}, v);\n{prelude}", solid(&w, 0, m.hash_seed(), 0, 0));
+    let out = format!("bitcast<u32>({expr})");
+    let src = module(table, &prelude, &[&out]);
+    let (mut worst, mut n) = (0.0f32, 0);
+    let ran = run(&src, 1, |v, got| {
+        let (c, f) = split(v, CELL);
+        let cpu = want(&w, c, f);
+        let d = (f32::from_bits(got[0]) - cpu).abs();
+        assert!(d.is_finite(), "{name}: GPU {} against {cpu} at {v:?}", f32::from_bits(got[0]));
+        worst = worst.max(d);
+        n += 1;
+    });
+    if ran {
+        assert!(worst <= TOL, "{name}: differs from the CPU by {worst}");
+        eprintln!("{name}: {n} voxels within {worst:e}");
+    }
+}
+
+#[test]
+fn solid_better_gradient_equals_the_cpu() {
+    let noise = BetterGradientNoise::new(13, None).unwrap();
+    let (px, py, pz, g) = noise.tables3();
+    let grads: Vec<u32> = g.iter().flat_map(|g| g.map(f32::to_bits)).collect();
+    let table = [px, py, pz, &grads].concat();
+    let len = px.len();
+    let prelude = format!(
+        "    let bg = WnSolidBetterGradient({}u, 0u, {len}u, {}u, {}u);",
+        noise.period() - 1,
+        2 * len,
+        3 * len
+    );
+    // Cubes of 6 cells (24 voxels): faces with inner lines, band 1 (the kernel's reach).
+    let expr = "wn_solid_better_gradient(bg, s, q.cell, q.f)";
+    check_noise("better gradient", 6, Reach::Lattice { rows: 1 }, &table, &prelude, expr, |w, c, f| noise.eval3(w, c, f));
+}
+
+#[test]
+fn solid_worley_equals_the_cpu() {
+    use WorleyMetric::*;
+    use WorleyOutput::*;
+    // Poisson (Knuth's count in f64 on the GPU) and fixed counts, every metric, several outputs.
+    for (points, poisson, metric, output) in
+        [(2.0, true, Euclidean, F1), (3.0, false, Manhattan, F2MinusF1), (1.5, true, Chebyshev, CellId)]
+    {
+        let noise = WorleyNoise3::new(points, poisson, metric, output, 21).unwrap();
+        let c = noise.constants();
+        let bits = c.exp_neg_mean.unwrap_or(0.0).to_bits();
+        let prelude = format!(
+            "    let wy = WnWorley({}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u);",
+            (bits >> 32) as u32,
+            bits as u32,
+            poisson as u32,
+            c.count,
+            metric as u32,
+            output as u32,
+            c.seed,
+            c.reach
+        );
+        let reach = noise.reach();
+        let Reach::Cells { cells } = reach else { panic!("Worley reaches cells") };
+        let name = format!("worley {points} {metric:?} {output:?}");
+        let expr = "wn_solid_worley(wy, s, q.cell, q.f)";
+        check_noise(&name, 2 * cells + 1, reach, &[], &prelude, expr, |w, c, f| noise.eval3(w, c, f));
+    }
 }
 
 /// The 3D-texture sampler: the cube map (CPU) as a texture, sampled at voxel centres of the
@@ -128,14 +236,14 @@ fn wn_plane_colors() -> u32 {{
 @group(0) @binding(2) var nearest: sampler;
 @compute @workgroup_size(8, 8, 1)
 fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
-    let s = WnSolid(2u, {}u, 4, 1, 0, 0u);
+    let s = WnSolid(2u, {}u, 4, 1, 0, 0u, 0u, 0u);
     let v = vec3<i32>(id) + vec3<i32>({}, {}, {});
     let k = (id.z * {}u + id.y) * {}u + id.x;
     let zero = vec3<f32>(0.0);
     out[k] = bitcast<u32>(wn_solid_texture_sample(cubes, nearest, s, 16.0, vec3<f32>(v) + 0.5, zero, zero).x);
 }}
 ",
-        concat([&LIBRARY[0], &LIBRARY[1], &SOLID]),
+        concat(LIBRARY.iter().take_while(|s| s.name != "fbm.wgsl").chain([&SOLID])),
         m.hash_seed(),
         ORIGIN[0],
         ORIGIN[1],

@@ -111,6 +111,11 @@ impl BetterGradientNoise {
         (&self.px, &self.py, &self.g2)
     }
 
+    /// The 3D noise's tables, `(Px, Py, Pz, gradients)`, for shaders that must hash the same way.
+    pub fn tables3(&self) -> (&[u32], &[u32], &[u32], &[[f32; 3]]) {
+        (&self.px, &self.py, &self.pz, &self.g3)
+    }
+
     #[inline]
     fn hash2(&self, k: [i32; 2]) -> u32 {
         let m = self.mask;

@@ -8,7 +8,9 @@
 //! distance may exceed the shell's gap (`worley_search::ring_gap_sides`, which bounds every
 //! metric). Distances are in cell units.
 
-use super::worley::{point_count, Pcg, WorleyMetric, WorleyNoise, WorleyOutput, MAX_POINTS, MIN_POINTS};
+use super::worley::{
+    point_count, Pcg, WorleyConstants, WorleyMetric, WorleyNoise, WorleyOutput, MAX_POINTS, MIN_POINTS,
+};
 use super::worley_search::{may_improve, nth, poisson_below, ring_gap_sides, CLAMP_PROBABILITY};
 use super::Noise3;
 use crate::address::{Address3, Reach};
@@ -79,6 +81,18 @@ impl WorleyNoise3 {
             reach: reach3(points, poisson, metric),
             nth: nth(output) - 1,
         })
+    }
+
+    /// The numbers the evaluation reads, as the 2D noise's (the shader library's `WnWorley`).
+    pub fn constants(&self) -> WorleyConstants {
+        WorleyConstants {
+            exp_neg_mean: self.exp_neg_mean,
+            count: self.count,
+            metric: self.metric,
+            output: self.output,
+            seed: self.seed,
+            reach: self.reach,
+        }
     }
 
     /// How far it reaches: [`reach3`] cells.
