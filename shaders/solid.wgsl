@@ -3,9 +3,9 @@
 // (cube mappings pcg, md5 and perm:N, the cube map), address3.rs (the 3D key scheme), the 3D
 // noises of noise/perlin.rs (Perlin's improved noise with his 16 cube gradients, permutation
 // hash), noise/better_gradient.rs (Kensler et al.'s 4x4x4 kernel sum) and noise/worley3.rs
-// (Worley's cells in 3D), and a sampler of the cube map as a 3D texture with explicit gradients
-// (the solid read from the map, as the CPU's solid::volume::CubeSampler). Needs hash.wgsl,
-// tiling.wgsl and worley.wgsl before it and wn_table from a data module.
+// (Worley's cells in 3D). Needs hash.wgsl, tiling.wgsl, better_gradient.wgsl and worley.wgsl
+// before it and wn_table from a data module; the cube map's 3D-texture samplers are in
+// solid_texture.wgsl.
 // ---------------------------------------------------------------------------------------------
 
 // The solid's addressing: K colors, the mapping's mixed seed, c cells per cube side, the zone
@@ -290,24 +290,4 @@ fn wn_solid_worley(w: WnWorley, s: WnSolid, cell: vec3<i32>, f: vec3<f32>) -> f3
         }
     }
     return wn_worley_output(w.output, best, id);
-}
-
-// The cube map (cubes of `tile` voxels, K^2 tile a side) sampled as a 3D texture at the solid's
-// point `pos` (voxels), with explicit gradients in voxels per pixel: the texture coordinates of
-// the point's own cube at its map position, so the hardware's filter reads the map there (as the
-// 2D wn_texture_sample; exact with a nearest sampler, within a cube with a linear one).
-fn wn_solid_texture_sample(
-    map: texture_3d<f32>,
-    smp: sampler,
-    s: WnSolid,
-    tile: f32,
-    pos: vec3<f32>,
-    ddx: vec3<f32>,
-    ddy: vec3<f32>,
-) -> vec4<f32> {
-    let t = floor(pos / tile);
-    let at = vec3<f32>(wn_solid_cube_position(s, vec3<i32>(t)));
-    let side = f32(s.k * s.k) * tile;
-    let uvw = (at * tile + (pos - t * tile)) / side;
-    return textureSampleGrad(map, smp, uvw, ddx / side, ddy / side);
 }

@@ -7,27 +7,30 @@ mod common;
 use common::gpu;
 use wangnoise::address::{Address3, Reach};
 use wangnoise::address3::{CubeMapColors, FaceColors, SolidColors, Wang3};
+use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::noise::worley3::WorleyNoise3;
 use wangnoise::noise::{
     BetterGradientNoise, GradientNoise, Gradients2, LatticeHash, Noise3, PerlinTable, WorleyMetric, WorleyOutput,
 };
+use wangnoise::solid::volume::{render_cube_map, trilinear, CubeSampler};
+use wangnoise::solid::{Addressing3, Field3};
 use wangnoise::tiling::{CubeLayout, CubeMapping, MappingSpec};
-use wangnoise_shaders::{concat, LIBRARY, SOLID};
+use wangnoise_shaders::solid_library;
 
 const SIZE: [i32; 3] = [32, 32, 8];
 const ORIGIN: [i32; 3] = [-37, 1000, -5];
 const CELL: i32 = 4;
 const TOL: f32 = 1e-5;
 
-/// The library up to worley.wgsl and solid.wgsl over a data module of one inline table, and a
+/// The library's solid part (`solid_library`) over a data module of one inline table, and a
 /// kernel that binds `s` (the solid), `v` (the voxel) and the `prelude`'s names, and writes the
 /// `outputs` (u32 expressions) of each voxel.
 fn module(table: &[u32], prelude: &str, outputs: &[&str]) -> String {
     let words: Vec<String> = table.iter().map(|w| format!("{w}u")).collect();
     let n = table.len().max(1);
     let m = outputs.len();
-    let writes: String = outputs.iter().enumerate().map(|(i, e)| format!("    out[{m}u * k + {i}u] = {e};\n")).collect();
-    let through_worley = LIBRARY.iter().take_while(|s| s.name != "fbm.wgsl");
+    let writes: String =
+        outputs.iter().enumerate().map(|(i, e)| format!("    out[{m}u * k + {i}u] = {e};\n")).collect();
     format!(
         "var<private> WN_TABLES: array<u32, {n}> = array<u32, {n}>({});
 fn wn_table(i: u32) -> u32 {{
@@ -49,7 +52,7 @@ fn solid_main(@builtin(global_invocation_id) id: vec3<u32>) {{
 {writes}}}
 ",
         if words.is_empty() { "0u".to_string() } else { words.join(", ") },
-        concat(through_worley.chain([&SOLID])),
+        solid_library(),
         ORIGIN[0],
         ORIGIN[1],
         ORIGIN[2],
@@ -97,7 +100,8 @@ fn check<C: FaceColors>(name: &str, mapping: u32, seed: u32, colors: C, perm: &[
     // The key bound once: each call of wn_solid_key inlines its hashes (slow to compile).
     let prelude = format!("{}\n    let key = wn_solid_key(s, v);", solid(&w, mapping, seed, perm.len() / 3, p.len()));
     let perlin = format!("bitcast<u32>(wn_solid_perlin_voxel(s, 0u, {}u, {CELL}, v))", p.len() - 1);
-    let outputs = ["bitcast<u32>(key.x)", "bitcast<u32>(key.y)", "bitcast<u32>(key.z)", "wn_solid_face(s, 0u, v)", &perlin];
+    let outputs =
+        ["bitcast<u32>(key.x)", "bitcast<u32>(key.y)", "bitcast<u32>(key.z)", "wn_solid_face(s, 0u, v)", &perlin];
     let src = module(&table, &prelude, &outputs);
     let (mut keys, mut worst) = (0, 0.0f32);
     let ran = run(&src, outputs.len(), |v, got| {
@@ -165,15 +169,13 @@ fn solid_better_gradient_equals_the_cpu() {
     let grads: Vec<u32> = g.iter().flat_map(|g| g.map(f32::to_bits)).collect();
     let table = [px, py, pz, &grads].concat();
     let len = px.len();
-    let prelude = format!(
-        "    let bg = WnSolidBetterGradient({}u, 0u, {len}u, {}u, {}u);",
-        noise.period() - 1,
-        2 * len,
-        3 * len
-    );
+    let prelude =
+        format!("    let bg = WnSolidBetterGradient({}u, 0u, {len}u, {}u, {}u);", noise.period() - 1, 2 * len, 3 * len);
     // Cubes of 6 cells (24 voxels): faces with inner lines, band 1 (the kernel's reach).
     let expr = "wn_solid_better_gradient(bg, s, q.cell, q.f)";
-    check_noise("better gradient", 6, Reach::Lattice { rows: 1 }, &table, &prelude, expr, |w, c, f| noise.eval3(w, c, f));
+    check_noise("better gradient", 6, Reach::Lattice { rows: 1 }, &table, &prelude, expr, |w, c, f| {
+        noise.eval3(w, c, f)
+    });
 }
 
 #[test]
@@ -206,20 +208,18 @@ fn solid_worley_equals_the_cpu() {
     }
 }
 
-/// The 3D-texture sampler: the cube map (CPU) as a texture, sampled at voxel centres of the
-/// solid with explicit (zero) gradients and a nearest sampler, equals the CPU's solid read from
-/// the map (`CubeSampler`) bit for bit, across cube faces at negative and positive coordinates;
-/// and so the direct Wang solid (invariant 1, tests/cubes.rs).
-#[test]
-fn the_cube_map_texture_sampler_reads_the_solid() {
-    use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
-    use wangnoise::solid::volume::{render_cube_map, CubeSampler};
-    use wangnoise::solid::{Addressing3, Field3};
-    let Some(g) = gpu() else { return };
+/// The cube map (K = 2, cubes of 16 voxels, cells of 4) of `noise` seeded `seed`.
+fn cube_map(noise: &str, seed: u32) -> (TilingSpec, Vec<f32>) {
     let tiling = TilingSpec::edge(2, 16);
-    let spec = NoiseSpec::new(NoiseKind::by_name("better-gradient").unwrap(), 4, 2);
-    let map = render_cube_map(&Field3::new(&spec, Addressing3::WangMap(tiling)).unwrap(), &tiling);
-    let m = CubeMapping::new(&MappingSpec::Pcg, 2, 8).unwrap();
+    let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 4, seed);
+    (tiling, render_cube_map(&Field3::new(&spec, Addressing3::WangMap(tiling)).unwrap(), &tiling))
+}
+
+/// Runs `body` (which sets `out[k]` from `s`, the solid of cube mapping kind `kind` seeded
+/// `seed`, and `v`, the voxel) over the block, the 64^3 `map` bound as `cubes` with a nearest
+/// sampler `nearest`.
+fn run_volume(kind: u32, seed: u32, map: &[f32], body: &str) -> Option<Vec<u32>> {
+    let g = gpu()?;
     let src = format!(
         "{}
 fn wn_table(i: u32) -> u32 {{
@@ -236,15 +236,13 @@ fn wn_plane_colors() -> u32 {{
 @group(0) @binding(2) var nearest: sampler;
 @compute @workgroup_size(8, 8, 1)
 fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
-    let s = WnSolid(2u, {}u, 4, 1, 0, 0u, 0u, 0u);
+    let s = WnSolid(2u, {seed}u, 4, 1, 0, {kind}u, 0u, 0u);
     let v = vec3<i32>(id) + vec3<i32>({}, {}, {});
     let k = (id.z * {}u + id.y) * {}u + id.x;
-    let zero = vec3<f32>(0.0);
-    out[k] = bitcast<u32>(wn_solid_texture_sample(cubes, nearest, s, 16.0, vec3<f32>(v) + 0.5, zero, zero).x);
+{body}
 }}
 ",
-        concat(LIBRARY.iter().take_while(|s| s.name != "fbm.wgsl").chain([&SOLID])),
-        m.hash_seed(),
+        solid_library(),
         ORIGIN[0],
         ORIGIN[1],
         ORIGIN[2],
@@ -252,8 +250,20 @@ fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
         SIZE[0],
     );
     let n = (SIZE[0] * SIZE[1] * SIZE[2]) as usize;
-    let got =
-        g.run_custom_volume(&src, "volume_main", n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], &map, 64);
+    Some(g.run_custom_volume(&src, "volume_main", n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], map, 64))
+}
+
+/// The 3D-texture sampler: the cube map (CPU) as a texture, sampled at voxel centres of the
+/// solid with explicit (zero) gradients and a nearest sampler, equals the CPU's solid read from
+/// the map (`CubeSampler`) bit for bit, across cube faces at negative and positive coordinates;
+/// and so the direct Wang solid (invariant 1, tests/cubes.rs).
+#[test]
+fn the_cube_map_texture_sampler_reads_the_solid() {
+    let (tiling, map) = cube_map("better-gradient", 2);
+    let m = CubeMapping::new(&MappingSpec::Pcg, 2, 8).unwrap();
+    let body = "    let zero = vec3<f32>(0.0);
+    out[k] = bitcast<u32>(wn_solid_texture_sample(cubes, nearest, s, 16.0, vec3<f32>(v) + 0.5, zero, zero).x);";
+    let Some(got) = run_volume(0, m.hash_seed(), &map, body) else { return };
     let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
     let mut differ = 0;
     for z in 0..SIZE[2] {
@@ -265,5 +275,62 @@ fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
             }
         }
     }
-    assert_eq!(differ, 0, "{differ} of {n} voxels differ from the CPU's solid read from the map");
+    assert_eq!(differ, 0, "{differ} of {} voxels differ from the CPU's solid read from the map", got.len());
+}
+
+/// The seamless trilinear sampler: the cube map as a texture, filtered at points between voxel
+/// centres (offsets in steps of 1/8, so the points are exact in f32 on both sides) over a
+/// block that crosses cube faces, edges and corners, equals the CPU's trilinear reconstruction
+/// of the solid assembled from the map within 1e-5. A control: the map's own trilinear filter
+/// at the same place in the point's cube (what a hardware filter reads) differs across faces.
+#[test]
+fn the_trilinear_cube_map_sampler_is_seamless_across_faces() {
+    let (tiling, map) = cube_map("perlin", 3);
+    let m = CubeMapping::new(&MappingSpec::Md5, 2, 8).unwrap();
+    let offset = |v: [i32; 3]| -> [f32; 3] {
+        let o = |a: i32| (a.rem_euclid(8)) as f32 / 8.0;
+        [o(v[0] * 3 + v[2]), o(v[1] * 5 + v[0]), o(v[2] * 7 + v[1])]
+    };
+    let body = "    let o = vec3<f32>(bitcast<vec3<u32>>(v * vec3<i32>(3, 5, 7) + v.zxy) & vec3<u32>(7u)) / 8.0;
+    out[k] = bitcast<u32>(wn_solid_texture_trilinear(cubes, s, 16, vec3<f32>(v) + o));";
+    let Some(got) = run_volume(1, m.hash_seed(), &map, body) else { return };
+    let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
+    let solid = |x: i64, y: i64, z: i64| sampler.voxel(x, y, z);
+    let (mut worst, mut across, mut control) = (0.0f32, 0, 0);
+    for z in 0..SIZE[2] {
+        for y in 0..SIZE[1] {
+            for x in 0..SIZE[0] {
+                let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
+                let v = [x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]];
+                let o = offset(v);
+                let p = [0, 1, 2].map(|a| v[a] as f32 + o[a]);
+                let want = trilinear(solid, p);
+                worst = worst.max((f32::from_bits(got[k]) - want).abs());
+                // Footprints that cross a cube face: voxels floor(p - 0.5) and the next in
+                // different cubes along some axis.
+                let i = p.map(|q| (q - 0.5).floor() as i64);
+                if i.iter().any(|&q| (q + 1).rem_euclid(16) == 0) {
+                    across += 1;
+                    // The map's filter around the point's own cube position (wrapping in the map).
+                    let t = i.map(|q| q.div_euclid(16) as i32);
+                    let at = CubeLayout::new(2).unwrap().position(m.cube(t));
+                    let base = [0, 1, 2].map(|a| at[a] as i64 * 16 - t[a] as i64 * 16);
+                    let in_map = |x: i64, y: i64, z: i64| {
+                        let w = |q: i64| q.rem_euclid(64);
+                        map[((w(z + base[2]) * 64 + w(y + base[1])) * 64 + w(x + base[0])) as usize]
+                    };
+                    control += ((trilinear(in_map, p) - want).abs() > 1e-3) as u32;
+                }
+            }
+        }
+    }
+    assert!(worst <= TOL, "the seamless sampler differs from the CPU's trilinear solid by {worst}");
+    assert!(
+        across > 1000 && control > across / 4,
+        "{across} face footprints, {control} where the map's filter differs"
+    );
+    eprintln!(
+        "trilinear: {} points within {worst:e}; {across} cross a face, the map's own filter differs at {control}",
+        got.len()
+    );
 }

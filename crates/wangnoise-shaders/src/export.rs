@@ -110,6 +110,19 @@ centres at +0.5; rows grow downward):
 Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
 the plane uv's derivatives so mip selection and anisotropic filtering see the true footprint):";
 
+const SOLID_API: &str = "\
+Solid noise on Wang cubes (docs/shaders.md, \"Solid noise\"; parameters as values, not baked in):
+  WnSolid(k, seed, c, lo, hi, mapping, n, tp)   the Wang solid: mapping 0 pcg, 1 md5, 2 the cube map, 3 perm:N
+  wn_solid_key(s, i), wn_solid_face, wn_solid_cube_position, wn_solid_split(cell_size, voxel)
+  wn_solid_perlin(s, p, mask, cell, f), wn_solid_better_gradient(WnSolidBetterGradient, s, cell, f),
+  wn_solid_worley(WnWorley, s, cell, f)   (tables through wn_table: perm tables at your offsets)
+";
+
+const SOLID_TEXTURE_API: &str = "\
+  wn_solid_texture_sample(map, smp, s, tile, pos, ddx, ddy)   the cube map (texture_3d) as the solid
+  wn_solid_texture_trilinear(map, s, tile, pos)               trilinear, seamless across cube faces
+";
+
 fn sampler_api(lang: Lang) -> &'static str {
     match lang {
         Lang::Wgsl => {
@@ -156,6 +169,10 @@ fn header(lang: Lang, opts: &ExportOptions) -> String {
     s.push('\n');
     s.push_str(sampler_api(lang));
     s.push('\n');
+    s.push_str(SOLID_API);
+    if lang == Lang::Wgsl {
+        s.push_str(SOLID_TEXTURE_API);
+    }
     let mut out = String::new();
     for line in s.lines() {
         if line.is_empty() {

@@ -39,8 +39,15 @@ macro_rules! source {
 /// The parameter blob as a storage buffer at `@group(0) @binding(0)` (the runner).
 pub const DATA_STORAGE: Source = source!("data_storage.wgsl");
 
+/// Solid noise on Wang cubes (issue 17): cube mappings, the 3D key scheme and the 3D noises
+/// (Perlin, better gradient, Worley) on the Wang solid. After `worley.wgsl`.
+pub const SOLID: Source = source!("solid.wgsl");
+
+/// The cube map's 3D-texture samplers (after [`SOLID`]).
+pub const SOLID_TEXTURE: Source = source!("solid_texture.wgsl");
+
 /// The library proper, in dependency order: every function, no entry points, no bindings.
-pub const LIBRARY: [Source; 10] = [
+pub const LIBRARY: [Source; 12] = [
     source!("hash.wgsl"),
     source!("tiling.wgsl"),
     source!("address.wgsl"),
@@ -48,20 +55,24 @@ pub const LIBRARY: [Source; 10] = [
     source!("better_gradient.wgsl"),
     source!("gabor.wgsl"),
     source!("worley.wgsl"),
+    SOLID,
     source!("fbm.wgsl"),
     source!("sample_map.wgsl"),
     source!("sample_texture.wgsl"),
+    SOLID_TEXTURE,
 ];
 
-/// Solid noise on Wang cubes (issue 17): cube mappings, the 3D key scheme, 3D Perlin noise and
-/// the cube map's 3D-texture sampler. After `hash.wgsl` and `tiling.wgsl`; not yet in
-/// [`LIBRARY`] (nor in the exports): `crates/wangnoise-gpu/tests/solid.rs` runs it.
-pub const SOLID: Source = source!("solid.wgsl");
-
-/// The library without the texture-taking functions of `sample_texture.wgsl` (which the
-/// non-WGSL exports write in their own syntax).
+/// The library without the texture-taking functions of `sample_texture.wgsl` and
+/// `solid_texture.wgsl` (the non-WGSL exports write the 2D sampler in their own syntax).
 pub fn library_without_textures() -> impl Iterator<Item = &'static Source> {
-    LIBRARY.iter().filter(|s| s.name != "sample_texture.wgsl")
+    LIBRARY.iter().filter(|s| s.name != "sample_texture.wgsl" && s.name != SOLID_TEXTURE.name)
+}
+
+/// The library's functions that need no field from a data module (only `wn_table` and the
+/// plane's mapping): through [`SOLID`], then [`SOLID_TEXTURE`]; what tests of the solid run.
+pub fn solid_library() -> String {
+    let through_solid = LIBRARY.iter().take_while(|s| s.name != "fbm.wgsl");
+    concat(through_solid.chain([&SOLID_TEXTURE]))
 }
 
 /// The runner's interpreter: the data module over the blob of [`DATA_STORAGE`].

@@ -109,9 +109,34 @@ impl<'a> CubeSampler<'a> {
     }
 }
 
+/// Trilinear reconstruction at point `p` (voxels, centres at `+0.5`) of the volume whose voxel
+/// `(x, y, z)` is `voxel(x, y, z)`: the 8 voxels around `p`, blended along x, then y, then z
+/// (`a + t (b - a)`), the order of `shaders/solid_texture.wgsl`'s seamless sampler.
+pub fn trilinear(voxel: impl Fn(i64, i64, i64) -> f32, p: [f32; 3]) -> f32 {
+    let q = p.map(|v| v - 0.5);
+    let b = q.map(f32::floor);
+    let t = [q[0] - b[0], q[1] - b[1], q[2] - b[2]];
+    let i = b.map(|v| v as i64);
+    let lerp = |t: f32, a: f32, b: f32| a + t * (b - a);
+    let c = |dx: i64, dy: i64, dz: i64| voxel(i[0] + dx, i[1] + dy, i[2] + dz);
+    let y0 = lerp(t[1], lerp(t[0], c(0, 0, 0), c(1, 0, 0)), lerp(t[0], c(0, 1, 0), c(1, 1, 0)));
+    let y1 = lerp(t[1], lerp(t[0], c(0, 0, 1), c(1, 0, 1)), lerp(t[0], c(0, 1, 1), c(1, 1, 1)));
+    lerp(t[2], y0, y1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Voxel centres give the voxel; between them a linear function is reproduced.
+    #[test]
+    fn trilinear_interpolates_between_voxel_centres() {
+        let f = |x: i64, y: i64, z: i64| (x + 2 * y - 3 * z) as f32;
+        assert_eq!(trilinear(f, [4.5, -2.5, 7.5]), f(4, -3, 7));
+        let got = trilinear(f, [4.75, -2.25, 7.0]);
+        let want = (4.25 + 2.0 * -2.75 - 3.0 * 6.5) as f32;
+        assert!((got - want).abs() < 1e-5, "{got} against {want}");
+    }
 
     #[test]
     fn refuses_volumes_over_the_limit_with_their_estimate() {
