@@ -44,7 +44,8 @@ impl CubeTilingArgs {
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
   wangnoise cube-map perlin --tile-size 16 --cell-size 4 -o cubes.npy   # 64^3 voxels + cubes.json
-  wangnoise cube-map worley --tile-size 20 --cell-size 4 -o worley-cubes.npy")]
+  wangnoise cube-map worley --tile-size 20 --cell-size 4 -o worley-cubes.npy
+  wangnoise cube-map perlin --tile-size 16 --cell-size 4 -o cubes.ktx2  # a 3D texture for engines")]
 pub struct CubeMapArgs {
     /// The noise: perlin, perlin-xor, olano, better-gradient or worley (parameters: see "Noise
     /// parameters" below).
@@ -54,7 +55,8 @@ pub struct CubeMapArgs {
     pub noise_args: NoiseArgs,
     #[command(flatten)]
     pub tiling: CubeTilingArgs,
-    /// Output volume (.npy, float32 of shape (z, y, x)); the sidecar goes beside it as .json.
+    /// Output volume: .npy (float32 of shape (z, y, x)) or .ktx2 (a 3D R32_SFLOAT texture); the
+    /// sidecar goes beside it as .json.
     #[arg(short, long, default_value = "cubes.npy")]
     pub output: PathBuf,
     #[command(flatten)]
@@ -72,7 +74,7 @@ pub struct VolumeArgs {
     /// with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: Option<String>,
-    /// Read this cube map (its .json sidecar or its .npy) instead of evaluating the noise.
+    /// Read this cube map (its .json sidecar or its volume) instead of evaluating the noise.
     #[arg(long, conflicts_with = "noise")]
     pub from: Option<PathBuf>,
     /// wang-solid (the infinite solid laid by --mapping), wang-map (the cube map, a torus),
@@ -92,20 +94,21 @@ pub struct VolumeArgs {
     /// Cube coordinates of the block's first cube, TX,TY,TZ (may be negative).
     #[arg(long, default_value = "0,0,0", allow_hyphen_values = true)]
     pub origin: String,
-    /// Output volume (.npy, float32 of shape (z, y, x)).
+    /// Output volume: .npy (float32 of shape (z, y, x)) or .ktx2 (a 3D R32_SFLOAT texture).
     #[arg(short, long, default_value = "volume.npy")]
     pub output: PathBuf,
     #[command(flatten)]
     pub limit: LimitArgs,
 }
 
-/// Volumes are written as NPY only: refuse other outputs before any work.
-fn check_npy(path: &Path) -> Result<(), CliError> {
+/// Volumes are written as NPY or KTX2 (3D texture): refuse other outputs before any work.
+fn check_volume_output(path: &Path) -> Result<(), CliError> {
     wangnoise_io::check_output(path)?;
-    if path.extension().and_then(|e| e.to_str()) != Some("npy") {
+    if wangnoise_io::check_volume_output(path).is_err() {
         return Err(CliError(format!(
-            "output {}: volumes are written as .npy (float32, shape (z, y, x)); other formats hold planes",
-            path.display()
+            "output {}: {}; other formats hold planes",
+            path.display(),
+            wangnoise_io::VOLUME_FORMATS_HELP
         )));
     }
     Ok(())
@@ -131,7 +134,7 @@ pub fn run_cube_map(a: &CubeMapArgs) -> Result<(), CliError> {
     let spec = a.noise_args.spec(&a.noise)?;
     reach3_of(&spec.noise)?;
     let tiling = a.tiling.spec()?;
-    check_npy(&a.output)?;
+    check_volume_output(&a.output)?;
     let side = tiling.map_side();
     check_volume_memory("a cube map", [side; 3], a.limit.bytes())?;
     let field = Field3::new(&spec, Addressing3::WangMap(tiling))?;
@@ -178,7 +181,7 @@ fn block(a: &VolumeArgs) -> Result<([u32; 3], [i32; 3]), CliError> {
 
 pub fn run_volume(a: &VolumeArgs) -> Result<(), CliError> {
     let (n, o) = block(a)?;
-    check_npy(&a.output)?;
+    check_volume_output(&a.output)?;
     let (data, size) = match (&a.from, &a.noise) {
         (Some(from), _) => {
             let mut given = a.noise_args.given_flags();
@@ -229,7 +232,7 @@ pub fn run_volume(a: &VolumeArgs) -> Result<(), CliError> {
     };
     check_finite(&data, "the volume")?;
     create_parent(&a.output)?;
-    wangnoise_io::write_volume_npy(&a.output, &Volume::new(size, data)?)?;
+    wangnoise_io::write_volume(&a.output, &Volume::new(size, data)?)?;
     let [x, y, z] = size;
     say!("wrote {} ({x}x{y}x{z} voxels)", a.output.display())?;
     Ok(())

@@ -124,3 +124,28 @@ fn refusals_are_clear() {
     assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// KTX2 3D textures (issue 17): a cube map written as `.ktx2` holds the voxels of the `.npy`
+/// one, with its sidecar beside it, and `volume --from` reads it to the block read from the
+/// `.npy` map; a volume written as `.ktx2` holds the `.npy` volume's voxels.
+#[test]
+fn cube_maps_and_volumes_as_ktx2_hold_the_npy_voxels() {
+    let d = tmp("volume-ktx2");
+    let noise = ["perlin", "--tile-size", "16", "--cell-size", "4", "--seed", "5"];
+    let (npy, ktx) = (d.join("n/cubes.npy"), d.join("k/cubes.ktx2"));
+    for p in [&npy, &ktx] {
+        ok(&[&["cube-map"][..], &noise, &["-o", s(p)]].concat());
+    }
+    let (_, a) = wangnoise_io::read_cube_map(&npy, 1 << 30).unwrap();
+    let (side, b) = wangnoise_io::read_cube_map(d.join("k/cubes.json"), 1 << 30).unwrap();
+    assert_eq!((side.image.as_str(), &b), ("cubes.ktx2", &a));
+    let block = ["--cubes", "2x2x1", "--origin", "3,-2,1", "--mapping", "md5"];
+    let (x, y, z) = (d.join("x.npy"), d.join("y.npy"), d.join("z.ktx2"));
+    ok(&[&["volume", "--from", s(&npy.with_extension("json"))][..], &block, &["-o", s(&x)]].concat());
+    ok(&[&["volume", "--from", s(&d.join("k/cubes.json"))][..], &block, &["-o", s(&y)]].concat());
+    assert_eq!(std::fs::read(&x).unwrap(), std::fs::read(&y).unwrap());
+    ok(&[&["volume"][..], &noise, &block, &["-o", s(&z)]].concat());
+    let (size, voxels) = wangnoise_io::engine::read_ktx2_volume(&std::fs::read(&z).unwrap()).unwrap();
+    let direct = wangnoise_io::read_volume_npy(&x, 1 << 30).unwrap();
+    assert_eq!((size.map(|n| n as usize), voxels), (direct.size, direct.data));
+}

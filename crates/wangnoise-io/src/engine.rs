@@ -284,7 +284,7 @@ fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, 
     }
 }
 
-pub use crate::ktx2::ktx2_bytes;
+pub use crate::ktx2::{ktx2_bytes, ktx2_volume_bytes, read_ktx2_volume};
 
 /// A DDS file (DX10 header) of the encoded levels, written by ddsfile.
 pub fn dds_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Result<Vec<u8>> {

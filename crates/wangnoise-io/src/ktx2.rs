@@ -1,5 +1,6 @@
 //! KTX 2.0 containers (Khronos' KTX File Format Specification 2.0) of one 2D texture's mip
-//! levels, uncompressed or block-compressed, without supercompression.
+//! levels, uncompressed or block-compressed, or of one 3D R32f texture (a volume: `pixelDepth`
+//! > 0), without supercompression; and the reader of such volumes.
 //!
 //! Written here rather than through Khronos' libktx: the container is a fixed header, a level
 //! index, one basic data format descriptor (Khronos Data Format Specification 1.3) and the
@@ -122,6 +123,57 @@ pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Resul
             ));
         }
     }
+    Ok(container(levels, [side, side, 0], format))
+}
+
+/// A KTX2 file of one 3D R32Float texture of `size` voxels (one level, x fastest, then y, then
+/// z: KTX2's own order of a 3D image).
+pub fn ktx2_volume_bytes(data: &[f32], size: [u32; 3]) -> Result<Vec<u8>> {
+    let n = size.iter().try_fold(1u64, |a, &b| a.checked_mul(u64::from(b)));
+    if size.contains(&0) || n != Some(data.len() as u64) {
+        let [x, y, z] = size;
+        return Err(IoError::invalid("KTX2 volume data", data.len(), format!("{x}x{y}x{z} voxels, none of them 0")));
+    }
+    let level: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+    Ok(container(&[level], size, TextureFormat::R32f))
+}
+
+/// The size and voxels of a KTX2 file of one 3D R32Float texture ([`ktx2_volume_bytes`]'s
+/// files, and any other uncompressed one of that format: level 0 is read), or what is wrong.
+pub fn read_ktx2_volume(f: &[u8]) -> std::result::Result<([u32; 3], Vec<f32>), String> {
+    if f.len() < HEADER_BYTES + LEVEL_INDEX_ENTRY_BYTES || f[..12] != IDENTIFIER {
+        return Err("not a KTX2 file (no KTX 2.0 identifier and header)".into());
+    }
+    let u32_at = |o: usize| u32::from_le_bytes(f[o..o + 4].try_into().expect("4 bytes"));
+    let u64_at = |o: usize| u64::from_le_bytes(f[o..o + 8].try_into().expect("8 bytes"));
+    let h: Vec<u32> = (0..9).map(|i| u32_at(12 + 4 * i)).collect();
+    let vk = TextureFormat::R32f.vk_format();
+    if h[0] != vk || h[4] == 0 || h[5] != 0 || h[6] != 1 || h[7] == 0 || h[8] != 0 {
+        return Err(format!(
+            "KTX2 vkFormat {}, depth {}, layers {}, faces {}, levels {}, supercompression {}; accepted: a 3D \
+             texture of vkFormat {vk} (R32_SFLOAT), depth > 0, no layers, 1 face, no supercompression",
+            h[0], h[4], h[5], h[6], h[7], h[8]
+        ));
+    }
+    let size = [h[2], h[3], h[4]];
+    let (at, len) = (u64_at(80), u64_at(88));
+    let want = size.iter().fold(4u64, |a, &b| a.saturating_mul(u64::from(b)));
+    if len != want || at.checked_add(len).is_none_or(|end| end > f.len() as u64) {
+        return Err(format!(
+            "KTX2 level 0 of {len} bytes at {at}: a {}x{}x{} R32_SFLOAT volume needs {want}, within the file's {}",
+            size[0],
+            size[1],
+            size[2],
+            f.len()
+        ));
+    }
+    let bytes = &f[at as usize..(at + len) as usize];
+    Ok((size, bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()))
+}
+
+/// The file: header, level index, descriptor, key/value data and the levels of a texture of
+/// `size` (depth 0 for 2D), each level already checked against its size.
+fn container(levels: &[Vec<u8>], size: [u32; 3], format: TextureFormat) -> Vec<u8> {
     let dfd = data_format_descriptor(format);
     let kvd = key_value_data();
     let dfd_offset = HEADER_BYTES + LEVEL_INDEX_ENTRY_BYTES * levels.len();
@@ -138,7 +190,8 @@ pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Resul
 
     let mut f = Vec::with_capacity(end);
     f.extend_from_slice(&IDENTIFIER);
-    let header = [format.vk_format(), type_size(format), side, side, 0, 0, 1, levels.len() as u32, 0];
+    let [w, h, d] = size;
+    let header = [format.vk_format(), type_size(format), w, h, d, 0, 1, levels.len() as u32, 0];
     for v in header {
         f.extend_from_slice(&v.to_le_bytes());
     }
@@ -157,7 +210,7 @@ pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Resul
         f.resize(offsets[l], 0);
         f.extend_from_slice(&levels[l]);
     }
-    Ok(f)
+    f
 }
 
 fn num_lcm(a: usize, b: usize) -> usize {

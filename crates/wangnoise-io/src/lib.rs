@@ -58,9 +58,9 @@ pub use sidecar::{
 };
 pub use value::ValueRange;
 pub use volume::{
-    cube_entries, cube_sidecar_path, encode_volume, read_cube_map, read_volume_npy, volume_read_estimate,
-    write_cube_map, write_volume_npy, CubeEntry, CubeSidecar, CubeValues, Volume, CUBE_SIDECAR_FORMAT,
-    CUBE_SIDECAR_VERSION, LAYOUT_WEI2004_3D,
+    check_volume_output, cube_entries, cube_sidecar_path, encode_volume, read_cube_map, read_volume_npy,
+    volume_read_estimate, write_cube_map, write_volume, write_volume_npy, CubeEntry, CubeSidecar, CubeValues, Volume,
+    CUBE_SIDECAR_FORMAT, CUBE_SIDECAR_VERSION, LAYOUT_WEI2004_3D, VOLUME_FORMATS_HELP,
 };
 #[cfg(feature = "zarr")]
 pub use zarr::{check_store_output, ZarrWriter};

@@ -1,7 +1,8 @@
-//! Volumes (3D float32 arrays) as NumPy `.npy` files of shape `(z, y, x)`, and the cube map: a
-//! volume with a JSON sidecar of its own format, `wangnoise-cubes` (docs/formats.md, "Cube
-//! maps"). Written through temp file + rename; read with the sizes checked before any voxel is
-//! decoded.
+//! Volumes (3D float32 arrays) as NumPy `.npy` files of shape `(z, y, x)` or KTX2 3D textures
+//! (R32_SFLOAT, `pixelDepth` > 0; feature `engine`), and the cube map: a volume with a JSON
+//! sidecar of its own format, `wangnoise-cubes` (docs/formats.md, "Cube maps"). The extension
+//! chooses the encoding. Written through temp file + rename; read with the sizes checked before
+//! any voxel is decoded.
 
 use std::path::{Path, PathBuf};
 
@@ -47,6 +48,76 @@ pub fn encode_volume(v: &Volume) -> Vec<u8> {
 /// Writes the volume as `.npy` through a temp file and a rename.
 pub fn write_volume_npy(path: impl AsRef<Path>, v: &Volume) -> Result<()> {
     write_bytes_atomic(path, &encode_volume(v))
+}
+
+/// The volume encodings, by extension, for messages.
+pub const VOLUME_FORMATS_HELP: &str =
+    "accepted for volumes: .npy (float32, shape (z, y, x)), .ktx2 (a 3D R32_SFLOAT texture)";
+
+/// A volume file's encoding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum VolumeFile {
+    Npy,
+    Ktx2,
+}
+
+fn volume_file(path: &Path) -> Result<VolumeFile> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("npy") => Ok(VolumeFile::Npy),
+        Some("ktx2") => Ok(VolumeFile::Ktx2),
+        _ => Err(IoError::invalid("volume file", path.display(), VOLUME_FORMATS_HELP)),
+    }
+}
+
+/// Checks that `path` names a volume encoding (before any work) and can be written.
+pub fn check_volume_output(path: &Path) -> Result<()> {
+    crate::check_output(path)?;
+    volume_file(path).map(|_| ())
+}
+
+/// The volume encoded as `path`'s extension asks.
+fn encode_volume_as(path: &Path, v: &Volume) -> Result<Vec<u8>> {
+    match volume_file(path)? {
+        VolumeFile::Npy => Ok(encode_volume(v)),
+        VolumeFile::Ktx2 => ktx2_volume(v),
+    }
+}
+
+#[cfg(feature = "engine")]
+fn ktx2_volume(v: &Volume) -> Result<Vec<u8>> {
+    let size = v.size.map(|n| u32::try_from(n).unwrap_or(u32::MAX));
+    crate::ktx2::ktx2_volume_bytes(&v.data, size)
+}
+
+#[cfg(not(feature = "engine"))]
+fn ktx2_volume(_: &Volume) -> Result<Vec<u8>> {
+    Err(no_ktx2())
+}
+
+#[cfg(not(feature = "engine"))]
+fn no_ktx2() -> IoError {
+    IoError::invalid("volume file", ".ktx2", "KTX2 needs wangnoise-io's `engine` feature (the CLI has it); .npy")
+}
+
+/// Writes the volume as `.npy` or `.ktx2` (by `path`'s extension) through a temp file and a
+/// rename.
+pub fn write_volume(path: impl AsRef<Path>, v: &Volume) -> Result<()> {
+    let path = path.as_ref();
+    write_bytes_atomic(path, &encode_volume_as(path, v)?)
+}
+
+/// Decodes a volume file's bytes by its extension.
+fn decode_volume_file(bytes: &[u8], path: &Path) -> Result<Volume> {
+    match volume_file(path)? {
+        VolumeFile::Npy => decode_volume(bytes, path),
+        #[cfg(feature = "engine")]
+        VolumeFile::Ktx2 => {
+            let (size, data) = crate::ktx2::read_ktx2_volume(bytes).map_err(|e| IoError::bad_file(path, e))?;
+            Volume::new(size.map(|n| n as usize), data)
+        }
+        #[cfg(not(feature = "engine"))]
+        VolumeFile::Ktx2 => Err(no_ktx2()),
+    }
 }
 
 /// Peak bytes of reading a volume file of `file_len` bytes: the file and its values.
@@ -233,7 +304,7 @@ pub fn cube_sidecar_path(volume: &Path) -> PathBuf {
     volume.with_extension("json")
 }
 
-/// Writes the cube map (`path`, a `.npy`) and its sidecar (same stem, `.json`), each through a
+/// Writes the cube map (`path`, a `.npy` or `.ktx2`) and its sidecar (same stem, `.json`), each through a
 /// temp file and a rename; the sidecar records the volume's name and CRC.
 pub fn write_cube_map(path: impl AsRef<Path>, v: &Volume, sidecar: &CubeSidecar) -> Result<PathBuf> {
     let path = path.as_ref();
@@ -241,7 +312,7 @@ pub fn write_cube_map(path: impl AsRef<Path>, v: &Volume, sidecar: &CubeSidecar)
     if v.size != [side; 3] {
         return Err(IoError::invalid("cube map size", format!("{:?}", v.size), format!("{side} voxels a side")));
     }
-    let bytes = encode_volume(v);
+    let bytes = encode_volume_as(path, v)?;
     let mut s = sidecar.clone();
     s.image = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     s.image_crc32 = crc32fast::hash(&bytes);
@@ -277,7 +348,7 @@ pub fn read_cube_map(path: impl AsRef<Path>, limit: u64) -> Result<(CubeSidecar,
             "its CRC-32 is not the one its sidecar records (replaced or half written)",
         ));
     }
-    let v = decode_volume(&bytes, &image)?;
+    let v = decode_volume_file(&bytes, &image)?;
     let side = s.side as usize;
     if v.size != [side; 3] {
         return Err(IoError::bad_file(
@@ -312,6 +383,18 @@ mod tests {
         let (back, vol) = read_cube_map(&json, 1 << 20).unwrap();
         assert_eq!((back.image.as_str(), &vol), ("cubes.npy", &m));
         assert_eq!(back.cubes.len(), 64);
+        // The same cube map as a KTX2 3D texture reads back to the same voxels.
+        #[cfg(feature = "engine")]
+        {
+            let k = dir.join("texture.ktx2");
+            let json = write_cube_map(&k, &m, &s).unwrap();
+            let (back, vol) = read_cube_map(&json, 1 << 20).unwrap();
+            assert_eq!((back.image.as_str(), &vol), ("texture.ktx2", &m));
+            write_volume(&k, &v).unwrap();
+            assert!(read_cube_map(&k, 1 << 20).unwrap_err().to_string().contains("CRC"));
+        }
+        let e = write_volume(dir.join("v.png"), &v).unwrap_err().to_string();
+        assert!(e.contains("v.png") && e.contains(".npy") && e.contains(".ktx2"), "{e}");
         // A replaced volume is refused by its CRC.
         write_volume_npy(&p, &Volume::new([side; 3], vec![0.0; side.pow(3)]).unwrap()).unwrap();
         assert!(read_cube_map(&p, 1 << 20).unwrap_err().to_string().contains("CRC"));

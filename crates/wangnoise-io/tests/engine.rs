@@ -9,7 +9,9 @@ use std::sync::{Arc, Mutex};
 use serde_json::json;
 use wangnoise::field::TilingSpec;
 use wangnoise::raster::MipChain;
-use wangnoise_io::engine::{encode_levels, ktx2_bytes, write_texture_map, TextureFormat};
+use wangnoise_io::engine::{
+    encode_levels, ktx2_bytes, ktx2_volume_bytes, read_ktx2_volume, write_texture_map, TextureFormat,
+};
 use wangnoise_io::{read_sidecar, Format, Sidecar, ValueRange};
 
 fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
@@ -30,28 +32,40 @@ fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
 /// What Khronos' libktx reads from a KTX2 file: (vkFormat, width, height, the bytes of each
 /// level).
 fn libktx_read(bytes: &[u8]) -> (u32, u32, u32, Vec<Vec<u8>>) {
+    let (vk, [w, h, _], _, levels) = libktx_read3(bytes);
+    (vk, w, h, levels)
+}
+
+/// What libktx reads, with the depth and the number of dimensions.
+fn libktx_read3(bytes: &[u8]) -> (u32, [u32; 3], u32, Vec<Vec<u8>>) {
     use libktx_rs::sources::StreamSource;
     use libktx_rs::{RustKtxStream, Texture, TextureCreateFlags};
     let stream = RustKtxStream::new(Box::new(Cursor::new(bytes.to_vec()))).unwrap();
     let source = StreamSource::new(Arc::new(Mutex::new(stream)), TextureCreateFlags::LOAD_IMAGE_DATA);
     let mut tex = Texture::new(source).expect("libktx reads the file");
-    let (w, h, n) = unsafe {
+    let (size, dims, n) = unsafe {
         let t = &*tex.handle();
-        (t.baseWidth, t.baseHeight, t.numLevels)
+        ([t.baseWidth, t.baseHeight, t.baseDepth], t.numDimensions, t.numLevels)
     };
     let vk = tex.ktx2().expect("a KTX2 file").vk_format();
     let levels = (0..n)
         .map(|l| {
             let off = tex.get_image_offset(l, 0, 0).unwrap();
-            let size = tex.get_image_size(l).unwrap();
+            // libktx's image of a 3D level is one depth slice of it.
+            let size = tex.get_image_size(l).unwrap() * (size[2] >> l).max(1) as usize;
             tex.data()[off..off + size].to_vec()
         })
         .collect();
-    (vk, w, h, levels)
+    (vk, size, dims, levels)
 }
 
 /// The KTX2 file libktx writes of the same levels (its descriptor derived from the vkFormat).
 fn libktx_write(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Vec<u8> {
+    libktx_write3(levels, [side, side, 1], 2, format)
+}
+
+/// The same for a texture of `size` (depth 1 for 2D) in `dims` dimensions.
+fn libktx_write3(levels: &[Vec<u8>], size: [u32; 3], dims: u32, format: TextureFormat) -> Vec<u8> {
     use libktx_rs::sinks::StreamSink;
     use libktx_rs::sources::{CommonCreateInfo, Ktx2CreateInfo};
     use libktx_rs::{CreateStorage, RustKtxStream, Texture};
@@ -60,10 +74,10 @@ fn libktx_write(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Vec<u8>
         dfd: None,
         common: CommonCreateInfo {
             create_storage: CreateStorage::AllocStorage,
-            base_width: side,
-            base_height: side,
-            base_depth: 1,
-            num_dimensions: 2,
+            base_width: size[0],
+            base_height: size[1],
+            base_depth: size[2],
+            num_dimensions: dims,
             num_levels: levels.len() as u32,
             num_layers: 1,
             num_faces: 1,
@@ -74,7 +88,8 @@ fn libktx_write(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Vec<u8>
     let mut tex = Texture::new(info).unwrap();
     for (l, bytes) in levels.iter().enumerate() {
         let off = tex.get_image_offset(l as u32, 0, 0).unwrap();
-        assert_eq!(tex.get_image_size(l as u32).unwrap(), bytes.len(), "libktx's size of level {l}");
+        let slices = (size[2] >> l).max(1) as usize;
+        assert_eq!(tex.get_image_size(l as u32).unwrap() * slices, bytes.len(), "libktx's size of level {l}");
         tex.data_mut()[off..off + bytes.len()].copy_from_slice(bytes);
     }
     let stream = Arc::new(Mutex::new(RustKtxStream::new(Box::new(Cursor::new(Vec::<u8>::new()))).unwrap()));
@@ -166,6 +181,30 @@ fn ktx2_files_match_what_libktx_writes() {
             assert!(read == encoded, "{f:?}: libktx reads other bytes from our file");
         }
     }
+}
+
+/// A 3D texture (a volume, issue 17): libktx reads our file as a 3D R32_SFLOAT texture of the
+/// volume's size and voxels, our file's header and descriptor are those of the file libktx
+/// writes of the same volume, and our reader reads libktx's file back to the voxels; the reader
+/// refuses a 2D texture.
+#[test]
+fn ktx2_volumes_match_what_libktx_writes() {
+    let size = [5u32, 4, 3];
+    let data: Vec<f32> = (0..60).map(|i| (i as f32 * 0.37).sin()).collect();
+    let ours = ktx2_volume_bytes(&data, size).unwrap();
+    let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let (vk, got_size, dims, levels) = libktx_read3(&ours);
+    assert_eq!((vk, got_size, dims), (TextureFormat::R32f.vk_format(), size, 3));
+    assert!(levels == [bytes.clone()], "libktx reads other voxels from our file");
+    let theirs = libktx_write3(&[bytes], size, 3, TextureFormat::R32f);
+    let (a, b) = (parts(&ours), parts(&theirs));
+    assert_eq!(a.header, b.header, "header");
+    assert_eq!(a.dfd, b.dfd, "data format descriptor");
+    assert_eq!(read_ktx2_volume(&theirs).unwrap(), (size, data.clone()));
+    let flat = ktx2_bytes(&[vec![0; 16]], 2, TextureFormat::R32f).unwrap();
+    let e = read_ktx2_volume(&flat).unwrap_err();
+    assert!(e.contains("depth 0") && e.contains("depth > 0"), "{e}");
+    assert!(ktx2_volume_bytes(&data, [5, 4, 0]).is_err() && ktx2_volume_bytes(&data, [5, 4, 4]).is_err());
 }
 
 fn sidecar(t: &TilingSpec) -> Sidecar {
