@@ -307,29 +307,55 @@ impl GradientNoise {
     /// 3D evaluation in any float type: f64 with the reference table reproduces Perlin's Java
     /// reference bit for bit.
     pub fn eval3_real<T: Real, A: Address3>(&self, addr: &A, cell: [i32; 3], f: [T; 3]) -> T {
-        let [x, y, z] = f;
-        let one = T::from(1.0);
-        let (x1, y1, z1) = (x - one, y - one, z - one);
-        let g = |di: i32, dj: i32, dk: i32, px: T, py: T, pz: T| {
-            let k = addr.key(cell[0] + di, cell[1] + dj, cell[2] + dk);
-            let gv = GRADIENTS[self.gradient_index(k[0], k[1], k[2])];
-            (T::from(gv[0]) * px + T::from(gv[1]) * py) + T::from(gv[2]) * pz
-        };
-        let (u, v, w) = (fade(x), fade(y), fade(z));
-        lerp(
-            w,
-            lerp(
-                v,
-                lerp(u, g(0, 0, 0, x, y, z), g(1, 0, 0, x1, y, z)),
-                lerp(u, g(0, 1, 0, x, y1, z), g(1, 1, 0, x1, y1, z)),
-            ),
-            lerp(
-                v,
-                lerp(u, g(0, 0, 1, x, y, z1), g(1, 0, 1, x1, y, z1)),
-                lerp(u, g(0, 1, 1, x, y1, z1), g(1, 1, 1, x1, y1, z1)),
-            ),
-        )
+        eval3_with_gradients(&self.corner_gradients3(addr, cell), f)
     }
+
+    /// The gradients at the 8 corners of lattice cell `cell`, corner `(di, dj, dk)` at
+    /// `di + 2 dj + 4 dk`: what a row of voxels in one cell shares ([`eval3_with_gradients`]).
+    #[inline]
+    pub fn corner_gradients3<A: Address3>(&self, addr: &A, cell: [i32; 3]) -> [[f32; 3]; 8] {
+        std::array::from_fn(|c| {
+            let (di, dj, dk) = ((c & 1) as i32, (c >> 1 & 1) as i32, (c >> 2) as i32);
+            self.gradient3(addr, [cell[0] + di, cell[1] + dj, cell[2] + dk])
+        })
+    }
+
+    /// The corner gradients of the cell after the one of `g` along x: its low-x corners are
+    /// `g`'s high-x ones, so only 4 keys are computed.
+    #[inline]
+    pub fn next_corner_gradients3<A: Address3>(&self, addr: &A, g: &[[f32; 3]; 8], cell: [i32; 3]) -> [[f32; 3]; 8] {
+        std::array::from_fn(|c| {
+            if c & 1 == 0 {
+                g[c + 1]
+            } else {
+                self.gradient3(addr, [cell[0] + 1, cell[1] + (c >> 1 & 1) as i32, cell[2] + (c >> 2) as i32])
+            }
+        })
+    }
+
+    /// The 3D gradient at lattice point `p` under `addr`.
+    #[inline]
+    fn gradient3<A: Address3>(&self, addr: &A, p: [i32; 3]) -> [f32; 3] {
+        let k = addr.key(p[0], p[1], p[2]);
+        GRADIENTS[self.gradient_index(k[0], k[1], k[2])]
+    }
+}
+
+/// Improved noise at offset `f` in a cell whose corner gradients are `g` (from
+/// [`GradientNoise::corner_gradients3`]): [`GradientNoise::eval3_real`]'s arithmetic, so a value
+/// from cached gradients is bit-identical to one evaluated directly.
+#[inline]
+pub fn eval3_with_gradients<T: Real>(g: &[[f32; 3]; 8], f: [T; 3]) -> T {
+    let [x, y, z] = f;
+    let one = T::from(1.0);
+    let (x1, y1, z1) = (x - one, y - one, z - one);
+    let d = |c: usize, px: T, py: T, pz: T| (T::from(g[c][0]) * px + T::from(g[c][1]) * py) + T::from(g[c][2]) * pz;
+    let (u, v, w) = (fade(x), fade(y), fade(z));
+    lerp(
+        w,
+        lerp(v, lerp(u, d(0, x, y, z), d(1, x1, y, z)), lerp(u, d(2, x, y1, z), d(3, x1, y1, z))),
+        lerp(v, lerp(u, d(4, x, y, z1), d(5, x1, y, z1)), lerp(u, d(6, x, y1, z1), d(7, x1, y1, z1))),
+    )
 }
 
 /// Perlin's reference implementation: improved noise at `(x, y, z)` with his table, in f64.

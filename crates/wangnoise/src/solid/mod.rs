@@ -9,6 +9,7 @@ use crate::address::{Address3, Periodic, Reach, Unbounded};
 use crate::address3::{CubeMapColors, SolidColors, Wang3, WangCubeMap, WangSolid};
 use crate::error::{Error, Result};
 use crate::field::{AddressingName, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
+use crate::noise::perlin::eval3_with_gradients;
 use crate::noise::worley3::reach3;
 use crate::noise::{split_coord, split_pixel, BetterGradientNoise, GradientNoise, Noise3, WorleyNoise3};
 use crate::tiling::{CubeLayout, CubeMapping, MappingSpec};
@@ -268,6 +269,40 @@ impl Field3 {
         })
     }
 
+    /// The voxels `(x0 + i, y, z)` of a row into `out`, each equal bit for bit to
+    /// [`Field3::sample_voxel`]: octave by octave into the row (the sum's order per voxel is
+    /// kept), and for the Perlin family the corner gradients once per lattice cell of the row
+    /// rather than once per voxel, the 4 a cell shares with the one before it taken over (their
+    /// keys hash the cubes' faces: most of a voxel's cost).
+    pub fn fill_row(&self, x0: i64, y: i64, z: i64, out: &mut [f32]) {
+        out.fill(0.0);
+        for l in &self.layers {
+            let ((cy, fy), (cz, fz)) = (split_pixel(y, l.cell), split_pixel(z, l.cell));
+            let mut cached: Option<(i32, [[f32; 3]; 8])> = None;
+            for (i, acc) in out.iter_mut().enumerate() {
+                let (cx, fx) = split_pixel(x0 + i as i64, l.cell);
+                let v = match &l.noise {
+                    Noise3Any::Gradient(n) => {
+                        let g = match cached {
+                            Some((c, g)) if c == cx => g,
+                            Some((c, g)) if c.checked_add(1) == Some(cx) => {
+                                n.next_corner_gradients3(&l.addr, &g, [cx, cy, cz])
+                            }
+                            _ => n.corner_gradients3(&l.addr, [cx, cy, cz]),
+                        };
+                        cached = Some((cx, g));
+                        eval3_with_gradients(&g, [fx, fy, fz])
+                    }
+                    noise => noise.eval3(&l.addr, [cx, cy, cz], [fx, fy, fz]),
+                };
+                *acc += l.amp * if self.turbulence { v.abs() } else { v };
+            }
+        }
+        for v in out.iter_mut() {
+            *v *= self.norm;
+        }
+    }
+
     /// Value at the centre of voxel `(x, y, z)`, split as a pixel of the plane is (docs/design.md,
     /// "Points are split into cell + offset"): a voxel of the solid and the same voxel of its map
     /// cube get bit-identical offsets, so the solid read from the map equals the direct solid.
@@ -298,6 +333,46 @@ mod tests {
             let e = Field3::new(&NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 8, 0), Addressing3::Unbounded);
             assert!(e.unwrap_err().to_string().contains("better-gradient, worley"));
         }
+    }
+
+    /// The row path (`fill_row`: Perlin's corner gradients once per cell of the row) equals
+    /// per-voxel evaluation bit for bit: every 3D noise, fBm and turbulence, under every
+    /// addressing, rows from unaligned starts across cube faces at negative coordinates.
+    #[test]
+    fn rows_equal_voxels_bit_for_bit() {
+        let t = TilingSpec { colors: 2, tile_size: 40, band: None, ..TilingSpec::default() };
+        let addressings = [
+            Addressing3::Unbounded,
+            Addressing3::Periodic { period: 80 },
+            Addressing3::WangMap(t),
+            Addressing3::wang_solid(t, &MappingSpec::Pcg, 4).unwrap(),
+            Addressing3::wang_solid(t, &MappingSpec::Perm { n: 8 }, 4).unwrap(),
+        ];
+        let mut specs: Vec<NoiseSpec> = ["perlin", "perlin-xor", "olano", "better-gradient", "worley"]
+            .iter()
+            .map(|n| NoiseSpec::new(NoiseKind::by_name(n).unwrap(), 8, 5))
+            .collect();
+        let mut fbm = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 20, 2);
+        fbm.fractal.octaves = 2;
+        specs.push(fbm.clone());
+        fbm.fractal.mode = FractalMode::Turbulence;
+        specs.push(fbm);
+        let mut rows = 0;
+        for spec in &specs {
+            for a in &addressings {
+                let Ok(f) = Field3::new(spec, a.clone()) else { continue };
+                for (x0, y, z) in [(-53, -41, 7), (3, 39, -1)] {
+                    let mut row = vec![0.0f32; 97];
+                    f.fill_row(x0, y, z, &mut row);
+                    for (i, v) in row.iter().enumerate() {
+                        let want = f.sample_voxel(x0 + i as i64, y, z);
+                        assert_eq!(v.to_bits(), want.to_bits(), "{} {a:?} at x {}", spec.noise.name(), x0 + i as i64);
+                    }
+                    rows += 1;
+                }
+            }
+        }
+        assert!(rows >= 60, "{rows} rows checked");
     }
 
     /// The cube map repeats every `K^2 S` voxels along each axis (it is a torus, as the 2D map),

@@ -29,8 +29,9 @@ pub fn cube_map_side(tiling: &TilingSpec) -> u64 {
     tiling.map_side()
 }
 
-/// The `size` block of voxels from `origin`, every voxel by [`Field3::sample_voxel`]: each
-/// depends only on its own coordinates, so any thread count gives the same values.
+/// The `size` block of voxels from `origin`, row by row ([`Field3::fill_row`], each voxel equal
+/// to [`Field3::sample_voxel`]): each depends only on its own coordinates, so any thread count
+/// gives the same values.
 pub fn render_volume(field: &Field3, origin: [i64; 3], size: [usize; 3]) -> Vec<f32> {
     let [nx, ny, nz] = size;
     let mut out = vec![0.0f32; nx * ny * nz];
@@ -39,9 +40,7 @@ pub fn render_volume(field: &Field3, origin: [i64; 3], size: [usize; 3]) -> Vec<
     }
     out.par_chunks_mut(nx).enumerate().for_each(|(r, row)| {
         let (y, z) = (origin[1] + (r % ny.max(1)) as i64, origin[2] + (r / ny.max(1)) as i64);
-        for (i, v) in row.iter_mut().enumerate() {
-            *v = field.sample_voxel(origin[0] + i as i64, y, z);
-        }
+        field.fill_row(origin[0], y, z, row);
     });
     out
 }
