@@ -85,7 +85,7 @@ def test_volumes_and_cube_maps_equal_the_cli(cli, tmp_path):
         (lambda: wangnoise.volume("perlin", mapping="bbs"), ValueError, "for Wang cubes"),
         (lambda: wangnoise.volume("perlin", addressing="unbounded", mapping="md5"), TypeError, "wang-solid only"),
         (lambda: wangnoise.volume("perlin", addressing="wang-plane"), ValueError, "wang-solid, wang-map"),
-        (lambda: wangnoise.volume("gabor"), ValueError, "3D noise is available for"),
+        (lambda: wangnoise.volume("gabor"), ValueError, "at least 3"),
         (lambda: wangnoise.volume("worley"), ValueError, "at least 5"),
         (lambda: wangnoise.cube_map("perlin", colors=4, tile_size=64), ValueError, "1024x1024x1024 voxels"),
         (lambda: wangnoise.volume("perlin", tiles=(2, 2)), TypeError, "unexpected keyword argument 'tiles'"),

@@ -70,7 +70,8 @@ pub struct CubeMapArgs {
   wangnoise volume --from cubes.json --cubes 4x4x2 --mapping md5 -o from-map.npy
   wangnoise volume perlin --addressing periodic:64 --tile-size 16 --cell-size 4 --cubes 8x8x1 -o periodic.npy")]
 pub struct VolumeArgs {
-    /// Noise to evaluate directly (perlin, perlin-xor, olano, better-gradient, worley); omit
+    /// Noise to evaluate directly (perlin, perlin-xor, olano, better-gradient, worley, gabor,
+    /// gabor-isotropic); omit
     /// with --from.
     #[arg(value_parser = PossibleValuesParser::new(NoiseKind::NAMES))]
     pub noise: Option<String>,

@@ -87,8 +87,8 @@ fn the_solid_from_the_cube_map_is_the_direct_solid() {
 }
 
 /// Refusals name the value and what is accepted, before any work: huge volumes with their
-/// memory estimate and the flag that raises the limit, outputs that are not .npy, mappings
-/// without a 3D form, noises without one, cubes too small for the band, bad block sizes.
+/// memory estimate and the flag that raises the limit, outputs that are not volumes, mappings
+/// without a 3D form, cubes too small for the band, bad block sizes.
 #[test]
 fn refusals_are_clear() {
     let d = tmp("volume-refusals");
@@ -107,7 +107,7 @@ fn refusals_are_clear() {
         &["sample", "perlin", "--addressing", "wang-plane", "--mapping", "stochastic", "1,2,3"],
         &["stochastic", "Wang cubes"],
     );
-    refused(&["volume", "gabor", "-o", s(&out)], &["gabor", "better-gradient, worley"]);
+    refused(&["volume", "gabor", "-o", s(&out)], &["cells per tile 2", "at least 3"]);
     refused(&["volume", "worley", "-o", s(&out)], &["cells per tile 2", "at least 5"]);
     refused(&["volume", "perlin", "--cubes", "2x0x2", "-o", s(&out)], &["--cubes '2x0x2'", "WxHxD"]);
     refused(&["volume", "perlin", "--addressing", "wang-plane", "-o", s(&out)], &["wang-plane", "wang-solid"]);

@@ -23,12 +23,18 @@ fn cases() -> Vec<(NoiseSpec, u32)> {
     let mut worley = spec("worley", 4, 5);
     worley.noise =
         NoiseKind::Worley { points: 8.0, poisson: true, metric: WorleyMetric::Euclidean, output: WorleyOutput::F1 };
+    // Gabor (issue 17's 3D form) with few impulses, so that its 27 cells stay cheap.
+    let mut gabor = spec("gabor-isotropic", 4, 6);
+    if let NoiseKind::GaborIsotropic { impulses, .. } = &mut gabor.noise {
+        *impulses = 8.0;
+    }
     vec![
         (spec("perlin", 4, 1), 16),
         (spec("olano", 4, 2), 16),
         (spec("better-gradient", 4, 3), 24),
         (worley, 20),
         (fbm, 16),
+        (gabor, 16),
     ]
 }
 

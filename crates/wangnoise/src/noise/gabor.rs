@@ -133,11 +133,11 @@ pub struct GaborConstants {
 }
 
 /// The multiplicative LCG of the reference.
-struct Lcg(u32);
+pub(super) struct Lcg(pub(super) u32);
 
 impl Lcg {
     #[inline]
-    fn uniform(&mut self) -> f64 {
+    pub(super) fn uniform(&mut self) -> f64 {
         self.0 = self.0.wrapping_mul(3039177861);
         self.0 as f64 / 4294967296.0
     }
@@ -186,7 +186,7 @@ pub fn sin_f32(x: f32) -> f32 {
 
 /// Knuth's product method; the cap only guards against a degenerate generator.
 #[inline]
-fn poisson(rng: &mut Lcg, exp_neg_mean: f64) -> u32 {
+pub(super) fn poisson(rng: &mut Lcg, exp_neg_mean: f64) -> u32 {
     let mut n = 0;
     let mut t = rng.uniform();
     while t > exp_neg_mean && n < 4096 {

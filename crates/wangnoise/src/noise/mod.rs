@@ -8,6 +8,7 @@
 pub mod better_gradient;
 mod cell_block;
 pub mod gabor;
+pub mod gabor3;
 pub mod perlin;
 pub mod worley;
 pub mod worley3;

@@ -1,7 +1,7 @@
 //! Solid (3D) noise: the Perlin family (improved noise with Perlin's 12 cube gradients), better
-//! gradient noise and Worley noise at points and voxels of space, unbounded, periodic, on the
-//! Wang cube map or on the infinite Wang solid ([`crate::address3`]), optionally fractal.
-//! Gabor noise is 2D only. Volumes: [`volume`].
+//! gradient noise, Worley noise and Gabor noise at points and voxels of space, unbounded,
+//! periodic, on the Wang cube map or on the infinite Wang solid ([`crate::address3`]),
+//! optionally fractal. Volumes: [`volume`].
 
 pub mod volume;
 
@@ -9,9 +9,10 @@ use crate::address::{Address3, Periodic, Reach, Unbounded};
 use crate::address3::{CubeMapColors, SolidColors, Wang3, WangCubeMap, WangSolid};
 use crate::error::{Error, Result};
 use crate::field::{AddressingName, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
+use crate::noise::gabor3::GaborNoise3;
 use crate::noise::perlin::eval3_with_gradients;
 use crate::noise::worley3::reach3;
-use crate::noise::{split_coord, split_pixel, BetterGradientNoise, GradientNoise, Noise3, WorleyNoise3};
+use crate::noise::{split_coord, split_pixel, BetterGradientNoise, GaborParams, GradientNoise, Noise3, WorleyNoise3};
 use crate::tiling::{CubeLayout, CubeMapping, MappingSpec};
 
 /// 3D boundary handling.
@@ -168,6 +169,7 @@ enum Noise3Any {
     Gradient(GradientNoise),
     BetterGradient(BetterGradientNoise),
     Worley(WorleyNoise3),
+    Gabor(GaborNoise3),
 }
 
 impl Noise3Any {
@@ -177,12 +179,14 @@ impl Noise3Any {
             Noise3Any::Gradient(n) => n.eval3(addr, cell, frac),
             Noise3Any::BetterGradient(n) => n.eval3(addr, cell, frac),
             Noise3Any::Worley(n) => n.eval3(addr, cell, frac),
+            Noise3Any::Gabor(n) => n.eval3(addr, cell, frac),
         }
     }
 }
 
 /// The noise names that [`Field3`] accepts.
-pub const NAMES_3D: &[&str] = &["perlin", "perlin-xor", "olano", "better-gradient", "worley"];
+pub const NAMES_3D: &[&str] =
+    &["perlin", "perlin-xor", "olano", "better-gradient", "worley", "gabor", "gabor-isotropic"];
 
 /// How far a noise reaches across a cube face in 3D (Worley's 3D reach differs from its 2D one).
 pub fn reach3_of(noise: &NoiseKind) -> Result<Reach> {
@@ -190,13 +194,7 @@ pub fn reach3_of(noise: &NoiseKind) -> Result<Reach> {
         NoiseKind::Perlin { .. } | NoiseKind::PerlinXor { .. } | NoiseKind::Olano { .. } => Reach::Lattice { rows: 0 },
         NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         NoiseKind::Worley { points, poisson, metric, .. } => Reach::Cells { cells: reach3(points, poisson, metric) },
-        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => {
-            return Err(Error::invalid(
-                "noise",
-                format!("{} in 3D", noise.name()),
-                format!("3D noise is available for {}", NAMES_3D.join(", ")),
-            ))
-        }
+        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
     })
 }
 
@@ -233,6 +231,14 @@ impl Field3 {
                 NoiseKind::BetterGradient => Noise3Any::BetterGradient(BetterGradientNoise::new(seed, extent)?),
                 NoiseKind::Worley { points, poisson, metric, output } => {
                     Noise3Any::Worley(WorleyNoise3::new(points, poisson, metric, output, seed)?)
+                }
+                NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
+                    let p = GaborParams { magnitude, a, f0, omega0, impulses, isotropic: false };
+                    Noise3Any::Gabor(GaborNoise3::new(&p, seed, cell, cells[0] / cell)?)
+                }
+                NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => {
+                    let p = GaborParams { magnitude, a, f0, omega0: 0.0, impulses, isotropic: true };
+                    Noise3Any::Gabor(GaborNoise3::new(&p, seed, cell, cells[0] / cell)?)
                 }
                 // reach3_of refused the others.
                 _ => Noise3Any::Gradient(spec.noise.gradient_noise(seed, extent)?),
@@ -329,9 +335,18 @@ mod tests {
         assert_eq!(f.sample(x, y, z), n.eval3(&p, [cx, cy, cz], [fx, fy, fz]));
         assert_eq!(f.sample(x, y, z), f.sample(x + 64.0, y - 128.0, z + 64.0));
         assert_ne!(f.sample(x, y, z), f.sample(x, y, z + 3.0));
+    }
+
+    /// Gabor noise has a 3D form (issue 17): periodic addressing repeats it, it varies along z,
+    /// and the field is the octave's noise.
+    #[test]
+    fn gabor_has_a_3d_form() {
         for kind in ["gabor", "gabor-isotropic"] {
-            let e = Field3::new(&NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 8, 0), Addressing3::Unbounded);
-            assert!(e.unwrap_err().to_string().contains("better-gradient, worley"));
+            let spec = NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 16, 3);
+            let f = Field3::new(&spec, Addressing3::Periodic { period: 64 }).unwrap();
+            let (x, y, z) = (13.25, -7.5, 100.125);
+            assert_eq!(f.sample(x, y, z), f.sample(x + 64.0, y - 128.0, z + 64.0), "{kind}");
+            assert_ne!(f.sample(x, y, z), f.sample(x, y, z + 3.0), "{kind}");
         }
     }
 
@@ -348,7 +363,7 @@ mod tests {
             Addressing3::wang_solid(t, &MappingSpec::Pcg, 4).unwrap(),
             Addressing3::wang_solid(t, &MappingSpec::Perm { n: 8 }, 4).unwrap(),
         ];
-        let mut specs: Vec<NoiseSpec> = ["perlin", "perlin-xor", "olano", "better-gradient", "worley"]
+        let mut specs: Vec<NoiseSpec> = ["perlin", "perlin-xor", "olano", "better-gradient", "worley", "gabor"]
             .iter()
             .map(|n| NoiseSpec::new(NoiseKind::by_name(n).unwrap(), 8, 5))
             .collect();
@@ -379,7 +394,7 @@ mod tests {
     /// and refuses cubes that cannot hold the band, naming the tile size or band.
     #[test]
     fn the_cube_map_is_a_torus_and_refuses_small_cubes() {
-        for noise in ["perlin", "better-gradient", "worley"] {
+        for noise in ["perlin", "better-gradient", "worley", "gabor-isotropic"] {
             let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 8, 3);
             let t = TilingSpec { colors: 2, tile_size: 48, band: None, ..TilingSpec::default() };
             let f = Field3::new(&spec, Addressing3::WangMap(t)).unwrap();
