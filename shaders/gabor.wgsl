@@ -64,6 +64,20 @@ fn wn_unit_f32(x: u32) -> f32 {
     return f32(x) * 2.3283064365386963e-10;
 }
 
+// Knuth's Poisson count from the LCG state s: the number of factors before the product falls
+// to exp(-mean) (g, f64 bits) or below.
+fn wn_gabor_count(g: vec2<u32>, s: ptr<function, u32>) -> u32 {
+    *s *= 3039177861u;
+    var t = wn_f64_unit(*s);
+    var n = 0u;
+    while wn_f64_gt(t, g) && n < 4096u {
+        n += 1u;
+        *s *= 3039177861u;
+        t = wn_f64_mul(t, wn_f64_unit(*s));
+    }
+    return n;
+}
+
 // The 3x3 neighbours in the CPU's order: rows dj = -1, 0, 1, columns di = -1, 0, 1.
 fn wn_gabor(p: WnGabor, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
     let g = vec2<u32>(p.g_hi, p.g_lo);
@@ -83,15 +97,7 @@ fn wn_gabor(p: WnGabor, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
             if s == 0u {
                 s = 1u;
             }
-            // Knuth: n = number of factors before the product falls to exp(-mean) or below.
-            s *= 3039177861u;
-            var t = wn_f64_unit(s);
-            var n = 0u;
-            while wn_f64_gt(t, g) && n < 4096u {
-                n += 1u;
-                s *= 3039177861u;
-                t = wn_f64_mul(t, wn_f64_unit(s));
-            }
+            let n = wn_gabor_count(g, &s);
             for (var q = 0u; q < n; q++) {
                 s *= 3039177861u;
                 let ix = wn_unit_f32(s);

@@ -2,10 +2,10 @@
 // solid.wgsl: solid noise on Wang cubes (issue 17), the CPU's crates/wangnoise/src/tiling/cube.rs
 // (cube mappings pcg, md5 and perm:N, the cube map), address3.rs (the 3D key scheme), the 3D
 // noises of noise/perlin.rs (Perlin's improved noise with his 16 cube gradients, permutation
-// hash), noise/better_gradient.rs (Kensler et al.'s 4x4x4 kernel sum) and noise/worley3.rs
-// (Worley's cells in 3D). Needs hash.wgsl, tiling.wgsl, better_gradient.wgsl and worley.wgsl
-// before it and wn_table from a data module; the cube map's 3D-texture samplers are in
-// solid_texture.wgsl.
+// hash), noise/better_gradient.rs (Kensler et al.'s 4x4x4 kernel sum), noise/worley3.rs
+// (Worley's cells in 3D) and noise/gabor3.rs (Gabor noise in 3D). Needs hash.wgsl, tiling.wgsl,
+// better_gradient.wgsl, gabor.wgsl and worley.wgsl before it and wn_table from a data module;
+// the cube map's 3D-texture samplers are in solid_texture.wgsl.
 // ---------------------------------------------------------------------------------------------
 
 // The solid's addressing: K colors, the mapping's mixed seed, c cells per cube side, the zone
@@ -290,4 +290,69 @@ fn wn_solid_worley(w: WnWorley, s: WnSolid, cell: vec3<i32>, f: vec3<f32>) -> f3
         }
     }
     return wn_worley_output(w.output, best, id);
+}
+
+// Gabor noise in 3D (noise/gabor3.rs): the 27 cells around the point, each cell's impulses from
+// the reference's LCG seeded with pcg4d(key, offset).x (0 replaced by 1), gabor.wgsl's Poisson
+// count, uniforms and wn_cos. Parameters: g_hi, g_lo: exp(-mean) as f64 bits; env = pi a^2 w^2;
+// fx, fy, fz: the orientation frequency vector; freq_norm = 2 pi F0 w; isotropic (0/1);
+// offset; scale = K / sigma (GaborNoise3::constants).
+struct WnSolidGabor {
+    g_hi: u32,
+    g_lo: u32,
+    env: f32,
+    fx: f32,
+    fy: f32,
+    fz: f32,
+    freq_norm: f32,
+    isotropic: u32,
+    offset: u32,
+    scale: f32,
+}
+
+// Adds the impulses of the cell with this key at x (its cell units) to acc, one by one (the
+// CPU's order of additions).
+fn wn_solid_gabor_cell(p: WnSolidGabor, key: vec3<i32>, x: vec3<f32>, acc: ptr<function, f32>) {
+    let g = vec2<u32>(p.g_hi, p.g_lo);
+    var s = max(wn_pcg4d(vec4<u32>(bitcast<vec3<u32>>(key), p.offset)).x, 1u);
+    let n = wn_gabor_count(g, &s);
+    for (var q = 0u; q < n; q++) {
+        var at = vec3<f32>(0.0);
+        for (var a = 0u; a < 3u; a++) {
+            s *= 3039177861u;
+            at[a] = wn_unit_f32(s);
+        }
+        s *= 3039177861u;
+        // (u * 2 - 1) exactly: (s - 2^31) / 2^31.
+        let weight = f32(bitcast<i32>(s ^ 0x80000000u)) * 4.656612873077393e-10;
+        var fr = vec3<f32>(p.fx, p.fy, p.fz);
+        if p.isotropic != 0u {
+            s *= 3039177861u;
+            let z = f32(bitcast<i32>(s ^ 0x80000000u)) * 4.656612873077393e-10;
+            s *= 3039177861u;
+            let phi = wn_unit_f32(s) * 6.2831855;
+            let r = sqrt(max(1.0 - z * z, 0.0));
+            let m = p.freq_norm;
+            fr = vec3<f32>(m * r * wn_cos(phi), m * r * wn_sin(phi), m * z);
+        }
+        let d = x - at;
+        let d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+        if d2 < 1.0 {
+            *acc += weight * exp(-p.env * d2) * wn_cos(fr.x * d.x + fr.y * d.y + fr.z * d.z);
+        }
+    }
+}
+
+// The 27 cells in the CPU's order: z, then y, then x ascending.
+fn wn_solid_gabor(p: WnSolidGabor, s: WnSolid, cell: vec3<i32>, f: vec3<f32>) -> f32 {
+    var acc = 0.0;
+    for (var dk = -1; dk <= 1; dk++) {
+        for (var dj = -1; dj <= 1; dj++) {
+            for (var di = -1; di <= 1; di++) {
+                let d = vec3<i32>(di, dj, dk);
+                wn_solid_gabor_cell(p, wn_solid_key(s, cell + d), f - vec3<f32>(d), &acc);
+            }
+        }
+    }
+    return acc * p.scale;
 }

@@ -1,6 +1,6 @@
 //! Invariant 8 in 3D (issue 17): `shaders/solid.wgsl` computes the CPU's cube-face colors and
 //! Wang-solid keys bit for bit (pcg4d, MD5 and perm:N mappings, the cube map) and its 3D noises
-//! of the Wang solid (Perlin, better gradient, Worley) within 1e-5, over a block of voxels that
+//! of the Wang solid (Perlin, better gradient, Worley, Gabor) within 1e-5, over a block of voxels that
 //! crosses cube faces, edges and corners at negative and positive coordinates.
 
 mod common;
@@ -205,6 +205,34 @@ fn solid_worley_equals_the_cpu() {
         let name = format!("worley {points} {metric:?} {output:?}");
         let expr = "wn_solid_worley(wy, s, q.cell, q.f)";
         check_noise(&name, 2 * cells + 1, reach, &[], &prelude, expr, |w, c, f| noise.eval3(w, c, f));
+    }
+}
+
+#[test]
+fn solid_gabor_equals_the_cpu() {
+    use wangnoise::noise::gabor3::GaborNoise3;
+    use wangnoise::noise::GaborParams;
+    // Few impulses keep the 27 cells cheap on a software rasterizer.
+    for isotropic in [false, true] {
+        let p = GaborParams { impulses: 4.0, isotropic, ..GaborParams::default() };
+        let noise = GaborNoise3::new(&p, 17, CELL as u32, 1).unwrap();
+        let (g, env, f, norm, iso, offset, scale) = noise.constants();
+        let bits = g.to_bits();
+        let prelude = format!(
+            "    let gb = WnSolidGabor({}u, {}u, bitcast<f32>({}u), bitcast<f32>({}u), bitcast<f32>({}u),              bitcast<f32>({}u), bitcast<f32>({}u), {}u, {offset}u, bitcast<f32>({}u));",
+            (bits >> 32) as u32,
+            bits as u32,
+            env.to_bits(),
+            f[0].to_bits(),
+            f[1].to_bits(),
+            f[2].to_bits(),
+            norm.to_bits(),
+            iso as u32,
+            scale.to_bits()
+        );
+        let expr = "wn_solid_gabor(gb, s, q.cell, q.f)";
+        let name = format!("gabor isotropic {isotropic}");
+        check_noise(&name, 4, noise.reach(), &[], &prelude, expr, |w, c, f| noise.eval3(w, c, f));
     }
 }
 

@@ -115,7 +115,8 @@ Solid noise on Wang cubes (docs/shaders.md, \"Solid noise\"; parameters as value
   WnSolid(k, seed, c, lo, hi, mapping, n, tp)   the Wang solid: mapping 0 pcg, 1 md5, 2 the cube map, 3 perm:N
   wn_solid_key(s, i), wn_solid_face, wn_solid_cube_position, wn_solid_split(cell_size, voxel)
   wn_solid_perlin(s, p, mask, cell, f), wn_solid_better_gradient(WnSolidBetterGradient, s, cell, f),
-  wn_solid_worley(WnWorley, s, cell, f)   (tables through wn_table: perm tables at your offsets)
+  wn_solid_worley(WnWorley, s, cell, f), wn_solid_gabor(WnSolidGabor, s, cell, f)
+  (tables through wn_table: perm tables at your offsets)
 ";
 
 const SOLID_TEXTURE_API: &str = "\

@@ -71,6 +71,13 @@ impl GaborNoise3 {
         })
     }
 
+    /// The numbers the evaluation reads (`shaders/solid.wgsl`'s `WnSolidGabor`): Knuth's
+    /// threshold, `pi a^2 cell^2`, the orientation frequency vector, `2 pi F0 cell`, isotropic,
+    /// the hash offset, `K / sigma`.
+    pub fn constants(&self) -> (f64, f32, [f32; 3], f32, bool, u32, f32) {
+        (self.exp_neg_mean, self.env, self.freq, self.freq_norm, self.isotropic, self.offset, self.scale)
+    }
+
     /// How far it reaches: one cell.
     pub fn reach(&self) -> Reach {
         Reach::Cells { cells: 1 }
