@@ -7,10 +7,12 @@ use crate::output::spec_from_sidecar;
 use crate::CliError;
 use clap::Args;
 use std::path::PathBuf;
+use wangnoise::address3::{CubeMapColors, Wang3};
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
-use wangnoise_shaders::export::plane_program;
+use wangnoise::solid::reach3_of;
+use wangnoise::tiling::{CubeLayout, CubeMapping, MappingSpec};
 use wangnoise_shaders::specialise::table_texels;
-use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables, TABLE_WIDTH};
+use wangnoise_shaders::{bake_solid, export, plane_options, Lang, MappingParams, Tables, TABLE_WIDTH};
 
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:
@@ -20,6 +22,8 @@ use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables, TABLE_WIDTH};
   wangnoise shader --lang glsl-es --from maps/perlin.json --mapping md5 -o wangnoise.glsl --tables-out tables.npy
   wangnoise shader --lang wgsl --from maps/perlin.json --tables-binding 2:2 -o wangnoise.wgsl
   wangnoise shader --lang glsl-es --from maps/perlin.json --tables inline   # nothing to bind, slower to compile
+  wangnoise cube-map perlin --tile-size 16 --cell-size 4 -o cubes.ktx2
+  wangnoise shader --lang wgsl --cube-map cubes.json --mapping perm:8 -o solid.wgsl  # + WN_SOLID_*
 See docs/shaders.md for engine snippets (Unity, Unreal, Godot, Bevy/wgpu, three.js).")]
 pub struct ShaderArgs {
     /// Shading language: wgsl, glsl, glsl-es, hlsl, msl.
@@ -42,6 +46,12 @@ pub struct ShaderArgs {
     /// Write the table texture's texels here, as a uint32 .npy array of rows x 1024.
     #[arg(long)]
     pub tables_out: Option<PathBuf>,
+    /// Also bake in the Wang solid of this cube map (its .json sidecar, from `cube-map`):
+    /// `WN_SOLID_*` constants for `WnSolid` under --mapping (pcg, md5 or perm:N; its tables join
+    /// the others) and the cube size, for the 3D samplers of the cube map; the include's plane
+    /// noise is the cube map's. Not with --from.
+    #[arg(long, conflicts_with = "from")]
+    pub cube_map: Option<PathBuf>,
     /// Write the include here instead of standard output.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -74,28 +84,50 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     for p in a.output.iter().chain(&a.tables_out) {
         wangnoise_io::check_output(p)?;
     }
-    let (spec, tiling, source) = match &a.from {
+    let cube = match &a.cube_map {
         Some(path) => {
+            let (s, _) = wangnoise_io::read_cube_map(path, wangnoise_io::DEFAULT_READ_LIMIT)?;
+            let spec = wangnoise_io::spec_from_json(&s.noise, s.cell_size, s.seed)
+                .map_err(|e| CliError(format!("{}: {e}", path.display())))?;
+            Some((s, spec, path))
+        }
+        None => None,
+    };
+    let (spec, tiling, source) = match (&a.from, &cube) {
+        (_, Some((s, spec, path))) => {
+            let t = TilingSpec { colors: s.colors, tile_size: s.tile_size, band: None, ..TilingSpec::default() };
+            (spec.clone(), t, format!("cube map {} (volume {})", path.display(), s.image))
+        }
+        (Some(path), None) => {
             let s = wangnoise_io::read_sidecar(path)?;
             let spec = spec_from_sidecar(&s, path)?;
             let t = s.tiling();
             let image = s.image.clone().unwrap_or_else(|| "the image beside it".into());
             (spec, t, format!("map {} (image {image})", path.display()))
         }
-        None => (
+        (None, None) => (
             NoiseSpec::new(NoiseKind::by_name("perlin")?, 16, 0),
             TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() },
             "the defaults of `wangnoise generate perlin`".to_string(),
         ),
     };
     let mapping_seed = a.mapping.mapping_seed.unwrap_or(spec.seed);
-    let mapping = MappingParams::new(a.mapping.mapping.parse()?, tiling.colors, mapping_seed);
-    let text = export_plane(lang, &spec, tiling, &mapping, &a.mapping.mapping, &source, tables).map_err(CliError)?;
+    let mapping_spec: MappingSpec = a.mapping.mapping.parse()?;
+    let mapping = MappingParams::new(mapping_spec.clone(), tiling.colors, mapping_seed);
+    let mut opts = plane_options(&spec, tiling, &mapping, &a.mapping.mapping, &source, tables).map_err(CliError)?;
+    if let Some((s, spec, _)) = &cube {
+        let cubes = CubeMapping::new(&mapping_spec, s.colors, mapping_seed)?;
+        let cells = s.tile_size / s.cell_size;
+        let layout = CubeLayout::new(s.colors)?;
+        let w = Wang3::new(CubeMapColors::new(layout), cells, s.band, reach3_of(&spec.noise)?)?;
+        bake_solid(&mut opts, s.tile_size, cells, w.zone_bounds(), &mapping_spec, &cubes).map_err(CliError)?;
+    }
+    let text = export(lang, &opts).map_err(CliError)?;
     if let Some(p) = &a.tables_out {
-        let program = plane_program(&spec, tiling, &mapping).map_err(CliError)?;
-        let (texels, rows) = table_texels(&program);
+        let program = &opts.program;
+        let (texels, rows) = table_texels(program);
         crate::output::create_parent(p)?;
-        if let Some(from) = &a.from {
+        if let Some(from) = a.from.as_ref().or(a.cube_map.as_ref()) {
             crate::output::refuse_inputs(&[p], &[from])?;
         }
         wangnoise_io::write_bytes_atomic(p, &wangnoise_io::npy_u32(rows as usize, TABLE_WIDTH as usize, &texels))?;
@@ -104,7 +136,7 @@ pub fn run(a: &ShaderArgs) -> Result<(), CliError> {
     match &a.output {
         Some(p) => {
             crate::output::create_parent(p)?;
-            if let Some(from) = &a.from {
+            if let Some(from) = a.from.as_ref().or(a.cube_map.as_ref()) {
                 crate::output::refuse_inputs(&[p], &[from])?;
             }
             wangnoise_io::write_text_atomic(p, &text)?;

@@ -149,3 +149,36 @@ fn cube_maps_and_volumes_as_ktx2_hold_the_npy_voxels() {
     let direct = wangnoise_io::read_volume_npy(&x, 1 << 30).unwrap();
     assert_eq!((size.map(|n| n as usize), voxels), (direct.size, direct.data));
 }
+
+/// `shader --cube-map` bakes the Wang solid in: `WN_SOLID_*` constants of the mapping (its hash
+/// seed, the map's cells per cube and zone bounds, perm:N's kind, N and table offset) and
+/// perm:N's three face tables in the table texture at that offset (what solid.wgsl reads;
+/// `crates/wangnoise-gpu/tests/solid.rs` runs such an include); it refuses --from with it and
+/// mappings without a 3D form.
+#[test]
+fn shader_bakes_the_solid_of_a_cube_map() {
+    let d = tmp("shader-cubes");
+    let map = d.join("cubes.ktx2");
+    ok(&["cube-map", "perlin", "--tile-size", "16", "--cell-size", "4", "--seed", "6", "-o", s(&map)]);
+    let (json, inc, npy) = (d.join("cubes.json"), d.join("s.wgsl"), d.join("t.npy"));
+    let args = ["shader", "--cube-map", s(&json), "--mapping", "perm:8", "-o", s(&inc), "--tables-out", s(&npy)];
+    ok(&args);
+    let text = std::fs::read_to_string(&inc).unwrap();
+    let constant = |name: &str| -> u32 {
+        let at = text.find(&format!("const WN_{name}: u32 = ")).unwrap_or_else(|| panic!("WN_{name} in the include"));
+        let rest = &text[at..];
+        rest[rest.find('=').unwrap() + 2..rest.find("u;").unwrap()].parse().unwrap()
+    };
+    let m = wangnoise::tiling::CubeMapping::new(&wangnoise::tiling::MappingSpec::Perm { n: 8 }, 2, 6).unwrap();
+    assert_eq!([constant("SOLID_K"), constant("SOLID_SEED"), constant("SOLID_MAPPING")], [2, m.hash_seed(), 3]);
+    assert_eq!([constant("SOLID_CELLS"), constant("SOLID_LO"), constant("SOLID_HI")], [4, 1, 0]);
+    assert_eq!([constant("SOLID_N"), constant("SOLID_TILE")], [8, 16]);
+    let bytes = std::fs::read(&npy).unwrap();
+    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let words: Vec<u32> =
+        bytes[10 + header_len..].chunks(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
+    let tp = constant("SOLID_TP") as usize;
+    assert_eq!(&words[tp..tp + 24], &m.perm_tables().unwrap().concat()[..]);
+    refused(&["shader", "--cube-map", s(&json), "--from", s(&json)], &["--from", "--cube-map"]);
+    refused(&["shader", "--cube-map", s(&json), "--mapping", "bbs"], &["bbs", "Wang cubes"]);
+}

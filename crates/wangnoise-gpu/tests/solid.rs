@@ -74,15 +74,18 @@ fn run(src: &str, m: usize, mut each: impl FnMut([i32; 3], &[u32])) -> bool {
     let Some(g) = gpu() else { return false };
     let n = (SIZE[0] * SIZE[1] * SIZE[2]) as usize;
     let got = g.run_custom(src, "solid_main", m * n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], None);
-    for z in 0..SIZE[2] {
-        for y in 0..SIZE[1] {
-            for x in 0..SIZE[0] {
-                let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
-                each([x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]], &got[m * k..m * (k + 1)]);
-            }
-        }
+    for (k, v) in block() {
+        each(v, &got[m * k..m * (k + 1)]);
     }
     true
+}
+
+/// The block's voxels with their index (x fastest), as the kernels write them.
+fn block() -> impl Iterator<Item = (usize, [i32; 3])> {
+    let [nx, ny, nz] = SIZE;
+    (0..nz)
+        .flat_map(move |z| (0..ny).flat_map(move |y| (0..nx).map(move |x| (x, y, z))))
+        .map(move |(x, y, z)| (((z * ny + y) * nx + x) as usize, [x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]]))
 }
 
 /// A voxel's lattice cell and offset, as the CPU's volumes split it.
@@ -294,14 +297,9 @@ fn the_cube_map_texture_sampler_reads_the_solid() {
     let Some(got) = run_volume(0, m.hash_seed(), &map, body) else { return };
     let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
     let mut differ = 0;
-    for z in 0..SIZE[2] {
-        for y in 0..SIZE[1] {
-            for x in 0..SIZE[0] {
-                let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
-                let want = sampler.voxel((x + ORIGIN[0]) as i64, (y + ORIGIN[1]) as i64, (z + ORIGIN[2]) as i64);
-                differ += (got[k] != want.to_bits()) as u32;
-            }
-        }
+    for (k, v) in block() {
+        let want = sampler.voxel(v[0] as i64, v[1] as i64, v[2] as i64);
+        differ += (got[k] != want.to_bits()) as u32;
     }
     assert_eq!(differ, 0, "{differ} of {} voxels differ from the CPU's solid read from the map", got.len());
 }
@@ -325,31 +323,25 @@ fn the_trilinear_cube_map_sampler_is_seamless_across_faces() {
     let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
     let solid = |x: i64, y: i64, z: i64| sampler.voxel(x, y, z);
     let (mut worst, mut across, mut control) = (0.0f32, 0, 0);
-    for z in 0..SIZE[2] {
-        for y in 0..SIZE[1] {
-            for x in 0..SIZE[0] {
-                let k = ((z * SIZE[1] + y) * SIZE[0] + x) as usize;
-                let v = [x + ORIGIN[0], y + ORIGIN[1], z + ORIGIN[2]];
-                let o = offset(v);
-                let p = [0, 1, 2].map(|a| v[a] as f32 + o[a]);
-                let want = trilinear(solid, p);
-                worst = worst.max((f32::from_bits(got[k]) - want).abs());
-                // Footprints that cross a cube face: voxels floor(p - 0.5) and the next in
-                // different cubes along some axis.
-                let i = p.map(|q| (q - 0.5).floor() as i64);
-                if i.iter().any(|&q| (q + 1).rem_euclid(16) == 0) {
-                    across += 1;
-                    // The map's filter around the point's own cube position (wrapping in the map).
-                    let t = i.map(|q| q.div_euclid(16) as i32);
-                    let at = CubeLayout::new(2).unwrap().position(m.cube(t));
-                    let base = [0, 1, 2].map(|a| at[a] as i64 * 16 - t[a] as i64 * 16);
-                    let in_map = |x: i64, y: i64, z: i64| {
-                        let w = |q: i64| q.rem_euclid(64);
-                        map[((w(z + base[2]) * 64 + w(y + base[1])) * 64 + w(x + base[0])) as usize]
-                    };
-                    control += ((trilinear(in_map, p) - want).abs() > 1e-3) as u32;
-                }
-            }
+    for (k, v) in block() {
+        let o = offset(v);
+        let p = [0, 1, 2].map(|a| v[a] as f32 + o[a]);
+        let want = trilinear(solid, p);
+        worst = worst.max((f32::from_bits(got[k]) - want).abs());
+        // Footprints that cross a cube face: voxels floor(p - 0.5) and the next in
+        // different cubes along some axis.
+        let i = p.map(|q| (q - 0.5).floor() as i64);
+        if i.iter().any(|&q| (q + 1).rem_euclid(16) == 0) {
+            across += 1;
+            // The map's filter around the point's own cube position (wrapping in the map).
+            let t = i.map(|q| q.div_euclid(16) as i32);
+            let at = CubeLayout::new(2).unwrap().position(m.cube(t));
+            let base = [0, 1, 2].map(|a| at[a] as i64 * 16 - t[a] as i64 * 16);
+            let in_map = |x: i64, y: i64, z: i64| {
+                let w = |q: i64| q.rem_euclid(64);
+                map[((w(z + base[2]) * 64 + w(y + base[1])) * 64 + w(x + base[0])) as usize]
+            };
+            control += ((trilinear(in_map, p) - want).abs() > 1e-3) as u32;
         }
     }
     assert!(worst <= TOL, "the seamless sampler differs from the CPU's trilinear solid by {worst}");
@@ -361,4 +353,48 @@ fn the_trilinear_cube_map_sampler_is_seamless_across_faces() {
         "trilinear: {} points within {worst:e}; {across} cross a face, the map's own filter differs at {control}",
         got.len()
     );
+}
+
+/// The exported include (`wangnoise shader --cube-map`): the WGSL export of a map with the
+/// Wang solid baked in (`bake_solid`: `WN_SOLID_*` constants, perm:N's tables appended to the
+/// inline tables) reads the cube map as the CPU's solid through the same perm:4 mapping, with
+/// the seamless trilinear sampler, over the block.
+#[test]
+fn the_exported_include_bakes_the_solid_in() {
+    use wangnoise_shaders::{bake_solid, export, plane_options, Lang, MappingParams, Tables};
+    let (tiling, map) = cube_map("perlin", 4);
+    let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 4, 4);
+    let mapping_spec = MappingSpec::Perm { n: 4 };
+    let m = CubeMapping::new(&mapping_spec, 2, 9).unwrap();
+    let plane = MappingParams::new(mapping_spec.clone(), 2, 9);
+    let mut opts = plane_options(&spec, tiling, &plane, "perm:4", "a test", Tables::Inline { private: true }).unwrap();
+    let w = Wang3::new(CubeMapColors::new(CubeLayout::new(2).unwrap()), 4, 0, Reach::Lattice { rows: 0 }).unwrap();
+    bake_solid(&mut opts, 16, 4, w.zone_bounds(), &mapping_spec, &m).unwrap();
+    let include = export(Lang::Wgsl, &opts).unwrap();
+    let src = format!(
+        "{include}
+@group(0) @binding(0) var<storage, read_write> out: array<u32>;
+@group(0) @binding(1) var cubes: texture_3d<f32>;
+@compute @workgroup_size(8, 8, 1)
+fn volume_main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let s = WnSolid(WN_SOLID_K, WN_SOLID_SEED, i32(WN_SOLID_CELLS), i32(WN_SOLID_LO), i32(WN_SOLID_HI), WN_SOLID_MAPPING, WN_SOLID_N, WN_SOLID_TP);
+    let v = vec3<i32>(id) + vec3<i32>({}, {}, {});
+    let k = (id.z * {}u + id.y) * {}u + id.x;
+    out[k] = bitcast<u32>(wn_solid_texture_trilinear(cubes, s, i32(WN_SOLID_TILE), vec3<f32>(v) + 0.375));
+}}
+",
+        ORIGIN[0], ORIGIN[1], ORIGIN[2], SIZE[1], SIZE[0],
+    );
+    let Some(g) = gpu() else { return };
+    let n = (SIZE[0] * SIZE[1] * SIZE[2]) as usize;
+    let got =
+        g.run_custom_volume(&src, "volume_main", n, [SIZE[0] as u32 / 8, SIZE[1] as u32 / 8, SIZE[2] as u32], &map, 64);
+    let sampler = CubeSampler::new(&map, &tiling, &m).unwrap();
+    let mut worst = 0.0f32;
+    for (k, v) in block() {
+        let p = v.map(|q| q as f32 + 0.375);
+        let want = trilinear(|x, y, z| sampler.voxel(x, y, z), p);
+        worst = worst.max((f32::from_bits(got[k]) - want).abs());
+    }
+    assert!(worst <= TOL, "the exported include's solid differs from the CPU's by {worst}");
 }

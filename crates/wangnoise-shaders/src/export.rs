@@ -111,7 +111,8 @@ Wang map sampler, the same call shape as the language's own texture read (fragme
 the plane uv's derivatives so mip selection and anisotropic filtering see the true footprint):";
 
 const SOLID_API: &str = "\
-Solid noise on Wang cubes (docs/shaders.md, \"Solid noise\"; parameters as values, not baked in):
+Solid noise on Wang cubes (docs/shaders.md, \"Solid noise\"; parameters as values; with
+`wangnoise shader --cube-map` the cube map's solid is baked in as WN_SOLID_*, see above):
   WnSolid(k, seed, c, lo, hi, mapping, n, tp)   the Wang solid: mapping 0 pcg, 1 md5, 2 the cube map, 3 perm:N
   wn_solid_key(s, i), wn_solid_face, wn_solid_cube_position, wn_solid_split(cell_size, voxel)
   wn_solid_perlin(s, p, mask, cell, f), wn_solid_better_gradient(WnSolidBetterGradient, s, cell, f),
@@ -389,6 +390,18 @@ pub fn export_plane(
     source: &str,
     tables: Tables,
 ) -> Result<String, String> {
+    export(lang, &plane_options(spec, tiling, mapping, mapping_name, source, tables)?)
+}
+
+/// What [`export_plane`] bakes in, for a caller that adds to it ([`bake_solid`]).
+pub fn plane_options(
+    spec: &NoiseSpec,
+    tiling: TilingSpec,
+    mapping: &MappingParams,
+    mapping_name: &str,
+    source: &str,
+    tables: Tables,
+) -> Result<ExportOptions, String> {
     let program = plane_program(spec, tiling, mapping)?;
     let side = tiling.map_side() as u32;
     let band = tiling.band.unwrap_or(spec.noise.reach().min_band());
@@ -415,7 +428,54 @@ pub fn export_plane(
         ("SEED".to_string(), spec.seed),
         ("MAPPING_SEED".to_string(), mapping.seed),
     ];
-    export(lang, &ExportOptions { program, tables, description, constants })
+    Ok(ExportOptions { program, tables, description, constants })
+}
+
+/// Bakes the Wang solid of a cube map into `opts` (issue 17): `WN_SOLID_*` constants for
+/// `WnSolid` (K, the mapping's hash seed, cells per cube, the zone bounds, the mapping kind of
+/// solid.wgsl, N and the table offset of perm:N) and the cube size `WN_SOLID_TILE` in voxels;
+/// perm:N's three face tables are appended to the program's tables.
+pub fn bake_solid(
+    opts: &mut ExportOptions,
+    tile: u32,
+    cells: u32,
+    zone: (u32, u32),
+    spec: &wangnoise::tiling::MappingSpec,
+    mapping: &wangnoise::tiling::CubeMapping,
+) -> Result<(), String> {
+    use wangnoise::tiling::MappingSpec;
+    let kind = match spec {
+        MappingSpec::Pcg => 0,
+        MappingSpec::Md5 => 1,
+        MappingSpec::Perm { .. } => 3,
+        other => return Err(format!("invalid tile mapping '{other}': accepted for Wang cubes: pcg, md5, perm:N")),
+    };
+    let (n, tp) = match mapping.perm_tables() {
+        Some(t) => {
+            let tp = opts.program.tables.len() as u32;
+            opts.program.tables.extend(t.iter().flatten());
+            (t[0].len() as u32, tp)
+        }
+        None => (0, 0),
+    };
+    let constants = [
+        ("SOLID_K", mapping.colors()),
+        ("SOLID_SEED", mapping.hash_seed()),
+        ("SOLID_CELLS", cells),
+        ("SOLID_LO", zone.0),
+        ("SOLID_HI", zone.1),
+        ("SOLID_MAPPING", kind),
+        ("SOLID_N", n),
+        ("SOLID_TP", tp),
+        ("SOLID_TILE", tile),
+    ];
+    opts.constants.extend(constants.iter().map(|(k, v)| (k.to_string(), *v)));
+    opts.description.push(format!("The Wang solid of the cube map (cubes of {tile} voxels) under mapping {spec}:"));
+    opts.description.push(
+        "  WnSolid(WN_SOLID_K, WN_SOLID_SEED, i32(WN_SOLID_CELLS), i32(WN_SOLID_LO), i32(WN_SOLID_HI), WN_SOLID_MAPPING, WN_SOLID_N, WN_SOLID_TP)"
+            .into(),
+    );
+    Ok(())
 }
 
 /// The Wang plane of `spec` on `tiling` under `mapping`, lowered for the GPU: what
