@@ -13,7 +13,7 @@ use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, Tili
 use wangnoise::raster::render_map;
 use wangnoise::tiling::MappingSpec;
 use wangnoise_gpu::{lower, Filter, Fragment, Gpu, GpuAddressing, MappingParams, View};
-use wangnoise_shaders::{export_plane, Lang, Tables};
+use wangnoise_shaders::{export, plane_options, Lang, Tables};
 
 fn arg(name: &str, default: u32) -> u32 {
     let args: Vec<String> = std::env::args().collect();
@@ -105,7 +105,8 @@ fn main() {
     let groups = [eval.div_ceil(8), eval.div_ceil(8), 1];
     let n = (eval * eval) as usize;
     let tables = Tables::Texture { group: 0, binding: 1 };
-    let ours = export_plane(Lang::Wgsl, &spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap();
+    let ours =
+        export(Lang::Wgsl, &plane_options(&spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap()).unwrap();
     let peer = include_str!("peer_cnoise.wgsl");
     let mut rows = Vec::new();
     for (what, src, with_tables) in [

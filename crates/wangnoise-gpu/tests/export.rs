@@ -11,14 +11,14 @@ use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, Noise
 use wangnoise::raster::render_region;
 use wangnoise::tiling::MappingSpec;
 use wangnoise_shaders::export::plane_program;
-use wangnoise_shaders::{export_plane, Lang, MappingParams, Tables};
+use wangnoise_shaders::{export, plane_options, Lang, MappingParams, Tables};
 
 /// The table texture at binding 1 of group 0, where `Gpu::run_custom` binds it.
 const TEXTURE: Tables = Tables::Texture { group: 0, binding: 1 };
 const INLINE: Tables = Tables::Inline { private: false };
 
 fn include_with(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams, tables: Tables) -> String {
-    export_plane(lang, spec, t, m, &m.spec.to_string(), "a test", tables).unwrap()
+    export(lang, &plane_options(spec, t, m, &m.spec.to_string(), "a test", tables).unwrap()).unwrap()
 }
 
 fn include(lang: Lang, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> String {

@@ -9,7 +9,7 @@ use wangnoise::field::{Addressing, Field, RenderPath};
 use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
 use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
-use wangnoise_shaders::{export_plane, validate_wgsl, Lang, MappingParams, Tables};
+use wangnoise_shaders::{export, plane_options, validate_wgsl, Lang, MappingParams, Tables};
 
 fn snippets() -> Vec<(String, String)> {
     let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/shaders.md")).unwrap();
@@ -27,16 +27,9 @@ fn snippets() -> Vec<(String, String)> {
 fn include(lang: Lang) -> String {
     let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
     let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
-    export_plane(
-        lang,
-        &spec,
-        t,
-        &MappingParams::new(MappingSpec::Pcg, 2, 0),
-        "pcg",
-        "the docs test",
-        Tables::Texture { group: 2, binding: 2 },
-    )
-    .unwrap()
+    let m = MappingParams::new(MappingSpec::Pcg, 2, 0);
+    let opts = plane_options(&spec, t, &m, "pcg", "the docs test", Tables::Texture { group: 2, binding: 2 }).unwrap();
+    export(lang, &opts).unwrap()
 }
 
 fn glslang(name: &str, src: &str, args: &[&str]) {

@@ -379,21 +379,9 @@ float4 wn_sample_mips(metal::texture2d<float> tex, metal::float2 uv) {
 
 const ENTRY: &str = "wn_export_entry";
 
-/// The include for the Wang plane of `spec` on `tiling` under `mapping`: what
-/// `wangnoise shader` prints. `source` says where the parameters came from (a comment).
-pub fn export_plane(
-    lang: Lang,
-    spec: &NoiseSpec,
-    tiling: TilingSpec,
-    mapping: &MappingParams,
-    mapping_name: &str,
-    source: &str,
-    tables: Tables,
-) -> Result<String, String> {
-    export(lang, &plane_options(spec, tiling, mapping, mapping_name, source, tables)?)
-}
-
-/// What [`export_plane`] bakes in, for a caller that adds to it ([`bake_solid`]).
+/// What the include for the Wang plane of `spec` on `tiling` under `mapping` bakes in (what
+/// `wangnoise shader` prints: `export(lang, &plane_options(..)?)`), for a caller that may add
+/// to it ([`bake_solid`]). `source` says where the parameters came from (a comment).
 pub fn plane_options(
     spec: &NoiseSpec,
     tiling: TilingSpec,
@@ -479,7 +467,7 @@ pub fn bake_solid(
 }
 
 /// The Wang plane of `spec` on `tiling` under `mapping`, lowered for the GPU: what
-/// [`export_plane`] specialises to, and whose `tables` its table texture holds.
+/// [`plane_options`] specialises to, and whose `tables` its table texture holds.
 pub fn plane_program(spec: &NoiseSpec, tiling: TilingSpec, mapping: &MappingParams) -> Result<GpuProgram, String> {
     if tiling.kind != wangnoise::tiling::TileKind::Edge {
         // The map samplers (sample_map.wgsl, sample_texture.wgsl) place edge tiles only; the
@@ -631,7 +619,8 @@ mod tests {
     fn export_perlin(lang: Lang, tables: Tables) -> String {
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 0);
         let t = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
-        export_plane(lang, &spec, t, &MappingParams::new(MappingSpec::Pcg, 2, 0), "pcg", "a test", tables).unwrap()
+        let m = MappingParams::new(MappingSpec::Pcg, 2, 0);
+        export(lang, &plane_options(&spec, t, &m, "pcg", "a test", tables).unwrap()).unwrap()
     }
 
     #[test]

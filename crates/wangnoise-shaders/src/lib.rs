@@ -20,7 +20,7 @@ pub mod export;
 pub mod specialise;
 
 pub use blob::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
-pub use export::{bake_solid, export, export_plane, plane_options, validate_wgsl, ExportOptions, Lang};
+pub use export::{bake_solid, export, plane_options, validate_wgsl, ExportOptions, Lang};
 pub use specialise::{specialise, Tables, TABLE_WIDTH};
 
 /// One WGSL source file of `shaders/`.

@@ -3,7 +3,7 @@
 
 use crate::request::Plan;
 use wangnoise_shaders::export::plane_program;
-use wangnoise_shaders::{export_plane, Lang, Tables};
+use wangnoise_shaders::{export, plane_options, Lang, Tables};
 
 /// Where the viewer binds the table texture: group 1, binding 0 (group 0 holds the view's
 /// uniforms and textures). The CLI's `--tables-binding 1:0` gives the same include.
@@ -13,7 +13,9 @@ pub const TABLES: Tables = Tables::Texture { group: 1, binding: 0 };
 /// these parameters (with `--from` a sidecar of the same map, the description line names that
 /// source instead).
 pub fn include(plan: &Plan, lang: Lang) -> Result<String, String> {
-    export_plane(lang, &plan.spec, plan.tiling, &plan.mapping, &plan.mapping_name, "the viewer's parameters", TABLES)
+    let opts =
+        plane_options(&plan.spec, plan.tiling, &plan.mapping, &plan.mapping_name, "the viewer's parameters", TABLES)?;
+    export(lang, &opts)
 }
 
 /// The table texture's texels (rows of [`wangnoise_shaders::TABLE_WIDTH`] uint32) and its
