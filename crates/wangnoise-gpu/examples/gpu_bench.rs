@@ -13,7 +13,7 @@ use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, Tili
 use wangnoise::raster::render_map;
 use wangnoise::tiling::MappingSpec;
 use wangnoise_gpu::{lower, Filter, Fragment, Gpu, GpuAddressing, MappingParams, View};
-use wangnoise_shaders::{export_plane, Lang, Tables};
+use wangnoise_shaders::{export, plane_options, Lang, Tables};
 
 fn arg(name: &str, default: u32) -> u32 {
     let args: Vec<String> = std::env::args().collect();
@@ -105,19 +105,14 @@ fn main() {
     let groups = [eval.div_ceil(8), eval.div_ceil(8), 1];
     let n = (eval * eval) as usize;
     let tables = Tables::Texture { group: 0, binding: 1 };
-    let ours = export_plane(Lang::Wgsl, &spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap();
+    let ours =
+        export(Lang::Wgsl, &plane_options(&spec, tiling, &mapping, "pcg", "the benchmark", tables).unwrap()).unwrap();
     // perlin-hash: the arithmetic hash, nothing bound (no tables under pcg).
     let hash_spec = NoiseSpec::new(NoiseKind::PerlinHash, 16, 1);
-    let ours_hash = export_plane(
-        Lang::Wgsl,
-        &hash_spec,
-        tiling,
-        &mapping,
-        "pcg",
-        "the benchmark",
-        Tables::Inline { private: true },
-    )
-    .unwrap();
+    let inline = Tables::Inline { private: true };
+    let ours_hash =
+        export(Lang::Wgsl, &plane_options(&hash_spec, tiling, &mapping, "pcg", "the benchmark", inline).unwrap())
+            .unwrap();
     let peer = include_str!("peer_cnoise.wgsl");
     let mut rows = Vec::new();
     for (what, src, with_tables) in [

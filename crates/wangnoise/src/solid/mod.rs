@@ -1,7 +1,7 @@
 //! Solid (3D) noise: the Perlin family (improved noise with Perlin's 12 cube gradients), better
-//! gradient noise and Worley noise at points and voxels of space, unbounded, periodic, on the
-//! Wang cube map or on the infinite Wang solid ([`crate::address3`]), optionally fractal.
-//! Gabor noise is 2D only. Volumes: [`volume`].
+//! gradient noise, Worley noise and Gabor noise at points and voxels of space, unbounded,
+//! periodic, on the Wang cube map or on the infinite Wang solid ([`crate::address3`]),
+//! optionally fractal. Volumes: [`volume`].
 
 pub mod volume;
 
@@ -9,8 +9,10 @@ use crate::address::{Address3, Periodic, Reach, Unbounded};
 use crate::address3::{CubeMapColors, SolidColors, Wang3, WangCubeMap, WangSolid};
 use crate::error::{Error, Result};
 use crate::field::{AddressingName, FractalMode, NoiseKind, NoiseSpec, TilingSpec};
+use crate::noise::gabor3::GaborNoise3;
+use crate::noise::perlin::eval3_with_gradients;
 use crate::noise::worley3::reach3;
-use crate::noise::{split_coord, split_pixel, BetterGradientNoise, GradientNoise, Noise3, WorleyNoise3};
+use crate::noise::{split_coord, split_pixel, BetterGradientNoise, GaborParams, GradientNoise, Noise3, WorleyNoise3};
 use crate::tiling::{CubeLayout, CubeMapping, MappingSpec};
 
 /// 3D boundary handling.
@@ -167,6 +169,7 @@ enum Noise3Any {
     Gradient(GradientNoise),
     BetterGradient(BetterGradientNoise),
     Worley(WorleyNoise3),
+    Gabor(GaborNoise3),
 }
 
 impl Noise3Any {
@@ -176,12 +179,14 @@ impl Noise3Any {
             Noise3Any::Gradient(n) => n.eval3(addr, cell, frac),
             Noise3Any::BetterGradient(n) => n.eval3(addr, cell, frac),
             Noise3Any::Worley(n) => n.eval3(addr, cell, frac),
+            Noise3Any::Gabor(n) => n.eval3(addr, cell, frac),
         }
     }
 }
 
 /// The noise names that [`Field3`] accepts.
-pub const NAMES_3D: &[&str] = &["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "worley"];
+pub const NAMES_3D: &[&str] =
+    &["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "worley", "gabor", "gabor-isotropic"];
 
 /// How far a noise reaches across a cube face in 3D (Worley's 3D reach differs from its 2D one).
 pub fn reach3_of(noise: &NoiseKind) -> Result<Reach> {
@@ -191,13 +196,7 @@ pub fn reach3_of(noise: &NoiseKind) -> Result<Reach> {
         }
         NoiseKind::BetterGradient => Reach::Lattice { rows: 1 },
         NoiseKind::Worley { points, poisson, metric, .. } => Reach::Cells { cells: reach3(points, poisson, metric) },
-        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => {
-            return Err(Error::invalid(
-                "noise",
-                format!("{} in 3D", noise.name()),
-                format!("3D noise is available for {}", NAMES_3D.join(", ")),
-            ))
-        }
+        NoiseKind::Gabor { .. } | NoiseKind::GaborIsotropic { .. } => Reach::Cells { cells: 1 },
     })
 }
 
@@ -235,6 +234,14 @@ impl Field3 {
                 NoiseKind::Worley { points, poisson, metric, output } => {
                     Noise3Any::Worley(WorleyNoise3::new(points, poisson, metric, output, seed)?)
                 }
+                NoiseKind::Gabor { magnitude, a, f0, omega0, impulses } => {
+                    let p = GaborParams { magnitude, a, f0, omega0, impulses, isotropic: false };
+                    Noise3Any::Gabor(GaborNoise3::new(&p, seed, cell, cells[0] / cell)?)
+                }
+                NoiseKind::GaborIsotropic { magnitude, a, f0, impulses } => {
+                    let p = GaborParams { magnitude, a, f0, omega0: 0.0, impulses, isotropic: true };
+                    Noise3Any::Gabor(GaborNoise3::new(&p, seed, cell, cells[0] / cell)?)
+                }
                 // reach3_of refused the others.
                 _ => Noise3Any::Gradient(spec.noise.gradient_noise(seed, extent)?),
             };
@@ -270,6 +277,40 @@ impl Field3 {
         })
     }
 
+    /// The voxels `(x0 + i, y, z)` of a row into `out`, each equal bit for bit to
+    /// [`Field3::sample_voxel`]: octave by octave into the row (the sum's order per voxel is
+    /// kept), and for the Perlin family the corner gradients once per lattice cell of the row
+    /// rather than once per voxel, the 4 a cell shares with the one before it taken over (their
+    /// keys hash the cubes' faces: most of a voxel's cost).
+    pub fn fill_row(&self, x0: i64, y: i64, z: i64, out: &mut [f32]) {
+        out.fill(0.0);
+        for l in &self.layers {
+            let ((cy, fy), (cz, fz)) = (split_pixel(y, l.cell), split_pixel(z, l.cell));
+            let mut cached: Option<(i32, [[f32; 3]; 8])> = None;
+            for (i, acc) in out.iter_mut().enumerate() {
+                let (cx, fx) = split_pixel(x0 + i as i64, l.cell);
+                let v = match &l.noise {
+                    Noise3Any::Gradient(n) => {
+                        let g = match cached {
+                            Some((c, g)) if c == cx => g,
+                            Some((c, g)) if c.checked_add(1) == Some(cx) => {
+                                n.next_corner_gradients3(&l.addr, &g, [cx, cy, cz])
+                            }
+                            _ => n.corner_gradients3(&l.addr, [cx, cy, cz]),
+                        };
+                        cached = Some((cx, g));
+                        eval3_with_gradients(&g, [fx, fy, fz])
+                    }
+                    noise => noise.eval3(&l.addr, [cx, cy, cz], [fx, fy, fz]),
+                };
+                *acc += l.amp * if self.turbulence { v.abs() } else { v };
+            }
+        }
+        for v in out.iter_mut() {
+            *v *= self.norm;
+        }
+    }
+
     /// Value at the centre of voxel `(x, y, z)`, split as a pixel of the plane is (docs/design.md,
     /// "Points are split into cell + offset"): a voxel of the solid and the same voxel of its map
     /// cube get bit-identical offsets, so the solid read from the map equals the direct solid.
@@ -296,17 +337,66 @@ mod tests {
         assert_eq!(f.sample(x, y, z), n.eval3(&p, [cx, cy, cz], [fx, fy, fz]));
         assert_eq!(f.sample(x, y, z), f.sample(x + 64.0, y - 128.0, z + 64.0));
         assert_ne!(f.sample(x, y, z), f.sample(x, y, z + 3.0));
+    }
+
+    /// Gabor noise has a 3D form (issue 17): periodic addressing repeats it, it varies along z,
+    /// and the field is the octave's noise.
+    #[test]
+    fn gabor_has_a_3d_form() {
         for kind in ["gabor", "gabor-isotropic"] {
-            let e = Field3::new(&NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 8, 0), Addressing3::Unbounded);
-            assert!(e.unwrap_err().to_string().contains("better-gradient, worley"));
+            let spec = NoiseSpec::new(NoiseKind::by_name(kind).unwrap(), 16, 3);
+            let f = Field3::new(&spec, Addressing3::Periodic { period: 64 }).unwrap();
+            let (x, y, z) = (13.25, -7.5, 100.125);
+            assert_eq!(f.sample(x, y, z), f.sample(x + 64.0, y - 128.0, z + 64.0), "{kind}");
+            assert_ne!(f.sample(x, y, z), f.sample(x, y, z + 3.0), "{kind}");
         }
+    }
+
+    /// The row path (`fill_row`: Perlin's corner gradients once per cell of the row) equals
+    /// per-voxel evaluation bit for bit: every 3D noise, fBm and turbulence, under every
+    /// addressing, rows from unaligned starts across cube faces at negative coordinates.
+    #[test]
+    fn rows_equal_voxels_bit_for_bit() {
+        let t = TilingSpec { colors: 2, tile_size: 40, band: None, ..TilingSpec::default() };
+        let addressings = [
+            Addressing3::Unbounded,
+            Addressing3::Periodic { period: 80 },
+            Addressing3::WangMap(t),
+            Addressing3::wang_solid(t, &MappingSpec::Pcg, 4).unwrap(),
+            Addressing3::wang_solid(t, &MappingSpec::Perm { n: 8 }, 4).unwrap(),
+        ];
+        let mut specs: Vec<NoiseSpec> = ["perlin", "perlin-xor", "olano", "better-gradient", "worley", "gabor"]
+            .iter()
+            .map(|n| NoiseSpec::new(NoiseKind::by_name(n).unwrap(), 8, 5))
+            .collect();
+        let mut fbm = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 20, 2);
+        fbm.fractal.octaves = 2;
+        specs.push(fbm.clone());
+        fbm.fractal.mode = FractalMode::Turbulence;
+        specs.push(fbm);
+        let mut rows = 0;
+        for spec in &specs {
+            for a in &addressings {
+                let Ok(f) = Field3::new(spec, a.clone()) else { continue };
+                for (x0, y, z) in [(-53, -41, 7), (3, 39, -1)] {
+                    let mut row = vec![0.0f32; 97];
+                    f.fill_row(x0, y, z, &mut row);
+                    for (i, v) in row.iter().enumerate() {
+                        let want = f.sample_voxel(x0 + i as i64, y, z);
+                        assert_eq!(v.to_bits(), want.to_bits(), "{} {a:?} at x {}", spec.noise.name(), x0 + i as i64);
+                    }
+                    rows += 1;
+                }
+            }
+        }
+        assert!(rows >= 60, "{rows} rows checked");
     }
 
     /// The cube map repeats every `K^2 S` voxels along each axis (it is a torus, as the 2D map),
     /// and refuses cubes that cannot hold the band, naming the tile size or band.
     #[test]
     fn the_cube_map_is_a_torus_and_refuses_small_cubes() {
-        for noise in ["perlin", "better-gradient", "worley"] {
+        for noise in ["perlin", "better-gradient", "worley", "gabor-isotropic"] {
             let spec = NoiseSpec::new(NoiseKind::by_name(noise).unwrap(), 8, 3);
             let t = TilingSpec { colors: 2, tile_size: 48, band: None, ..TilingSpec::default() };
             let f = Field3::new(&spec, Addressing3::WangMap(t)).unwrap();
