@@ -365,10 +365,11 @@ mod tests {
             Addressing3::wang_solid(t, &MappingSpec::Pcg, 4).unwrap(),
             Addressing3::wang_solid(t, &MappingSpec::Perm { n: 8 }, 4).unwrap(),
         ];
-        let mut specs: Vec<NoiseSpec> = ["perlin", "perlin-xor", "olano", "better-gradient", "worley", "gabor"]
-            .iter()
-            .map(|n| NoiseSpec::new(NoiseKind::by_name(n).unwrap(), 8, 5))
-            .collect();
+        let mut specs: Vec<NoiseSpec> =
+            ["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "worley", "gabor"]
+                .iter()
+                .map(|n| NoiseSpec::new(NoiseKind::by_name(n).unwrap(), 8, 5))
+                .collect();
         let mut fbm = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 20, 2);
         fbm.fractal.octaves = 2;
         specs.push(fbm.clone());
