@@ -19,6 +19,7 @@ fn cases() -> Vec<(&'static str, Vec<&'static str>, serde_json::Value)> {
     vec![
         ("perlin", vec!["--table", "reference"], json!({"kind": "perlin", "table": "reference"})),
         ("perlin-xor", vec![], json!({"kind": "perlin-xor"})),
+        ("perlin-hash", vec![], json!({"kind": "perlin-hash"})),
         ("olano", vec!["--modulus", "101"], json!({"kind": "olano", "modulus": 101})),
         (
             "gabor",
@@ -137,7 +138,12 @@ fn every_noise_samples_its_map_pixels_and_3d_points_where_it_has_them() {
     assert_eq!(v.len(), 2);
     assert_eq!(v[0], v[1]);
     assert!(v[0].abs() <= 1.0 && v[0] != 0.0, "{v:?}");
-    refused(&["sample", "gabor", "1,2,3"], &["gabor", "better-gradient"]);
+    // Gabor has a 3D form too (issue 17): periodic with a periodic addressing.
+    let out = ok(&["sample", "gabor", "--addressing", "periodic:64", "3.5,-7.25,10", "67.5,56.75,-54"]);
+    let v: Vec<f32> = out.lines().map(|l| l.parse().unwrap()).collect();
+    assert_eq!(v.len(), 2);
+    assert_eq!(v[0], v[1]);
+    assert!(v[0].is_finite() && v[0] != 0.0, "{v:?}");
     // Worley has a 3D form (issue 17): distances within its 3D reach (2 cells by default).
     let v: f32 = ok(&["sample", "worley", "1,2,3"]).trim().parse().unwrap();
     assert!(v > 0.0 && v <= 2.0, "{v}");
