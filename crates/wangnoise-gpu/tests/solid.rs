@@ -42,6 +42,9 @@ fn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{
 fn wn_plane_colors() -> u32 {{
     return 2u;
 }}
+fn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{
+    return 0u;
+}}
 {}
 @group(0) @binding(0) var<storage, read_write> out: array<u32>;
 @compute @workgroup_size(8, 8, 1)
@@ -261,6 +264,9 @@ fn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{
 }}
 fn wn_plane_colors() -> u32 {{
     return 2u;
+}}
+fn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{
+    return 0u;
 }}
 @group(0) @binding(0) var<storage, read_write> out: array<u32>;
 @group(0) @binding(1) var cubes: texture_3d<f32>;
