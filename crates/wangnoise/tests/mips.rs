@@ -9,9 +9,9 @@ use common::*;
 use std::f64::consts::PI;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::noise::{WorleyMetric, WorleyOutput};
-use wangnoise::raster::mips::reduce_box;
+use wangnoise::raster::mips::{reduce_box, reduce_box_rect};
 use wangnoise::raster::{mip_level_count, render_region, ChainSampler, MipChain};
-use wangnoise::tiling::{MappingSpec, TileMapping};
+use wangnoise::tiling::{MappingSpec, TileKind, TileMapping};
 
 /// Every noise of the issue: the Perlin family, better gradient, Gabor, Worley, and fBm.
 fn kinds() -> Vec<(NoiseKind, u32)> {
@@ -85,6 +85,57 @@ fn every_level_is_the_reduction_of_the_plane() {
             }
         }
     }
+}
+
+/// Tile variants (issue 16): the chain of a map of `V` copies of the tile set (`V K^2 S` wide,
+/// `K^2 S` high), laid through the mapping, is at every level the box reduction of the plane
+/// evaluated directly, bit for bit, for edge and corner tiles; the region reads every copy.
+/// Bad buffer lengths and variant counts are refused by name.
+#[test]
+fn variant_chains_are_the_reduction_of_the_plane() {
+    let perlin = NoiseKind::by_name("perlin").unwrap();
+    let cases = [
+        (TileKind::Edge, 2u32, 2u32, MappingSpec::Pcg),
+        (TileKind::Corner, 2, 3, MappingSpec::Md5),
+        (TileKind::Edge, 3, 2, MappingSpec::Perm { n: 63 }),
+    ];
+    for (case, (tk, k, v, mapping)) in cases.into_iter().enumerate() {
+        let cell = 4;
+        let t = TilingSpec { colors: k, tile_size: tile_for(&perlin, cell), band: None, kind: tk, variants: v };
+        let s = spec(&perlin, cell, 71 + case as u32, 2);
+        let chain = chain_of(&s, &t);
+        assert_eq!(chain.level_count(), mip_level_count(t.tile_size));
+        let last = chain.level_count() - 1;
+        assert_eq!((chain.width(last), chain.side(last)), ((v * k * k) as usize, (k * k) as usize), "{tk} V={v}");
+        let m = TileMapping::new(&mapping, k, 9 + case as u32).unwrap();
+        let sampler = ChainSampler::new(&chain, &m).unwrap();
+        let f = Field::new(&s, &Addressing::WangPlane(t, m.clone())).unwrap();
+        // 6 x 4 tiles with corners at negative tiles.
+        let ts = t.tile_size as i64;
+        let (nx, ny) = (6 * ts as usize, 4 * ts as usize);
+        let copies: std::collections::BTreeSet<u32> =
+            (-2..4).flat_map(|tx| (-1..3).map(move |ty| (tx, ty))).map(|(tx, ty)| m.variant(tx, ty, v)).collect();
+        assert!(copies.len() > 1, "{tk} V={v} {mapping}: the region reads one copy only: {copies:?}");
+        let mut plane = render_region(&f, -2 * ts, -ts, nx, ny, RenderPath::Optimized, None);
+        for l in 0..chain.level_count() {
+            let (w, h) = (nx >> l, ny >> l);
+            if l > 0 {
+                plane = reduce_box_rect(&plane, w * 2, h * 2, 1);
+            }
+            let s_l = chain.tile(l) as i64;
+            let from_chain = sampler.region(l, -2 * s_l, -s_l, w, h);
+            assert!(from_chain == plane, "{tk} K={k} V={v} {mapping}: level {l} differs");
+        }
+    }
+    let t = TilingSpec { colors: 2, tile_size: 16, band: None, kind: TileKind::Edge, variants: 2 };
+    let square = t.map_side() as usize * t.map_side() as usize;
+    let e = MipChain::new(vec![0.0; square], 1, &t, None).unwrap_err().to_string();
+    assert!(e.contains("map buffer length") && e.contains(&square.to_string()) && e.contains("128x64x1"), "{e}");
+    let e = MipChain::from_levels(vec![vec![0.0; 2 * square], vec![0.0; square / 4]], 1, &t).unwrap_err().to_string();
+    assert!(e.contains("mip level length") && e.contains("64x32x1 for level 1"), "{e}");
+    let bad = TilingSpec { variants: 0, ..t };
+    let e = MipChain::new(vec![], 1, &bad, None).unwrap_err().to_string();
+    assert!(e.contains("tile variant count 0"), "{e}");
 }
 
 /// Invariant 2 at every level with at least two texels per tile: jumps across tile seams are

@@ -32,23 +32,16 @@ pub fn mip_level_count(tile_size: u32) -> u32 {
     tile_size.trailing_zeros() + 1
 }
 
-/// Mip chains hold square maps: one copy of the tile set.
-fn one_variant(tiling: &TilingSpec) -> Result<()> {
-    if tiling.variants != 1 {
-        return Err(Error::invalid(
-            "tile variant count",
-            tiling.variants,
-            "accepted for mip chains: 1 (a chain of a map with tile variants is not built yet)",
-        ));
-    }
-    Ok(())
-}
-
 /// Samples (all channels) of every level of a chain of `levels` levels over a `side x side` map:
 /// `side^2 (1 + 1/4 + ...)`.
 pub fn chain_samples(side: u64, channels: u64, levels: u32) -> u64 {
+    chain_samples_rect(side, side, channels, levels)
+}
+
+/// [`chain_samples`] of a `width x height` map (tile variants: `V K^2 S x K^2 S`).
+pub fn chain_samples_rect(width: u64, height: u64, channels: u64, levels: u32) -> u64 {
     (0..levels.min(63))
-        .map(|l| (side >> l).saturating_mul(side >> l))
+        .map(|l| (width >> l).saturating_mul(height >> l))
         .fold(0u64, |a, b| a.saturating_add(b))
         .saturating_mul(channels)
 }
@@ -86,23 +79,28 @@ pub fn reduce_box_rect(data: &[f32], width: usize, height: usize, channels: usiz
 pub struct MipChain {
     levels: Vec<Vec<f32>>,
     channels: usize,
+    /// Level 0's width (`V K^2 S`: the variants' copies side by side) and height (`K^2 S`).
+    width: usize,
     side: usize,
     tiling: TilingSpec,
 }
 
 impl MipChain {
-    /// The chain of `map` (`K^2 S` square, `channels` interleaved) with `levels` levels (`None`:
-    /// all of [`mip_level_count`]). Refuses a level count outside `1..=mip_level_count(S)`.
+    /// The chain of `map` (`V K^2 S` wide, `K^2 S` high: square without tile variants;
+    /// `channels` interleaved) with `levels` levels (`None`: all of [`mip_level_count`]). Each
+    /// level halves both sides; a box block never straddles a tile border, so every copy of the
+    /// tile set is reduced exactly as a map of one copy is. Refuses a level count outside
+    /// `1..=mip_level_count(S)`.
     pub fn new(map: Vec<f32>, channels: usize, tiling: &TilingSpec, levels: Option<u32>) -> Result<Self> {
-        one_variant(tiling)?;
-        let side = tiling.map_side() as usize;
-        if channels == 0 || map.len() != side * side * channels {
+        crate::tiling::check_variants(tiling.variants)?;
+        let (width, side) = (tiling.map_width() as usize, tiling.map_side() as usize);
+        if channels == 0 || map.len() != width * side * channels {
             return Err(Error::invalid(
                 "map buffer length",
                 map.len(),
                 format!(
-                    "expected {side}x{side}x{channels} samples for {} colors and tile size {}",
-                    tiling.colors, tiling.tile_size
+                    "expected {width}x{side}x{channels} samples for {} colors, {} tile variants and tile size {}",
+                    tiling.colors, tiling.variants, tiling.tile_size
                 ),
             ));
         }
@@ -123,28 +121,29 @@ impl MipChain {
         }
         let mut levels = vec![map];
         for l in 1..n as usize {
-            let next = reduce_box(&levels[l - 1], side >> (l - 1), channels);
+            let next = reduce_box_rect(&levels[l - 1], width >> (l - 1), side >> (l - 1), channels);
             levels.push(next);
         }
-        Ok(MipChain { levels, channels, side, tiling: *tiling })
+        Ok(MipChain { levels, channels, width, side, tiling: *tiling })
     }
 
-    /// A chain of levels made elsewhere (`levels[l]` of `(K^2 S) >> l` texels square), e.g.
-    /// evaluated level by level from band-limited noise; refuses other sizes or too many levels.
+    /// A chain of levels made elsewhere (`levels[l]` of `(V K^2 S) >> l` by `(K^2 S) >> l`
+    /// texels), e.g. evaluated level by level from band-limited noise; refuses other sizes or
+    /// too many levels.
     pub fn from_levels(levels: Vec<Vec<f32>>, channels: usize, tiling: &TilingSpec) -> Result<Self> {
-        one_variant(tiling)?;
-        let side = tiling.map_side() as usize;
+        crate::tiling::check_variants(tiling.variants)?;
+        let (width, side) = (tiling.map_width() as usize, tiling.map_side() as usize);
         let most = mip_level_count(tiling.tile_size) as usize;
         if channels == 0 || levels.is_empty() || levels.len() > most {
             return Err(Error::invalid("mip level count", levels.len(), format!("accepted: 1 to {most}")));
         }
         for (l, d) in levels.iter().enumerate() {
-            let s = side >> l;
-            if d.len() != s * s * channels {
-                return Err(Error::invalid("mip level length", d.len(), format!("{s}x{s}x{channels} for level {l}")));
+            let (w, s) = (width >> l, side >> l);
+            if d.len() != w * s * channels {
+                return Err(Error::invalid("mip level length", d.len(), format!("{w}x{s}x{channels} for level {l}")));
             }
         }
-        Ok(MipChain { levels, channels, side, tiling: *tiling })
+        Ok(MipChain { levels, channels, width, side, tiling: *tiling })
     }
 
     /// The number of levels, level 0 (the full map) included.
@@ -159,9 +158,13 @@ impl MipChain {
     pub fn tiling(&self) -> &TilingSpec {
         &self.tiling
     }
-    /// Map side of level `l` in texels.
+    /// Map side (height) of level `l` in texels: `(K^2 S) >> l`.
     pub fn side(&self, l: u32) -> usize {
         self.side >> l
+    }
+    /// Map width of level `l` in texels: `(V K^2 S) >> l` (the side without tile variants).
+    pub fn width(&self, l: u32) -> usize {
+        self.width >> l
     }
     /// Tile side of level `l` in texels.
     pub fn tile(&self, l: u32) -> usize {
@@ -215,7 +218,7 @@ impl<'a> ChainSampler<'a> {
         let (ty, ly) = (y.div_euclid(s), y.rem_euclid(s));
         let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         let (mx, my) = (col as i64 * s + lx, row as i64 * s + ly);
-        (my as usize * self.chain.side(l) + mx as usize) * self.chain.channels
+        (my as usize * self.chain.width(l) + mx as usize) * self.chain.channels
     }
 
     /// Channel `ch` of plane texel `(x, y)` of level `l` (nearest).
@@ -269,7 +272,7 @@ impl<'a> ChainSampler<'a> {
     /// that error (docs/design.md, "Mip chains"); not what the Wang sampler does.
     pub fn bilinear_in_map(&self, l: u32, u: f32, v: f32, ch: usize) -> f32 {
         let s = self.chain.tile(l) as i64;
-        let side = self.chain.side(l) as i64;
+        let (width, side) = (self.chain.width(l) as i64, self.chain.side(l) as i64);
         let (tx, ty) = ((u as f64 / s as f64).floor() as i64, (v as f64 / s as f64).floor() as i64);
         let (col, row) = self.placement.map_tile(self.mapping, tx as i32, ty as i32);
         let mx = u - (tx * s) as f32 + (col as i64 * s) as f32 - 0.5;
@@ -278,8 +281,8 @@ impl<'a> ChainSampler<'a> {
         let (fx, fy) = (mx - x0, my - y0);
         let data = &self.chain.levels[l as usize];
         let at = |i: i64, j: i64| {
-            let (i, j) = (i.rem_euclid(side), j.rem_euclid(side));
-            data[(j * side + i) as usize * self.chain.channels + ch]
+            let (i, j) = (i.rem_euclid(width), j.rem_euclid(side));
+            data[(j * width + i) as usize * self.chain.channels + ch]
         };
         let (x0, y0) = (x0 as i64, y0 as i64);
         let top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
