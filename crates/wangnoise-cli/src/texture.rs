@@ -63,13 +63,6 @@ pub fn plan(a: &MipArgs, output: &Path, tiling: &TilingSpec, channels: usize, li
             output.display()
         )));
     }
-    if tiling.variants != 1 && crate::texture::is_texture(output) {
-        return Err(CliError(format!(
-            "--variants {} with output {}: engine textures (.ktx2, .dds) hold one copy of the tile set: use --variants 1 or an image output",
-            tiling.variants,
-            output.display()
-        )));
-    }
     let most = mip_level_count(tiling.tile_size);
     let levels = if a.mips { a.mip_levels.unwrap_or(most) } else { 1 };
     if levels == 0 || levels > most {
@@ -82,16 +75,17 @@ pub fn plan(a: &MipArgs, output: &Path, tiling: &TilingSpec, channels: usize, li
         Some(n) => TextureFormat::from_name(n)?,
         None => TextureFormat::default_for(channels),
     };
-    let side = tiling.map_side();
+    // V K^2 S x K^2 S: tile variants' copies side by side (square without).
+    let (width, side) = (tiling.map_width(), tiling.map_side());
     // The rendered map, its chain in f32, and three copies of the encoded levels while the
     // file is built (the levels, the container library's own copy, the file's bytes).
-    let chain = chain_samples(side, channels as u64, levels).saturating_mul(4);
-    let encoded = texture_bytes(side, levels, format).saturating_mul(3);
+    let chain = chain_samples(width, side, channels as u64, levels).saturating_mul(4);
+    let encoded = texture_bytes(width, side, levels, format).saturating_mul(3);
     let bytes =
-        side.saturating_mul(side).saturating_mul(channels as u64 * 4).saturating_add(chain).saturating_add(encoded);
+        width.saturating_mul(side).saturating_mul(channels as u64 * 4).saturating_add(chain).saturating_add(encoded);
     // (An image output is estimated by its own writer's check, not as a texture.)
     if texture && bytes > limit {
-        let what = format!("a Wang map of {side}x{side} pixels with {levels} mip level(s) as {}", format.name());
+        let what = format!("a Wang map of {width}x{side} pixels with {levels} mip level(s) as {}", format.name());
         return Err(wangnoise::Error::TooLarge { what, bytes, limit }.into());
     }
     Ok(Plan { levels, format })

@@ -134,12 +134,13 @@ impl TextureFormat {
     pub fn block_compressed(self) -> bool {
         matches!(self, TextureFormat::Bc4 | TextureFormat::Bc6h | TextureFormat::Bc7)
     }
-    /// Bytes of a `side x side` level.
-    pub fn level_bytes(self, side: u64) -> u64 {
-        let blocks = side.div_ceil(4).saturating_mul(side.div_ceil(4));
+    /// Bytes of a `width x height` level.
+    pub fn level_bytes(self, width: u64, height: u64) -> u64 {
+        let blocks = width.div_ceil(4).saturating_mul(height.div_ceil(4));
+        let texels = width.saturating_mul(height);
         match self {
-            TextureFormat::R16 => side * side * 2,
-            TextureFormat::R32f | TextureFormat::Rgba8 => side * side * 4,
+            TextureFormat::R16 => texels.saturating_mul(2),
+            TextureFormat::R32f | TextureFormat::Rgba8 => texels.saturating_mul(4),
             TextureFormat::Bc4 => blocks * 8,
             TextureFormat::Bc6h | TextureFormat::Bc7 => blocks * 16,
         }
@@ -165,13 +166,15 @@ impl TextureFormat {
     }
 }
 
-/// The encoded bytes of every level of a chain (`levels[l]` is `side >> l` square,
-/// `channels` interleaved), in `format`. UNORM formats map `range` to [0, 1]; BC6H refuses
+/// The encoded bytes of every level of a chain (`levels[l]` is `width >> l` by `height >> l`
+/// texels: a map with tile variants is `V` times as wide as high; `channels` interleaved), in
+/// `format`. UNORM formats map `range` to [0, 1]; BC6H refuses
 /// negative values. Levels are compressed in parallel strips of block rows; the bytes do not
 /// depend on the thread count.
 pub fn encode_levels(
     levels: &[Vec<f32>],
-    side: usize,
+    width: usize,
+    height: usize,
     channels: usize,
     format: TextureFormat,
     range: ValueRange,
@@ -190,15 +193,15 @@ pub fn encode_levels(
         .iter()
         .enumerate()
         .map(|(l, data)| {
-            let s = side >> l;
-            if data.len() != s * s * channels {
+            let (w, h) = (width >> l, height >> l);
+            if w == 0 || h == 0 || data.len() != w * h * channels {
                 return Err(IoError::invalid(
                     "mip level length",
                     data.len(),
-                    format!("{s}x{s}x{channels} for level {l}"),
+                    format!("{w}x{h}x{channels} (none of them 0) for level {l} of a {width}x{height} map"),
                 ));
             }
-            Ok(encode_level(data, s, channels, format, range))
+            Ok(encode_level(data, w, h, channels, format, range))
         })
         .collect()
 }
@@ -213,24 +216,24 @@ fn rgba8_texel(px: &[f32], range: ValueRange) -> [u8; 4] {
     }
 }
 
-/// `s x s` texels, padded by edge replication to whole 4x4 blocks, as rows of `bpt`-byte
+/// `w x h` texels, padded by edge replication to whole 4x4 blocks, as rows of `bpt`-byte
 /// texels built by `texel`, compressed strip by strip (4 rows) in parallel by `compress`.
-fn compress_blocks<F, C>(s: usize, bpt: usize, block_bytes: usize, texel: F, compress: C) -> Vec<u8>
+fn compress_blocks<F, C>((w, h): (usize, usize), bpt: usize, block_bytes: usize, texel: F, compress: C) -> Vec<u8>
 where
     F: Fn(usize, usize, &mut [u8]) + Sync,
     C: Fn(&[u8], u32, u32, &mut [u8]) + Sync,
 {
-    let padded = s.div_ceil(4) * 4;
-    let strips = padded / 4;
+    let padded = w.div_ceil(4) * 4;
+    let strips = h.div_ceil(4);
     let strip_out = (padded / 4) * block_bytes;
     let mut out = vec![0u8; strips * strip_out];
     out.par_chunks_mut(strip_out).enumerate().for_each(|(k, dst)| {
         let mut rows = vec![0u8; 4 * padded * bpt];
         for r in 0..4 {
-            let y = (4 * k + r).min(s - 1);
+            let y = (4 * k + r).min(h - 1);
             for x in 0..padded {
                 let o = (r * padded + x) * bpt;
-                texel(x.min(s - 1), y, &mut rows[o..o + bpt]);
+                texel(x.min(w - 1), y, &mut rows[o..o + bpt]);
             }
         }
         compress(&rows, padded as u32, (padded * bpt) as u32, dst);
@@ -238,14 +241,21 @@ where
     out
 }
 
-fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, range: ValueRange) -> Vec<u8> {
-    let px = |x: usize, y: usize| &data[(y * s + x) * channels..(y * s + x + 1) * channels];
+fn encode_level(
+    data: &[f32],
+    w: usize,
+    h: usize,
+    channels: usize,
+    format: TextureFormat,
+    range: ValueRange,
+) -> Vec<u8> {
+    let px = |x: usize, y: usize| &data[(y * w + x) * channels..(y * w + x + 1) * channels];
     match format {
         TextureFormat::R16 => data.iter().flat_map(|&v| (range.quantise(v, 65535) as u16).to_le_bytes()).collect(),
         TextureFormat::R32f => data.iter().flat_map(|v| v.to_le_bytes()).collect(),
-        TextureFormat::Rgba8 => (0..s * s).flat_map(|i| rgba8_texel(px(i % s, i / s), range)).collect(),
+        TextureFormat::Rgba8 => (0..w * h).flat_map(|i| rgba8_texel(px(i % w, i / w), range)).collect(),
         TextureFormat::Bc4 => compress_blocks(
-            s,
+            (w, h),
             1,
             8,
             |x, y, t| t[0] = range.quantise(px(x, y)[0], 255) as u8,
@@ -255,7 +265,7 @@ fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, 
             },
         ),
         TextureFormat::Bc7 => compress_blocks(
-            s,
+            (w, h),
             4,
             16,
             |x, y, t| t.copy_from_slice(&rgba8_texel(px(x, y), range)),
@@ -265,7 +275,7 @@ fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, 
             },
         ),
         TextureFormat::Bc6h => compress_blocks(
-            s,
+            (w, h),
             8,
             16,
             |x, y, t| {
@@ -286,11 +296,12 @@ fn encode_level(data: &[f32], s: usize, channels: usize, format: TextureFormat, 
 
 pub use crate::ktx2::{ktx2_bytes, ktx2_volume_bytes, read_ktx2_volume};
 
-/// A DDS file (DX10 header) of the encoded levels, written by ddsfile.
-pub fn dds_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Result<Vec<u8>> {
+/// A DDS file (DX10 header) of the encoded levels of a `width x height` texture, written by
+/// ddsfile.
+pub fn dds_bytes(levels: &[Vec<u8>], width: u32, height: u32, format: TextureFormat) -> Result<Vec<u8>> {
     let params = ddsfile::NewDxgiParams {
-        height: side,
-        width: side,
+        height,
+        width,
         depth: None,
         format: format.dds_format(),
         mipmap_levels: Some(levels.len() as u32),
@@ -332,18 +343,19 @@ pub fn write_texture_map(
             "a file ending in .ktx2 or .dds (the containers that hold a chain)",
         )
     })?;
-    let side = sidecar.width;
-    if levels.is_empty() || levels[0].len() != side as usize * side as usize * channels {
+    // The sidecar's size: `V K^2 S x K^2 S` with tile variants, square without.
+    let (width, height) = (sidecar.width, sidecar.height);
+    if levels.is_empty() || levels[0].len() != width as usize * height as usize * channels {
         return Err(IoError::invalid(
             "mip chain",
-            levels.len(),
-            format!("level 0 of {side}x{side}x{channels} samples"),
+            levels.first().map_or(0, Vec::len),
+            format!("level 0 of {width}x{height}x{channels} samples (the sidecar's width x height)"),
         ));
     }
-    let encoded = encode_levels(levels, side as usize, channels, format, range)?;
+    let encoded = encode_levels(levels, width as usize, height as usize, channels, format, range)?;
     let bytes = match container {
-        Container::Ktx2 => ktx2_bytes(&encoded, side, format)?,
-        Container::Dds => dds_bytes(&encoded, side, format)?,
+        Container::Ktx2 => ktx2_bytes(&encoded, width, height, format)?,
+        Container::Dds => dds_bytes(&encoded, width, height, format)?,
     };
     let mut sidecar = sidecar.clone();
     sidecar.value.encoding = format.encoding().into();
@@ -378,7 +390,7 @@ pub fn write_texture_map(
     Ok(())
 }
 
-/// Bytes of a texture of `levels` levels over a `side x side` map in `format`.
-pub fn texture_bytes(side: u64, levels: u32, format: TextureFormat) -> u64 {
-    (0..levels.min(63)).map(|l| format.level_bytes(side >> l)).fold(0u64, |a, b| a.saturating_add(b))
+/// Bytes of a texture of `levels` levels over a `width x height` map in `format`.
+pub fn texture_bytes(width: u64, height: u64, levels: u32, format: TextureFormat) -> u64 {
+    (0..levels.min(63)).map(|l| format.level_bytes(width >> l, height >> l)).fold(0u64, |a, b| a.saturating_add(b))
 }

@@ -110,20 +110,22 @@ fn type_size(format: TextureFormat) -> u32 {
     }
 }
 
-/// A KTX2 file of the encoded levels of one square 2D texture (level 0 `side` x `side`,
-/// `levels[l]` of `format.level_bytes(side >> l)` bytes).
-pub fn ktx2_bytes(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Result<Vec<u8>> {
+/// A KTX2 file of the encoded levels of one 2D texture (level 0 `width` x `height`: a map
+/// with tile variants is wider than high; `levels[l]` of
+/// `format.level_bytes(width >> l, height >> l)` bytes).
+pub fn ktx2_bytes(levels: &[Vec<u8>], width: u32, height: u32, format: TextureFormat) -> Result<Vec<u8>> {
     for (l, bytes) in levels.iter().enumerate() {
-        let want = format.level_bytes(u64::from(side >> l));
-        if bytes.len() as u64 != want || side >> l == 0 {
+        let (w, h) = (width >> l, height >> l);
+        let want = format.level_bytes(u64::from(w), u64::from(h));
+        if bytes.len() as u64 != want || w == 0 || h == 0 {
             return Err(IoError::invalid(
                 "KTX2 level size",
                 bytes.len(),
-                format!("{want} bytes for level {l} of a {side}x{side} {} texture", format.name()),
+                format!("{want} bytes for level {l} ({w}x{h}) of a {width}x{height} {} texture", format.name()),
             ));
         }
     }
-    Ok(container(levels, [side, side, 0], format))
+    Ok(container(levels, [width, height, 0], format))
 }
 
 /// A KTX2 file of one 3D R32Float texture of `size` voxels (one level, x fastest, then y, then

@@ -14,14 +14,15 @@ use wangnoise_io::engine::{
 };
 use wangnoise_io::{read_sidecar, Format, Sidecar, ValueRange};
 
-fn chain(k: u32, tile: u32, channels: usize) -> (TilingSpec, MipChain) {
-    let t = TilingSpec { colors: k, tile_size: tile, band: None, ..TilingSpec::default() };
-    let side = t.map_side() as usize;
+/// A chain of `variants` copies of the tile set (a map `variants` times as wide as high).
+fn chain(k: u32, tile: u32, channels: usize, variants: u32) -> (TilingSpec, MipChain) {
+    let t = TilingSpec { colors: k, tile_size: tile, band: None, variants, ..TilingSpec::default() };
+    let (width, side) = (t.map_width() as usize, t.map_side() as usize);
     // A smooth test pattern in [-1, 1].
-    let data: Vec<f32> = (0..side * side * channels)
+    let data: Vec<f32> = (0..width * side * channels)
         .map(|i| {
             let (p, c) = (i / channels, i % channels);
-            let (x, y) = ((p % side) as f32, (p / side) as f32);
+            let (x, y) = ((p % width) as f32, (p / width) as f32);
             ((x * 0.05 + c as f32).sin() * (y * 0.03).cos()).clamp(-1.0, 1.0)
         })
         .collect();
@@ -60,8 +61,8 @@ fn libktx_read3(bytes: &[u8]) -> (u32, [u32; 3], u32, Vec<Vec<u8>>) {
 }
 
 /// The KTX2 file libktx writes of the same levels (its descriptor derived from the vkFormat).
-fn libktx_write(levels: &[Vec<u8>], side: u32, format: TextureFormat) -> Vec<u8> {
-    libktx_write3(levels, [side, side, 1], 2, format)
+fn libktx_write(levels: &[Vec<u8>], (width, height): (u32, u32), format: TextureFormat) -> Vec<u8> {
+    libktx_write3(levels, [width, height, 1], 2, format)
 }
 
 /// The same for a texture of `size` (depth 1 for 2D) in `dims` dimensions.
@@ -142,19 +143,22 @@ fn parts(f: &[u8]) -> Parts {
 #[test]
 fn ktx2_files_match_what_libktx_writes() {
     let range = ValueRange::new(-1.0, 1.0).unwrap();
-    for (k, tile, channels, formats) in [
-        (2, 32, 1, vec![TextureFormat::R16, TextureFormat::R32f, TextureFormat::Rgba8, TextureFormat::Bc4]),
-        (3, 24, 1, vec![TextureFormat::Bc6h, TextureFormat::Bc7]),
-        (2, 16, 3, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
+    // With tile variants (V > 1) the levels are V times as wide as high, down to V K^2 x K^2.
+    for (k, tile, channels, v, formats) in [
+        (2, 32, 1, 1, vec![TextureFormat::R16, TextureFormat::R32f, TextureFormat::Rgba8, TextureFormat::Bc4]),
+        (3, 24, 1, 1, vec![TextureFormat::Bc6h, TextureFormat::Bc7]),
+        (2, 16, 3, 1, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
+        (2, 16, 1, 3, vec![TextureFormat::R16, TextureFormat::Bc4, TextureFormat::Bc6h]),
+        (2, 16, 3, 2, vec![TextureFormat::Bc7]),
     ] {
-        let (t, c) = chain(k, tile, channels);
-        let side = t.map_side() as u32;
+        let (t, c) = chain(k, tile, channels, v);
+        let (width, side) = (t.map_width() as u32, t.map_side() as u32);
         // BC6H holds non-negative values only.
         let levels: Vec<Vec<f32>> = c.levels().iter().map(|l| l.iter().map(|v| v.abs()).collect()).collect();
         for f in formats {
-            let encoded = encode_levels(&levels, side as usize, channels, f, range).unwrap();
-            let ours = ktx2_bytes(&encoded, side, f).unwrap();
-            let theirs = libktx_write(&encoded, side, f);
+            let encoded = encode_levels(&levels, width as usize, side as usize, channels, f, range).unwrap();
+            let ours = ktx2_bytes(&encoded, width, side, f).unwrap();
+            let theirs = libktx_write(&encoded, (width, side), f);
             let (a, b) = (parts(&ours), parts(&theirs));
             assert_eq!(a.header, b.header, "{f:?} header");
             assert_eq!(a.dfd, b.dfd, "{f:?} data format descriptor");
@@ -177,8 +181,8 @@ fn ktx2_files_match_what_libktx_writes() {
             let writer = String::from_utf8_lossy(&a.kvd).into_owned();
             assert!(writer.contains("KTXwriter\0wangnoise "), "{writer:?}");
             let (vk, w, h, read) = libktx_read(&ours);
-            assert_eq!((vk, w, h), (f.vk_format(), side, side), "{f:?}");
-            assert!(read == encoded, "{f:?}: libktx reads other bytes from our file");
+            assert_eq!((vk, w, h), (f.vk_format(), width, side), "{f:?} V={v}");
+            assert!(read == encoded, "{f:?} V={v}: libktx reads other bytes from our file");
         }
     }
 }
@@ -201,7 +205,7 @@ fn ktx2_volumes_match_what_libktx_writes() {
     assert_eq!(a.header, b.header, "header");
     assert_eq!(a.dfd, b.dfd, "data format descriptor");
     assert_eq!(read_ktx2_volume(&theirs).unwrap(), (size, data.clone()));
-    let flat = ktx2_bytes(&[vec![0; 16]], 2, TextureFormat::R32f).unwrap();
+    let flat = ktx2_bytes(&[vec![0; 16]], 2, 2, TextureFormat::R32f).unwrap();
     let e = read_ktx2_volume(&flat).unwrap_err();
     assert!(e.contains("depth 0") && e.contains("depth > 0"), "{e}");
     assert!(ktx2_volume_bytes(&data, [5, 4, 0]).is_err() && ktx2_volume_bytes(&data, [5, 4, 4]).is_err());
@@ -210,7 +214,10 @@ fn ktx2_volumes_match_what_libktx_writes() {
 fn sidecar(t: &TilingSpec) -> Sidecar {
     let side = t.map_side() as u32;
     let range = ValueRange::new(-1.0, 1.0).unwrap();
-    Sidecar::new(json!({"kind": "test"}), 1, t.colors, t.tile_size, 8, 0, side, side, Format::Npy, range).unwrap()
+    Sidecar::new(json!({"kind": "test"}), 1, t.colors, t.tile_size, 8, 0, side, side, Format::Npy, range)
+        .unwrap()
+        .with_variants(t.variants)
+        .unwrap()
 }
 
 #[test]
@@ -218,22 +225,26 @@ fn ktx2_and_dds_hold_every_level_in_their_format() {
     let dir = std::env::temp_dir().join(format!("wangnoise-engine-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let range = ValueRange::new(-1.0, 1.0).unwrap();
-    for (k, tile, channels, formats) in [
-        (2, 32, 1, vec![TextureFormat::R16, TextureFormat::R32f, TextureFormat::Rgba8, TextureFormat::Bc4]),
-        (3, 24, 1, vec![TextureFormat::Bc4, TextureFormat::R32f]),
-        (2, 16, 3, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
+    // With tile variants: V copies side by side, every level V times as wide as high.
+    for (k, tile, channels, v, formats) in [
+        (2, 32, 1, 1, vec![TextureFormat::R16, TextureFormat::R32f, TextureFormat::Rgba8, TextureFormat::Bc4]),
+        (3, 24, 1, 1, vec![TextureFormat::Bc4, TextureFormat::R32f]),
+        (2, 16, 3, 1, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
+        (2, 16, 1, 2, vec![TextureFormat::R32f, TextureFormat::Bc4]),
+        (3, 8, 3, 3, vec![TextureFormat::Rgba8, TextureFormat::Bc7]),
     ] {
-        let (t, c) = chain(k, tile, channels);
-        let side = t.map_side() as u32;
+        let (t, c) = chain(k, tile, channels, v);
+        let (width, side) = (t.map_width() as u32, t.map_side() as u32);
         for f in formats {
-            let encoded = encode_levels(c.levels(), side as usize, channels, f, range).unwrap();
+            let encoded = encode_levels(c.levels(), width as usize, side as usize, channels, f, range).unwrap();
             for (l, e) in encoded.iter().enumerate() {
-                assert_eq!(e.len() as u64, f.level_bytes((side >> l) as u64), "{f:?} level {l}");
+                let want = f.level_bytes((width >> l) as u64, (side >> l) as u64);
+                assert_eq!(e.len() as u64, want, "{f:?} V={v} level {l}");
             }
-            let ktx = dir.join(format!("m{k}_{}.ktx2", f.name()));
+            let ktx = dir.join(format!("m{k}_{v}_{}.ktx2", f.name()));
             write_texture_map(&ktx, c.levels(), channels, &sidecar(&t), f, range).unwrap();
             let (vk, w, h, levels) = libktx_read(&std::fs::read(&ktx).unwrap());
-            assert_eq!((vk, w, h), (f.vk_format(), side, side), "{f:?}");
+            assert_eq!((vk, w, h), (f.vk_format(), width, side), "{f:?} V={v}");
             assert_eq!(levels, encoded, "{f:?}: libktx reads other bytes than were written");
             if f == TextureFormat::R32f {
                 for (l, bytes) in levels.iter().enumerate() {
@@ -241,15 +252,16 @@ fn ktx2_and_dds_hold_every_level_in_their_format() {
                     assert_eq!(v, c.level(l as u32), "level {l}");
                 }
             }
-            let s = read_sidecar(dir.join(format!("m{k}_{}.json", f.name()))).unwrap();
+            let s = read_sidecar(dir.join(format!("m{k}_{v}_{}.json", f.name()))).unwrap();
+            assert_eq!((s.width, s.height, s.variants), (width, side, v), "{f:?}");
             assert_eq!(s.value.encoding, f.encoding());
             assert_eq!(s.extra["mips"], json!({"levels": c.level_count(), "filter": "box"}));
             assert_eq!(s.extra["texture"]["format"], json!(f.name()));
 
-            let dds = dir.join(format!("d{k}_{}.dds", f.name()));
+            let dds = dir.join(format!("d{k}_{v}_{}.dds", f.name()));
             write_texture_map(&dds, c.levels(), channels, &sidecar(&t), f, range).unwrap();
             let d = ddsfile::Dds::read(std::fs::File::open(&dds).unwrap()).unwrap();
-            assert_eq!((d.get_width(), d.get_height(), d.get_num_mipmap_levels()), (side, side, c.level_count()));
+            assert_eq!((d.get_width(), d.get_height(), d.get_num_mipmap_levels()), (width, side, c.level_count()));
             assert_eq!(d.get_dxgi_format().map(|x| x as u32), Some(f.dxgi_format()));
             assert_eq!(d.data, encoded.concat(), "{f:?}: ddsfile reads other bytes");
         }
@@ -260,15 +272,28 @@ fn ktx2_and_dds_hold_every_level_in_their_format() {
 #[test]
 fn refusals_name_the_value() {
     let range = ValueRange::new(-1.0, 1.0).unwrap();
-    let (t, c) = chain(2, 16, 1);
+    let (t, c) = chain(2, 16, 1, 1);
     let side = t.map_side() as usize;
-    let e = encode_levels(c.levels(), side, 1, TextureFormat::Bc6h, range).unwrap_err().to_string();
+    let e = encode_levels(c.levels(), side, side, 1, TextureFormat::Bc6h, range).unwrap_err().to_string();
     assert!(e.contains("bc6h") && e.contains("0 or more"), "{e}");
-    let e = encode_levels(c.levels(), side, 1, TextureFormat::Bc7, range).map(|_| ()).err();
+    let e = encode_levels(c.levels(), side, side, 1, TextureFormat::Bc7, range).map(|_| ()).err();
     assert!(e.is_none(), "grey in BC7 is accepted (replicated)");
-    let (t3, c3) = chain(2, 16, 3);
-    let e = encode_levels(c3.levels(), t3.map_side() as usize, 3, TextureFormat::Bc4, range).unwrap_err().to_string();
+    let (t3, c3) = chain(2, 16, 3, 1);
+    let e =
+        encode_levels(c3.levels(), side, t3.map_side() as usize, 3, TextureFormat::Bc4, range).unwrap_err().to_string();
     assert!(e.contains("rgba8, bc7"), "{e}");
+    // A chain of a variant map against a square size, and a sidecar of another width.
+    let (tv, cv) = chain(2, 16, 1, 2);
+    let e = encode_levels(cv.levels(), side, side, 1, TextureFormat::R16, range).unwrap_err().to_string();
+    assert!(e.contains("mip level length 8192") && e.contains("64x64x1"), "{e}");
+    let e =
+        write_texture_map(std::env::temp_dir().join("v.ktx2"), cv.levels(), 1, &sidecar(&t), TextureFormat::R16, range)
+            .unwrap_err()
+            .to_string();
+    assert!(e.contains("mip chain 8192") && e.contains("64x64x1"), "{e}");
+    let e = ktx2_bytes(&[vec![0; 8]], 2 * side as u32, side as u32, TextureFormat::R16).unwrap_err().to_string();
+    assert!(e.contains("KTX2 level size 8") && e.contains("128x64"), "{e}");
+    assert_eq!(tv.map_width(), 2 * side as u64);
     let dir = std::env::temp_dir();
     let e = write_texture_map(dir.join("x.png"), c.levels(), 1, &sidecar(&t), TextureFormat::R16, range)
         .unwrap_err()
@@ -284,9 +309,9 @@ fn refusals_name_the_value() {
 fn encoding_is_deterministic_across_thread_counts() {
     let range = ValueRange::new(-1.0, 1.0).unwrap();
     for (channels, f) in [(1, TextureFormat::Bc4), (3, TextureFormat::Bc7), (1, TextureFormat::R16)] {
-        let (t, c) = chain(3, 32, channels);
+        let (t, c) = chain(3, 32, channels, 1);
         let side = t.map_side() as usize;
-        let run = || encode_levels(c.levels(), side, channels, f, range).unwrap();
+        let run = || encode_levels(c.levels(), side, side, channels, f, range).unwrap();
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
         let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap().install(run);
         assert!(one == many, "{f:?}");

@@ -32,14 +32,9 @@ pub fn mip_level_count(tile_size: u32) -> u32 {
     tile_size.trailing_zeros() + 1
 }
 
-/// Samples (all channels) of every level of a chain of `levels` levels over a `side x side` map:
-/// `side^2 (1 + 1/4 + ...)`.
-pub fn chain_samples(side: u64, channels: u64, levels: u32) -> u64 {
-    chain_samples_rect(side, side, channels, levels)
-}
-
-/// [`chain_samples`] of a `width x height` map (tile variants: `V K^2 S x K^2 S`).
-pub fn chain_samples_rect(width: u64, height: u64, channels: u64, levels: u32) -> u64 {
+/// Samples (all channels) of every level of a chain of `levels` levels over a `width x height`
+/// map (tile variants: `V K^2 S x K^2 S`): `width height (1 + 1/4 + ...)`.
+pub fn chain_samples(width: u64, height: u64, channels: u64, levels: u32) -> u64 {
     (0..levels.min(63))
         .map(|l| (width >> l).saturating_mul(height >> l))
         .fold(0u64, |a, b| a.saturating_add(b))
@@ -347,7 +342,7 @@ mod tests {
         assert_eq!(mip_level_count(128), 8);
         assert_eq!(mip_level_count(96), 6);
         assert_eq!(mip_level_count(7), 1);
-        assert_eq!(chain_samples(8, 1, 4), 64 + 16 + 4 + 1);
+        assert_eq!(chain_samples(8, 8, 1, 4), 64 + 16 + 4 + 1);
     }
 
     #[test]
