@@ -12,25 +12,26 @@ fn npy(path: &std::path::Path) -> Vec<f32> {
 }
 
 /// Level L of the plane read from a float map through its chain equals the direct plane
-/// reduced L times, for K = 2 and 3 and two mappings.
+/// reduced L times, for K = 2 and 3, two mappings, and a map of 2 tile variants (twice as wide
+/// as high, its chain too).
 #[test]
 fn plane_level_from_the_map_equals_the_reduced_direct_plane() {
     let d = tmp("mips-plane");
-    for (k, mapping) in [("2", "pcg"), ("3", "md5")] {
-        let map = d.join(format!("m{k}.exr"));
-        let args = ["--colors", k, "--tile-size", "64", "--cell-size", "16", "--seed", "5"];
+    for (k, mapping, v) in [("2", "pcg", "1"), ("3", "md5", "1"), ("2", "md5", "2")] {
+        let map = d.join(format!("m{k}-{v}.exr"));
+        let args = ["--colors", k, "--tile-size", "64", "--cell-size", "16", "--seed", "5", "--variants", v];
         ok(&[&["generate", "perlin-xor"][..], &args, &["-o", map.to_str().unwrap()]].concat());
         for level in ["0", "2", "6"] {
-            let a = d.join(format!("a{k}-{level}.npy"));
-            let b = d.join(format!("b{k}-{level}.npy"));
+            let a = d.join(format!("a{k}-{v}-{level}.npy"));
+            let b = d.join(format!("b{k}-{v}-{level}.npy"));
             let side = map.with_extension("json");
             let common = ["--tiles", "6x5", "--origin", "-3,2", "--mapping", mapping, "--level", level];
             ok(&[&["plane", "--from", side.to_str().unwrap()][..], &common, &["-o", a.to_str().unwrap()]].concat());
             ok(&[&["plane", "perlin-xor"][..], &args, &common, &["-o", b.to_str().unwrap()]].concat());
             let (va, vb) = (npy(&a), npy(&b));
             let tile = 64usize >> level.parse::<u32>().unwrap();
-            assert_eq!(va.len(), 6 * 5 * tile * tile, "K={k} level {level}");
-            assert!(va == vb, "K={k} {mapping} level {level}: the map's chain differs from the reduced plane");
+            assert_eq!(va.len(), 6 * 5 * tile * tile, "K={k} V={v} level {level}");
+            assert!(va == vb, "K={k} V={v} {mapping} level {level}: the map's chain differs from the reduced plane");
         }
     }
 }
@@ -58,6 +59,18 @@ fn generate_mips_writes_the_chain_and_its_sidecar() {
     let path = d.join("few.ktx2");
     ok(&["generate", "perlin", "--mips", "--mip-levels", "3", "-o", path.to_str().unwrap()]);
     assert_eq!(read_sidecar(path.with_extension("json")).unwrap().extra["mips"]["levels"].as_u64(), Some(3));
+    // Tile variants: V copies side by side, every level V times as wide as high (KTX2
+    // pixelWidth, pixelHeight and levelCount at bytes 20, 24 and 40; DDS dwHeight, dwWidth and
+    // dwMipMapCount at 12, 16 and 28), the sidecar's width V K^2 S.
+    let u32_at = |b: &[u8], o: usize| u32::from_le_bytes(b[o..o + 4].try_into().unwrap());
+    for (out, offsets) in [("v.ktx2", [20, 24, 40]), ("w.dds", [16, 12, 28])] {
+        let path = d.join(out);
+        ok(&["generate", "perlin", "--variants", "3", "--tile-size", "32", "--mips", "-o", path.to_str().unwrap()]);
+        let s = read_sidecar(path.with_extension("json")).unwrap();
+        assert_eq!((s.variants, s.width, s.height, s.extra["mips"]["levels"].as_u64()), (3, 384, 128, Some(6)));
+        let b = std::fs::read(&path).unwrap();
+        assert_eq!(offsets.map(|o| u32_at(&b, o)), [384, 128, 6], "{out}");
+    }
     // Without --mips a texture holds level 0.
     let path = d.join("one.dds");
     ok(&["generate", "--recipe", "marble", "--texture-format", "bc7", "-o", path.to_str().unwrap()]);

@@ -1,7 +1,7 @@
 //! Tile variants through the command (issue 16): `generate --variants V` writes a map of V
 //! copies of the tile set side by side and a sidecar that lists every copy's tiles; `plane`
-//! from that map equals the plane evaluated directly; bad counts and engine textures are
-//! refused by name; `shader --from` bakes the variants in.
+//! from that map equals the plane evaluated directly; bad counts are refused by name;
+//! `shader --from` bakes the variants in (engine textures of variant maps: cli_mips.rs).
 
 mod common;
 
@@ -56,7 +56,7 @@ fn variant_map_sidecar_and_plane() {
 }
 
 #[test]
-fn bad_variant_counts_and_textures_are_refused_and_shaders_take_variants() {
+fn bad_variant_counts_are_refused_and_shaders_take_variants() {
     let d = tmp("variants-refused");
     let o = d.join("x.npy");
     let o = o.to_str().unwrap();
@@ -70,10 +70,6 @@ fn bad_variant_counts_and_textures_are_refused_and_shaders_take_variants() {
     refused(
         &["generate", "perlin", "--variants", "64", "--colors", "8", "--tile-size", "1024", "-o", o],
         &["a Wang map of 4194304x65536 pixels", "--max-memory-mib"],
-    );
-    refused(
-        &["generate", "perlin", "--variants", "2", "-o", d.join("x.ktx2").to_str().unwrap()],
-        &["--variants 2", ".ktx2"],
     );
     ok(&["generate", "perlin", "--variants", "2", "--tile-size", "32", "-o", o]);
     // The shader library places variants too: the export bakes their count in.
