@@ -48,7 +48,8 @@ fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
 // color). These two functions carry the arithmetic; each language's texture functions around
 // them only load texels (WGSL: sample_texture.wgsl; others: the exported include).
 
-// Map texel, in a level of `side` texels square, of plane texel `p` of that level under the
+// Map texel, in a level of `side` texels high (K^2 tiles; V K^2 tiles wide with V tile
+// variants, the copy picked by wn_plane_map_tile), of plane texel `p` of that level under the
 // baked mapping.
 fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
     let k = i32(wn_plane_colors());
@@ -61,7 +62,7 @@ fn wn_level_texel(side: i32, p: vec2<i32>) -> vec2<i32> {
 }
 
 // The footprint of a sample whose plane uv has screen derivatives `ddx`, `ddy`, on a chain of
-// `side0` texels at level 0: (taps, level of detail, major axis in uv). n = min(ceil(major /
+// `side0` texels high at level 0 (plane uv is in map heights): (taps, level of detail, major axis in uv). n = min(ceil(major /
 // minor - 0.01), 16) taps along the major axis at lod = log2(major / n) (texels of level 0).
 fn wn_footprint(ddx: vec2<f32>, ddy: vec2<f32>, side0: f32) -> vec4<f32> {
     let dx = ddx * side0;

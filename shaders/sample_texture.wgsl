@@ -27,9 +27,10 @@ fn wn_texture_sample_level(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, level:
 // chains"); the sampler argument of the functions above is not needed. Bind the chain with
 // all its levels; 4 loads a bilinear tap, 8 trilinear, times the anisotropic taps (up to 16).
 
-// Bilinear filtering of level `l` at plane uv `uv`.
+// Bilinear filtering of level `l` at plane uv `uv` (in map heights: the level's height is its
+// side; with V tile variants the level is V times as wide).
 fn wn_chain_bilinear(t: texture_2d<f32>, uv: vec2<f32>, l: i32) -> vec4<f32> {
-    let side = i32(textureDimensions(t, l).x);
+    let side = i32(textureDimensions(t, l).y);
     let q = uv * f32(side) - 0.5;
     let b = floor(q);
     let f = q - b;
@@ -58,7 +59,7 @@ fn wn_chain_trilinear(t: texture_2d<f32>, uv: vec2<f32>, lod: f32) -> vec4<f32> 
 
 // Any stage: explicit plane-uv derivatives; anisotropic taps along the footprint's major axis.
 fn wn_texture_sample_mips_grad(t: texture_2d<f32>, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>) -> vec4<f32> {
-    let fp = wn_footprint(ddx, ddy, f32(textureDimensions(t, 0).x));
+    let fp = wn_footprint(ddx, ddy, f32(textureDimensions(t, 0).y));
     let n = i32(fp.x);
     var sum = vec4<f32>(0.0);
     for (var i = 0; i < n; i++) {

@@ -249,11 +249,12 @@ impl Gpu {
     }
 
     /// A single-channel chain as an R32Float texture with its levels as given (`levels[l]` of
-    /// `side >> l` texels square: `wangnoise::raster::MipChain::levels`).
-    pub fn chain_texture(&self, levels: &[Vec<f32>], side: u32) -> wgpu::Texture {
+    /// `width >> l` by `side >> l` texels, `width` the map's `V K^2 S` with tile variants:
+    /// `wangnoise::raster::MipChain::levels`).
+    pub fn chain_texture(&self, levels: &[Vec<f32>], width: u32, side: u32) -> wgpu::Texture {
         let tex = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("wang chain"),
-            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d { width, height: side, depth_or_array_layers: 1 },
             mip_level_count: levels.len() as u32,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -262,8 +263,8 @@ impl Gpu {
             view_formats: &[],
         });
         for (l, level) in levels.iter().enumerate() {
-            let s = side >> l;
-            assert_eq!(level.len(), (s * s) as usize, "level {l}");
+            let (w, s) = (width >> l, side >> l);
+            assert_eq!(level.len(), (w * s) as usize, "level {l}");
             self.queue.write_texture(
                 wgpu::TexelCopyTextureInfo {
                     texture: &tex,
@@ -272,8 +273,8 @@ impl Gpu {
                     aspect: wgpu::TextureAspect::All,
                 },
                 bytemuck::cast_slice(level),
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(s * 4), rows_per_image: Some(s) },
-                wgpu::Extent3d { width: s, height: s, depth_or_array_layers: 1 },
+                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(w * 4), rows_per_image: Some(s) },
+                wgpu::Extent3d { width: w, height: s, depth_or_array_layers: 1 },
             );
         }
         tex

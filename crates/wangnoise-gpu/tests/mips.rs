@@ -56,7 +56,7 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
             let map = render_map(&field, &tiling, RenderPath::Optimized, None);
             let chain = MipChain::new(map, 1, &tiling, None).unwrap();
             let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
-            let tex = g.chain_texture(chain.levels(), side);
+            let tex = g.chain_texture(chain.levels(), side, side);
             let sampler = ChainSampler::new(&chain, &cpu_mapping).unwrap();
             for (v, &(sx, sy)) in views.iter().enumerate() {
                 let origin = [-1000.0f32 - 37.0 * seed as f32, 517.0];
@@ -98,4 +98,47 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
     }
     eprintln!("largest GPU - CPU difference {worst:e}");
     assert!(worst <= 1e-4, "the GPU chain sampler differs from the CPU reference by {worst}");
+}
+
+/// Tile variants (issue 16): the chain of a map of `V` copies side by side (every level `V`
+/// times as wide as high; the sampler's side is the level's height, the mapping's variant picks
+/// the copy) read by the GPU's chain sampler equals the CPU reference, at trilinear and
+/// anisotropic footprints, edge tiles V = 2 and corner tiles V = 3 (small: tiles of 32 px).
+#[test]
+fn variant_chains_equal_the_cpu() {
+    let Some(g) = gpu() else { return };
+    let (w, h) = (96u32, 80u32);
+    let views = [(4.0f32, 4.0f32), (5.6, 5.6), (8.0, 2.0), (2.0, 9.0), (16.0, 16.0)];
+    let mut worst = 0.0f32;
+    for (kind, k, v, m) in [(TileKind::Edge, 2u32, 2u32, MappingSpec::Pcg), (TileKind::Corner, 2, 3, MappingSpec::Md5)]
+    {
+        let tiling = TilingSpec { colors: k, tile_size: 32, band: None, kind, variants: v };
+        let (width, side) = (tiling.map_width() as u32, tiling.map_side() as u32);
+        let mut spec = NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 4, 3);
+        spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: 2, lacunarity: 2, gain: 0.5 };
+        let mapping = MappingParams::new(m.clone(), k, 11);
+        let cpu_mapping = mapping.build().unwrap();
+        let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&cpu_mapping)).unwrap();
+        let chain = MipChain::new(render_map(&field, &tiling, RenderPath::Optimized, None), 1, &tiling, None).unwrap();
+        assert_eq!((chain.width(0), chain.side(0)), (width as usize, side as usize));
+        let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+        let tex = g.chain_texture(chain.levels(), width, side);
+        let sampler = ChainSampler::new(&chain, &cpu_mapping).unwrap();
+        for &(sx, sy) in &views {
+            let origin = [-300.0f32, 141.0];
+            let view = View { origin, scale: sx, width: w, height: h, filter: Filter::Nearest, samples: 1 };
+            let got = g.render_plane_stretched(Fragment::WangMips, &blob, &tex, side, &view, sy);
+            let mut here = 0.0f32;
+            for j in 0..h {
+                for i in 0..w {
+                    let (x, y) = (origin[0] + (i as f32 + 0.5) * sx, origin[1] + (j as f32 + 0.5) * sy);
+                    let want = sampler.sample_grad(x, y, (sx, 0.0), (0.0, sy), 0);
+                    here = here.max((got[(j * w + i) as usize] - want).abs());
+                }
+            }
+            eprintln!("{kind} K={k} V={v} view {sx}x{sy}: largest GPU - CPU difference {here:e}");
+            worst = worst.max(here);
+        }
+    }
+    assert!(worst <= 1e-4, "the GPU chain sampler of a variant map differs from the CPU reference by {worst}");
 }

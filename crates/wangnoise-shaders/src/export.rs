@@ -227,7 +227,7 @@ vec4 wn_texture(sampler2D map, vec2 uv) {
 #endif
 // ---- Tile-aware chain sampler: seamless at every mip level (texelFetch through the mapping) ----
 vec4 wn_chain_bilinear(sampler2D map, vec2 uv, int l) {
-    int side = textureSize(map, l).x;
+    int side = textureSize(map, l).y; // the height: V times as wide with V tile variants
     vec2 q = uv * float(side) - 0.5;
     vec2 b = floor(q);
     vec2 f = q - b;
@@ -252,7 +252,7 @@ vec4 wn_chain_trilinear(sampler2D map, vec2 uv, float lod, float last) {
 }
 // `levels`: the chain's level count (GLSL ES 3.00 has no textureQueryLevels).
 vec4 wn_texture_mips_grad(sampler2D map, int levels, vec2 uv, vec2 ddx, vec2 ddy) {
-    vec4 fp = wn_footprint(ddx, ddy, float(textureSize(map, 0).x));
+    vec4 fp = wn_footprint(ddx, ddy, float(textureSize(map, 0).y));
     int n = int(fp.x);
     vec4 sum = vec4(0.0);
     for (int i = 0; i < n; i++) {
@@ -283,7 +283,7 @@ float4 wn_sample(Texture2D<float4> tex, SamplerState samp, float2 uv) {
 float4 wn_chain_bilinear(Texture2D<float4> tex, float2 uv, int l) {
     uint w, h, n;
     tex.GetDimensions(uint(l), w, h, n);
-    int side = int(w);
+    int side = int(h); // the height: V times as wide with V tile variants
     float2 q = uv * float(side) - 0.5;
     float2 b = floor(q);
     float2 f = q - b;
@@ -312,7 +312,7 @@ float4 wn_chain_trilinear(Texture2D<float4> tex, float2 uv, float lod) {
 float4 wn_sample_mips_grad(Texture2D<float4> tex, float2 uv, float2 dx, float2 dy) {
     uint w, h, levels;
     tex.GetDimensions(0u, w, h, levels);
-    float4 fp = wn_footprint(dx, dy, float(w));
+    float4 fp = wn_footprint(dx, dy, float(h));
     int n = int(fp.x);
     float4 sum = float4(0.0, 0.0, 0.0, 0.0);
     for (int i = 0; i < n; i++) {
@@ -339,7 +339,7 @@ float4 wn_sample(metal::texture2d<float> tex, metal::sampler samp, metal::float2
 }
 // ---- Tile-aware chain sampler: seamless at every mip level (read through the mapping) ----
 float4 wn_chain_bilinear(metal::texture2d<float> tex, metal::float2 uv, int l) {
-    int side = int(tex.get_width(uint(l)));
+    int side = int(tex.get_height(uint(l))); // the height: V times as wide with V tile variants
     metal::float2 q = uv * float(side) - 0.5;
     metal::float2 b = metal::floor(q);
     metal::float2 f = q - b;
@@ -364,7 +364,7 @@ float4 wn_chain_trilinear(metal::texture2d<float> tex, metal::float2 uv, float l
     return a + t * (wn_chain_bilinear(tex, uv, int(l0) + 1) - a);
 }
 float4 wn_sample_mips_grad(metal::texture2d<float> tex, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
-    metal::float4 fp = wn_footprint(dx, dy, float(tex.get_width(0)));
+    metal::float4 fp = wn_footprint(dx, dy, float(tex.get_height(0)));
     int n = int(fp.x);
     float4 sum = float4(0.0);
     for (int i = 0; i < n; i++) {
