@@ -403,40 +403,54 @@ fn invariant_6_better_gradient() {
 /// (the configuration of docs/analysis.md's lowest repetition index; 96 px for cell noises),
 /// against the same unbounded references.
 #[test]
-fn invariant_6_corner_tiles() {
+fn invariant_6_corner_tiles_and_tile_variants() {
     use wangnoise::tiling::TileKind;
     for name in NoiseKind::NAMES {
         let k = kind(name);
-        let render = |seed: u32, addressing: &Addressing, side: usize| {
-            let f = Field::new(&NoiseSpec::new(k.clone(), CELL, seed), addressing).unwrap();
-            render_region(&f, 0, 0, side, side, RenderPath::Optimized, None)
-        };
-        let refs: Vec<Vec<f32>> = REF_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded, SIDE)).collect();
+        let refs: Vec<Vec<f32>> = REF_SEEDS
+            .iter()
+            .map(|&s| {
+                let f = Field::new(&NoiseSpec::new(k.clone(), CELL, s), &Addressing::Unbounded).unwrap();
+                render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
+            })
+            .collect();
         let rs = spectrum(&refs);
         // Cell noises need more than 3 cells a tile: Gabor's 48-px planes leave the thresholds
         // with corner tiles (L2 0.49 against 0.375) and further with edge tiles (0.81);
         // Worley's reach does not fit them at all.
         let small = if matches!(k.reach(), wangnoise::address::Reach::Lattice { .. }) { 48 } else { 96 };
-        for (colors, tile) in [(2u32, 128u32), (3, small)] {
-            let t = TilingSpec { colors, tile_size: tile, band: None, kind: TileKind::Corner, variants: 1 };
-            let side = t.map_side() as usize;
-            let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(t), side)).collect();
+        let tilings = [
+            TilingSpec { colors: 2, tile_size: 128, band: None, kind: TileKind::Corner, variants: 1 },
+            TilingSpec { colors: 3, tile_size: small, band: None, kind: TileKind::Corner, variants: 1 },
+            // Tile variants: two copies of the edge set (a 1024 x 512 map).
+            TilingSpec { colors: 2, tile_size: 128, band: None, kind: TileKind::Edge, variants: 2 },
+        ];
+        for t in tilings {
+            let what = format!("{name} {:?} K={} V={}", t.kind, t.colors, t.variants);
+            let (w, h) = (t.map_width() as usize, t.map_side() as usize);
+            let maps: Vec<Vec<f32>> = MAP_SEEDS
+                .iter()
+                .map(|&s| {
+                    let f = Field::new(&NoiseSpec::new(k.clone(), CELL, s), &Addressing::WangMap(t)).unwrap();
+                    render_map(&f, &t, RenderPath::Optimized, None)
+                })
+                .collect();
             let planes: Vec<Vec<f32>> = maps
                 .iter()
                 .zip(MAP_SEEDS)
                 .map(|(m, s)| {
-                    let mapping = TileMapping::new(&MappingSpec::Pcg, colors, s).unwrap();
+                    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, s).unwrap();
                     WangSampler::new(m, 1, &t, &mapping).unwrap().region(0, 0, SIDE, SIDE)
                 })
                 .collect();
-            if side == SIDE {
+            if (w, h) == (SIDE, SIDE) {
                 let c = check(&maps, &refs, &rs);
-                eprintln!("{name} corner K={colors} map: {c:?}");
-                assert!(c.passes(), "{name} corner K={colors}: the map's statistics left the thresholds: {c:?}");
+                eprintln!("{what} map: {c:?}");
+                assert!(c.passes(), "{what}: the map's statistics left the thresholds: {c:?}");
             }
             let c = check(&planes, &refs, &rs);
-            eprintln!("{name} corner K={colors} plane: {c:?}");
-            assert!(c.passes(), "{name} corner K={colors}: the plane's statistics left the thresholds: {c:?}");
+            eprintln!("{what} plane: {c:?}");
+            assert!(c.passes(), "{what}: the plane's statistics left the thresholds: {c:?}");
         }
     }
 }
