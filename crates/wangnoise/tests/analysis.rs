@@ -302,8 +302,26 @@ fn wrong_tile_map(kind: &NoiseKind, seed: u32) -> Vec<f32> {
 
 /// A plane of `SIDE^2` pixels laid from `map` by a pcg mapping.
 fn plane_from(map: &[f32], seed: u32) -> Vec<f32> {
-    let mapping = TileMapping::new(&MappingSpec::Pcg, 2, seed).unwrap();
-    WangSampler::new(map, 1, &T, &mapping).unwrap().region(0, 0, SIDE, SIDE)
+    plane_of(map, &T, seed)
+}
+
+/// The same from a map of tiling `t`.
+fn plane_of(map: &[f32], t: &TilingSpec, seed: u32) -> Vec<f32> {
+    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, seed).unwrap();
+    WangSampler::new(map, 1, t, &mapping).unwrap().region(0, 0, SIDE, SIDE)
+}
+
+/// The unbounded noise `k` of every reference seed (`SIDE^2`), and their mean spectrum.
+fn references(k: &NoiseKind) -> (Vec<Vec<f32>>, RadialSpectrum) {
+    let refs: Vec<Vec<f32>> = REF_SEEDS
+        .iter()
+        .map(|&s| {
+            let f = Field::new(&NoiseSpec::new(k.clone(), CELL, s), &Addressing::Unbounded).unwrap();
+            render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
+        })
+        .collect();
+    let rs = spectrum(&refs);
+    (refs, rs)
 }
 
 /// Invariant 6's numbers for a set of images against the references.
@@ -345,8 +363,7 @@ fn invariant_6(name: &str) {
         let f = Field::new(&NoiseSpec::new(k.clone(), CELL, seed), addressing).unwrap();
         render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
     };
-    let refs: Vec<Vec<f32>> = REF_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded)).collect();
-    let rs = spectrum(&refs);
+    let (refs, rs) = references(&k);
     let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(T))).collect();
     let planes: Vec<Vec<f32>> = maps.iter().zip(MAP_SEEDS).map(|(m, s)| plane_from(m, s)).collect();
     let c = check(&maps, &refs, &rs);
@@ -407,14 +424,7 @@ fn invariant_6_corner_tiles_and_tile_variants() {
     use wangnoise::tiling::TileKind;
     for name in NoiseKind::NAMES {
         let k = kind(name);
-        let refs: Vec<Vec<f32>> = REF_SEEDS
-            .iter()
-            .map(|&s| {
-                let f = Field::new(&NoiseSpec::new(k.clone(), CELL, s), &Addressing::Unbounded).unwrap();
-                render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
-            })
-            .collect();
-        let rs = spectrum(&refs);
+        let (refs, rs) = references(&k);
         // Cell noises need more than 3 cells a tile: Gabor's 48-px planes leave the thresholds
         // with corner tiles (L2 0.49 against 0.375) and further with edge tiles (0.81);
         // Worley's reach does not fit them at all.
@@ -435,14 +445,7 @@ fn invariant_6_corner_tiles_and_tile_variants() {
                     render_map(&f, &t, RenderPath::Optimized, None)
                 })
                 .collect();
-            let planes: Vec<Vec<f32>> = maps
-                .iter()
-                .zip(MAP_SEEDS)
-                .map(|(m, s)| {
-                    let mapping = TileMapping::new(&MappingSpec::Pcg, t.colors, s).unwrap();
-                    WangSampler::new(m, 1, &t, &mapping).unwrap().region(0, 0, SIDE, SIDE)
-                })
-                .collect();
+            let planes: Vec<Vec<f32>> = maps.iter().zip(MAP_SEEDS).map(|(m, s)| plane_of(m, &t, s)).collect();
             if (w, h) == (SIDE, SIDE) {
                 let c = check(&maps, &refs, &rs);
                 eprintln!("{what} map: {c:?}");
@@ -468,8 +471,7 @@ fn invariant_6_calibration() {
             let f = Field::new(&NoiseSpec::new(k.clone(), CELL, seed), addressing).unwrap();
             render_region(&f, 0, 0, SIDE, SIDE, RenderPath::Optimized, None)
         };
-        let refs: Vec<Vec<f32>> = REF_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded)).collect();
-        let rs = spectrum(&refs);
+        let (refs, rs) = references(&k);
         let other: Vec<Vec<f32>> = OTHER_SEEDS.iter().map(|&s| render(s, &Addressing::Unbounded)).collect();
         let maps: Vec<Vec<f32>> = MAP_SEEDS.iter().map(|&s| render(s, &Addressing::WangMap(T))).collect();
         let planes: Vec<Vec<f32>> = maps.iter().zip(MAP_SEEDS).map(|(m, s)| plane_from(m, s)).collect();

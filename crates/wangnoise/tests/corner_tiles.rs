@@ -166,13 +166,7 @@ fn corner_tiles_are_uniform_for_every_mapping() {
         let placement = Placement::new(TileKind::Corner, k).unwrap();
         for spec in mappings(k) {
             let m = TileMapping::new(&spec, k, 77).unwrap();
-            let (w, h) = match spec {
-                MappingSpec::Perm { n } => (n, n),
-                // One period: more would scale the statistic of the period's own counts.
-                MappingSpec::Stochastic { width, height } => (width, height),
-                MappingSpec::Bbs { modulus, .. } => (modulus * 2, modulus),
-                _ => (256, 256),
-            };
+            let (w, h) = counting_region(&spec);
             let counts = placed_tile_counts(&placement, &m, -50, 17, w, h);
             assert!(counts.iter().all(|&c| c > 0), "{spec} K={k}: a tile never laid");
             let chi = chi_square_uniform(&counts);

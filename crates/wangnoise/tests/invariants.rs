@@ -141,16 +141,9 @@ fn tiles_are_uniform_for_every_mapping() {
     for k in 2..=4u32 {
         for spec in mappings(k) {
             let m = TileMapping::new(&spec, k, 77).unwrap();
-            let (w, h) = match spec {
-                // Whole periods, so the count is that of the pattern itself.
-                // One whole period: the frequencies on the plane are exactly those of one period.
-                // (Consecutive entries of a permutation differ, so W = E is slightly rarer than
-                // 1/K: (N/K - 1)/(N - 1); over more periods the statistic only scales.)
-                MappingSpec::Perm { n } => (n, n),
-                MappingSpec::Stochastic { width, height } => (width, height),
-                MappingSpec::Bbs { modulus, .. } => (modulus * 2, modulus),
-                _ => (256, 256),
-            };
+            // One whole period. (Consecutive entries of a permutation differ, so W = E is
+            // slightly rarer than 1/K: (N/K - 1)/(N - 1).)
+            let (w, h) = counting_region(&spec);
             let counts = tile_counts(&m, -50, 17, w, h);
             let chi = chi_square_uniform(&counts);
             let df = (k.pow(4) - 1) as f64;

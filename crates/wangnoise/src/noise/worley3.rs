@@ -55,15 +55,11 @@ struct Feature3 {
     id: f32,
 }
 
-/// Worley noise on a grid of cubic cells.
+/// Worley noise on a grid of cubic cells: the 2D noise's constants with the 3D reach.
 #[derive(Debug, Clone)]
 pub struct WorleyNoise3 {
-    exp_neg_mean: Option<f64>,
-    count: u32,
-    metric: WorleyMetric,
-    output: WorleyOutput,
-    seed: u32,
-    reach: u32,
+    c: WorleyConstants,
+    /// Index of the distance the output needs (`F_{nth + 1}`), which decides the early exit.
     nth: usize,
 }
 
@@ -71,40 +67,28 @@ impl WorleyNoise3 {
     /// `points` per cell: the Poisson mean when `poisson`, else the exact count; the 2D noise's
     /// checks and messages.
     pub fn new(points: f64, poisson: bool, metric: WorleyMetric, output: WorleyOutput, seed: u32) -> Result<Self> {
-        WorleyNoise::new(points, poisson, metric, output, seed)?;
-        Ok(WorleyNoise3 {
-            exp_neg_mean: poisson.then(|| (-points).exp()),
-            count: points as u32,
-            metric,
-            output,
-            seed,
+        let c = WorleyConstants {
             reach: reach3(points, poisson, metric),
-            nth: nth(output) - 1,
-        })
+            ..WorleyNoise::new(points, poisson, metric, output, seed)?.constants()
+        };
+        Ok(WorleyNoise3 { c, nth: nth(output) - 1 })
     }
 
     /// The numbers the evaluation reads, as the 2D noise's (the shader library's `WnWorley`).
     pub fn constants(&self) -> WorleyConstants {
-        WorleyConstants {
-            exp_neg_mean: self.exp_neg_mean,
-            count: self.count,
-            metric: self.metric,
-            output: self.output,
-            seed: self.seed,
-            reach: self.reach,
-        }
+        self.c
     }
 
     /// How far it reaches: [`reach3`] cells.
     pub fn reach(&self) -> Reach {
-        Reach::Cells { cells: self.reach }
+        Reach::Cells { cells: self.c.reach }
     }
 
     /// Appends the feature points of the cell with this key.
     fn features(&self, key: [i32; 3], out: &mut Vec<Feature3>) {
-        let h = pcg4d([key[0] as u32, key[1] as u32, key[2] as u32, self.seed]);
+        let h = pcg4d([key[0] as u32, key[1] as u32, key[2] as u32, self.c.seed]);
         let mut rng = Pcg(h[0]);
-        let n = point_count(&mut rng, self.exp_neg_mean, self.count);
+        let n = point_count(&mut rng, self.c.exp_neg_mean, self.c.count);
         for k in 0..n {
             let p = [rng.uniform(), rng.uniform(), rng.uniform()];
             let id = (pcg2d([h[1], k])[0] >> 8) as f32 * (1.0 / 16777216.0);
@@ -114,7 +98,7 @@ impl WorleyNoise3 {
 
     #[inline]
     fn dist(&self, d: [f32; 3]) -> f32 {
-        match self.metric {
+        match self.c.metric {
             WorleyMetric::Euclidean => (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
             WorleyMetric::Manhattan => d[0].abs() + d[1].abs() + d[2].abs(),
             WorleyMetric::Chebyshev => d[0].abs().max(d[1].abs()).max(d[2].abs()),
@@ -132,12 +116,12 @@ fn shell(r: i32) -> impl Iterator<Item = [i32; 3]> {
 
 impl Noise3 for WorleyNoise3 {
     fn eval3<A: Address3>(&self, addr: &A, cell: [i32; 3], frac: [f32; 3]) -> f32 {
-        let mut best = [self.reach as f32; 4];
+        let mut best = [self.c.reach as f32; 4];
         let mut best_id = 0.0f32;
         let mut pts = Vec::with_capacity(16);
         let side = frac.map(|f| f.min(1.0 - f));
         let (sx, syz) = (side[0], side[1].min(side[2]));
-        for r in 0..=self.reach as i32 {
+        for r in 0..=self.c.reach as i32 {
             if r >= 2 && !may_improve(best[self.nth], ring_gap_sides(r as u32, sx, syz), false) {
                 break;
             }
@@ -160,7 +144,7 @@ impl Noise3 for WorleyNoise3 {
                 }
             }
         }
-        match self.output {
+        match self.c.output {
             WorleyOutput::F1 => best[0],
             WorleyOutput::F2 => best[1],
             WorleyOutput::F3 => best[2],
@@ -186,7 +170,7 @@ mod tests {
             for (points, poisson) in [(2.0, true), (0.3, true), (1.0, false), (4.0, false)] {
                 for output in [WorleyOutput::F1, WorleyOutput::F2, WorleyOutput::F4, WorleyOutput::CellId] {
                     let n = WorleyNoise3::new(points, poisson, metric, output, 3).unwrap();
-                    let r = n.reach as i32;
+                    let r = n.c.reach as i32;
                     for _ in 0..40 {
                         let cell = [0; 3].map(|_| rng.below(100) as i32 - 50);
                         let frac = [0; 3].map(|_| rng.below(1 << 20) as f32 / (1 << 20) as f32);

@@ -21,6 +21,18 @@ pub fn bbs_for(k: u32) -> MappingSpec {
     MappingSpec::Bbs { offset: 3, modulus: if k % 3 == 0 { 209 } else { 201 } }
 }
 
+/// Plane tiles (W, H) over which to count tile frequencies for mapping `spec`: one whole period
+/// where it has one, so the frequencies are those of the pattern itself (more periods only
+/// scale the statistic), else 256 x 256.
+pub fn counting_region(spec: &MappingSpec) -> (u32, u32) {
+    match *spec {
+        MappingSpec::Perm { n } => (n, n),
+        MappingSpec::Stochastic { width, height } => (width, height),
+        MappingSpec::Bbs { modulus, .. } => (modulus * 2, modulus),
+        _ => (256, 256),
+    }
+}
+
 pub fn map(spec: &NoiseSpec, t: &TilingSpec) -> Vec<f32> {
     let f = Field::new(spec, &Addressing::WangMap(*t)).expect("map field");
     render_map(&f, t, RenderPath::Optimized, None)
