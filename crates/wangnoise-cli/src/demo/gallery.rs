@@ -48,6 +48,14 @@ impl Section {
         }
         self.body.push_str("</div>\n");
     }
+    /// Small captioned figures that wrap across the page's width: `(src, caption)` each.
+    pub fn thumbnails(&mut self, figures: &[(String, String)]) {
+        self.body.push_str("<div class=\"thumbs\">");
+        for (src, caption) in figures {
+            self.body.push_str(&figure_html("", src, src, caption));
+        }
+        self.body.push_str("</div>\n");
+    }
     /// Raw HTML (inline SVG plots, image grids), trusted: written by the demo itself.
     pub fn html(&mut self, raw: &str) {
         self.body.push_str(raw);
@@ -79,6 +87,7 @@ impl Gallery {
              figure img{{width:100%;image-rendering:pixelated;border:1px solid #ccc}}\
              figure.wide{{display:block;max-width:100%}}\
              .row{{display:flex;gap:1em}}.row figure{{flex:1;max-width:none;margin:0 0 1em 0}}\
+             .thumbs figure{{max-width:300px}}\
              figure.wide img,.row img{{image-rendering:auto}}\
              figcaption{{font-size:0.85em;color:#555}}\
              table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:0.3em 0.7em;text-align:right}}\

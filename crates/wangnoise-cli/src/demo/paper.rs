@@ -503,13 +503,23 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
     let imgs: Vec<ImageRef> = surfaces.iter().map(|s| ImageRef::new(&s.2, w, h)).collect::<Result<_, _>>()?;
     let acfs = autocorrelations(&imgs, params.max_dx, params.max_dy)?;
     let reps = acfs.iter().map(|a| repetition_in(a, w, h, params)).collect::<Result<Vec<_>, _>>()?;
-    let acf_periodic = acf_picture(ctx, "fig8/autocorrelation-periodic.png", &acfs[0])?;
-    let acf_wang = acf_picture(ctx, "fig8/autocorrelation-wang.png", &acfs[1])?;
+    // The look of every surface: its autocorrelation over the window, four of them named and
+    // shown large, all of them as thumbnails beside the table.
     let at = |label: &str| surfaces.iter().position(|s| s.0.contains(label)).expect("listed");
-    let acf_corner =
-        acf_picture(ctx, "fig8/autocorrelation-corner.png", &acfs[at("corner tiles, K = 2, 16 tiles of 128")])?;
-    let acf_corner3 =
-        acf_picture(ctx, "fig8/autocorrelation-corner3.png", &acfs[at("corner tiles, K = 3, 81 tiles of 48")])?;
+    let named = [
+        (0, "periodic"),
+        (1, "wang"),
+        (at("corner tiles, K = 2, 16 tiles of 128 px, pcg (corner tiles)"), "corner"),
+        (at("corner tiles, K = 3, 81 tiles of 48 px, pcg (corner tiles)"), "corner3"),
+        (at("corner tiles, K = 3, 81 tiles of 112 px"), "corner3-112"),
+        (at("no tiling"), "unbounded"),
+    ];
+    let mut acf_rels = Vec::with_capacity(acfs.len());
+    for (i, a) in acfs.iter().enumerate() {
+        let name = named.iter().find(|n| n.0 == i).map_or(format!("{i:02}"), |n| n.1.to_string());
+        acf_rels.push(acf_picture(ctx, &format!("fig8/autocorrelation-{name}.png"), a)?);
+    }
+    let [acf_periodic, acf_wang, acf_corner, acf_corner3, acf_corner3_112, _] = named.map(|n| acf_rels[n.0].clone());
 
     let mut sec = Section::new(
         "Fig. 8: equal area, equal memory, and how repetitive each surface looks",
@@ -526,8 +536,9 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
              surfaces: plain tiling peaks (r = 1) at every multiple of 512 px in x and y; Wang tiling shows a \
              faint grid at multiples of the tile size, and so do corner tiles of two colors (each tile \
              vertex matches another with probability 1/2); corner tiles of three colors (81 tiles of 48 px) \
-             keep only a faint fine grid at their 48-px period (peaks near 0.1, the index a third of the edge \
-             tiles' of the same size). Tile variants (the table's last rows: V copies of the tile set, V times \
+             keep a faint fine grid at their 48-px period (peaks near 0.1, the index a third of the edge \
+             tiles' of the same size), and with 112-px tiles (3.88 MiB) no grid is left to see: their \
+             autocorrelation looks like the unbounded noise's. Tile variants (the table's last rows: V copies of the tile set, V times \
              the memory) share their edges and corners, so they lower the repetition of large tiles and not of \
              small ones, whose content is mostly edges.",
             w / 512,
@@ -563,6 +574,7 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
             "autocorrelation, Wang tiling",
             "autocorrelation, corner tiles K = 2",
             "autocorrelation, corner tiles K = 3",
+            "autocorrelation, corner tiles K = 3, 112 px",
         ],
         &[(
             "r(dx, dy)".into(),
@@ -571,10 +583,16 @@ pub(super) fn fig8(ctx: &mut Ctx) -> Result<(), CliError> {
                 (acf_wang, "Wang tiling (pcg)".into()),
                 (acf_corner, "corner tiles, K = 2, 1 MiB (pcg)".into()),
                 (acf_corner3, "corner tiles, K = 3, 0.71 MiB (pcg)".into()),
+                (acf_corner3_112, "corner tiles, K = 3, 112-px tiles, 3.88 MiB (pcg)".into()),
             ],
         )],
-        480,
+        380,
     ));
+    let thumbs: Vec<(String, String)> = (surfaces.iter().zip(&reps).zip(acf_rels))
+        .map(|(((label, memory, _), r), rel)| (rel, format!("{label}; {memory}; repetition index {:.3}", r.index)))
+        .collect();
+    sec.html("<p>The autocorrelation of every surface in the table below, in its order (same window and colors):</p>");
+    sec.thumbnails(&thumbs);
     sec.table_header(&["surface (2048x1024)", "texture memory (float32)", "repetition index", "at offset (dx, dy)"]);
     for ((label, memory, _), r) in surfaces.iter().zip(&reps) {
         let at = format!("({}, {})", r.offset.0, r.offset.1);
