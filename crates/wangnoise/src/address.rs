@@ -54,6 +54,9 @@ impl Reach {
 
 /// Addressing of a 2D noise.
 pub trait Address2: Sync + Send {
+    /// Whether every key is its lattice point or cell itself ([`Unbounded`]): a noise may then
+    /// compute keys in place instead of asking for them.
+    const IDENTITY: bool = false;
     /// The key of lattice point or cell `(i, j)`.
     fn key(&self, i: i32, j: i32) -> [i32; 2];
     /// Every key lies in `[0, extent)` per axis, when bounded.
@@ -121,6 +124,7 @@ pub trait Address3: Sync + Send {
 pub struct Unbounded;
 
 impl Address2 for Unbounded {
+    const IDENTITY: bool = true;
     #[inline]
     fn key(&self, i: i32, j: i32) -> [i32; 2] {
         [i, j]

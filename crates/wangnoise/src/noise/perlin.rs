@@ -21,7 +21,7 @@ use std::ops::{Add, Mul, Sub};
 mod points;
 mod rows;
 
-use points::{arith_gradients, interpolate_points, perm_gradients, xor_gradients, CORNERS};
+use points::{arith_gradients, arith_unbounded, interpolate_points, perm_gradients, xor_gradients, CORNERS};
 
 /// Perlin's reference permutation (Perlin 2002, "Improving Noise").
 pub const PERLIN_PERMUTATION: [u8; 256] = [
@@ -484,8 +484,11 @@ impl Noise2 for GradientNoise {
     }
 
     /// Keys of all four corners of every point at once, gradients by vectorized table lookups
-    /// (gathers), then `interpolate` across points.
+    /// (gathers), then `interpolate` across points; unbounded `perlin-hash` in one fused pass.
     fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
+        if let (true, LatticeHash::Arith { seed }) = (A::IDENTITY, &self.hash) {
+            return arith_unbounded(crate::simd::level(), *seed, &p.cx, &p.cy, &p.fx, &p.fy, out);
+        }
         thread_local!(static SCRATCH: std::cell::RefCell<(BatchKeys, Vec<f32>, Vec<f32>)> = Default::default());
         SCRATCH.with_borrow_mut(|(keys, gx, gy)| {
             addr.keys_around(&p.cx, &p.cy, &CORNERS, keys);
@@ -688,6 +691,11 @@ mod tests {
                 let mut out = vec![0.0; n];
                 interpolate_points(level, &p.fx, &p.fy, &gx, &gy, &mut out);
                 assert!(out.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()), "{level:?}");
+                if let LatticeHash::Arith { seed } = noise.hash() {
+                    // The fused unbounded kernel (what eval_many took above).
+                    arith_unbounded(level, *seed, &p.cx, &p.cy, &p.fx, &p.fy, &mut out);
+                    assert!(out.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()), "fused {level:?}");
+                }
             }
         }
     }

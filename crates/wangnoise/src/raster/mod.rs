@@ -184,11 +184,23 @@ pub fn sample_points(field: &Field, xs: &[f64], ys: &[f64], out: &mut [f32]) -> 
         // Same check and message as the per-thread call.
         return field.sample_many(xs, ys, out);
     }
-    check_coordinates(field, xs, ys)?;
-    out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
-        let at = c * POINT_CHUNK;
-        field.sample_many(&xs[at..at + o.len()], &ys[at..at + o.len()], o)
-    })
+    // Each chunk checks its own coordinates (a branch-free pass that vectorizes, on the chunk's
+    // thread, while they are in cache); if any is out of range, the serial check names the
+    // first, so the error does not depend on the threads.
+    let limit = coordinate_limit(field);
+    let within = |vs: &[f64]| vs.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
+    let evaluated = out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
+        let (xs, ys) = (&xs[c * POINT_CHUNK..][..o.len()], &ys[c * POINT_CHUNK..][..o.len()]);
+        if !(within(xs) && within(ys)) {
+            return Err(None);
+        }
+        field.sample_many(xs, ys, o).map_err(Some)
+    });
+    match evaluated {
+        Ok(()) => Ok(()),
+        Err(Some(e)) => Err(e),
+        Err(None) => check_coordinates(field, xs, ys),
+    }
 }
 
 /// Render the whole Wang map (`field` built with `Addressing::WangMap(tiling)`).
@@ -309,6 +321,30 @@ impl<'a> WangSampler<'a> {
 mod tests {
     use super::*;
     use crate::field::{Addressing, NoiseKind, NoiseSpec};
+
+    /// Out-of-range points in several chunks: the error names the first of them whatever the
+    /// thread count, and in-range batches equal the per-point values.
+    #[test]
+    fn sample_points_names_the_first_bad_coordinate_on_any_thread_count() {
+        let f = Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin-hash").unwrap(), 16, 3), &Addressing::Unbounded)
+            .unwrap();
+        let n = 5 * POINT_CHUNK + 17;
+        let xs: Vec<f64> = (0..n).map(|i| i as f64 * 0.37 - 900.0).collect();
+        let ys: Vec<f64> = (0..n).map(|i| 50.0 - i as f64 * 0.11).collect();
+        let mut out = vec![0.0; n];
+        sample_points(&f, &xs, &ys, &mut out).unwrap();
+        assert!((0..n).all(|i| out[i].to_bits() == f.sample(xs[i], ys[i]).to_bits()));
+        let limit = coordinate_limit(&f);
+        let (mut bad_x, mut bad_y) = (xs.clone(), ys.clone());
+        bad_x[4 * POINT_CHUNK + 3] = f64::NAN;
+        bad_y[POINT_CHUNK + 5] = -3.0 * limit;
+        bad_x[3 * POINT_CHUNK] = 2.0 * limit;
+        for threads in [1, 2, 4] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let e = pool.install(|| sample_points(&f, &bad_x, &bad_y, &mut out)).unwrap_err().to_string();
+            assert!(e.contains(&format!("{}", -3.0 * limit)) && e.contains("accepted: finite"), "{threads}: {e}");
+        }
+    }
 
     /// A region large enough for streaming stores (and a width that leaves unaligned heads and
     /// tails in every row block) equals the same region rendered in strips small enough not to.

@@ -79,6 +79,26 @@ crate::multiversion!(pub(super) fn arith_gradients => arith_gradients_kernel(
     seed: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
+/// Unbounded `perlin-hash` at every point in one pass: the keys are the corners themselves, so
+/// hashes, gradients and the interpolation run lane-wise with nothing stored between them (the
+/// same operations as [`arith_gradients`] then [`interpolate_points`], so the same bits).
+#[inline(always)]
+fn arith_unbounded_kernel(seed: u32, cx: &[i32], cy: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let (cx, cy, fx, fy) = (&cx[..n], &cy[..n], &fx[..n], &fy[..n]);
+    let g = |i: i32, j: i32| hash_gradient(lattice_hash(i, j, 0, seed) >> 28);
+    for k in 0..n {
+        let (i, j) = (cx[k], cy[k]);
+        let (i1, j1) = (i.wrapping_add(1), j.wrapping_add(1));
+        let corners = [g(i, j), g(i1, j), g(i, j1), g(i1, j1)];
+        out[k] = interpolate(corners, fx[k], fy[k], fade(fx[k]), fade(fy[k]));
+    }
+}
+
+crate::multiversion!(pub(super) fn arith_unbounded => arith_unbounded_kernel(
+    seed: u32, cx: &[i32], cy: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32],
+));
+
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
 #[inline(always)]
 fn interpolate_points_kernel(fx: &[f32], fy: &[f32], gx: &[f32], gy: &[f32], out: &mut [f32]) {
