@@ -137,10 +137,13 @@ impl Setup {
     }
 }
 
-/// A fixed pseudo-random set of points in `[0, size)^2`, pixel coordinates.
+/// A fixed pseudo-random set of points in `[0, size)^2`, pixel coordinates, in f64 and
+/// rounded to f32 (the f32 entry point's points).
 pub struct Points {
     pub xs: Vec<f64>,
     pub ys: Vec<f64>,
+    pub xs32: Vec<f32>,
+    pub ys32: Vec<f32>,
 }
 
 impl Points {
@@ -152,7 +155,8 @@ impl Points {
             xs.push(unit());
             ys.push(unit());
         }
-        Points { xs, ys }
+        let (xs32, ys32) = (xs.iter().map(|&x| x as f32).collect(), ys.iter().map(|&y| y as f32).collect());
+        Points { xs, ys, xs32, ys32 }
     }
 }
 
@@ -214,8 +218,8 @@ fn lagae(s: &Setup, impulses: f64, rows: usize) -> Case {
     }
 }
 
-/// Our point cases of one noise (unbounded and Wang plane through the pcg mapping), the peers'
-/// and a check that the batch call equals per-point `sample`.
+/// Our point cases of one noise (unbounded and Wang plane through the pcg mapping, f64 and f32
+/// coordinates), the peers' and a check that the batch call equals per-point `sample`.
 fn point_group(s: &Setup, name: &str, kind: NoiseKind, pts: &Arc<Points>, peer: Option<Noise>) -> Group {
     let spec = NoiseSpec::new(kind, s.cell, SEED);
     let mapping = TileMapping::new(&MappingSpec::Pcg, s.tiling.colors, SEED).expect("pcg mapping");
@@ -226,28 +230,38 @@ fn point_group(s: &Setup, name: &str, kind: NoiseKind, pts: &Arc<Points>, peer: 
         [("unbounded", Addressing::Unbounded), ("wang plane", Addressing::WangPlane(s.tiling, mapping))]
     {
         let field = Arc::new(Field::new(&spec, &addressing).expect("valid benchmark field"));
-        let (f, p) = (field.clone(), pts.clone());
-        cases.push(ours_case(
-            variant.into(),
-            n,
-            Box::new(move |out| sample_points(&f, &p.xs, &p.ys, out).expect("equal lengths")),
-        ));
-        let (p, group) = (pts.clone(), name.to_string());
-        extra_checks.push(Box::new(move |o: &Outputs| {
-            let got = o.get(variant)?;
-            let mut want = vec![0.0f32; p.xs.len()];
-            for ((w, &x), &y) in want.iter_mut().zip(&p.xs).zip(&p.ys) {
-                *w = field.sample(x, y);
-            }
-            let (bits, diff) = compare(got, &want);
-            Some(Check {
-                group: group.clone(),
-                what: format!("{variant}: sample_many (raster::sample_points) equals per-point sample"),
-                pass: bits,
-                max_abs_diff: Some(diff),
-                bit_identical: Some(bits),
-            })
-        }));
+        for f32_coordinates in [false, true] {
+            let variant = if f32_coordinates { format!("{variant}, f32 coordinates") } else { variant.to_string() };
+            let (f, p) = (field.clone(), pts.clone());
+            cases.push(ours_case(
+                variant.clone(),
+                n,
+                Box::new(move |out| {
+                    if f32_coordinates {
+                        sample_points(&f, &p.xs32, &p.ys32, out).expect("equal lengths")
+                    } else {
+                        sample_points(&f, &p.xs, &p.ys, out).expect("equal lengths")
+                    }
+                }),
+            ));
+            let (p, group, field) = (pts.clone(), name.to_string(), field.clone());
+            extra_checks.push(Box::new(move |o: &Outputs| {
+                let got = o.get(&variant)?;
+                let want: Vec<f32> = if f32_coordinates {
+                    p.xs32.iter().zip(&p.ys32).map(|(&x, &y)| field.sample(x as f64, y as f64)).collect()
+                } else {
+                    p.xs.iter().zip(&p.ys).map(|(&x, &y)| field.sample(x, y)).collect()
+                };
+                let (bits, diff) = compare(got, &want);
+                Some(Check {
+                    group: group.clone(),
+                    what: format!("{variant}: sample_many (raster::sample_points) equals per-point sample"),
+                    pass: bits,
+                    max_abs_diff: Some(diff),
+                    bit_identical: Some(bits),
+                })
+            }));
+        }
     }
     if let Some(noise) = peer {
         cases.extend(peers::point_cases(noise, pts, s.cell, SEED));

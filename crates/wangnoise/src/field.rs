@@ -10,6 +10,7 @@ use crate::address::{Address2, BatchKeys, Periodic, PlaneColors, Reach, Unbounde
 use crate::error::{Error, Param, Result};
 use crate::hash::{mix_seed, pcg3d};
 use crate::noise::perlin::OLANO_MODULUS;
+pub use crate::noise::Coordinate;
 use crate::noise::{
     accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Gradients2, Grid, Noise2, Octave, PerlinTable,
 };
@@ -700,8 +701,9 @@ impl Field {
     }
 
     /// Values at many points: `out[i] = self.sample(xs[i], ys[i])`, bit for bit, on this thread
-    /// (callers split large batches across threads; see `raster::sample_points`).
-    pub fn sample_many(&self, xs: &[f64], ys: &[f64], out: &mut [f32]) -> Result<()> {
+    /// (callers split large batches across threads; see `raster::sample_points`). Coordinates
+    /// are f64 or f32 ([`Coordinate`]; f32 points as their exact f64 values).
+    pub fn sample_many<C: Coordinate>(&self, xs: &[C], ys: &[C], out: &mut [f32]) -> Result<()> {
         if xs.len() != ys.len() || xs.len() != out.len() {
             return Err(Error::invalid(
                 "point batch lengths",

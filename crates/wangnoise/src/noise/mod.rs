@@ -125,16 +125,17 @@ pub struct Points {
 }
 
 impl Points {
-    /// Split plane coordinates for cell size `w`, exactly as [`split_coord`] does.
-    pub fn split(&mut self, xs: &[f64], ys: &[f64], w: f64) {
+    /// Split plane coordinates for cell size `w`, exactly as [`split_coord`] does (f32
+    /// coordinates as their exact f64 values).
+    pub fn split<C: Coordinate>(&mut self, xs: &[C], ys: &[C], w: f64) {
         let n = xs.len();
         self.cx.resize(n, 0);
         self.cy.resize(n, 0);
         self.fx.resize(n, 0.0);
         self.fy.resize(n, 0.0);
         let level = crate::simd::level();
-        split_coords(level, xs, w, &mut self.cx, &mut self.fx);
-        split_coords(level, ys, w, &mut self.cy, &mut self.fy);
+        C::split(level, xs, w, &mut self.cx, &mut self.fx);
+        C::split(level, ys, w, &mut self.cy, &mut self.fy);
     }
 
     /// The number of points.
@@ -148,17 +149,37 @@ impl Points {
     }
 }
 
+/// The float type of plane coordinates given in batches: f64, or f32 for half the memory
+/// (an f32 converts to f64 exactly, so an f32 point has the value of the same point in f64).
+pub trait Coordinate: Copy + Into<f64> + Send + Sync {
+    /// [`split_coord`] of every coordinate of `v`.
+    fn split(level: crate::simd::Level, v: &[Self], w: f64, cell: &mut [i32], frac: &mut [f32]);
+}
+
+impl Coordinate for f64 {
+    fn split(level: crate::simd::Level, v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]) {
+        split_coords(level, v, w, cell, frac)
+    }
+}
+
+impl Coordinate for f32 {
+    fn split(level: crate::simd::Level, v: &[f32], w: f64, cell: &mut [i32], frac: &mut [f32]) {
+        split_coords_f32(level, v, w, cell, frac)
+    }
+}
+
 /// [`split_coord`] over many coordinates, written so that it vectorizes: the same operations,
 /// with the float-to-int conversion's saturation spelled out.
 #[inline(always)]
-fn split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]) {
+fn split_coords_kernel<C: Coordinate>(v: &[C], w: f64, cell: &mut [i32], frac: &mut [f32]) {
     let n = v.len();
     let (cell, frac) = (&mut cell[..n], &mut frac[..n]);
     // Dividing by a power of two is multiplying by its exact inverse: same result, much faster.
     let inv = 1.0 / w;
     let exact_inverse = inv * w == 1.0 && (w.to_bits() & ((1u64 << 52) - 1)) == 0;
     for k in 0..n {
-        let u = if exact_inverse { v[k] * inv } else { v[k] / w };
+        let x: f64 = v[k].into();
+        let u = if exact_inverse { x * inv } else { x / w };
         let c = u.floor();
         let f = (u - c) as f32;
         frac[k] = if f >= 1.0 { 1.0 - f32::EPSILON / 2.0 } else { f };
@@ -171,6 +192,7 @@ fn split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]) {
 
 // Floor needs SSE4.1 to be an instruction: the baseline build calls libm per coordinate.
 crate::multiversion!(fn split_coords => split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]));
+crate::multiversion!(fn split_coords_f32 => split_coords_kernel(v: &[f32], w: f64, cell: &mut [i32], frac: &mut [f32]));
 
 /// How one octave enters a fractal sum: `out = (prev + amp * shape(v)) [* norm]`, the operations
 /// of `Field::sample`, in its order.
@@ -254,6 +276,13 @@ mod tests {
                 for k in 0..v.len() {
                     let (c, f) = split_coord(v[k], w);
                     assert_eq!((cell[k], frac[k].to_bits()), (c, f.to_bits()), "{level:?} w={w} x={}", v[k]);
+                }
+                // f32 coordinates split as their f64 values.
+                let v32: Vec<f32> = v.iter().map(|&x| x as f32).collect();
+                split_coords_f32(level, &v32, w, &mut cell, &mut frac);
+                for k in 0..v.len() {
+                    let (c, f) = split_coord(v32[k] as f64, w);
+                    assert_eq!((cell[k], frac[k].to_bits()), (c, f.to_bits()), "f32 {level:?} w={w} x={}", v32[k]);
                 }
             }
         }

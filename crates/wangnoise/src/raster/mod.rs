@@ -3,7 +3,7 @@
 //! coordinates, so the bytes are the same on any thread count.
 
 use crate::error::{Error, Result};
-use crate::field::{Field, RenderPath, TilingSpec};
+use crate::field::{Coordinate, Field, RenderPath, TilingSpec};
 use crate::tiling::{Placement, TileMapping};
 use rayon::prelude::*;
 
@@ -43,10 +43,10 @@ pub fn coordinate_limit(field: &Field) -> f64 {
 }
 
 /// Refuse points outside `±coordinate_limit(field)` (or not finite), naming the first.
-pub fn check_coordinates(field: &Field, xs: &[f64], ys: &[f64]) -> Result<()> {
+pub fn check_coordinates<C: Coordinate>(field: &Field, xs: &[C], ys: &[C]) -> Result<()> {
     let limit = coordinate_limit(field);
     for (&x, &y) in xs.iter().zip(ys) {
-        for v in [x, y] {
+        for v in [x.into(), y.into()] {
             if v.is_nan() || v.abs() > limit {
                 return Err(Error::invalid(
                     "coordinate",
@@ -178,8 +178,9 @@ fn stream_copy(dst: &mut [f32], src: &[f32]) {
 /// Points per parallel work item of [`sample_points`].
 const POINT_CHUNK: usize = 4096;
 
-/// [`Field::sample_many`] over all threads: `out[i]` is the value at `(xs[i], ys[i])`.
-pub fn sample_points(field: &Field, xs: &[f64], ys: &[f64], out: &mut [f32]) -> Result<()> {
+/// [`Field::sample_many`] over all threads: `out[i]` is the value at `(xs[i], ys[i])`, the
+/// coordinates f64 or f32.
+pub fn sample_points<C: Coordinate>(field: &Field, xs: &[C], ys: &[C], out: &mut [f32]) -> Result<()> {
     if xs.len() != ys.len() || xs.len() != out.len() {
         // Same check and message as the per-thread call.
         return field.sample_many(xs, ys, out);
@@ -188,7 +189,7 @@ pub fn sample_points(field: &Field, xs: &[f64], ys: &[f64], out: &mut [f32]) -> 
     // thread, while they are in cache); if any is out of range, the serial check names the
     // first, so the error does not depend on the threads.
     let limit = coordinate_limit(field);
-    let within = |vs: &[f64]| vs.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
+    let within = |vs: &[C]| vs.iter().fold(true, |ok, &v| ok & (Into::<f64>::into(v).abs() <= limit));
     let evaluated = out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
         let (xs, ys) = (&xs[c * POINT_CHUNK..][..o.len()], &ys[c * POINT_CHUNK..][..o.len()]);
         if !(within(xs) && within(ys)) {
@@ -325,7 +326,7 @@ mod tests {
     /// Out-of-range points in several chunks: the error names the first of them whatever the
     /// thread count, and in-range batches equal the per-point values.
     #[test]
-    fn sample_points_names_the_first_bad_coordinate_on_any_thread_count() {
+    fn sample_points_in_f64_and_f32_and_the_first_bad_coordinate_on_any_thread_count() {
         let f = Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin-hash").unwrap(), 16, 3), &Addressing::Unbounded)
             .unwrap();
         let n = 5 * POINT_CHUNK + 17;
@@ -334,6 +335,10 @@ mod tests {
         let mut out = vec![0.0; n];
         sample_points(&f, &xs, &ys, &mut out).unwrap();
         assert!((0..n).all(|i| out[i].to_bits() == f.sample(xs[i], ys[i]).to_bits()));
+        // f32 coordinates: the values of the same points in f64.
+        let (xs32, ys32): (Vec<f32>, Vec<f32>) = xs.iter().zip(&ys).map(|(&x, &y)| (x as f32, y as f32)).unzip();
+        sample_points(&f, &xs32, &ys32, &mut out).unwrap();
+        assert!((0..n).all(|i| out[i].to_bits() == f.sample(xs32[i] as f64, ys32[i] as f64).to_bits()));
         let limit = coordinate_limit(&f);
         let (mut bad_x, mut bad_y) = (xs.clone(), ys.clone());
         bad_x[4 * POINT_CHUNK + 3] = f64::NAN;
