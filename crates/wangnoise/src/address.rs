@@ -434,7 +434,13 @@ pub struct Wang<C> {
     colors: C,
     /// Division by `c`.
     div: Divisor,
+    /// Names these (immutable) colors for the per-thread tile cache of `keys_around`, which
+    /// then lives across calls; clones share it.
+    cache_id: u64,
 }
+
+/// The next [`Wang::cache_id`].
+static NEXT_CACHE_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// Wang addressing of the map itself.
 pub type WangMap = Wang<MapColors>;
@@ -495,7 +501,8 @@ impl<C: EdgeColors> Wang<C> {
         if extent > i32::MAX as u64 {
             return Err(Error::invalid("cells per tile", c, "accepted: V K^2 * cells per tile below 2^31"));
         }
-        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colors, div: Divisor::new(c) })
+        let cache_id = NEXT_CACHE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        Ok(Wang { c: c as i32, lo: lo as i32, hi: hi as i32, band, colors, div: Divisor::new(c), cache_id })
     }
 
     /// Lattice steps or cells per tile side.
@@ -606,6 +613,9 @@ struct TileScratch {
     lx: Vec<i32>,
     ly: Vec<i32>,
     packed: Vec<u32>,
+    /// The tiles met so far, of the addressing whose `cache_id` is `cache_owner`.
+    cache: TileCache,
+    cache_owner: u64,
 }
 
 impl TileScratch {
@@ -697,6 +707,12 @@ struct TileCache {
     filled: u64,
 }
 
+impl Default for TileCache {
+    fn default() -> Self {
+        TileCache::new()
+    }
+}
+
 impl TileCache {
     fn new() -> Self {
         TileCache { tags: [(0, 0); 64], packed: [0; 64], filled: 0 }
@@ -786,9 +802,12 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             t.resize(n);
             let level = crate::simd::level();
             split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
-            let mut cache = TileCache::new();
+            // Batches of points mostly meet the tiles of the batch before: keep the cache.
+            if t.cache_owner != self.cache_id {
+                (t.cache, t.cache_owner) = (TileCache::new(), self.cache_id);
+            }
             for k in 0..n {
-                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
+                t.packed[k] = t.cache.get(t.tx[k], t.ty[k], &self.colors);
             }
             let band = [c, lo, hi];
             for (o, &d) in offsets.iter().enumerate() {
@@ -983,6 +1002,11 @@ mod tests {
                         let m = TileMapping::new(&MappingSpec::Pcg, k, 9).unwrap();
                         let Ok(plane) = Wang::new(PlaneColors::new(m), c, band, reach) else { continue };
                         let map = Wang::new(MapColors::new(WeiLayout::new(k).unwrap()), c, band, reach).unwrap();
+                        // Another plane over the same tiles (the per-thread tile cache must not
+                        // serve one plane's colors to the other), and a clone.
+                        let m2 = TileMapping::new(&MappingSpec::Pcg, k, 10).unwrap();
+                        let plane2 = Wang::new(PlaneColors::new(m2), c, band, reach).unwrap();
+                        let clone = plane.clone();
                         let n = 300;
                         let i: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
                         let j: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
@@ -993,15 +1017,18 @@ mod tests {
                             Reach::Cells { .. } => offsets.iter().copied().filter(|d| d[0] < 2 && d[1] < 2).collect(),
                         };
                         // Offsets beyond the band take the per-point path: still key()'s keys.
-                        let mut offs = offs;
-                        offs.push([3, -(band as i32) - 2]);
+                        let mut beyond = offs.clone();
+                        beyond.push([3, -(band as i32) - 2]);
                         let mut got = BatchKeys::default();
-                        for w in [&plane as &dyn Address2Dyn, &map] {
-                            w.keys_around_dyn(&i, &j, &offs, &mut got);
-                            for (o, d) in offs.iter().enumerate() {
-                                for p in 0..n {
-                                    let want = w.key_dyn(i[p] + d[0], j[p] + d[1]);
-                                    assert_eq!([got.x[o * n + p], got.y[o * n + p]], want, "K={k} c={c} band={band}");
+                        for offs in [&offs, &beyond] {
+                            for w in [&plane as &dyn Address2Dyn, &map, &plane2, &plane, &clone, &plane2] {
+                                w.keys_around_dyn(&i, &j, offs, &mut got);
+                                for (o, d) in offs.iter().enumerate() {
+                                    for p in 0..n {
+                                        let want = w.key_dyn(i[p] + d[0], j[p] + d[1]);
+                                        let at = [got.x[o * n + p], got.y[o * n + p]];
+                                        assert_eq!(at, want, "K={k} c={c} band={band}");
+                                    }
                                 }
                             }
                         }
