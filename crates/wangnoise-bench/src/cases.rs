@@ -266,9 +266,10 @@ fn fbm_name(s: &Setup) -> String {
 const PLANE_FROM_MAP: &str = "plane from a map (perlin)";
 
 /// `plane --from`'s work, a `size x size` region of the Wang plane (pcg mapping) copied tile
-/// by tile from the map, beside its write bound (a copy of as many samples into a fresh buffer
-/// made and filled the same way, and into the reused one) and the same region evaluated directly; the assembled plane must
-/// equal the direct one bit for bit (invariant 1).
+/// by tile from the map into a fresh buffer (`WangSampler::region`) and into the reused one
+/// (`region_into`), beside its write bound (a copy of as many samples into a fresh buffer made
+/// and filled the same way, and into the reused one, both on all threads) and the same region
+/// evaluated directly; the assembled planes must equal the direct one bit for bit (invariant 1).
 fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
     let n = s.size;
     let mapping = TileMapping::new(&MappingSpec::Pcg, s.tiling.colors, SEED).expect("valid benchmark mapping");
@@ -298,8 +299,26 @@ fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
             *out = fresh;
         }),
     ));
+    let (map3, m3) = (map.clone(), m.clone());
+    cases.push(ours_case(
+        "assembled into the reused buffer".into(),
+        n * n,
+        Box::new(move |out| {
+            let sampler = WangSampler::new(&map3, 1, &tiling, &m3).expect("benchmark map");
+            sampler.region_into(0, 0, n, out);
+        }),
+    ));
     let src = source.clone();
-    cases.push(ours_case("copy into the reused buffer".into(), n * n, Box::new(move |out| out.copy_from_slice(&src))));
+    // A memcpy on all threads: blocks of rows in parallel, like the renders.
+    cases.push(ours_case(
+        "copy into the reused buffer".into(),
+        n * n,
+        Box::new(move |out| {
+            out.par_chunks_mut(n * BLOCK_ROWS)
+                .zip(src.par_chunks(n * BLOCK_ROWS))
+                .for_each(|(d, s)| d.copy_from_slice(s))
+        }),
+    ));
     let f = plane.clone();
     cases.push(ours_case(
         "evaluated directly".into(),
@@ -425,13 +444,13 @@ pub fn checks(g: &Group, o: &Outputs) -> Vec<Check> {
     if let (Some(f), Some(r)) = (o.get("wang optimized, fresh buffer"), o.get("wang optimized")) {
         v.push(check("wang optimized: fresh buffer equals reused buffer, bit for bit".into(), f, r, true));
     }
-    if let (Some(a), Some(d)) = (o.get("assembled from the map"), o.get("evaluated directly")) {
-        v.push(check(
-            "the plane assembled from the map equals the plane evaluated directly, bit for bit".into(),
-            a,
-            d,
-            true,
-        ));
+    for (case, what) in [
+        ("assembled from the map", "the plane assembled from the map"),
+        ("assembled into the reused buffer", "the plane assembled into the reused buffer"),
+    ] {
+        if let (Some(a), Some(d)) = (o.get(case), o.get("evaluated directly")) {
+            v.push(check(format!("{what} equals the plane evaluated directly, bit for bit"), a, d, true));
+        }
     }
     if let (Some(l), Some(d)) = (o.get("per-pixel Lagae"), o.get("unbounded default")) {
         v.push(check("per-pixel Lagae equals our unbounded default path, bit for bit".into(), l, d, true));

@@ -135,6 +135,11 @@ fn ratios(kind: GroupKind, cases: &[CaseReport]) -> Vec<Ratio> {
                 "assembled from the map",
                 "copy into the reused buffer",
             );
+            rule(
+                "assembled into the reused buffer / copy into the reused buffer",
+                "assembled into the reused buffer",
+                "copy into the reused buffer",
+            );
             rule("assembled from the map / evaluated directly", "assembled from the map", "evaluated directly");
             rule("our unbounded default / per-pixel Lagae", "unbounded default", "per-pixel Lagae");
             rule("our Wang optimized / per-pixel Lagae", "wang optimized", "per-pixel Lagae");

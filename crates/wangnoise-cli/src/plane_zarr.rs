@@ -155,7 +155,7 @@ pub fn run(a: &PlaneArgs, (tw, th): (u32, u32), (ox, oy): (i32, i32)) -> Result<
             valid.resize(vw * vh, 0.0);
             match &source {
                 Source::Direct(field) => render_region_into(field, px, py, vw, valid, RenderPath::Optimized, None),
-                Source::Map(sampler) => *valid = sampler.region(px, py, vw, vh),
+                Source::Map(sampler) => sampler.region_into(px, py, vw, valid),
             }
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
             for &v in valid.iter() {

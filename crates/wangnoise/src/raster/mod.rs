@@ -151,12 +151,18 @@ pub fn render_region_into(
 /// Images from this size on are written with streaming stores (see [`render_region_into`]).
 const STREAM_BYTES: usize = 8 << 20;
 
-/// `dst.copy_from_slice(src)` with non-temporal stores where the CPU has them.
+/// `dst.copy_from_slice(src)` with non-temporal stores where the CPU has them, fenced.
 fn stream_copy(dst: &mut [f32], src: &[f32]) {
+    stream_copy_unfenced(dst, src);
+    store_fence();
+}
+
+/// [`stream_copy`] without the fence: several copies may share one [`store_fence`].
+fn stream_copy_unfenced(dst: &mut [f32], src: &[f32]) {
     assert_eq!(dst.len(), src.len());
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{_mm_loadu_ps, _mm_sfence, _mm_stream_ps};
+        use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
         // Unaligned head and tail by plain stores, the 16-byte aligned middle streamed.
         let head = dst.as_ptr().align_offset(16).min(dst.len());
         let body = (dst.len() - head) / 4 * 4;
@@ -167,12 +173,18 @@ fn stream_copy(dst: &mut [f32], src: &[f32]) {
             unsafe { _mm_stream_ps(dst.as_mut_ptr().add(k), _mm_loadu_ps(src.as_ptr().add(k))) };
         }
         dst[head + body..].copy_from_slice(&src[head + body..]);
-        // Streaming stores are weakly ordered: fence before another thread may read the block.
-        // SAFETY: a plain store fence.
-        unsafe { _mm_sfence() };
     }
     #[cfg(not(target_arch = "x86_64"))]
     dst.copy_from_slice(src);
+}
+
+/// Streaming stores are weakly ordered: fence before another thread may read what they wrote.
+fn store_fence() {
+    // SAFETY: a plain store fence (SSE, part of the x86_64 baseline).
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_sfence()
+    };
 }
 
 /// Points per parallel work item of [`sample_points`].
@@ -280,28 +292,51 @@ impl<'a> WangSampler<'a> {
     }
 
     /// A `width x height` region of the plane with top-left pixel `(x0, y0)`, nearest, all
-    /// channels.
-    /// Rows in parallel; each tile's part of a row is one contiguous run of a map row, so it is
-    /// copied whole (one tile lookup a run, not a pixel).
+    /// channels (into a fresh buffer; [`WangSampler::region_into`] fills a caller's).
     pub fn region(&self, x0: i64, y0: i64, width: usize, height: usize) -> Vec<f32> {
+        let mut out = alloc_output(width * height * self.channels);
+        self.copy_runs(x0, y0, width, &mut out, false);
+        out
+    }
+
+    /// [`WangSampler::region`] into a caller's buffer of `width * rows * channels` samples (a
+    /// reused buffer skips the kernel's zeroing of fresh pages, which costs more than the copy).
+    /// Rows in parallel; each tile's part of a row is one contiguous run of a map row, so it is
+    /// copied whole (one tile lookup a run, not a pixel), with streaming stores for large
+    /// outputs as in [`render_region_into`].
+    pub fn region_into(&self, x0: i64, y0: i64, width: usize, out: &mut [f32]) {
+        self.copy_runs(x0, y0, width, out, std::mem::size_of_val(out) >= STREAM_BYTES);
+    }
+
+    /// The runs of [`WangSampler::region_into`], with streaming stores or without (`region`'s
+    /// fresh buffer keeps plain stores, as before `region_into`).
+    fn copy_runs(&self, x0: i64, y0: i64, width: usize, out: &mut [f32], stream: bool) {
         let ch = self.channels;
-        let mut out = alloc_output(width * height * ch);
         if width == 0 {
-            return out;
+            return;
         }
-        out.par_chunks_mut(width * ch).enumerate().for_each(|(r, row)| {
-            let y = y0 + r as i64;
-            let mut c = 0;
-            while c < width {
-                let x = x0 + c as i64;
-                let run = ((self.tile - x.rem_euclid(self.tile)) as usize).min(width - c);
-                let (mx, my) = self.map_pixel(x, y);
-                let src = ((my * self.width + mx) as usize) * ch;
-                row[c * ch..(c + run) * ch].copy_from_slice(&self.map[src..src + run * ch]);
-                c += run;
+        out.par_chunks_mut(width * ch * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
+            for (r, row) in block.chunks_mut(width * ch).enumerate() {
+                let y = y0 + (b * BLOCK_ROWS + r) as i64;
+                let mut c = 0;
+                while c < width {
+                    let x = x0 + c as i64;
+                    let run = ((self.tile - x.rem_euclid(self.tile)) as usize).min(width - c);
+                    let (mx, my) = self.map_pixel(x, y);
+                    let src = &self.map[((my * self.width + mx) as usize) * ch..][..run * ch];
+                    let dst = &mut row[c * ch..(c + run) * ch];
+                    if stream {
+                        stream_copy_unfenced(dst, src);
+                    } else {
+                        dst.copy_from_slice(src);
+                    }
+                    c += run;
+                }
+            }
+            if stream {
+                store_fence();
             }
         });
-        out
     }
 }
 
@@ -348,6 +383,27 @@ mod tests {
                     assert_eq!(*v, want, "channels {ch}, region {x0},{y0} {w}x{h}, sample {k}");
                 }
             }
+        }
+    }
+
+    /// A region large enough for streaming stores, into a reused buffer, equals the fresh one
+    /// (plain stores), which equals the plane read pixel by pixel (above).
+    #[test]
+    fn streamed_region_into_equals_region() {
+        use crate::tiling::{MappingSpec, TileMapping};
+        let t = TilingSpec::edge(2, 24);
+        let side = t.map_side() as usize;
+        let mapping = TileMapping::new(&MappingSpec::Pcg, 2, 5).unwrap();
+        let map: Vec<f32> = (0..side * side).map(|k| k as f32).collect();
+        let sampler = WangSampler::new(&map, 1, &t, &mapping).unwrap();
+        let (w, h) = (1537, 1400);
+        assert!(w * h * 4 >= STREAM_BYTES);
+        let fresh = sampler.region(-7, 11, w, h);
+        let mut reused = vec![f32::NAN; w * h];
+        sampler.region_into(-7, 11, w, &mut reused);
+        assert!(fresh.iter().zip(&reused).all(|(a, b)| a.to_bits() == b.to_bits()));
+        for k in (0..w * h).step_by(997) {
+            assert_eq!(fresh[k], sampler.nearest(-7 + (k % w) as i64, 11 + (k / w) as i64, 0), "sample {k}");
         }
     }
 
