@@ -305,6 +305,13 @@ impl<'a> WangSampler<'a> {
     /// copied whole (one tile lookup a run, not a pixel), with streaming stores for large
     /// outputs as in [`render_region_into`].
     pub fn region_into(&self, x0: i64, y0: i64, width: usize, out: &mut [f32]) {
+        let row = width * self.channels;
+        assert!(
+            row == 0 || out.len() % row == 0,
+            "region_into: a buffer of {} samples is not whole rows of {width} pixels x {} channels",
+            out.len(),
+            self.channels
+        );
         self.copy_runs(x0, y0, width, out, std::mem::size_of_val(out) >= STREAM_BYTES);
     }
 
