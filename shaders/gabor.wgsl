@@ -59,14 +59,30 @@ fn wn_morton(x: u32, y: u32) -> u32 {
     return wn_morton_spread(x) | (wn_morton_spread(y) << 1u);
 }
 
-// A uniform number x / 2^32 rounded to f32, as the CPU's (x as f64 / 2^32) as f32.
-fn wn_unit_f32(x: u32) -> f32 {
-    return f32(x) * 2.3283064365386963e-10;
-}
-
 // Knuth's Poisson count from the LCG state s: the number of factors before the product falls
-// to exp(-mean) (g, f64 bits) or below.
+// to exp(-mean) (g, f64 bits) or below. Decided in f32 where that is exact (hash.wgsl), else in
+// exact f64 from the same state.
 fn wn_gabor_count(g: vec2<u32>, s: ptr<function, u32>) -> u32 {
+    let g32 = wn_f64_to_f32_down(g);
+    if g32 > 0.0 {
+        let start = *s;
+        *s *= 3039177861u;
+        var t = wn_unit_f32(*s);
+        var n = 0u;
+        loop {
+            let above = wn_poisson_above(t, g32, n + 1u);
+            if above == 0u || (above == 1u && n >= 4096u) {
+                return n;
+            }
+            if above == 2u {
+                break;
+            }
+            n += 1u;
+            *s *= 3039177861u;
+            t *= wn_unit_f32(*s);
+        }
+        *s = start;
+    }
     *s *= 3039177861u;
     var t = wn_f64_unit(*s);
     var n = 0u;

@@ -282,3 +282,40 @@ fn wn_f64_mul(a: vec2<u32>, b: vec2<u32>) -> vec2<u32> {
 fn wn_f64_gt(a: vec2<u32>, b: vec2<u32>) -> bool {
     return a.x > b.x || (a.x == b.x && a.y > b.y);
 }
+
+// ---- Knuth's comparisons decided in f32 where they can be ------------------------------------
+// The exact f64 product above costs about a hundred integer operations. The f32 product of the
+// same n uniforms (each uniform and each product rounded once) is within a factor
+// (1 +- 2^-23)^(2n) of the exact one, and the CPU's f64 product within (1 +- 2^-53)^n, so where
+// the f32 product lies outside g (1 +- (n + 2) 2^-21) both compare with g alike. Only closer
+// products (about (n + 2) 2^-20 of the draws) are redone in exact f64 from the same state, so the
+// counts stay the CPU's bit for bit.
+
+// exp(-mean) (f64 bits, positive) as an f32 rounded down (g32 <= g < g32 (1 + 2^-23)), or 0 where
+// g is below 2^-100 and the f32 products could lose precision as subnormals: then always exact.
+fn wn_f64_to_f32_down(g: vec2<u32>) -> f32 {
+    let e = i32(g.x >> 20u) - 1023;
+    if e < -100 {
+        return 0.0;
+    }
+    let m = ((g.x & 0xfffffu) << 3u) | (g.y >> 29u);
+    return bitcast<f32>((u32(e + 127) << 23u) | m);
+}
+
+// Knuth's test "t > g" for the f32 product t of `factors` uniforms: 1 yes, 0 no, 2 too close to
+// tell in f32.
+fn wn_poisson_above(t: f32, g32: f32, factors: u32) -> u32 {
+    let d = f32(factors + 2u) * 4.76837158203125e-7;
+    if t > g32 * (1.0 + d) {
+        return 1u;
+    }
+    if t < g32 * (1.0 - d) {
+        return 0u;
+    }
+    return 2u;
+}
+
+// x / 2^32 rounded to f32 (one rounding: the multiply by 2^-32 is exact).
+fn wn_unit_f32(x: u32) -> f32 {
+    return f32(x) * 2.3283064365386963e-10;
+}

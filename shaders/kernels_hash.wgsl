@@ -44,6 +44,16 @@ fn wn_hash_main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let u = wn_f64_unit(a.z);
             r = vec4<u32>(p, u);
         }
+        case 8u: {
+            var state = a.x;
+            var n = 0u;
+            if a.w == 0u {
+                n = wn_gabor_count(a.yz, &state);
+            } else {
+                n = wn_worley_count(WnWorley(a.y, a.z, 1u, 0u, 0u, 0u, 0u, 0u), &state);
+            }
+            r = vec4<u32>(n, state, 0u, 0u);
+        }
         default: {
             let k = wn_key(wn_addr_load(wn_u32(wn_u32(0u) + 3u) + 2u), bitcast<i32>(a.x), bitcast<i32>(a.y));
             r = vec4<u32>(bitcast<u32>(k.x), bitcast<u32>(k.y), 0u, 0u);

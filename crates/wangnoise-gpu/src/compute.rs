@@ -24,6 +24,9 @@ pub enum HashMode {
     F64 = 6,
     /// in (i, j) -> key of (i, j) under the first layer's addressing of the blob's field.
     Key = 7,
+    /// in (state, exp(-mean) as f64 bits high, low, generator: 0 Gabor's, 1 Worley's) -> (Knuth's
+    /// Poisson count, the generator's state after it).
+    Poisson = 8,
 }
 
 #[repr(C)]

@@ -119,6 +119,62 @@ fn exact_f64_products_for_poisson_counts() {
     first_mismatch("f64 product", &input, &got, &want);
 }
 
+/// Knuth's Poisson counts of Gabor's and Worley's generators, which the shaders decide in f32
+/// where that cannot differ from f64 and redo in exact f64 otherwise: the CPU's counts (written
+/// out here from the generators' definitions, docs/noises.md) and final states, over a million
+/// states a mean, from means whose f32 products are safe to one whose threshold is too small
+/// for them; the near ties that take the exact path are counted and must occur.
+#[test]
+fn poisson_counts_equal_knuths_in_f64() {
+    let Some(g) = gpu() else { return };
+    let b = blob(MappingParams::new(MappingSpec::Pcg, 2, 0));
+    let gabor_next = |s: &mut u32| {
+        *s = s.wrapping_mul(3039177861);
+        *s
+    };
+    let worley_next = |s: &mut u32| {
+        *s = s.wrapping_mul(747796405).wrapping_add(2891336453);
+        let word = ((*s >> ((*s >> 28) + 4)) ^ *s).wrapping_mul(277803737);
+        (word >> 22) ^ word
+    };
+    let mut near_ties = 0;
+    for mean in [0.5f64, 2.0, 7.0, 25.0, 80.0] {
+        let e = (-mean).exp();
+        let bits = e.to_bits();
+        let input: Vec<[u32; 4]> = words(5, N)
+            .iter()
+            .enumerate()
+            .map(|(i, w)| [w[0], (bits >> 32) as u32, bits as u32, (i % 2) as u32])
+            .collect();
+        let got = g.hash(HashMode::Poisson, &input, &b);
+        let want: Vec<[u32; 4]> = input
+            .iter()
+            .map(|w| {
+                let (mut s, cap) = (w[0], if w[3] == 0 { 4096 } else { 1024 });
+                let next = |s: &mut u32| (if w[3] == 0 { gabor_next(s) } else { worley_next(s) }) as f64;
+                let (mut n, mut t) = (0, next(&mut s) / 4294967296.0);
+                let mut t32 = t as f32;
+                // The shaders' f32 test is undecided within (n + 3) 2^-21 of exp(-mean): a near tie.
+                let mut tie = false;
+                let near = |t32: f32, n: u32| ((t32 as f64) / e - 1.0).abs() <= (n + 3) as f64 / 2097152.0 + 1e-7;
+                while t > e && n < cap {
+                    tie |= near(t32, n);
+                    n += 1;
+                    let u = next(&mut s) / 4294967296.0;
+                    t *= u;
+                    t32 *= u as f32;
+                }
+                tie |= near(t32, n);
+                near_ties += (tie && mean < 69.0) as u32;
+                [n, s, 0, 0]
+            })
+            .collect();
+        first_mismatch(&format!("Poisson counts, mean {mean}"), &input, &got, &want);
+    }
+    assert!(near_ties >= 10, "only {near_ties} near ties: the exact path was hardly taken");
+    println!("{near_ties} near ties took the exact path");
+}
+
 #[test]
 fn wei_pairs_match() {
     let Some(g) = gpu() else { return };
