@@ -3,10 +3,11 @@
 //! `morton(i, j) + offset`, a Poisson number of impulses, each impulse drawn and its kernel summed
 //! where it reaches. Unbounded only. Written with the same f32 operations in the same order as
 //! the library, so that it must equal the library's unbounded default path bit for bit (the suite
-//! checks it in every run); its cosine is the library's `cos_f32` (the f32 polynomial the shaders
-//! share, docs/noises.md), where the reference calls `cos`.
+//! checks it in every run); its cosine and exponential are the library's `cos_f32` (the f32
+//! polynomial the shaders share) and `exp_f32` (an f32 polynomial, docs/noises.md), where the
+//! reference calls `cos` and `exp`.
 
-use wangnoise::noise::gabor::cos_f32;
+use wangnoise::noise::gabor::{cos_f32, exp_f32};
 
 /// The per-pixel reference Gabor noise (anisotropic, K = 1, F0 = 0.0625, w0 = pi/4).
 pub struct LagaeGabor {
@@ -71,7 +72,7 @@ impl LagaeGabor {
             let (dx, dy) = (x - xi, y - yi);
             let d2 = dx * dx + dy * dy;
             if d2 < 1.0 {
-                *noise += wi * (-self.env * d2).exp() * cos_f32(self.freq[0] * dx + self.freq[1] * dy);
+                *noise += wi * exp_f32(-self.env * d2) * cos_f32(self.freq[0] * dx + self.freq[1] * dy);
             }
         }
     }

@@ -33,7 +33,7 @@
 //! the addressing's key range (at least 256), so keys never alias.
 
 use super::perlin::MAX_TABLE;
-use super::{split_pixel, Grid, Noise2, Noise3, Points};
+use super::{cell_runs, split_pixel, Grid, Noise2, Noise3, Points};
 use crate::address::{Address2, Address3, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::permutation;
@@ -211,14 +211,7 @@ impl Noise2 for BetterGradientNoise {
         };
         let slot = |c: usize| if by_place { (grid.x0 + c as i64).rem_euclid(grid.cell as i64) as usize } else { c };
         let n = places.len();
-        // The row's runs of pixels in one lattice column: (first pixel, end, lattice column).
-        let mut runs: Vec<(usize, usize, i32)> = Vec::new();
-        for (c, &(cx, _)) in cols.iter().enumerate() {
-            match runs.last_mut() {
-                Some(run) if run.2 == cx => run.1 = c + 1,
-                _ => runs.push((c, c + 1, cx)),
-            }
-        }
+        let runs = cell_runs(&cols);
         let cx0 = cols[0].0 - 1;
         let lw = (cols[w - 1].0 + 2 - cx0 + 1) as usize;
         let cy0 = split_pixel(y, grid.cell).0 - 1;

@@ -27,7 +27,7 @@
 //! rather than the seed itself, so that nearby seeds are not shifted copies of each other.
 
 use super::cell_block::{CellBlock, NEIGHBOURS};
-use super::{split_pixel, Grid, Noise2};
+use super::{cell_runs, split_pixel, Grid, Noise2};
 use crate::address::{Address2, Reach};
 use crate::error::{Error, Param, Result};
 use crate::hash::pcg3d;
@@ -162,7 +162,7 @@ pub fn morton(x: u32, y: u32) -> u32 {
 /// and the first difference are exact for |x| < 2^17), then the Taylor polynomial to r^16 on
 /// [-pi, pi]: within 1e-6 of cos (measured 5.9e-7 for |x| <= 200, Horner's rounding near
 /// |r| = pi; tests::cos_f32_is_within_1e_6).
-#[inline]
+#[inline(always)]
 pub fn cos_f32(x: f32) -> f32 {
     let n = (x * 0.159_154_94 + 0.5).floor();
     let r = (x - n * 6.28125) - n * 0.001_935_307_2;
@@ -176,6 +176,35 @@ pub fn cos_f32(x: f32) -> f32 {
     c = c * z + 0.041_666_668;
     c = c * z - 0.5;
     c * z + 1.0
+}
+
+/// exp(x) in f32 from +, *, a select and bit operations, so that lane loops vectorize it (a
+/// libm call keeps a loop scalar) and every SIMD level computes the same bits. x is clamped to
+/// [-87, 88] (the result stays a normal f32); n = x / ln 2 rounded to nearest by adding and
+/// subtracting 1.5 * 2^23, r = x - n ln 2 (Cody-Waite: n * LN2_HI is exact for |n| < 2^9), the
+/// Taylor polynomial to r^7 on |r| <= ln 2 / 2 (truncation 5e-9 relative), then times 2^n built
+/// in the exponent bits: within 2e-7 relative of exp (measured 9.9e-8 on [-87, 88] in steps of
+/// 1e-4; tests::exp_f32_is_within_2e_7).
+#[inline(always)]
+pub fn exp_f32(x: f32) -> f32 {
+    const SHIFT: f32 = 12_582_912.0; // 1.5 * 2^23
+    const LN2_HI: f32 = 0.693_145_75; // 0x3f317200: 15 significant bits
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    let x = x.clamp(-87.0, 88.0);
+    let t = x * std::f32::consts::LOG2_E + SHIFT;
+    let n = t - SHIFT;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let mut p = 1.0 / 5040.0_f32;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // t's low mantissa bits hold n + 2^22: 2^n's exponent field is n + 127.
+    let scale = f32::from_bits((t.to_bits().wrapping_sub(0x4b40_0000).wrapping_add(127)) << 23);
+    p * scale
 }
 
 /// sin(x) = cos(x - pi/2) in f32, as `wn_sin`.
@@ -349,7 +378,7 @@ impl GaborNoise {
         let dy = y - imp.y;
         let d2 = dx * dx + dy * dy;
         if d2 < 1.0 {
-            imp.weight * (-self.env * d2).exp() * cos_f32(imp.fx * dx + imp.fy * dy)
+            imp.weight * exp_f32(-self.env * d2) * cos_f32(imp.fx * dx + imp.fy * dy)
         } else {
             0.0
         }
@@ -371,30 +400,88 @@ impl Noise2 for GaborNoise {
         acc * self.scale
     }
 
-    /// Generates each cell's impulses once for the block (its cells and a ring of one), then
-    /// sums them per pixel in the same order as `eval`: identical output.
+    /// Generates each cell's impulses once for the block (its cells and a ring of one); then
+    /// each row's runs of pixels in one cell sum their 9 cells' impulses with the pixels as
+    /// lanes ([`run`]), in `eval`'s order and with its operations: identical output.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        self.fill_rows_at(crate::simd::level(), addr, grid, y, out)
+    }
+}
+
+impl GaborNoise {
+    /// [`Noise2::fill_rows`] with its kernel compiled for `level`.
+    fn fill_rows_at<A: Address2>(&self, level: crate::simd::Level, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
         let block = CellBlock::for_rows(addr, grid, y, rows, 1, |key, v| self.impulses(key, |imp| v.push(imp)));
         let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let fx: Vec<f32> = cols.iter().map(|c| c.1).collect();
+        let runs = cell_runs(&cols);
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
-            for (o, &(cx, fx)) in row.iter_mut().zip(&cols) {
-                let mut acc = 0.0f32;
-                for (di, dj) in NEIGHBOURS {
-                    let (x, y) = (fx - di as f32, fy - dj as f32);
-                    for imp in block.cell(cx + di, cy + dj) {
-                        acc += self.kernel(imp, x, y);
-                    }
+            for &(start, end, cx) in &runs {
+                let cells = NEIGHBOURS.map(|(di, dj)| block.cell(cx + di, cy + dj));
+                for s in (start..end).step_by(RUN) {
+                    let e = end.min(s + RUN);
+                    run(level, self.env, self.scale, &cells, &fx[s..e], fy, &mut row[s..e]);
                 }
-                *o = acc * self.scale;
             }
         }
     }
 }
+
+/// Most pixels [`run`] sums at once (its sums live on the stack).
+const RUN: usize = 64;
+
+/// `out[k]` = the noise at the pixel at x offset `fx[k]` (cell units, increasing), y offset `fy`
+/// in a cell whose 3x3 neighbourhood (in [`NEIGHBOURS`] order) holds the impulses `cells`: each
+/// impulse added to every lane with `GaborNoise::kernel`'s operations (its branch a select), in
+/// `eval`'s order, so the bits are `eval`'s. An impulse that reaches none of the pixels is
+/// skipped: its lanes would add +0.0, which leaves a sum started at +0.0 unchanged. The test is
+/// exact: `dx` grows with the pixel and `d2` with `|dx|` (rounding is monotonic), so the least
+/// `d2` of the lanes is the one at the nearer end of the run, or `dy^2` where `dx` changes sign.
+#[inline(always)]
+fn run_kernel(env: f32, scale: f32, cells: &[&[Impulse]; 9], fx: &[f32], fy: f32, out: &mut [f32]) {
+    let n = out.len().min(RUN);
+    let fx = &fx[..n];
+    let mut sums = [0.0f32; RUN];
+    let sums = &mut sums[..n];
+    let (first, last) = (fx[0], fx[n - 1]);
+    for (&(di, dj), imps) in NEIGHBOURS.iter().zip(cells) {
+        let (di, y) = (di as f32, fy - dj as f32);
+        for imp in imps.iter() {
+            let dy = y - imp.y;
+            let dy2 = dy * dy;
+            let (dx0, dx1) = ((first - di) - imp.x, (last - di) - imp.x);
+            let near = if dx0 > 0.0 {
+                dx0
+            } else if dx1 < 0.0 {
+                dx1
+            } else {
+                0.0
+            };
+            if near * near + dy2 >= 1.0 {
+                continue;
+            }
+            let fdy = imp.fy * dy;
+            for (a, &x) in sums.iter_mut().zip(fx) {
+                let dx = (x - di) - imp.x;
+                let d2 = dx * dx + dy2;
+                let v = imp.weight * exp_f32(-env * d2) * cos_f32(imp.fx * dx + fdy);
+                *a += if d2 < 1.0 { v } else { 0.0 };
+            }
+        }
+    }
+    for (o, a) in out.iter_mut().zip(sums) {
+        *o = *a * scale;
+    }
+}
+
+crate::multiversion!(fn run => run_kernel(
+    env: f32, scale: f32, cells: &[&[Impulse]; 9], fx: &[f32], fy: f32, out: &mut [f32],
+));
 
 #[cfg(test)]
 mod tests {
@@ -410,6 +497,52 @@ mod tests {
             worst = worst.max((sin_f32(x) as f64 - ((x - std::f32::consts::FRAC_PI_2) as f64).cos()).abs());
         }
         assert!(worst < 1e-6, "{worst}");
+    }
+
+    #[test]
+    fn exp_f32_is_within_2e_7() {
+        let mut worst = 0.0f64;
+        for i in -870_000..=880_000 {
+            let x = i as f32 * 1e-4;
+            let want = (x as f64).exp();
+            worst = worst.max((exp_f32(x) as f64 - want).abs() / want);
+        }
+        assert!(worst < 2e-7, "{worst}");
+        assert_eq!(exp_f32(0.0), 1.0);
+        assert!(exp_f32(-1000.0) > 0.0 && exp_f32(1000.0).is_finite());
+    }
+
+    /// The rows' lane loops equal per-pixel `eval` bit for bit at every SIMD level: cells
+    /// narrower and wider than a run, rows starting anywhere in a cell, anisotropic and
+    /// isotropic, unbounded and on the Wang map.
+    #[test]
+    fn fill_rows_equals_per_pixel_evaluation_at_every_level() {
+        use crate::address::{MapColors, Wang};
+        use crate::tiling::WeiLayout;
+        let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Cells { cells: 1 }).unwrap();
+        fn check<A: Address2>(g: &GaborNoise, a: &A, x0: i64, width: usize, y: i64) {
+            let grid = Grid { x0, y0: y, width, cell: g.cell };
+            let rows = 3;
+            let mut slow = vec![0.0; width * rows];
+            crate::noise::fill_rows_per_pixel(g, a, &grid, y, &mut slow);
+            for level in crate::simd::available() {
+                let mut fast = vec![0.0; width * rows];
+                g.fill_rows_at(level, a, &grid, y, &mut fast);
+                for (k, (f, s)) in fast.iter().zip(&slow).enumerate() {
+                    assert_eq!(f.to_bits(), s.to_bits(), "{level:?} cell {} x0 {x0} pixel {k}", g.cell);
+                }
+            }
+        }
+        for isotropic in [false, true] {
+            let p = GaborParams { isotropic, impulses: 20.0, ..GaborParams::default() };
+            for (x0, width, cell, y) in
+                [(0, 96, 8, 0), (-13, 70, 16, 5), (3, 5, 16, -9), (-40, 200, 100, 17), (7, 1, 3, 2)]
+            {
+                let g = GaborNoise::new(&p, 5, map.key_extent(), cell, 1).unwrap();
+                check(&g, &Unbounded, x0, width, y);
+                check(&g, &map, x0, width, y);
+            }
+        }
     }
 
     #[test]

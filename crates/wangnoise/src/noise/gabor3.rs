@@ -14,7 +14,7 @@
 //! (the 2D formula's `1 / (4 a^2)` is `(2 a^2)^(-d/2) / 2` for `d = 2`), so they have unit
 //! variance but for the truncation. The parameters and their checks are the 2D noise's.
 
-use super::gabor::{a_for_cell, cos_f32, poisson, sin_f32, GaborNoise, GaborParams, Lcg};
+use super::gabor::{a_for_cell, cos_f32, exp_f32, poisson, sin_f32, GaborNoise, GaborParams, Lcg};
 use super::Noise3;
 use crate::address::{Address3, Reach};
 use crate::error::Result;
@@ -112,7 +112,7 @@ impl GaborNoise3 {
         let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if d2 < 1.0 {
             let phase = imp.f[0] * d[0] + imp.f[1] * d[1] + imp.f[2] * d[2];
-            imp.weight * (-self.env * d2).exp() * cos_f32(phase)
+            imp.weight * exp_f32(-self.env * d2) * cos_f32(phase)
         } else {
             0.0
         }

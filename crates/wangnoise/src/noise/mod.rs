@@ -58,6 +58,19 @@ pub fn split_pixel(p: i64, w: u32) -> (i32, f32) {
     (cell as i32, (m as f32 + 0.5) / w as f32)
 }
 
+/// A row's runs of pixels in one cell, from its pixels' [`split_pixel`]s: (first pixel, end,
+/// cell column).
+pub(crate) fn cell_runs(cols: &[(i32, f32)]) -> Vec<(usize, usize, i32)> {
+    let mut runs: Vec<(usize, usize, i32)> = Vec::new();
+    for (c, &(cx, _)) in cols.iter().enumerate() {
+        match runs.last_mut() {
+            Some(run) if run.2 == cx => run.1 = c + 1,
+            _ => runs.push((c, c + 1, cx)),
+        }
+    }
+    runs
+}
+
 /// Cell and in-cell offset of coordinate `x` (in pixels) for cell size `w`.
 #[inline]
 pub fn split_coord(x: f64, w: f64) -> (i32, f32) {
