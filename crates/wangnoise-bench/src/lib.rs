@@ -35,7 +35,7 @@ pub struct Options {
     pub reps: usize,
     /// Warm-up runs per case and thread count (default 2).
     pub warmup: usize,
-    /// Only groups whose name contains this text.
+    /// Only groups whose name contains this text (or one of several separated by `|`).
     pub filter: Option<String>,
     /// The larger thread count (default: all logical CPUs); 1 thread is always measured.
     pub threads: Option<usize>,
@@ -112,7 +112,7 @@ pub fn validate(o: &Options) -> Result<(), BadOption> {
     if let Some(f) = &o.filter {
         let s = Setup::new(o.size);
         let names: Vec<String> = cases::group_names(&s);
-        if !names.iter().any(|n| n.contains(f.as_str())) {
+        if !names.iter().any(|n| filter_matches(f, n)) {
             return bad(
                 "filter",
                 &format!("'{f}'"),
@@ -121,6 +121,12 @@ pub fn validate(o: &Options) -> Result<(), BadOption> {
         }
     }
     Ok(())
+}
+
+/// Whether group `name` contains one of the filter's `|`-separated texts (so that groups to be
+/// compared run side by side: `perlin|better-gradient`).
+fn filter_matches(filter: &str, name: &str) -> bool {
+    filter.split('|').any(|f| name.contains(f))
 }
 
 /// The largest multiple of 64 that `raster::check_memory` accepts with its default limit.
@@ -168,7 +174,7 @@ pub fn run(o: &Options, progress: &mut dyn FnMut(Step)) -> Result<Report, String
         .collect::<Result<_, _>>()?;
     let groups: Vec<cases::Group> = cases::groups(&setup)
         .into_iter()
-        .filter(|g| o.filter.as_ref().map_or(true, |f| g.name.contains(f.as_str())))
+        .filter(|g| o.filter.as_ref().map_or(true, |f| filter_matches(f, &g.name)))
         .collect();
     let scaling_sizes = o.scaling_max.map(scaling::sizes).unwrap_or_default();
     let total = groups.len() * pools.len() + scaling_sizes.len() + o.rss.is_some() as usize;

@@ -35,7 +35,7 @@ pub struct BenchArgs {
     /// Untimed runs per case and thread count before the rounds.
     #[arg(long, default_value_t = 2)]
     pub warmup: usize,
-    /// Only groups whose name contains this text (e.g. perlin, gabor, worley, points).
+    /// Only groups whose name contains this text, or one of several separated by `|` (e.g. perlin, gabor, worley, points, "perlin|better-gradient").
     #[arg(long, value_name = "TEXT")]
     pub filter: Option<String>,
     /// The larger thread count measured beside 1 thread [default: all logical CPUs].

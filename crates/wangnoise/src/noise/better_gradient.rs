@@ -33,7 +33,7 @@
 //! the addressing's key range (at least 256), so keys never alias.
 
 use super::perlin::MAX_TABLE;
-use super::{cell_runs, split_pixel, Grid, Noise2, Noise3, Points};
+use super::{cell_runs, row_columns, split_pixel, Grid, Noise2, Noise3, Points};
 use crate::address::{Address2, Address3, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::permutation;
@@ -195,12 +195,19 @@ impl Noise2 for BetterGradientNoise {
     /// then shares its 16 gradients, and one lane loop over the run adds `gx (w dx) + gy (w dy)`
     /// in `eval`'s order: identical output, 4 operations a term.
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
+        self.fill_rows_at(crate::simd::level(), addr, grid, y, out)
+    }
+}
+
+impl BetterGradientNoise {
+    /// [`Noise2::fill_rows`] with its kernels compiled for `level`.
+    fn fill_rows_at<A: Address2>(&self, level: crate::simd::Level, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         let rows = out.len() / grid.width;
         if rows == 0 {
             return;
         }
         let w = grid.width;
-        let cols: Vec<(i32, f32)> = (0..w).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let cols: Vec<(i32, f32)> = row_columns(grid);
         // Where each pixel's weighted offsets sit in the row's tables: its place in the cell, or
         // its column when a cell is wider than the row.
         let by_place = grid.cell as usize <= w;
@@ -212,6 +219,7 @@ impl Noise2 for BetterGradientNoise {
         let slot = |c: usize| if by_place { (grid.x0 + c as i64).rem_euclid(grid.cell as i64) as usize } else { c };
         let n = places.len();
         let runs = cell_runs(&cols);
+        let slots: Vec<usize> = runs.iter().map(|&(start, _, _)| slot(start)).collect();
         let cx0 = cols[0].0 - 1;
         let lw = (cols[w - 1].0 + 2 - cx0 + 1) as usize;
         let cy0 = split_pixel(y, grid.cell).0 - 1;
@@ -219,7 +227,6 @@ impl Noise2 for BetterGradientNoise {
         let lh = (cy1 - cy0 + 1) as usize;
         let mut lattice = Vec::with_capacity(lw * lh);
         addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
-        let level = crate::simd::level();
         // Lattice offset o's weighted offsets: x at `wd[2 o n..]`, y at `wd[(2 o + 1) n..]`.
         let mut wd = vec![0.0f32; 32 * n];
         // Each run's 16 gradients, gathered again only when the rows enter another lattice row.
@@ -240,9 +247,7 @@ impl Noise2 for BetterGradientNoise {
                 gathered = Some((first, gs));
             }
             let gs = &gathered.as_ref().expect("gathered above").1;
-            for (&(start, end, _), g) in runs.iter().zip(gs) {
-                cell_run(level, g, &wd, n, slot(start), &mut row[start..end]);
-            }
+            row_runs(level, &runs, &slots, gs, &wd, n, row);
         }
     }
 }
@@ -278,35 +283,61 @@ crate::multiversion!(fn weighted_offsets => weighted_offsets_kernel(fx: &[f32], 
 /// added in `eval`'s order (the same bits).
 #[inline(always)]
 fn cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]) {
-    const LANES: usize = 16;
     let len = out.len();
     // Every slot read below is `t n + s + k` with `t < 32`, `k < len`.
     assert!(s + len <= n && wd.len() >= 32 * n, "run of {len} at slot {s} of {n}");
     // SAFETY: in bounds by the assertion above.
     let at = |t: usize, k: usize| unsafe { *wd.get_unchecked(t * n + s + k) };
-    // Blocks of LANES pixels, their sums held in registers through the 16 terms.
-    let full = len / LANES * LANES;
-    for k0 in (0..full).step_by(LANES) {
-        let mut acc = [0.0f32; LANES];
+    // Blocks of 32 pixels, then 16, then single ones: a block's sums stay in registers through
+    // the 16 terms, and 32 lanes are 2 (AVX-512) or 4 (AVX2) independent chains of additions,
+    // which hide the latency of each addition.
+    let k = lane_blocks::<32>(g, &at, 0, out);
+    let k = lane_blocks::<16>(g, &at, k, out);
+    lane_blocks::<1>(g, &at, k, out);
+}
+
+/// Pixels `k0..` of `out` in blocks of `L` while whole blocks fit; returns where it stopped.
+#[inline(always)]
+fn lane_blocks<const L: usize>(
+    g: &[[f32; 2]; 16],
+    at: &impl Fn(usize, usize) -> f32,
+    mut k0: usize,
+    out: &mut [f32],
+) -> usize {
+    while k0 + L <= out.len() {
+        let mut acc = [0.0f32; L];
         for (o, gr) in g.iter().enumerate() {
             for (l, a) in acc.iter_mut().enumerate() {
                 *a += gr[0] * at(2 * o, k0 + l) + gr[1] * at(2 * o + 1, k0 + l);
             }
         }
-        for (v, a) in out[k0..k0 + LANES].iter_mut().zip(acc) {
+        for (v, a) in out[k0..k0 + L].iter_mut().zip(acc) {
             *v = a * SCALE2;
         }
+        k0 += L;
     }
-    for k in full..len {
-        let mut acc = 0.0f32;
-        for (o, gr) in g.iter().enumerate() {
-            acc += gr[0] * at(2 * o, k) + gr[1] * at(2 * o + 1, k);
-        }
-        out[k] = acc * SCALE2;
+    k0
+}
+
+/// A row's runs of pixels in one lattice cell ([`cell_runs`]), run `i` with gradients `gs[i]`
+/// and its first pixel's weighted offsets at slot `slots[i]`: one call a row.
+#[inline(always)]
+fn row_runs_kernel(
+    runs: &[(usize, usize, i32)],
+    slots: &[usize],
+    gs: &[[[f32; 2]; 16]],
+    wd: &[f32],
+    n: usize,
+    row: &mut [f32],
+) {
+    for ((&(start, end, _), &s), g) in runs.iter().zip(slots).zip(gs) {
+        cell_run_kernel(g, wd, n, s, &mut row[start..end]);
     }
 }
 
-crate::multiversion!(fn cell_run => cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]));
+crate::multiversion!(fn row_runs => row_runs_kernel(
+    runs: &[(usize, usize, i32)], slots: &[usize], gs: &[[[f32; 2]; 16]], wd: &[f32], n: usize, row: &mut [f32],
+));
 
 impl BetterGradientNoise {
     /// [`Noise2::eval_many`] with its kernel compiled for `level`.
@@ -483,28 +514,41 @@ mod tests {
         }
     }
 
-    /// The map rows' path equals per-pixel evaluation bit for bit: rows wider than a cell
-    /// (weighted offsets per place in the cell) and narrower (per column), starting anywhere in
-    /// a cell, on the Wang map and unbounded.
+    /// The map rows' path equals per-pixel evaluation bit for bit at every SIMD level: rows
+    /// wider than a cell (weighted offsets per place in the cell) and narrower (per column),
+    /// starting anywhere in a cell, runs of 32, 16 and single pixels, Wang map and unbounded.
     #[test]
     fn fill_rows_equals_per_pixel_evaluation() {
         use crate::address::{MapColors, Wang};
         use crate::tiling::WeiLayout;
         let map = Wang::new(MapColors::new(WeiLayout::new(2).unwrap()), 6, 2, Reach::Lattice { rows: 1 }).unwrap();
         let noise = BetterGradientNoise::new(3, map.key_extent()).unwrap();
-        for (x0, width, cell, y) in [(0, 96, 8, 0), (-13, 70, 16, 5), (3, 5, 16, -9), (-40, 33, 64, 17), (7, 1, 3, 2)] {
+        for (x0, width, cell, y) in [
+            (0, 96, 8, 0),
+            (-13, 70, 16, 5),
+            (3, 5, 16, -9),
+            (-40, 33, 64, 17),
+            (7, 1, 3, 2),
+            (0, 130, 48, 4),
+            (5, 100, 32, 3),
+        ] {
             let grid = Grid { x0, y0: y, width, cell };
             let rows = 3;
             let (mut fast, mut slow) = (vec![0.0; width * rows], vec![0.0; width * rows]);
-            noise.fill_rows(&map, &grid, y, &mut fast);
-            crate::noise::fill_rows_per_pixel(&noise, &map, &grid, y, &mut slow);
-            assert!(
-                fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()),
-                "x0 {x0} width {width} cell {cell}"
-            );
-            noise.fill_rows(&Unbounded, &grid, y, &mut fast);
-            crate::noise::fill_rows_per_pixel(&noise, &Unbounded, &grid, y, &mut slow);
-            assert!(fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()), "unbounded x0 {x0} cell {cell}");
+            for level in crate::simd::available() {
+                noise.fill_rows_at(level, &map, &grid, y, &mut fast);
+                crate::noise::fill_rows_per_pixel(&noise, &map, &grid, y, &mut slow);
+                assert!(
+                    fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{level:?} x0 {x0} width {width} cell {cell}"
+                );
+                noise.fill_rows_at(level, &Unbounded, &grid, y, &mut fast);
+                crate::noise::fill_rows_per_pixel(&noise, &Unbounded, &grid, y, &mut slow);
+                assert!(
+                    fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{level:?} unbounded x0 {x0} cell {cell}"
+                );
+            }
         }
     }
 

@@ -58,6 +58,22 @@ pub fn split_pixel(p: i64, w: u32) -> (i32, f32) {
     (cell as i32, (m as f32 + 0.5) / w as f32)
 }
 
+/// Each pixel column of `grid`'s rows split as [`split_pixel`] does, bit for bit, but stepping
+/// from the first column instead of dividing at each.
+pub(crate) fn row_columns(grid: &Grid) -> Vec<(i32, f32)> {
+    let w = grid.cell as i64;
+    let (mut cell, mut m) = (grid.x0.div_euclid(w), grid.x0.rem_euclid(w));
+    let mut cols = Vec::with_capacity(grid.width);
+    for _ in 0..grid.width {
+        cols.push((cell as i32, (m as f32 + 0.5) / grid.cell as f32));
+        m += 1;
+        if m == w {
+            (cell, m) = (cell + 1, 0);
+        }
+    }
+    cols
+}
+
 /// A row's runs of pixels in one cell, from its pixels' [`split_pixel`]s: (first pixel, end,
 /// cell column).
 pub(crate) fn cell_runs(cols: &[(i32, f32)]) -> Vec<(usize, usize, i32)> {
@@ -241,6 +257,17 @@ pub trait Noise3: Sync + Send {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn row_columns_equal_split_pixel() {
+        for (x0, width, cell) in [(0, 100, 16), (-37, 90, 8), (5, 3, 100), (-1, 1, 1), (1 << 40, 70, 33)] {
+            let cols = row_columns(&Grid { x0, y0: 0, width, cell });
+            for (c, &(cx, fx)) in cols.iter().enumerate() {
+                let (wx, wf) = split_pixel(x0 + c as i64, cell);
+                assert_eq!((cx, fx.to_bits()), (wx, wf.to_bits()), "x0 {x0} cell {cell} column {c}");
+            }
+        }
+    }
 
     #[test]
     fn split_coords_equals_split_coord_at_every_simd_level() {

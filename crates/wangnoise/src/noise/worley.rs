@@ -15,7 +15,7 @@
 
 use super::cell_block::{CellBlock, NEIGHBOURS};
 use super::worley_search::{may_improve, nth, reach, ring, ring_gap, ring_gap_sides};
-use super::{split_pixel, Grid, Noise2, Points};
+use super::{row_columns, split_pixel, Grid, Noise2, Points};
 use crate::address::{Address2, BatchKeys, Reach};
 use crate::error::{Error, Param, Result};
 use crate::hash::{pcg2d, pcg3d};
@@ -395,7 +395,7 @@ impl Noise2 for WorleyNoise {
             return;
         }
         let block = CellBlock::for_rows(addr, grid, y, rows, self.reach as i32, |key, v| self.features(key, v));
-        let cols: Vec<(i32, f32)> = (0..grid.width).map(|c| split_pixel(grid.x0 + c as i64, grid.cell)).collect();
+        let cols: Vec<(i32, f32)> = row_columns(grid);
         if self.output == WorleyOutput::F1 {
             return self.fill_f1(&block, &cols, grid, y, out);
         }
