@@ -129,6 +129,15 @@ fn filter_matches(filter: &str, name: &str) -> bool {
     filter.split('|').any(|f| name.contains(f))
 }
 
+#[cfg(test)]
+#[test]
+fn filters_separated_by_bars() {
+    assert!(filter_matches("perlin|better-gradient", "better-gradient"));
+    assert!(filter_matches("perlin|better-gradient", "points: perlin"));
+    assert!(!filter_matches("perlin|better-gradient", "gabor, 64 impulses"));
+    assert!(filter_matches("gabor, 64", "gabor, 64 impulses"));
+}
+
 /// The largest multiple of 64 that `raster::check_memory` accepts with its default limit.
 pub fn max_rss_size() -> usize {
     let mut s = 64;
