@@ -59,39 +59,9 @@ fn wn_morton(x: u32, y: u32) -> u32 {
     return wn_morton_spread(x) | (wn_morton_spread(y) << 1u);
 }
 
-// Knuth's Poisson count from the LCG state s: the number of factors before the product falls
-// to exp(-mean) (g, f64 bits) or below. Decided in f32 where that is exact (hash.wgsl), else in
-// exact f64 from the same state.
+// Knuth's Poisson count from the LCG state s (hash.wgsl, wn_poisson_count).
 fn wn_gabor_count(g: vec2<u32>, s: ptr<function, u32>) -> u32 {
-    let g32 = wn_f64_to_f32_down(g);
-    if g32 > 0.0 {
-        let start = *s;
-        *s *= 3039177861u;
-        var t = wn_unit_f32(*s);
-        var n = 0u;
-        loop {
-            let above = wn_poisson_above(t, g32, n + 1u);
-            if above == 0u || (above == 1u && n >= 4096u) {
-                return n;
-            }
-            if above == 2u {
-                break;
-            }
-            n += 1u;
-            *s *= 3039177861u;
-            t *= wn_unit_f32(*s);
-        }
-        *s = start;
-    }
-    *s *= 3039177861u;
-    var t = wn_f64_unit(*s);
-    var n = 0u;
-    while wn_f64_gt(t, g) && n < 4096u {
-        n += 1u;
-        *s *= 3039177861u;
-        t = wn_f64_mul(t, wn_f64_unit(*s));
-    }
-    return n;
+    return wn_poisson_count(g, s, WN_POISSON_GABOR, 4096u);
 }
 
 // The 3x3 neighbours in the CPU's order: rows dj = -1, 0, 1, columns di = -1, 0, 1.

@@ -23,12 +23,6 @@ struct WnWorley {
     reach: u32,
 }
 
-fn wn_worley_next(state: ptr<function, u32>) -> u32 {
-    *state = *state * 747796405u + 2891336453u;
-    let s = *state;
-    let word = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-    return (word >> 22u) ^ word;
-}
 
 fn wn_worley_dist(metric: u32, dx: f32, dy: f32) -> f32 {
     if metric == 0u {
@@ -40,38 +34,12 @@ fn wn_worley_dist(metric: u32, dx: f32, dy: f32) -> f32 {
     return max(abs(dx), abs(dy));
 }
 
-// A cell's point count: Knuth's Poisson draw (the CPU's exact f64 counts) or the fixed count.
+// A cell's point count: Knuth's Poisson draw (hash.wgsl, wn_poisson_count) or the fixed count.
 fn wn_worley_count(w: WnWorley, state: ptr<function, u32>) -> u32 {
     if w.poisson == 0u {
         return w.count;
     }
-    let g = vec2<u32>(w.g_hi, w.g_lo);
-    // Decided in f32 where that is exact (hash.wgsl), else in exact f64 from the same state.
-    let g32 = wn_f64_to_f32_down(g);
-    if g32 > 0.0 {
-        let start = *state;
-        var t = wn_unit_f32(wn_worley_next(state));
-        var n = 0u;
-        loop {
-            let above = wn_poisson_above(t, g32, n + 1u);
-            if above == 0u || (above == 1u && n >= 1024u) {
-                return n;
-            }
-            if above == 2u {
-                break;
-            }
-            n += 1u;
-            t *= wn_unit_f32(wn_worley_next(state));
-        }
-        *state = start;
-    }
-    var n = 0u;
-    var t = wn_f64_unit(wn_worley_next(state));
-    while wn_f64_gt(t, g) && n < 1024u {
-        n += 1u;
-        t = wn_f64_mul(t, wn_f64_unit(wn_worley_next(state)));
-    }
-    return n;
+    return wn_poisson_count(vec2<u32>(w.g_hi, w.g_lo), state, WN_POISSON_WORLEY, 1024u);
 }
 
 // Uniform in [0, 1), 24 bits (exact in f32).
