@@ -130,17 +130,27 @@ fn wn_edge(m: WnMapping, tx: i32, ty: i32, axis: u32) -> u32 {
 
 // Which of `v` tile variants mapping m lays at tile (tx, ty) (TileMapping::variant): md5's word
 // for axis 2, otherwise pcg3d's third output at the tile position (modulo the mapping's period
-// where it has one: perm N x N, bbs M (M/2 for even M) x M, stochastic W x H); 0 for one.
+// where it has one: perm N x N, bbs M (M/2 for even M) x M, stochastic W x H); 0 for one. (A
+// specialised shader calls the one of the two its mapping needs, or none: md5 alone costs
+// SwiftShader a second of compiling.)
 fn wn_variant(m: WnMapping, tx: i32, ty: i32, v: u32) -> u32 {
     if v <= 1u {
         return 0u;
     }
+    if m.kind == WN_MAPPING_MD5 {
+        return wn_variant_md5(m, tx, ty, v);
+    }
+    return wn_variant_pcg(m, tx, ty, v);
+}
+
+fn wn_variant_md5(m: WnMapping, tx: i32, ty: i32, v: u32) -> u32 {
+    return wn_hash_color(wn_md5_words(vec4<u32>(bitcast<u32>(tx), bitcast<u32>(ty), 2u, m.seed)).x, v);
+}
+
+fn wn_variant_pcg(m: WnMapping, tx: i32, ty: i32, v: u32) -> u32 {
     var x = bitcast<u32>(tx);
     var y = bitcast<u32>(ty);
     switch m.kind {
-        case 1u: {
-            return wn_hash_color(wn_md5_words(vec4<u32>(x, y, 2u, m.seed)).x, v);
-        }
         case 2u: {
             x = wn_wrap(tx, m.a);
             y = wn_wrap(ty, m.a);

@@ -222,6 +222,17 @@ fn wgsl_include_in_a_users_shader_gives_the_cpus_plane() {
             TilingSpec { colors: 3, tile_size: 64, band: None, ..TilingSpec::default() },
             MappingParams::new(MappingSpec::Pcg, 3, 9),
         ),
+        // Tile variants: the include calls its mapping's own variant function (md5's, pcg's).
+        (
+            NoiseSpec::new(NoiseKind::PerlinHash, 16, 6),
+            TilingSpec { colors: 2, tile_size: 32, band: None, variants: 2, ..TilingSpec::default() },
+            MappingParams::new(MappingSpec::Md5, 2, 6),
+        ),
+        (
+            NoiseSpec::new(NoiseKind::PerlinHash, 16, 8),
+            TilingSpec { colors: 2, tile_size: 32, band: None, variants: 3, ..TilingSpec::default() },
+            MappingParams::new(MappingSpec::Pcg, 2, 8),
+        ),
     ];
     // Worley reads its mapping's two 30-word tables from constant arrays instead (nothing
     // bound), and perlin-hash has none. Inline tables compile slowly: the olano fBm's 1,536

@@ -12,7 +12,7 @@
 //! `wn_plane_variant`, `wn_plane_colors`, `wn_plane_layout`, `wn_plane_map_tile`, `wn_noise` and
 //! `wn_noise_pixel`.
 
-use crate::blob::{GpuProgram, GpuStruct, Word};
+use crate::blob::{GpuProgram, GpuStruct, Tag, Word};
 use std::fmt::Write as _;
 
 /// Texels a row of the table texture (a power of two: the shader splits an index with a mask
@@ -134,9 +134,17 @@ fn mapping_module(p: &GpuProgram) -> String {
     let map_tile = format!(
         "// Map position of the tile laid at plane tile (tx, ty), in its variant's copy.\nfn wn_plane_map_tile(tx: i32, ty: i32) -> vec2<u32> {{\n    let a = wn_plane_layout();\n    return wn_addr_copy(a, tx, ty, {place});\n}}\n"
     );
+    // Only the variant function the plane needs (none for one variant): the general one holds
+    // md5, whose code SwiftShader takes a second to compile even where it never runs.
+    let variants = p.layout.fields.iter().find(|f| f.0 == "v").map_or(1, |f| if let Word::U(v) = f.1 { v } else { 1 });
+    let variant = match (variants, m.tag) {
+        (0 | 1, _) => "0u".to_string(),
+        (_, Tag::MappingMd5) => format!("wn_variant_md5({}, tx, ty, v)", constructor(&m.params)),
+        _ => format!("wn_variant_pcg({}, tx, ty, v)", constructor(&m.params)),
+    };
     map_tile
         + &format!(
-        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{\n    return wn_variant({2}, tx, ty, v);\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
+        "// The plane's tile mapping ({}).\nfn wn_plane_edge(tx: i32, ty: i32, axis: u32) -> u32 {{\n    return {}({}, tx, ty, axis);\n}}\n\nfn wn_plane_variant(tx: i32, ty: i32, v: u32) -> u32 {{\n    return {variant};\n}}\n\nfn wn_plane_colors() -> u32 {{\n    return {};\n}}\n\n// The plane's tiling, where the map samplers place tiles ({}).\nfn wn_plane_layout() -> WnAddr {{\n    return {};\n}}\n",
         described(&m.params),
         m.tag.function(),
         constructor(&m.params),
