@@ -25,21 +25,12 @@ CONFIGS = [
 ]
 
 
-# Gabor evaluates exp and cos per impulse in f32: Rust's standard library takes them from the
-# platform's libm natively (glibc) and from its own port of musl's on wasm32, which round some
-# results differently. Measured: a third of the samples differ, by at most 9.5e-7 (values up to
-# +-4.5). Every other noise uses only arithmetic the two platforms share, and is bit for bit.
-LIBM_NOISES = {"gabor": 2e-6, "gabor-isotropic": 2e-6}
-
-
-def assert_same(got, want, noise, what):
+# Every noise, Gabor included, uses only arithmetic the native and wasm32 builds share (Gabor's
+# exp and cos are the core's own f32 polynomials, not libm's), so maps agree bit for bit.
+def assert_same(got, want, what):
     want = np.asarray(want, dtype=np.float32)
     assert got.shape == want.shape, what
-    if noise in LIBM_NOISES:
-        diff = np.abs(got.astype(np.float64) - want)
-        assert diff.max() <= LIBM_NOISES[noise], f"{what}: max difference {diff.max()}"
-    else:
-        assert got.tobytes() == want.tobytes(), f"{what}: {np.count_nonzero(got != want)} samples differ"
+    assert got.tobytes() == want.tobytes(), f"{what}: {np.count_nonzero(got != want)} samples differ"
 
 
 def test_wasm_maps_equal_the_native_core_bit_for_bit(open_viewer, tmp_path):
@@ -53,13 +44,13 @@ def test_wasm_maps_equal_the_native_core_bit_for_bit(open_viewer, tmp_path):
         native, _ = native_map(tmp_path, config, noise)
         side, levels = info["side"], info["levels"]
         got = chain_levels(wang, side, levels)
-        assert_same(got[0], native, noise, f"{noise} map")
+        assert_same(got[0], native, f"{noise} map")
         # The chain is the core's box reduction (what `generate --mips` writes), bit for bit.
         for l in range(1, levels):
             assert got[l].tobytes() == box_reduce(got[l - 1]).tobytes(), (noise, l)
         params = {k: val for k, val in config.items() if k not in ("noise", "colors", "tile_size")}
         ref = wangnoise.render(noise, (side, side), addressing=f"periodic:{side}", **params)
-        assert_same(chain_levels(periodic, side, levels)[0], ref, noise, f"{noise} periodic texture")
+        assert_same(chain_levels(periodic, side, levels)[0], ref, f"{noise} periodic texture")
 
 
 # Regions of the plane: (config, mapping, origin tile, tiles).

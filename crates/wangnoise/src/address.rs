@@ -613,9 +613,28 @@ struct TileScratch {
     lx: Vec<i32>,
     ly: Vec<i32>,
     packed: Vec<u32>,
-    /// The tiles met so far, of the addressing whose `cache_id` is `cache_owner`.
-    cache: TileCache,
-    cache_owner: u64,
+    /// The tiles met so far by the last few addressings (their `cache_id`s): a fractal's
+    /// octaves take turns on every batch, each with its own tiles.
+    caches: Vec<(u64, TileCache)>,
+}
+
+/// Addressings whose tile caches a thread keeps (a fractal sum's octaves, up to 8).
+const TILE_CACHES: usize = 8;
+
+/// The tile cache of the addressing `id` among a thread's `caches`: kept from earlier calls, or
+/// a new one in place of the longest kept.
+fn tile_cache(caches: &mut Vec<(u64, TileCache)>, id: u64) -> &mut TileCache {
+    let at = match caches.iter().position(|c| c.0 == id) {
+        Some(at) => at,
+        None => {
+            if caches.len() == TILE_CACHES {
+                caches.remove(0);
+            }
+            caches.push((id, TileCache::new()));
+            caches.len() - 1
+        }
+    };
+    &mut caches[at].1
 }
 
 impl TileScratch {
@@ -705,12 +724,6 @@ struct TileCache {
     tags: [(i32, i32); 64],
     packed: [u32; 64],
     filled: u64,
-}
-
-impl Default for TileCache {
-    fn default() -> Self {
-        TileCache::new()
-    }
 }
 
 impl TileCache {
@@ -803,11 +816,9 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             let level = crate::simd::level();
             split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
             // Batches of points mostly meet the tiles of the batch before: keep the cache.
-            if t.cache_owner != self.cache_id {
-                (t.cache, t.cache_owner) = (TileCache::new(), self.cache_id);
-            }
+            let cache = tile_cache(&mut t.caches, self.cache_id);
             for k in 0..n {
-                t.packed[k] = t.cache.get(t.tx[k], t.ty[k], &self.colors);
+                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
             }
             let band = [c, lo, hi];
             for (o, &d) in offsets.iter().enumerate() {

@@ -42,12 +42,19 @@ pub fn coordinate_limit(field: &Field) -> f64 {
     (EXACT_CELLS * finest as u64) as f64
 }
 
+/// Whether coordinate `v` is within `±limit` (NaN is not).
+#[inline]
+fn within_limit<C: Coordinate>(v: C, limit: f64) -> bool {
+    Into::<f64>::into(v).abs() <= limit
+}
+
 /// Refuse points outside `±coordinate_limit(field)` (or not finite), naming the first.
 pub fn check_coordinates<C: Coordinate>(field: &Field, xs: &[C], ys: &[C]) -> Result<()> {
     let limit = coordinate_limit(field);
     for (&x, &y) in xs.iter().zip(ys) {
-        for v in [x.into(), y.into()] {
-            if v.is_nan() || v.abs() > limit {
+        for v in [x, y] {
+            if !within_limit(v, limit) {
+                let v: f64 = v.into();
                 return Err(Error::invalid(
                     "coordinate",
                     v,
@@ -201,7 +208,7 @@ pub fn sample_points<C: Coordinate>(field: &Field, xs: &[C], ys: &[C], out: &mut
     // thread, while they are in cache); if any is out of range, the serial check names the
     // first, so the error does not depend on the threads.
     let limit = coordinate_limit(field);
-    let within = |vs: &[C]| vs.iter().fold(true, |ok, &v| ok & (Into::<f64>::into(v).abs() <= limit));
+    let within = |vs: &[C]| vs.iter().fold(true, |ok, &v| ok & within_limit(v, limit));
     let evaluated = out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
         let (xs, ys) = (&xs[c * POINT_CHUNK..][..o.len()], &ys[c * POINT_CHUNK..][..o.len()]);
         if !(within(xs) && within(ys)) {
