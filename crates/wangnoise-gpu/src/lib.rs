@@ -25,7 +25,7 @@ pub use compute::HashMode;
 use compute::{Compute, Job};
 use render::Render;
 pub use render::{downsample, Filter, Fragment, View};
-pub use specialised::Specialised;
+pub use specialised::{Specialised, SpecialisedRender};
 
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};

@@ -9,6 +9,12 @@ use wangnoise_shaders::specialise::{specialise, table_texels, Tables, TABLE_WIDT
 use wangnoise_shaders::{specialised_compute_module, specialised_render_module, GpuProgram};
 use wgpu::util::DeviceExt;
 
+/// One field's specialised render module (its pipelines made on first use) and table texture.
+pub struct SpecialisedRender {
+    render: crate::render::Render,
+    tables: wgpu::TextureView,
+}
+
 /// One field's specialised kernels and table texture.
 pub struct Specialised {
     layout: wgpu::BindGroupLayout,
@@ -167,8 +173,37 @@ impl Gpu {
         self.median_submit(warmup, runs, || self.dispatch(&s.region, &bind, groups))
     }
 
-    /// A render of `frag` over the specialised module of `program` (tables at binding 0), as
-    /// [`Gpu::time_render`]: the wall time of compiling its pipeline, and the median frame.
+    /// The specialised render module of `program` (tables at binding 0), compiled, with its
+    /// table texture: what an exported render shader runs.
+    pub fn specialised_render(&self, program: &GpuProgram) -> SpecialisedRender {
+        let src = specialised_render_module(&specialise(program, Tables::Texture { group: 0, binding: 0 }));
+        let tables = wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Uint,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        };
+        // Always bound (one row of zeros without tables): the layout has the binding.
+        SpecialisedRender { render: self.render_state(src, tables), tables: self.table_texture(program) }
+    }
+
+    /// As [`Gpu::render_plane_stretched`], over a specialised render module.
+    pub fn render_plane_specialised(
+        &self,
+        s: &SpecialisedRender,
+        frag: Fragment,
+        map: &wgpu::Texture,
+        map_side: u32,
+        view: &View,
+        scale_y: f32,
+    ) -> Vec<f32> {
+        let pipeline = self.pipeline_of(&s.render, frag);
+        let tables = wgpu::BindingResource::TextureView(&s.tables);
+        let (target, bind) = self.render_setup_with(&s.render, tables, map, map_side, view, scale_y);
+        self.read_target(self.encode_render_with(pipeline, &target, &bind, 1), &target, view)
+    }
+
+    /// A render of `frag` over the specialised module of `program`, as [`Gpu::time_render`]:
+    /// the wall time of compiling its pipeline, and the median frame.
     #[allow(clippy::too_many_arguments)]
     pub fn time_render_specialised(
         &self,
@@ -181,19 +216,11 @@ impl Gpu {
         runs: u32,
     ) -> (Duration, Duration) {
         let t = Instant::now();
-        let src = specialised_render_module(&specialise(program, Tables::Texture { group: 0, binding: 0 }));
-        let tables = wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Uint,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        };
-        let r = self.render_state(src, tables);
-        let pipeline = self.pipeline_of(&r, frag);
+        let s = self.specialised_render(program);
+        let pipeline = self.pipeline_of(&s.render, frag);
         let compile = t.elapsed();
-        // Always bound (one row of zeros without tables): the layout has the binding.
-        let table_view = self.table_texture(program);
-        let (target, bind) =
-            self.render_setup_with(&r, wgpu::BindingResource::TextureView(&table_view), map, map_side, view, 0.0);
+        let tables = wgpu::BindingResource::TextureView(&s.tables);
+        let (target, bind) = self.render_setup_with(&s.render, tables, map, map_side, view, 0.0);
         (compile, self.median_submit(warmup, runs, || self.encode_render_with(pipeline, &target, &bind, 1)))
     }
 }

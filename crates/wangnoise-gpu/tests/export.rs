@@ -130,23 +130,37 @@ fn glsl_es_compiles() {
     }
 }
 
-#[test]
-fn hlsl_compiles_as_a_smoke_test() {
-    for (name, tables, (spec, t, m)) in table_cases() {
-        let src = format!(
-            "{}
+/// A pixel shader around an HLSL include: every entry point once, or (`noise` false) only the
+/// tile and map functions.
+fn hlsl_main(include: String, noise: bool) -> String {
+    let noise = if noise { "wn_noise(pos.xy) + wn_noise_pixel(int2(pos.xy)) + " } else { "" };
+    format!(
+        "{include}
 Texture2D<float4> wn_map : register(t0);
 SamplerState wn_sampler : register(s0);
 float4 main(float4 pos : SV_Position) : SV_Target {{
     float2 uv = pos.xy / float(WN_MAP_SIDE);
     uint4 t = wn_plane_tile(int2(pos.xy) / int(WN_TILE_SIZE));
-    return wn_noise(pos.xy) + wn_noise_pixel(int2(pos.xy)) + wn_sample(wn_map, wn_sampler, uv)
+    return {noise}wn_sample(wn_map, wn_sampler, uv)
         + wn_sample_level(wn_map, wn_sampler, uv, 0.0) + wn_sample_grad(wn_map, wn_sampler, uv, ddx(uv), ddy(uv))
         + float4(wn_map_uv(uv), float(t.x), 1.0);
 }}
-",
-            include_with(Lang::Hlsl, &spec, t, &m, tables)
-        );
+"
+    )
+}
+
+#[test]
+fn hlsl_compiles_as_a_smoke_test() {
+    // glslang's HLSL front end inlines every call: the md5 mapping (64 unrolled rounds) in each
+    // octave's tile lookups grew the fBm noise functions to 1 MB of SPIR-V and a minute of
+    // compiling. So the md5 case compiles its mapping through the tile and map functions, and
+    // its fBm (two octaves: each is its own inlined copy) compiles under pcg.
+    let (mut spec, t, _) = default_case();
+    spec.fractal.octaves = 2;
+    let fbm_pcg = ("fbm_pcg", TEXTURE, (spec, t, MappingParams::new(MappingSpec::Pcg, 2, 7)));
+    for (name, tables, (spec, t, m)) in table_cases().into_iter().chain([fbm_pcg]) {
+        let noise = m.spec != MappingSpec::Md5;
+        let src = hlsl_main(include_with(Lang::Hlsl, &spec, t, &m, tables), noise);
         let spv = out_dir().join(format!("wangnoise_hlsl_{name}.spv"));
         glslang_check(
             &format!("wangnoise_{name}.hlsl"),

@@ -9,7 +9,7 @@ use common::gpu;
 use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, ChainSampler, MipChain};
 use wangnoise::tiling::{MappingSpec, TileKind};
-use wangnoise_gpu::{build_blob, Filter, Fragment, GpuAddressing, MappingParams, View};
+use wangnoise_gpu::{lower, Filter, Fragment, GpuAddressing, MappingParams, View};
 
 /// Jumps between neighbouring target pixels whose plane positions lie in different tiles
 /// (seams) against those in one tile.
@@ -55,13 +55,13 @@ fn minified_and_anisotropic_views_equal_the_cpu_and_show_no_seams() {
             let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&cpu_mapping)).unwrap();
             let map = render_map(&field, &tiling, RenderPath::Optimized, None);
             let chain = MipChain::new(map, 1, &tiling, None).unwrap();
-            let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+            let shader = g.specialised_render(&lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap());
             let tex = g.chain_texture(chain.levels(), side, side);
             let sampler = ChainSampler::new(&chain, &cpu_mapping).unwrap();
             for (v, &(sx, sy)) in views.iter().enumerate() {
                 let origin = [-1000.0f32 - 37.0 * seed as f32, 517.0];
                 let view = View { origin, scale: sx, width: w, height: h, filter: Filter::Nearest, samples: 1 };
-                let got = g.render_plane_stretched(Fragment::WangMips, &blob, &tex, side, &view, sy);
+                let got = g.render_plane_specialised(&shader, Fragment::WangMips, &tex, side, &view, sy);
                 let pos = |i: u32, j: u32| (origin[0] + (i as f32 + 0.5) * sx, origin[1] + (j as f32 + 0.5) * sy);
                 for j in 0..h {
                     for i in 0..w {
@@ -121,13 +121,13 @@ fn variant_chains_equal_the_cpu() {
         let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&cpu_mapping)).unwrap();
         let chain = MipChain::new(render_map(&field, &tiling, RenderPath::Optimized, None), 1, &tiling, None).unwrap();
         assert_eq!((chain.width(0), chain.side(0)), (width as usize, side as usize));
-        let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+        let shader = g.specialised_render(&lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap());
         let tex = g.chain_texture(chain.levels(), width, side);
         let sampler = ChainSampler::new(&chain, &cpu_mapping).unwrap();
         for &(sx, sy) in &views {
             let origin = [-300.0f32, 141.0];
             let view = View { origin, scale: sx, width: w, height: h, filter: Filter::Nearest, samples: 1 };
-            let got = g.render_plane_stretched(Fragment::WangMips, &blob, &tex, side, &view, sy);
+            let got = g.render_plane_specialised(&shader, Fragment::WangMips, &tex, side, &view, sy);
             let mut here = 0.0f32;
             for j in 0..h {
                 for i in 0..w {

@@ -184,7 +184,9 @@ fn non_power_of_two_cells_within_tolerance() {
 }
 
 /// The GPU map (compute shader) equals the CPU map; a plane region evaluated directly on the
-/// GPU equals the CPU's.
+/// GPU equals the CPU's. The whole maps (16 Ki to 121 Ki pixels) run on the specialised module
+/// only: on the interpreter they took most of this file's time on lavapipe, and the region of
+/// the plane below (6 Ki pixels) proves the interpreter for every noise.
 #[test]
 fn gpu_map_and_plane_region_equal_the_cpu() {
     let Some(g) = gpu() else { return };
@@ -194,7 +196,8 @@ fn gpu_map_and_plane_region_equal_the_cpu() {
         let m = MappingParams::new(MappingSpec::Pcg, 2, 42);
         let a = GpuAddressing::WangMap(t);
         let cpu = render_map(&Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap(), &t, RenderPath::Optimized, None);
-        let gpu_map = g.generate_map(&build_blob(&spec, &a, &m).unwrap());
+        let side = t.map_side() as u32;
+        let gpu_map = g.region_specialised(&g.specialised(&lower(&spec, &a, &m).unwrap()), 0, 0, side, side);
         let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
         assert_eq!(cpu.len(), gpu_map.len());
         assert!(e <= TOL, "{name}: map differs by {e}");
