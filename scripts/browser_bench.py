@@ -24,6 +24,7 @@ def main():
     ap.add_argument("--width", type=int, default=1024)
     ap.add_argument("--height", type=int, default=512)
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--only", action="append", default=[], help="only the cases whose names contain this (repeatable)")
     a = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -41,7 +42,7 @@ def main():
             page = b.new_page()
             page.errors = []
             page.on("pageerror", lambda e: page.errors.append(str(e)))
-            r = run_bench(page, f"http://127.0.0.1:{httpd.server_address[1]}", site, a.width, a.height, a.runs, 3_600_000)
+            r = run_bench(page, f"http://127.0.0.1:{httpd.server_address[1]}", site, a.width, a.height, a.runs, 3_600_000, a.only)
             version = b.version
             b.close()
         httpd.shutdown()
@@ -59,18 +60,25 @@ def report(r, version):
         print(f"| {c['name']} | {c['first']:.0f} | {c['frame']:.1f} ({c['median']:.1f}) | {c['nsPerPixel']:.1f} | {px / c['frame'] / 1e3:.1f} |")
     for c in r["webgpu"]:
         print(f"| {c['name']} (WebGPU createRenderPipelineAsync) | {c['pipeline']:.0f} | | | |")
-    ratio = lambda a, b: by[a]["frame"] / by[b]["frame"]  # noqa: E731
     ours = "direct Perlin, ours (specialised)"
+    hashed = "direct perlin-hash (arithmetic hash, nothing bound), ours"
+    cnoise = "direct Perlin, glsl-noise cnoise"
+    ratios = [
+        ("our direct Perlin / glsl-noise cnoise", ours, cnoise, "<= 1.5"),
+        ("our direct perlin-hash / glsl-noise cnoise", hashed, cnoise, "<= 1.5"),
+        ("Gabor / our Perlin", "direct Gabor, ours", ours, "<= 4"),
+        ("Worley / our Perlin", "direct Worley, ours", ours, "<= 4"),
+        ("Wang sampler / textureGrad, 1 read", "Wang sampler wn_texture_grad, 1 read", "textureGrad(), 1 read", "<= 1.5"),
+        ("Wang sampler / textureGrad, 16 reads", "Wang sampler wn_texture_grad, 16 reads", "textureGrad(), 16 reads", "<= 1.2"),
+        ("Wang sampler through one tile block / textureGrad, 16 reads", "Wang sampler through one tile block, 16 reads",
+         "textureGrad(), 16 reads", "<= 1.2"),
+        ("textureGrad / texture, 1 read", "textureGrad(), 1 read", "texture(), 1 read", ""),
+    ]
     print("\n| ratio | value | target |")
     print("|---|---|---|")
-    print(f"| our direct Perlin / glsl-noise cnoise | {ratio(ours, 'direct Perlin, glsl-noise cnoise'):.2f} | <= 1.5 |")
-    hashed = "direct perlin-hash (arithmetic hash, nothing bound), ours"
-    print(f"| our direct perlin-hash / glsl-noise cnoise | {ratio(hashed, 'direct Perlin, glsl-noise cnoise'):.2f} | <= 1.5 |")
-    print(f"| Gabor / our Perlin | {ratio('direct Gabor, ours', ours):.2f} | <= 4 |")
-    print(f"| Worley / our Perlin | {ratio('direct Worley, ours', ours):.2f} | <= 4 |")
-    print(f"| Wang sampler / textureGrad, 1 read | {ratio('Wang sampler wn_texture_grad, 1 read', 'textureGrad(), 1 read'):.2f} | <= 1.5 |")
-    print(f"| Wang sampler / textureGrad, 16 reads | {ratio('Wang sampler wn_texture_grad, 16 reads', 'textureGrad(), 16 reads'):.2f} | <= 1.2 |")
-    print(f"| textureGrad / texture, 1 read | {ratio('textureGrad(), 1 read', 'texture(), 1 read'):.2f} | |")
+    for label, a, b, target in ratios:
+        if a in by and b in by:  # both run (--only)
+            print(f"| {label} | {by[a]['frame'] / by[b]['frame']:.2f} | {target} |")
     worst = max(c["first"] for c in r["results"])
     print(f"| slowest compile (first draw of 1 pixel), ms | {worst:.0f} | < 1000 |")
 

@@ -75,6 +75,22 @@ fn wn_wang_multi_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
     return acc;
 }
 
+// The same reads as wn_wang_multi_fs through one tile block (the 2x2 tiles around the first
+// tap mapped once; every tap lies within 9 map texels of it).
+@fragment
+fn wn_wang_multi_block_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = wn_view_uv(pos);
+    let ddx = dpdx(uv);
+    let ddy = dpdy(uv);
+    let block = wn_tile_block(uv);
+    var acc = vec4<f32>(0.0);
+    for (var i = 0u; i < wn_view.samples; i++) {
+        let o = vec2<f32>(f32(i & 3u), f32(i >> 2u)) * (wn_view.inv_side * 3.0);
+        acc += wn_texture_sample_grad_block(wn_map_texture, wn_map_sampler, block, uv + o, ddx, ddy);
+    }
+    return acc;
+}
+
 // The plain texture, repeated, with explicit derivatives (what the Wang sampler does).
 @fragment
 fn wn_plain_grad_fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {

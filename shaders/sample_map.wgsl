@@ -26,6 +26,48 @@ fn wn_map_uv(uv: vec2<f32>) -> vec2<f32> {
     return (vec2<f32>(pos) + local) / vec2<f32>(side * f32(a.v), side);
 }
 
+// ---- Many taps near one point: four tiles mapped once. --------------------------------------
+// A filter that reads several taps around one point (a blur, a normal from heights, a small
+// convolution) reads within a few texels of it. wn_tile_block maps the 2x2 tiles around the
+// tile corner nearest to its uv once; wn_block_map_uv gives the map uv of any tap within half a
+// tile of that uv (|tap - uv| < 1 / (2 K^2) map heights on each axis) with selects alone: no
+// branch, no hash, and the same arithmetic as wn_map_uv, so the same bits. A tap farther away
+// reads one of the four tiles instead of its own: not the Wang plane.
+
+// The block's top-left tile (in tiles) and each of its tiles' map positions (in tiles).
+struct WnTileBlock {
+    tile: vec2<f32>,
+    p00: vec2<f32>,
+    p10: vec2<f32>,
+    p01: vec2<f32>,
+    p11: vec2<f32>,
+}
+
+fn wn_tile_position_at(tile: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(wn_plane_map_tile(i32(tile.x), i32(tile.y)));
+}
+
+// The block of taps near plane uv `uv`.
+fn wn_tile_block(uv: vec2<f32>) -> WnTileBlock {
+    let a = wn_plane_layout();
+    let b = floor(uv * f32(a.k * a.k) + 0.5) - 1.0;
+    let x = vec2<f32>(1.0, 0.0);
+    let y = vec2<f32>(0.0, 1.0);
+    return WnTileBlock(b, wn_tile_position_at(b), wn_tile_position_at(b + x), wn_tile_position_at(b + y), wn_tile_position_at(b + x + y));
+}
+
+// Map uv of plane uv `uv` (wn_map_uv) for a tap within half a tile of the block's uv.
+fn wn_block_map_uv(b: WnTileBlock, uv: vec2<f32>) -> vec2<f32> {
+    let a = wn_plane_layout();
+    let side = f32(a.k * a.k);
+    let t = uv * side;
+    let tile = floor(t);
+    let local = t - tile;
+    let right = tile.x > b.tile.x;
+    let pos = select(select(b.p00, b.p10, right), select(b.p01, b.p11, right), tile.y > b.tile.y);
+    return (pos + local) / vec2<f32>(side * f32(a.v), side);
+}
+
 // Map-uv derivatives of plane-uv derivatives `d` (equal without tile variants).
 fn wn_map_grad(d: vec2<f32>) -> vec2<f32> {
     return d / vec2<f32>(f32(wn_plane_layout().v), 1.0);

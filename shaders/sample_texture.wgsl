@@ -16,6 +16,12 @@ fn wn_texture_sample_grad(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, ddx: ve
     return textureSampleGrad(t, s, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
 
+// Any stage: explicit derivatives, through a tile block (wn_tile_block, sample_map.wgsl) for
+// many taps near one point.
+fn wn_texture_sample_grad_block(t: texture_2d<f32>, s: sampler, b: WnTileBlock, uv: vec2<f32>, ddx: vec2<f32>, ddy: vec2<f32>) -> vec4<f32> {
+    return textureSampleGrad(t, s, wn_block_map_uv(b, uv), wn_map_grad(ddx), wn_map_grad(ddy));
+}
+
 // Any stage: an explicit mip level.
 fn wn_texture_sample_level(t: texture_2d<f32>, s: sampler, uv: vec2<f32>, level: f32) -> vec4<f32> {
     return textureSampleLevel(t, s, wn_map_uv(uv), level);

@@ -21,17 +21,19 @@ void main() {
   ${body}
 }`;
 
-const reads = (n, read) =>
+// `n` reads a pixel: one at uv, or a 4x4 grid of taps 3 map texels apart from it (a filter's
+// neighbourhood), after `setup`.
+const reads = (n, read, setup = '') =>
   n === 1
     ? `outColor = ${read('uv')};`
-    : `vec4 acc = vec4(0.0);
+    : `vec4 acc = vec4(0.0);${setup}
   for (int i = 0; i < ${n}; i++) {
     vec2 o = vec2(float(i & 3), float(i >> 2)) * (3.0 / float(WN_MAP_SIDE));
     acc += ${read('uv + o')};
   }
   outColor = acc;`;
 
-export async function runBench({ width, height, runs }) {
+export async function runBench({ width, height, runs, only = [] }) {
   const [perlin, perlinHash, olano, gabor, worley, peer, map, tables] = await Promise.all([
     g.fetchText('/bench/perlin.glsl'),
     g.fetchText('/bench/perlin-hash.glsl'),
@@ -56,7 +58,11 @@ export async function runBench({ width, height, runs }) {
     ['Wang sampler wn_texture_grad, 1 read', perlin, reads(1, (uv) => `wn_texture_grad(wangMap, ${uv}, dx, dy)`)],
     ['textureGrad(), 16 reads', perlin, reads(16, (uv) => `textureGrad(wangMap, ${uv}, dx, dy)`)],
     ['Wang sampler wn_texture_grad, 16 reads', perlin, reads(16, (uv) => `wn_texture_grad(wangMap, ${uv}, dx, dy)`)],
+    ['Wang sampler through one tile block, 16 reads', perlin,
+      reads(16, (uv) => `wn_texture_grad_block(wangMap, block, ${uv}, dx, dy)`, '\n  WnTileBlock block = wn_tile_block(uv);')],
   ];
+  // `only`: names containing one of these strings (all when empty).
+  const chosen = only.length ? cases.filter(([name]) => only.some((o) => name.includes(o))) : cases;
   const ctx = g.webgl2(width, height);
   const linear = g.textures(ctx.gl, map, tables, { linear: true }).linear;
   // Olano's include reads its own gradient table (the other noises' tables are the perlin ones
@@ -65,7 +71,7 @@ export async function runBench({ width, height, runs }) {
   // Compile each program (its first draw, one pixel), then time every program once a round,
   // `runs` rounds: load from other processes only adds time, so the minimum over the rounds
   // is the steadiest figure; the median is kept too.
-  const programs = cases.map(([name, include, body]) => {
+  const programs = chosen.map(([name, include, body]) => {
     const p = g.program(ctx.gl, g.FULLSCREEN_VS, fragment(include, body));
     const bind = () => {
       g.use(ctx.gl, p, { origin: [-3000, 1700] });

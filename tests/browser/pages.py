@@ -1,5 +1,7 @@
 """The benchmark page's files and runner, shared by test_bench.py and scripts/browser_bench.py."""
 
+import json
+
 from browser_support import wangnoise
 
 BENCH_NOISES = ("perlin", "perlin-hash", "olano", "gabor", "worley")
@@ -27,9 +29,11 @@ try {
 </script></body></html>"""
 
 
-def run_bench(page, server, site, width, height, runs, timeout_ms=600_000):
+def run_bench(page, server, site, width, height, runs, timeout_ms=600_000, only=()):
+    """tests/browser/bench.js's results; `only`: the cases whose names contain one of these."""
     bench_files(site)
-    (site / "bench.html").write_text(PAGE.replace("ARGS", f"{{ width: {width}, height: {height}, runs: {runs} }}"))
+    args = json.dumps({"width": width, "height": height, "runs": runs, "only": list(only)})
+    (site / "bench.html").write_text(PAGE.replace("ARGS", args))
     page.goto(f"{server}/bench.html")
     page.wait_for_function("window.wnDone === true || window.wnError !== undefined", timeout=timeout_ms)
     err = page.evaluate("window.wnError")

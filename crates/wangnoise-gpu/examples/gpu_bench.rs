@@ -75,12 +75,15 @@ fn main() {
         let px = size * size;
         // Over the specialised module (what an export runs), as every row.
         let time = |f| ns_per_pixel(gpu.time_render_specialised(&program, f, &tex, side, &view, 2, runs).1, px);
-        let (plain, grad, wang) = if samples == 1 {
-            (format!("{:.2}", time(Fragment::Plain)), time(Fragment::PlainGrad), time(Fragment::Wang))
+        if samples == 1 {
+            let (plain, grad, wang) = (time(Fragment::Plain), time(Fragment::PlainGrad), time(Fragment::Wang));
+            println!("| 1 read per pixel | {plain:.2} | {grad:.2} | {wang:.2} | {:.2} |", wang / grad);
         } else {
-            ("".into(), time(Fragment::PlainMulti), time(Fragment::WangMulti))
-        };
-        println!("| {samples} read(s) per pixel | {plain} | {grad:.2} | {wang:.2} | {:.2} |", wang / grad);
+            let (grad, wang, frame) =
+                (time(Fragment::PlainMulti), time(Fragment::WangMulti), time(Fragment::WangMultiBlock));
+            println!("| {samples} reads per pixel | | {grad:.2} | {wang:.2} | {:.2} |", wang / grad);
+            println!("| {samples} reads per pixel, one tile block | | {grad:.2} | {frame:.2} | {:.2} |", frame / grad);
+        }
     }
 
     println!("\n| direct evaluation on the Wang plane (compute) | interpreter ns/px | specialised ns/px | interpreter / specialised | specialised compile ms |");

@@ -29,6 +29,9 @@ pub enum Fragment {
     WangMips,
     /// The plain texture repeated, with explicit derivatives (`textureSampleGrad`).
     PlainGrad,
+    /// `samples` reads per fragment through the Wang sampler and one tile block
+    /// (`wn_tile_block`, `wn_texture_sample_grad_block`): the same texels as `WangMulti`.
+    WangMultiBlock,
 }
 
 impl Fragment {
@@ -41,6 +44,7 @@ impl Fragment {
             Fragment::Noise => "wn_noise_fs",
             Fragment::WangMips => "wn_wang_mips_fs",
             Fragment::PlainGrad => "wn_plain_grad_fs",
+            Fragment::WangMultiBlock => "wn_wang_multi_block_fs",
         }
     }
 }
@@ -88,7 +92,7 @@ pub(crate) struct Render {
     pub(crate) layout: wgpu::BindGroupLayout,
     pub(crate) pipeline_layout: wgpu::PipelineLayout,
     pub(crate) module: wgpu::ShaderModule,
-    pub(crate) pipelines: [OnceLock<wgpu::RenderPipeline>; 7],
+    pub(crate) pipelines: [OnceLock<wgpu::RenderPipeline>; 8],
 }
 
 /// 2x2 box average of a `side x side` image.

@@ -99,7 +99,8 @@ void main() {
     vec2 uv = p / float(WN_MAP_SIDE);
     uvec4 t = wn_plane_tile(ivec2(p) / int(WN_TILE_SIZE));
     color = vec4(n) + wn_texture(wn_map, uv) + wn_texture_lod(wn_map, uv, 0.0)
-        + wn_texture_grad(wn_map, uv, dFdx(uv), dFdy(uv)) + vec4(wn_map_uv(uv), float(t.x), 1.0);
+        + wn_texture_grad(wn_map, uv, dFdx(uv), dFdy(uv)) + vec4(wn_map_uv(uv), float(t.x), 1.0)
+        + wn_texture_grad_block(wn_map, wn_tile_block(uv), uv, dFdx(uv), dFdy(uv));
 }
 ";
 
@@ -143,7 +144,7 @@ float4 main(float4 pos : SV_Position) : SV_Target {{
     uint4 t = wn_plane_tile(int2(pos.xy) / int(WN_TILE_SIZE));
     return {noise}wn_sample(wn_map, wn_sampler, uv)
         + wn_sample_level(wn_map, wn_sampler, uv, 0.0) + wn_sample_grad(wn_map, wn_sampler, uv, ddx(uv), ddy(uv))
-        + float4(wn_map_uv(uv), float(t.x), 1.0);
+        + float4(wn_map_uv(uv), float(t.x), 1.0) + wn_sample_grad_block(wn_map, wn_sampler, wn_tile_block(uv), uv, ddx(uv), ddy(uv));
 }}
 "
     )
@@ -311,5 +312,56 @@ fn wgsl_include_places_corner_tiles_as_the_cpu() {
             }
         }
         assert_eq!(bad, 0, "corner K={k} {}: {bad} of {} plane pixels read another map texel", m.spec, w * h);
+    }
+}
+
+/// The tile block (`wn_tile_block`, `wn_block_map_uv`) gives every tap within half a tile of
+/// its uv the map uv `wn_map_uv` gives it, bit for bit: 25 taps a point on a grid out to 0.499
+/// tiles on each axis, around 4096 points over several tiles, edge tiles under pcg, corner
+/// tiles under md5, and tile variants.
+#[test]
+fn wgsl_tile_block_equals_the_mapping_near_its_point() {
+    let Some(g) = gpu() else { return };
+    let spec = NoiseSpec::new(NoiseKind::PerlinHash, 4, 1);
+    let cases = [
+        (TilingSpec { colors: 2, tile_size: 32, band: None, ..TilingSpec::default() }, MappingSpec::Pcg),
+        (
+            TilingSpec { colors: 3, tile_size: 16, band: None, kind: TileKind::Corner, ..TilingSpec::default() },
+            MappingSpec::Md5,
+        ),
+        (TilingSpec { colors: 2, tile_size: 32, band: None, variants: 3, ..TilingSpec::default() }, MappingSpec::Pcg),
+    ];
+    for (t, m) in cases {
+        let m = MappingParams::new(m, t.colors, 5);
+        let src = user_kernel(
+            &include_with(Lang::Wgsl, &spec, t, &m, TEXTURE),
+            "let a = wn_plane_layout();
+    let tile = 1.0 / f32(a.k * a.k);
+    let uv = vec2<f32>(-3.7, 1.3) + vec2<f32>(f32(id.x), f32(id.y)) * (tile * 0.37);
+    let b = wn_tile_block(uv);
+    var bad = 0u;
+    var crossed = 0u;
+    for (var i = 0; i < 25; i++) {
+        let f = vec2<f32>(f32(i % 5), f32(i / 5)) * 0.2495 - 0.499;
+        let tap = uv + f * tile;
+        let want = bitcast<vec2<u32>>(wn_map_uv(tap));
+        bad += u32(any(bitcast<vec2<u32>>(wn_block_map_uv(b, tap)) != want));
+        crossed += u32(any(floor(tap / tile) != floor(uv / tile)));
+    }
+    out[id.y * 64u + id.x] = bad | (crossed << 16u);",
+        );
+        let program = plane_program(&spec, t, &m).unwrap();
+        let got = g.run_custom(&src, "user_main", 64 * 64, [8, 8, 1], (!program.tables.is_empty()).then_some(&program));
+        let bad: u32 = got.iter().map(|w| w & 0xffff).sum();
+        let crossed: u32 = got.iter().map(|w| w >> 16).sum();
+        eprintln!(
+            "{:?} K={} V={}: {crossed} of {} taps in another tile than their point's",
+            t.kind,
+            t.colors,
+            t.variants,
+            25 * 4096
+        );
+        assert!(crossed > 25 * 4096 / 4, "too few taps cross a tile border: {crossed}");
+        assert_eq!(bad, 0, "{:?} K={} V={}: {bad} taps differ from wn_map_uv", t.kind, t.colors, t.variants);
     }
 }

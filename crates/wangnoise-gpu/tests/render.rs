@@ -8,7 +8,7 @@ use common::gpu;
 use wangnoise::field::{Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileKind};
-use wangnoise_gpu::{build_blob, downsample, Filter, Fragment, GpuAddressing, MappingParams, View};
+use wangnoise_gpu::{build_blob, downsample, lower, Filter, Fragment, GpuAddressing, MappingParams, View};
 
 struct Case {
     tiling: TilingSpec,
@@ -198,5 +198,36 @@ fn variant_maps_equal_the_cpu() {
             }
         }
         assert!(worst <= 1e-5, "{kind} K={k} V={v} {m}: bilinear plane differs by {worst}");
+    }
+}
+
+/// 16 taps a fragment (a 4x4 grid 3 texels apart) read through one tile block
+/// (`wn_tile_block`, `wn_texture_sample_grad_block`) equal the same taps each read through the
+/// mapping, bit for bit, bilinear, over views that cross many tile borders: edge tiles, corner
+/// tiles, and tile variants (the specialised render module: what an export runs).
+#[test]
+fn taps_through_a_tile_block_equal_taps_through_the_mapping() {
+    let Some(g) = gpu() else { return };
+    for (kind, k, v, m) in [
+        (TileKind::Edge, 2, 1, MappingSpec::Pcg),
+        (TileKind::Corner, 3, 1, MappingSpec::Md5),
+        (TileKind::Edge, 2, 2, MappingSpec::Pcg),
+    ] {
+        let tiling = TilingSpec { colors: k, tile_size: 32, band: None, kind, variants: v };
+        let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 3);
+        let mapping = MappingParams::new(m.clone(), k, 17);
+        let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&mapping.build().unwrap())).unwrap();
+        let map = render_map(&field, &tiling, RenderPath::Optimized, None);
+        let shader = g.specialised_render(&lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap());
+        let side = tiling.map_side() as u32;
+        let tex = g.map_texture_rect(&map, tiling.map_width() as u32, side);
+        let filter = if g.filterable_f32() { Filter::Bilinear } else { Filter::Nearest };
+        for scale in [0.75f32, 1.5] {
+            let view = View { origin: [-211.3, 97.6], scale, width: 128, height: 96, filter, samples: 16 };
+            let each = g.render_plane_specialised(&shader, Fragment::WangMulti, &tex, side, &view, 0.0);
+            let block = g.render_plane_specialised(&shader, Fragment::WangMultiBlock, &tex, side, &view, 0.0);
+            let bad = each.iter().zip(&block).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            assert_eq!(bad, 0, "{kind} K={k} V={v} {m} at {scale} px a pixel: {bad} fragments differ");
+        }
     }
 }

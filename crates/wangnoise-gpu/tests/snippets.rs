@@ -88,6 +88,14 @@ fn every_marked_snippet_compiles() {
                 );
                 glslang(&format!("snippet{i}.hlsl"), &src, &["-D", "-S", "frag", "-e", "main"]);
             }
+            // A fragment body reading `map` at `uv` into `sum`.
+            "glsl-es-body" => {
+                let src = format!(
+                    "#version 300 es\nprecision highp float;\nprecision highp int;\n{}\nuniform sampler2D map;\nin vec2 uv;\nout vec4 color;\nvoid main() {{\n{body}    color = sum;\n}}\n",
+                    include(Lang::GlslEs)
+                );
+                glslang(&format!("snippet{i}.frag"), &src, &[]);
+            }
             // Run by tests/browser: the setup commands and the three.js page.
             "setup" | "threejs" => {}
             other => panic!("unknown snippet test '{other}'"),

@@ -106,6 +106,9 @@ centres at +0.5; rows grow downward):
                                           plane the CLI renders with `wangnoise plane`)
   wn_noise_pixel(px: vec2 int) -> float   the same at the centre of pixel px (bit-exact keys)
   wn_map_uv(uv: vec2 float) -> vec2 float plane uv (in map heights) -> uv in the Wang map texture
+  wn_tile_block(uv) -> WnTileBlock        the 2x2 tiles nearest to uv, mapped once (many taps
+                                          near one point); wn_block_map_uv(block, tap) equals
+                                          wn_map_uv(tap) for taps within half a tile of uv
   wn_plane_tile(t: vec2 int) -> uvec4     colors of plane tile t: edge tiles (W, E, N, S), corner
                                           tiles (NW, NE, SW, SE)
 Wang map sampler, the same call shape as the language's own texture read (fragment stage; uses
@@ -131,12 +134,14 @@ fn sampler_api(lang: Lang) -> &'static str {
         Lang::Wgsl => {
             "  wn_texture_sample(t, s, uv)            in place of textureSample(t, s, uv)
   wn_texture_sample_grad(t, s, uv, ddx, ddy), wn_texture_sample_level(t, s, uv, level)
+  wn_texture_sample_grad_block(t, s, block, uv, ddx, ddy)   through a wn_tile_block
 Seamless at every mip level (tile-aware: texels loaded through the mapping; docs/shaders.md):
   wn_texture_sample_mips(t, uv), wn_texture_sample_mips_grad(t, uv, ddx, ddy)"
         }
         Lang::Glsl | Lang::GlslEs => {
             "  wn_texture(map, uv)                    in place of texture(map, uv)
   wn_texture_grad(map, uv, ddx, ddy), wn_texture_lod(map, uv, lod)
+  wn_texture_grad_block(map, block, uv, ddx, ddy)   through a wn_tile_block
   (#define WN_NO_DERIVATIVES before the include in stages without dFdx: vertex, compute)
 Seamless at every mip level (tile-aware: texels fetched through the mapping; docs/shaders.md):
   wn_texture_mips(map, levels, uv), wn_texture_mips_grad(map, levels, uv, ddx, ddy)"
@@ -144,12 +149,14 @@ Seamless at every mip level (tile-aware: texels fetched through the mapping; doc
         Lang::Hlsl => {
             "  wn_sample(tex, samp, uv)               in place of tex.Sample(samp, uv)
   wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)
+  wn_sample_grad_block(tex, samp, block, uv, ddx, ddy)   through a wn_tile_block
 Seamless at every mip level (tile-aware: texels loaded through the mapping; docs/shaders.md):
   wn_sample_mips(tex, uv), wn_sample_mips_grad(tex, uv, ddx, ddy)"
         }
         Lang::Msl => {
             "  wn_sample(tex, samp, uv)               in place of tex.sample(samp, uv)
   wn_sample_grad(tex, samp, uv, ddx, ddy), wn_sample_level(tex, samp, uv, lod)
+  wn_sample_grad_block(tex, samp, block, uv, ddx, ddy)   through a wn_tile_block
 Seamless at every mip level (tile-aware: texels read through the mapping; docs/shaders.md):
   wn_sample_mips(tex, uv), wn_sample_mips_grad(tex, uv, ddx, ddy)"
         }
@@ -215,6 +222,9 @@ const GLSL_SAMPLER: &str = "
 vec4 wn_texture_grad(sampler2D map, vec2 uv, vec2 ddx, vec2 ddy) {
     return textureGrad(map, wn_map_uv(uv), wn_map_grad(ddx), wn_map_grad(ddy));
 }
+vec4 wn_texture_grad_block(sampler2D map, WnTileBlock b, vec2 uv, vec2 ddx, vec2 ddy) {
+    return textureGrad(map, wn_block_map_uv(b, uv), wn_map_grad(ddx), wn_map_grad(ddy));
+}
 vec4 wn_texture_lod(sampler2D map, vec2 uv, float lod) {
     return textureLod(map, wn_map_uv(uv), lod);
 }
@@ -273,6 +283,9 @@ const HLSL_SAMPLER: &str = "
 float4 wn_sample_grad(Texture2D<float4> tex, SamplerState samp, float2 uv, float2 dx, float2 dy) {
     return tex.SampleGrad(samp, wn_map_uv(uv), wn_map_grad(dx), wn_map_grad(dy));
 }
+float4 wn_sample_grad_block(Texture2D<float4> tex, SamplerState samp, WnTileBlock b, float2 uv, float2 dx, float2 dy) {
+    return tex.SampleGrad(samp, wn_block_map_uv(b, uv), wn_map_grad(dx), wn_map_grad(dy));
+}
 float4 wn_sample_level(Texture2D<float4> tex, SamplerState samp, float2 uv, float lod) {
     return tex.SampleLevel(samp, wn_map_uv(uv), lod);
 }
@@ -330,6 +343,9 @@ const MSL_SAMPLER: &str = "
 // ---- Wang map sampler: the same call shape as tex.sample(samp, uv) ----
 float4 wn_sample_grad(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
     return tex.sample(samp, wn_map_uv(uv), metal::gradient2d(wn_map_grad(dx), wn_map_grad(dy)));
+}
+float4 wn_sample_grad_block(metal::texture2d<float> tex, metal::sampler samp, WnTileBlock b, metal::float2 uv, metal::float2 dx, metal::float2 dy) {
+    return tex.sample(samp, wn_block_map_uv(b, uv), metal::gradient2d(wn_map_grad(dx), wn_map_grad(dy)));
 }
 float4 wn_sample_level(metal::texture2d<float> tex, metal::sampler samp, metal::float2 uv, float lod) {
     return tex.sample(samp, wn_map_uv(uv), metal::level(lod));
