@@ -61,7 +61,7 @@ fn wn_morton(x: u32, y: u32) -> u32 {
 
 // Knuth's Poisson count from the LCG state s (hash.wgsl, wn_poisson_count).
 fn wn_gabor_count(g: vec2<u32>, s: ptr<function, u32>) -> u32 {
-    return wn_poisson_count(g, s, WN_POISSON_GABOR, 4096u);
+    return wn_poisson_count(g, s, 4096u);
 }
 
 // The 3x3 neighbours in the CPU's order: rows dj = -1, 0, 1, columns di = -1, 0, 1.

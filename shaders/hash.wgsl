@@ -320,34 +320,21 @@ fn wn_unit_f32(x: u32) -> f32 {
     return f32(x) * 2.3283064365386963e-10;
 }
 
-// The generators Poisson counts draw from: Gabor's LCG (x *= 3039177861, the state itself is
-// the word) and Worley's PCG step (an LCG, then the RXS-M-XS output function).
-const WN_POISSON_GABOR: u32 = 0u;
-const WN_POISSON_WORLEY: u32 = 1u;
-
-fn wn_worley_next(state: ptr<function, u32>) -> u32 {
-    *state = *state * 747796405u + 2891336453u;
-    let s = *state;
-    let word = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-    return (word >> 22u) ^ word;
+// The generator of Gabor's Poisson counts (the Lagae reference's): the LCG x *= 3039177861,
+// the state itself the word.
+fn wn_poisson_next(state: ptr<function, u32>) -> u32 {
+    *state *= 3039177861u;
+    return *state;
 }
 
-fn wn_poisson_next(generator: u32, state: ptr<function, u32>) -> u32 {
-    if generator == WN_POISSON_GABOR {
-        *state *= 3039177861u;
-        return *state;
-    }
-    return wn_worley_next(state);
-}
-
-// Knuth's Poisson count: the number of factors x / 2^32 drawn from `generator` before their
+// Knuth's Poisson count: the number of factors x / 2^32 drawn from the generator before their
 // product falls to exp(-mean) (g, f64 bits) or below, at most `cap`. Decided in f32 where that
 // cannot differ from the CPU's f64, else in exact f64 from the same state.
-fn wn_poisson_count(g: vec2<u32>, state: ptr<function, u32>, generator: u32, cap: u32) -> u32 {
+fn wn_poisson_count(g: vec2<u32>, state: ptr<function, u32>, cap: u32) -> u32 {
     let g32 = wn_f64_to_f32_down(g);
     if g32 > 0.0 {
         let start = *state;
-        var t = wn_unit_f32(wn_poisson_next(generator, state));
+        var t = wn_unit_f32(wn_poisson_next(state));
         var n = 0u;
         loop {
             let above = wn_poisson_above(t, g32, n + 1u);
@@ -358,15 +345,15 @@ fn wn_poisson_count(g: vec2<u32>, state: ptr<function, u32>, generator: u32, cap
                 break;
             }
             n += 1u;
-            t *= wn_unit_f32(wn_poisson_next(generator, state));
+            t *= wn_unit_f32(wn_poisson_next(state));
         }
         *state = start;
     }
-    var t = wn_f64_unit(wn_poisson_next(generator, state));
+    var t = wn_f64_unit(wn_poisson_next(state));
     var n = 0u;
     while wn_f64_gt(t, g) && n < cap {
         n += 1u;
-        t = wn_f64_mul(t, wn_f64_unit(wn_poisson_next(generator, state)));
+        t = wn_f64_mul(t, wn_f64_unit(wn_poisson_next(state)));
     }
     return n;
 }

@@ -72,7 +72,7 @@ fn wn_noise_eval(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
             return wn_gabor(WnGabor(wn_u32(o), wn_u32(o + 1u), wn_f32(o + 2u), wn_f32(o + 3u), wn_f32(o + 4u), wn_f32(o + 5u), wn_u32(o + 6u), wn_u32(o + 7u), wn_f32(o + 8u)), a, cell, f);
         }
         case 4u: {
-            return wn_worley(WnWorley(wn_u32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u), wn_u32(o + 7u)), a, cell, f);
+            return wn_worley(WnWorley(wn_f32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u)), a, cell, f);
         }
         case 6u: {
             return wn_perlin_hash(WnArithHash(wn_u32(o)), a, cell, f);

@@ -50,7 +50,7 @@ fn wn_hash_main(@builtin(global_invocation_id) gid: vec3<u32>) {
             if a.w == 0u {
                 n = wn_gabor_count(a.yz, &state);
             } else {
-                n = wn_worley_count(WnWorley(a.y, a.z, 1u, 0u, 0u, 0u, 0u, 0u), &state);
+                n = wn_worley_count(WnWorley(bitcast<f32>(a.y), 1u, 0u, 0u, 0u, 0u, 0u), &state);
             }
             r = vec4<u32>(n, state, 0u, 0u);
         }

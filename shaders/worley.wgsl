@@ -1,20 +1,20 @@
 // ---------------------------------------------------------------------------------------------
 // worley.wgsl: Worley's cellular basis (Worley 1996) of crates/wangnoise/src/noise/worley.rs.
 // A cell's feature points come from an LCG with PCG's RXS-M-XS output seeded with
-// pcg3d(key.x, key.y, seed).x; a Poisson count (Knuth, exact f64) or a fixed count. The search
+// pcg3d(key.x, key.y, seed).x; a Poisson count (Knuth's product of the generator's 24-bit
+// uniforms, rounded to f32 at each step as the CPU does: exact here too) or a fixed count. The search
 // (noise/worley_search.rs): the 3x3 cells around the point, then ring r = 2..=R (the cells r
 // away, row by row) while the needed distance exceeds the ring's bound; every distance starts
 // at R, so the value is min(F_n, R) exactly.
 //
-// Parameters (WnWorley): g_hi, g_lo: exp(-mean) as f64 bits; poisson (0/1); count, the fixed
+// Parameters (WnWorley): threshold: exp(-mean) rounded to f32; poisson (0/1); count, the fixed
 //   count; metric: 0 euclidean, 1 manhattan, 2 chebyshev; output: 0 F1, 1 F2, 2 F3, 3 F4,
 //   4 F2-F1, 5 cell id; seed; reach R in cells: the search window's half-width and the
 //   distances' clamp.
 // ---------------------------------------------------------------------------------------------
 
 struct WnWorley {
-    g_hi: u32,
-    g_lo: u32,
+    threshold: f32,
     poisson: u32,
     count: u32,
     metric: u32,
@@ -34,17 +34,32 @@ fn wn_worley_dist(metric: u32, dx: f32, dy: f32) -> f32 {
     return max(abs(dx), abs(dy));
 }
 
-// A cell's point count: Knuth's Poisson draw (hash.wgsl, wn_poisson_count) or the fixed count.
-fn wn_worley_count(w: WnWorley, state: ptr<function, u32>) -> u32 {
-    if w.poisson == 0u {
-        return w.count;
-    }
-    return wn_poisson_count(vec2<u32>(w.g_hi, w.g_lo), state, WN_POISSON_WORLEY, 1024u);
+// The cell generator's step: an LCG, then PCG's RXS-M-XS output function.
+fn wn_worley_next(state: ptr<function, u32>) -> u32 {
+    *state = *state * 747796405u + 2891336453u;
+    let s = *state;
+    let word = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+    return (word >> 22u) ^ word;
 }
 
 // Uniform in [0, 1), 24 bits (exact in f32).
 fn wn_worley_unit(state: ptr<function, u32>) -> f32 {
     return f32(wn_worley_next(state) >> 8u) * 5.9604644775390625e-8;
+}
+
+// A cell's point count: Knuth's Poisson draw in f32 (noise/worley.rs, point_count: every
+// operation exact, so the CPU's count) or the fixed count.
+fn wn_worley_count(w: WnWorley, state: ptr<function, u32>) -> u32 {
+    if w.poisson == 0u {
+        return w.count;
+    }
+    var t = wn_worley_unit(state);
+    var n = 0u;
+    while t > w.threshold && n < 1024u {
+        n += 1u;
+        t *= wn_worley_unit(state);
+    }
+    return n;
 }
 
 // Folds point k's distance into the four nearest, ascending; the nearest point's id from the

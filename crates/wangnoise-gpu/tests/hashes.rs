@@ -119,13 +119,14 @@ fn exact_f64_products_for_poisson_counts() {
     first_mismatch("f64 product", &input, &got, &want);
 }
 
-/// Knuth's Poisson counts of Gabor's and Worley's generators, which the shaders decide in f32
-/// where that cannot differ from f64 and redo in exact f64 otherwise: the CPU's counts (written
-/// out here from the generators' definitions, docs/noises.md) and final states, over a million
-/// states a mean, from means whose f32 products are safe to one whose threshold is too small
-/// for them; the near ties that take the exact path are counted and must occur.
+/// Knuth's Poisson counts: Gabor's (f64, the Lagae reference's), which the shader decides in f32
+/// where that cannot differ from f64 and redoes in exact f64 otherwise, and Worley's (f32
+/// throughout, exact as it stands): the CPU's counts (written out here from the generators'
+/// definitions, docs/noises.md) and final states, over a million states a mean, from means
+/// whose f32 products are safe to one whose threshold is too small for them (Gabor's); the
+/// near ties that take Gabor's exact path are counted and must occur.
 #[test]
-fn poisson_counts_equal_knuths_in_f64() {
+fn poisson_counts_equal_the_cpus() {
     let Some(g) = gpu() else { return };
     let b = blob(MappingParams::new(MappingSpec::Pcg, 2, 0));
     let gabor_next = |s: &mut u32| {
@@ -138,20 +139,38 @@ fn poisson_counts_equal_knuths_in_f64() {
         (word >> 22) ^ word
     };
     let mut near_ties = 0;
-    for mean in [0.5f64, 2.0, 7.0, 25.0, 80.0] {
+    for mean in [0.5f64, 2.0, 7.0, 25.0, 64.0, 80.0] {
         let e = (-mean).exp();
-        let bits = e.to_bits();
+        let (bits, bits32) = (e.to_bits(), (e as f32).to_bits());
+        // Worley's means are at most 64 (worley::MAX_POINTS).
         let input: Vec<[u32; 4]> = words(5, N)
             .iter()
             .enumerate()
-            .map(|(i, w)| [w[0], (bits >> 32) as u32, bits as u32, (i % 2) as u32])
+            .map(|(i, w)| {
+                let worley = (i % 2 == 1 && mean <= 64.0) as u32;
+                if worley == 1 {
+                    [w[0], bits32, 0, 1]
+                } else {
+                    [w[0], (bits >> 32) as u32, bits as u32, 0]
+                }
+            })
             .collect();
         let got = g.hash(HashMode::Poisson, &input, &b);
         let want: Vec<[u32; 4]> = input
             .iter()
             .map(|w| {
-                let (mut s, cap) = (w[0], if w[3] == 0 { 4096 } else { 1024 });
-                let next = |s: &mut u32| (if w[3] == 0 { gabor_next(s) } else { worley_next(s) }) as f64;
+                if w[3] == 1 {
+                    let (mut s, mut n, e32) = (w[0], 0, f32::from_bits(w[1]));
+                    let unit = |s: &mut u32| (worley_next(s) >> 8) as f32 / 16777216.0;
+                    let mut t = unit(&mut s);
+                    while t > e32 && n < 1024 {
+                        n += 1;
+                        t *= unit(&mut s);
+                    }
+                    return [n, s, 0, 0];
+                }
+                let (mut s, cap) = (w[0], 4096);
+                let next = |s: &mut u32| gabor_next(s) as f64;
                 let (mut n, mut t) = (0, next(&mut s) / 4294967296.0);
                 let mut t32 = t as f32;
                 // The shaders' f32 test is undecided within (n + 3) 2^-21 of exp(-mean): a near tie.

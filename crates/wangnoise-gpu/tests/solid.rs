@@ -188,7 +188,7 @@ fn solid_better_gradient_equals_the_cpu() {
 fn solid_worley_equals_the_cpu() {
     use WorleyMetric::*;
     use WorleyOutput::*;
-    // Poisson (Knuth's count in f64 on the GPU) and fixed counts, every metric, several outputs.
+    // Poisson (Knuth's count in f32, exact) and fixed counts, every metric, several outputs.
     for (points, poisson, metric, output) in
         [(2.0, true, Euclidean, F1), (3.0, false, Manhattan, F2MinusF1), (1.5, true, Chebyshev, CellId)]
     {
@@ -196,15 +196,8 @@ fn solid_worley_equals_the_cpu() {
         let c = noise.constants();
         let bits = c.exp_neg_mean.unwrap_or(0.0).to_bits();
         let prelude = format!(
-            "    let wy = WnWorley({}u, {}u, {}u, {}u, {}u, {}u, {}u, {}u);",
-            (bits >> 32) as u32,
-            bits as u32,
-            poisson as u32,
-            c.count,
-            metric as u32,
-            output as u32,
-            c.seed,
-            c.reach
+            "    let wy = WnWorley(bitcast<f32>({bits}u), {}u, {}u, {}u, {}u, {}u, {}u);",
+            poisson as u32, c.count, metric as u32, output as u32, c.seed, c.reach
         );
         let reach = noise.reach();
         let Reach::Cells { cells } = reach else { panic!("Worley reaches cells") };

@@ -431,7 +431,6 @@ fn lower_noise(tables: &mut Tables, noise: &AnyNoise) -> GpuPart {
         }
         AnyNoise::Worley(n) => {
             let c = n.constants();
-            let [g_hi, g_lo] = f64_words(c.exp_neg_mean.unwrap_or(0.0));
             let metric = match c.metric {
                 WorleyMetric::Euclidean => 0,
                 WorleyMetric::Manhattan => 1,
@@ -449,8 +448,7 @@ fn lower_noise(tables: &mut Tables, noise: &AnyNoise) -> GpuPart {
                 Tag::NoiseWorley,
                 "WnWorley",
                 vec![
-                    ("g_hi", g_hi),
-                    ("g_lo", g_lo),
+                    ("threshold", Word::F(c.exp_neg_mean.unwrap_or(0.0))),
                     ("poisson", Word::U(c.exp_neg_mean.is_some() as u32)),
                     ("count", Word::U(c.count)),
                     ("metric", Word::U(metric)),

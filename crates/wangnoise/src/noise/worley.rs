@@ -1,8 +1,8 @@
 //! Worley's cellular texture basis (Worley 1996): feature points scattered over a grid of
 //! cells, and `F_n`, the distance to the `n`-th nearest one.
 //!
-//! Each cell holds a Poisson number of points of a given mean (Knuth's product method) or a
-//! fixed count, uniformly placed in the cell. A cell's points come from a small generator
+//! Each cell holds a Poisson number of points of a given mean (Knuth's product method, in f32:
+//! exact on every GPU, see [`point_count`]) or a fixed count, uniformly placed in the cell. A cell's points come from a small generator
 //! (an LCG step with PCG's RXS-M-XS output, Jarzynski & Olano 2020) seeded with
 //! `pcg3d(key.x, key.y, seed)`, so they follow the cell's *key* and Wang addressing applies
 //! unchanged (the paper's §3.3), with a band of the noise's reach.
@@ -168,17 +168,21 @@ fn unit24(word: u32) -> f32 {
 }
 
 /// A cell's number of feature points: the fixed `count`, or a Poisson count by Knuth's product
-/// method with threshold `exp(-mean)` (at most 1024), from the cell's generator (2D and 3D).
+/// method with threshold `exp(-mean)` rounded to f32 (at most 1024), from the cell's generator
+/// (2D and 3D). The factors are the generator's 24-bit uniforms and the product is rounded to
+/// f32 at each step: both exact operations in every shading language (a correctly rounded
+/// multiply of values exact in f32; the product stays above 2^-126 since the threshold is at
+/// least exp(-64)), so a shader draws the same counts with no wider arithmetic.
 #[inline]
-pub(super) fn point_count(rng: &mut Pcg, exp_neg_mean: Option<f64>, count: u32) -> u32 {
+pub(super) fn point_count(rng: &mut Pcg, exp_neg_mean: Option<f32>, count: u32) -> u32 {
     match exp_neg_mean {
         None => count,
         Some(g) => {
             let mut n = 0;
-            let mut t = rng.next() as f64 / 4294967296.0;
+            let mut t = rng.uniform();
             while t > g && n < 1024 {
                 n += 1;
-                t *= rng.next() as f64 / 4294967296.0;
+                t *= rng.uniform();
             }
             n
         }
@@ -202,8 +206,9 @@ impl Pcg {
 /// reads (the shader library's blob is written from them, docs/shaders.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorleyConstants {
-    /// Knuth's threshold `exp(-mean)` of a Poisson count; `None` for a fixed count.
-    pub exp_neg_mean: Option<f64>,
+    /// Knuth's threshold `exp(-mean)` of a Poisson count, rounded to f32; `None` for a fixed
+    /// count.
+    pub exp_neg_mean: Option<f32>,
     /// The fixed count (the mean, truncated, for a Poisson count: unused there).
     pub count: u32,
     /// The distance metric.
@@ -219,8 +224,8 @@ pub struct WorleyConstants {
 /// Worley noise on a grid of cells; distances in cell units.
 #[derive(Debug, Clone)]
 pub struct WorleyNoise {
-    /// Poisson threshold `exp(-mean)`, or `None` for a fixed count.
-    exp_neg_mean: Option<f64>,
+    /// Poisson threshold `exp(-mean)` (f32), or `None` for a fixed count.
+    exp_neg_mean: Option<f32>,
     count: u32,
     metric: WorleyMetric,
     output: WorleyOutput,
@@ -252,7 +257,7 @@ impl WorleyNoise {
             ));
         }
         Ok(WorleyNoise {
-            exp_neg_mean: poisson.then(|| (-points).exp()),
+            exp_neg_mean: poisson.then(|| (-points).exp() as f32),
             count: points as u32,
             metric,
             output,
@@ -481,7 +486,7 @@ thread_local!(static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::
 #[derive(Debug, Clone, Copy)]
 struct BatchParams {
     seed: u32,
-    exp_neg_mean: Option<f64>,
+    exp_neg_mean: Option<f32>,
     count: u32,
     metric: WorleyMetric,
 }
@@ -655,7 +660,7 @@ const LANES: usize = 16;
 #[derive(Debug, Default)]
 struct Lanes {
     state: Vec<u32>,
-    product: Vec<f64>,
+    product: Vec<f32>,
     count: Vec<u32>,
     /// Largest count of each group.
     most: Vec<u32>,
@@ -713,7 +718,7 @@ fn f1_points_kernel(
             for i in 0..total {
                 let st = lcg(state[i]);
                 state[i] = st;
-                product[i] = rxs_m_xs(st) as f64 / 4294967296.0;
+                product[i] = unit24(rxs_m_xs(st));
                 count[i] = 0;
             }
             s.active.clear();
@@ -734,7 +739,7 @@ fn f1_points_kernel(
                     for l in 0..LANES {
                         let go = (pr[l] > g) & (ct[l] < 1024);
                         let s1 = lcg(st[l]);
-                        let t = pr[l] * (rxs_m_xs(s1) as f64 / 4294967296.0);
+                        let t = pr[l] * unit24(rxs_m_xs(s1));
                         st[l] = if go { s1 } else { st[l] };
                         pr[l] = if go { t } else { pr[l] };
                         ct[l] += go as u32;
