@@ -193,7 +193,8 @@ impl Noise2 for BetterGradientNoise {
     /// of every lattice offset are computed once per place in the cell (or per pixel column,
     /// when the row is narrower than a cell); a run of the row's pixels in one lattice cell
     /// then shares its 16 gradients, and one lane loop over the run adds `gx (w dx) + gy (w dy)`
-    /// in `eval`'s order: identical output, 4 operations a term.
+    /// in `eval`'s order: identical output, 4 operations a term. Rows where two corner points
+    /// weigh 0 at every pixel skip those two terms (exact: adding +-0 changes no sum).
     fn fill_rows<A: Address2>(&self, addr: &A, grid: &Grid, y: i64, out: &mut [f32]) {
         self.fill_rows_at(crate::simd::level(), addr, grid, y, out)
     }
@@ -247,7 +248,18 @@ impl BetterGradientNoise {
                 gathered = Some((first, gs));
             }
             let gs = &gathered.as_ref().expect("gathered above").1;
-            row_runs(level, &runs, &slots, gs, &wd, n, row);
+            // Corner terms whose weight is 0 at every place of the row (at distance 2 or more
+            // from every pixel): skipped, which is exact, since a sum started at +0 is never -0
+            // and adding +-0 to it changes nothing.
+            let zero = |o: usize| wd[2 * o * n..(2 * o + 2) * n].iter().all(|&v| v == 0.0);
+            let skip = if zero(0) && zero(3) {
+                Skip::Top
+            } else if zero(12) && zero(15) {
+                Skip::Bottom
+            } else {
+                Skip::None
+            };
+            row_runs(level, &runs, &slots, gs, &wd, n, skip, row);
         }
     }
 }
@@ -278,11 +290,30 @@ fn weighted_offsets_kernel(fx: &[f32], fy: f32, wd: &mut [f32]) {
 
 crate::multiversion!(fn weighted_offsets => weighted_offsets_kernel(fx: &[f32], fy: f32, wd: &mut [f32]));
 
+/// Which terms a row's runs skip, their weights being 0 at every pixel: none, the top corners
+/// (lattice offsets 0 and 3), or the bottom ones (12 and 15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Skip {
+    None,
+    Top,
+    Bottom,
+}
+
+/// Whether lattice offset `o` is skipped under `SKIP` (0 none, 1 top corners, 2 bottom ones).
+#[inline(always)]
+const fn skipped<const SKIP: u8>(o: usize) -> bool {
+    match SKIP {
+        1 => o == 0 || o == 3,
+        2 => o == 12 || o == 15,
+        _ => false,
+    }
+}
+
 /// `out[k]` = the 2D noise at the pixel whose weighted offsets sit at slot `s + k` of `wd`
 /// ([`weighted_offsets`], `n` slots a table), in a lattice cell with gradients `g`: the terms
 /// added in `eval`'s order (the same bits).
 #[inline(always)]
-fn cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]) {
+fn cell_run_kernel<const SKIP: u8>(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut [f32]) {
     let len = out.len();
     // Every slot read below is `t n + s + k` with `t < 32`, `k < len`.
     assert!(s + len <= n && wd.len() >= 32 * n, "run of {len} at slot {s} of {n}");
@@ -291,14 +322,14 @@ fn cell_run_kernel(g: &[[f32; 2]; 16], wd: &[f32], n: usize, s: usize, out: &mut
     // Blocks of 32 pixels, then 16, then single ones: a block's sums stay in registers through
     // the 16 terms, and 32 lanes are 2 (AVX-512) or 4 (AVX2) independent chains of additions,
     // which hide the latency of each addition.
-    let k = lane_blocks::<32>(g, &at, 0, out);
-    let k = lane_blocks::<16>(g, &at, k, out);
-    lane_blocks::<1>(g, &at, k, out);
+    let k = lane_blocks::<32, SKIP>(g, &at, 0, out);
+    let k = lane_blocks::<16, SKIP>(g, &at, k, out);
+    lane_blocks::<1, SKIP>(g, &at, k, out);
 }
 
 /// Pixels `k0..` of `out` in blocks of `L` while whole blocks fit; returns where it stopped.
 #[inline(always)]
-fn lane_blocks<const L: usize>(
+fn lane_blocks<const L: usize, const SKIP: u8>(
     g: &[[f32; 2]; 16],
     at: &impl Fn(usize, usize) -> f32,
     mut k0: usize,
@@ -307,6 +338,9 @@ fn lane_blocks<const L: usize>(
     while k0 + L <= out.len() {
         let mut acc = [0.0f32; L];
         for (o, gr) in g.iter().enumerate() {
+            if skipped::<SKIP>(o) {
+                continue;
+            }
             for (l, a) in acc.iter_mut().enumerate() {
                 *a += gr[0] * at(2 * o, k0 + l) + gr[1] * at(2 * o + 1, k0 + l);
             }
@@ -328,15 +362,31 @@ fn row_runs_kernel(
     gs: &[[[f32; 2]; 16]],
     wd: &[f32],
     n: usize,
+    skip: Skip,
     row: &mut [f32],
 ) {
-    for ((&(start, end, _), &s), g) in runs.iter().zip(slots).zip(gs) {
-        cell_run_kernel(g, wd, n, s, &mut row[start..end]);
+    #[inline(always)]
+    fn each<const SKIP: u8>(
+        runs: &[(usize, usize, i32)],
+        slots: &[usize],
+        gs: &[[[f32; 2]; 16]],
+        wd: &[f32],
+        n: usize,
+        row: &mut [f32],
+    ) {
+        for ((&(start, end, _), &s), g) in runs.iter().zip(slots).zip(gs) {
+            cell_run_kernel::<SKIP>(g, wd, n, s, &mut row[start..end]);
+        }
+    }
+    match skip {
+        Skip::None => each::<0>(runs, slots, gs, wd, n, row),
+        Skip::Top => each::<1>(runs, slots, gs, wd, n, row),
+        Skip::Bottom => each::<2>(runs, slots, gs, wd, n, row),
     }
 }
 
 crate::multiversion!(fn row_runs => row_runs_kernel(
-    runs: &[(usize, usize, i32)], slots: &[usize], gs: &[[[f32; 2]; 16]], wd: &[f32], n: usize, row: &mut [f32],
+    runs: &[(usize, usize, i32)], slots: &[usize], gs: &[[[f32; 2]; 16]], wd: &[f32], n: usize, skip: Skip, row: &mut [f32],
 ));
 
 impl BetterGradientNoise {
