@@ -79,6 +79,28 @@ pub trait Address2: Sync + Send {
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         keys_around_per_point(self, i, j, offsets, out)
     }
+
+    /// Where the addressing has a tile-relative form for these points and offsets (Wang
+    /// addressing, see [`TileBatch`]): calls `f` with it and returns true, so that a noise can
+    /// compute the keys in its own loop ([`tile_relative_key`]); otherwise returns false.
+    fn with_tiles(&self, _i: &[i32], _j: &[i32], _offsets: &[[i32; 2]], _f: impl FnOnce(TileBatch<'_>)) -> bool {
+        false
+    }
+}
+
+/// A batch of points relative to their tiles ([`Address2::with_tiles`]): the key of point `k`
+/// at offset `d` is `tile_relative_key(lx[k], ly[k], packed[k], d, band)`.
+#[derive(Debug, Clone, Copy)]
+pub struct TileBatch<'a> {
+    /// Each point's tile-local index along x.
+    pub lx: &'a [i32],
+    /// Each point's tile-local index along y.
+    pub ly: &'a [i32],
+    /// Each point's tile context: its W, E, N, S colors (4 bits each), then its map column
+    /// and row (8 bits each).
+    pub packed: &'a [u32],
+    /// `[c, lo, hi]` of the Wang addressing.
+    pub band: [i32; 3],
 }
 
 /// [`Address2::keys_around`] by [`Address2::key`] at every point and offset.
@@ -683,36 +705,44 @@ fn tile_relative_keys_kernel(
     x: &mut [i32],
     y: &mut [i32],
 ) {
-    let [c, lo, hi] = band;
     let n = x.len();
     let (lx, ly, packed, y) = (&lx[..n], &ly[..n], &packed[..n], &mut y[..n]);
     for k in 0..n {
-        let p = packed[k];
-        let field = |shift: u32, bits: u32| (p >> shift & ((1 << bits) - 1)) as i32;
-        let (w, e, nn, s, col, row) = (field(0, 4), field(4, 4), field(8, 4), field(12, 4), field(16, 8), field(24, 8));
-        let (lx, ly) = (lx[k] + d[0], ly[k] + d[1]);
-        // Zone of the tile's own edge line, or of the next one (far).
-        let (far_x, far_y) = (lx >= c - hi, ly >= c - hi);
-        let (zx, zy) = (lx < lo || far_x, ly < lo || far_y);
-        let (dx, dy) = (if far_x { lx - c } else { lx }, if far_y { ly - c } else { ly });
-        let (mx, my) = (if dx < 0 { dx + c } else { dx }, if dy < 0 { dy + c } else { dy });
-        let vcol = if far_x { e } else { w };
-        let hcol = if far_y { s } else { nn };
-        x[k] = if zx {
-            mx
-        } else if zy {
-            hcol * c + lx
-        } else {
-            col * c + lx
-        };
-        y[k] = if zy {
-            my
-        } else if zx {
-            vcol * c + ly
-        } else {
-            row * c + ly
-        };
+        [x[k], y[k]] = tile_relative_key(lx[k], ly[k], packed[k], d, band);
     }
+}
+
+/// The key at offset `d` from the point at tile-local indices `(lx, ly)` of the tile with
+/// context `p` ([`TileBatch::packed`]); `band = [c, lo, hi]` of the Wang addressing. Branch-free, so
+/// a loop over points vectorizes.
+#[inline(always)]
+pub fn tile_relative_key(lx: i32, ly: i32, p: u32, d: [i32; 2], band: [i32; 3]) -> [i32; 2] {
+    let [c, lo, hi] = band;
+    let field = |shift: u32, bits: u32| (p >> shift & ((1 << bits) - 1)) as i32;
+    let (w, e, nn, s, col, row) = (field(0, 4), field(4, 4), field(8, 4), field(12, 4), field(16, 8), field(24, 8));
+    let (lx, ly) = (lx + d[0], ly + d[1]);
+    // Zone of the tile's own edge line, or of the next one (far).
+    let (far_x, far_y) = (lx >= c - hi, ly >= c - hi);
+    let (zx, zy) = (lx < lo || far_x, ly < lo || far_y);
+    let (dx, dy) = (if far_x { lx - c } else { lx }, if far_y { ly - c } else { ly });
+    let (mx, my) = (if dx < 0 { dx + c } else { dx }, if dy < 0 { dy + c } else { dy });
+    let vcol = if far_x { e } else { w };
+    let hcol = if far_y { s } else { nn };
+    let x = if zx {
+        mx
+    } else if zy {
+        hcol * c + lx
+    } else {
+        col * c + lx
+    };
+    let y = if zy {
+        my
+    } else if zx {
+        vcol * c + ly
+    } else {
+        row * c + ly
+    };
+    [x, y]
 }
 
 crate::multiversion!(fn tile_relative_keys => tile_relative_keys_kernel(
@@ -794,22 +824,36 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         Some(self.colors.map_columns() * self.c as u32)
     }
 
-    /// Each point's tile is found once, its edge colors and map position come from a small
-    /// cache of tiles, and every key is then a few branch-free integer operations relative to
-    /// the tile, which vectorize across points. Points whose offsets reach past the band (which
-    /// no noise asks for) take the per-point path.
+    /// Keys relative to each point's tile ([`Address2::with_tiles`]): a few branch-free integer
+    /// operations, which vectorize across points; where there is no such form, per point.
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
+        let n = i.len();
+        out.resize(n * offsets.len());
+        let level = crate::simd::level();
+        let relative = self.with_tiles(i, j, offsets, |t| {
+            for (o, &d) in offsets.iter().enumerate() {
+                let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
+                tile_relative_keys(level, t.lx, t.ly, t.packed, d, t.band, x, y);
+            }
+        });
+        if !relative {
+            keys_around_per_point(self, i, j, offsets, out)
+        }
+    }
+
+    /// Each point's tile is found once, and its edge colors and map position come from a small
+    /// cache of tiles. Not for corner tiles (which key corners by their vertex color, which the
+    /// packed context lacks), map columns past the packed context's 8 bits (many variants), or
+    /// offsets that reach past the band (which no noise asks for).
+    fn with_tiles(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], f: impl FnOnce(TileBatch<'_>)) -> bool {
         let (lo, hi, c) = (self.lo, self.hi, self.c);
-        // Corner tiles key corners by their vertex color, which the packed context lacks.
-        // (So do map columns past the packed context's 8 bits: many variants.)
         if self.colors.corner_tiles()
             || self.colors.map_columns() > 256
             || offsets.iter().flatten().any(|&d| d < -hi || d > lo)
         {
-            return keys_around_per_point(self, i, j, offsets, out);
+            return false;
         }
         let n = i.len();
-        out.resize(n * offsets.len());
         thread_local!(static SCRATCH: std::cell::RefCell<TileScratch> = std::cell::RefCell::new(TileScratch::default()));
         SCRATCH.with_borrow_mut(|t| {
             t.resize(n);
@@ -820,12 +864,9 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             for k in 0..n {
                 t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
             }
-            let band = [c, lo, hi];
-            for (o, &d) in offsets.iter().enumerate() {
-                let (x, y) = (&mut out.x[o * n..(o + 1) * n], &mut out.y[o * n..(o + 1) * n]);
-                tile_relative_keys(level, &t.lx, &t.ly, &t.packed, d, band, x, y);
-            }
+            f(TileBatch { lx: &t.lx, ly: &t.ly, packed: &t.packed, band: [c, lo, hi] });
         });
+        true
     }
 
     /// Classifies each column and each row once (two integer divisions each), not every point,

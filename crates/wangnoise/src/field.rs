@@ -6,7 +6,9 @@
 //! size, so an fBm of Wang maps is itself a Wang map with the same layout.
 
 use crate::address::MapColors;
-use crate::address::{Address2, BatchKeys, Periodic, PlaneColors, Reach, Unbounded, Wang, WangMap, WangPlane};
+use crate::address::{
+    Address2, BatchKeys, Periodic, PlaneColors, Reach, TileBatch, Unbounded, Wang, WangMap, WangPlane,
+};
 use crate::error::{Error, Param, Result};
 use crate::hash::{mix_seed, pcg3d};
 use crate::noise::perlin::OLANO_MODULUS;
@@ -15,7 +17,7 @@ use crate::noise::{
     accumulate_octave, fill_rows_per_pixel, split_coord, GradientNoise, Gradients2, Grid, Noise2, Octave, PerlinTable,
 };
 use crate::noise::{
-    worley, worley_search, BetterGradientNoise, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise,
+    worley, worley_search, BetterGradientNoise, Coords, GaborNoise, GaborParams, Points, WorleyMetric, WorleyNoise,
     WorleyOutput,
 };
 use crate::tiling::{CornerLayout, MappingSpec, Placement, TileKind, TileMapping, WeiLayout};
@@ -266,6 +268,15 @@ impl Noise2 for AnyNoise {
     }
     fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
         with_noise!(self, n => n.eval_many(addr, p, out))
+    }
+    fn eval_coords<A: Address2, C: Coordinate>(
+        &self,
+        addr: &A,
+        c: Coords<C>,
+        points: &mut Points,
+        out: &mut [f32],
+    ) -> bool {
+        with_noise!(self, n => n.eval_coords(addr, c, points, out))
     }
 }
 
@@ -556,6 +567,9 @@ impl Address2 for AnyAddress {
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         with_address!(self, a => a.keys_around(i, j, offsets, out))
     }
+    fn with_tiles(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], f: impl FnOnce(TileBatch<'_>)) -> bool {
+        with_address!(self, a => a.with_tiles(i, j, offsets, f))
+    }
     fn key_extent(&self) -> Option<u32> {
         with_address!(self, a => a.key_extent())
     }
@@ -704,6 +718,19 @@ impl Field {
     /// (callers split large batches across threads; see `raster::sample_points`). Coordinates
     /// are f64 or f32 ([`Coordinate`]; f32 points as their exact f64 values).
     pub fn sample_many<C: Coordinate>(&self, xs: &[C], ys: &[C], out: &mut [f32]) -> Result<()> {
+        self.sample_many_within(xs, ys, f64::INFINITY, out).map(|_| ())
+    }
+
+    /// [`Field::sample_many`], and whether every coordinate is within `±limit` (NaN is not;
+    /// an infinite limit checks nothing and answers true). Where one is not, the values are
+    /// unspecified (some may be unwritten).
+    pub(crate) fn sample_many_within<C: Coordinate>(
+        &self,
+        xs: &[C],
+        ys: &[C],
+        limit: f64,
+        out: &mut [f32],
+    ) -> Result<bool> {
         if xs.len() != ys.len() || xs.len() != out.len() {
             return Err(Error::invalid(
                 "point batch lengths",
@@ -711,20 +738,24 @@ impl Field {
                 "x, y and output slices of equal length",
             ));
         }
-        // Batches of points: split once per octave, evaluated together, summed in `sample`'s
-        // order (Octave::apply), so every value equals `sample`'s bit for bit.
+        // Batches of points: split once per octave (in the noise's own pass where it has one),
+        // evaluated together, summed in `sample`'s order (Octave::apply), so every value equals
+        // `sample`'s bit for bit. The first octave checks the coordinates.
         const BATCH: usize = 256;
         let mut points = Points::default();
         let mut values = [0.0f32; BATCH];
         for ((out, xs), ys) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)) {
             for (o, l) in self.layers.iter().enumerate() {
-                points.split(xs, ys, l.cell as f64);
                 let values = &mut values[..out.len()];
-                with_address!(&l.addr, a => l.noise.eval_many(a, &points, values));
+                let limit = if o == 0 { limit } else { f64::INFINITY };
+                let c = Coords { xs, ys, cell: l.cell as f64, limit };
+                if !with_address!(&l.addr, a => l.noise.eval_coords(a, c, &mut points, values)) {
+                    return Ok(false);
+                }
                 accumulate_octave(crate::simd::level(), out, values, self.octave(o));
             }
         }
-        Ok(())
+        Ok(true)
     }
 
     /// Fill `out` with pixel rows `y..` of the grid whose first column is plane pixel `x0`.

@@ -124,6 +124,20 @@ pub trait Noise2: Sync + Send {
         }
     }
 
+    /// [`Noise2::eval_many`] at plane coordinates ([`Coords`]): `out[k]` is the value at
+    /// `(c.xs[k], c.ys[k])` ([`Points::split`], in `points`, then `eval_many`), and whether
+    /// every coordinate is within `±c.limit`. Where one is not, `out` is unspecified. Noises
+    /// override it to split, check and evaluate in one pass.
+    fn eval_coords<A: Address2, C: Coordinate>(
+        &self,
+        addr: &A,
+        c: Coords<C>,
+        points: &mut Points,
+        out: &mut [f32],
+    ) -> bool {
+        eval_coords_in_stages(self, addr, c, points, out)
+    }
+
     /// Add this noise as one octave of a fractal sum to `out` ([`Octave`]); `scratch` is as long
     /// as `out`. Noises whose fast path can add in place override it to skip the scratch pass.
     fn add_octave_rows<A: Address2>(
@@ -138,6 +152,49 @@ pub trait Noise2: Sync + Send {
         self.fill_rows(addr, grid, y, scratch);
         accumulate_octave(crate::simd::level(), out, scratch, step);
     }
+}
+
+/// A batch of points as plane coordinates, for [`Noise2::eval_coords`].
+#[derive(Debug)]
+pub struct Coords<'a, C> {
+    /// The x coordinates, in pixels.
+    pub xs: &'a [C],
+    /// The y coordinates, as many.
+    pub ys: &'a [C],
+    /// The cell size in pixels.
+    pub cell: f64,
+    /// The coordinate limit: the answer says whether every coordinate is within `±limit`
+    /// ([`within_limit`]); an infinite limit checks nothing.
+    pub limit: f64,
+}
+
+impl<C> Clone for Coords<'_, C> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<C> Copy for Coords<'_, C> {}
+
+/// [`Noise2::eval_coords`] in stages: the split with the check in its pass, then `eval_many`;
+/// nothing is evaluated where a coordinate is out of range.
+pub fn eval_coords_in_stages<N: Noise2 + ?Sized, A: Address2, C: Coordinate>(
+    noise: &N,
+    addr: &A,
+    c: Coords<C>,
+    points: &mut Points,
+    out: &mut [f32],
+) -> bool {
+    if !points.split_within(c.xs, c.ys, c.cell, c.limit) && c.limit != f64::INFINITY {
+        return false;
+    }
+    noise.eval_many(addr, points, out);
+    true
+}
+
+/// Whether coordinate `v` is within `±limit` (NaN is not).
+#[inline(always)]
+pub fn within_limit(v: f64, limit: f64) -> bool {
+    v.abs() <= limit
 }
 
 /// A batch of points in split form ([`split_coord`]), structure of arrays.
@@ -157,14 +214,20 @@ impl Points {
     /// Split plane coordinates for cell size `w`, exactly as [`split_coord`] does (f32
     /// coordinates as their exact f64 values).
     pub fn split<C: Coordinate>(&mut self, xs: &[C], ys: &[C], w: f64) {
+        self.split_within(xs, ys, w, f64::INFINITY);
+    }
+
+    /// [`Points::split`], and whether every coordinate is within `±limit` ([`within_limit`]),
+    /// checked in the same pass.
+    pub fn split_within<C: Coordinate>(&mut self, xs: &[C], ys: &[C], w: f64, limit: f64) -> bool {
         let n = xs.len();
         self.cx.resize(n, 0);
         self.cy.resize(n, 0);
         self.fx.resize(n, 0.0);
         self.fy.resize(n, 0.0);
         let level = crate::simd::level();
-        C::split(level, xs, w, &mut self.cx, &mut self.fx);
-        C::split(level, ys, w, &mut self.cy, &mut self.fy);
+        C::split(level, xs, w, limit, &mut self.cx, &mut self.fx)
+            & C::split(level, ys, w, limit, &mut self.cy, &mut self.fy)
     }
 
     /// The number of points.
@@ -181,47 +244,120 @@ impl Points {
 /// The float type of plane coordinates given in batches: f64, or f32 for half the memory
 /// (an f32 converts to f64 exactly, so an f32 point has the value of the same point in f64).
 pub trait Coordinate: Copy + Into<f64> + Send + Sync {
-    /// [`split_coord`] of every coordinate of `v`.
-    fn split(level: crate::simd::Level, v: &[Self], w: f64, cell: &mut [i32], frac: &mut [f32]);
+    /// [`split_coord`] of every coordinate of `v`, and whether each is within `±limit`
+    /// ([`within_limit`]).
+    fn split(level: crate::simd::Level, v: &[Self], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32]) -> bool;
+
+    /// The slice as what it is, for kernels instantiated for each coordinate type.
+    fn slice(v: &[Self]) -> Coordinates<'_>;
+}
+
+/// A slice of f64 or f32 coordinates ([`Coordinate::slice`]).
+#[derive(Debug, Clone, Copy)]
+pub enum Coordinates<'a> {
+    /// f64 coordinates.
+    F64(&'a [f64]),
+    /// f32 coordinates.
+    F32(&'a [f32]),
 }
 
 impl Coordinate for f64 {
-    fn split(level: crate::simd::Level, v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]) {
-        split_coords(level, v, w, cell, frac)
+    fn split(level: crate::simd::Level, v: &[f64], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32]) -> bool {
+        let mut within = true;
+        split_coords(level, v, w, limit, cell, frac, &mut within);
+        within
+    }
+    fn slice(v: &[f64]) -> Coordinates<'_> {
+        Coordinates::F64(v)
     }
 }
 
 impl Coordinate for f32 {
-    fn split(level: crate::simd::Level, v: &[f32], w: f64, cell: &mut [i32], frac: &mut [f32]) {
-        split_coords_f32(level, v, w, cell, frac)
+    fn split(level: crate::simd::Level, v: &[f32], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32]) -> bool {
+        let mut within = true;
+        split_coords_f32(level, v, w, limit, cell, frac, &mut within);
+        within
+    }
+    fn slice(v: &[f32]) -> Coordinates<'_> {
+        Coordinates::F32(v)
     }
 }
 
-/// [`split_coord`] over many coordinates, written so that it vectorizes: the same operations,
-/// with the float-to-int conversion's saturation spelled out.
-#[inline(always)]
-fn split_coords_kernel<C: Coordinate>(v: &[C], w: f64, cell: &mut [i32], frac: &mut [f32]) {
-    let n = v.len();
-    let (cell, frac) = (&mut cell[..n], &mut frac[..n]);
-    // Dividing by a power of two is multiplying by its exact inverse: same result, much faster.
-    let inv = 1.0 / w;
-    let exact_inverse = inv * w == 1.0 && (w.to_bits() & ((1u64 << 52) - 1)) == 0;
-    for k in 0..n {
-        let x: f64 = v[k].into();
-        let u = if exact_inverse { x * inv } else { x / w };
+/// [`split_coord`] for one cell size, in a form whose loops vectorize: the division by a power
+/// of two as the multiplication by its exact inverse (the same result, much faster), chosen
+/// once per loop ([`CoordSplit::exact`]), and the float-to-int conversion's saturation spelled out.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CoordSplit {
+    w: f64,
+    inv: f64,
+}
+
+impl CoordSplit {
+    pub(crate) fn new(w: f64) -> Self {
+        CoordSplit { w, inv: 1.0 / w }
+    }
+
+    /// Whether the inverse is exact (`w` a power of two): callers instantiate their loop for
+    /// each answer, so that `EXACT` is a constant inside it.
+    #[inline(always)]
+    pub(crate) fn exact(self) -> bool {
+        self.inv * self.w == 1.0 && (self.w.to_bits() & ((1u64 << 52) - 1)) == 0
+    }
+
+    /// [`split_coord`] of `x`, bit for bit; `EXACT` as [`CoordSplit::exact`] says.
+    #[inline(always)]
+    pub(crate) fn split<const EXACT: bool>(self, x: f64) -> (i32, f32) {
+        let u = if EXACT { x * self.inv } else { x / self.w };
         let c = u.floor();
         let f = (u - c) as f32;
-        frac[k] = if f >= 1.0 { 1.0 - f32::EPSILON / 2.0 } else { f };
+        let f = if f >= 1.0 { 1.0 - f32::EPSILON / 2.0 } else { f };
         // `as i32` semantics: NaN to 0, out of range to the nearest bound.
         let clamped = if c.is_nan() { 0.0 } else { c.clamp(i32::MIN as f64, i32::MAX as f64) };
         // SAFETY: `clamped` is an integer-valued f64 within i32's range.
-        cell[k] = unsafe { clamped.to_int_unchecked::<i32>() };
+        (unsafe { clamped.to_int_unchecked::<i32>() }, f)
     }
 }
 
+/// [`split_coord`] over many coordinates ([`CoordSplit`]), and the check against `±limit`.
+#[inline(always)]
+fn split_coords_kernel<C: Coordinate>(
+    v: &[C],
+    w: f64,
+    limit: f64,
+    cell: &mut [i32],
+    frac: &mut [f32],
+    within: &mut bool,
+) {
+    #[inline(always)]
+    fn run<C: Coordinate, const EXACT: bool>(
+        s: CoordSplit,
+        v: &[C],
+        limit: f64,
+        cell: &mut [i32],
+        frac: &mut [f32],
+    ) -> bool {
+        let n = v.len();
+        let (cell, frac) = (&mut cell[..n], &mut frac[..n]);
+        let mut ok = true;
+        for k in 0..n {
+            let x: f64 = v[k].into();
+            ok &= within_limit(x, limit);
+            (cell[k], frac[k]) = s.split::<EXACT>(x);
+        }
+        ok
+    }
+    let s = CoordSplit::new(w);
+    *within =
+        if s.exact() { run::<C, true>(s, v, limit, cell, frac) } else { run::<C, false>(s, v, limit, cell, frac) };
+}
+
 // Floor needs SSE4.1 to be an instruction: the baseline build calls libm per coordinate.
-crate::multiversion!(fn split_coords => split_coords_kernel(v: &[f64], w: f64, cell: &mut [i32], frac: &mut [f32]));
-crate::multiversion!(fn split_coords_f32 => split_coords_kernel(v: &[f32], w: f64, cell: &mut [i32], frac: &mut [f32]));
+crate::multiversion!(fn split_coords => split_coords_kernel(
+    v: &[f64], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32], within: &mut bool,
+));
+crate::multiversion!(fn split_coords_f32 => split_coords_kernel(
+    v: &[f32], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32], within: &mut bool,
+));
 
 /// How one octave enters a fractal sum: `out = (prev + amp * shape(v)) [* norm]`, the operations
 /// of `Field::sample`, in its order.
@@ -311,15 +447,23 @@ mod tests {
         v.extend((0..3000).map(|_| (rng.next_u64() as i64 as f64) / 2f64.powi(rng.below(60) as i32)));
         for w in [1.0, 3.0, 16.0, 32.0, 100.0] {
             for level in crate::simd::available() {
-                let (mut cell, mut frac) = (vec![0; v.len()], vec![0.0; v.len()]);
-                split_coords(level, &v, w, &mut cell, &mut frac);
+                let (mut cell, mut frac, mut within) = (vec![0; v.len()], vec![0.0; v.len()], true);
+                split_coords(level, &v, w, f64::INFINITY, &mut cell, &mut frac, &mut within);
+                assert!(!within, "NaN is not within");
+                split_coords(level, &v[3..], w, 1e300, &mut cell[3..], &mut frac[3..], &mut within);
+                assert!(!within, "infinities are not within");
+                split_coords(level, &v[5..], w, 1e300, &mut cell[5..], &mut frac[5..], &mut within);
+                assert!(within, "1e300 is");
+                split_coords(level, &v[5..], w, 0.99e300, &mut cell[5..], &mut frac[5..], &mut within);
+                assert!(!within, "1e300 is not within 0.99e300");
+                split_coords(level, &v, w, f64::INFINITY, &mut cell, &mut frac, &mut within);
                 for k in 0..v.len() {
                     let (c, f) = split_coord(v[k], w);
                     assert_eq!((cell[k], frac[k].to_bits()), (c, f.to_bits()), "{level:?} w={w} x={}", v[k]);
                 }
                 // f32 coordinates split as their f64 values.
                 let v32: Vec<f32> = v.iter().map(|&x| x as f32).collect();
-                split_coords_f32(level, &v32, w, &mut cell, &mut frac);
+                split_coords_f32(level, &v32, w, f64::INFINITY, &mut cell, &mut frac, &mut within);
                 for k in 0..v.len() {
                     let (c, f) = split_coord(v32[k] as f64, w);
                     assert_eq!((cell[k], frac[k].to_bits()), (c, f.to_bits()), "f32 {level:?} w={w} x={}", v32[k]);

@@ -11,7 +11,7 @@
 //! the plane.
 
 use super::circle_gradients;
-use super::{Grid, Noise2, Noise3, Octave, Points};
+use super::{eval_coords_in_stages, Coordinate, Coordinates, Coords, Grid, Noise2, Noise3, Octave, Points};
 use crate::address::BatchKeys;
 use crate::address::{Address2, Address3, Reach};
 use crate::error::{Error, Param, Result};
@@ -21,7 +21,10 @@ use std::ops::{Add, Mul, Sub};
 mod points;
 mod rows;
 
-use points::{arith_gradients, arith_unbounded, interpolate_points, perm_gradients, xor_gradients, CORNERS};
+use points::{
+    arith_gradients, arith_tiles, arith_unbounded, arith_unbounded_coords, arith_unbounded_coords_f32,
+    interpolate_points, perm_gradients, xor_gradients, CORNERS,
+};
 
 /// Perlin's reference permutation (Perlin 2002, "Improving Noise").
 pub const PERLIN_PERMUTATION: [u8; 256] = [
@@ -486,8 +489,14 @@ impl Noise2 for GradientNoise {
     /// Keys of all four corners of every point at once, gradients by vectorized table lookups
     /// (gathers), then `interpolate` across points; unbounded `perlin-hash` in one fused pass.
     fn eval_many<A: Address2>(&self, addr: &A, p: &Points, out: &mut [f32]) {
-        if let (true, LatticeHash::Arith { seed }) = (A::IDENTITY, &self.hash) {
-            return arith_unbounded(crate::simd::level(), *seed, &p.cx, &p.cy, &p.fx, &p.fy, out);
+        if let LatticeHash::Arith { seed } = self.hash {
+            let level = crate::simd::level();
+            if A::IDENTITY {
+                return arith_unbounded(level, seed, &p.cx, &p.cy, &p.fx, &p.fy, out);
+            }
+            if addr.with_tiles(&p.cx, &p.cy, &CORNERS, |t| arith_tiles(level, seed, t, &p.fx, &p.fy, out)) {
+                return;
+            }
         }
         thread_local!(static SCRATCH: std::cell::RefCell<(BatchKeys, Vec<f32>, Vec<f32>)> = Default::default());
         SCRATCH.with_borrow_mut(|(keys, gx, gy)| {
@@ -512,6 +521,32 @@ impl Noise2 for GradientNoise {
             }
             interpolate_points(level, &p.fx, &p.fy, gx, gy, out);
         });
+    }
+
+    /// Unbounded `perlin-hash` splits, checks and evaluates the coordinates in one pass; the
+    /// rest in stages.
+    fn eval_coords<A: Address2, C: Coordinate>(
+        &self,
+        addr: &A,
+        c: Coords<C>,
+        points: &mut Points,
+        out: &mut [f32],
+    ) -> bool {
+        if let (true, LatticeHash::Arith { seed }) = (A::IDENTITY, &self.hash) {
+            let (level, mut within) = (crate::simd::level(), true);
+            let (w, limit) = (c.cell, c.limit);
+            match (C::slice(c.xs), C::slice(c.ys)) {
+                (Coordinates::F64(xs), Coordinates::F64(ys)) => {
+                    arith_unbounded_coords(level, *seed, xs, ys, w, limit, out, &mut within)
+                }
+                (Coordinates::F32(xs), Coordinates::F32(ys)) => {
+                    arith_unbounded_coords_f32(level, *seed, xs, ys, w, limit, out, &mut within)
+                }
+                _ => unreachable!("xs and ys are of one type"),
+            }
+            return within;
+        }
+        eval_coords_in_stages(self, addr, c, points, out)
     }
 
     /// Adds the octave in the pixel loop itself: no scratch image, no second pass.
@@ -695,6 +730,103 @@ mod tests {
                     // The fused unbounded kernel (what eval_many took above).
                     arith_unbounded(level, *seed, &p.cx, &p.cy, &p.fx, &p.fy, &mut out);
                     assert!(out.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()), "fused {level:?}");
+                }
+            }
+        }
+    }
+
+    /// The fused `perlin-hash` kernels at every SIMD level equal `eval` bit for bit: from f64
+    /// and f32 coordinates (unbounded, cell sizes with and without an exact inverse, the check's
+    /// answer), and over Wang tiles (map and plane, several bands and tile sizes).
+    #[test]
+    fn fused_perlin_hash_kernels_equal_eval_at_every_simd_level() {
+        use crate::address::{MapColors, PlaneColors, Wang};
+        use crate::noise::split_coord;
+        use crate::tiling::{MappingSpec, TileMapping, WeiLayout};
+        let mut rng = SplitMix64::new(33);
+        let noise = GradientNoise::perlin_hash(6);
+        let LatticeHash::Arith { seed } = *noise.hash() else { unreachable!() };
+        let n = 517;
+        let mut xs: Vec<f64> =
+            (0..n).map(|_| (rng.next_u64() as i64 as f64) / 2f64.powi(rng.below(56) as i32 + 8)).collect();
+        xs[..6].copy_from_slice(&[0.0, -0.0, 31.999999999999996, -1e-300, 1e9, -1e9]);
+        let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 20) as f64 / 7.0 - 70000.0).collect();
+        let (xs32, ys32): (Vec<f32>, Vec<f32>) =
+            (xs.iter().map(|&v| v as f32).collect(), ys.iter().map(|&v| v as f32).collect());
+        for w in [1.0, 3.0, 32.0, 100.0] {
+            let want = |x: f64, y: f64| {
+                let ((cx, fx), (cy, fy)) = (split_coord(x, w), split_coord(y, w));
+                noise.eval(&Unbounded, [cx, cy], [fx, fy])
+            };
+            for level in crate::simd::available() {
+                let (mut out, mut within) = (vec![0.0; n], false);
+                arith_unbounded_coords(level, seed, &xs, &ys, w, f64::INFINITY, &mut out, &mut within);
+                assert!(within);
+                for k in 0..n {
+                    assert_eq!(
+                        out[k].to_bits(),
+                        want(xs[k], ys[k]).to_bits(),
+                        "{level:?} w {w} ({}, {})",
+                        xs[k],
+                        ys[k]
+                    );
+                }
+                arith_unbounded_coords_f32(level, seed, &xs32, &ys32, w, f64::INFINITY, &mut out, &mut within);
+                assert!(within);
+                for k in 0..n {
+                    let (x, y) = (xs32[k] as f64, ys32[k] as f64);
+                    assert_eq!(out[k].to_bits(), want(x, y).to_bits(), "f32 {level:?} w {w} ({x}, {y})");
+                }
+                // The check: within the largest |coordinate|, not below it, not with a NaN.
+                let most = xs.iter().chain(&ys).fold(0.0f64, |m, v| m.max(v.abs()));
+                arith_unbounded_coords(level, seed, &xs, &ys, w, most, &mut out, &mut within);
+                assert!(within);
+                arith_unbounded_coords(level, seed, &xs, &ys, w, most * 0.999, &mut out, &mut within);
+                assert!(!within);
+                let mut nan = ys.clone();
+                nan[n - 1] = f64::NAN;
+                arith_unbounded_coords(level, seed, &xs, &nan, w, f64::INFINITY, &mut out, &mut within);
+                assert!(!within, "{level:?}");
+            }
+        }
+        // Over Wang tiles.
+        let p = Points {
+            cx: (0..n).map(|_| rng.below(400) as i32 - 200).collect(),
+            cy: (0..n).map(|_| rng.below(400) as i32 - 200).collect(),
+            fx: (0..n).map(|_| rng.below(1 << 24) as f32 / (1 << 24) as f32).collect(),
+            fy: (0..n).map(|_| rng.below(1 << 24) as f32 / (1 << 24) as f32).collect(),
+        };
+        let reach = noise.reach();
+        for k in 2..=3 {
+            for c in [3u32, 5, 16] {
+                for band in reach.min_band()..=(c - 1) / 2 {
+                    let m = TileMapping::new(&MappingSpec::Pcg, k, 9).unwrap();
+                    let plane = Wang::new(PlaneColors::new(m), c, band, reach).unwrap();
+                    let map = Wang::new(MapColors::new(WeiLayout::new(k).unwrap()), c, band, reach).unwrap();
+                    for level in crate::simd::available() {
+                        let mut out = vec![0.0; n];
+                        assert!(plane.with_tiles(&p.cx, &p.cy, &CORNERS, |t| arith_tiles(
+                            level, seed, t, &p.fx, &p.fy, &mut out
+                        )));
+                        for q in 0..n {
+                            let want = noise.eval(&plane, [p.cx[q], p.cy[q]], [p.fx[q], p.fy[q]]);
+                            assert_eq!(out[q].to_bits(), want.to_bits(), "plane {level:?} K {k} c {c} band {band}");
+                        }
+                        assert!(map.with_tiles(&p.cx, &p.cy, &CORNERS, |t| arith_tiles(
+                            level, seed, t, &p.fx, &p.fy, &mut out
+                        )));
+                        for q in 0..n {
+                            let want = noise.eval(&map, [p.cx[q], p.cy[q]], [p.fx[q], p.fy[q]]);
+                            assert_eq!(out[q].to_bits(), want.to_bits(), "map {level:?} K {k} c {c} band {band}");
+                        }
+                    }
+                    // What eval_many takes.
+                    let mut got = vec![0.0; n];
+                    noise.eval_many(&plane, &p, &mut got);
+                    for q in 0..n {
+                        let want = noise.eval(&plane, [p.cx[q], p.cy[q]], [p.fx[q], p.fy[q]]);
+                        assert_eq!(got[q].to_bits(), want.to_bits());
+                    }
                 }
             }
         }

@@ -42,18 +42,12 @@ pub fn coordinate_limit(field: &Field) -> f64 {
     (EXACT_CELLS * finest as u64) as f64
 }
 
-/// Whether coordinate `v` is within `±limit` (NaN is not).
-#[inline]
-fn within_limit<C: Coordinate>(v: C, limit: f64) -> bool {
-    Into::<f64>::into(v).abs() <= limit
-}
-
 /// Refuse points outside `±coordinate_limit(field)` (or not finite), naming the first.
 pub fn check_coordinates<C: Coordinate>(field: &Field, xs: &[C], ys: &[C]) -> Result<()> {
     let limit = coordinate_limit(field);
     for (&x, &y) in xs.iter().zip(ys) {
         for v in [x, y] {
-            if !within_limit(v, limit) {
+            if !crate::noise::within_limit(v.into(), limit) {
                 let v: f64 = v.into();
                 return Err(Error::invalid(
                     "coordinate",
@@ -204,17 +198,17 @@ pub fn sample_points<C: Coordinate>(field: &Field, xs: &[C], ys: &[C], out: &mut
         // Same check and message as the per-thread call.
         return field.sample_many(xs, ys, out);
     }
-    // Each chunk checks its own coordinates (a branch-free pass that vectorizes, on the chunk's
-    // thread, while they are in cache); if any is out of range, the serial check names the
-    // first, so the error does not depend on the threads.
+    // Each chunk checks its own coordinates on its thread (a branch-free fold, in the noise's
+    // own pass where it has one, else just before it); if any is out of range, the serial
+    // check names the first, so the error does not depend on the threads.
     let limit = coordinate_limit(field);
-    let within = |vs: &[C]| vs.iter().fold(true, |ok, &v| ok & within_limit(v, limit));
     let evaluated = out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
         let (xs, ys) = (&xs[c * POINT_CHUNK..][..o.len()], &ys[c * POINT_CHUNK..][..o.len()]);
-        if !(within(xs) && within(ys)) {
-            return Err(None);
+        match field.sample_many_within(xs, ys, limit, o) {
+            Ok(true) => Ok(()),
+            Ok(false) => Err(None),
+            Err(e) => Err(Some(e)),
         }
-        field.sample_many(xs, ys, o).map_err(Some)
     });
     match evaluated {
         Ok(()) => Ok(()),

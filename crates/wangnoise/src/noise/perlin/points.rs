@@ -2,7 +2,9 @@
 //! gradients by vectorised table lookups (gathers), then the interpolation across points.
 
 use super::{fade, hash_gradient, interpolate};
+use crate::address::{tile_relative_key, TileBatch};
 use crate::hash::lattice_hash;
+use crate::noise::{within_limit, CoordSplit, Coordinate};
 
 /// A cell's corners in the order [`interpolate`] takes them.
 pub(super) const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
@@ -79,6 +81,21 @@ crate::multiversion!(pub(super) fn arith_gradients => arith_gradients_kernel(
     seed: u32, kx: &[i32], ky: &[i32], gx: &mut [f32], gy: &mut [f32],
 ));
 
+/// `perlin-hash` at offset `(fx, fy)` inside the cell whose corners have keys `k` (in
+/// [`CORNERS`]' order): `eval`'s operations.
+#[inline(always)]
+fn arith_value(seed: u32, k: [[i32; 2]; 4], fx: f32, fy: f32) -> f32 {
+    let g = |[i, j]: [i32; 2]| hash_gradient(lattice_hash(i, j, 0, seed) >> 28);
+    interpolate([g(k[0]), g(k[1]), g(k[2]), g(k[3])], fx, fy, fade(fx), fade(fy))
+}
+
+/// The unbounded keys of cell `(i, j)`'s corners: the corners themselves.
+#[inline(always)]
+fn corner_keys(i: i32, j: i32) -> [[i32; 2]; 4] {
+    let (i1, j1) = (i.wrapping_add(1), j.wrapping_add(1));
+    [[i, j], [i1, j], [i, j1], [i1, j1]]
+}
+
 /// Unbounded `perlin-hash` at every point in one pass: the keys are the corners themselves, so
 /// hashes, gradients and the interpolation run lane-wise with nothing stored between them (the
 /// same operations as [`arith_gradients`] then [`interpolate_points`], so the same bits).
@@ -86,17 +103,96 @@ crate::multiversion!(pub(super) fn arith_gradients => arith_gradients_kernel(
 fn arith_unbounded_kernel(seed: u32, cx: &[i32], cy: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32]) {
     let n = out.len();
     let (cx, cy, fx, fy) = (&cx[..n], &cy[..n], &fx[..n], &fy[..n]);
-    let g = |i: i32, j: i32| hash_gradient(lattice_hash(i, j, 0, seed) >> 28);
     for k in 0..n {
-        let (i, j) = (cx[k], cy[k]);
-        let (i1, j1) = (i.wrapping_add(1), j.wrapping_add(1));
-        let corners = [g(i, j), g(i1, j), g(i, j1), g(i1, j1)];
-        out[k] = interpolate(corners, fx[k], fy[k], fade(fx[k]), fade(fy[k]));
+        out[k] = arith_value(seed, corner_keys(cx[k], cy[k]), fx[k], fy[k]);
     }
 }
 
 crate::multiversion!(pub(super) fn arith_unbounded => arith_unbounded_kernel(
     seed: u32, cx: &[i32], cy: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32],
+));
+
+/// Unbounded `perlin-hash` from plane coordinates in one pass over blocks of points: the split
+/// ([`CoordSplit`], as `Points::split`) and the coordinate check (`within` becomes false where
+/// one is outside `±limit`) into arrays on the stack, then [`arith_unbounded`]'s operations.
+/// Two loops, not one: LLVM sizes a loop's vectors by its widest type, so a single loop ran the
+/// 32-bit hashing at half width beside the f64 split.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn arith_unbounded_coords_kernel<C: Coordinate>(
+    seed: u32,
+    xs: &[C],
+    ys: &[C],
+    w: f64,
+    limit: f64,
+    out: &mut [f32],
+    within: &mut bool,
+) {
+    #[inline(always)]
+    fn run<C: Coordinate, const EXACT: bool>(
+        s: CoordSplit,
+        seed: u32,
+        xs: &[C],
+        ys: &[C],
+        limit: f64,
+        out: &mut [f32],
+    ) -> bool {
+        const BLOCK: usize = 128;
+        let mut ok = true;
+        for ((out, xs), ys) in out.chunks_mut(BLOCK).zip(xs.chunks(BLOCK)).zip(ys.chunks(BLOCK)) {
+            let n = out.len();
+            let (xs, ys) = (&xs[..n], &ys[..n]);
+            let (mut ci, mut cj, mut fx, mut fy) = ([0i32; BLOCK], [0i32; BLOCK], [0f32; BLOCK], [0f32; BLOCK]);
+            let (ci, cj, fx, fy) = (&mut ci[..n], &mut cj[..n], &mut fx[..n], &mut fy[..n]);
+            for k in 0..n {
+                let (x, y): (f64, f64) = (xs[k].into(), ys[k].into());
+                ok &= within_limit(x, limit) & within_limit(y, limit);
+                ((ci[k], fx[k]), (cj[k], fy[k])) = (s.split::<EXACT>(x), s.split::<EXACT>(y));
+            }
+            for k in 0..n {
+                out[k] = arith_value(seed, corner_keys(ci[k], cj[k]), fx[k], fy[k]);
+            }
+        }
+        ok
+    }
+    let s = CoordSplit::new(w);
+    *within = if s.exact() {
+        run::<C, true>(s, seed, xs, ys, limit, out)
+    } else {
+        run::<C, false>(s, seed, xs, ys, limit, out)
+    };
+}
+
+crate::multiversion!(pub(super) fn arith_unbounded_coords => arith_unbounded_coords_kernel(
+    seed: u32, xs: &[f64], ys: &[f64], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
+));
+crate::multiversion!(pub(super) fn arith_unbounded_coords_f32 => arith_unbounded_coords_kernel(
+    seed: u32, xs: &[f32], ys: &[f32], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
+));
+
+/// `perlin-hash` on Wang addressing in one pass over the points' tile-relative form
+/// ([`TileBatch`]): each corner's key ([`tile_relative_key`]), its hash and gradient, and the
+/// interpolation, lane-wise with nothing stored between them.
+#[inline(always)]
+fn arith_tiles_kernel(seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let (lx, ly, packed, fx, fy) = (&t.lx[..n], &t.ly[..n], &t.packed[..n], &fx[..n], &fy[..n]);
+    let band = t.band;
+    for k in 0..n {
+        // (No closure here: LLVM kept one out of line, so the loop stayed scalar.)
+        let (i, j, p) = (lx[k], ly[k], packed[k]);
+        let keys = [
+            tile_relative_key(i, j, p, CORNERS[0], band),
+            tile_relative_key(i, j, p, CORNERS[1], band),
+            tile_relative_key(i, j, p, CORNERS[2], band),
+            tile_relative_key(i, j, p, CORNERS[3], band),
+        ];
+        out[k] = arith_value(seed, keys, fx[k], fy[k]);
+    }
+}
+
+crate::multiversion!(pub(super) fn arith_tiles => arith_tiles_kernel(
+    seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32],
 ));
 
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
