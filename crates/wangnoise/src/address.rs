@@ -750,30 +750,58 @@ crate::multiversion!(fn tile_relative_keys => tile_relative_keys_kernel(
 ));
 
 /// A direct-mapped cache of [`EdgeColors::tile_context`]: a batch of points touches few tiles.
+/// A slot never filled holds a tile that maps to another slot, so no lookup can match it.
 struct TileCache {
-    tags: [(i32, i32); 64],
+    tag_x: [i32; 64],
+    tag_y: [i32; 64],
     packed: [u32; 64],
-    filled: u64,
+}
+
+/// The slot of tile `(tx, ty)` in a [`TileCache`].
+#[inline(always)]
+fn tile_slot(tx: i32, ty: i32) -> usize {
+    (((tx as u32).wrapping_mul(0x9e37_79b1) ^ (ty as u32).wrapping_mul(0x85eb_ca77)) >> 26) as usize
 }
 
 impl TileCache {
     fn new() -> Self {
-        TileCache { tags: [(0, 0); 64], packed: [0; 64], filled: 0 }
+        let (mut tag_x, tag_y) = ([0; 64], [0; 64]);
+        for (s, t) in tag_x.iter_mut().enumerate() {
+            *t = (0..).find(|&t| tile_slot(t, 0) != s).expect("some tile maps elsewhere");
+        }
+        TileCache { tag_x, tag_y, packed: [0; 64] }
     }
 
     /// [`pack_context`] of tile `(tx, ty)`.
     #[inline]
     fn get<C: EdgeColors>(&mut self, tx: i32, ty: i32, colors: &C) -> u32 {
-        let s = ((tx as u32).wrapping_mul(0x9e37_79b1) ^ (ty as u32).wrapping_mul(0x85eb_ca77)) >> 26;
-        let s = s as usize;
-        if self.filled >> s & 1 == 0 || self.tags[s] != (tx, ty) {
-            self.tags[s] = (tx, ty);
+        let s = tile_slot(tx, ty);
+        if (self.tag_x[s], self.tag_y[s]) != (tx, ty) {
+            (self.tag_x[s], self.tag_y[s]) = (tx, ty);
             self.packed[s] = pack_context(colors.tile_context(tx, ty));
-            self.filled |= 1 << s;
         }
         self.packed[s]
     }
 }
+
+/// Every point's packed context from the cache as it is (gathers), and whether all were in it
+/// (where one was not, its `packed` is wrong and [`TileCache::get`] must fill it).
+#[inline(always)]
+fn probe_tiles_kernel(cache: &TileCache, tx: &[i32], ty: &[i32], packed: &mut [u32], all: &mut bool) {
+    let n = packed.len();
+    let (tx, ty) = (&tx[..n], &ty[..n]);
+    let mut hit = true;
+    for k in 0..n {
+        let s = tile_slot(tx[k], ty[k]) & 63;
+        hit &= (cache.tag_x[s] == tx[k]) & (cache.tag_y[s] == ty[k]);
+        packed[k] = cache.packed[s];
+    }
+    *all = hit;
+}
+
+crate::multiversion!(fn probe_tiles => probe_tiles_kernel(
+    cache: &TileCache, tx: &[i32], ty: &[i32], packed: &mut [u32], all: &mut bool,
+));
 
 /// `d.rem_euclid(c)` for a zone offset `d` in `-c..c`, without a division.
 #[inline(always)]
@@ -861,8 +889,12 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
             // Batches of points mostly meet the tiles of the batch before: keep the cache.
             let cache = tile_cache(&mut t.caches, self.cache_id);
-            for k in 0..n {
-                t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
+            let mut all = true;
+            probe_tiles(level, cache, &t.tx, &t.ty, &mut t.packed, &mut all);
+            if !all {
+                for k in 0..n {
+                    t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
+                }
             }
             f(TileBatch { lx: &t.lx, ly: &t.ly, packed: &t.packed, band: [c, lo, hi] });
         });
