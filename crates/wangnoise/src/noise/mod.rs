@@ -297,11 +297,12 @@ impl CoordSplit {
         CoordSplit { w, inv: 1.0 / w }
     }
 
-    /// Whether the inverse is exact (`w` a power of two): callers instantiate their loop for
-    /// each answer, so that `EXACT` is a constant inside it.
+    /// Whether the inverse is exact (`w` a power of two) and at most 1 (so that an f32 times
+    /// it cannot overflow): callers instantiate their loop for each answer, so that `EXACT` is
+    /// a constant inside it.
     #[inline(always)]
     pub(crate) fn exact(self) -> bool {
-        self.inv * self.w == 1.0 && (self.w.to_bits() & ((1u64 << 52) - 1)) == 0
+        self.inv * self.w == 1.0 && (self.w.to_bits() & ((1u64 << 52) - 1)) == 0 && self.w >= 1.0
     }
 
     /// [`split_coord`] of `x`, bit for bit; `EXACT` as [`CoordSplit::exact`] says.
@@ -316,33 +317,101 @@ impl CoordSplit {
         // SAFETY: `clamped` is an integer-valued f64 within i32's range.
         (unsafe { clamped.to_int_unchecked::<i32>() }, f)
     }
+
+    /// [`CoordSplit::split`] of an f32 `x` in f32 arithmetic, bit for bit, where the inverse is
+    /// exact ([`CoordSplit::exact`]): `x / w` is then exact in f32 but where it underflows, and
+    /// so are its floor and, for `u >= 0` or `u <= -1`, `u - floor(u)`; for `-1 < u < 0`,
+    /// `1 + u` rounded once to f32 equals it rounded to f64 then f32 (where the f64 sum is
+    /// inexact, `|u| < 2^-29`, both round to 1, far from a tie, and take the clamp). A negative
+    /// `u` that underflows to -0 takes the f64 answer (cell -1, the clamp) explicitly.
+    #[inline(always)]
+    pub(crate) fn split_f32(self, x: f32) -> (i32, f32) {
+        const TOP: f32 = 2147483648.0; // 2^31
+        let u = x * self.inv as f32;
+        let c = u.floor();
+        let f = u - c;
+        let under = x < 0.0 && u == 0.0;
+        let f = if f >= 1.0 || under { 1.0 - f32::EPSILON / 2.0 } else { f };
+        // `as i32` semantics: NaN to 0, out of range to the nearest bound.
+        // SAFETY: the operand is an integer-valued f32 within [-2^31, 2^31).
+        let t = unsafe { c.clamp(-TOP, 2147483520.0).to_int_unchecked::<i32>() };
+        let cell = if c.is_nan() {
+            0
+        } else if c >= TOP {
+            i32::MAX
+        } else if under {
+            -1
+        } else {
+            t
+        };
+        (cell, f)
+    }
+}
+
+/// A coordinate type as the split kernels read it: the check and the split, in f32 arithmetic
+/// for f32 where that is exact.
+pub(crate) trait Lane: Coordinate {
+    /// The limit as this type compares it.
+    type Limit: Copy;
+    /// `limit` for [`Lane::within`]: for f32, the largest f32 not above it (so the comparison
+    /// is exact).
+    fn limit(limit: f64) -> Self::Limit;
+    /// [`within_limit`].
+    fn within(self, limit: Self::Limit) -> bool;
+    /// [`CoordSplit::split`] of the coordinate.
+    fn split_lane<const EXACT: bool>(self, s: CoordSplit) -> (i32, f32);
+}
+
+impl Lane for f64 {
+    type Limit = f64;
+    fn limit(limit: f64) -> f64 {
+        limit
+    }
+    #[inline(always)]
+    fn within(self, limit: f64) -> bool {
+        within_limit(self, limit)
+    }
+    #[inline(always)]
+    fn split_lane<const EXACT: bool>(self, s: CoordSplit) -> (i32, f32) {
+        s.split::<EXACT>(self)
+    }
+}
+
+impl Lane for f32 {
+    type Limit = f32;
+    fn limit(limit: f64) -> f32 {
+        let l = limit as f32;
+        if l as f64 > limit {
+            f32::from_bits(l.to_bits() - 1)
+        } else {
+            l
+        }
+    }
+    #[inline(always)]
+    fn within(self, limit: f32) -> bool {
+        self.abs() <= limit
+    }
+    #[inline(always)]
+    fn split_lane<const EXACT: bool>(self, s: CoordSplit) -> (i32, f32) {
+        if EXACT {
+            s.split_f32(self)
+        } else {
+            s.split::<false>(self as f64)
+        }
+    }
 }
 
 /// [`split_coord`] over many coordinates ([`CoordSplit`]), and the check against `±limit`.
 #[inline(always)]
-fn split_coords_kernel<C: Coordinate>(
-    v: &[C],
-    w: f64,
-    limit: f64,
-    cell: &mut [i32],
-    frac: &mut [f32],
-    within: &mut bool,
-) {
+fn split_coords_kernel<C: Lane>(v: &[C], w: f64, limit: f64, cell: &mut [i32], frac: &mut [f32], within: &mut bool) {
     #[inline(always)]
-    fn run<C: Coordinate, const EXACT: bool>(
-        s: CoordSplit,
-        v: &[C],
-        limit: f64,
-        cell: &mut [i32],
-        frac: &mut [f32],
-    ) -> bool {
+    fn run<C: Lane, const EXACT: bool>(s: CoordSplit, v: &[C], limit: f64, cell: &mut [i32], frac: &mut [f32]) -> bool {
         let n = v.len();
         let (cell, frac) = (&mut cell[..n], &mut frac[..n]);
-        let mut ok = true;
+        let (mut ok, limit) = (true, C::limit(limit));
         for k in 0..n {
-            let x: f64 = v[k].into();
-            ok &= within_limit(x, limit);
-            (cell[k], frac[k]) = s.split::<EXACT>(x);
+            ok &= v[k].within(limit);
+            (cell[k], frac[k]) = v[k].split_lane::<EXACT>(s);
         }
         ok
     }
@@ -427,6 +496,26 @@ mod tests {
         }
     }
 
+    /// An f32 coordinate is within a limit exactly when its f64 value is.
+    #[test]
+    fn f32_limits_compare_as_f64() {
+        for limit in [0.0, 1.0, 1000.3, 2f64.powi(35), 3.4e38, 3.5e38, 1e300, f64::INFINITY] {
+            let l = <f32 as Lane>::limit(limit);
+            let near = |x: f32| [x, f32::from_bits(x.to_bits().wrapping_sub(1)), f32::from_bits(x.to_bits() + 1)];
+            for x in near(limit as f32).into_iter().chain(near(1000.25)).chain([
+                0.0,
+                -0.0,
+                f32::NAN,
+                f32::INFINITY,
+                f32::MAX,
+            ]) {
+                for x in [x, -x] {
+                    assert_eq!(x.within(l), within_limit(x as f64, limit), "{x} within {limit}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn split_coords_equals_split_coord_at_every_simd_level() {
         let mut rng = crate::hash::SplitMix64::new(1);
@@ -443,9 +532,23 @@ mod tests {
             -1e-300,
             -(2f64.powi(-60)),
             31.999999999999996,
+            // f32 subnormals, and below half the least (-0 in f32), of both signs.
+            -1e-45,
+            1e-45,
+            -3e-45,
+            -1e-40,
+            2e-39,
+            -1e-38,
+            -1e-46,
+            // Cells at and past i32's range for small cells.
+            2147483648.0,
+            -2147483648.0,
+            -2147483904.0,
+            68719476736.0,
+            -68719476736.0,
         ];
         v.extend((0..3000).map(|_| (rng.next_u64() as i64 as f64) / 2f64.powi(rng.below(60) as i32)));
-        for w in [1.0, 3.0, 16.0, 32.0, 100.0] {
+        for w in [1.0, 3.0, 4.0, 16.0, 32.0, 100.0, 1024.0, 0.5] {
             for level in crate::simd::available() {
                 let (mut cell, mut frac, mut within) = (vec![0; v.len()], vec![0.0; v.len()], true);
                 split_coords(level, &v, w, f64::INFINITY, &mut cell, &mut frac, &mut within);

@@ -749,7 +749,20 @@ mod tests {
         let n = 517;
         let mut xs: Vec<f64> =
             (0..n).map(|_| (rng.next_u64() as i64 as f64) / 2f64.powi(rng.below(56) as i32 + 8)).collect();
-        xs[..6].copy_from_slice(&[0.0, -0.0, 31.999999999999996, -1e-300, 1e9, -1e9]);
+        xs[..12].copy_from_slice(&[
+            0.0,
+            -0.0,
+            31.999999999999996,
+            -1e-300,
+            1e9,
+            -1e9,
+            -1e-45,
+            1e-45,
+            -1e-40,
+            -1e-46,
+            -0.25,
+            -1e-20,
+        ]);
         let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 20) as f64 / 7.0 - 70000.0).collect();
         let (xs32, ys32): (Vec<f32>, Vec<f32>) =
             (xs.iter().map(|&v| v as f32).collect(), ys.iter().map(|&v| v as f32).collect());

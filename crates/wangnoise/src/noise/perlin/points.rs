@@ -4,7 +4,7 @@
 use super::{fade, hash_gradient, interpolate};
 use crate::address::{tile_relative_key, TileBatch};
 use crate::hash::lattice_hash;
-use crate::noise::{within_limit, CoordSplit, Coordinate};
+use crate::noise::{CoordSplit, Lane};
 
 /// A cell's corners in the order [`interpolate`] takes them.
 pub(super) const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
@@ -119,7 +119,7 @@ crate::multiversion!(pub(super) fn arith_unbounded => arith_unbounded_kernel(
 /// 32-bit hashing at half width beside the f64 split.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn arith_unbounded_coords_kernel<C: Coordinate>(
+fn arith_unbounded_coords_kernel<C: Lane>(
     seed: u32,
     xs: &[C],
     ys: &[C],
@@ -129,7 +129,7 @@ fn arith_unbounded_coords_kernel<C: Coordinate>(
     within: &mut bool,
 ) {
     #[inline(always)]
-    fn run<C: Coordinate, const EXACT: bool>(
+    fn run<C: Lane, const EXACT: bool>(
         s: CoordSplit,
         seed: u32,
         xs: &[C],
@@ -138,16 +138,16 @@ fn arith_unbounded_coords_kernel<C: Coordinate>(
         out: &mut [f32],
     ) -> bool {
         const BLOCK: usize = 128;
-        let mut ok = true;
+        let (mut ok, limit) = (true, C::limit(limit));
         for ((out, xs), ys) in out.chunks_mut(BLOCK).zip(xs.chunks(BLOCK)).zip(ys.chunks(BLOCK)) {
             let n = out.len();
             let (xs, ys) = (&xs[..n], &ys[..n]);
             let (mut ci, mut cj, mut fx, mut fy) = ([0i32; BLOCK], [0i32; BLOCK], [0f32; BLOCK], [0f32; BLOCK]);
             let (ci, cj, fx, fy) = (&mut ci[..n], &mut cj[..n], &mut fx[..n], &mut fy[..n]);
             for k in 0..n {
-                let (x, y): (f64, f64) = (xs[k].into(), ys[k].into());
-                ok &= within_limit(x, limit) & within_limit(y, limit);
-                ((ci[k], fx[k]), (cj[k], fy[k])) = (s.split::<EXACT>(x), s.split::<EXACT>(y));
+                let (x, y) = (xs[k], ys[k]);
+                ok &= x.within(limit) & y.within(limit);
+                ((ci[k], fx[k]), (cj[k], fy[k])) = (x.split_lane::<EXACT>(s), y.split_lane::<EXACT>(s));
             }
             for k in 0..n {
                 out[k] = arith_value(seed, corner_keys(ci[k], cj[k]), fx[k], fy[k]);
