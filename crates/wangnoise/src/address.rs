@@ -681,6 +681,15 @@ fn pack_context(ctx: [i32; 6]) -> u32 {
 fn split_tiles_kernel(i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32]) {
     let n = i.len();
     let (j, tx, ty, lx, ly) = (&j[..n], &mut tx[..n], &mut ty[..n], &mut lx[..n], &mut ly[..n]);
+    if (c as u32).is_power_of_two() {
+        // Floor division by a power of two is an arithmetic shift, its remainder a mask: at
+        // the full 32-bit width (the reciprocal below runs in f64, at half of it).
+        let (shift, mask) = (c.trailing_zeros(), c - 1);
+        for k in 0..n {
+            (tx[k], ty[k], lx[k], ly[k]) = (i[k] >> shift, j[k] >> shift, i[k] & mask, j[k] & mask);
+        }
+        return;
+    }
     let div = Divisor::new(c as u32);
     for k in 0..n {
         let ((a, la), (b, lb)) = (div.div_rem(i[k]), div.div_rem(j[k]));
