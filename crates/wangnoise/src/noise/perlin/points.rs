@@ -5,6 +5,7 @@ use super::{fade, hash_gradient, interpolate};
 use crate::address::{tile_relative_key, TileBatch};
 use crate::hash::lattice_hash;
 use crate::noise::{CoordSplit, Lane};
+use crate::simd::Level;
 
 /// A cell's corners in the order [`interpolate`] takes them.
 pub(super) const CORNERS: [[i32; 2]; 4] = [[0, 0], [1, 0], [0, 1], [1, 1]];
@@ -114,12 +115,13 @@ crate::multiversion!(pub(super) fn arith_unbounded => arith_unbounded_kernel(
 
 /// Unbounded `perlin-hash` from plane coordinates in one pass over blocks of points: the split
 /// ([`CoordSplit`], as `Points::split`) and the coordinate check (`within` becomes false where
-/// one is outside `±limit`) into arrays on the stack, then [`arith_unbounded`]'s operations.
-/// Two loops, not one: LLVM sizes a loop's vectors by its widest type, so a single loop ran the
-/// 32-bit hashing at half width beside the f64 split.
+/// one is outside `±limit`) into arrays on the stack, then [`arith_unbounded`]'s operations
+/// (with `WIDE`, 16 points at a time by [`wide::values`], AVX-512 only). Two loops, not one:
+/// LLVM sizes a loop's vectors by its widest type, so a single loop ran the 32-bit hashing at
+/// half width beside the f64 split.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn arith_unbounded_coords_kernel<C: Lane>(
+fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
     seed: u32,
     xs: &[C],
     ys: &[C],
@@ -129,7 +131,7 @@ fn arith_unbounded_coords_kernel<C: Lane>(
     within: &mut bool,
 ) {
     #[inline(always)]
-    fn run<C: Lane, const EXACT: bool>(
+    fn run<C: Lane, const EXACT: bool, const WIDE: bool>(
         s: CoordSplit,
         seed: u32,
         xs: &[C],
@@ -149,7 +151,13 @@ fn arith_unbounded_coords_kernel<C: Lane>(
                 ok &= x.within(limit) & y.within(limit);
                 ((ci[k], fx[k]), (cj[k], fy[k])) = (x.split_lane::<EXACT>(s), y.split_lane::<EXACT>(s));
             }
-            for k in 0..n {
+            let mut done = 0;
+            #[cfg(target_arch = "x86_64")]
+            if WIDE {
+                // SAFETY: WIDE is instantiated only where AVX-512F is enabled (checked at dispatch).
+                done = unsafe { wide::values(seed, ci, cj, fx, fy, out) };
+            }
+            for k in done..n {
                 out[k] = arith_value(seed, corner_keys(ci[k], cj[k]), fx[k], fy[k]);
             }
         }
@@ -157,19 +165,170 @@ fn arith_unbounded_coords_kernel<C: Lane>(
     }
     let s = CoordSplit::new(w);
     *within = if s.exact() {
-        run::<C, true>(s, seed, xs, ys, limit, out)
+        run::<C, true, WIDE>(s, seed, xs, ys, limit, out)
     } else {
-        run::<C, false>(s, seed, xs, ys, limit, out)
+        run::<C, false, WIDE>(s, seed, xs, ys, limit, out)
     };
 }
 
-crate::multiversion!(pub(super) fn arith_unbounded_coords => arith_unbounded_coords_kernel(
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn arith_unbounded_coords_portable_kernel<C: Lane>(
+    seed: u32,
+    xs: &[C],
+    ys: &[C],
+    w: f64,
+    limit: f64,
+    out: &mut [f32],
+    within: &mut bool,
+) {
+    arith_unbounded_coords_kernel::<C, false>(seed, xs, ys, w, limit, out, within)
+}
+
+crate::multiversion!(fn arith_unbounded_coords_portable => arith_unbounded_coords_portable_kernel(
     seed: u32, xs: &[f64], ys: &[f64], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
 ));
-crate::multiversion!(pub(super) fn arith_unbounded_coords_f32 => arith_unbounded_coords_kernel(
+crate::multiversion!(fn arith_unbounded_coords_portable_f32 => arith_unbounded_coords_portable_kernel(
     seed: u32, xs: &[f32], ys: &[f32], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
 ));
 
+/// [`arith_unbounded_coords_kernel`] at `level`: AVX-512 with [`wide::values`], the others
+/// portable. f64 coordinates.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn arith_unbounded_coords(
+    level: Level,
+    seed: u32,
+    xs: &[f64],
+    ys: &[f64],
+    w: f64,
+    limit: f64,
+    out: &mut [f32],
+    within: &mut bool,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if level == Level::Avx512 {
+        // SAFETY: the level never exceeds what this CPU has.
+        return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) };
+    }
+    arith_unbounded_coords_portable(level, seed, xs, ys, w, limit, out, within)
+}
+
+/// [`arith_unbounded_coords`] for f32 coordinates.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn arith_unbounded_coords_f32(
+    level: Level,
+    seed: u32,
+    xs: &[f32],
+    ys: &[f32],
+    w: f64,
+    limit: f64,
+    out: &mut [f32],
+    within: &mut bool,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if level == Level::Avx512 {
+        // SAFETY: the level never exceeds what this CPU has.
+        return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) };
+    }
+    arith_unbounded_coords_portable_f32(level, seed, xs, ys, w, limit, out, within)
+}
+
+/// The AVX-512 form of [`arith_value`], 16 points a step, where LLVM's own vectorization of it
+/// does not reach: each gradient is one in-register table lookup (`vpermps` over the 16
+/// [`hash_gradient`]s) instead of selects on the hash's bits. The same IEEE operations in the
+/// same order (no fused multiply-adds), so the same bits.
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::super::hash_gradient;
+    use super::{arith_unbounded_coords_kernel, Lane};
+    use std::arch::x86_64::*;
+
+    /// [`arith_unbounded_coords_kernel`] compiled for AVX-512 with the wide values.
+    #[target_feature(enable = "avx512f,avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn unbounded_coords<C: Lane>(
+        seed: u32,
+        xs: &[C],
+        ys: &[C],
+        w: f64,
+        limit: f64,
+        out: &mut [f32],
+        within: &mut bool,
+    ) {
+        arith_unbounded_coords_kernel::<C, true>(seed, xs, ys, w, limit, out, within)
+    }
+
+    /// `lattice_hash(x, y, 0, seed) >> 28` in each lane (`(h ^ h >> 16) >> 28` is `h >> 28`).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn gradient_index(x: __m512i, y: __m512i, seed: __m512i) -> __m512i {
+        let h = _mm512_xor_si512(
+            _mm512_xor_si512(
+                _mm512_mullo_epi32(x, _mm512_set1_epi32(0x8da6_b343u32 as i32)),
+                _mm512_mullo_epi32(y, _mm512_set1_epi32(0xd816_3841u32 as i32)),
+            ),
+            seed,
+        );
+        let h = _mm512_xor_si512(h, _mm512_srli_epi32::<16>(h));
+        let h = _mm512_mullo_epi32(h, _mm512_set1_epi32(0x85eb_ca6bu32 as i32));
+        let h = _mm512_xor_si512(h, _mm512_srli_epi32::<13>(h));
+        let h = _mm512_mullo_epi32(h, _mm512_set1_epi32(0xc2b2_ae35u32 as i32));
+        _mm512_srli_epi32::<28>(h)
+    }
+
+    /// `out[k] = arith_value(seed, corner_keys(i[k], j[k]), fx[k], fy[k])` for the first
+    /// multiple of 16 points; returns how many.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn values(seed: u32, i: &[i32], j: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32]) -> usize {
+        let n = out.len() / 16 * 16;
+        let (i, j, fx, fy) = (&i[..n], &j[..n], &fx[..n], &fy[..n]);
+        let (mut tx, mut ty) = ([0f32; 16], [0f32; 16]);
+        for k in 0..16 {
+            [tx[k], ty[k]] = hash_gradient(k as u32);
+        }
+        // SAFETY: 16 f32s each.
+        let (tx, ty) = unsafe { (_mm512_loadu_ps(tx.as_ptr()), _mm512_loadu_ps(ty.as_ptr())) };
+        let (seed, one) = (_mm512_set1_epi32(seed as i32), _mm512_set1_epi32(1));
+        let (f1, f6, f15, f10) = (_mm512_set1_ps(1.0), _mm512_set1_ps(6.0), _mm512_set1_ps(15.0), _mm512_set1_ps(10.0));
+        let fade = |t: __m512| {
+            // t * t * t * (t * (t * 6 - 15) + 10)
+            let inner = _mm512_add_ps(_mm512_mul_ps(t, _mm512_sub_ps(_mm512_mul_ps(t, f6), f15)), f10);
+            _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(t, t), t), inner)
+        };
+        for k in (0..n).step_by(16) {
+            // SAFETY: k + 16 <= n for every slice.
+            let (ci, cj, x, y) = unsafe {
+                (
+                    _mm512_loadu_si512(i.as_ptr().add(k).cast()),
+                    _mm512_loadu_si512(j.as_ptr().add(k).cast()),
+                    _mm512_loadu_ps(fx.as_ptr().add(k)),
+                    _mm512_loadu_ps(fy.as_ptr().add(k)),
+                )
+            };
+            let (ci1, cj1) = (_mm512_add_epi32(ci, one), _mm512_add_epi32(cj, one));
+            let g = |a: __m512i, b: __m512i| {
+                let h = gradient_index(a, b, seed);
+                (_mm512_permutexvar_ps(h, tx), _mm512_permutexvar_ps(h, ty))
+            };
+            let ((gx0, gy0), (gx1, gy1), (gx2, gy2), (gx3, gy3)) = (g(ci, cj), g(ci1, cj), g(ci, cj1), g(ci1, cj1));
+            let (u, v) = (fade(x), fade(y));
+            // column_terms, then combine_rows (super::super), operation for operation.
+            let x1 = _mm512_sub_ps(x, f1);
+            let (b0, b1) = (_mm512_mul_ps(gx0, x), _mm512_mul_ps(gx1, x1));
+            let t0 = _mm512_sub_ps(_mm512_mul_ps(gx2, x), gy2);
+            let t1 = _mm512_sub_ps(_mm512_mul_ps(gx3, x1), gy3);
+            let lerp = |a: __m512, b: __m512| _mm512_add_ps(a, _mm512_mul_ps(u, _mm512_sub_ps(b, a)));
+            let (pb, qb, pt, qt) = (lerp(b0, b1), lerp(gy0, gy1), lerp(t0, t1), lerp(gy2, gy3));
+            let (c2, c3) = (_mm512_sub_ps(pt, pb), _mm512_sub_ps(qt, qb));
+            let bottom = _mm512_add_ps(pb, _mm512_mul_ps(qb, y));
+            let value = _mm512_add_ps(bottom, _mm512_mul_ps(v, _mm512_add_ps(c2, _mm512_mul_ps(c3, y))));
+            // SAFETY: k + 16 <= n.
+            unsafe { _mm512_storeu_ps(out.as_mut_ptr().add(k), value) };
+        }
+        n
+    }
+}
 /// `perlin-hash` on Wang addressing in one pass over the points' tile-relative form
 /// ([`TileBatch`]): each corner's key ([`tile_relative_key`]), its hash and gradient, and the
 /// interpolation, lane-wise with nothing stored between them.
