@@ -744,7 +744,13 @@ impl Field {
         const BATCH: usize = 256;
         let mut points = Points::default();
         let mut values = [0.0f32; BATCH];
-        for ((out, xs), ys) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)) {
+        let (all_xs, all_ys) = (xs, ys);
+        for (b, ((out, xs), ys)) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)).enumerate() {
+            // The next batch's coordinates, while this one computes (they come from memory).
+            let next = ((b + 1) * BATCH).min(all_xs.len());
+            let end = (next + BATCH).min(all_xs.len());
+            crate::simd::prefetch(&all_xs[next..end]);
+            crate::simd::prefetch(&all_ys[next..end]);
             for (o, l) in self.layers.iter().enumerate() {
                 let values = &mut values[..out.len()];
                 let limit = if o == 0 { limit } else { f64::INFINITY };

@@ -61,6 +61,20 @@ fn detect() -> Level {
     Level::Baseline
 }
 
+/// Ask for the cache lines of `v` (a hint: it never faults), ahead of a pass that will read
+/// them after other work.
+#[inline]
+pub fn prefetch<T>(v: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = v.as_ptr().cast::<i8>();
+        for line in (0..std::mem::size_of_val(v)).step_by(64) {
+            // SAFETY: a prefetch is a hint and never faults; the address lies inside `v`.
+            unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.wrapping_add(line)) };
+        }
+    }
+}
+
 /// Define `$name(level, args...)` that runs the `#[inline(always)]` kernel `$kernel` compiled
 /// for the given level.
 #[macro_export]
