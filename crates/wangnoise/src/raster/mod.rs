@@ -198,9 +198,9 @@ pub fn sample_points<C: Coordinate>(field: &Field, xs: &[C], ys: &[C], out: &mut
         // Same check and message as the per-thread call.
         return field.sample_many(xs, ys, out);
     }
-    // Each chunk checks its own coordinates on its thread (a branch-free fold, in the noise's
-    // own pass where it has one, else just before it); if any is out of range, the serial
-    // check names the first, so the error does not depend on the threads.
+    // Each chunk checks its own coordinates on its thread (a branch-free fold in the pass that
+    // splits them, `Noise2::eval_coords`); if any is out of range, the serial check names the
+    // first, so the error does not depend on the threads.
     let limit = coordinate_limit(field);
     let evaluated = out.par_chunks_mut(POINT_CHUNK).enumerate().try_for_each(|(c, o)| {
         let (xs, ys) = (&xs[c * POINT_CHUNK..][..o.len()], &ys[c * POINT_CHUNK..][..o.len()]);
