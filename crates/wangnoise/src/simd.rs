@@ -73,6 +73,8 @@ pub fn prefetch<T>(v: &[T]) {
             unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.wrapping_add(line)) };
         }
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 /// Define `$name(level, args...)` that runs the `#[inline(always)]` kernel `$kernel` compiled

@@ -151,12 +151,11 @@ fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
                 ok &= x.within(limit) & y.within(limit);
                 ((ci[k], fx[k]), (cj[k], fy[k])) = (x.split_lane::<EXACT>(s), y.split_lane::<EXACT>(s));
             }
-            let mut done = 0;
+            // SAFETY: WIDE is instantiated only where AVX-512F is enabled (checked at dispatch).
             #[cfg(target_arch = "x86_64")]
-            if WIDE {
-                // SAFETY: WIDE is instantiated only where AVX-512F is enabled (checked at dispatch).
-                done = unsafe { wide::values(seed, ci, cj, fx, fy, out) };
-            }
+            let done = if WIDE { unsafe { wide::values(seed, ci, cj, fx, fy, out) } } else { 0 };
+            #[cfg(not(target_arch = "x86_64"))]
+            let done = 0;
             for k in done..n {
                 out[k] = arith_value(seed, corner_keys(ci[k], cj[k]), fx[k], fy[k]);
             }
