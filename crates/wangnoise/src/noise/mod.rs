@@ -332,9 +332,11 @@ impl CoordSplit {
         let f = u - c;
         let under = x < 0.0 && u == 0.0;
         let f = if f >= 1.0 || under { 1.0 - f32::EPSILON / 2.0 } else { f };
-        // `as i32` semantics: NaN to 0, out of range to the nearest bound.
+        // `as i32` semantics: NaN to 0, out of range to the nearest bound (the choice below;
+        // NaN is replaced first, as the conversion may not see it).
+        let finite = if c.is_nan() { 0.0 } else { c };
         // SAFETY: the operand is an integer-valued f32 within [-2^31, 2^31).
-        let t = unsafe { c.clamp(-TOP, 2147483520.0).to_int_unchecked::<i32>() };
+        let t = unsafe { finite.clamp(-TOP, 2147483520.0).to_int_unchecked::<i32>() };
         let cell = if c.is_nan() {
             0
         } else if c >= TOP {
