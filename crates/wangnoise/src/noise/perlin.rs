@@ -22,8 +22,8 @@ mod points;
 mod rows;
 
 use points::{
-    arith_gradients, arith_tiles, arith_unbounded, arith_unbounded_coords, arith_unbounded_coords_f32,
-    interpolate_points, perm_gradients, xor_gradients, CORNERS,
+    arith_gradients, arith_tiles, arith_unbounded, arith_unbounded_coords, interpolate_points, perm_gradients,
+    xor_gradients, CORNERS,
 };
 
 /// Perlin's reference permutation (Perlin 2002, "Improving Noise").
@@ -540,7 +540,7 @@ impl Noise2 for GradientNoise {
                     arith_unbounded_coords(level, *seed, xs, ys, w, limit, out, &mut within)
                 }
                 (Coordinates::F32(xs), Coordinates::F32(ys)) => {
-                    arith_unbounded_coords_f32(level, *seed, xs, ys, w, limit, out, &mut within)
+                    arith_unbounded_coords(level, *seed, xs, ys, w, limit, out, &mut within)
                 }
                 _ => unreachable!("xs and ys are of one type"),
             }
@@ -784,7 +784,7 @@ mod tests {
                         ys[k]
                     );
                 }
-                arith_unbounded_coords_f32(level, seed, &xs32, &ys32, w, f64::INFINITY, &mut out, &mut within);
+                arith_unbounded_coords(level, seed, &xs32, &ys32, w, f64::INFINITY, &mut out, &mut within);
                 assert!(within);
                 for k in 0..n {
                     let (x, y) = (xs32[k] as f64, ys32[k] as f64);

@@ -170,9 +170,11 @@ fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
     };
 }
 
-#[inline(always)]
+/// [`arith_unbounded_coords_kernel`] at `level`: AVX-512 with [`wide::values`], the others
+/// portable; f64 or f32 coordinates (as `multiversion!`, which takes no generic kernels).
 #[allow(clippy::too_many_arguments)]
-fn arith_unbounded_coords_portable_kernel<C: Lane>(
+pub(super) fn arith_unbounded_coords<C: Lane>(
+    level: Level,
     seed: u32,
     xs: &[C],
     ys: &[C],
@@ -181,55 +183,21 @@ fn arith_unbounded_coords_portable_kernel<C: Lane>(
     out: &mut [f32],
     within: &mut bool,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        #[allow(clippy::too_many_arguments)]
+        fn avx2<C: Lane>(seed: u32, xs: &[C], ys: &[C], w: f64, limit: f64, out: &mut [f32], within: &mut bool) {
+            arith_unbounded_coords_kernel::<C, false>(seed, xs, ys, w, limit, out, within)
+        }
+        match level {
+            // SAFETY: the level never exceeds what this CPU has.
+            Level::Avx512 => return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) },
+            Level::Avx2 => return unsafe { avx2(seed, xs, ys, w, limit, out, within) },
+            Level::Baseline => {}
+        }
+    }
     arith_unbounded_coords_kernel::<C, false>(seed, xs, ys, w, limit, out, within)
-}
-
-crate::multiversion!(fn arith_unbounded_coords_portable => arith_unbounded_coords_portable_kernel(
-    seed: u32, xs: &[f64], ys: &[f64], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
-));
-crate::multiversion!(fn arith_unbounded_coords_portable_f32 => arith_unbounded_coords_portable_kernel(
-    seed: u32, xs: &[f32], ys: &[f32], w: f64, limit: f64, out: &mut [f32], within: &mut bool,
-));
-
-/// [`arith_unbounded_coords_kernel`] at `level`: AVX-512 with [`wide::values`], the others
-/// portable. f64 coordinates.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn arith_unbounded_coords(
-    level: Level,
-    seed: u32,
-    xs: &[f64],
-    ys: &[f64],
-    w: f64,
-    limit: f64,
-    out: &mut [f32],
-    within: &mut bool,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if level == Level::Avx512 {
-        // SAFETY: the level never exceeds what this CPU has.
-        return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) };
-    }
-    arith_unbounded_coords_portable(level, seed, xs, ys, w, limit, out, within)
-}
-
-/// [`arith_unbounded_coords`] for f32 coordinates.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn arith_unbounded_coords_f32(
-    level: Level,
-    seed: u32,
-    xs: &[f32],
-    ys: &[f32],
-    w: f64,
-    limit: f64,
-    out: &mut [f32],
-    within: &mut bool,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if level == Level::Avx512 {
-        // SAFETY: the level never exceeds what this CPU has.
-        return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) };
-    }
-    arith_unbounded_coords_portable_f32(level, seed, xs, ys, w, limit, out, within)
 }
 
 /// The AVX-512 form of [`arith_value`], 16 points a step, where LLVM's own vectorization of it
