@@ -230,3 +230,63 @@ fn wn_corner_keys(a: WnAddr, cell: vec2<i32>) -> array<vec2<i32>, 4> {
         wn_key_in_tile(a, t, edges, cell.x + 1, cell.y + 1),
     );
 }
+
+// ---- The 3x3 cells around a cell at once (cell noise: Gabor, Worley) ---------------------------
+// Cell noise has band >= 1, so a neighbour (i + di, j + dj) of cell (i, j) in tile t has local
+// indices in [0, c] of t (c: the next edge line's zone), except at local index 0 with di = -1
+// (or dj = -1), where it is the last cell of the west (north) tile. So the tiles t, west,
+// north and north-west, looked up once, serve all nine keys; wn_key hashes edges in each of its
+// four branches, and SIMD rasterizers (SwiftShader, llvmpipe) run every branch some lane takes
+// for each of the nine keys. Equal to wn_key (tests: every noise on the Wang plane and map,
+// against the CPU).
+
+struct WnCellTiles {
+    t: vec2<i32>,
+    here: WnTileEdges,
+    west: WnTileEdges,
+    north: WnTileEdges,
+    north_west: WnTileEdges,
+}
+
+fn wn_cell_tiles(a: WnAddr, cell: vec2<i32>) -> WnCellTiles {
+    if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
+        let z = WnTileEdges(0u, 0u, 0u, 0u, vec2<u32>(0u), vec4<u32>(0u));
+        return WnCellTiles(vec2<i32>(0), z, z, z, z);
+    }
+    let c = i32(a.n);
+    let t = vec2<i32>(wn_floor_div(cell.x, c), wn_floor_div(cell.y, c));
+    return WnCellTiles(
+        t,
+        wn_addr_tile(a, t.x, t.y),
+        wn_addr_tile(a, t.x - 1, t.y),
+        wn_addr_tile(a, t.x, t.y - 1),
+        wn_addr_tile(a, t.x - 1, t.y - 1),
+    );
+}
+
+// `b` where `take_b`, else `a`, field by field (WGSL's select takes no structs).
+fn wn_pick_edges(a: WnTileEdges, b: WnTileEdges, take_b: bool) -> WnTileEdges {
+    return WnTileEdges(
+        select(a.w, b.w, take_b),
+        select(a.e, b.e, take_b),
+        select(a.n, b.n, take_b),
+        select(a.s, b.s, take_b),
+        select(a.pos, b.pos, take_b),
+        select(a.q, b.q, take_b),
+    );
+}
+
+// wn_key of cell (cell.x + di, cell.y + dj), di and dj in -1..=1, from the tiles around `cell`.
+fn wn_cell_key(a: WnAddr, tiles: WnCellTiles, cell: vec2<i32>, di: i32, dj: i32) -> vec2<i32> {
+    if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
+        return wn_key(a, cell.x + di, cell.y + dj);
+    }
+    let c = i32(a.n);
+    let west = di < 0 && cell.x == tiles.t.x * c;
+    let north = dj < 0 && cell.y == tiles.t.y * c;
+    let row = wn_pick_edges(tiles.here, tiles.west, west);
+    let row_above = wn_pick_edges(tiles.north, tiles.north_west, west);
+    let edges = wn_pick_edges(row, row_above, north);
+    let t = tiles.t - vec2<i32>(select(0, 1, west), select(0, 1, north));
+    return wn_key_in_tile(a, t, edges, cell.x + di, cell.y + dj);
+}

@@ -64,48 +64,50 @@ fn wn_gabor_count(g: vec2<u32>, s: ptr<function, u32>) -> u32 {
     return wn_poisson_count(g, s, 4096u);
 }
 
-// The 3x3 neighbours in the CPU's order: rows dj = -1, 0, 1, columns di = -1, 0, 1.
-fn wn_gabor(p: WnGabor, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+// Adds the impulses of the cell at offset (di, dj), whose key is `key`, to `acc` one by one
+// (the CPU's order of additions).
+fn wn_gabor_cell(p: WnGabor, key: vec2<i32>, f: vec2<f32>, di: i32, dj: i32, acc: ptr<function, f32>) {
     let g = vec2<u32>(p.g_hi, p.g_lo);
-    let env = p.env;
-    let freq = vec2<f32>(p.fx, p.fy);
-    let freq_norm = p.freq_norm;
-    let isotropic = p.isotropic != 0u;
-    let offset = p.offset;
-    let scale = p.scale;
-    var acc = 0.0;
-    for (var dj = -1; dj <= 1; dj++) {
-        for (var di = -1; di <= 1; di++) {
-            let key = wn_key(a, cell.x + di, cell.y + dj);
-            let x = f.x - f32(di);
-            let y = f.y - f32(dj);
-            var s = wn_morton(bitcast<u32>(key.x), bitcast<u32>(key.y)) + offset;
-            if s == 0u {
-                s = 1u;
-            }
-            let n = wn_gabor_count(g, &s);
-            for (var q = 0u; q < n; q++) {
-                s *= 3039177861u;
-                let ix = wn_unit_f32(s);
-                s *= 3039177861u;
-                let iy = wn_unit_f32(s);
-                s *= 3039177861u;
-                // (u * 2 - 1) exactly: (s - 2^31) / 2^31.
-                let weight = f32(bitcast<i32>(s ^ 0x80000000u)) * 4.656612873077393e-10;
-                var fr = freq;
-                if isotropic {
-                    s *= 3039177861u;
-                    let w = wn_unit_f32(s) * 6.2831855;
-                    fr = vec2<f32>(freq_norm * wn_cos(w), freq_norm * wn_sin(w));
-                }
-                let dx = x - ix;
-                let dy = y - iy;
-                let d2 = dx * dx + dy * dy;
-                if d2 < 1.0 {
-                    acc += weight * exp(-env * d2) * wn_cos(fr.x * dx + fr.y * dy);
-                }
-            }
+    let x = f.x - f32(di);
+    let y = f.y - f32(dj);
+    var s = wn_morton(bitcast<u32>(key.x), bitcast<u32>(key.y)) + p.offset;
+    if s == 0u {
+        s = 1u;
+    }
+    let n = wn_gabor_count(g, &s);
+    for (var q = 0u; q < n; q++) {
+        s *= 3039177861u;
+        let ix = wn_unit_f32(s);
+        s *= 3039177861u;
+        let iy = wn_unit_f32(s);
+        s *= 3039177861u;
+        // (u * 2 - 1) exactly: (s - 2^31) / 2^31.
+        let weight = f32(bitcast<i32>(s ^ 0x80000000u)) * 4.656612873077393e-10;
+        var fr = vec2<f32>(p.fx, p.fy);
+        if p.isotropic != 0u {
+            s *= 3039177861u;
+            let w = wn_unit_f32(s) * 6.2831855;
+            fr = vec2<f32>(p.freq_norm * wn_cos(w), p.freq_norm * wn_sin(w));
+        }
+        let dx = x - ix;
+        let dy = y - iy;
+        let d2 = dx * dx + dy * dy;
+        if d2 < 1.0 {
+            *acc += weight * exp(-p.env * d2) * wn_cos(fr.x * dx + fr.y * dy);
         }
     }
-    return acc * scale;
+}
+
+// Gabor noise at offset f in cell `cell`: the 3x3 neighbours in the CPU's order (rows dj = -1,
+// 0, 1, columns di = -1, 0, 1), their keys from one lookup of the tiles around the cell
+// (address.wgsl, wn_cell_tiles).
+fn wn_gabor(p: WnGabor, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    var acc = 0.0;
+    let tiles = wn_cell_tiles(a, cell);
+    for (var dj = -1; dj <= 1; dj++) {
+        for (var di = -1; di <= 1; di++) {
+            wn_gabor_cell(p, wn_cell_key(a, tiles, cell, di, dj), f, di, dj, &acc);
+        }
+    }
+    return acc * p.scale;
 }

@@ -98,19 +98,17 @@ fn wn_worley_output(output: u32, d: vec4<f32>, id: f32) -> f32 {
     }
 }
 
-// Folds the feature points of the cell at offset (di, dj) into the four nearest, ascending,
-// and the nearest point's id.
+// Folds the feature points of the cell at offset (di, dj), whose key is `key`, into the four
+// nearest, ascending, and the nearest point's id.
 fn wn_worley_cell(
     w: WnWorley,
-    a: WnAddr,
-    cell: vec2<i32>,
+    key: vec2<i32>,
     f: vec2<f32>,
     di: i32,
     dj: i32,
     d: ptr<function, vec4<f32>>,
     id: ptr<function, f32>,
 ) {
-    let key = wn_key(a, cell.x + di, cell.y + dj);
     let x = f.x - f32(di);
     let y = f.y - f32(dj);
     let h = wn_pcg3d(vec3<u32>(bitcast<u32>(key.x), bitcast<u32>(key.y), w.seed));
@@ -123,30 +121,43 @@ fn wn_worley_cell(
     }
 }
 
-fn wn_worley(w: WnWorley, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
-    let output = w.output;
-    let reach = w.reach;
-    var d = vec4<f32>(f32(reach));
-    var id = 0.0;
-    for (var dj = -1; dj <= 1; dj++) {
-        for (var di = -1; di <= 1; di++) {
-            wn_worley_cell(w, a, cell, f, di, dj, &d, &id);
-        }
-    }
-    let nth = wn_worley_nth(output);
+// After the 3x3 cells: the rings r = 2..=R while they can hold a nearer point, then the output.
+fn wn_worley_rings(
+    w: WnWorley,
+    a: WnAddr,
+    cell: vec2<i32>,
+    f: vec2<f32>,
+    d: ptr<function, vec4<f32>>,
+    id: ptr<function, f32>,
+) -> f32 {
+    let nth = wn_worley_nth(w.output);
     let side = min(min(f.x, 1.0 - f.x), min(f.y, 1.0 - f.y));
-    for (var r = 2u; r <= reach; r++) {
+    for (var r = 2u; r <= w.reach; r++) {
         // Ring r is at least (r - 1) + side away (less a margin for rounding).
-        if !(d[nth] > f32(r - 1u) + side - 0.0009765625) {
+        if !((*d)[nth] > f32(r - 1u) + side - 0.0009765625) {
             break;
         }
         let ri = i32(r);
         for (var dj = -ri; dj <= ri; dj++) {
             let step = select(2 * ri, 1, dj == -ri || dj == ri);
             for (var di = -ri; di <= ri; di += step) {
-                wn_worley_cell(w, a, cell, f, di, dj, &d, &id);
+                wn_worley_cell(w, wn_key(a, cell.x + di, cell.y + dj), f, di, dj, d, id);
             }
         }
     }
-    return wn_worley_output(output, d, id);
+    return wn_worley_output(w.output, *d, *id);
+}
+
+// Worley noise at offset f in cell `cell`: the 3x3 cells' keys from one lookup of the tiles
+// around the cell (address.wgsl, wn_cell_tiles).
+fn wn_worley(w: WnWorley, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
+    var d = vec4<f32>(f32(w.reach));
+    var id = 0.0;
+    let tiles = wn_cell_tiles(a, cell);
+    for (var dj = -1; dj <= 1; dj++) {
+        for (var di = -1; di <= 1; di++) {
+            wn_worley_cell(w, wn_cell_key(a, tiles, cell, di, dj), f, di, dj, &d, &id);
+        }
+    }
+    return wn_worley_rings(w, a, cell, f, &d, &id);
 }
