@@ -1,6 +1,6 @@
 """docs/shaders.md's engine snippets run as written in headless Chromium (SwiftShader): the
-three.js block as the page's module, the GLSL ES block in a raw WebGL2 page, the WGSL block in a
-WebGPU page. Pixels come back as float32 and are compared with `wangnoise plane`: nearest
+three.js block as the page's module, the GLSL ES block and the tile-block body in a raw WebGL2
+page, the WGSL block in a WebGPU page. Pixels come back as float32 and are compared with `wangnoise plane`: nearest
 sampling of the float map bit for bit, direct evaluation within 1e-5."""
 
 import base64
@@ -19,7 +19,7 @@ def floats(b64, height, width):
 
 def plane(site, origin_tile, tiles=4):
     """`wangnoise plane` of the setup block's map: `tiles` x `tiles` tiles from `origin_tile`."""
-    name = f"plane_{origin_tile[0]}_{origin_tile[1]}.npy"
+    name = f"plane_{origin_tile[0]}_{origin_tile[1]}_{tiles}.npy"
     if not (site / name).exists():
         wangnoise(site, "plane", "--from", "maps/perlin.json", "--tiles", f"{tiles}x{tiles}",
                   "--origin", f"{origin_tile[0]},{origin_tile[1]}", "-o", name)
@@ -109,9 +109,49 @@ try {
 </script></body></html>"""
 
 
-def webgl2_page(origin, include="wangnoise.glsl", map_="maps/perlin.npy", tables="tables.npy"):
+def webgl2_page(origin, include="wangnoise.glsl", map_="maps/perlin.npy", tables="tables.npy", shader=None):
     page = WEBGL2_PAGE.replace("@INCLUDE@", include).replace("@MAP@", map_).replace("@TABLES@", tables)
-    return page.replace("ORIGIN", repr(origin)).replace("SNIPPET", repr(snippets()["glsl-es"]))
+    return page.replace("ORIGIN", repr(origin)).replace("SNIPPET", repr(shader or snippets()["glsl-es"]))
+
+
+# The tile-block body of docs/shaders.md in a fragment shader (harness, not part of the
+# snippet): `uv` from the fragment's plane pixel, the snippet's `sum` in red, and the same 16
+# taps read one by one through the mapping in green.
+BLOCK_HARNESS = """uniform highp sampler2D map; // texture unit 0: the map
+uniform vec2 origin;
+uniform float canvasHeight;
+out vec4 outColor;
+void main() {
+    vec2 uv = (origin + vec2(gl_FragCoord.x, canvasHeight - gl_FragCoord.y)) / float(WN_MAP_SIDE);
+BODY
+    vec4 each = vec4(0.0);
+    for (int i = 0; i < 16; i++) {
+        vec2 tap = uv + vec2(float(i & 3), float(i >> 2)) * (3.0 / float(WN_MAP_SIDE));
+        each += wn_texture_grad(map, tap, dFdx(uv), dFdy(uv));
+    }
+    outColor = vec4(sum.r, each.r, 0.0, 1.0);
+}
+"""
+
+
+def test_tile_block_snippet_as_written(site_page, server, site):
+    """The block's 16 taps equal the per-tap mapping bit for bit, and, with nearest sampling of
+    the float map, the CPU plane's 16 pixels summed in the same order."""
+    origin_tile = (2, -3)
+    origin = [origin_tile[0] * 128.0, origin_tile[1] * 128.0]
+    shader = BLOCK_HARNESS.replace("BODY", snippets()["glsl-es-body"])
+    r = open_page(site_page, server, webgl2_page(origin, shader=shader))
+    block = floats(r["fromMap"], 512, 512)[::-1]
+    each = floats(r["direct"], 512, 512)[::-1]
+    assert np.array_equal(block, each), f"block and per-tap reads differ at {np.argwhere(block != each)[:5]}"
+    # Taps reach 9 pixels right of and below the canvas: 5 x 5 tiles of the plane.
+    p = plane(site, origin_tile, tiles=5)
+    want = np.zeros((512, 512), np.float32)
+    for i in range(16):
+        dx, dy = 3 * (i & 3), 3 * (i >> 2)
+        want = want + p[dy:dy + 512, dx:dx + 512]
+    assert np.array_equal(block, want), f"block reads differ from the CPU plane at {np.argwhere(block != want)[:5]}"
+    print(f"tile block: first frame {r['ms']:.0f} ms")
 
 
 def test_webgl2_snippet_as_written(site_page, server, site):
