@@ -39,14 +39,18 @@ const WN_ADDR_WANG_PLANE: u32 = 3u;
 // Corner tiles: color of tile vertex (ex, ey): the map's vertex array, or the plane mapping's
 // vertical-edge hash at the vertex. 0 with edge tiles (their corners are all alike).
 fn wn_addr_corner(a: WnAddr, ex: i32, ey: i32) -> u32 {
-    if a.corner == 0u {
-        return 0u;
+    // wn:if corner-tiles
+    if a.corner != 0u {
+        // wn:if wang-map
+        if a.kind == WN_ADDR_WANG_MAP {
+            let side = a.k * a.k;
+            return wn_table(a.ct + wn_wrap(ey, side) * side + wn_wrap(ex, side));
+        }
+        // wn:end
+        return wn_plane_edge(ex, ey, 0u);
     }
-    if a.kind == WN_ADDR_WANG_MAP {
-        let side = a.k * a.k;
-        return wn_table(a.ct + wn_wrap(ey, side) * side + wn_wrap(ex, side));
-    }
-    return wn_plane_edge(ex, ey, 0u);
+    // wn:end
+    return 0u;
 }
 
 // Corner tiles: map position of the tile with these corners.
@@ -67,34 +71,46 @@ fn wn_addr_corners(a: WnAddr, tx: i32, ty: i32) -> vec4<u32> {
 
 // Color of the vertical edge line ex beside tile row ty (corner tiles: its corner pair).
 fn wn_addr_v(a: WnAddr, ex: i32, ty: i32) -> u32 {
+    // wn:if corner-tiles
     if a.corner != 0u {
         return wn_addr_corner(a, ex, ty) * a.k + wn_addr_corner(a, ex, ty + 1);
     }
+    // wn:end
+    // wn:if wang-map
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ex, a.k * a.k)).x;
     }
+    // wn:end
     return wn_plane_edge(ex, ty, 0u);
 }
 
 // Color of the horizontal edge line ey above tile column tx (corner tiles: its corner pair).
 fn wn_addr_h(a: WnAddr, tx: i32, ey: i32) -> u32 {
+    // wn:if corner-tiles
     if a.corner != 0u {
         return wn_addr_corner(a, tx, ey) * a.k + wn_addr_corner(a, tx + 1, ey);
     }
+    // wn:end
+    // wn:if wang-map
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_pair_at(wn_wrap(ey, a.k * a.k)).x;
     }
+    // wn:end
     return wn_plane_edge(tx, ey, 1u);
 }
 
 // Map position of the tile whose colors the map or the plane gives at (tx, ty).
 fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
+    // wn:if wang-map
     if a.kind == WN_ADDR_WANG_MAP {
         return wn_addr_copy(a, tx, ty, vec2<u32>(0u));
     }
+    // wn:end
+    // wn:if corner-tiles
     if a.corner != 0u {
         return wn_addr_copy(a, tx, ty, wn_corner_position(a, wn_addr_corners(a, tx, ty)));
     }
+    // wn:end
     return wn_addr_copy(a, tx, ty, wn_tile_position(wn_plane_tile_at(tx, ty)));
 }
 
@@ -102,9 +118,11 @@ fn wn_addr_map_tile(a: WnAddr, tx: i32, ty: i32) -> vec2<u32> {
 // the copy the mapping's variant picks. Map tile (tx, ty) itself: on the V K^2 x K^2 torus.
 fn wn_addr_copy(a: WnAddr, tx: i32, ty: i32, pos: vec2<u32>) -> vec2<u32> {
     let side = a.k * a.k;
+    // wn:if wang-map
     if a.kind == WN_ADDR_WANG_MAP {
         return vec2<u32>(wn_wrap(tx, side * a.v), wn_wrap(ty, side));
     }
+    // wn:end
     return vec2<u32>(wn_plane_variant(tx, ty, a.v) * side + pos.x, pos.y);
 }
 
@@ -115,12 +133,14 @@ fn wn_addr_copy(a: WnAddr, tx: i32, ty: i32, pos: vec2<u32>) -> vec2<u32> {
 // of color k: (d_x mod c, k c + l_y); horizontal edge: (k c + l_x, d_y mod c); inner: the key
 // of the same position in the map tile with the plane's colors.
 fn wn_key(a: WnAddr, i: i32, j: i32) -> vec2<i32> {
+    // wn:if unbounded-or-periodic
     if a.kind == WN_ADDR_UNBOUNDED {
         return vec2<i32>(i, j);
     }
     if a.kind == WN_ADDR_PERIODIC {
         return vec2<i32>(i32(wn_wrap(i, a.n)), i32(wn_wrap(j, a.n)));
     }
+    // wn:end
     let c = i32(a.n);
     let ti = wn_floor_div(i, c);
     let li = i - ti * c;
@@ -171,12 +191,14 @@ struct WnTileEdges {
 }
 
 fn wn_addr_tile(a: WnAddr, tx: i32, ty: i32) -> WnTileEdges {
+    // wn:if corner-tiles
     if a.corner != 0u {
         let q = wn_addr_corners(a, tx, ty);
         let k = a.k;
         let cpos = wn_addr_copy(a, tx, ty, wn_corner_position(a, q));
         return WnTileEdges(q.x * k + q.z, q.y * k + q.w, q.x * k + q.y, q.z * k + q.w, cpos, q);
     }
+    // wn:end
     let w = wn_addr_v(a, tx, ty);
     let e = wn_addr_v(a, tx + 1, ty);
     let n = wn_addr_h(a, tx, ty);
@@ -212,6 +234,7 @@ fn wn_key_in_tile(a: WnAddr, t: vec2<i32>, edges: WnTileEdges, i: i32, j: i32) -
 
 // The keys of the corners 00, 10, 01, 11 of lattice cell `cell`.
 fn wn_corner_keys(a: WnAddr, cell: vec2<i32>) -> array<vec2<i32>, 4> {
+    // wn:if unbounded-or-periodic
     if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
         return array<vec2<i32>, 4>(
             wn_key(a, cell.x, cell.y),
@@ -220,6 +243,7 @@ fn wn_corner_keys(a: WnAddr, cell: vec2<i32>) -> array<vec2<i32>, 4> {
             wn_key(a, cell.x + 1, cell.y + 1),
         );
     }
+    // wn:end
     let c = i32(a.n);
     let t = vec2<i32>(wn_floor_div(cell.x, c), wn_floor_div(cell.y, c));
     let edges = wn_addr_tile(a, t.x, t.y);
@@ -249,10 +273,12 @@ struct WnCellTiles {
 }
 
 fn wn_cell_tiles(a: WnAddr, cell: vec2<i32>) -> WnCellTiles {
+    // wn:if unbounded-or-periodic
     if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
         let z = WnTileEdges(0u, 0u, 0u, 0u, vec2<u32>(0u), vec4<u32>(0u));
         return WnCellTiles(vec2<i32>(0), z, z, z, z);
     }
+    // wn:end
     let c = i32(a.n);
     let t = vec2<i32>(wn_floor_div(cell.x, c), wn_floor_div(cell.y, c));
     return WnCellTiles(
@@ -278,9 +304,11 @@ fn wn_pick_edges(a: WnTileEdges, b: WnTileEdges, take_b: bool) -> WnTileEdges {
 
 // wn_key of cell (cell.x + di, cell.y + dj), di and dj in -1..=1, from the tiles around `cell`.
 fn wn_cell_key(a: WnAddr, tiles: WnCellTiles, cell: vec2<i32>, di: i32, dj: i32) -> vec2<i32> {
+    // wn:if unbounded-or-periodic
     if a.kind == WN_ADDR_UNBOUNDED || a.kind == WN_ADDR_PERIODIC {
         return wn_key(a, cell.x + di, cell.y + dj);
     }
+    // wn:end
     let c = i32(a.n);
     let west = di < 0 && cell.x == tiles.t.x * c;
     let north = dj < 0 && cell.y == tiles.t.y * c;

@@ -76,11 +76,13 @@ fn wn_map_grad(d: vec2<f32>) -> vec2<f32> {
 // The colors of the tile at tile coordinates (tx, ty) of the plane: edge tiles (W, E, N, S),
 // corner tiles (NW, NE, SW, SE).
 fn wn_plane_tile(t: vec2<i32>) -> vec4<u32> {
+    // wn:if corner-tiles
     if wn_plane_layout().corner != 0u {
         let x1 = t.x + 1;
         let y1 = t.y + 1;
         return vec4<u32>(wn_plane_edge(t.x, t.y, 0u), wn_plane_edge(x1, t.y, 0u), wn_plane_edge(t.x, y1, 0u), wn_plane_edge(x1, y1, 0u));
     }
+    // wn:end
     return wn_plane_tile_at(t.x, t.y);
 }
 

@@ -6,7 +6,7 @@
 use crate::{Fragment, Gpu, Job, View};
 use std::time::{Duration, Instant};
 use wangnoise_shaders::specialise::{specialise, table_texels, Tables, TABLE_WIDTH};
-use wangnoise_shaders::{specialised_compute_module, specialised_render_module, GpuProgram};
+use wangnoise_shaders::{specialised_compute_module, specialised_render_module, GpuProgram, Uses};
 use wgpu::util::DeviceExt;
 
 /// One field's specialised render module (its pipelines made on first use) and table texture.
@@ -29,7 +29,10 @@ impl Gpu {
     /// Compiles the specialised kernels of `program` and uploads its tables.
     pub fn specialised(&self, program: &GpuProgram) -> Specialised {
         let t0 = Instant::now();
-        let src = specialised_compute_module(&specialise(program, Tables::Texture { group: 0, binding: 0 }));
+        let src = specialised_compute_module(
+            &specialise(program, Tables::Texture { group: 0, binding: 0 }),
+            Uses::of(program),
+        );
         let module = self.shader("wangnoise specialised kernels", src);
         let has_tables = !program.tables.is_empty();
         let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
@@ -176,7 +179,10 @@ impl Gpu {
     /// The specialised render module of `program` (tables at binding 0), compiled, with its
     /// table texture: what an exported render shader runs.
     pub fn specialised_render(&self, program: &GpuProgram) -> SpecialisedRender {
-        let src = specialised_render_module(&specialise(program, Tables::Texture { group: 0, binding: 0 }));
+        let src = specialised_render_module(
+            &specialise(program, Tables::Texture { group: 0, binding: 0 }),
+            Uses::of(program),
+        );
         let tables = wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Uint,
             view_dimension: wgpu::TextureViewDimension::D2,

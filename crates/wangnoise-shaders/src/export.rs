@@ -8,7 +8,7 @@
 //! naga's validator here, and by glslangValidator in the tests of `wangnoise-gpu`.
 
 use crate::specialise::{specialise, table_texels, Tables, TABLE_WIDTH};
-use crate::{concat, library_without_textures, lower, GpuAddressing, GpuProgram, MappingParams, LIBRARY};
+use crate::{concat_for, library_without_textures, lower, GpuAddressing, GpuProgram, MappingParams, Uses, LIBRARY};
 use naga::back::{glsl, hlsl, msl};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use std::fmt;
@@ -495,11 +495,11 @@ pub fn plane_program(spec: &NoiseSpec, tiling: TilingSpec, mapping: &MappingPara
 pub fn export(lang: Lang, opts: &ExportOptions) -> Result<String, String> {
     let data = data_module(lang, opts);
     if lang == Lang::Wgsl {
-        let body = format!("{data}\n{}", concat(LIBRARY.iter()));
+        let body = format!("{data}\n{}", concat_for(LIBRARY.iter(), Uses::of(&opts.program)));
         validate_wgsl(&body)?;
         return Ok(format!("{}{body}", header(lang, opts)));
     }
-    let mut src = format!("{data}\n{}", concat(library_without_textures()));
+    let mut src = format!("{data}\n{}", concat_for(library_without_textures(), Uses::of(&opts.program)));
     // GLSL needs an entry point to write anything; it is cut out again below. It reads the
     // tables, so that GLSL declares their texture (naga writes only the globals the entry point
     // uses).

@@ -87,13 +87,75 @@ pub const RENDER: Source = source!("render.wgsl");
 
 /// Concatenates sources in order, each preceded by a line naming its file.
 pub fn concat<'a>(sources: impl IntoIterator<Item = &'a Source>) -> String {
+    concat_for(sources, Uses::ALL)
+}
+
+/// The parts of the library a specialised module's field and plane can reach. The sources mark
+/// the code of each part with a line `// wn:if NAME` before it and `// wn:end` after it
+/// (regions may nest); [`concat_for`] leaves out the regions of the parts not used. A branch
+/// on a literal is dead code to a compiler, but SwiftShader (Chromium's software WebGL2)
+/// compiles it before it folds it: the corner-tile branches alone took a third of a Worley
+/// plane's first draw (docs/PERFORMANCE.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Uses {
+    /// `corner-tiles`: the plane or a layer has corner tiles.
+    pub corner_tiles: bool,
+    /// `wang-map`: a layer is addressed as the Wang map itself (map generation).
+    pub wang_map: bool,
+    /// `unbounded-or-periodic`: a layer is addressed unbounded or periodically.
+    pub unbounded_or_periodic: bool,
+}
+
+impl Uses {
+    /// Every part: the runner's interpreter, which chooses at run time.
+    pub const ALL: Uses = Uses { corner_tiles: true, wang_map: true, unbounded_or_periodic: true };
+
+    /// What `p` reaches.
+    pub fn of(p: &GpuProgram) -> Uses {
+        let field = |s: &blob::GpuStruct, name: &str| s.fields.iter().find(|f| f.0 == name).map(|f| f.1.bits());
+        let kinds: Vec<u32> = p.layers.iter().filter_map(|l| field(&l.address, "kind")).collect();
+        let corner = std::iter::once(&p.layout)
+            .chain(p.layers.iter().map(|l| &l.address))
+            .any(|s| field(s, "corner") == Some(1));
+        Uses { corner_tiles: corner, wang_map: kinds.contains(&2), unbounded_or_periodic: kinds.iter().any(|&k| k < 2) }
+    }
+
+    fn keeps(&self, part: &str) -> bool {
+        match part {
+            "corner-tiles" => self.corner_tiles,
+            "wang-map" => self.wang_map,
+            "unbounded-or-periodic" => self.unbounded_or_periodic,
+            other => panic!("shaders/: unknown region `// wn:if {other}`"),
+        }
+    }
+
+    /// `text` without the regions of the parts not used (every marker line dropped).
+    pub fn strip(&self, text: &str) -> String {
+        let mut out = String::with_capacity(text.len());
+        // The enclosing regions: whether each is kept.
+        let mut open: Vec<bool> = Vec::new();
+        for line in text.lines() {
+            let marker = line.trim_start();
+            if let Some(part) = marker.strip_prefix("// wn:if ") {
+                open.push(self.keeps(part.trim()));
+            } else if marker == "// wn:end" {
+                open.pop().expect("shaders/: `// wn:end` without its `// wn:if`");
+            } else if open.iter().all(|&k| k) {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+        assert!(open.is_empty(), "shaders/: a `// wn:if` region is not closed");
+        out
+    }
+}
+
+/// [`concat`] of the regions `uses` keeps.
+pub fn concat_for<'a>(sources: impl IntoIterator<Item = &'a Source>, uses: Uses) -> String {
     let mut out = String::new();
     for s in sources {
         out.push_str(&format!("// ===== shaders/{} =====\n", s.name));
-        out.push_str(s.text);
-        if !s.text.ends_with('\n') {
-            out.push('\n');
-        }
+        out.push_str(&uses.strip(s.text));
     }
     out
 }
@@ -111,14 +173,15 @@ pub fn render_module() -> String {
 }
 
 /// A compute module over a specialised data module (`data`, from [`specialise`] with its
-/// tables at `@group(0) @binding(0)`): the library and the point and region kernels.
-pub fn specialised_compute_module(data: &str) -> String {
-    format!("{data}\n{}", concat(LIBRARY.iter().chain([&KERNELS])))
+/// tables at `@group(0) @binding(0)`): the library (the parts `uses` keeps) and the point and
+/// region kernels.
+pub fn specialised_compute_module(data: &str, uses: Uses) -> String {
+    format!("{data}\n{}", concat_for(LIBRARY.iter().chain([&KERNELS]), uses))
 }
 
 /// A render module over a specialised data module: the library and the render entries.
-pub fn specialised_render_module(data: &str) -> String {
-    format!("{data}\n{}", concat(LIBRARY.iter().chain([&RENDER])))
+pub fn specialised_render_module(data: &str, uses: Uses) -> String {
+    format!("{data}\n{}", concat_for(LIBRARY.iter().chain([&RENDER]), uses))
 }
 
 #[cfg(test)]
@@ -129,5 +192,58 @@ mod tests {
     fn runner_modules_validate() {
         validate_wgsl(&compute_module()).unwrap();
         validate_wgsl(&render_module()).unwrap();
+    }
+
+    #[test]
+    fn strip_leaves_out_the_regions_of_unused_parts() {
+        let text = "a\n// wn:if corner-tiles\nb\n    // wn:if wang-map\nc\n    // wn:end\nd\n// wn:end\ne\n";
+        let only_corner = Uses { corner_tiles: true, wang_map: false, unbounded_or_periodic: false };
+        assert_eq!(Uses::ALL.strip(text), "a\nb\nc\nd\ne\n");
+        assert_eq!(only_corner.strip(text), "a\nb\nd\ne\n");
+        let none = Uses { corner_tiles: false, ..only_corner };
+        assert_eq!(none.strip(text), "a\ne\n");
+        // Every marker in the library pairs up and names a known part.
+        for s in LIBRARY.iter() {
+            none.strip(s.text);
+        }
+    }
+
+    #[test]
+    fn each_addressing_keeps_what_it_reaches_and_validates() {
+        use wangnoise::field::{NoiseKind, NoiseSpec, TilingSpec};
+        use wangnoise::tiling::MappingSpec;
+        use wangnoise::tiling::TileKind;
+        let edge = TilingSpec { colors: 2, tile_size: 128, band: None, ..TilingSpec::default() };
+        let corner = TilingSpec { kind: TileKind::Corner, colors: 3, tile_size: 96, ..edge };
+        let cases = [
+            (
+                GpuAddressing::WangPlane(edge),
+                Uses { corner_tiles: false, wang_map: false, unbounded_or_periodic: false },
+            ),
+            (
+                GpuAddressing::WangPlane(corner),
+                Uses { corner_tiles: true, wang_map: false, unbounded_or_periodic: false },
+            ),
+            (GpuAddressing::WangMap(edge), Uses { corner_tiles: false, wang_map: true, unbounded_or_periodic: false }),
+            (GpuAddressing::WangMap(corner), Uses { corner_tiles: true, wang_map: true, unbounded_or_periodic: false }),
+            (GpuAddressing::Unbounded, Uses { corner_tiles: false, wang_map: false, unbounded_or_periodic: true }),
+            (
+                GpuAddressing::Periodic { period: 256 },
+                Uses { corner_tiles: false, wang_map: false, unbounded_or_periodic: true },
+            ),
+        ];
+        for (addressing, want) in cases {
+            for name in ["perlin", "gabor", "worley", "better-gradient"] {
+                let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 3);
+                let colors = if want.corner_tiles { 3 } else { 2 };
+                let p = lower(&spec, &addressing, &MappingParams::new(MappingSpec::Pcg, colors, 5)).unwrap();
+                assert_eq!(Uses::of(&p), want, "{name} {addressing:?}");
+                let data = specialise(&p, Tables::Texture { group: 0, binding: 0 });
+                for src in [specialised_compute_module(&data, want), specialised_render_module(&data, want)] {
+                    validate_wgsl(&src).unwrap_or_else(|e| panic!("{name} {addressing:?}: {e}"));
+                    assert_eq!(src.contains("wn:if"), false);
+                }
+            }
+        }
     }
 }

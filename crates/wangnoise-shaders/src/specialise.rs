@@ -221,7 +221,7 @@ mod tests {
             for tables in [Tables::Texture { group: 0, binding: 0 }, Tables::Inline { private: true }] {
                 let p = program(name, MappingSpec::Perm { n: 16 });
                 let data = specialise(&p, tables);
-                let src = crate::specialised_compute_module(&data);
+                let src = crate::specialised_compute_module(&data, crate::Uses::of(&p));
                 validate_wgsl(&src).unwrap_or_else(|e| panic!("{name}: {e}"));
                 assert!(!src.contains("wn_u32"), "{name}: the specialised module reads a blob");
                 // Only this noise's function is called, with constants.
