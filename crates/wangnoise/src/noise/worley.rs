@@ -149,7 +149,7 @@ pub(super) struct Pcg(pub(super) u32);
 
 /// The generator's state step.
 #[inline(always)]
-fn lcg(s: u32) -> u32 {
+const fn lcg(s: u32) -> u32 {
     s.wrapping_mul(747796405).wrapping_add(2891336453)
 }
 
@@ -653,6 +653,29 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
     }
 }
 
+/// Each lane's count and state from the cache as it is (gathers), and whether its key was there.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn probe_counts(
+    tx: &[i32; SLOTS],
+    ty: &[i32; SLOTS],
+    tc: &[u32; SLOTS],
+    ts: &[u32; SLOTS],
+    kx: &[i32],
+    ky: &[i32],
+    hit: &mut [u32],
+    count: &mut [u32],
+    state: &mut [u32],
+) {
+    let n = hit.len();
+    let (kx, ky, count, state) = (&kx[..n], &ky[..n], &mut count[..n], &mut state[..n]);
+    for i in 0..n {
+        let k = slot(kx[i], ky[i]);
+        hit[i] = ((tx[k] == kx[i]) & (ty[k] == ky[i])) as u32;
+        (count[i], state[i]) = (tc[k], ts[k]);
+    }
+}
+
 /// Lanes of a group in the batch kernel: cells whose generators run in lockstep.
 const LANES: usize = 16;
 
@@ -666,6 +689,70 @@ struct Lanes {
     most: Vec<u32>,
     active: Vec<u32>,
     next: Vec<u32>,
+    /// The groups with a cell not in `counts`.
+    missed: Vec<u32>,
+    /// Whether each lane's cell was in `counts`.
+    hit: Vec<u32>,
+    counts: CountCache,
+}
+
+/// Slots of [`CountCache`]: a 64 x 64 window of keys, 64 KiB.
+const SLOTS: usize = 4096;
+
+/// Poisson counts by cell key, per thread: each slot holds a key, its cell's count and its
+/// generator's state after the count, in the slot of the key's low 6 bits along each axis.
+/// Points of a batch, and of the batches after it, mostly share cells, and a hit skips the
+/// cell's hash and its Poisson rounds (each group of lanes runs as many as its largest count).
+/// An entry is a pure function of its key, so a stale slot is only a miss.
+#[derive(Debug, Default)]
+struct CountCache {
+    /// The noise the entries are for: seed and threshold bits.
+    owner: Option<(u32, u32)>,
+    kx: Vec<i32>,
+    ky: Vec<i32>,
+    count: Vec<u32>,
+    state: Vec<u32>,
+}
+
+/// [`CountCache`]'s columns, of a size that needs no bounds checks (so the probe is gathers).
+struct Slots<'a> {
+    kx: &'a mut [i32; SLOTS],
+    ky: &'a mut [i32; SLOTS],
+    count: &'a mut [u32; SLOTS],
+    state: &'a mut [u32; SLOTS],
+}
+
+impl CountCache {
+    /// The entries for the noise of `seed` and threshold `g`, after a reset if they were
+    /// another's: every slot then holds the entry of key `(i32::MIN, i32::MIN)`, true wherever
+    /// it matches.
+    fn slots(&mut self, seed: u32, g: f32) -> Slots<'_> {
+        if self.owner != Some((seed, g.to_bits())) {
+            let mut rng = Pcg(pcg3d([i32::MIN as u32, i32::MIN as u32, seed])[0]);
+            let n = point_count(&mut rng, Some(g), 0);
+            fn fill<T: Copy>(v: &mut Vec<T>, x: T) {
+                v.clear();
+                v.resize(SLOTS, x);
+            }
+            fill(&mut self.kx, i32::MIN);
+            fill(&mut self.ky, i32::MIN);
+            fill(&mut self.count, n);
+            fill(&mut self.state, rng.0);
+            self.owner = Some((seed, g.to_bits()));
+        }
+        Slots {
+            kx: (&mut self.kx[..]).try_into().unwrap(),
+            ky: (&mut self.ky[..]).try_into().unwrap(),
+            count: (&mut self.count[..]).try_into().unwrap(),
+            state: (&mut self.state[..]).try_into().unwrap(),
+        }
+    }
+}
+
+/// The slot of a key in [`CountCache`].
+#[inline(always)]
+fn slot(kx: i32, ky: i32) -> usize {
+    (kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6
 }
 
 #[inline(always)]
@@ -704,27 +791,42 @@ fn f1_points_kernel(
     s.product.resize(total, 0.0);
     s.count.resize(total, 0);
     s.most.resize(groups, 0);
+    s.hit.resize(total, 0);
     let (kx, ky, state) = (&kx[..total], &ky[..total], &mut s.state[..total]);
-    for i in 0..total {
-        state[i] = pcg3d([kx[i] as u32, ky[i] as u32, p.seed])[0];
-    }
     match p.exp_neg_mean {
         None => {
+            for i in 0..total {
+                state[i] = pcg3d([kx[i] as u32, ky[i] as u32, p.seed])[0];
+            }
             s.count.fill(p.count);
             s.most.fill(p.count);
         }
         Some(g) => {
             let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
-            for i in 0..total {
-                let st = lcg(state[i]);
-                state[i] = st;
-                product[i] = unit24(rxs_m_xs(st));
-                count[i] = 0;
-            }
-            s.active.clear();
+            let t = s.counts.slots(p.seed, g);
+            let hit = &mut s.hit[..total];
+            probe_counts(t.kx, t.ky, t.count, t.state, kx, ky, hit, count, state);
+            s.missed.resize(groups, 0);
+            let mut missed = 0;
             for gi in 0..groups {
-                let pr = group(product, gi);
-                if pr.iter().fold(false, |a, &t| a | (t > g)) {
+                s.missed[missed] = gi as u32;
+                missed += (group(hit, gi).iter().fold(1, |a, &h| a & h) == 0) as usize;
+            }
+            s.missed.truncate(missed);
+            s.active.clear();
+            for &gi in &s.missed {
+                let gi = gi as usize;
+                let (gx, gy) = (&kx[gi * LANES..(gi + 1) * LANES], &ky[gi * LANES..(gi + 1) * LANES]);
+                let (st, pr, ct) = (group(state, gi), group(product, gi), group(count, gi));
+                let mut any = false;
+                for l in 0..LANES {
+                    let s1 = lcg(pcg3d([gx[l] as u32, gy[l] as u32, p.seed])[0]);
+                    st[l] = s1;
+                    pr[l] = unit24(rxs_m_xs(s1));
+                    ct[l] = 0;
+                    any |= pr[l] > g;
+                }
+                if any {
                     s.active.push(gi as u32);
                 }
             }
@@ -751,6 +853,15 @@ fn f1_points_kernel(
                 s.next.truncate(len);
                 std::mem::swap(&mut s.active, &mut s.next);
             }
+            for &gi in &s.missed {
+                let gi = gi as usize;
+                let (st, ct) = (group(state, gi), group(count, gi));
+                for l in 0..LANES {
+                    let (x, y) = (kx[gi * LANES + l], ky[gi * LANES + l]);
+                    let k = slot(x, y);
+                    (t.kx[k], t.ky[k], t.count[k], t.state[k]) = (x, y, ct[l], st[l]);
+                }
+            }
             for gi in 0..groups {
                 s.most[gi] = group(count, gi).iter().fold(0, |m, &c| m.max(c));
             }
@@ -763,47 +874,62 @@ fn f1_points_kernel(
     }
 }
 
-/// Feature point `m` of every lane's cell against the lane's point, `acc = min(acc, d)`
-/// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count, for
-/// every `m` below the group's largest count.
+/// The generator `j` steps on: state `s` becomes `JUMP[j][0] * s + JUMP[j][1]` (an LCG step is
+/// affine mod 2^32), for `j` up to the `2 * 1024 + 2` steps of a cell's last feature point.
+const JUMP: [[u32; 2]; 2 * 1024 + 3] = {
+    let mut t = [[1u32, 0]; 2 * 1024 + 3];
+    let mut j = 1;
+    while j < t.len() {
+        t[j] = [t[j - 1][0].wrapping_mul(747796405), lcg(t[j - 1][1])];
+        j += 1;
+    }
+    t
+};
+
+/// Every lane's cell's feature points against the lane's point, `acc = min(acc, d)` (`METRIC`
+/// 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count: a group at a
+/// time, its lanes in registers for all of its `m` below the group's largest count. Point `m`
+/// comes from the state after the count by a jump of `2m + 1` and `2m + 2` steps, so the
+/// points of a group do not wait on each other (the chain of LCG steps was 2 multiplies a
+/// point). `min` is exact in any order, so the order of the cells and points is free.
 #[inline(always)]
 fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], acc: &mut [f32]) {
     let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
     let point_groups = n / LANES;
-    s.active.clear();
-    s.active.extend((0..s.most.len() as u32).filter(|&gi| s.most[gi as usize] > 0));
-    let mut m = 0;
-    while !s.active.is_empty() {
-        s.next.resize(s.active.len(), 0);
-        let mut len = 0;
-        for &gi in &s.active {
-            let gi = gi as usize;
-            let (o, pg) = (gi / point_groups, gi % point_groups);
-            let (ox, oy) = (offsets[o][0] as f32, offsets[o][1] as f32);
-            let (st, ct) = (group(&mut s.state, gi), group(&mut s.count, gi));
-            let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
-            let a = group(acc, pg);
-            for l in 0..LANES {
-                let sx = lcg(st[l]);
-                let sy = lcg(sx);
-                st[l] = sy;
-                // `eval`'s offsets: (frac - o) - feature.
-                let dx = (gx[l] - ox) - unit24(rxs_m_xs(sx));
-                let dy = (gy[l] - oy) - unit24(rxs_m_xs(sy));
-                let d = match METRIC {
-                    0 => dx * dx + dy * dy,
-                    1 => dx.abs() + dy.abs(),
-                    _ => dx.abs().max(dy.abs()),
-                };
-                let d = if m < ct[l] { d } else { f32::INFINITY };
-                a[l] = a[l].min(d);
+    for (o, off) in offsets.iter().enumerate() {
+        let (ox, oy) = (off[0] as f32, off[1] as f32);
+        for pg in 0..point_groups {
+            let gi = o * point_groups + pg;
+            let most = s.most[gi] as usize;
+            if most == 0 {
+                continue;
             }
-            s.next[len] = gi as u32;
-            len += (s.most[gi] > m + 1) as usize;
+            let (st, ct) = (*group(&mut s.state, gi), *group(&mut s.count, gi));
+            let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
+            // `eval`'s offsets: (frac - o) - feature.
+            let x0: [f32; LANES] = std::array::from_fn(|l| gx[l] - ox);
+            let y0: [f32; LANES] = std::array::from_fn(|l| gy[l] - oy);
+            let a = group(acc, pg);
+            let mut best = *a;
+            for (m, jump) in JUMP[1..2 * most + 1].chunks_exact(2).enumerate() {
+                let ([mx, cx], [my, cy]) = (jump[0], jump[1]);
+                for l in 0..LANES {
+                    let sx = st[l].wrapping_mul(mx).wrapping_add(cx);
+                    let sy = st[l].wrapping_mul(my).wrapping_add(cy);
+                    let dx = x0[l] - unit24(rxs_m_xs(sx));
+                    let dy = y0[l] - unit24(rxs_m_xs(sy));
+                    let d = match METRIC {
+                        0 => dx * dx + dy * dy,
+                        1 => dx.abs() + dy.abs(),
+                        _ => dx.abs().max(dy.abs()),
+                    };
+                    // `min` as a compare and select: neither is NaN, and a tie keeps equal bits
+                    // (no distance is -0), so it is `f32::min` in one instruction, not three.
+                    best[l] = if ((m as u32) < ct[l]) & (d < best[l]) { d } else { best[l] };
+                }
+            }
+            *a = best;
         }
-        s.next.truncate(len);
-        std::mem::swap(&mut s.active, &mut s.next);
-        m += 1;
     }
 }
 
@@ -984,6 +1110,54 @@ mod tests {
                     check(&noise, &map, &p);
                 }
             }
+        }
+    }
+
+    /// `eval_many` equals `eval` where the count cache hits: points dense in a few cells,
+    /// evaluated twice, with noises of other seeds and means between (each resets the cache),
+    /// and keys 64 cells apart (one slot), at every SIMD level.
+    #[test]
+    fn eval_many_equals_eval_through_the_count_cache() {
+        use crate::address::{PlaneColors, Wang};
+        use crate::tiling::{MappingSpec, TileMapping};
+        let mut rng = SplitMix64::new(9);
+        let n = 700;
+        let xs: Vec<f64> =
+            (0..n).map(|k| rng.below(1 << 16) as f64 / 4096.0 + if k % 7 == 0 { 64.0 } else { 0.0 }).collect();
+        let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 16) as f64 / 4096.0 - 3.0).collect();
+        let mut p = Points::default();
+        p.split(&xs, &ys, 1.0);
+        let m = TileMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
+        for level in crate::simd::available() {
+            for (points, seed) in [(2.0, 5), (2.0, 6), (0.5, 6), (9.0, 6), (2.0, 5)] {
+                let noise = WorleyNoise::new(points, true, WorleyMetric::Euclidean, WorleyOutput::F1, seed).unwrap();
+                let plane =
+                    Wang::new(PlaneColors::new(m.clone()), 4 * noise.reach, noise.reach, noise.reach()).unwrap();
+                for _ in 0..2 {
+                    let mut got = vec![0.0; n];
+                    noise.eval_many_at(level, &Unbounded, &p, &mut got);
+                    for k in 0..n {
+                        let want = noise.eval(&Unbounded, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+                        assert_eq!(got[k].to_bits(), want.to_bits(), "{level:?} {points} {seed} point {k}");
+                    }
+                    noise.eval_many_at(level, &plane, &p, &mut got);
+                    for k in 0..n {
+                        let want = noise.eval(&plane, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
+                        assert_eq!(got[k].to_bits(), want.to_bits(), "{level:?} {points} {seed} plane point {k}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The jump table steps the generator as `lcg` does.
+    #[test]
+    fn jumps_step_the_generator() {
+        let s = 0x1234_5678u32;
+        let mut t = s;
+        for (j, &[a, c]) in JUMP.iter().enumerate() {
+            assert_eq!(a.wrapping_mul(s).wrapping_add(c), t, "{j} steps");
+            t = lcg(t);
         }
     }
 
