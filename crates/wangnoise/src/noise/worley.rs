@@ -525,15 +525,19 @@ impl WorleyNoise {
                 addr.keys_around(&b.cx, &b.cy, &OFFSETS, &mut s.keys);
                 f1_points(level, &s.keys.x, &s.keys.y, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
                 for ring_r in 2..=self.reach {
-                    s.at.clear();
                     let b = &s.chunk;
-                    s.at.extend((0..out.len() as u32).filter(|&k| {
-                        let k = k as usize;
-                        may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared)
-                    }));
-                    if s.at.is_empty() {
+                    // Mostly no point needs the ring: a fold that vectorizes says so before the
+                    // list is built with a branch a point.
+                    let need = |k: usize| may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared);
+                    let (acc, fx, fy) = (&b.acc[..out.len()], &b.fx[..out.len()], &b.fy[..out.len()]);
+                    let any = acc.iter().zip(fx).zip(fy).fold(false, |any, ((&a, &x), &y)| {
+                        any | may_improve(a, ring_gap(ring_r, x, y), squared)
+                    });
+                    if !any {
                         break;
                     }
+                    s.at.clear();
+                    s.at.extend((0..out.len() as u32).filter(|&k| need(k as usize)));
                     s.sub.gather(&s.chunk, &s.at);
                     s.offsets.clear();
                     s.offsets.extend(ring(ring_r as i32).map(|(di, dj)| [di, dj]));
