@@ -530,9 +530,11 @@ impl WorleyNoise {
                     // list is built with a branch a point.
                     let need = |k: usize| may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared);
                     let (acc, fx, fy) = (&b.acc[..out.len()], &b.fx[..out.len()], &b.fy[..out.len()]);
-                    let any = acc.iter().zip(fx).zip(fy).fold(false, |any, ((&a, &x), &y)| {
-                        any | may_improve(a, ring_gap(ring_r, x, y), squared)
-                    });
+                    let any = acc
+                        .iter()
+                        .zip(fx)
+                        .zip(fy)
+                        .fold(false, |any, ((&a, &x), &y)| any | may_improve(a, ring_gap(ring_r, x, y), squared));
                     if !any {
                         break;
                     }
@@ -658,13 +660,10 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
 }
 
 /// Each lane's count and state from the cache as it is (gathers), and whether its key was there.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn probe_counts(
-    tx: &[i32; SLOTS],
-    ty: &[i32; SLOTS],
+    ts: &[u64; SLOTS],
     tc: &[u32; SLOTS],
-    ts: &[u32; SLOTS],
     kx: &[i32],
     ky: &[i32],
     hit: &mut [u32],
@@ -674,9 +673,10 @@ fn probe_counts(
     let n = hit.len();
     let (kx, ky, count, state) = (&kx[..n], &ky[..n], &mut count[..n], &mut state[..n]);
     for i in 0..n {
-        let k = slot(kx[i], ky[i]);
-        hit[i] = ((tx[k] == kx[i]) & (ty[k] == ky[i])) as u32;
-        (count[i], state[i]) = (tc[k], ts[k]);
+        let (k, tag) = slot(kx[i], ky[i]);
+        let e = ts[k];
+        hit[i] = (e as u32 == tag) as u32;
+        (count[i], state[i]) = (tc[k], (e >> 32) as u32);
     }
 }
 
@@ -700,11 +700,14 @@ struct Lanes {
     counts: CountCache,
 }
 
-/// Slots of [`CountCache`]: a 64 x 64 window of keys, 64 KiB.
+/// Slots of [`CountCache`]: a 64 x 64 window of keys, 48 KiB.
 const SLOTS: usize = 4096;
 
-/// Poisson counts by cell key, per thread: each slot holds a key, its cell's count and its
-/// generator's state after the count, in the slot of the key's low 6 bits along each axis.
+/// A tag no key has ([`slot`]).
+const NO_TAG: u32 = u32::MAX;
+
+/// Poisson counts by cell key, per thread: each slot holds a key's tag with its generator's
+/// state after the count, and the count, in the slot of the key's low 6 bits along each axis.
 /// Points of a batch, and of the batches after it, mostly share cells, and a hit skips the
 /// cell's hash and its Poisson rounds (each group of lanes runs as many as its largest count).
 /// An entry is a pure function of its key, so a stale slot is only a miss.
@@ -712,51 +715,34 @@ const SLOTS: usize = 4096;
 struct CountCache {
     /// The noise the entries are for: seed and threshold bits.
     owner: Option<(u32, u32)>,
-    kx: Vec<i32>,
-    ky: Vec<i32>,
+    /// Tag, and state << 32: one gather for both.
+    tag_state: Vec<u64>,
     count: Vec<u32>,
-    state: Vec<u32>,
-}
-
-/// [`CountCache`]'s columns, of a size that needs no bounds checks (so the probe is gathers).
-struct Slots<'a> {
-    kx: &'a mut [i32; SLOTS],
-    ky: &'a mut [i32; SLOTS],
-    count: &'a mut [u32; SLOTS],
-    state: &'a mut [u32; SLOTS],
 }
 
 impl CountCache {
-    /// The entries for the noise of `seed` and threshold `g`, after a reset if they were
-    /// another's: every slot then holds the entry of key `(i32::MIN, i32::MIN)`, true wherever
-    /// it matches.
-    fn slots(&mut self, seed: u32, g: f32) -> Slots<'_> {
+    /// The slots for the noise of `seed` and threshold `g`, emptied if they were another's.
+    fn slots(&mut self, seed: u32, g: f32) -> (&mut [u64; SLOTS], &mut [u32; SLOTS]) {
         if self.owner != Some((seed, g.to_bits())) {
-            let mut rng = Pcg(pcg3d([i32::MIN as u32, i32::MIN as u32, seed])[0]);
-            let n = point_count(&mut rng, Some(g), 0);
-            fn fill<T: Copy>(v: &mut Vec<T>, x: T) {
-                v.clear();
-                v.resize(SLOTS, x);
-            }
-            fill(&mut self.kx, i32::MIN);
-            fill(&mut self.ky, i32::MIN);
-            fill(&mut self.count, n);
-            fill(&mut self.state, rng.0);
+            self.tag_state.clear();
+            self.tag_state.resize(SLOTS, NO_TAG as u64);
+            self.count.clear();
+            self.count.resize(SLOTS, 0);
             self.owner = Some((seed, g.to_bits()));
         }
-        Slots {
-            kx: (&mut self.kx[..]).try_into().unwrap(),
-            ky: (&mut self.ky[..]).try_into().unwrap(),
-            count: (&mut self.count[..]).try_into().unwrap(),
-            state: (&mut self.state[..]).try_into().unwrap(),
-        }
+        ((&mut self.tag_state[..]).try_into().unwrap(), (&mut self.count[..]).try_into().unwrap())
     }
 }
 
-/// The slot of a key in [`CountCache`].
+/// The slot of a key in [`CountCache`] and its tag there: the rest of each axis, 15 bits, for
+/// keys within `±2^20` (a slot and a tag then name one key); [`NO_TAG`] for others, which are
+/// never stored.
 #[inline(always)]
-fn slot(kx: i32, ky: i32) -> usize {
-    (kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6
+fn slot(kx: i32, ky: i32) -> (usize, u32) {
+    let (hx, hy) = (kx >> 6, ky >> 6);
+    let near = ((hx + (1 << 14)) as u32 | (hy + (1 << 14)) as u32) < 1 << 15;
+    let tag = (hx as u32 & 0x7fff) | (hy as u32 & 0x7fff) << 15;
+    ((kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6, if near { tag } else { NO_TAG - 1 })
 }
 
 #[inline(always)]
@@ -807,9 +793,9 @@ fn f1_points_kernel(
         }
         Some(g) => {
             let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
-            let t = s.counts.slots(p.seed, g);
+            let (ts, tc) = s.counts.slots(p.seed, g);
             let hit = &mut s.hit[..total];
-            probe_counts(t.kx, t.ky, t.count, t.state, kx, ky, hit, count, state);
+            probe_counts(ts, tc, kx, ky, hit, count, state);
             s.missed.resize(groups, 0);
             let mut missed = 0;
             for gi in 0..groups {
@@ -862,8 +848,8 @@ fn f1_points_kernel(
                 let (st, ct) = (group(state, gi), group(count, gi));
                 for l in 0..LANES {
                     let (x, y) = (kx[gi * LANES + l], ky[gi * LANES + l]);
-                    let k = slot(x, y);
-                    (t.kx[k], t.ky[k], t.count[k], t.state[k]) = (x, y, ct[l], st[l]);
+                    let (k, tag) = slot(x, y);
+                    (ts[k], tc[k]) = (tag as u64 | (st[l] as u64) << 32, ct[l]);
                 }
             }
             for gi in 0..groups {
@@ -1119,15 +1105,16 @@ mod tests {
 
     /// `eval_many` equals `eval` where the count cache hits: points dense in a few cells,
     /// evaluated twice, with noises of other seeds and means between (each resets the cache),
-    /// and keys 64 cells apart (one slot), at every SIMD level.
+    /// keys 64 cells apart (one slot) and keys the cache does not hold, at every SIMD level.
     #[test]
     fn eval_many_equals_eval_through_the_count_cache() {
         use crate::address::{PlaneColors, Wang};
         use crate::tiling::{MappingSpec, TileMapping};
         let mut rng = SplitMix64::new(9);
         let n = 700;
-        let xs: Vec<f64> =
-            (0..n).map(|k| rng.below(1 << 16) as f64 / 4096.0 + if k % 7 == 0 { 64.0 } else { 0.0 }).collect();
+        // Some 64 cells off (the same slots), some past the keys the cache holds (2^20).
+        let shift = |k: usize| [0.0, 64.0, 3e6, -2.5e6][(k % 7).saturating_sub(3).min(3)];
+        let xs: Vec<f64> = (0..n).map(|k| rng.below(1 << 16) as f64 / 4096.0 + shift(k)).collect();
         let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 16) as f64 / 4096.0 - 3.0).collect();
         let mut p = Points::default();
         p.split(&xs, &ys, 1.0);
