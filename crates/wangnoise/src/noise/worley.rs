@@ -489,6 +489,8 @@ struct BatchParams {
     exp_neg_mean: Option<f32>,
     count: u32,
     metric: WorleyMetric,
+    /// Whether the level is AVX-512 (`wide::nearest`).
+    wide: bool,
 }
 
 impl WorleyNoise {
@@ -502,8 +504,14 @@ impl WorleyNoise {
             }
             return;
         }
-        let params =
-            BatchParams { seed: self.seed, exp_neg_mean: self.exp_neg_mean, count: self.count, metric: self.metric };
+        let wide = cfg!(target_arch = "x86_64") && level == crate::simd::Level::Avx512;
+        let params = BatchParams {
+            seed: self.seed,
+            exp_neg_mean: self.exp_neg_mean,
+            count: self.count,
+            metric: self.metric,
+            wide,
+        };
         let squared = self.metric == WorleyMetric::Euclidean;
         SCRATCH.with_borrow_mut(|s| {
             for (c, out) in out.chunks_mut(CHUNK).enumerate() {
@@ -697,6 +705,12 @@ struct Lanes {
     missed: Vec<u32>,
     /// Whether each lane's cell was in `counts`.
     hit: Vec<u32>,
+    /// The compacted lanes of `wide::nearest`: state, count, point, offsets.
+    tail_state: Vec<u32>,
+    tail_count: Vec<u32>,
+    tail_point: Vec<u32>,
+    tail_x: Vec<f32>,
+    tail_y: Vec<f32>,
     counts: CountCache,
 }
 
@@ -857,6 +871,17 @@ fn f1_points_kernel(
             }
         }
     }
+    #[cfg(target_arch = "x86_64")]
+    if p.wide {
+        // SAFETY: `wide` only where `simd::detect` found AVX-512.
+        return unsafe {
+            match p.metric {
+                WorleyMetric::Euclidean => wide::nearest::<0>(s, n, offsets, fx, fy, acc),
+                WorleyMetric::Manhattan => wide::nearest::<1>(s, n, offsets, fx, fy, acc),
+                WorleyMetric::Chebyshev => wide::nearest::<2>(s, n, offsets, fx, fy, acc),
+            }
+        };
+    }
     match p.metric {
         WorleyMetric::Euclidean => nearest::<0>(s, n, offsets, fx, fy, acc),
         WorleyMetric::Manhattan => nearest::<1>(s, n, offsets, fx, fy, acc),
@@ -864,9 +889,135 @@ fn f1_points_kernel(
     }
 }
 
+/// [`nearest`] on AVX-512 with the long counts' lanes compacted (`vpcompressd`).
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::{group, Lanes, JUMP, LANES};
+    use std::arch::x86_64::*;
+
+    /// Rounds every group runs in place; its lanes with more points go on compacted.
+    const HEAD: u32 = 2;
+
+    /// Point `m` of each lane's cell (from the state after the count `st`) against the
+    /// lane's point at `x0, y0` (offsets already taken), folded into `best` where `m < ct`;
+    /// [`super::nearest`]'s arithmetic.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn step<const METRIC: u8>(m: u32, st: __m512i, ct: __m512i, x0: __m512, y0: __m512, best: __m512) -> __m512 {
+        let (j0, j1) = (JUMP[2 * m as usize + 1], JUMP[2 * m as usize + 2]);
+        let sx =
+            _mm512_add_epi32(_mm512_mullo_epi32(st, _mm512_set1_epi32(j0[0] as i32)), _mm512_set1_epi32(j0[1] as i32));
+        let sy =
+            _mm512_add_epi32(_mm512_mullo_epi32(st, _mm512_set1_epi32(j1[0] as i32)), _mm512_set1_epi32(j1[1] as i32));
+        let dx = _mm512_sub_ps(x0, unit24(rxs_m_xs(sx)));
+        let dy = _mm512_sub_ps(y0, unit24(rxs_m_xs(sy)));
+        let d = match METRIC {
+            0 => _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)),
+            1 => _mm512_add_ps(_mm512_abs_ps(dx), _mm512_abs_ps(dy)),
+            _ => _mm512_max_ps(_mm512_abs_ps(dx), _mm512_abs_ps(dy)),
+        };
+        let keep = _mm512_cmpgt_epu32_mask(ct, _mm512_set1_epi32(m as i32)) & _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d, best);
+        _mm512_mask_mov_ps(best, keep, d)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn rxs_m_xs(s: __m512i) -> __m512i {
+        let sh = _mm512_add_epi32(_mm512_srli_epi32::<28>(s), _mm512_set1_epi32(4));
+        let w = _mm512_mullo_epi32(_mm512_xor_si512(_mm512_srlv_epi32(s, sh), s), _mm512_set1_epi32(277803737));
+        _mm512_xor_si512(_mm512_srli_epi32::<22>(w), w)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn unit24(w: __m512i) -> __m512 {
+        _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srli_epi32::<8>(w)), _mm512_set1_ps(1.0 / 16777216.0))
+    }
+
+    /// [`super::nearest`]: each group runs [`HEAD`] rounds (or fewer, its largest count); its
+    /// lanes with more points are compacted, per offset (so each point is in a tail at most
+    /// once: the tail's least distances go back by a gather and a scatter without conflicts),
+    /// and the tail runs its remaining rounds in whole groups, so a round of a few long counts
+    /// no longer costs a round of every lane of their groups. `min` is exact in any order.
+    #[target_feature(enable = "avx512f,avx2")]
+    pub(super) fn nearest<const METRIC: u8>(
+        s: &mut Lanes,
+        n: usize,
+        offsets: &[[i32; 2]],
+        fx: &[f32],
+        fy: &[f32],
+        acc: &mut [f32],
+    ) {
+        let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
+        let point_groups = n / LANES;
+        for v in [&mut s.tail_state, &mut s.tail_count, &mut s.tail_point] {
+            v.resize(n, 0);
+        }
+        for v in [&mut s.tail_x, &mut s.tail_y] {
+            v.resize(n, 0.0);
+        }
+        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        for (o, off) in offsets.iter().enumerate() {
+            let (ox, oy) = (_mm512_set1_ps(off[0] as f32), _mm512_set1_ps(off[1] as f32));
+            let mut len = 0;
+            for pg in 0..point_groups {
+                let gi = o * point_groups + pg;
+                let most = s.most[gi];
+                if most == 0 {
+                    continue;
+                }
+                let r = pg * LANES..(pg + 1) * LANES;
+                // SAFETY: whole groups of 16 lanes (`group` checks the bounds), and the tails
+                // hold `n` lanes, of which one offset fills at most `n`.
+                unsafe {
+                    let st = _mm512_loadu_si512(group(&mut s.state, gi).as_ptr() as *const _);
+                    let ct = _mm512_loadu_si512(group(&mut s.count, gi).as_ptr() as *const _);
+                    // `eval`'s offsets: (frac - o) - feature.
+                    let x0 = _mm512_sub_ps(_mm512_loadu_ps(fx[r.clone()].as_ptr()), ox);
+                    let y0 = _mm512_sub_ps(_mm512_loadu_ps(fy[r.clone()].as_ptr()), oy);
+                    let a = group(acc, pg).as_mut_ptr();
+                    let mut best = _mm512_loadu_ps(a);
+                    for m in 0..most.min(HEAD) {
+                        best = step::<METRIC>(m, st, ct, x0, y0, best);
+                    }
+                    _mm512_storeu_ps(a, best);
+                    if most > HEAD {
+                        let more = _mm512_cmpgt_epu32_mask(ct, _mm512_set1_epi32(HEAD as i32));
+                        let k = _mm512_add_epi32(iota, _mm512_set1_epi32((pg * LANES) as i32));
+                        _mm512_mask_compressstoreu_epi32(s.tail_state[len..].as_mut_ptr() as *mut _, more, st);
+                        _mm512_mask_compressstoreu_epi32(s.tail_count[len..].as_mut_ptr() as *mut _, more, ct);
+                        _mm512_mask_compressstoreu_epi32(s.tail_point[len..].as_mut_ptr() as *mut _, more, k);
+                        _mm512_mask_compressstoreu_ps(s.tail_x[len..].as_mut_ptr() as *mut _, more, x0);
+                        _mm512_mask_compressstoreu_ps(s.tail_y[len..].as_mut_ptr() as *mut _, more, y0);
+                        len += more.count_ones() as usize;
+                    }
+                }
+            }
+            for t in (0..len).step_by(LANES) {
+                let live: __mmask16 = if len - t >= LANES { 0xffff } else { (1 << (len - t)) - 1 };
+                // SAFETY: masked loads and stores within the tails' `len` lanes; the points'
+                // indices are below `n`.
+                unsafe {
+                    let st = _mm512_maskz_loadu_epi32(live, s.tail_state[t..].as_ptr() as *const _);
+                    let ct = _mm512_maskz_loadu_epi32(live, s.tail_count[t..].as_ptr() as *const _);
+                    let k = _mm512_maskz_loadu_epi32(live, s.tail_point[t..].as_ptr() as *const _);
+                    let x0 = _mm512_maskz_loadu_ps(live, s.tail_x[t..].as_ptr());
+                    let y0 = _mm512_maskz_loadu_ps(live, s.tail_y[t..].as_ptr());
+                    let mut best = _mm512_mask_i32gather_ps::<4>(_mm512_setzero_ps(), live, k, acc.as_ptr());
+                    let most = _mm512_reduce_max_epu32(ct);
+                    for m in HEAD..most {
+                        best = step::<METRIC>(m, st, ct, x0, y0, best);
+                    }
+                    _mm512_mask_i32scatter_ps::<4>(acc.as_mut_ptr(), live, k, best);
+                }
+            }
+        }
+    }
+}
+
 /// The generator `j` steps on: state `s` becomes `JUMP[j][0] * s + JUMP[j][1]` (an LCG step is
 /// affine mod 2^32), for `j` up to the `2 * 1024 + 2` steps of a cell's last feature point.
-const JUMP: [[u32; 2]; 2 * 1024 + 3] = {
+static JUMP: [[u32; 2]; 2 * 1024 + 3] = {
     let mut t = [[1u32, 0]; 2 * 1024 + 3];
     let mut j = 1;
     while j < t.len() {
