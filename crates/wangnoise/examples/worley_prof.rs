@@ -1,6 +1,7 @@
 //! Profiling loop for Worley F1 points (not part of the suite): the bench's points (256 Ki
 //! random points in a 1024^2 region, cells of 32 px), unbounded and on the Wang plane, 1 thread.
-//! `cargo run --release -p wangnoise --example worley_prof -- [reps] [case] [points] [fixed]`.
+//! `cargo run --release -p wangnoise --example worley_prof -- [reps] [case] [points] [fixed]
+//! [region]` (a region of `region` px a side instead of 1024: sparse points, few shared cells).
 use std::time::Instant;
 use wangnoise::hash::SplitMix64;
 use wangnoise::noise::{WorleyMetric, WorleyOutput};
@@ -13,10 +14,11 @@ fn main() -> wangnoise::Result<()> {
     let only = args.get(2).cloned().unwrap_or_default();
     let points: f64 = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(2.0);
     let poisson = args.get(4).map(|a| a != "fixed").unwrap_or(true);
+    let region: f64 = args.get(5).and_then(|a| a.parse().ok()).unwrap_or(1024.0);
     let n = 1 << 18;
     let mut rng = SplitMix64::new(7);
-    let xs: Vec<f64> = (0..n).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 1024.0).collect();
-    let ys: Vec<f64> = (0..n).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 1024.0).collect();
+    let xs: Vec<f64> = (0..n).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * region).collect();
+    let ys: Vec<f64> = (0..n).map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * region).collect();
     let kind = NoiseKind::Worley { points, poisson, metric: WorleyMetric::Euclidean, output: WorleyOutput::F1 };
     let spec = NoiseSpec::new(kind, 32, 1);
     let tiling = TilingSpec { colors: 2, tile_size: 256, ..TilingSpec::default() };

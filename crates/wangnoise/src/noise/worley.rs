@@ -732,18 +732,32 @@ struct CountCache {
     /// Tag, and state << 32: one gather for both.
     tag_state: Vec<u64>,
     count: Vec<u32>,
+    /// Batches left to skip the cache, plus 1 ([`SKIP_AFTER_MISSES`]).
+    skip: u32,
 }
 
+/// Batches that skip [`CountCache`] after one that missed in most groups: sparse points share
+/// few cells, and there the probe and the stores cost more than the hits save.
+const SKIP_AFTER_MISSES: u32 = 15;
+
 impl CountCache {
-    /// The slots for the noise of `seed` and threshold `g`, emptied if they were another's.
-    fn slots(&mut self, seed: u32, g: f32) -> (&mut [u64; SLOTS], &mut [u32; SLOTS]) {
+    /// Whether a batch of the noise of `seed` and threshold `g` uses the cache (emptied first
+    /// if it held another noise's counts).
+    fn begin(&mut self, seed: u32, g: f32) -> bool {
         if self.owner != Some((seed, g.to_bits())) {
             self.tag_state.clear();
             self.tag_state.resize(SLOTS, NO_TAG as u64);
             self.count.clear();
             self.count.resize(SLOTS, 0);
             self.owner = Some((seed, g.to_bits()));
+            self.skip = 0;
         }
+        self.skip = self.skip.saturating_sub(1);
+        self.skip == 0
+    }
+
+    /// The slots, for the noise of the last [`CountCache::begin`].
+    fn slots(&mut self) -> (&mut [u64; SLOTS], &mut [u32; SLOTS]) {
         ((&mut self.tag_state[..]).try_into().unwrap(), (&mut self.count[..]).try_into().unwrap())
     }
 }
@@ -807,16 +821,22 @@ fn f1_points_kernel(
         }
         Some(g) => {
             let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
-            let (ts, tc) = s.counts.slots(p.seed, g);
-            let hit = &mut s.hit[..total];
-            probe_counts(ts, tc, kx, ky, hit, count, state);
-            s.missed.resize(groups, 0);
-            let mut missed = 0;
-            for gi in 0..groups {
-                s.missed[missed] = gi as u32;
-                missed += (group(hit, gi).iter().fold(1, |a, &h| a & h) == 0) as usize;
+            let cached = s.counts.begin(p.seed, g);
+            s.missed.clear();
+            if cached {
+                let (ts, tc) = s.counts.slots();
+                let hit = &mut s.hit[..total];
+                probe_counts(ts, tc, kx, ky, hit, count, state);
+                s.missed.resize(groups, 0);
+                let mut missed = 0;
+                for gi in 0..groups {
+                    s.missed[missed] = gi as u32;
+                    missed += (group(hit, gi).iter().fold(1, |a, &h| a & h) == 0) as usize;
+                }
+                s.missed.truncate(missed);
+            } else {
+                s.missed.extend(0..groups as u32);
             }
-            s.missed.truncate(missed);
             s.active.clear();
             for &gi in &s.missed {
                 let gi = gi as usize;
@@ -857,7 +877,11 @@ fn f1_points_kernel(
                 s.next.truncate(len);
                 std::mem::swap(&mut s.active, &mut s.next);
             }
-            for &gi in &s.missed {
+            if cached && s.missed.len() * 2 > groups {
+                s.counts.skip = SKIP_AFTER_MISSES + 1;
+            }
+            let (ts, tc) = s.counts.slots();
+            for &gi in if cached { &s.missed[..] } else { &[] } {
                 let gi = gi as usize;
                 let (st, ct) = (group(state, gi), group(count, gi));
                 for l in 0..LANES {
@@ -1270,24 +1294,24 @@ mod tests {
         let mut p = Points::default();
         p.split(&xs, &ys, 1.0);
         let m = TileMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
+        fn check<A: Address2>(noise: &WorleyNoise, a: &A, p: &Points, level: crate::simd::Level) {
+            let want: Vec<f32> = (0..p.len()).map(|k| noise.eval(a, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]])).collect();
+            let mut got = vec![0.0; p.len()];
+            // Enough batches that the cache is probed again after a batch of misses, and fills.
+            for _ in 0..2 * SKIP_AFTER_MISSES {
+                noise.eval_many_at(level, a, p, &mut got);
+                for k in 0..p.len() {
+                    assert_eq!(got[k].to_bits(), want[k].to_bits(), "{noise:?} {level:?} point {k}");
+                }
+            }
+        }
         for level in crate::simd::available() {
             for (points, seed) in [(2.0, 5), (2.0, 6), (0.5, 6), (9.0, 6), (2.0, 5)] {
                 let noise = WorleyNoise::new(points, true, WorleyMetric::Euclidean, WorleyOutput::F1, seed).unwrap();
                 let plane =
                     Wang::new(PlaneColors::new(m.clone()), 4 * noise.reach, noise.reach, noise.reach()).unwrap();
-                for _ in 0..2 {
-                    let mut got = vec![0.0; n];
-                    noise.eval_many_at(level, &Unbounded, &p, &mut got);
-                    for k in 0..n {
-                        let want = noise.eval(&Unbounded, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
-                        assert_eq!(got[k].to_bits(), want.to_bits(), "{level:?} {points} {seed} point {k}");
-                    }
-                    noise.eval_many_at(level, &plane, &p, &mut got);
-                    for k in 0..n {
-                        let want = noise.eval(&plane, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]]);
-                        assert_eq!(got[k].to_bits(), want.to_bits(), "{level:?} {points} {seed} plane point {k}");
-                    }
-                }
+                check(&noise, &Unbounded, &p, level);
+                check(&noise, &plane, &p, level);
             }
         }
     }
