@@ -667,24 +667,17 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
     }
 }
 
-/// Each lane's count and state from the cache as it is (gathers), and whether its key was there.
+/// Each lane's count and state from the cache as it is (one gather), and whether its key was
+/// there.
 #[inline(always)]
-fn probe_counts(
-    ts: &[u64; SLOTS],
-    tc: &[u32; SLOTS],
-    kx: &[i32],
-    ky: &[i32],
-    hit: &mut [u32],
-    count: &mut [u32],
-    state: &mut [u32],
-) {
+fn probe_counts(t: &[u64; SLOTS], kx: &[i32], ky: &[i32], hit: &mut [u32], count: &mut [u32], state: &mut [u32]) {
     let n = hit.len();
     let (kx, ky, count, state) = (&kx[..n], &ky[..n], &mut count[..n], &mut state[..n]);
     for i in 0..n {
         let (k, tag) = slot(kx[i], ky[i]);
-        let e = ts[k];
-        hit[i] = (e as u32 == tag) as u32;
-        (count[i], state[i]) = (tc[k], (e >> 32) as u32);
+        let e = t[k];
+        hit[i] = (e as u32 & TAG_MASK == tag) as u32;
+        (count[i], state[i]) = (e as u32 >> TAG_BITS, (e >> 32) as u32);
     }
 }
 
@@ -714,41 +707,42 @@ struct Lanes {
     counts: CountCache,
 }
 
-/// Slots of [`CountCache`]: a 64 x 64 window of keys, 48 KiB.
+/// Slots of [`CountCache`]: a 64 x 64 window of keys, 32 KiB.
 const SLOTS: usize = 4096;
 
-/// A tag no key has ([`slot`]).
-const NO_TAG: u32 = u32::MAX;
+/// Bits of an entry's tag ([`slot`]); the count (at most 1024) takes the next 11.
+const TAG_BITS: u32 = 21;
+const TAG_MASK: u32 = (1 << TAG_BITS) - 1;
 
-/// Poisson counts by cell key, per thread: each slot holds a key's tag with its generator's
-/// state after the count, and the count, in the slot of the key's low 6 bits along each axis.
-/// Points of a batch, and of the batches after it, mostly share cells, and a hit skips the
-/// cell's hash and its Poisson rounds (each group of lanes runs as many as its largest count).
-/// An entry is a pure function of its key, so a stale slot is only a miss.
-#[derive(Debug, Default)]
-struct CountCache {
-    /// The noise the entries are for: seed and threshold bits.
-    owner: Option<(u32, u32)>,
-    /// Tag, and state << 32: one gather for both.
-    tag_state: Vec<u64>,
-    count: Vec<u32>,
-    /// Batches left to skip the cache, plus 1 ([`SKIP_AFTER_MISSES`]).
-    skip: u32,
-}
+/// The tag of an empty slot, which no key has ([`slot`]).
+const NO_TAG: u32 = 1 << 20;
 
 /// Batches that skip [`CountCache`] after one that missed in most groups: sparse points share
 /// few cells, and there the probe and the stores cost more than the hits save.
 const SKIP_AFTER_MISSES: u32 = 15;
+
+/// Poisson counts by cell key, per thread: each slot holds a key's tag, its cell's count and
+/// its generator's state after the count (one u64, one gather), in the slot of the key's low 6
+/// bits along each axis. Points of a batch, and of the batches after it, mostly share cells,
+/// and a hit skips the cell's hash and its Poisson rounds (each group of lanes runs as many as
+/// its largest count). An entry is a pure function of its key, so a stale slot is only a miss.
+#[derive(Debug, Default)]
+struct CountCache {
+    /// The noise the entries are for: seed and threshold bits.
+    owner: Option<(u32, u32)>,
+    /// Tag, count << 21 and state << 32.
+    entries: Vec<u64>,
+    /// Batches left to skip the cache, plus 1 ([`SKIP_AFTER_MISSES`]).
+    skip: u32,
+}
 
 impl CountCache {
     /// Whether a batch of the noise of `seed` and threshold `g` uses the cache (emptied first
     /// if it held another noise's counts).
     fn begin(&mut self, seed: u32, g: f32) -> bool {
         if self.owner != Some((seed, g.to_bits())) {
-            self.tag_state.clear();
-            self.tag_state.resize(SLOTS, NO_TAG as u64);
-            self.count.clear();
-            self.count.resize(SLOTS, 0);
+            self.entries.clear();
+            self.entries.resize(SLOTS, NO_TAG as u64);
             self.owner = Some((seed, g.to_bits()));
             self.skip = 0;
         }
@@ -757,20 +751,20 @@ impl CountCache {
     }
 
     /// The slots, for the noise of the last [`CountCache::begin`].
-    fn slots(&mut self) -> (&mut [u64; SLOTS], &mut [u32; SLOTS]) {
-        ((&mut self.tag_state[..]).try_into().unwrap(), (&mut self.count[..]).try_into().unwrap())
+    fn slots(&mut self) -> &mut [u64; SLOTS] {
+        (&mut self.entries[..]).try_into().unwrap()
     }
 }
 
-/// The slot of a key in [`CountCache`] and its tag there: the rest of each axis, 15 bits, for
-/// keys within `±2^20` (a slot and a tag then name one key); [`NO_TAG`] for others, which are
-/// never stored.
+/// The slot of a key in [`CountCache`] and its tag there: the rest of each axis, 10 bits, for
+/// keys within `±2^15` cells (a slot and a tag then name one key); for others a tag that is
+/// never stored (nor [`NO_TAG`]), as they are not.
 #[inline(always)]
 fn slot(kx: i32, ky: i32) -> (usize, u32) {
     let (hx, hy) = (kx >> 6, ky >> 6);
-    let near = ((hx + (1 << 14)) as u32 | (hy + (1 << 14)) as u32) < 1 << 15;
-    let tag = (hx as u32 & 0x7fff) | (hy as u32 & 0x7fff) << 15;
-    ((kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6, if near { tag } else { NO_TAG - 1 })
+    let near = ((hx + (1 << 9)) as u32 | (hy + (1 << 9)) as u32) < 1 << 10;
+    let tag = (hx as u32 & 0x3ff) | (hy as u32 & 0x3ff) << 10;
+    ((kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6, if near { tag } else { NO_TAG + 1 })
 }
 
 #[inline(always)]
@@ -824,9 +818,8 @@ fn f1_points_kernel(
             let cached = s.counts.begin(p.seed, g);
             s.missed.clear();
             if cached {
-                let (ts, tc) = s.counts.slots();
                 let hit = &mut s.hit[..total];
-                probe_counts(ts, tc, kx, ky, hit, count, state);
+                probe_counts(s.counts.slots(), kx, ky, hit, count, state);
                 s.missed.resize(groups, 0);
                 let mut missed = 0;
                 for gi in 0..groups {
@@ -880,14 +873,17 @@ fn f1_points_kernel(
             if cached && s.missed.len() * 2 > groups {
                 s.counts.skip = SKIP_AFTER_MISSES + 1;
             }
-            let (ts, tc) = s.counts.slots();
+            let t = s.counts.slots();
             for &gi in if cached { &s.missed[..] } else { &[] } {
                 let gi = gi as usize;
                 let (st, ct) = (group(state, gi), group(count, gi));
                 for l in 0..LANES {
                     let (x, y) = (kx[gi * LANES + l], ky[gi * LANES + l]);
                     let (k, tag) = slot(x, y);
-                    (ts[k], tc[k]) = (tag as u64 | (st[l] as u64) << 32, ct[l]);
+                    // Far keys are not stored: their tag would name a near key's slot.
+                    if tag < NO_TAG {
+                        t[k] = (tag | ct[l] << TAG_BITS) as u64 | (st[l] as u64) << 32;
+                    }
                 }
             }
             for gi in 0..groups {
@@ -1287,8 +1283,9 @@ mod tests {
         use crate::tiling::{MappingSpec, TileMapping};
         let mut rng = SplitMix64::new(9);
         let n = 700;
-        // Some 64 cells off (the same slots), some past the keys the cache holds (2^20).
-        let shift = |k: usize| [0.0, 64.0, 3e6, -2.5e6][(k % 7).saturating_sub(3).min(3)];
+        // Some 64 cells off (the same slots), some past the keys the cache holds (2^15), two
+        // sets of those in the same slots too.
+        let shift = |k: usize| [0.0, 0.0, 0.0, 0.0, 64.0, 3e6, 3e6 + 64.0, -2.5e6][k % 8];
         let xs: Vec<f64> = (0..n).map(|k| rng.below(1 << 16) as f64 / 4096.0 + shift(k)).collect();
         let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 16) as f64 / 4096.0 - 3.0).collect();
         let mut p = Points::default();
