@@ -429,6 +429,22 @@ const OFFSETS: [[i32; 2]; 9] = {
     o
 };
 
+/// The keys of the batch kernel's lanes for cells `(i[k], j[k])` at `offsets`: the cells
+/// themselves where the addressing is the identity, else [`Address2::keys_around`] in `buf`.
+fn lane_keys<'a, A: Address2>(
+    addr: &A,
+    i: &'a [i32],
+    j: &'a [i32],
+    offsets: &[[i32; 2]],
+    buf: &'a mut BatchKeys,
+) -> Keys<'a> {
+    if A::IDENTITY {
+        return Keys { x: i, y: j, relative: true };
+    }
+    addr.keys_around(i, j, offsets, buf);
+    Keys { x: &buf.x, y: &buf.y, relative: false }
+}
+
 /// Points per pass of `eval_many` (its scratch stays in L1).
 const CHUNK: usize = 256;
 
@@ -530,8 +546,8 @@ impl WorleyNoise {
                 pad(&mut b.fy, &p.fy[r], len);
                 b.acc.clear();
                 b.acc.resize(len, f32::INFINITY);
-                addr.keys_around(&b.cx, &b.cy, &OFFSETS, &mut s.keys);
-                f1_points(level, &s.keys.x, &s.keys.y, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
+                let keys = lane_keys(addr, &b.cx, &b.cy, &OFFSETS, &mut s.keys);
+                f1_points(level, keys, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
                 for ring_r in 2..=self.reach {
                     let b = &s.chunk;
                     // Mostly no point needs the ring: a fold that vectorizes says so before the
@@ -552,18 +568,8 @@ impl WorleyNoise {
                     s.offsets.clear();
                     s.offsets.extend(ring(ring_r as i32).map(|(di, dj)| [di, dj]));
                     let sub = &mut s.sub;
-                    addr.keys_around(&sub.cx, &sub.cy, &s.offsets, &mut s.keys);
-                    f1_points(
-                        level,
-                        &s.keys.x,
-                        &s.keys.y,
-                        &s.offsets,
-                        &sub.fx,
-                        &sub.fy,
-                        params,
-                        &mut s.lanes,
-                        &mut sub.acc,
-                    );
+                    let keys = lane_keys(addr, &sub.cx, &sub.cy, &s.offsets, &mut s.keys);
+                    f1_points(level, keys, &s.offsets, &sub.fx, &sub.fy, params, &mut s.lanes, &mut sub.acc);
                     for (i, &k) in s.at.iter().enumerate() {
                         s.chunk.acc[k as usize] = sub.acc[i];
                     }
@@ -667,17 +673,57 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
     }
 }
 
+/// `st[k]`: the generator's first state for the cell of key `(kx[k], ky[k]) + d`.
+#[inline(always)]
+fn hash_keys(kx: &[i32], ky: &[i32], d: [i32; 2], seed: u32, st: &mut [u32]) {
+    let n = st.len();
+    let (kx, ky) = (&kx[..n], &ky[..n]);
+    for k in 0..n {
+        st[k] = pcg3d([kx[k].wrapping_add(d[0]) as u32, ky[k].wrapping_add(d[1]) as u32, seed])[0];
+    }
+}
+
 /// Each lane's count and state from the cache as it is (one gather), and whether its key was
 /// there.
 #[inline(always)]
-fn probe_counts(t: &[u64; SLOTS], kx: &[i32], ky: &[i32], hit: &mut [u32], count: &mut [u32], state: &mut [u32]) {
+fn probe_counts(
+    t: &[u64; SLOTS],
+    kx: &[i32],
+    ky: &[i32],
+    d: [i32; 2],
+    hit: &mut [u32],
+    count: &mut [u32],
+    state: &mut [u32],
+) {
     let n = hit.len();
     let (kx, ky, count, state) = (&kx[..n], &ky[..n], &mut count[..n], &mut state[..n]);
     for i in 0..n {
-        let (k, tag) = slot(kx[i], ky[i]);
+        let (k, tag) = slot(kx[i].wrapping_add(d[0]), ky[i].wrapping_add(d[1]));
         let e = t[k];
         hit[i] = (e as u32 & TAG_MASK == tag) as u32;
         (count[i], state[i]) = (e as u32 >> TAG_BITS, (e >> 32) as u32);
+    }
+}
+
+/// The cell keys of the batch kernel's lanes: every lane's (`relative` false; lane `o * n + k`
+/// at `o * n + k`), or each point's cell, to which the kernel adds the lane's offset (identity
+/// addressing: no key arrays written and read again).
+#[derive(Debug, Clone, Copy)]
+struct Keys<'a> {
+    x: &'a [i32],
+    y: &'a [i32],
+    relative: bool,
+}
+
+impl<'a> Keys<'a> {
+    /// The keys of offset `o`'s `n` lanes as points' keys and what to add to them.
+    #[inline(always)]
+    fn of_offset(self, o: usize, n: usize, offsets: &[[i32; 2]]) -> (&'a [i32], &'a [i32], [i32; 2]) {
+        if self.relative {
+            (&self.x[..n], &self.y[..n], offsets[o])
+        } else {
+            (&self.x[o * n..(o + 1) * n], &self.y[o * n..(o + 1) * n], [0, 0])
+        }
     }
 }
 
@@ -786,8 +832,7 @@ fn group<T>(v: &mut [T], g: usize) -> &mut [T; LANES] {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn f1_points_kernel(
-    kx: &[i32],
-    ky: &[i32],
+    keys: Keys<'_>,
     offsets: &[[i32; 2]],
     fx: &[f32],
     fy: &[f32],
@@ -797,18 +842,26 @@ fn f1_points_kernel(
 ) {
     let n = fx.len();
     let total = offsets.len() * n;
-    assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && kx.len() >= total && ky.len() >= total);
+    let keys_len = if keys.relative { n } else { total };
+    assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && keys.x.len() >= keys_len && keys.y.len() >= keys_len);
     let groups = total / LANES;
     s.state.resize(total, 0);
     s.product.resize(total, 0.0);
     s.count.resize(total, 0);
     s.most.resize(groups, 0);
     s.hit.resize(total, 0);
-    let (kx, ky, state) = (&kx[..total], &ky[..total], &mut s.state[..total]);
+    let state = &mut s.state[..total];
+    // The key of lane `l` of group `gi`.
+    let group_key = |gi: usize, l: usize| {
+        let (o, k) = (gi * LANES / n, gi * LANES % n + l);
+        let (xs, ys, d) = keys.of_offset(o, n, offsets);
+        (xs[k].wrapping_add(d[0]), ys[k].wrapping_add(d[1]))
+    };
     match p.exp_neg_mean {
         None => {
-            for i in 0..total {
-                state[i] = pcg3d([kx[i] as u32, ky[i] as u32, p.seed])[0];
+            for o in 0..offsets.len() {
+                let (xs, ys, d) = keys.of_offset(o, n, offsets);
+                hash_keys(xs, ys, d, p.seed, &mut state[o * n..(o + 1) * n]);
             }
             s.count.fill(p.count);
             s.most.fill(p.count);
@@ -818,8 +871,13 @@ fn f1_points_kernel(
             let cached = s.counts.begin(p.seed, g);
             s.missed.clear();
             if cached {
+                let t = s.counts.slots();
+                for o in 0..offsets.len() {
+                    let (xs, ys, d) = keys.of_offset(o, n, offsets);
+                    let r = o * n..(o + 1) * n;
+                    probe_counts(t, xs, ys, d, &mut s.hit[r.clone()], &mut count[r.clone()], &mut state[r]);
+                }
                 let hit = &mut s.hit[..total];
-                probe_counts(s.counts.slots(), kx, ky, hit, count, state);
                 s.missed.resize(groups, 0);
                 let mut missed = 0;
                 for gi in 0..groups {
@@ -833,11 +891,11 @@ fn f1_points_kernel(
             s.active.clear();
             for &gi in &s.missed {
                 let gi = gi as usize;
-                let (gx, gy) = (&kx[gi * LANES..(gi + 1) * LANES], &ky[gi * LANES..(gi + 1) * LANES]);
+                let key: [(i32, i32); LANES] = std::array::from_fn(|l| group_key(gi, l));
                 let (st, pr, ct) = (group(state, gi), group(product, gi), group(count, gi));
                 let mut any = false;
                 for l in 0..LANES {
-                    let s1 = lcg(pcg3d([gx[l] as u32, gy[l] as u32, p.seed])[0]);
+                    let s1 = lcg(pcg3d([key[l].0 as u32, key[l].1 as u32, p.seed])[0]);
                     st[l] = s1;
                     pr[l] = unit24(rxs_m_xs(s1));
                     ct[l] = 0;
@@ -878,7 +936,7 @@ fn f1_points_kernel(
                 let gi = gi as usize;
                 let (st, ct) = (group(state, gi), group(count, gi));
                 for l in 0..LANES {
-                    let (x, y) = (kx[gi * LANES + l], ky[gi * LANES + l]);
+                    let (x, y) = group_key(gi, l);
                     let (k, tag) = slot(x, y);
                     // Far keys are not stored: their tag would name a near key's slot.
                     if tag < NO_TAG {
@@ -1095,7 +1153,7 @@ fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, offsets: &[[i32; 2]], fx: 
 }
 
 crate::multiversion!(fn f1_points => f1_points_kernel(
-    kx: &[i32], ky: &[i32], offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes,
+    keys: Keys<'_>, offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes,
     acc: &mut [f32],
 ));
 
