@@ -506,6 +506,7 @@ struct BatchParams {
     count: u32,
     metric: WorleyMetric,
     /// Whether the level is AVX-512 (`wide::nearest`).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
 }
 
@@ -744,13 +745,21 @@ struct Lanes {
     missed: Vec<u32>,
     /// Whether each lane's cell was in `counts`.
     hit: Vec<u32>,
-    /// The compacted lanes of `wide::nearest`: state, count, point, offsets.
-    tail_state: Vec<u32>,
-    tail_count: Vec<u32>,
-    tail_point: Vec<u32>,
-    tail_x: Vec<f32>,
-    tail_y: Vec<f32>,
+    /// The compacted lanes of `wide::nearest`.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    tail: Tail,
     counts: CountCache,
+}
+
+/// Lanes compacted by `wide::nearest`: state, count, point, offsets.
+#[derive(Debug, Default)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+struct Tail {
+    state: Vec<u32>,
+    count: Vec<u32>,
+    point: Vec<u32>,
+    x: Vec<f32>,
+    y: Vec<f32>,
 }
 
 /// Slots of [`CountCache`]: a 64 x 64 window of keys, 32 KiB.
@@ -1028,10 +1037,10 @@ mod wide {
     ) {
         let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
         let point_groups = n / LANES;
-        for v in [&mut s.tail_state, &mut s.tail_count, &mut s.tail_point] {
+        for v in [&mut s.tail.state, &mut s.tail.count, &mut s.tail.point] {
             v.resize(n, 0);
         }
-        for v in [&mut s.tail_x, &mut s.tail_y] {
+        for v in [&mut s.tail.x, &mut s.tail.y] {
             v.resize(n, 0.0);
         }
         let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -1062,11 +1071,11 @@ mod wide {
                     if most > HEAD {
                         let more = _mm512_cmpgt_epu32_mask(ct, _mm512_set1_epi32(HEAD as i32));
                         let k = _mm512_add_epi32(iota, _mm512_set1_epi32((pg * LANES) as i32));
-                        _mm512_mask_compressstoreu_epi32(s.tail_state[len..].as_mut_ptr() as *mut _, more, st);
-                        _mm512_mask_compressstoreu_epi32(s.tail_count[len..].as_mut_ptr() as *mut _, more, ct);
-                        _mm512_mask_compressstoreu_epi32(s.tail_point[len..].as_mut_ptr() as *mut _, more, k);
-                        _mm512_mask_compressstoreu_ps(s.tail_x[len..].as_mut_ptr() as *mut _, more, x0);
-                        _mm512_mask_compressstoreu_ps(s.tail_y[len..].as_mut_ptr() as *mut _, more, y0);
+                        _mm512_mask_compressstoreu_epi32(s.tail.state[len..].as_mut_ptr() as *mut _, more, st);
+                        _mm512_mask_compressstoreu_epi32(s.tail.count[len..].as_mut_ptr() as *mut _, more, ct);
+                        _mm512_mask_compressstoreu_epi32(s.tail.point[len..].as_mut_ptr() as *mut _, more, k);
+                        _mm512_mask_compressstoreu_ps(s.tail.x[len..].as_mut_ptr() as *mut _, more, x0);
+                        _mm512_mask_compressstoreu_ps(s.tail.y[len..].as_mut_ptr() as *mut _, more, y0);
                         len += more.count_ones() as usize;
                     }
                 }
@@ -1076,11 +1085,11 @@ mod wide {
                 // SAFETY: masked loads and stores within the tails' `len` lanes; the points'
                 // indices are below `n`.
                 unsafe {
-                    let st = _mm512_maskz_loadu_epi32(live, s.tail_state[t..].as_ptr() as *const _);
-                    let ct = _mm512_maskz_loadu_epi32(live, s.tail_count[t..].as_ptr() as *const _);
-                    let k = _mm512_maskz_loadu_epi32(live, s.tail_point[t..].as_ptr() as *const _);
-                    let x0 = _mm512_maskz_loadu_ps(live, s.tail_x[t..].as_ptr());
-                    let y0 = _mm512_maskz_loadu_ps(live, s.tail_y[t..].as_ptr());
+                    let st = _mm512_maskz_loadu_epi32(live, s.tail.state[t..].as_ptr() as *const _);
+                    let ct = _mm512_maskz_loadu_epi32(live, s.tail.count[t..].as_ptr() as *const _);
+                    let k = _mm512_maskz_loadu_epi32(live, s.tail.point[t..].as_ptr() as *const _);
+                    let x0 = _mm512_maskz_loadu_ps(live, s.tail.x[t..].as_ptr());
+                    let y0 = _mm512_maskz_loadu_ps(live, s.tail.y[t..].as_ptr());
                     let mut best = _mm512_mask_i32gather_ps::<4>(_mm512_setzero_ps(), live, k, acc.as_ptr());
                     let most = _mm512_reduce_max_epu32(ct);
                     for m in HEAD..most {
