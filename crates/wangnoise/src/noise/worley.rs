@@ -684,6 +684,37 @@ fn hash_keys(kx: &[i32], ky: &[i32], d: [i32; 2], seed: u32, st: &mut [u32]) {
     }
 }
 
+/// [`hash_keys`] of the cells `(cx[k], cy[k]) + offsets[o]` into `st[o * n + k]`, a group of
+/// points at a time: `pcg3d`'s first products are linear in the key (`(c + d) a` is
+/// `c a + d a`, and so is the first `y z`, `z` being the seed's), so each point's part is
+/// multiplied once for its 9 offsets and each lane does 3 multiplies instead of 6. The same
+/// values, mod 2^32.
+#[inline(always)]
+fn hash_offsets(cx: &[i32], cy: &[i32], offsets: &[[i32; 2]], seed: u32, st: &mut [u32]) {
+    const A: u32 = 1664525;
+    const C: u32 = 1013904223;
+    let n = cx.len();
+    let z = seed.wrapping_mul(A).wrapping_add(C);
+    for pg in 0..n / LANES {
+        let (gx, gy) = (&cx[pg * LANES..(pg + 1) * LANES], &cy[pg * LANES..(pg + 1) * LANES]);
+        let xa: [u32; LANES] = std::array::from_fn(|l| (gx[l] as u32).wrapping_mul(A).wrapping_add(C));
+        let ya: [u32; LANES] = std::array::from_fn(|l| (gy[l] as u32).wrapping_mul(A).wrapping_add(C));
+        let yz: [u32; LANES] = std::array::from_fn(|l| ya[l].wrapping_mul(z));
+        for (o, d) in offsets.iter().enumerate() {
+            let (dx, dy) = ((d[0] as u32).wrapping_mul(A), (d[1] as u32).wrapping_mul(A));
+            let dyz = dy.wrapping_mul(z);
+            let out = &mut st[o * n + pg * LANES..o * n + (pg + 1) * LANES];
+            for l in 0..LANES {
+                let x = xa[l].wrapping_add(dx).wrapping_add(yz[l].wrapping_add(dyz));
+                let y = ya[l].wrapping_add(dy).wrapping_add(z.wrapping_mul(x));
+                let w = z.wrapping_add(x.wrapping_mul(y));
+                let (x, y, w) = (x ^ x >> 16, y ^ y >> 16, w ^ w >> 16);
+                out[l] = x.wrapping_add(y.wrapping_mul(w));
+            }
+        }
+    }
+}
+
 /// Each lane's count and state from the cache as it is (one gather), and whether its key was
 /// there.
 #[inline(always)]
@@ -868,9 +899,13 @@ fn f1_points_kernel(
     };
     match p.exp_neg_mean {
         None => {
-            for o in 0..offsets.len() {
-                let (xs, ys, d) = keys.of_offset(o, n, offsets);
-                hash_keys(xs, ys, d, p.seed, &mut state[o * n..(o + 1) * n]);
+            if keys.relative {
+                hash_offsets(&keys.x[..n], &keys.y[..n], offsets, p.seed, state);
+            } else {
+                for o in 0..offsets.len() {
+                    let (xs, ys, d) = keys.of_offset(o, n, offsets);
+                    hash_keys(xs, ys, d, p.seed, &mut state[o * n..(o + 1) * n]);
+                }
             }
             s.count.fill(p.count);
             s.most.fill(p.count);
@@ -1376,6 +1411,24 @@ mod tests {
                     Wang::new(PlaneColors::new(m.clone()), 4 * noise.reach, noise.reach, noise.reach()).unwrap();
                 check(&noise, &Unbounded, &p, level);
                 check(&noise, &plane, &p, level);
+            }
+        }
+    }
+
+    /// `hash_offsets` is `pcg3d` of each key, wrapping keys included.
+    #[test]
+    fn hash_offsets_is_pcg3d() {
+        let mut rng = SplitMix64::new(3);
+        let mut cx: Vec<i32> = (0..32).map(|_| rng.next_u64() as i32).collect();
+        let cy: Vec<i32> = (0..32).map(|_| rng.next_u64() as i32 >> (rng.below(32) as u32)).collect();
+        (cx[0], cx[1]) = (i32::MAX, i32::MIN);
+        let offsets = [[0, 0], [-1, 2], [3, -1], [-33, -33]];
+        let mut st = vec![0; 4 * 32];
+        hash_offsets(&cx, &cy, &offsets, 0x9e37_79b9, &mut st);
+        for (o, d) in offsets.iter().enumerate() {
+            for k in 0..32 {
+                let key = [cx[k].wrapping_add(d[0]) as u32, cy[k].wrapping_add(d[1]) as u32, 0x9e37_79b9];
+                assert_eq!(st[o * 32 + k], pcg3d(key)[0], "offset {d:?} point {k}");
             }
         }
     }
