@@ -149,7 +149,7 @@ pub(super) struct Pcg(pub(super) u32);
 
 /// The generator's state step.
 #[inline(always)]
-fn lcg(s: u32) -> u32 {
+const fn lcg(s: u32) -> u32 {
     s.wrapping_mul(747796405).wrapping_add(2891336453)
 }
 
@@ -429,6 +429,22 @@ const OFFSETS: [[i32; 2]; 9] = {
     o
 };
 
+/// The keys of the batch kernel's lanes for cells `(i[k], j[k])` at `offsets`: the cells
+/// themselves where the addressing is the identity, else [`Address2::keys_around`] in `buf`.
+fn lane_keys<'a, A: Address2>(
+    addr: &A,
+    i: &'a [i32],
+    j: &'a [i32],
+    offsets: &[[i32; 2]],
+    buf: &'a mut BatchKeys,
+) -> Keys<'a> {
+    if A::IDENTITY {
+        return Keys { x: i, y: j, relative: true };
+    }
+    addr.keys_around(i, j, offsets, buf);
+    Keys { x: &buf.x, y: &buf.y, relative: false }
+}
+
 /// Points per pass of `eval_many` (its scratch stays in L1).
 const CHUNK: usize = 256;
 
@@ -489,6 +505,9 @@ struct BatchParams {
     exp_neg_mean: Option<f32>,
     count: u32,
     metric: WorleyMetric,
+    /// Whether the level is AVX-512 (`wide::nearest`).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    wide: bool,
 }
 
 impl WorleyNoise {
@@ -502,8 +521,14 @@ impl WorleyNoise {
             }
             return;
         }
-        let params =
-            BatchParams { seed: self.seed, exp_neg_mean: self.exp_neg_mean, count: self.count, metric: self.metric };
+        let wide = cfg!(target_arch = "x86_64") && level == crate::simd::Level::Avx512;
+        let params = BatchParams {
+            seed: self.seed,
+            exp_neg_mean: self.exp_neg_mean,
+            count: self.count,
+            metric: self.metric,
+            wide,
+        };
         let squared = self.metric == WorleyMetric::Euclidean;
         SCRATCH.with_borrow_mut(|s| {
             for (c, out) in out.chunks_mut(CHUNK).enumerate() {
@@ -522,34 +547,30 @@ impl WorleyNoise {
                 pad(&mut b.fy, &p.fy[r], len);
                 b.acc.clear();
                 b.acc.resize(len, f32::INFINITY);
-                addr.keys_around(&b.cx, &b.cy, &OFFSETS, &mut s.keys);
-                f1_points(level, &s.keys.x, &s.keys.y, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
+                let keys = lane_keys(addr, &b.cx, &b.cy, &OFFSETS, &mut s.keys);
+                f1_points(level, keys, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
                 for ring_r in 2..=self.reach {
-                    s.at.clear();
                     let b = &s.chunk;
-                    s.at.extend((0..out.len() as u32).filter(|&k| {
-                        let k = k as usize;
-                        may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared)
-                    }));
-                    if s.at.is_empty() {
+                    // Mostly no point needs the ring: a fold that vectorizes says so before the
+                    // list is built with a branch a point.
+                    let need = |k: usize| may_improve(b.acc[k], ring_gap(ring_r, b.fx[k], b.fy[k]), squared);
+                    let (acc, fx, fy) = (&b.acc[..out.len()], &b.fx[..out.len()], &b.fy[..out.len()]);
+                    let any = acc
+                        .iter()
+                        .zip(fx)
+                        .zip(fy)
+                        .fold(false, |any, ((&a, &x), &y)| any | may_improve(a, ring_gap(ring_r, x, y), squared));
+                    if !any {
                         break;
                     }
+                    s.at.clear();
+                    s.at.extend((0..out.len() as u32).filter(|&k| need(k as usize)));
                     s.sub.gather(&s.chunk, &s.at);
                     s.offsets.clear();
                     s.offsets.extend(ring(ring_r as i32).map(|(di, dj)| [di, dj]));
                     let sub = &mut s.sub;
-                    addr.keys_around(&sub.cx, &sub.cy, &s.offsets, &mut s.keys);
-                    f1_points(
-                        level,
-                        &s.keys.x,
-                        &s.keys.y,
-                        &s.offsets,
-                        &sub.fx,
-                        &sub.fy,
-                        params,
-                        &mut s.lanes,
-                        &mut sub.acc,
-                    );
+                    let keys = lane_keys(addr, &sub.cx, &sub.cy, &s.offsets, &mut s.keys);
+                    f1_points(level, keys, &s.offsets, &sub.fx, &sub.fy, params, &mut s.lanes, &mut sub.acc);
                     for (i, &k) in s.at.iter().enumerate() {
                         s.chunk.acc[k as usize] = sub.acc[i];
                     }
@@ -653,6 +674,91 @@ fn min_distance_run_kernel(acc: &mut [f32], xs: &[f32], px: f32, dy: f32, metric
     }
 }
 
+/// `st[k]`: the generator's first state for the cell of key `(kx[k], ky[k]) + d`.
+#[inline(always)]
+fn hash_keys(kx: &[i32], ky: &[i32], d: [i32; 2], seed: u32, st: &mut [u32]) {
+    let n = st.len();
+    let (kx, ky) = (&kx[..n], &ky[..n]);
+    for k in 0..n {
+        st[k] = pcg3d([kx[k].wrapping_add(d[0]) as u32, ky[k].wrapping_add(d[1]) as u32, seed])[0];
+    }
+}
+
+/// [`hash_keys`] of the cells `(cx[k], cy[k]) + offsets[o]` into `st[o * n + k]`, a group of
+/// points at a time: `pcg3d`'s first products are linear in the key (`(c + d) a` is
+/// `c a + d a`, and so is the first `y z`, `z` being the seed's), so each point's part is
+/// multiplied once for its 9 offsets and each lane does 3 multiplies instead of 6. The same
+/// values, mod 2^32.
+#[inline(always)]
+fn hash_offsets(cx: &[i32], cy: &[i32], offsets: &[[i32; 2]], seed: u32, st: &mut [u32]) {
+    const A: u32 = 1664525;
+    const C: u32 = 1013904223;
+    let n = cx.len();
+    let z = seed.wrapping_mul(A).wrapping_add(C);
+    for pg in 0..n / LANES {
+        let (gx, gy) = (&cx[pg * LANES..(pg + 1) * LANES], &cy[pg * LANES..(pg + 1) * LANES]);
+        let xa: [u32; LANES] = std::array::from_fn(|l| (gx[l] as u32).wrapping_mul(A).wrapping_add(C));
+        let ya: [u32; LANES] = std::array::from_fn(|l| (gy[l] as u32).wrapping_mul(A).wrapping_add(C));
+        let yz: [u32; LANES] = std::array::from_fn(|l| ya[l].wrapping_mul(z));
+        for (o, d) in offsets.iter().enumerate() {
+            let (dx, dy) = ((d[0] as u32).wrapping_mul(A), (d[1] as u32).wrapping_mul(A));
+            let dyz = dy.wrapping_mul(z);
+            let out = &mut st[o * n + pg * LANES..o * n + (pg + 1) * LANES];
+            for l in 0..LANES {
+                let x = xa[l].wrapping_add(dx).wrapping_add(yz[l].wrapping_add(dyz));
+                let y = ya[l].wrapping_add(dy).wrapping_add(z.wrapping_mul(x));
+                let w = z.wrapping_add(x.wrapping_mul(y));
+                let (x, y, w) = (x ^ x >> 16, y ^ y >> 16, w ^ w >> 16);
+                out[l] = x.wrapping_add(y.wrapping_mul(w));
+            }
+        }
+    }
+}
+
+/// Each lane's count and state from the cache as it is (one gather), and whether its key was
+/// there.
+#[inline(always)]
+fn probe_counts(
+    t: &[u64; SLOTS],
+    kx: &[i32],
+    ky: &[i32],
+    d: [i32; 2],
+    hit: &mut [u32],
+    count: &mut [u32],
+    state: &mut [u32],
+) {
+    let n = hit.len();
+    let (kx, ky, count, state) = (&kx[..n], &ky[..n], &mut count[..n], &mut state[..n]);
+    for i in 0..n {
+        let (k, tag) = slot(kx[i].wrapping_add(d[0]), ky[i].wrapping_add(d[1]));
+        let e = t[k];
+        hit[i] = (e as u32 & TAG_MASK == tag) as u32;
+        (count[i], state[i]) = (e as u32 >> TAG_BITS, (e >> 32) as u32);
+    }
+}
+
+/// The cell keys of the batch kernel's lanes: every lane's (`relative` false; lane `o * n + k`
+/// at `o * n + k`), or each point's cell, to which the kernel adds the lane's offset (identity
+/// addressing: no key arrays written and read again).
+#[derive(Debug, Clone, Copy)]
+struct Keys<'a> {
+    x: &'a [i32],
+    y: &'a [i32],
+    relative: bool,
+}
+
+impl<'a> Keys<'a> {
+    /// The keys of offset `o`'s `n` lanes as points' keys and what to add to them.
+    #[inline(always)]
+    fn of_offset(self, o: usize, n: usize, offsets: &[[i32; 2]]) -> (&'a [i32], &'a [i32], [i32; 2]) {
+        if self.relative {
+            (&self.x[..n], &self.y[..n], offsets[o])
+        } else {
+            (&self.x[o * n..(o + 1) * n], &self.y[o * n..(o + 1) * n], [0, 0])
+        }
+    }
+}
+
 /// Lanes of a group in the batch kernel: cells whose generators run in lockstep.
 const LANES: usize = 16;
 
@@ -666,6 +772,85 @@ struct Lanes {
     most: Vec<u32>,
     active: Vec<u32>,
     next: Vec<u32>,
+    /// The groups with a cell not in `counts`.
+    missed: Vec<u32>,
+    /// Whether each lane's cell was in `counts`.
+    hit: Vec<u32>,
+    /// The compacted lanes of `wide::nearest`.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    tail: Tail,
+    counts: CountCache,
+}
+
+/// Lanes compacted by `wide::nearest`: state, count, point, offsets.
+#[derive(Debug, Default)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+struct Tail {
+    state: Vec<u32>,
+    count: Vec<u32>,
+    point: Vec<u32>,
+    x: Vec<f32>,
+    y: Vec<f32>,
+}
+
+/// Slots of [`CountCache`]: a 64 x 64 window of keys, 32 KiB.
+const SLOTS: usize = 4096;
+
+/// Bits of an entry's tag ([`slot`]); the count (at most 1024) takes the next 11.
+const TAG_BITS: u32 = 21;
+const TAG_MASK: u32 = (1 << TAG_BITS) - 1;
+
+/// The tag of an empty slot, which no key has ([`slot`]).
+const NO_TAG: u32 = 1 << 20;
+
+/// Batches that skip [`CountCache`] after one that missed in most groups: sparse points share
+/// few cells, and there the probe and the stores cost more than the hits save.
+const SKIP_AFTER_MISSES: u32 = 15;
+
+/// Poisson counts by cell key, per thread: each slot holds a key's tag, its cell's count and
+/// its generator's state after the count (one u64, one gather), in the slot of the key's low 6
+/// bits along each axis. Points of a batch, and of the batches after it, mostly share cells,
+/// and a hit skips the cell's hash and its Poisson rounds (each group of lanes runs as many as
+/// its largest count). An entry is a pure function of its key, so a stale slot is only a miss.
+#[derive(Debug, Default)]
+struct CountCache {
+    /// The noise the entries are for: seed and threshold bits.
+    owner: Option<(u32, u32)>,
+    /// Tag, count << 21 and state << 32.
+    entries: Vec<u64>,
+    /// Batches left to skip the cache, plus 1 ([`SKIP_AFTER_MISSES`]).
+    skip: u32,
+}
+
+impl CountCache {
+    /// Whether a batch of the noise of `seed` and threshold `g` uses the cache (emptied first
+    /// if it held another noise's counts).
+    fn begin(&mut self, seed: u32, g: f32) -> bool {
+        if self.owner != Some((seed, g.to_bits())) {
+            self.entries.clear();
+            self.entries.resize(SLOTS, NO_TAG as u64);
+            self.owner = Some((seed, g.to_bits()));
+            self.skip = 0;
+        }
+        self.skip = self.skip.saturating_sub(1);
+        self.skip == 0
+    }
+
+    /// The slots, for the noise of the last [`CountCache::begin`].
+    fn slots(&mut self) -> &mut [u64; SLOTS] {
+        (&mut self.entries[..]).try_into().unwrap()
+    }
+}
+
+/// The slot of a key in [`CountCache`] and its tag there: the rest of each axis, 10 bits, for
+/// keys within `±2^15` cells (a slot and a tag then name one key); for others a tag that is
+/// never stored (nor [`NO_TAG`]), as they are not.
+#[inline(always)]
+fn slot(kx: i32, ky: i32) -> (usize, u32) {
+    let (hx, hy) = (kx >> 6, ky >> 6);
+    let near = ((hx + (1 << 9)) as u32 | (hy + (1 << 9)) as u32) < 1 << 10;
+    let tag = (hx as u32 & 0x3ff) | (hy as u32 & 0x3ff) << 10;
+    ((kx as u32 as usize & 63) | (ky as u32 as usize & 63) << 6, if near { tag } else { NO_TAG + 1 })
 }
 
 #[inline(always)]
@@ -687,8 +872,7 @@ fn group<T>(v: &mut [T], g: usize) -> &mut [T; LANES] {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn f1_points_kernel(
-    kx: &[i32],
-    ky: &[i32],
+    keys: Keys<'_>,
     offsets: &[[i32; 2]],
     fx: &[f32],
     fy: &[f32],
@@ -698,33 +882,70 @@ fn f1_points_kernel(
 ) {
     let n = fx.len();
     let total = offsets.len() * n;
-    assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && kx.len() >= total && ky.len() >= total);
+    let keys_len = if keys.relative { n } else { total };
+    assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && keys.x.len() >= keys_len && keys.y.len() >= keys_len);
     let groups = total / LANES;
     s.state.resize(total, 0);
     s.product.resize(total, 0.0);
     s.count.resize(total, 0);
     s.most.resize(groups, 0);
-    let (kx, ky, state) = (&kx[..total], &ky[..total], &mut s.state[..total]);
-    for i in 0..total {
-        state[i] = pcg3d([kx[i] as u32, ky[i] as u32, p.seed])[0];
-    }
+    s.hit.resize(total, 0);
+    let state = &mut s.state[..total];
+    // The key of lane `l` of group `gi`.
+    let group_key = |gi: usize, l: usize| {
+        let (o, k) = (gi * LANES / n, gi * LANES % n + l);
+        let (xs, ys, d) = keys.of_offset(o, n, offsets);
+        (xs[k].wrapping_add(d[0]), ys[k].wrapping_add(d[1]))
+    };
     match p.exp_neg_mean {
         None => {
+            if keys.relative {
+                hash_offsets(&keys.x[..n], &keys.y[..n], offsets, p.seed, state);
+            } else {
+                for o in 0..offsets.len() {
+                    let (xs, ys, d) = keys.of_offset(o, n, offsets);
+                    hash_keys(xs, ys, d, p.seed, &mut state[o * n..(o + 1) * n]);
+                }
+            }
             s.count.fill(p.count);
             s.most.fill(p.count);
         }
         Some(g) => {
             let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
-            for i in 0..total {
-                let st = lcg(state[i]);
-                state[i] = st;
-                product[i] = unit24(rxs_m_xs(st));
-                count[i] = 0;
+            let cached = s.counts.begin(p.seed, g);
+            s.missed.clear();
+            if cached {
+                let t = s.counts.slots();
+                for o in 0..offsets.len() {
+                    let (xs, ys, d) = keys.of_offset(o, n, offsets);
+                    let r = o * n..(o + 1) * n;
+                    probe_counts(t, xs, ys, d, &mut s.hit[r.clone()], &mut count[r.clone()], &mut state[r]);
+                }
+                let hit = &mut s.hit[..total];
+                s.missed.resize(groups, 0);
+                let mut missed = 0;
+                for gi in 0..groups {
+                    s.missed[missed] = gi as u32;
+                    missed += (group(hit, gi).iter().fold(1, |a, &h| a & h) == 0) as usize;
+                }
+                s.missed.truncate(missed);
+            } else {
+                s.missed.extend(0..groups as u32);
             }
             s.active.clear();
-            for gi in 0..groups {
-                let pr = group(product, gi);
-                if pr.iter().fold(false, |a, &t| a | (t > g)) {
+            for &gi in &s.missed {
+                let gi = gi as usize;
+                let key: [(i32, i32); LANES] = std::array::from_fn(|l| group_key(gi, l));
+                let (st, pr, ct) = (group(state, gi), group(product, gi), group(count, gi));
+                let mut any = false;
+                for l in 0..LANES {
+                    let s1 = lcg(pcg3d([key[l].0 as u32, key[l].1 as u32, p.seed])[0]);
+                    st[l] = s1;
+                    pr[l] = unit24(rxs_m_xs(s1));
+                    ct[l] = 0;
+                    any |= pr[l] > g;
+                }
+                if any {
                     s.active.push(gi as u32);
                 }
             }
@@ -751,10 +972,37 @@ fn f1_points_kernel(
                 s.next.truncate(len);
                 std::mem::swap(&mut s.active, &mut s.next);
             }
+            if cached && s.missed.len() * 2 > groups {
+                s.counts.skip = SKIP_AFTER_MISSES + 1;
+            }
+            let t = s.counts.slots();
+            for &gi in if cached { &s.missed[..] } else { &[] } {
+                let gi = gi as usize;
+                let (st, ct) = (group(state, gi), group(count, gi));
+                for l in 0..LANES {
+                    let (x, y) = group_key(gi, l);
+                    let (k, tag) = slot(x, y);
+                    // Far keys are not stored: their tag would name a near key's slot.
+                    if tag < NO_TAG {
+                        t[k] = (tag | ct[l] << TAG_BITS) as u64 | (st[l] as u64) << 32;
+                    }
+                }
+            }
             for gi in 0..groups {
                 s.most[gi] = group(count, gi).iter().fold(0, |m, &c| m.max(c));
             }
         }
+    }
+    #[cfg(target_arch = "x86_64")]
+    if p.wide {
+        // SAFETY: `wide` only where `simd::detect` found AVX-512.
+        return unsafe {
+            match p.metric {
+                WorleyMetric::Euclidean => wide::nearest::<0>(s, n, offsets, fx, fy, acc),
+                WorleyMetric::Manhattan => wide::nearest::<1>(s, n, offsets, fx, fy, acc),
+                WorleyMetric::Chebyshev => wide::nearest::<2>(s, n, offsets, fx, fy, acc),
+            }
+        };
     }
     match p.metric {
         WorleyMetric::Euclidean => nearest::<0>(s, n, offsets, fx, fy, acc),
@@ -763,52 +1011,193 @@ fn f1_points_kernel(
     }
 }
 
-/// Feature point `m` of every lane's cell against the lane's point, `acc = min(acc, d)`
-/// (`METRIC` 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count, for
-/// every `m` below the group's largest count.
+/// [`nearest`] on AVX-512 with the long counts' lanes compacted (`vpcompressd`).
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::{group, Lanes, JUMP, LANES};
+    use std::arch::x86_64::*;
+
+    /// Rounds every group runs in place; its lanes with more points go on compacted.
+    const HEAD: u32 = 2;
+
+    /// Point `m` of each lane's cell (from the state after the count `st`) against the
+    /// lane's point at `x0, y0` (offsets already taken), folded into `best` where `m < ct`;
+    /// [`super::nearest`]'s arithmetic.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn step<const METRIC: u8>(m: u32, st: __m512i, ct: __m512i, x0: __m512, y0: __m512, best: __m512) -> __m512 {
+        let (j0, j1) = (JUMP[2 * m as usize + 1], JUMP[2 * m as usize + 2]);
+        let sx =
+            _mm512_add_epi32(_mm512_mullo_epi32(st, _mm512_set1_epi32(j0[0] as i32)), _mm512_set1_epi32(j0[1] as i32));
+        let sy =
+            _mm512_add_epi32(_mm512_mullo_epi32(st, _mm512_set1_epi32(j1[0] as i32)), _mm512_set1_epi32(j1[1] as i32));
+        let dx = _mm512_sub_ps(x0, unit24(rxs_m_xs(sx)));
+        let dy = _mm512_sub_ps(y0, unit24(rxs_m_xs(sy)));
+        let d = match METRIC {
+            0 => _mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)),
+            1 => _mm512_add_ps(_mm512_abs_ps(dx), _mm512_abs_ps(dy)),
+            _ => _mm512_max_ps(_mm512_abs_ps(dx), _mm512_abs_ps(dy)),
+        };
+        let keep = _mm512_cmpgt_epu32_mask(ct, _mm512_set1_epi32(m as i32)) & _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d, best);
+        _mm512_mask_mov_ps(best, keep, d)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn rxs_m_xs(s: __m512i) -> __m512i {
+        let sh = _mm512_add_epi32(_mm512_srli_epi32::<28>(s), _mm512_set1_epi32(4));
+        let w = _mm512_mullo_epi32(_mm512_xor_si512(_mm512_srlv_epi32(s, sh), s), _mm512_set1_epi32(277803737));
+        _mm512_xor_si512(_mm512_srli_epi32::<22>(w), w)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn unit24(w: __m512i) -> __m512 {
+        _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srli_epi32::<8>(w)), _mm512_set1_ps(1.0 / 16777216.0))
+    }
+
+    /// [`super::nearest`]: each group runs [`HEAD`] rounds (or fewer, its largest count); its
+    /// lanes with more points are compacted, per offset (so each point is in a tail at most
+    /// once: the tail's least distances go back by a gather and a scatter without conflicts),
+    /// and the tail runs its remaining rounds in whole groups, so a round of a few long counts
+    /// no longer costs a round of every lane of their groups. `min` is exact in any order.
+    #[target_feature(enable = "avx512f,avx2")]
+    pub(super) fn nearest<const METRIC: u8>(
+        s: &mut Lanes,
+        n: usize,
+        offsets: &[[i32; 2]],
+        fx: &[f32],
+        fy: &[f32],
+        acc: &mut [f32],
+    ) {
+        let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
+        let point_groups = n / LANES;
+        for v in [&mut s.tail.state, &mut s.tail.count, &mut s.tail.point] {
+            v.resize(n, 0);
+        }
+        for v in [&mut s.tail.x, &mut s.tail.y] {
+            v.resize(n, 0.0);
+        }
+        let iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        for (o, off) in offsets.iter().enumerate() {
+            let (ox, oy) = (_mm512_set1_ps(off[0] as f32), _mm512_set1_ps(off[1] as f32));
+            let mut len = 0;
+            for pg in 0..point_groups {
+                let gi = o * point_groups + pg;
+                let most = s.most[gi];
+                if most == 0 {
+                    continue;
+                }
+                let r = pg * LANES..(pg + 1) * LANES;
+                // SAFETY: whole groups of 16 lanes (`group` checks the bounds), and the tails
+                // hold `n` lanes, of which one offset fills at most `n`.
+                unsafe {
+                    let st = _mm512_loadu_si512(group(&mut s.state, gi).as_ptr() as *const _);
+                    let ct = _mm512_loadu_si512(group(&mut s.count, gi).as_ptr() as *const _);
+                    // `eval`'s offsets: (frac - o) - feature.
+                    let x0 = _mm512_sub_ps(_mm512_loadu_ps(fx[r.clone()].as_ptr()), ox);
+                    let y0 = _mm512_sub_ps(_mm512_loadu_ps(fy[r.clone()].as_ptr()), oy);
+                    let a = group(acc, pg).as_mut_ptr();
+                    let mut best = _mm512_loadu_ps(a);
+                    for m in 0..most.min(HEAD) {
+                        best = step::<METRIC>(m, st, ct, x0, y0, best);
+                    }
+                    _mm512_storeu_ps(a, best);
+                    if most > HEAD {
+                        let more = _mm512_cmpgt_epu32_mask(ct, _mm512_set1_epi32(HEAD as i32));
+                        let k = _mm512_add_epi32(iota, _mm512_set1_epi32((pg * LANES) as i32));
+                        _mm512_mask_compressstoreu_epi32(s.tail.state[len..].as_mut_ptr() as *mut _, more, st);
+                        _mm512_mask_compressstoreu_epi32(s.tail.count[len..].as_mut_ptr() as *mut _, more, ct);
+                        _mm512_mask_compressstoreu_epi32(s.tail.point[len..].as_mut_ptr() as *mut _, more, k);
+                        _mm512_mask_compressstoreu_ps(s.tail.x[len..].as_mut_ptr() as *mut _, more, x0);
+                        _mm512_mask_compressstoreu_ps(s.tail.y[len..].as_mut_ptr() as *mut _, more, y0);
+                        len += more.count_ones() as usize;
+                    }
+                }
+            }
+            for t in (0..len).step_by(LANES) {
+                let live: __mmask16 = if len - t >= LANES { 0xffff } else { (1 << (len - t)) - 1 };
+                // SAFETY: masked loads and stores within the tails' `len` lanes; the points'
+                // indices are below `n`.
+                unsafe {
+                    let st = _mm512_maskz_loadu_epi32(live, s.tail.state[t..].as_ptr() as *const _);
+                    let ct = _mm512_maskz_loadu_epi32(live, s.tail.count[t..].as_ptr() as *const _);
+                    let k = _mm512_maskz_loadu_epi32(live, s.tail.point[t..].as_ptr() as *const _);
+                    let x0 = _mm512_maskz_loadu_ps(live, s.tail.x[t..].as_ptr());
+                    let y0 = _mm512_maskz_loadu_ps(live, s.tail.y[t..].as_ptr());
+                    let mut best = _mm512_mask_i32gather_ps::<4>(_mm512_setzero_ps(), live, k, acc.as_ptr());
+                    let most = _mm512_reduce_max_epu32(ct);
+                    for m in HEAD..most {
+                        best = step::<METRIC>(m, st, ct, x0, y0, best);
+                    }
+                    _mm512_mask_i32scatter_ps::<4>(acc.as_mut_ptr(), live, k, best);
+                }
+            }
+        }
+    }
+}
+
+/// The generator `j` steps on: state `s` becomes `JUMP[j][0] * s + JUMP[j][1]` (an LCG step is
+/// affine mod 2^32), for `j` up to the `2 * 1024 + 2` steps of a cell's last feature point.
+static JUMP: [[u32; 2]; 2 * 1024 + 3] = {
+    let mut t = [[1u32, 0]; 2 * 1024 + 3];
+    let mut j = 1;
+    while j < t.len() {
+        t[j] = [t[j - 1][0].wrapping_mul(747796405), lcg(t[j - 1][1])];
+        j += 1;
+    }
+    t
+};
+
+/// Every lane's cell's feature points against the lane's point, `acc = min(acc, d)` (`METRIC`
+/// 0: squared Euclidean, 1: Manhattan, 2: Chebyshev), masked beyond each count: a group at a
+/// time, its lanes in registers for all of its `m` below the group's largest count. Point `m`
+/// comes from the state after the count by a jump of `2m + 1` and `2m + 2` steps, so the
+/// points of a group do not wait on each other (the chain of LCG steps was 2 multiplies a
+/// point). `min` is exact in any order, so the order of the cells and points is free.
 #[inline(always)]
 fn nearest<const METRIC: u8>(s: &mut Lanes, n: usize, offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], acc: &mut [f32]) {
     let (fx, fy, acc) = (&fx[..n], &fy[..n], &mut acc[..n]);
     let point_groups = n / LANES;
-    s.active.clear();
-    s.active.extend((0..s.most.len() as u32).filter(|&gi| s.most[gi as usize] > 0));
-    let mut m = 0;
-    while !s.active.is_empty() {
-        s.next.resize(s.active.len(), 0);
-        let mut len = 0;
-        for &gi in &s.active {
-            let gi = gi as usize;
-            let (o, pg) = (gi / point_groups, gi % point_groups);
-            let (ox, oy) = (offsets[o][0] as f32, offsets[o][1] as f32);
-            let (st, ct) = (group(&mut s.state, gi), group(&mut s.count, gi));
-            let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
-            let a = group(acc, pg);
-            for l in 0..LANES {
-                let sx = lcg(st[l]);
-                let sy = lcg(sx);
-                st[l] = sy;
-                // `eval`'s offsets: (frac - o) - feature.
-                let dx = (gx[l] - ox) - unit24(rxs_m_xs(sx));
-                let dy = (gy[l] - oy) - unit24(rxs_m_xs(sy));
-                let d = match METRIC {
-                    0 => dx * dx + dy * dy,
-                    1 => dx.abs() + dy.abs(),
-                    _ => dx.abs().max(dy.abs()),
-                };
-                let d = if m < ct[l] { d } else { f32::INFINITY };
-                a[l] = a[l].min(d);
+    for (o, off) in offsets.iter().enumerate() {
+        let (ox, oy) = (off[0] as f32, off[1] as f32);
+        for pg in 0..point_groups {
+            let gi = o * point_groups + pg;
+            let most = s.most[gi] as usize;
+            if most == 0 {
+                continue;
             }
-            s.next[len] = gi as u32;
-            len += (s.most[gi] > m + 1) as usize;
+            let (st, ct) = (*group(&mut s.state, gi), *group(&mut s.count, gi));
+            let (gx, gy) = (&fx[pg * LANES..(pg + 1) * LANES], &fy[pg * LANES..(pg + 1) * LANES]);
+            // `eval`'s offsets: (frac - o) - feature.
+            let x0: [f32; LANES] = std::array::from_fn(|l| gx[l] - ox);
+            let y0: [f32; LANES] = std::array::from_fn(|l| gy[l] - oy);
+            let a = group(acc, pg);
+            let mut best = *a;
+            for (m, jump) in JUMP[1..2 * most + 1].chunks_exact(2).enumerate() {
+                let ([mx, cx], [my, cy]) = (jump[0], jump[1]);
+                for l in 0..LANES {
+                    let sx = st[l].wrapping_mul(mx).wrapping_add(cx);
+                    let sy = st[l].wrapping_mul(my).wrapping_add(cy);
+                    let dx = x0[l] - unit24(rxs_m_xs(sx));
+                    let dy = y0[l] - unit24(rxs_m_xs(sy));
+                    let d = match METRIC {
+                        0 => dx * dx + dy * dy,
+                        1 => dx.abs() + dy.abs(),
+                        _ => dx.abs().max(dy.abs()),
+                    };
+                    // `min` as a compare and select: neither is NaN, and a tie keeps equal bits
+                    // (no distance is -0), so it is `f32::min` in one instruction, not three.
+                    best[l] = if ((m as u32) < ct[l]) & (d < best[l]) { d } else { best[l] };
+                }
+            }
+            *a = best;
         }
-        s.next.truncate(len);
-        std::mem::swap(&mut s.active, &mut s.next);
-        m += 1;
     }
 }
 
 crate::multiversion!(fn f1_points => f1_points_kernel(
-    kx: &[i32], ky: &[i32], offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes,
+    keys: Keys<'_>, offsets: &[[i32; 2]], fx: &[f32], fy: &[f32], p: BatchParams, s: &mut Lanes,
     acc: &mut [f32],
 ));
 
@@ -984,6 +1373,74 @@ mod tests {
                     check(&noise, &map, &p);
                 }
             }
+        }
+    }
+
+    /// `eval_many` equals `eval` where the count cache hits: points dense in a few cells,
+    /// evaluated twice, with noises of other seeds and means between (each resets the cache),
+    /// keys 64 cells apart (one slot) and keys the cache does not hold, at every SIMD level.
+    #[test]
+    fn eval_many_equals_eval_through_the_count_cache() {
+        use crate::address::{PlaneColors, Wang};
+        use crate::tiling::{MappingSpec, TileMapping};
+        let mut rng = SplitMix64::new(9);
+        let n = 700;
+        // Some 64 cells off (the same slots), some past the keys the cache holds (2^15), two
+        // sets of those in the same slots too.
+        let shift = |k: usize| [0.0, 0.0, 0.0, 0.0, 64.0, 3e6, 3e6 + 64.0, -2.5e6][k % 8];
+        let xs: Vec<f64> = (0..n).map(|k| rng.below(1 << 16) as f64 / 4096.0 + shift(k)).collect();
+        let ys: Vec<f64> = (0..n).map(|_| rng.below(1 << 16) as f64 / 4096.0 - 3.0).collect();
+        let mut p = Points::default();
+        p.split(&xs, &ys, 1.0);
+        let m = TileMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
+        fn check<A: Address2>(noise: &WorleyNoise, a: &A, p: &Points, level: crate::simd::Level) {
+            let want: Vec<f32> = (0..p.len()).map(|k| noise.eval(a, [p.cx[k], p.cy[k]], [p.fx[k], p.fy[k]])).collect();
+            let mut got = vec![0.0; p.len()];
+            // Enough batches that the cache is probed again after a batch of misses, and fills.
+            for _ in 0..2 * SKIP_AFTER_MISSES {
+                noise.eval_many_at(level, a, p, &mut got);
+                for k in 0..p.len() {
+                    assert_eq!(got[k].to_bits(), want[k].to_bits(), "{noise:?} {level:?} point {k}");
+                }
+            }
+        }
+        for level in crate::simd::available() {
+            for (points, seed) in [(2.0, 5), (2.0, 6), (0.5, 6), (9.0, 6), (2.0, 5)] {
+                let noise = WorleyNoise::new(points, true, WorleyMetric::Euclidean, WorleyOutput::F1, seed).unwrap();
+                let plane =
+                    Wang::new(PlaneColors::new(m.clone()), 4 * noise.reach, noise.reach, noise.reach()).unwrap();
+                check(&noise, &Unbounded, &p, level);
+                check(&noise, &plane, &p, level);
+            }
+        }
+    }
+
+    /// `hash_offsets` is `pcg3d` of each key, wrapping keys included.
+    #[test]
+    fn hash_offsets_is_pcg3d() {
+        let mut rng = SplitMix64::new(3);
+        let mut cx: Vec<i32> = (0..32).map(|_| rng.next_u64() as i32).collect();
+        let cy: Vec<i32> = (0..32).map(|_| rng.next_u64() as i32 >> (rng.below(32) as u32)).collect();
+        (cx[0], cx[1]) = (i32::MAX, i32::MIN);
+        let offsets = [[0, 0], [-1, 2], [3, -1], [-33, -33]];
+        let mut st = vec![0; 4 * 32];
+        hash_offsets(&cx, &cy, &offsets, 0x9e37_79b9, &mut st);
+        for (o, d) in offsets.iter().enumerate() {
+            for k in 0..32 {
+                let key = [cx[k].wrapping_add(d[0]) as u32, cy[k].wrapping_add(d[1]) as u32, 0x9e37_79b9];
+                assert_eq!(st[o * 32 + k], pcg3d(key)[0], "offset {d:?} point {k}");
+            }
+        }
+    }
+
+    /// The jump table steps the generator as `lcg` does.
+    #[test]
+    fn jumps_step_the_generator() {
+        let s = 0x1234_5678u32;
+        let mut t = s;
+        for (j, &[a, c]) in JUMP.iter().enumerate() {
+            assert_eq!(a.wrapping_mul(s).wrapping_add(c), t, "{j} steps");
+            t = lcg(t);
         }
     }
 
