@@ -1,14 +1,13 @@
 //! GPU performance on whatever adapter wgpu finds (lavapipe in this project's CI), ratios in
 //! one run: sampling a Wang map against `textureSample` and `textureSampleGrad` of the plain
 //! texture, once and 16 times per pixel; direct evaluation of each noise on the Wang plane by the
-//! runner's interpreter (blob) and by the specialised module `wangnoise shader` exports, with
-//! the specialised compile time; our exported Perlin against a hand-written peer (glsl-noise's
+//! specialised module `wangnoise shader` exports, with its compile time; our exported Perlin against a hand-written peer (glsl-noise's
 //! classic 2D `cnoise`, transliterated to WGSL: examples/peer_cnoise.wgsl) in the same compute
 //! harness. Wall time of submit + wait, median of the runs after a warm-up.
 //!
 //! Usage: cargo run --release -p wangnoise-gpu --example gpu_bench [-- --size 1024 --eval-size 256 --runs 7]
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use wangnoise::field::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::render_map;
 use wangnoise::tiling::MappingSpec;
@@ -61,11 +60,6 @@ fn main() {
     let side = tiling.map_side() as u32;
     let tex = gpu.map_texture(&map, side, side.trailing_zeros() + 1);
     let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
-    let blob = program.blob();
-    // The interpreter's region kernel, compiled on first use.
-    let t = Instant::now();
-    gpu.region(&blob, 0, 0, 8, 8);
-    let interpreter_compile = t.elapsed();
     let filter = if gpu.filterable_f32() { Filter::Bilinear } else { Filter::Nearest };
 
     println!("| map sampling ({filter:?}, mipmapped 512x512 R32Float) | textureSample ns/px | textureSampleGrad ns/px | Wang sampler ns/px | Wang / textureSampleGrad |");
@@ -86,21 +80,15 @@ fn main() {
         }
     }
 
-    println!("\n| direct evaluation on the Wang plane (compute) | interpreter ns/px | specialised ns/px | interpreter / specialised | specialised compile ms |");
-    println!("|---|---|---|---|---|");
+    println!("\n| direct evaluation on the Wang plane (compute) | ns/px | compile ms |");
+    println!("|---|---|---|");
     for name in ["perlin", "perlin-xor", "perlin-hash", "olano", "better-gradient", "gabor", "worley"] {
         let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 1);
         let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
-        let ti = gpu.time_region(&program.blob(), eval, eval, 2, runs);
         let s = gpu.specialised(&program);
         let ts = gpu.time_region_specialised(&s, eval, eval, 2, runs);
-        let (a, b) = (ns_per_pixel(ti, eval * eval), ns_per_pixel(ts, eval * eval));
-        println!("| {name} | {a:.1} | {b:.1} | {:.2} | {:.0} |", a / b, ms(s.compile));
+        println!("| {name} | {:.1} | {:.0} |", ns_per_pixel(ts, eval * eval), ms(s.compile));
     }
-    println!(
-        "\n(The interpreter's region kernel, shared by every noise, compiled in {:.0} ms.)",
-        ms(interpreter_compile)
-    );
 
     // Our exported WGSL include against the peer, in the same user-shader harness.
     println!("\n| in a user's compute shader ({eval}x{eval}) | compile ms | ns/px |");

@@ -6,14 +6,15 @@
 //! shader that reads a Wang map through the tile mapping. The tests prove each against the CPU
 //! library on Mesa's lavapipe (software Vulkan).
 //!
-//! One compiled pipeline serves every noise, seed and mapping: the parameters travel in a
-//! storage buffer (the *blob*, see `wangnoise_shaders::blob`), read by the interpreter
-//! (`shaders/interpret.wgsl`). [`Gpu::specialised`] compiles instead one field's specialised
-//! module, what `wangnoise shader` exports, so the tests prove that path too.
+//! Fields run on their specialised modules ([`Gpu::specialised`], [`Gpu::specialised_render`]),
+//! what `wangnoise shader` exports: every parameter a constant, so each compiles in a fraction
+//! of a second. The hash kernel reads its mapping and addressing from a storage buffer (the
+//! *blob*, see `wangnoise_shaders::blob`) through the interpreter's loaders
+//! (`shaders/interpret.wgsl`), so one pipeline tests every mapping.
 //!
-//! Modules: `compute` (the interpreter's compute kernels), `render` (the plane's fragment
-//! pipelines and the map textures), `custom` (a user's shader around an exported include),
-//! `specialised` (one field's specialised module); this file holds the device and buffers.
+//! Modules: `compute` (the hash kernel), `render` (the plane's fragment pipelines and the map
+//! textures), `custom` (a user's shader around an exported include), `specialised` (one field's
+//! specialised modules); this file holds the device and buffers.
 
 mod compute;
 mod custom;
@@ -23,7 +24,6 @@ mod volume;
 
 pub use compute::HashMode;
 use compute::{Compute, Job};
-use render::Render;
 pub use render::{downsample, Filter, Fragment, View};
 pub use specialised::{Specialised, SpecialisedRender};
 
@@ -63,7 +63,6 @@ pub struct Gpu {
     info: wgpu::AdapterInfo,
     filterable_f32: bool,
     compute: OnceLock<Compute>,
-    render: OnceLock<Render>,
 }
 
 pub(crate) const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
@@ -92,7 +91,7 @@ impl Gpu {
             ..Default::default()
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
-        Ok(Gpu { device, queue, info, filterable_f32, compute: OnceLock::new(), render: OnceLock::new() })
+        Ok(Gpu { device, queue, info, filterable_f32, compute: OnceLock::new() })
     }
 
     /// A process-wide device, created once (tests and benchmarks share it).

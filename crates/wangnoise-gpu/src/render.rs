@@ -22,7 +22,7 @@ pub enum Fragment {
     WangMulti,
     /// `samples` reads per fragment of the plain texture (`textureSampleGrad`).
     PlainMulti,
-    /// Direct evaluation of the blob's field per fragment.
+    /// Direct evaluation of the data module's field per fragment.
     Noise,
     /// The plane through the tile-aware chain sampler (`wn_texture_sample_mips_grad`) with the
     /// view's exact derivatives (`View::scale_y` for anisotropic views).
@@ -110,18 +110,7 @@ pub fn downsample(img: &[f32], side: usize) -> Vec<f32> {
 }
 
 impl Gpu {
-    pub(crate) fn render(&self) -> &Render {
-        self.render.get_or_init(|| {
-            let blob = wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            };
-            self.render_state(wangnoise_shaders::render_module(), blob)
-        })
-    }
-
-    /// A render module and its layout: binding 0 (the blob, or a specialised module's tables)
+    /// A render module and its layout: binding 0 (a specialised module's tables)
     /// of type `data`, the view, the map and its sampler.
     pub(crate) fn render_state(&self, src: String, data: wgpu::BindingType) -> Render {
         {
@@ -223,35 +212,6 @@ impl Gpu {
         tex
     }
 
-    /// Renders `frag` into a `view.width x view.height` R32Float target and reads it back.
-    /// `map` is the texture the Wang/plain fragments read (`map_side` pixels square).
-    pub fn render_plane(
-        &self,
-        frag: Fragment,
-        blob: &[u32],
-        map: &wgpu::Texture,
-        map_side: u32,
-        view: &View,
-    ) -> Vec<f32> {
-        self.render_plane_stretched(frag, blob, map, map_side, view, 0.0)
-    }
-
-    /// As [`Gpu::render_plane`], with `scale_y` plane pixels per target pixel down (0: the
-    /// view's `scale`): anisotropic views of `Fragment::WangMips`.
-    pub fn render_plane_stretched(
-        &self,
-        frag: Fragment,
-        blob: &[u32],
-        map: &wgpu::Texture,
-        map_side: u32,
-        view: &View,
-        scale_y: f32,
-    ) -> Vec<f32> {
-        let (target, bind) = self.render_setup(blob, map, map_side, view, scale_y);
-        let enc = self.encode_render(frag, &target, &bind, 1);
-        self.read_target(enc, &target, view)
-    }
-
     /// A single-channel chain as an R32Float texture with its levels as given (`levels[l]` of
     /// `width >> l` by `side >> l` texels, `width` the map's `V K^2 S` with tile variants:
     /// `wangnoise::raster::MipChain::levels`).
@@ -282,33 +242,6 @@ impl Gpu {
             );
         }
         tex
-    }
-
-    /// Median wall time of one render of `frag`, over `runs` runs after `warmup`.
-    pub fn time_render(
-        &self,
-        frag: Fragment,
-        blob: &[u32],
-        map: &wgpu::Texture,
-        map_side: u32,
-        view: &View,
-        warmup: u32,
-        runs: u32,
-    ) -> Duration {
-        let (target, bind) = self.render_setup(blob, map, map_side, view, 0.0);
-        self.median_submit(warmup, runs, || self.encode_render(frag, &target, &bind, 1))
-    }
-
-    pub(crate) fn render_setup(
-        &self,
-        blob: &[u32],
-        map: &wgpu::Texture,
-        map_side: u32,
-        view: &View,
-        scale_y: f32,
-    ) -> (wgpu::Texture, wgpu::BindGroup) {
-        let blob_buf = self.storage("blob", blob);
-        self.render_setup_with(self.render(), blob_buf.as_entire_binding(), map, map_side, view, scale_y)
     }
 
     /// The target and bind group of a render of `r` with `data` at binding 0.
@@ -390,10 +323,6 @@ impl Gpu {
         })
     }
 
-    pub(crate) fn pipeline(&self, f: Fragment) -> &wgpu::RenderPipeline {
-        self.pipeline_of(self.render(), f)
-    }
-
     pub(crate) fn pipeline_of<'a>(&self, r: &'a Render, f: Fragment) -> &'a wgpu::RenderPipeline {
         r.pipelines[f as usize]
             .get_or_init(|| self.render_pipeline(&r.pipeline_layout, &r.module, "wn_fullscreen_vs", f.entry()))
@@ -432,16 +361,6 @@ impl Gpu {
             multiview_mask: None,
             cache: None,
         })
-    }
-
-    pub(crate) fn encode_render(
-        &self,
-        frag: Fragment,
-        target: &wgpu::Texture,
-        bind: &wgpu::BindGroup,
-        passes: u32,
-    ) -> wgpu::CommandEncoder {
-        self.encode_render_with(self.pipeline(frag), target, bind, passes)
     }
 
     pub(crate) fn encode_render_with(

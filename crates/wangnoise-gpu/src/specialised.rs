@@ -1,7 +1,7 @@
 //! The specialised path on the device: a field's own compute module (what `wangnoise shader`
 //! exports, `wangnoise_shaders::specialise`: every parameter a constant, tables from an R32Uint
-//! texture at `@group(0) @binding(0)`), with the runner's point and region kernels. The tests
-//! prove it against the CPU as they prove the interpreter; the benchmark times its compile.
+//! texture at `@group(0) @binding(0)`), with the runner's point and region kernels, and its
+//! render module. The tests prove them against the CPU; the benchmark times their compile.
 
 use crate::{Fragment, Gpu, Job, View};
 use std::time::{Duration, Instant};

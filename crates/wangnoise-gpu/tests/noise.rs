@@ -1,8 +1,7 @@
 //! Invariant 8 (docs/design.md), values: every noise, under every addressing, and fBm, evaluated on
 //! the GPU equals the CPU within 1e-5 (f32) at random points; the GPU map equals the CPU map;
-//! a region of the plane evaluated directly on the GPU equals the CPU's. Each on both paths:
-//! the runner's interpreter (blob) and the specialised module `wangnoise shader` exports
-//! (constants, tables from a texture).
+//! a region of the plane evaluated directly on the GPU equals the CPU's. Each on the specialised
+//! module `wangnoise shader` exports (constants, tables from a texture).
 
 mod common;
 use common::{gpu, Rng};
@@ -10,7 +9,7 @@ use wangnoise::field::{Field, Fractal, FractalMode, NoiseKind, NoiseSpec, Render
 use wangnoise::noise::{Gradients2, PerlinTable, WorleyMetric, WorleyOutput};
 use wangnoise::raster::{render_map, render_region};
 use wangnoise::tiling::MappingSpec;
-use wangnoise_gpu::{build_blob, lower, GpuAddressing, GpuProgram, MappingParams};
+use wangnoise_gpu::{lower, GpuAddressing, MappingParams};
 
 const TOL: f32 = 1e-5;
 
@@ -51,24 +50,20 @@ fn addressings(kind: &NoiseKind) -> Vec<(&'static str, GpuAddressing)> {
     ]
 }
 
-/// Largest |GPU - CPU| of the field at `n` random points within `r` pixels of the origin, over
-/// the interpreter and the specialised module.
+/// Largest |GPU - CPU| of the field at `n` random points within `r` pixels of the origin, on
+/// the specialised module.
 fn max_error(spec: &NoiseSpec, a: &GpuAddressing, m: &MappingParams, n: usize, r: f32, seed: u64) -> (f32, usize) {
     let g = gpu().unwrap();
     let program = lower(spec, a, m).unwrap();
     let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
     let mut rng = Rng::new(seed);
     let pts: Vec<[f32; 2]> = (0..n).map(|_| [(rng.unit() * 2.0 - 1.0) * r, (rng.unit() * 2.0 - 1.0) * r]).collect();
-    let interpreted = g.points(&program.blob(), &pts);
     let specialised = g.points_specialised(&g.specialised(&program), &pts);
     let mut worst = (0.0f32, 0);
     for (i, p) in pts.iter().enumerate() {
-        let want = field.sample(p[0] as f64, p[1] as f64);
-        for got in [interpreted[i], specialised[i]] {
-            let e = (got - want).abs();
-            if !(e <= worst.0) {
-                worst = (e, i);
-            }
+        let e = (specialised[i] - field.sample(p[0] as f64, p[1] as f64)).abs();
+        if !(e <= worst.0) {
+            worst = (e, i);
         }
     }
     (worst.0, worst.1)
@@ -111,10 +106,9 @@ fn cell_ids_agree_except_at_ties() {
     let field = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
     let mut rng = Rng::new(8);
     let pts: Vec<[f32; 2]> = (0..20000).map(|_| [(rng.unit() - 0.5) * 4000.0, (rng.unit() - 0.5) * 4000.0]).collect();
-    for got in [g.points(&program.blob(), &pts), g.points_specialised(&g.specialised(&program), &pts)] {
-        let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
-        assert!(bad <= 4, "{bad} of 20000 cell ids differ");
-    }
+    let got = g.points_specialised(&g.specialised(&program), &pts);
+    let bad = pts.iter().zip(&got).filter(|(p, v)| field.sample(p[0] as f64, p[1] as f64) != **v).count();
+    assert!(bad <= 4, "{bad} of 20000 cell ids differ");
 }
 
 #[test]
@@ -184,9 +178,7 @@ fn non_power_of_two_cells_within_tolerance() {
 }
 
 /// The GPU map (compute shader) equals the CPU map; a plane region evaluated directly on the
-/// GPU equals the CPU's. The whole maps (16 Ki to 121 Ki pixels) run on the specialised module
-/// only: on the interpreter they took most of this file's time on lavapipe, and the region of
-/// the plane below (6 Ki pixels) proves the interpreter for every noise.
+/// GPU equals the CPU's.
 #[test]
 fn gpu_map_and_plane_region_equal_the_cpu() {
     let Some(g) = gpu() else { return };
@@ -207,30 +199,22 @@ fn gpu_map_and_plane_region_equal_the_cpu() {
         let (x0, y0, w, h) = (-150, 77, 96, 64);
         let cpu = render_region(&field, x0, y0, w, h, RenderPath::Optimized, None);
         let program = lower(&spec, &a, &m).unwrap();
-        let interpreted = g.region(&program.blob(), x0 as i32, y0 as i32, w as u32, h as u32);
-        let specialised = g.region_specialised(&g.specialised(&program), x0 as i32, y0 as i32, w as u32, h as u32);
-        for (path, gpu_plane) in [("interpreted", interpreted), ("specialised", specialised)] {
-            let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-            assert!(e <= TOL, "{name}: {path} plane region differs by {e}");
-        }
+        let gpu_plane = g.region_specialised(&g.specialised(&program), x0 as i32, y0 as i32, w as u32, h as u32);
+        let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        assert!(e <= TOL, "{name}: plane region differs by {e}");
     }
 }
 
-/// The CPU's Wang-plane region of 96x64 pixels from (-150, 77), the lowered program, and the
-/// interpreter's largest difference from it.
-fn plane_region(
-    g: &wangnoise_gpu::Gpu,
-    spec: &NoiseSpec,
-    t: TilingSpec,
-    m: &MappingParams,
-) -> (Vec<f32>, GpuProgram, f32) {
+/// The CPU's Wang-plane region of 96x64 pixels from (-150, 77) and the specialised module's
+/// largest difference from it.
+fn plane_region(g: &wangnoise_gpu::Gpu, spec: &NoiseSpec, t: TilingSpec, m: &MappingParams) -> (Vec<f32>, f32) {
     let a = GpuAddressing::WangPlane(t);
     let field = Field::new(spec, &a.cpu(&m.build().unwrap())).unwrap();
     let cpu = render_region(&field, -150, 77, 96, 64, RenderPath::Optimized, None);
     let program = lower(spec, &a, m).unwrap();
-    let gpu_plane = g.region(&program.blob(), -150, 77, 96, 64);
+    let gpu_plane = g.region_specialised(&g.specialised(&program), -150, 77, 96, 64);
     let e = cpu.iter().zip(&gpu_plane).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-    (cpu, program, e)
+    (cpu, e)
 }
 
 /// Corner tiles (issue 16): the GPU's keys of corner zones (by vertex color) and edges (by
@@ -256,11 +240,12 @@ fn corner_tiles_equal_the_cpu() {
                 let a = GpuAddressing::WangMap(t);
                 let f = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
                 let cpu = render_map(&f, &t, RenderPath::Optimized, None);
-                let gpu_map = g.generate_map(&build_blob(&spec, &a, &m).unwrap());
+                let (w, h) = (t.map_width() as u32, t.map_side() as u32);
+                let gpu_map = g.region_specialised(&g.specialised(&lower(&spec, &a, &m).unwrap()), 0, 0, w, h);
                 let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
                 assert!(cpu.len() == gpu_map.len() && e <= TOL, "{name} K={k}: corner map differs by {e}");
             }
-            let (cpu, _, e) = plane_region(g, &spec, t, &m);
+            let (cpu, e) = plane_region(g, &spec, t, &m);
             assert!(e <= TOL, "{name} K={k}: corner plane region differs by {e}");
             // Non-trivial: the edge-tile field differs on the same region.
             let edge = Field::new(
@@ -295,18 +280,15 @@ fn tile_variants_equal_the_cpu() {
             let (e, at) = max_error(&spec, &a, &m, 1000, 1500.0, rng.next_u64());
             assert!(e <= TOL, "{name} V={v} {a:?}: max |GPU - CPU| = {e} (point {at})");
         }
-        let (cpu, program, e) = plane_region(g, &spec, t, &m);
+        let (_, e) = plane_region(g, &spec, t, &m);
         assert!(e <= TOL, "{name} V={v}: plane region differs by {e}");
-        // The specialised module and the whole map once (each costs seconds on lavapipe).
+        // The whole map once.
         if name == "perlin" {
-            let specialised = g.region_specialised(&g.specialised(&program), -150, 77, 96, 64);
-            let e = cpu.iter().zip(&specialised).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-            assert!(e <= TOL, "{name} V={v}: specialised plane region differs by {e}");
             let a = GpuAddressing::WangMap(t);
             let f = Field::new(&spec, &a.cpu(&m.build().unwrap())).unwrap();
             let cpu = render_map(&f, &t, RenderPath::Optimized, None);
             let (w, h) = (t.map_width() as u32, t.map_side() as u32);
-            let gpu_map = g.region(&build_blob(&spec, &a, &m).unwrap(), 0, 0, w, h);
+            let gpu_map = g.region_specialised(&g.specialised(&lower(&spec, &a, &m).unwrap()), 0, 0, w, h);
             let e = cpu.iter().zip(&gpu_map).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
             assert!(cpu.len() == gpu_map.len() && e <= TOL, "{name}: variant map differs by {e}");
         }

@@ -8,13 +8,18 @@ use common::gpu;
 use wangnoise::field::{Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::raster::{render_map, render_region, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileKind};
-use wangnoise_gpu::{build_blob, downsample, lower, Filter, Fragment, GpuAddressing, MappingParams, View};
+use wangnoise_gpu::{downsample, lower, Filter, Fragment, Gpu, GpuAddressing, GpuProgram, MappingParams, View};
 
 struct Case {
     tiling: TilingSpec,
     mapping: MappingParams,
     map: Vec<f32>,
-    blob: Vec<u32>,
+    program: GpuProgram,
+}
+
+/// `frag` rendered over the specialised render module of `program` (what an export runs).
+fn render(g: &Gpu, frag: Fragment, program: &GpuProgram, map: &wgpu::Texture, side: u32, view: &View) -> Vec<f32> {
+    g.render_plane_specialised(&g.specialised_render(program), frag, map, side, view, 0.0)
 }
 
 fn case(k: u32, tile: u32, mapping: MappingSpec, seed: u32) -> Case {
@@ -28,8 +33,8 @@ fn case_of(kind: TileKind, k: u32, tile: u32, mapping: MappingSpec, seed: u32) -
     let a = GpuAddressing::WangMap(tiling);
     let field = Field::new(&spec, &a.cpu(&mapping.build().unwrap())).unwrap();
     let map = render_map(&field, &tiling, RenderPath::Optimized, None);
-    let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
-    Case { tiling, mapping, map, blob }
+    let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+    Case { tiling, mapping, map, program }
 }
 
 /// A view of `width x height` plane pixels from `(x0, y0)`, one a target pixel, nearest.
@@ -59,7 +64,7 @@ fn nearest_plane_equals_the_cpu_for_every_mapping() {
         let tex = g.map_texture(&c.map, side, 1);
         let (x0, y0) = (-5 * tile as i32 - 7, 3 * tile as i32 + 5);
         let view = nearest_view(x0, y0, 160, 96);
-        let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+        let got = render(g, Fragment::Wang, &c.program, &tex, side, &view);
         let cpu_mapping = c.mapping.build().unwrap();
         let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
         let want = s.region(x0 as i64, y0 as i64, 160, 96);
@@ -84,7 +89,7 @@ fn bilinear_case(g: &wangnoise_gpu::Gpu, c: Case) {
     let (x0, y0) = (-100.25f32, 37.75f32);
     let (w, h) = (192u32, 128u32);
     let view = View { origin: [x0, y0], scale: 1.0, width: w, height: h, filter: Filter::Bilinear, samples: 1 };
-    let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+    let got = render(g, Fragment::Wang, &c.program, &tex, side, &view);
     let cpu_mapping = c.mapping.build().unwrap();
     let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
     let mut worst = 0.0f32;
@@ -112,7 +117,7 @@ fn explicit_gradients_select_the_true_mip_level_at_tile_borders() {
     let (w, h) = (96u32, 80u32);
     let view =
         View { origin: [x0 as f32, y0 as f32], scale: 2.0, width: w, height: h, filter: Filter::Nearest, samples: 1 };
-    let got = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+    let got = render(g, Fragment::Wang, &c.program, &tex, side, &view);
     let mip1 = downsample(&c.map, side as usize);
     let cpu_mapping = c.mapping.build().unwrap();
     let s = WangSampler::new(&c.map, 1, &c.tiling, &cpu_mapping).unwrap();
@@ -141,14 +146,14 @@ fn direct_evaluation_in_a_fragment_shader_equals_the_cpu_plane() {
         let tex = g.map_texture(&c.map, side, 1);
         let (x0, y0) = (-40i32, 200i32);
         let view = nearest_view(x0, y0, 128, 64);
-        let got = g.render_plane(Fragment::Noise, &c.blob, &tex, side, &view);
+        let got = render(g, Fragment::Noise, &c.program, &tex, side, &view);
         let spec = NoiseSpec::new(NoiseKind::by_name("perlin-xor").unwrap(), 8, 8);
         let field = Field::new(&spec, &GpuAddressing::WangPlane(c.tiling).cpu(&c.mapping.build().unwrap())).unwrap();
         let want = render_region(&field, x0 as i64, y0 as i64, 128, 64, RenderPath::Optimized, None);
         let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5, "{kind} K={k}: {worst}");
         // And the map read through the mapping gives the same plane (invariant 1, docs/design.md).
-        let through_map = g.render_plane(Fragment::Wang, &c.blob, &tex, side, &view);
+        let through_map = render(g, Fragment::Wang, &c.program, &tex, side, &view);
         let worst = through_map.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5, "{kind} K={k}: map through the mapping vs direct: {worst}");
     }
@@ -171,16 +176,16 @@ fn variant_maps_equal_the_cpu() {
         let cpu_mapping = mapping.build().unwrap();
         let field = Field::new(&spec, &GpuAddressing::WangMap(tiling).cpu(&cpu_mapping)).unwrap();
         let map = render_map(&field, &tiling, RenderPath::Optimized, None);
-        let blob = build_blob(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
+        let program = lower(&spec, &GpuAddressing::WangPlane(tiling), &mapping).unwrap();
         let side = tiling.map_side() as u32;
         let tex = g.map_texture_rect(&map, tiling.map_width() as u32, side);
         let s = WangSampler::new(&map, 1, &tiling, &cpu_mapping).unwrap();
         let (x0, y0, w, h) = (-93i32, 41i32, 160u32, 96u32);
-        let got = g.render_plane(Fragment::Wang, &blob, &tex, side, &nearest_view(x0, y0, w, h));
+        let got = render(g, Fragment::Wang, &program, &tex, side, &nearest_view(x0, y0, w, h));
         let want = s.region(x0 as i64, y0 as i64, w as usize, h as usize);
         let bad = got.iter().zip(&want).filter(|(a, b)| a != b).count();
         assert_eq!(bad, 0, "{kind} K={k} V={v} {m}: {bad} of {} pixels differ", want.len());
-        let direct = g.render_plane(Fragment::Noise, &blob, &tex, side, &nearest_view(x0, y0, w, h));
+        let direct = render(g, Fragment::Noise, &program, &tex, side, &nearest_view(x0, y0, w, h));
         let worst = direct.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5, "{kind} K={k} V={v} {m}: direct vs the map through the mapping: {worst}");
         let view = View {
@@ -188,7 +193,7 @@ fn variant_maps_equal_the_cpu() {
             filter: Filter::Bilinear,
             ..nearest_view(x0, y0, w, h)
         };
-        let got = g.render_plane(Fragment::Wang, &blob, &tex, side, &view);
+        let got = render(g, Fragment::Wang, &program, &tex, side, &view);
         let mut worst = 0.0f32;
         for j in 0..h {
             for i in 0..w {

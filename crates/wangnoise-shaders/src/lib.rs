@@ -166,12 +166,6 @@ pub fn compute_module() -> String {
     concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &KERNELS, &KERNELS_HASH]))
 }
 
-/// The runner's render module: blob in a storage buffer, the library, the interpreter, the
-/// render entries.
-pub fn render_module() -> String {
-    concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &RENDER]))
-}
-
 /// A compute module over a specialised data module (`data`, from [`specialise`] with its
 /// tables at `@group(0) @binding(0)`): the library (the parts `uses` keeps) and the point and
 /// region kernels.
@@ -191,7 +185,6 @@ mod tests {
     #[test]
     fn runner_modules_validate() {
         validate_wgsl(&compute_module()).unwrap();
-        validate_wgsl(&render_module()).unwrap();
     }
 
     #[test]
