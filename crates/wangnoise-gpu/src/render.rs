@@ -65,7 +65,7 @@ pub struct View {
 
 impl View {
     /// Plane pixels per target pixel down, where it differs from `scale` (anisotropic views of
-    /// `Fragment::WangMips`); set with [`Gpu::render_plane_stretched`].
+    /// `Fragment::WangMips`); set with [`Gpu::render_plane_specialised`].
     fn uniform(&self, map_side: u32, scale_y: f32) -> ViewUniform {
         ViewUniform {
             origin: self.origin,

@@ -192,7 +192,10 @@ impl Gpu {
         SpecialisedRender { render: self.render_state(src, tables), tables: self.table_texture(program) }
     }
 
-    /// As [`Gpu::render_plane_stretched`], over a specialised render module.
+    /// Renders `frag` over a specialised render module into a `view.width x view.height`
+    /// R32Float target and reads it back; `map` is the texture the Wang and plain fragments read
+    /// (`map_side` pixels high), `scale_y` plane pixels per target pixel down (0: the view's
+    /// `scale`; anisotropic views of `Fragment::WangMips`).
     pub fn render_plane_specialised(
         &self,
         s: &SpecialisedRender,
@@ -208,8 +211,8 @@ impl Gpu {
         self.read_target(self.encode_render_with(pipeline, &target, &bind, 1), &target, view)
     }
 
-    /// A render of `frag` over the specialised module of `program`, as [`Gpu::time_render`]:
-    /// the wall time of compiling its pipeline, and the median frame.
+    /// A render of `frag` over the specialised module of `program`: the wall time of compiling
+    /// its pipeline, and the median frame of `runs` after `warmup`.
     #[allow(clippy::too_many_arguments)]
     pub fn time_render_specialised(
         &self,
