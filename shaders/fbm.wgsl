@@ -6,8 +6,7 @@
 // shape = identity (fBm) or abs (turbulence), amp_o = gain^o and norm = 1 / sum amp_o.
 //
 // The data module defines the field itself, wn_noise(p) and wn_noise_pixel(px), from the
-// helpers below: a specialised shader unrolls its octaves with constant parameters; the
-// runner's interpreter (interpret.wgsl) loops over the layers of its blob.
+// helpers below: a specialised shader unrolls its octaves with constant parameters.
 // ---------------------------------------------------------------------------------------------
 
 // A coordinate split into its cell and the offset inside it, in cell units.

@@ -1,10 +1,12 @@
 // ---------------------------------------------------------------------------------------------
-// interpret.wgsl: the runner's data module (crates/wangnoise-gpu). One compiled pipeline
-// serves every noise, seed and mapping: every parameter is read at run time from the
-// parameter blob (wn_u32, a storage buffer: data_storage.wgsl), written by
-// crates/wangnoise-shaders/src/blob.rs. Exports do not use it: `wangnoise shader` writes a
-// specialised data module instead (crates/wangnoise-shaders/src/specialise.rs), with every
-// parameter a constant and the noise, tile mapping and octaves chosen at generation time.
+// interpret.wgsl: the data module of the runner's hash kernel (crates/wangnoise-gpu,
+// kernels_hash.wgsl): the tables, the tile mapping, the plane's tiling and the layers'
+// addressing read at run time from the parameter blob (wn_u32, a storage buffer:
+// data_storage.wgsl) written by crates/wangnoise-shaders/src/blob.rs, so that one pipeline
+// tests every mapping and addressing. Fields run on specialised data modules
+// (crates/wangnoise-shaders/src/specialise.rs, what `wangnoise shader` exports): an interpreter
+// of the noises here, which inlined every noise into each kernel, took lavapipe minutes to
+// compile (docs/PERFORMANCE.md, "Build and test times").
 //
 // Blob header:  [0] offset of the field   [1] offset of the tile mapping
 //               [2] K, colors per edge   [3] S, tile size in pixels
@@ -53,68 +55,4 @@ fn wn_plane_layout() -> WnAddr {
 
 fn wn_plane_map_tile(tx: i32, ty: i32) -> vec2<u32> {
     return wn_addr_map_tile(wn_plane_layout(), tx, ty);
-}
-
-// Value of the noise at `no` (its kind, then its fields) at offset f inside cell `cell`.
-fn wn_noise_eval(no: u32, a: WnAddr, cell: vec2<i32>, f: vec2<f32>) -> f32 {
-    let o = no + 1u;
-    switch wn_u32(no) {
-        case 0u: {
-            return wn_perlin_perm(WnPermHash(wn_u32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u)), a, cell, f);
-        }
-        case 1u: {
-            return wn_perlin_xor(WnXorHash(wn_u32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u), wn_u32(o + 4u), wn_u32(o + 5u)), a, cell, f);
-        }
-        case 2u: {
-            return wn_olano(WnBbsHash(wn_u32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u)), a, cell, f);
-        }
-        case 3u: {
-            return wn_gabor(WnGabor(wn_u32(o), wn_u32(o + 1u), wn_f32(o + 2u), wn_f32(o + 3u), wn_f32(o + 4u), wn_f32(o + 5u), wn_u32(o + 6u), wn_u32(o + 7u), wn_f32(o + 8u)), a, cell, f);
-        }
-        case 4u: {
-            return wn_worley(WnWorley(wn_f32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u), wn_u32(o + 4u), wn_u32(o + 5u), wn_u32(o + 6u)), a, cell, f);
-        }
-        case 6u: {
-            return wn_perlin_hash(WnArithHash(wn_u32(o)), a, cell, f);
-        }
-        default: {
-            return wn_better_gradient(WnBetterGradient(wn_u32(o), wn_u32(o + 1u), wn_u32(o + 2u), wn_u32(o + 3u)), a, cell, f);
-        }
-    }
-}
-
-// The field at `fo` at plane pixel coordinates p (pixel centres at +0.5).
-fn wn_field_at(fo: u32, p: vec2<f32>) -> f32 {
-    let layers = wn_u32(fo);
-    let mode = wn_u32(fo + 1u);
-    var acc = 0.0;
-    for (var l = 0u; l < layers; l++) {
-        let lo = wn_u32(fo + 3u + l);
-        let c = wn_pos_at(p, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 10u, wn_addr_load(lo + 2u), c.cell, c.f));
-    }
-    return acc * wn_f32(fo + 2u);
-}
-
-// The field at `fo` at the centre of plane pixel px: what the CPU's maps and planes hold.
-fn wn_field_pixel(fo: u32, px: vec2<i32>) -> f32 {
-    let layers = wn_u32(fo);
-    let mode = wn_u32(fo + 1u);
-    var acc = 0.0;
-    for (var l = 0u; l < layers; l++) {
-        let lo = wn_u32(fo + 3u + l);
-        let c = wn_pos_pixel(px, wn_u32(lo));
-        acc += wn_f32(lo + 1u) * wn_shape(mode, wn_noise_eval(lo + 10u, wn_addr_load(lo + 2u), c.cell, c.f));
-    }
-    return acc * wn_f32(fo + 2u);
-}
-
-// The blob's field at plane pixel coordinates p.
-fn wn_noise(p: vec2<f32>) -> f32 {
-    return wn_field_at(wn_u32(0u), p);
-}
-
-// The blob's field at the centre of plane pixel px.
-fn wn_noise_pixel(px: vec2<i32>) -> f32 {
-    return wn_field_pixel(wn_u32(0u), px);
 }

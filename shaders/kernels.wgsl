@@ -1,23 +1,9 @@
 // ---------------------------------------------------------------------------------------------
 // kernels.wgsl: compute entry points of the runner (crates/wangnoise-gpu): the field at
 // points, and regions of pixels (the Wang map itself, or any region of the plane by direct
-// evaluation), over either data module (the interpreter or a specialised one); the hash kernel
-// is in kernels_hash.wgsl.
+// evaluation), over a specialised data module; their job and buffers are in kernels_io.wgsl,
+// the hash kernel in kernels_hash.wgsl.
 // ---------------------------------------------------------------------------------------------
-
-struct WnJob {
-    mode: u32,
-    count: u32,
-    width: u32,
-    height: u32,
-    origin: vec2<i32>,
-    row_stride: u32,
-    pad: u32,
-}
-
-@group(0) @binding(1) var<uniform> wn_job: WnJob;
-@group(0) @binding(2) var<storage, read> wn_input: array<u32>;
-@group(0) @binding(3) var<storage, read_write> wn_output: array<u32>;
 
 // The field at points (x, y) in pixels, given as f32 bits.
 @compute @workgroup_size(64)

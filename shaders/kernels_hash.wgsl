@@ -1,6 +1,7 @@
 // ---------------------------------------------------------------------------------------------
-// kernels_hash.wgsl: the runner's hash kernel (after kernels.wgsl, whose bindings it uses), over
-// the interpreter (interpret.wgsl): every hash, mapping and key function on input arrays.
+// kernels_hash.wgsl: the runner's hash kernel (after kernels_io.wgsl, whose bindings it uses),
+// over the blob's loaders (interpret.wgsl): every hash, mapping and key function on input
+// arrays.
 // ---------------------------------------------------------------------------------------------
 
 // Four words in, four words out per item; `mode` picks the function.

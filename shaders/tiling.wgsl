@@ -1,8 +1,8 @@
 // ---------------------------------------------------------------------------------------------
 // tiling.wgsl: Wei's (2004) layout and the tile mappings of crates/wangnoise/src/tiling/.
 //
-// Parameters arrive as values (a specialised shader passes constants; the runner's interpreter,
-// interpret.wgsl, loads them from its blob); tables are read through wn_table(i), defined by
+// Parameters arrive as values (a specialised shader passes constants; the runner's hash kernel
+// loads them from its blob, interpret.wgsl); tables are read through wn_table(i), defined by
 // the data module (a bound texture, a constant array or the runner's storage buffer). A tile
 // mapping is a WnMapping:
 //   kind: 0 pcg, 1 md5, 2 perm:N, 3 bbs:OFFSET:MODULUS, 4 stochastic:WxH

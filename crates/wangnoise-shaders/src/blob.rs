@@ -542,7 +542,8 @@ mod tests {
     }
 
     /// The fields of every parameter struct, in order and type, are those of the WGSL struct
-    /// of the same name, and the interpreter's loader reads them in that order.
+    /// of the same name (the specialised modules construct them in this order), and the blob's
+    /// loaders of the mapping and the addressing (interpret.wgsl) read them in that order.
     #[test]
     fn parameter_structs_match_the_wgsl() {
         let wgsl = crate::compute_module();
@@ -552,11 +553,16 @@ mod tests {
         for name in NoiseKind::NAMES {
             let spec = NoiseSpec::new(NoiseKind::by_name(name).unwrap(), 16, 3);
             let p = lower(&spec, &GpuAddressing::WangPlane(t), &m).unwrap();
+            let loaded = [&p.mapping.params, &p.layers[0].address];
             for s in [&p.mapping.params, &p.layers[0].address, &p.layers[0].noise.params] {
                 let decl = wgsl_struct(&wgsl, s.name);
                 let ours: Vec<(String, String)> =
                     s.fields.iter().map(|(n, w)| (n.to_string(), w.wgsl_type().to_string())).collect();
                 assert_eq!(ours, decl, "struct {}", s.name);
+                seen.push(s.name);
+                if !loaded.iter().any(|l| std::ptr::eq(*l, s)) {
+                    continue;
+                }
                 let loads = loader_reads(&wgsl, s.name);
                 let want: Vec<&str> = s
                     .fields
@@ -568,7 +574,6 @@ mod tests {
                     })
                     .collect();
                 assert_eq!(loads, want, "interpret.wgsl's loader of {}", s.name);
-                seen.push(s.name);
             }
         }
         for s in ["WnPermHash", "WnXorHash", "WnBbsHash", "WnArithHash", "WnGabor", "WnWorley", "WnBetterGradient"] {

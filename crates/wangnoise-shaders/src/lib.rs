@@ -7,13 +7,14 @@
 //!
 //! Every function of the library takes its parameters as values (structs such as `WnGabor`,
 //! `WnAddr`, `WnMapping`) and reads tables through `wn_table(i)`; a data module defines the
-//! field (`wn_noise`, `wn_noise_pixel`), the plane's tile mapping and `wn_table`. Two exist,
-//! both printed from one lowering of the CPU's field ([`blob::lower`]):
-//! - the runner's interpreter (`shaders/interpret.wgsl` over a storage-buffer blob): one
-//!   compiled pipeline serves every noise, seed and mapping;
+//! field (`wn_noise`, `wn_noise_pixel`), the plane's tile mapping and `wn_table`. Both are
+//! printed from one lowering of the CPU's field ([`blob::lower`]):
 //! - a specialised module ([`specialise`]): the one noise, fractal and mapping, every parameter
 //!   a constant, tables from a bound texture (or constant arrays); what `wangnoise shader`
-//!   exports.
+//!   exports, and what the runner's field kernels run;
+//! - the blob (`shaders/interpret.wgsl` over a storage buffer): the tables, mapping and
+//!   addressing read at run time, for the runner's hash kernel (one pipeline for every
+//!   mapping).
 
 pub mod blob;
 pub mod export;
@@ -75,12 +76,14 @@ pub fn solid_library() -> String {
     concat(through_solid.chain([&SOLID_TEXTURE]))
 }
 
-/// The runner's interpreter: the data module over the blob of [`DATA_STORAGE`].
+/// The hash kernel's data module: the blob's loaders over [`DATA_STORAGE`].
 pub const INTERPRET: Source = source!("interpret.wgsl");
 
-/// The runner's compute entry points (over any data module).
+/// The runner's compute job and buffers.
+pub const KERNELS_IO: Source = source!("kernels_io.wgsl");
+/// The runner's field kernels (over a specialised data module).
 pub const KERNELS: Source = source!("kernels.wgsl");
-/// The runner's hash kernel (over the interpreter).
+/// The runner's hash kernel (over [`INTERPRET`]).
 pub const KERNELS_HASH: Source = source!("kernels_hash.wgsl");
 /// The runner's render entry points.
 pub const RENDER: Source = source!("render.wgsl");
@@ -107,7 +110,7 @@ pub struct Uses {
 }
 
 impl Uses {
-    /// Every part: the runner's interpreter, which chooses at run time.
+    /// Every part: the runner's hash kernel, which chooses at run time.
     pub const ALL: Uses = Uses { corner_tiles: true, wang_map: true, unbounded_or_periodic: true };
 
     /// What `p` reaches.
@@ -160,17 +163,17 @@ pub fn concat_for<'a>(sources: impl IntoIterator<Item = &'a Source>, uses: Uses)
     out
 }
 
-/// The runner's compute module: blob in a storage buffer, the library, the interpreter, the
-/// kernels.
+/// The runner's hash module: blob in a storage buffer, the library, the blob's loaders, the
+/// hash kernel.
 pub fn compute_module() -> String {
-    concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &KERNELS, &KERNELS_HASH]))
+    concat([&DATA_STORAGE].into_iter().chain(LIBRARY.iter()).chain([&INTERPRET, &KERNELS_IO, &KERNELS_HASH]))
 }
 
 /// A compute module over a specialised data module (`data`, from [`specialise`] with its
 /// tables at `@group(0) @binding(0)`): the library (the parts `uses` keeps) and the point and
 /// region kernels.
 pub fn specialised_compute_module(data: &str, uses: Uses) -> String {
-    format!("{data}\n{}", concat_for(LIBRARY.iter().chain([&KERNELS]), uses))
+    format!("{data}\n{}", concat_for(LIBRARY.iter().chain([&KERNELS_IO, &KERNELS]), uses))
 }
 
 /// A render module over a specialised data module: the library and the render entries.

@@ -1,7 +1,6 @@
 //! Specialised data modules: the one field of a [`GpuProgram`] as WGSL with every parameter a
 //! constant. The noise function, the tile mapping's edge function and the octaves are chosen
-//! here, at generation time (the runner's interpreter, `shaders/interpret.wgsl`, chooses them at
-//! run time from its blob); the parameter structs are written as constructors of literals at
+//! here, at generation time; the parameter structs are written as constructors of literals at
 //! each call, so a compiler sees constants only. Tables (permutations, gradients, mapping
 //! tables) are read from a bound `texture_2d<u32>` of [`TABLE_WIDTH`] texels a row, or from
 //! constant arrays in the code; a field and mapping without tables (Gabor and Worley under the
@@ -155,7 +154,7 @@ fn mapping_module(p: &GpuProgram) -> String {
 }
 
 /// The field: one function per octave, and `wn_noise` / `wn_noise_pixel` summing them in the
-/// interpreter's order (`acc += amp * shape(v)`, then `acc * norm`).
+/// CPU's order (`acc += amp * shape(v)`, then `acc * norm`).
 fn field_module(p: &GpuProgram) -> String {
     let mut s = String::new();
     for (i, l) in p.layers.iter().enumerate() {
