@@ -219,8 +219,9 @@ fn plane_region(g: &wangnoise_gpu::Gpu, spec: &NoiseSpec, t: TilingSpec, m: &Map
 
 /// Corner tiles (issue 16): the GPU's keys of corner zones (by vertex color) and edges (by
 /// corner pair) equal the CPU's, for the four kinds of key use (the Perlin family's four keys
-/// a cell from its tile, better gradient's and the cell noises' per-key lookups), K = 2 and 3,
-/// at random points on both paths, a plane region, and the whole K = 2 corner map.
+/// a cell from its tile, better gradient's per-key lookups, the cell noises' nine keys from the
+/// four tiles around their cell), K = 2 and 3, at random points, a plane region, and the whole
+/// K = 2 corner map.
 #[test]
 fn corner_tiles_equal_the_cpu() {
     let Some(g) = gpu() else { return };
@@ -259,7 +260,7 @@ fn corner_tiles_equal_the_cpu() {
 }
 
 /// Tile variants (issue 16): the GPU's inner keys over the `V K^2` map columns (the map's own,
-/// and the plane's from the mapping's variant) equal the CPU's, at random points on both paths,
+/// and the plane's from the mapping's variant) equal the CPU's, at random points,
 /// for a whole map of two copies, and for a plane region; edge and corner tiles, the Perlin
 /// family's keys from the tile and better gradient's per-key lookups (the cell noises' path;
 /// they cost minutes on lavapipe).

@@ -237,7 +237,16 @@ mod tests {
                 let data = specialise(&p, Tables::Texture { group: 0, binding: 0 });
                 for src in [specialised_compute_module(&data, want), specialised_render_module(&data, want)] {
                     validate_wgsl(&src).unwrap_or_else(|e| panic!("{name} {addressing:?}: {e}"));
-                    assert_eq!(src.contains("wn:if"), false);
+                    assert!(!src.contains("wn:if"), "{name} {addressing:?}: a marker left in");
+                    // The branches the program cannot take are left out, not only folded by a
+                    // compiler (the corner select of `wn_key_in_tile` is no branch and stays).
+                    for (used, branch) in [
+                        (want.corner_tiles, ".corner != 0u {"),
+                        (want.wang_map, "if a.kind == WN_ADDR_WANG_MAP {"),
+                        (want.unbounded_or_periodic, "if a.kind == WN_ADDR_UNBOUNDED"),
+                    ] {
+                        assert_eq!(src.contains(branch), used, "{name} {addressing:?}: `{branch}`");
+                    }
                 }
             }
         }
