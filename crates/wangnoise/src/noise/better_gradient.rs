@@ -33,7 +33,7 @@
 //! the addressing's key range (at least 256), so keys never alias.
 
 use super::perlin::MAX_TABLE;
-use super::{cell_runs, row_columns, split_pixel, Grid, Noise2, Noise3, Points};
+use super::{cell_places, grid_runs, row_columns, split_pixel, Grid, Noise2, Noise3, Points};
 use crate::address::{Address2, Address3, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::permutation;
@@ -208,59 +208,119 @@ impl BetterGradientNoise {
             return;
         }
         let w = grid.width;
-        let cols: Vec<(i32, f32)> = row_columns(grid);
+        let runs = grid_runs(grid);
         // Where each pixel's weighted offsets sit in the row's tables: its place in the cell, or
         // its column when a cell is wider than the row.
         let by_place = grid.cell as usize <= w;
-        let places: Vec<f32> = if by_place {
-            (0..grid.cell as i64).map(|m| split_pixel(m, grid.cell).1).collect()
-        } else {
-            cols.iter().map(|c| c.1).collect()
-        };
+        let places: Vec<f32> =
+            if by_place { cell_places(grid.cell, w) } else { row_columns(grid).iter().map(|c| c.1).collect() };
         let slot = |c: usize| if by_place { (grid.x0 + c as i64).rem_euclid(grid.cell as i64) as usize } else { c };
         let n = places.len();
-        let runs = cell_runs(&cols);
         let slots: Vec<usize> = runs.iter().map(|&(start, _, _)| slot(start)).collect();
-        let cx0 = cols[0].0 - 1;
-        let lw = (cols[w - 1].0 + 2 - cx0 + 1) as usize;
+        let cx0 = runs[0].2 - 1;
+        let lw = (runs[runs.len() - 1].2 + 2 - cx0 + 1) as usize;
         let cy0 = split_pixel(y, grid.cell).0 - 1;
         let cy1 = split_pixel(y + rows as i64 - 1, grid.cell).0 + 2;
         let lh = (cy1 - cy0 + 1) as usize;
         let mut lattice = Vec::with_capacity(lw * lh);
         addr.for_each_key(cx0, lw, cy0, lh, |_, _, key| lattice.push(self.gradient2(key)));
-        // Lattice offset o's weighted offsets: x at `wd[2 o n..]`, y at `wd[(2 o + 1) n..]`.
-        let mut wd = vec![0.0f32; 32 * n];
         // Each run's 16 gradients, gathered again only when the rows enter another lattice row.
         let mut gathered: Option<(usize, Vec<[[f32; 2]; 16]>)> = None;
-        for (r, row) in out.chunks_mut(w).enumerate() {
-            let (cy, fy) = split_pixel(y + r as i64, grid.cell);
-            let first = (cy - 1 - cy0) as usize;
-            weighted_offsets(level, &places, fy, &mut wd);
-            if gathered.as_ref().map_or(true, |g| g.0 != first) {
-                let lines = &lattice[first * lw..(first + 4) * lw];
-                let gs = runs
-                    .iter()
-                    .map(|&(_, _, cx)| {
-                        let col = (cx - 1 - cx0) as usize;
-                        std::array::from_fn(|o| lines[(o / 4) * lw + col + o % 4])
-                    })
-                    .collect();
-                gathered = Some((first, gs));
+        ROW_TABLES.with_borrow_mut(|tables| {
+            tables.prepare(level, grid.cell, n, by_place);
+            for (r, row) in out.chunks_mut(w).enumerate() {
+                let (cy, fy) = split_pixel(y + r as i64, grid.cell);
+                let first = (cy - 1 - cy0) as usize;
+                let place = (y + r as i64).rem_euclid(grid.cell as i64) as usize;
+                let (wd, skip) = tables.row(level, &places, place, fy);
+                if gathered.as_ref().map_or(true, |g| g.0 != first) {
+                    let lines = &lattice[first * lw..(first + 4) * lw];
+                    let gs = runs
+                        .iter()
+                        .map(|&(_, _, cx)| {
+                            let col = (cx - 1 - cx0) as usize;
+                            std::array::from_fn(|o| lines[(o / 4) * lw + col + o % 4])
+                        })
+                        .collect();
+                    gathered = Some((first, gs));
+                }
+                let gs = &gathered.as_ref().expect("gathered above").1;
+                row_runs(level, &runs, &slots, gs, wd, n, skip, row);
             }
-            let gs = &gathered.as_ref().expect("gathered above").1;
-            // Corner terms whose weight is 0 at every place of the row (at distance 2 or more
-            // from every pixel): skipped, which is exact, since a sum started at +0 is never -0
-            // and adding +-0 to it changes nothing.
-            let zero = |o: usize| wd[2 * o * n..(2 * o + 2) * n].iter().all(|&v| v == 0.0);
-            let skip = if zero(0) && zero(3) {
-                Skip::Top
-            } else if zero(12) && zero(15) {
-                Skip::Bottom
-            } else {
-                Skip::None
-            };
-            row_runs(level, &runs, &slots, gs, &wd, n, skip, row);
+        });
+    }
+}
+
+thread_local!(static ROW_TABLES: std::cell::RefCell<RowTables> = std::cell::RefCell::new(RowTables::default()));
+
+/// Largest cell whose rows' tables [`RowTables`] keeps (32 x 64 x 64 floats, 512 KiB a thread).
+const MAX_KEPT_CELL: u32 = 64;
+
+/// The weighted offsets of a row ([`weighted_offsets`]) and the terms it may skip, for each
+/// place of the row in its cell: rows at the same place in their cells have the same tables, so
+/// a thread computes them once per cell size (and SIMD level, which the tests vary) instead of
+/// once per row of every block. Rows of cells wider than [`MAX_KEPT_CELL`], or narrower than
+/// the row's cell, are computed each time in one table.
+///
+/// Every table starts on a 64-byte boundary: the run loop's vector loads then never straddle
+/// two cache lines (with the allocator's 16-byte alignment they did, and the map took a
+/// quarter longer).
+#[derive(Default)]
+struct RowTables {
+    key: Option<(crate::simd::Level, u32)>,
+    keep: bool,
+    /// Floats per place's table (`32 n`, rounded up to 64 bytes), and where the first begins.
+    stride: usize,
+    base: usize,
+    wd: Vec<f32>,
+    /// Per place: whether its table is computed, and which corner terms its row skips.
+    done: Vec<Option<Skip>>,
+}
+
+impl RowTables {
+    /// Sets up for rows of cells of `cell` pixels whose tables have `n` slots.
+    fn prepare(&mut self, level: crate::simd::Level, cell: u32, n: usize, by_place: bool) {
+        let keep = by_place && cell <= MAX_KEPT_CELL;
+        if keep && self.keep && self.key == Some((level, cell)) {
+            return;
         }
+        self.key = keep.then_some((level, cell));
+        self.keep = keep;
+        let tables = if keep { cell as usize } else { 1 };
+        self.stride = (32 * n).next_multiple_of(16);
+        self.wd.clear();
+        self.wd.resize(self.stride * tables + 16, 0.0);
+        self.base = self.wd.as_ptr().align_offset(64).min(16);
+        self.done.clear();
+        self.done.resize(tables, None);
+    }
+
+    /// The tables of a row at `place` in its cell, at y offset `fy`, and the corner terms it skips.
+    fn row(&mut self, level: crate::simd::Level, places: &[f32], place: usize, fy: f32) -> (&[f32], Skip) {
+        let n = places.len();
+        let t = if self.keep { place } else { 0 };
+        let at = self.base + self.stride * t;
+        let skip = match self.done[t] {
+            Some(skip) if self.keep => skip,
+            _ => {
+                let wd = &mut self.wd[at..at + 32 * n];
+                weighted_offsets(level, places, fy, wd);
+                // Corner terms whose weight is 0 at every place of the row (at distance 2 or
+                // more from every pixel): skipped, which is exact, since a sum started at +0 is
+                // never -0 and adding +-0 to it changes nothing.
+                let zero = |o: usize| wd[2 * o * n..(2 * o + 2) * n].iter().all(|&v| v == 0.0);
+                let skip = if zero(0) && zero(3) {
+                    Skip::Top
+                } else if zero(12) && zero(15) {
+                    Skip::Bottom
+                } else {
+                    Skip::None
+                };
+                self.done[t] = Some(skip);
+                skip
+            }
+        };
+        (&self.wd[at..at + 32 * n], skip)
     }
 }
 
@@ -353,7 +413,7 @@ fn lane_blocks<const L: usize, const SKIP: u8>(
     k0
 }
 
-/// A row's runs of pixels in one lattice cell ([`cell_runs`]), run `i` with gradients `gs[i]`
+/// A row's runs of pixels in one lattice cell ([`grid_runs`]), run `i` with gradients `gs[i]`
 /// and its first pixel's weighted offsets at slot `slots[i]`: one call a row.
 #[inline(always)]
 fn row_runs_kernel(
@@ -581,6 +641,11 @@ mod tests {
             (7, 1, 3, 2),
             (0, 130, 48, 4),
             (5, 100, 32, 3),
+            // A thread keeps the tables of cells up to 64 px: these rows reuse those of the
+            // rows above (places 3 to 5) and add others; cells of 100 px are not kept.
+            (0, 64, 32, 35),
+            (-7, 64, 32, 30),
+            (0, 200, 100, 1),
         ] {
             let grid = Grid { x0, y0: y, width, cell };
             let rows = 3;

@@ -27,7 +27,7 @@
 //! rather than the seed itself, so that nearby seeds are not shifted copies of each other.
 
 use super::cell_block::{CellBlock, NEIGHBOURS};
-use super::{cell_runs, row_columns, split_pixel, Grid, Noise2};
+use super::{grid_runs, row_columns, split_pixel, Grid, Noise2};
 use crate::address::{Address2, Reach};
 use crate::error::{Error, Param, Result};
 use crate::hash::pcg3d;
@@ -418,7 +418,7 @@ impl GaborNoise {
         let block = CellBlock::for_rows(addr, grid, y, rows, 1, |key, v| self.impulses(key, |imp| v.push(imp)));
         let cols: Vec<(i32, f32)> = row_columns(grid);
         let fx: Vec<f32> = cols.iter().map(|c| c.1).collect();
-        let runs = cell_runs(&cols);
+        let runs = grid_runs(grid);
         for (r, row) in out.chunks_mut(grid.width).enumerate() {
             let (cy, fy) = split_pixel(y + r as i64, grid.cell);
             for &(start, end, cx) in &runs {

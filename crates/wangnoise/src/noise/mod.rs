@@ -59,13 +59,15 @@ pub fn split_pixel(p: i64, w: u32) -> (i32, f32) {
 }
 
 /// Each pixel column of `grid`'s rows split as [`split_pixel`] does, bit for bit, but stepping
-/// from the first column instead of dividing at each.
+/// from the first column instead of dividing at each: each place in the cell is divided once.
 pub(crate) fn row_columns(grid: &Grid) -> Vec<(i32, f32)> {
     let w = grid.cell as i64;
     let (mut cell, mut m) = (grid.x0.div_euclid(w), grid.x0.rem_euclid(w));
+    let places = cell_places(grid.cell, grid.width);
     let mut cols = Vec::with_capacity(grid.width);
     for _ in 0..grid.width {
-        cols.push((cell as i32, (m as f32 + 0.5) / grid.cell as f32));
+        let fx = if places.is_empty() { (m as f32 + 0.5) / grid.cell as f32 } else { places[m as usize] };
+        cols.push((cell as i32, fx));
         m += 1;
         if m == w {
             (cell, m) = (cell + 1, 0);
@@ -74,9 +76,35 @@ pub(crate) fn row_columns(grid: &Grid) -> Vec<(i32, f32)> {
     cols
 }
 
+/// The offset of every place in a cell of `cell` pixels, as [`split_pixel`] gives it, where a
+/// row of `width` pixels covers a whole cell; empty where the cell is wider than the row (its
+/// columns are then divided one by one).
+pub(crate) fn cell_places(cell: u32, width: usize) -> Vec<f32> {
+    if cell as usize > width {
+        return Vec::new();
+    }
+    (0..cell).map(|m| (m as f32 + 0.5) / cell as f32).collect()
+}
+
+/// A row's runs of pixels in one cell, (first pixel, end, cell column): what [`cell_runs`] finds
+/// in [`row_columns`], computed from the cell boundaries.
+pub(crate) fn grid_runs(grid: &Grid) -> Vec<(usize, usize, i32)> {
+    let w = grid.cell as i64;
+    let (mut cell, m) = (grid.x0.div_euclid(w), grid.x0.rem_euclid(w));
+    let mut runs = Vec::with_capacity(grid.width / grid.cell as usize + 2);
+    let (mut start, mut len) = (0usize, (w - m) as usize);
+    while start < grid.width {
+        let end = (start + len).min(grid.width);
+        runs.push((start, end, cell as i32));
+        (start, cell, len) = (end, cell + 1, grid.cell as usize);
+    }
+    runs
+}
+
 /// A row's runs of pixels in one cell, from its pixels' [`split_pixel`]s: (first pixel, end,
-/// cell column).
-pub(crate) fn cell_runs(cols: &[(i32, f32)]) -> Vec<(usize, usize, i32)> {
+/// cell column). The reference [`grid_runs`] is tested against.
+#[cfg(test)]
+fn cell_runs(cols: &[(i32, f32)]) -> Vec<(usize, usize, i32)> {
     let mut runs: Vec<(usize, usize, i32)> = Vec::new();
     for (c, &(cx, _)) in cols.iter().enumerate() {
         match runs.last_mut() {
@@ -489,12 +517,24 @@ mod tests {
 
     #[test]
     fn row_columns_equal_split_pixel() {
-        for (x0, width, cell) in [(0, 100, 16), (-37, 90, 8), (5, 3, 100), (-1, 1, 1), (1 << 40, 70, 33)] {
-            let cols = row_columns(&Grid { x0, y0: 0, width, cell });
+        for (x0, width, cell) in [
+            (0, 100, 16),
+            (-37, 90, 8),
+            (5, 3, 100),
+            (-1, 1, 1),
+            (1 << 40, 70, 33),
+            (32, 64, 32),
+            (-5, 33, 32),
+            (7, 32, 32),
+        ] {
+            let grid = Grid { x0, y0: 0, width, cell };
+            let cols = row_columns(&grid);
+            assert_eq!(cols.len(), width);
             for (c, &(cx, fx)) in cols.iter().enumerate() {
                 let (wx, wf) = split_pixel(x0 + c as i64, cell);
                 assert_eq!((cx, fx.to_bits()), (wx, wf.to_bits()), "x0 {x0} cell {cell} column {c}");
             }
+            assert_eq!(grid_runs(&grid), cell_runs(&cols), "x0 {x0} width {width} cell {cell}");
         }
     }
 

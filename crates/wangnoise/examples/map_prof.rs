@@ -1,0 +1,41 @@
+//! Profiling loop for maps (not part of the suite): a 2048^2 Wang map (K = 2, tiles of 512 px,
+//! cells of 32 px) rendered repeatedly into one buffer on 1 thread, the optimized path, for the
+//! noises named on the command line (default: perlin and better-gradient); prints ns a sample
+//! (median, minimum) and each noise's ratio to the first one's minimum.
+//! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`.
+use std::time::Instant;
+use wangnoise::raster::render_region_into;
+use wangnoise::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+
+fn main() -> wangnoise::Result<()> {
+    let args: Vec<String> = std::env::args().collect();
+    let reps: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(30);
+    let names: Vec<String> =
+        if args.len() > 2 { args[2..].to_vec() } else { vec!["perlin".into(), "better-gradient".into()] };
+    let size = 2048;
+    let tiling = TilingSpec { colors: 2, tile_size: 512, ..TilingSpec::default() };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let mut out = vec![0.0f32; size * size];
+    let mut first = None;
+    for name in &names {
+        let kind = NoiseKind::by_name(name)?;
+        let field = Field::new(&NoiseSpec::new(kind, 32, 1), &Addressing::WangMap(tiling))?;
+        let mut times = Vec::new();
+        for _ in 0..reps {
+            let t = Instant::now();
+            pool.install(|| render_region_into(&field, 0, 0, size, &mut out, RenderPath::Optimized, None));
+            times.push(t.elapsed().as_secs_f64() * 1e9 / (size * size) as f64);
+        }
+        times.sort_by(f64::total_cmp);
+        let min = times[0];
+        let base = *first.get_or_insert(min);
+        let sum = out.iter().fold(0u64, |h, v| (h ^ v.to_bits() as u64).wrapping_mul(0x100000001b3));
+        println!(
+            "{name}: median {:.3} min {:.3} ns/sample, {:.2}x the first (bits {sum:016x})",
+            times[reps / 2],
+            min,
+            min / base
+        );
+    }
+    Ok(())
+}
