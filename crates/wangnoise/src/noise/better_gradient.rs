@@ -37,6 +37,7 @@ use super::{cell_places, grid_runs, row_columns, split_pixel, Grid, Noise2, Nois
 use crate::address::{Address2, Address3, BatchKeys, Reach};
 use crate::error::{Error, Result};
 use crate::hash::permutation;
+use crate::simd::AlignedVec;
 
 /// Scale of the 2D values: `1 / 1.2042`, rounded down (unscaled, 9 * 10^6 samples reach 1.115).
 pub const SCALE2: f32 = 0.83;
@@ -262,17 +263,16 @@ const MAX_KEPT_CELL: u32 = 64;
 /// once per row of every block. Rows of cells wider than [`MAX_KEPT_CELL`], or narrower than
 /// the row's cell, are computed each time in one table.
 ///
-/// Every table starts on a 64-byte boundary: the run loop's vector loads then never straddle
-/// two cache lines (with the allocator's 16-byte alignment they did, and the map took a
-/// quarter longer).
+/// Every table starts on a 64-byte boundary ([`AlignedVec`]): the run loop's vector loads then
+/// never straddle two cache lines (with the allocator's 16-byte alignment they did, and the map
+/// took a quarter longer).
 #[derive(Default)]
 struct RowTables {
     key: Option<(crate::simd::Level, u32)>,
     keep: bool,
-    /// Floats per place's table (`32 n`, rounded up to 64 bytes), and where the first begins.
+    /// Floats per place's table: `32 n`, rounded up to whole 64-byte lines.
     stride: usize,
-    base: usize,
-    wd: Vec<f32>,
+    wd: AlignedVec,
     /// Per place: whether its table is computed, and which corner terms its row skips.
     done: Vec<Option<Skip>>,
 }
@@ -288,9 +288,7 @@ impl RowTables {
         self.keep = keep;
         let tables = if keep { cell as usize } else { 1 };
         self.stride = (32 * n).next_multiple_of(16);
-        self.wd.clear();
-        self.wd.resize(self.stride * tables + 16, 0.0);
-        self.base = self.wd.as_ptr().align_offset(64).min(16);
+        self.wd.resize_zeroed(self.stride * tables);
         self.done.clear();
         self.done.resize(tables, None);
     }
@@ -299,7 +297,7 @@ impl RowTables {
     fn row(&mut self, level: crate::simd::Level, places: &[f32], place: usize, fy: f32) -> (&[f32], Skip) {
         let n = places.len();
         let t = if self.keep { place } else { 0 };
-        let at = self.base + self.stride * t;
+        let at = self.stride * t;
         let skip = match self.done[t] {
             Some(skip) if self.keep => skip,
             _ => {
