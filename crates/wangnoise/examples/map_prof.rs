@@ -4,7 +4,7 @@
 //! (median, minimum) and each noise's ratio to the first one's minimum.
 //! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`.
 use std::time::Instant;
-use wangnoise::raster::render_region_into;
+use wangnoise::raster::{render_region, render_region_into};
 use wangnoise::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 
 fn main() -> wangnoise::Result<()> {
@@ -14,7 +14,9 @@ fn main() -> wangnoise::Result<()> {
         if args.len() > 2 { args[2..].to_vec() } else { vec!["perlin".into(), "better-gradient".into()] };
     let size = 2048;
     let tiling = TilingSpec { colors: 2, tile_size: 512, ..TilingSpec::default() };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let threads: usize = std::env::var("THREADS").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
+    let fresh = std::env::var_os("FRESH").is_some();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     let mut out = vec![0.0f32; size * size];
     let mut first = None;
     for name in &names {
@@ -23,7 +25,11 @@ fn main() -> wangnoise::Result<()> {
         let mut times = Vec::new();
         for _ in 0..reps {
             let t = Instant::now();
-            pool.install(|| render_region_into(&field, 0, 0, size, &mut out, RenderPath::Optimized, None));
+            if fresh {
+                out = pool.install(|| render_region(&field, 0, 0, size, size, RenderPath::Optimized, None));
+            } else {
+                pool.install(|| render_region_into(&field, 0, 0, size, &mut out, RenderPath::Optimized, None));
+            }
             times.push(t.elapsed().as_secs_f64() * 1e9 / (size * size) as f64);
         }
         times.sort_by(f64::total_cmp);

@@ -243,6 +243,50 @@ mod wide {
         _mm512_srli_epi32::<28>(h)
     }
 
+    /// The 16 [`hash_gradient`]s' x and y components, one register each (for `vpermps`).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn gradient_tables() -> (__m512, __m512) {
+        let (mut tx, mut ty) = ([0f32; 16], [0f32; 16]);
+        for k in 0..16 {
+            [tx[k], ty[k]] = hash_gradient(k as u32);
+        }
+        // SAFETY: 16 f32s each.
+        unsafe { (_mm512_loadu_ps(tx.as_ptr()), _mm512_loadu_ps(ty.as_ptr())) }
+    }
+
+    /// The gradient at keys `(a, b)` in each lane: the hash's index into the tables.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn gradient(a: __m512i, b: __m512i, seed: __m512i, t: (__m512, __m512)) -> (__m512, __m512) {
+        let h = gradient_index(a, b, seed);
+        (_mm512_permutexvar_ps(h, t.0), _mm512_permutexvar_ps(h, t.1))
+    }
+
+    /// [`super::interpolate`] of the corners' gradients `g` (in `CORNERS`' order) at offsets
+    /// `(x, y)`: `column_terms`, then `combine_rows`, operation for operation.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn value(g: [(__m512, __m512); 4], x: __m512, y: __m512) -> __m512 {
+        let (f1, f6, f15, f10) = (_mm512_set1_ps(1.0), _mm512_set1_ps(6.0), _mm512_set1_ps(15.0), _mm512_set1_ps(10.0));
+        let fade = |t: __m512| {
+            // t * t * t * (t * (t * 6 - 15) + 10)
+            let inner = _mm512_add_ps(_mm512_mul_ps(t, _mm512_sub_ps(_mm512_mul_ps(t, f6), f15)), f10);
+            _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(t, t), t), inner)
+        };
+        let [(gx0, gy0), (gx1, gy1), (gx2, gy2), (gx3, gy3)] = g;
+        let (u, v) = (fade(x), fade(y));
+        let x1 = _mm512_sub_ps(x, f1);
+        let (b0, b1) = (_mm512_mul_ps(gx0, x), _mm512_mul_ps(gx1, x1));
+        let t0 = _mm512_sub_ps(_mm512_mul_ps(gx2, x), gy2);
+        let t1 = _mm512_sub_ps(_mm512_mul_ps(gx3, x1), gy3);
+        let lerp = |a: __m512, b: __m512| _mm512_add_ps(a, _mm512_mul_ps(u, _mm512_sub_ps(b, a)));
+        let (pb, qb, pt, qt) = (lerp(b0, b1), lerp(gy0, gy1), lerp(t0, t1), lerp(gy2, gy3));
+        let (c2, c3) = (_mm512_sub_ps(pt, pb), _mm512_sub_ps(qt, qb));
+        let bottom = _mm512_add_ps(pb, _mm512_mul_ps(qb, y));
+        _mm512_add_ps(bottom, _mm512_mul_ps(v, _mm512_add_ps(c2, _mm512_mul_ps(c3, y))))
+    }
+
     /// `out[k] = arith_value(seed, corner_keys(i[k], j[k]), fx[k], fy[k])` for the first
     /// multiple of 16 points; returns how many.
     #[inline]
@@ -250,19 +294,8 @@ mod wide {
     pub(super) fn values(seed: u32, i: &[i32], j: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32]) -> usize {
         let n = out.len() / 16 * 16;
         let (i, j, fx, fy) = (&i[..n], &j[..n], &fx[..n], &fy[..n]);
-        let (mut tx, mut ty) = ([0f32; 16], [0f32; 16]);
-        for k in 0..16 {
-            [tx[k], ty[k]] = hash_gradient(k as u32);
-        }
-        // SAFETY: 16 f32s each.
-        let (tx, ty) = unsafe { (_mm512_loadu_ps(tx.as_ptr()), _mm512_loadu_ps(ty.as_ptr())) };
+        let t = gradient_tables();
         let (seed, one) = (_mm512_set1_epi32(seed as i32), _mm512_set1_epi32(1));
-        let (f1, f6, f15, f10) = (_mm512_set1_ps(1.0), _mm512_set1_ps(6.0), _mm512_set1_ps(15.0), _mm512_set1_ps(10.0));
-        let fade = |t: __m512| {
-            // t * t * t * (t * (t * 6 - 15) + 10)
-            let inner = _mm512_add_ps(_mm512_mul_ps(t, _mm512_sub_ps(_mm512_mul_ps(t, f6), f15)), f10);
-            _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(t, t), t), inner)
-        };
         for k in (0..n).step_by(16) {
             // SAFETY: k + 16 <= n for every slice.
             let (ci, cj, x, y) = unsafe {
@@ -274,22 +307,71 @@ mod wide {
                 )
             };
             let (ci1, cj1) = (_mm512_add_epi32(ci, one), _mm512_add_epi32(cj, one));
-            let g = |a: __m512i, b: __m512i| {
-                let h = gradient_index(a, b, seed);
-                (_mm512_permutexvar_ps(h, tx), _mm512_permutexvar_ps(h, ty))
+            let g = |a, b| gradient(a, b, seed, t);
+            let value = value([g(ci, cj), g(ci1, cj), g(ci, cj1), g(ci1, cj1)], x, y);
+            // SAFETY: k + 16 <= n.
+            unsafe { _mm512_storeu_ps(out.as_mut_ptr().add(k), value) };
+        }
+        n
+    }
+
+    /// One axis of [`super::tile_relative_key`] at tile-local index `l` (offset included): whether it
+    /// is in the far edge zone, whether in a zone at all, and its offset in the zone.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn axis(l: __m512i, c: __m512i, lo: __m512i, c_hi: __m512i) -> (__mmask16, __mmask16, __m512i) {
+        let far = _mm512_cmpge_epi32_mask(l, c_hi);
+        let zone = _mm512_cmplt_epi32_mask(l, lo) | far;
+        let d = _mm512_mask_sub_epi32(l, far, l, c);
+        let m = _mm512_mask_add_epi32(d, _mm512_cmplt_epi32_mask(d, _mm512_setzero_si512()), d, c);
+        (far, zone, m)
+    }
+
+    /// [`super::arith_tiles_kernel`] for the first multiple of 16 points: the corners' keys
+    /// ([`super::tile_relative_key`]'s selects, each axis's zone found once for offsets 0 and 1), then
+    /// [`values`]' gradients and interpolation. Returns how many.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn tile_values(seed: u32, tb: super::TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32]) -> usize {
+        let n = out.len() / 16 * 16;
+        let (lx, ly, packed, fx, fy) = (&tb.lx[..n], &tb.ly[..n], &tb.packed[..n], &fx[..n], &fy[..n]);
+        let [c, lo, hi] = tb.band;
+        let t = gradient_tables();
+        let (seed, one) = (_mm512_set1_epi32(seed as i32), _mm512_set1_epi32(1));
+        let (vc, vlo, vc_hi) = (_mm512_set1_epi32(c), _mm512_set1_epi32(lo), _mm512_set1_epi32(c.wrapping_sub(hi)));
+        let (m4, m8) = (_mm512_set1_epi32(15), _mm512_set1_epi32(255));
+        for k in (0..n).step_by(16) {
+            // SAFETY: k + 16 <= n for every slice.
+            let (ix, iy, p, x, y) = unsafe {
+                (
+                    _mm512_loadu_si512(lx.as_ptr().add(k).cast()),
+                    _mm512_loadu_si512(ly.as_ptr().add(k).cast()),
+                    _mm512_loadu_si512(packed.as_ptr().add(k).cast()),
+                    _mm512_loadu_ps(fx.as_ptr().add(k)),
+                    _mm512_loadu_ps(fy.as_ptr().add(k)),
+                )
             };
-            let ((gx0, gy0), (gx1, gy1), (gx2, gy2), (gx3, gy3)) = (g(ci, cj), g(ci1, cj), g(ci, cj1), g(ci1, cj1));
-            let (u, v) = (fade(x), fade(y));
-            // column_terms, then combine_rows (super::super), operation for operation.
-            let x1 = _mm512_sub_ps(x, f1);
-            let (b0, b1) = (_mm512_mul_ps(gx0, x), _mm512_mul_ps(gx1, x1));
-            let t0 = _mm512_sub_ps(_mm512_mul_ps(gx2, x), gy2);
-            let t1 = _mm512_sub_ps(_mm512_mul_ps(gx3, x1), gy3);
-            let lerp = |a: __m512, b: __m512| _mm512_add_ps(a, _mm512_mul_ps(u, _mm512_sub_ps(b, a)));
-            let (pb, qb, pt, qt) = (lerp(b0, b1), lerp(gy0, gy1), lerp(t0, t1), lerp(gy2, gy3));
-            let (c2, c3) = (_mm512_sub_ps(pt, pb), _mm512_sub_ps(qt, qb));
-            let bottom = _mm512_add_ps(pb, _mm512_mul_ps(qb, y));
-            let value = _mm512_add_ps(bottom, _mm512_mul_ps(v, _mm512_add_ps(c2, _mm512_mul_ps(c3, y))));
+            // The tile's edge colors and map position, each times c where a key takes it so.
+            let field = |v: __m512i, mask: __m512i| _mm512_mullo_epi32(_mm512_and_si512(v, mask), vc);
+            let (wc, ec) = (field(p, m4), field(_mm512_srli_epi32::<4>(p), m4));
+            let (nc, sc) = (field(_mm512_srli_epi32::<8>(p), m4), field(_mm512_srli_epi32::<12>(p), m4));
+            let (colc, rowc) = (field(_mm512_srli_epi32::<16>(p), m8), field(_mm512_srli_epi32::<24>(p), m8));
+            let (ix1, iy1) = (_mm512_add_epi32(ix, one), _mm512_add_epi32(iy, one));
+            let (xa, ya) = ([ix, ix1], [iy, iy1]);
+            let ax = [axis(ix, vc, vlo, vc_hi), axis(ix1, vc, vlo, vc_hi)];
+            let ay = [axis(iy, vc, vlo, vc_hi), axis(iy1, vc, vlo, vc_hi)];
+            // hcol * c along y offset b, vcol * c along x offset a.
+            let hc = [0, 1].map(|b| _mm512_mask_blend_epi32(ay[b].0, nc, sc));
+            let vcc = [0, 1].map(|a| _mm512_mask_blend_epi32(ax[a].0, wc, ec));
+            let key = |a: usize, b: usize| {
+                let ((_, zx, mx), (_, zy, my)) = (ax[a], ay[b]);
+                // x: zx ? mx : zy ? hcol c + lx : col c + lx, and y likewise.
+                let inner_x = _mm512_add_epi32(_mm512_mask_blend_epi32(zy, colc, hc[b]), xa[a]);
+                let inner_y = _mm512_add_epi32(_mm512_mask_blend_epi32(zx, rowc, vcc[a]), ya[b]);
+                (_mm512_mask_blend_epi32(zx, inner_x, mx), _mm512_mask_blend_epi32(zy, inner_y, my))
+            };
+            let g = |(a, b): (__m512i, __m512i)| gradient(a, b, seed, t);
+            let value = value([g(key(0, 0)), g(key(1, 0)), g(key(0, 1)), g(key(1, 1))], x, y);
             // SAFETY: k + 16 <= n.
             unsafe { _mm512_storeu_ps(out.as_mut_ptr().add(k), value) };
         }
@@ -317,9 +399,22 @@ fn arith_tiles_kernel(seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: 
     }
 }
 
-crate::multiversion!(pub(super) fn arith_tiles => arith_tiles_kernel(
+crate::multiversion!(fn arith_tiles_portable => arith_tiles_kernel(
     seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32],
 ));
+
+/// [`arith_tiles_kernel`] at `level`; on AVX-512 16 points a step by [`wide::tile_values`]
+/// (in-register gradient lookups), the remainder portable.
+pub(super) fn arith_tiles(level: Level, seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if level == Level::Avx512 {
+        // SAFETY: the level never exceeds what this CPU has.
+        let done = unsafe { wide::tile_values(seed, t, fx, fy, out) };
+        let rest = TileBatch { lx: &t.lx[done..], ly: &t.ly[done..], packed: &t.packed[done..], band: t.band };
+        return arith_tiles_portable(level, seed, rest, &fx[done..], &fy[done..], &mut out[done..]);
+    }
+    arith_tiles_portable(level, seed, t, fx, fy, out)
+}
 
 /// [`interpolate`] at every point; corner `o`'s gradients at `o * n + k`.
 #[inline(always)]
