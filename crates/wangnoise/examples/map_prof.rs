@@ -2,7 +2,8 @@
 //! cells of 32 px) rendered repeatedly into one buffer on 1 thread, the optimized path, for the
 //! noises named on the command line (default: perlin and better-gradient); prints ns a sample
 //! (median, minimum) and each noise's ratio to the first one's minimum.
-//! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`.
+//! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`; `THREADS=n` sets
+//! the thread count, `FRESH=1` renders into a fresh buffer every round.
 use std::time::Instant;
 use wangnoise::raster::{render_region, render_region_into};
 use wangnoise::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
