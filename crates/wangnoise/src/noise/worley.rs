@@ -16,7 +16,7 @@
 use super::cell_block::{CellBlock, NEIGHBOURS};
 use super::worley_search::{may_improve, nth, reach, ring, ring_gap, ring_gap_sides};
 use super::{row_columns, split_pixel, Grid, Noise2, Points};
-use crate::address::{Address2, BatchKeys, Reach};
+use crate::address::{tile_relative_key, Address2, BatchKeys, Reach, TileBatch};
 use crate::error::{Error, Param, Result};
 use crate::hash::{pcg2d, pcg3d};
 use serde::{Deserialize, Serialize};
@@ -439,10 +439,10 @@ fn lane_keys<'a, A: Address2>(
     buf: &'a mut BatchKeys,
 ) -> Keys<'a> {
     if A::IDENTITY {
-        return Keys { x: i, y: j, relative: true };
+        return Keys { x: i, y: j, relative: true, tiles: None };
     }
     addr.keys_around(i, j, offsets, buf);
-    Keys { x: &buf.x, y: &buf.y, relative: false }
+    Keys { x: &buf.x, y: &buf.y, relative: false, tiles: None }
 }
 
 /// Points per pass of `eval_many` (its scratch stays in L1).
@@ -547,8 +547,19 @@ impl WorleyNoise {
                 pad(&mut b.fy, &p.fy[r], len);
                 b.acc.clear();
                 b.acc.resize(len, f32::INFINITY);
-                let keys = lane_keys(addr, &b.cx, &b.cy, &OFFSETS, &mut s.keys);
-                f1_points(level, keys, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
+                // Fixed counts on Wang tiles: the kernel makes each lane's key from its point's
+                // tile-relative form as it hashes it, so no key arrays are written and read again.
+                let (lanes, acc) = (&mut s.lanes, &mut b.acc);
+                let tiled = !A::IDENTITY
+                    && params.exp_neg_mean.is_none()
+                    && addr.with_tiles(&b.cx, &b.cy, &OFFSETS, |t| {
+                        let keys = Keys { x: &[], y: &[], relative: false, tiles: Some(t) };
+                        f1_points(level, keys, &OFFSETS, &b.fx, &b.fy, params, lanes, acc)
+                    });
+                if !tiled {
+                    let keys = lane_keys(addr, &b.cx, &b.cy, &OFFSETS, &mut s.keys);
+                    f1_points(level, keys, &OFFSETS, &b.fx, &b.fy, params, &mut s.lanes, &mut b.acc);
+                }
                 for ring_r in 2..=self.reach {
                     let b = &s.chunk;
                     // Mostly no point needs the ring: a fold that vectorizes says so before the
@@ -684,6 +695,18 @@ fn hash_keys(kx: &[i32], ky: &[i32], d: [i32; 2], seed: u32, st: &mut [u32]) {
     }
 }
 
+/// [`hash_keys`] of the keys at offset `d` from the points of a tile batch
+/// ([`tile_relative_key`]), made in the same loop.
+#[inline(always)]
+fn hash_tile_keys(t: TileBatch<'_>, d: [i32; 2], seed: u32, st: &mut [u32]) {
+    let n = st.len();
+    let (lx, ly, packed) = (&t.lx[..n], &t.ly[..n], &t.packed[..n]);
+    for k in 0..n {
+        let [x, y] = tile_relative_key(lx[k], ly[k], packed[k], d, t.band);
+        st[k] = pcg3d([x as u32, y as u32, seed])[0];
+    }
+}
+
 /// [`hash_keys`] of the cells `(cx[k], cy[k]) + offsets[o]` into `st[o * n + k]`, a group of
 /// points at a time: `pcg3d`'s first products are linear in the key (`(c + d) a` is
 /// `c a + d a`, and so is the first `y z`, `z` being the seed's), so each point's part is
@@ -739,12 +762,15 @@ fn probe_counts(
 
 /// The cell keys of the batch kernel's lanes: every lane's (`relative` false; lane `o * n + k`
 /// at `o * n + k`), or each point's cell, to which the kernel adds the lane's offset (identity
-/// addressing: no key arrays written and read again).
+/// addressing: no key arrays written and read again), or, for fixed counts on Wang tiles, each
+/// point's tile-relative form, from which the kernel makes each lane's key as it hashes it
+/// (`tiles`; `x` and `y` then empty).
 #[derive(Debug, Clone, Copy)]
 struct Keys<'a> {
     x: &'a [i32],
     y: &'a [i32],
     relative: bool,
+    tiles: Option<TileBatch<'a>>,
 }
 
 impl<'a> Keys<'a> {
@@ -882,8 +908,14 @@ fn f1_points_kernel(
 ) {
     let n = fx.len();
     let total = offsets.len() * n;
-    let keys_len = if keys.relative { n } else { total };
+    let keys_len = match (keys.tiles, keys.relative) {
+        (Some(_), _) => 0,
+        (None, true) => n,
+        (None, false) => total,
+    };
     assert!(n % LANES == 0 && fy.len() == n && acc.len() == n && keys.x.len() >= keys_len && keys.y.len() >= keys_len);
+    // Tile-relative keys serve fixed counts only (the Poisson path reads key arrays).
+    assert!(keys.tiles.is_none() || p.exp_neg_mean.is_none(), "tile-relative keys with a Poisson count");
     let groups = total / LANES;
     s.state.resize(total, 0);
     s.product.resize(total, 0.0);
@@ -899,7 +931,11 @@ fn f1_points_kernel(
     };
     match p.exp_neg_mean {
         None => {
-            if keys.relative {
+            if let Some(t) = keys.tiles {
+                for (o, &d) in offsets.iter().enumerate() {
+                    hash_tile_keys(t, d, p.seed, &mut state[o * n..(o + 1) * n]);
+                }
+            } else if keys.relative {
                 hash_offsets(&keys.x[..n], &keys.y[..n], offsets, p.seed, state);
             } else {
                 for o in 0..offsets.len() {
