@@ -1,12 +1,13 @@
 //! Profiling loop for maps (not part of the suite): a 2048^2 Wang map (K = 2, tiles of 512 px,
 //! cells of 32 px) rendered repeatedly into one buffer on 1 thread, the optimized path, for the
-//! noises named on the command line (default: perlin and better-gradient); prints ns a sample
+//! noises named on the command line (default: perlin and better-gradient; `NAME:fbmN` for N
+//! octaves of fBm, `:unbounded` for the unbounded plane); prints ns a sample
 //! (median, minimum) and each noise's ratio to the first one's minimum.
 //! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`; `THREADS=n` sets
 //! the thread count, `FRESH=1` renders into a fresh buffer every round.
 use std::time::Instant;
 use wangnoise::raster::{render_region, render_region_into};
-use wangnoise::{Addressing, Field, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
+use wangnoise::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 
 fn main() -> wangnoise::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -21,8 +22,19 @@ fn main() -> wangnoise::Result<()> {
     let mut out = vec![0.0f32; size * size];
     let mut first = None;
     for name in &names {
-        let kind = NoiseKind::by_name(name)?;
-        let field = Field::new(&NoiseSpec::new(kind, 32, 1), &Addressing::WangMap(tiling))?;
+        // `NAME:fbmN` for N octaves of fBm (lacunarity 2, gain 0.5); `NAME:unbounded` (or
+        // `NAME:fbmN:unbounded`) for the unbounded plane instead of the Wang map.
+        let mut parts = name.split(':');
+        let mut spec = NoiseSpec::new(NoiseKind::by_name(parts.next().unwrap_or_default())?, 32, 1);
+        let mut addressing = Addressing::WangMap(tiling);
+        for part in parts {
+            if let Some(n) = part.strip_prefix("fbm").and_then(|n| n.parse().ok()) {
+                spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: n, lacunarity: 2, gain: 0.5 };
+            } else if part == "unbounded" {
+                addressing = Addressing::Unbounded;
+            }
+        }
+        let field = Field::new(&spec, &addressing)?;
         let mut times = Vec::new();
         for _ in 0..reps {
             let t = Instant::now();

@@ -910,15 +910,35 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         true
     }
 
-    /// Classifies each column and each row once (two integer divisions each), not every point,
-    /// and reuses color lookups between neighbours.
+    /// Classifies each column and each row once (two integer divisions each), not every point.
+    /// The columns fall into spans of one class (one side of an edge zone, or one tile's
+    /// inside), and within a span every key is the span's first plus the step along the row in
+    /// x, the same in y ([`Wang::key_of`]: a zone's offset, wrapped into the tile, steps by one
+    /// on each side of its line, and the colors and map position are the span's): so each row
+    /// computes one key per span, and the others by an addition.
     fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
         let xs: Vec<AxisPos> = (0..width).map(|a| self.axis(i0 + a as i32)).collect();
+        let same_class = |a: AxisPos, b: AxisPos| match (a, b) {
+            // A zone's offset wraps from c - 1 to 0 where it crosses the line into the next tile.
+            (AxisPos::Zone { line: p, d }, AxisPos::Zone { line: q, d: e }) => p == q && (d < 0) == (e < 0),
+            (AxisPos::Inner { tile: p, .. }, AxisPos::Inner { tile: q, .. }) => p == q,
+            _ => false,
+        };
+        let mut spans: Vec<(usize, usize)> = Vec::new();
+        for (a, &x) in xs.iter().enumerate() {
+            match spans.last_mut() {
+                Some(span) if same_class(xs[span.0], x) => span.1 = a + 1,
+                _ => spans.push((a, a + 1)),
+            }
+        }
         let mut colors = ColorMemo { colors: &self.colors, v: None, h: None, tile: None };
         for b in 0..height {
             let y = self.axis(j0 + b as i32);
-            for (a, &x) in xs.iter().enumerate() {
-                f(a, b, self.key_of(x, y, &mut colors));
+            for &(start, end) in &spans {
+                let [kx, ky] = self.key_of(xs[start], y, &mut colors);
+                for a in start..end {
+                    f(a, b, [kx + (a - start) as i32, ky]);
+                }
             }
         }
     }
@@ -1080,6 +1100,15 @@ mod tests {
         };
         check(&|i, j| plane.key(i, j), &|f| plane.for_each_key(-23, 61, -33, 37, f));
         check(&|i, j| map.key(i, j), &|f| map.for_each_key(-23, 61, -33, 37, f));
+        // Corner tiles (corner zones keyed by their vertex color), and a wide band.
+        let corners = PlaneColors::corner_tiles(
+            TileMapping::new(&MappingSpec::Pcg, 2, 5).unwrap(),
+            CornerLayout::new(2).unwrap(),
+        );
+        let corners = Wang::new(corners.unwrap(), 7, 2, Reach::Lattice { rows: 1 }).unwrap();
+        check(&|i, j| corners.key(i, j), &|f| corners.for_each_key(-23, 61, -33, 37, f));
+        let wide = Wang::new(MapColors::new(WeiLayout::new(3).unwrap()), 9, 4, Reach::Lattice { rows: 1 }).unwrap();
+        check(&|i, j| wide.key(i, j), &|f| wide.for_each_key(-23, 61, -33, 37, f));
     }
 
     /// The batch path gives [`Address2::key`]'s keys around random points of the plane and the

@@ -348,6 +348,29 @@ impl GradientNoise {
         [self.grad2[0][h], self.grad2[1][h]]
     }
 
+    /// [`GradientNoise::gradient2`] at every key `(kx[k], ky[k])` into `gx`, `gy` (resized),
+    /// by the vectorised table lookups of its hash.
+    pub(crate) fn gradients_many(&self, kx: &[i32], ky: &[i32], gx: &mut Vec<f32>, gy: &mut Vec<f32>) {
+        let m = kx.len();
+        gx.resize(m, 0.0);
+        gy.resize(m, 0.0);
+        let level = crate::simd::level();
+        match &self.hash {
+            LatticeHash::Perm { p, mask } => {
+                perm_gradients(level, [p, &self.last_lookups], *mask, &self.grad2, kx, ky, gx, gy)
+            }
+            LatticeHash::Xor { px, py, pz, mask } => {
+                xor_gradients(level, [px, py], pz[0], *mask, &self.grad2, kx, ky, gx, gy)
+            }
+            LatticeHash::Arith { seed } => arith_gradients(level, *seed, kx, ky, gx, gy),
+            LatticeHash::Bbs { .. } => {
+                for k in 0..m {
+                    [gx[k], gy[k]] = self.gradient2([kx[k], ky[k]]);
+                }
+            }
+        }
+    }
+
     /// 3D evaluation in any float type: f64 with the reference table reproduces Perlin's Java
     /// reference bit for bit.
     pub fn eval3_real<T: Real, A: Address3>(&self, addr: &A, cell: [i32; 3], f: [T; 3]) -> T {
@@ -501,25 +524,8 @@ impl Noise2 for GradientNoise {
         thread_local!(static SCRATCH: std::cell::RefCell<(BatchKeys, Vec<f32>, Vec<f32>)> = Default::default());
         SCRATCH.with_borrow_mut(|(keys, gx, gy)| {
             addr.keys_around(&p.cx, &p.cy, &CORNERS, keys);
-            let m = keys.x.len();
-            gx.resize(m, 0.0);
-            gy.resize(m, 0.0);
-            let level = crate::simd::level();
-            match &self.hash {
-                LatticeHash::Perm { p, mask } => {
-                    perm_gradients(level, [p, &self.last_lookups], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
-                }
-                LatticeHash::Xor { px, py, pz, mask } => {
-                    xor_gradients(level, [px, py], pz[0], *mask, &self.grad2, &keys.x, &keys.y, gx, gy)
-                }
-                LatticeHash::Arith { seed } => arith_gradients(level, *seed, &keys.x, &keys.y, gx, gy),
-                LatticeHash::Bbs { .. } => {
-                    for k in 0..m {
-                        [gx[k], gy[k]] = self.gradient2([keys.x[k], keys.y[k]]);
-                    }
-                }
-            }
-            interpolate_points(level, &p.fx, &p.fy, gx, gy, out);
+            self.gradients_many(&keys.x, &keys.y, gx, gy);
+            interpolate_points(crate::simd::level(), &p.fx, &p.fy, gx, gy, out);
         });
     }
 

@@ -100,14 +100,16 @@ struct BlockLattice {
 }
 
 impl BlockLattice {
+    /// The block's keys first, then their gradients in one vectorised pass (the per-key hash
+    /// was most of a small octave's set-up).
     fn new<A: Address2>(n: &GradientNoise, addr: &A, i0: i32, width: usize, j0: i32, height: usize) -> Self {
-        let mut l =
-            BlockLattice { gx: Vec::with_capacity(width * height), gy: Vec::with_capacity(width * height), width };
+        let (mut kx, mut ky) = (Vec::with_capacity(width * height), Vec::with_capacity(width * height));
         addr.for_each_key(i0, width, j0, height, |_, _, key| {
-            let g = n.gradient2(key);
-            l.gx.push(g[0]);
-            l.gy.push(g[1]);
+            kx.push(key[0]);
+            ky.push(key[1]);
         });
+        let mut l = BlockLattice { gx: Vec::new(), gy: Vec::new(), width };
+        n.gradients_many(&kx, &ky, &mut l.gx, &mut l.gy);
         l
     }
 
