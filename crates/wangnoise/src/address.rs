@@ -74,6 +74,22 @@ pub trait Address2: Sync + Send {
         }
     }
 
+    /// [`Address2::for_each_key`] by runs along the rows: `f(a, b, len, key)` for runs of `len`
+    /// points from `(i0 + a, j0 + b)` whose keys are `key` plus `(t, 0)` for `t < len`, so a
+    /// caller can fill a run's keys in a loop that vectorizes. Runs of one point unless the
+    /// addressing knows longer ones.
+    #[inline]
+    fn for_each_key_run(
+        &self,
+        i0: i32,
+        width: usize,
+        j0: i32,
+        height: usize,
+        mut f: impl FnMut(usize, usize, usize, [i32; 2]),
+    ) {
+        self.for_each_key(i0, width, j0, height, |a, b, key| f(a, b, 1, key))
+    }
+
     /// The keys of the lattice points or cells at `offsets` from each point `(i[k], j[k])`
     /// ([`BatchKeys`]); the same keys as [`Address2::key`]. Offsets within the noise's reach.
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
@@ -162,6 +178,19 @@ impl Address2 for Unbounded {
             for k in 0..n {
                 (x[k], y[k]) = (i[k].wrapping_add(d[0]), j[k].wrapping_add(d[1]));
             }
+        }
+    }
+    /// Each row is one run.
+    fn for_each_key_run(
+        &self,
+        i0: i32,
+        width: usize,
+        j0: i32,
+        height: usize,
+        mut f: impl FnMut(usize, usize, usize, [i32; 2]),
+    ) {
+        for b in 0..height {
+            f(0, b, width, [i0, j0 + b as i32]);
         }
     }
 }
@@ -910,13 +939,29 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         true
     }
 
-    /// Classifies each column and each row once (two integer divisions each), not every point.
+    /// Classifies each column and each row once (two integer divisions each), not every point;
+    /// by runs ([`Address2::for_each_key_run`]).
+    fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
+        self.for_each_key_run(i0, width, j0, height, |a0, b, len, [kx, ky]| {
+            for t in 0..len {
+                f(a0 + t, b, [kx + t as i32, ky]);
+            }
+        })
+    }
+
     /// The columns fall into spans of one class (one side of an edge zone, or one tile's
     /// inside), and within a span every key is the span's first plus the step along the row in
     /// x, the same in y ([`Wang::key_of`]: a zone's offset, wrapped into the tile, steps by one
     /// on each side of its line, and the colors and map position are the span's): so each row
-    /// computes one key per span, and the others by an addition.
-    fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, mut f: impl FnMut(usize, usize, [i32; 2])) {
+    /// computes one key per span, and the span is a run.
+    fn for_each_key_run(
+        &self,
+        i0: i32,
+        width: usize,
+        j0: i32,
+        height: usize,
+        mut f: impl FnMut(usize, usize, usize, [i32; 2]),
+    ) {
         let xs: Vec<AxisPos> = (0..width).map(|a| self.axis(i0 + a as i32)).collect();
         let same_class = |a: AxisPos, b: AxisPos| match (a, b) {
             // A zone's offset wraps from c - 1 to 0 where it crosses the line into the next tile.
@@ -935,10 +980,7 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         for b in 0..height {
             let y = self.axis(j0 + b as i32);
             for &(start, end) in &spans {
-                let [kx, ky] = self.key_of(xs[start], y, &mut colors);
-                for a in start..end {
-                    f(a, b, [kx + (a - start) as i32, ky]);
-                }
+                f(start, b, end - start, self.key_of(xs[start], y, &mut colors));
             }
         }
     }
@@ -1109,6 +1151,24 @@ mod tests {
         check(&|i, j| corners.key(i, j), &|f| corners.for_each_key(-23, 61, -33, 37, f));
         let wide = Wang::new(MapColors::new(WeiLayout::new(3).unwrap()), 9, 4, Reach::Lattice { rows: 1 }).unwrap();
         check(&|i, j| wide.key(i, j), &|f| wide.for_each_key(-23, 61, -33, 37, f));
+        // By runs: each run's keys step along x from its first, and the runs cover the block once.
+        for_each_run_check(&plane, &|i, j| plane.key(i, j));
+        for_each_run_check(&corners, &|i, j| corners.key(i, j));
+        for_each_run_check(&wide, &|i, j| wide.key(i, j));
+        for_each_run_check(&Unbounded, &|i, j| [i, j]);
+        let periodic = Periodic::new(7).unwrap();
+        for_each_run_check(&periodic, &|i, j| Address2::key(&periodic, i, j));
+    }
+
+    fn for_each_run_check<A: Address2>(addr: &A, key: &dyn Fn(i32, i32) -> [i32; 2]) {
+        let mut seen = vec![0u32; 61 * 37];
+        addr.for_each_key_run(-23, 61, -33, 37, |a0, b, len, [kx, ky]| {
+            for t in 0..len {
+                assert_eq!([kx + t as i32, ky], key(-23 + (a0 + t) as i32, -33 + b as i32), "({},{b})", a0 + t);
+                seen[b * 61 + a0 + t] += 1;
+            }
+        });
+        assert!(seen.iter().all(|&n| n == 1));
     }
 
     /// The batch path gives [`Address2::key`]'s keys around random points of the plane and the

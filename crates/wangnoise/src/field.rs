@@ -564,6 +564,16 @@ impl Address2 for AnyAddress {
     fn for_each_key(&self, i0: i32, width: usize, j0: i32, height: usize, f: impl FnMut(usize, usize, [i32; 2])) {
         with_address!(self, a => a.for_each_key(i0, width, j0, height, f))
     }
+    fn for_each_key_run(
+        &self,
+        i0: i32,
+        width: usize,
+        j0: i32,
+        height: usize,
+        f: impl FnMut(usize, usize, usize, [i32; 2]),
+    ) {
+        with_address!(self, a => a.for_each_key_run(i0, width, j0, height, f))
+    }
     fn keys_around(&self, i: &[i32], j: &[i32], offsets: &[[i32; 2]], out: &mut BatchKeys) {
         with_address!(self, a => a.keys_around(i, j, offsets, out))
     }

@@ -100,13 +100,16 @@ struct BlockLattice {
 }
 
 impl BlockLattice {
-    /// The block's keys first, then their gradients in one vectorised pass (the per-key hash
-    /// was most of a small octave's set-up).
+    /// The block's keys first, a run at a time ([`Address2::for_each_key_run`]), then their
+    /// gradients in one vectorised pass (the per-key hash was most of a small octave's set-up).
     fn new<A: Address2>(n: &GradientNoise, addr: &A, i0: i32, width: usize, j0: i32, height: usize) -> Self {
-        let (mut kx, mut ky) = (Vec::with_capacity(width * height), Vec::with_capacity(width * height));
-        addr.for_each_key(i0, width, j0, height, |_, _, key| {
-            kx.push(key[0]);
-            ky.push(key[1]);
+        let (mut kx, mut ky) = (vec![0; width * height], vec![0; width * height]);
+        addr.for_each_key_run(i0, width, j0, height, |a, b, len, [x, y]| {
+            let at = b * width + a;
+            for (t, k) in kx[at..at + len].iter_mut().enumerate() {
+                *k = x + t as i32;
+            }
+            ky[at..at + len].fill(y);
         });
         let mut l = BlockLattice { gx: Vec::new(), gy: Vec::new(), width };
         n.gradients_many(&kx, &ky, &mut l.gx, &mut l.gy);
