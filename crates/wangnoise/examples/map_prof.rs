@@ -1,7 +1,7 @@
 //! Profiling loop for maps (not part of the suite): a 2048^2 Wang map (K = 2, tiles of 512 px,
 //! cells of 32 px) rendered repeatedly into one buffer on 1 thread, the optimized path, for the
 //! noises named on the command line (default: perlin and better-gradient; `NAME:fbmN` for N
-//! octaves of fBm, `:unbounded` for the unbounded plane); prints ns a sample
+//! octaves of fBm, `:cellN` for cells of N px, `:unbounded` for the unbounded plane); prints ns a sample
 //! (median, minimum) and each noise's ratio to the first one's minimum.
 //! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`; `THREADS=n` sets
 //! the thread count, `FRESH=1` renders into a fresh buffer every round.
@@ -30,6 +30,8 @@ fn main() -> wangnoise::Result<()> {
         for part in parts {
             if let Some(n) = part.strip_prefix("fbm").and_then(|n| n.parse().ok()) {
                 spec.fractal = Fractal { mode: FractalMode::Fbm, octaves: n, lacunarity: 2, gain: 0.5 };
+            } else if let Some(c) = part.strip_prefix("cell").and_then(|c| c.parse().ok()) {
+                spec.cell_size = c;
             } else if part == "unbounded" {
                 addressing = Addressing::Unbounded;
             }

@@ -572,6 +572,28 @@ impl<C: EdgeColors> Wang<C> {
     #[inline(always)]
     fn axis(&self, i: i32) -> AxisPos {
         let (tile, l) = self.div.div_rem(i);
+        self.classify(tile, l)
+    }
+
+    /// [`Wang::axis`] of `i0, i0 + 1, ...`, `n` of them, stepping through the tiles instead of
+    /// dividing each.
+    fn axes(&self, i0: i32, n: usize) -> Vec<AxisPos> {
+        let (mut tile, mut l) = self.div.div_rem(i0);
+        (0..n)
+            .map(|_| {
+                let a = self.classify(tile, l);
+                l += 1;
+                if l == self.c {
+                    (tile, l) = (tile + 1, 0);
+                }
+                a
+            })
+            .collect()
+    }
+
+    /// The class of local index `l` of tile `tile` ([`Wang::axis`]).
+    #[inline(always)]
+    fn classify(&self, tile: i32, l: i32) -> AxisPos {
         if l < self.lo {
             AxisPos::Zone { line: tile, d: l }
         } else if l >= self.c - self.hi {
@@ -962,7 +984,7 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         height: usize,
         mut f: impl FnMut(usize, usize, usize, [i32; 2]),
     ) {
-        let xs: Vec<AxisPos> = (0..width).map(|a| self.axis(i0 + a as i32)).collect();
+        let xs = self.axes(i0, width);
         let same_class = |a: AxisPos, b: AxisPos| match (a, b) {
             // A zone's offset wraps from c - 1 to 0 where it crosses the line into the next tile.
             (AxisPos::Zone { line: p, d }, AxisPos::Zone { line: q, d: e }) => p == q && (d < 0) == (e < 0),
@@ -977,8 +999,7 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             }
         }
         let mut colors = ColorMemo { colors: &self.colors, v: None, h: None, tile: None };
-        for b in 0..height {
-            let y = self.axis(j0 + b as i32);
+        for (b, y) in self.axes(j0, height).into_iter().enumerate() {
             for &(start, end) in &spans {
                 f(start, b, end - start, self.key_of(xs[start], y, &mut colors));
             }
@@ -1158,6 +1179,20 @@ mod tests {
         for_each_run_check(&Unbounded, &|i, j| [i, j]);
         let periodic = Periodic::new(7).unwrap();
         for_each_run_check(&periodic, &|i, j| Address2::key(&periodic, i, j));
+    }
+
+    #[test]
+    fn axes_step_as_axis_divides() {
+        let m = TileMapping::new(&MappingSpec::Pcg, 2, 4).unwrap();
+        for (c, band) in [(6u32, 1u32), (5, 2), (1, 0), (8, 0)] {
+            let w = Wang::new(PlaneColors::new(m.clone()), c, band, Reach::Lattice { rows: band.min(1) }).unwrap();
+            for i0 in [-37, -6, -1, 0, 5, 1 << 20] {
+                let axes = w.axes(i0, 40);
+                for (k, a) in axes.iter().enumerate() {
+                    assert_eq!(format!("{a:?}"), format!("{:?}", w.axis(i0 + k as i32)), "c {c} i {}", i0 + k as i32);
+                }
+            }
+        }
     }
 
     fn for_each_run_check<A: Address2>(addr: &A, key: &dyn Fn(i32, i32) -> [i32; 2]) {
