@@ -116,12 +116,13 @@ crate::multiversion!(pub(super) fn arith_unbounded => arith_unbounded_kernel(
 /// Unbounded `perlin-hash` from plane coordinates in one pass over blocks of points: the split
 /// ([`CoordSplit`], as `Points::split`) and the coordinate check (`within` becomes false where
 /// one is outside `±limit`) into arrays on the stack, then [`arith_unbounded`]'s operations
-/// (with `WIDE`, 16 points at a time by [`wide::values`], AVX-512 only). Two loops, not one:
+/// (`VEC`: [`AVX512`], 16 points at a time by [`wide::values`]; [`AVX2`], 8 at a time by
+/// [`wide8::values`]; [`PORTABLE`], LLVM's own vectorization). Two loops, not one:
 /// LLVM sizes a loop's vectors by its widest type, so a single loop ran the 32-bit hashing at
 /// half width beside the f64 split.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
+fn arith_unbounded_coords_kernel<C: Lane, const VEC: u8>(
     seed: u32,
     xs: &[C],
     ys: &[C],
@@ -131,7 +132,7 @@ fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
     within: &mut bool,
 ) {
     #[inline(always)]
-    fn run<C: Lane, const EXACT: bool, const WIDE: bool>(
+    fn run<C: Lane, const EXACT: bool, const VEC: u8>(
         s: CoordSplit,
         seed: u32,
         xs: &[C],
@@ -151,9 +152,13 @@ fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
                 ok &= x.within(limit) & y.within(limit);
                 ((ci[k], fx[k]), (cj[k], fy[k])) = (x.split_lane::<EXACT>(s), y.split_lane::<EXACT>(s));
             }
-            // SAFETY: WIDE is instantiated only where AVX-512F is enabled (checked at dispatch).
+            // SAFETY: VEC is AVX512 or AVX2 only where the CPU has it (checked at dispatch).
             #[cfg(target_arch = "x86_64")]
-            let done = if WIDE { unsafe { wide::values(seed, ci, cj, fx, fy, out) } } else { 0 };
+            let done = match VEC {
+                AVX512 => unsafe { wide::values(seed, ci, cj, fx, fy, out) },
+                AVX2 => unsafe { wide8::values(seed, ci, cj, fx, fy, out) },
+                _ => 0,
+            };
             #[cfg(not(target_arch = "x86_64"))]
             let done = 0;
             for k in done..n {
@@ -164,14 +169,15 @@ fn arith_unbounded_coords_kernel<C: Lane, const WIDE: bool>(
     }
     let s = CoordSplit::new(w);
     *within = if s.exact() {
-        run::<C, true, WIDE>(s, seed, xs, ys, limit, out)
+        run::<C, true, VEC>(s, seed, xs, ys, limit, out)
     } else {
-        run::<C, false, WIDE>(s, seed, xs, ys, limit, out)
+        run::<C, false, VEC>(s, seed, xs, ys, limit, out)
     };
 }
 
-/// [`arith_unbounded_coords_kernel`] at `level`: AVX-512 with [`wide::values`], the others
-/// portable; f64 or f32 coordinates (as `multiversion!`, which takes no generic kernels).
+/// [`arith_unbounded_coords_kernel`] at `level`: AVX-512 with [`wide::values`], AVX2 with
+/// [`wide8::values`], the baseline portable; f64 or f32 coordinates (as `multiversion!`, which
+/// takes no generic kernels).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn arith_unbounded_coords<C: Lane>(
     level: Level,
@@ -184,21 +190,23 @@ pub(super) fn arith_unbounded_coords<C: Lane>(
     within: &mut bool,
 ) {
     #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx2")]
-        #[allow(clippy::too_many_arguments)]
-        fn avx2<C: Lane>(seed: u32, xs: &[C], ys: &[C], w: f64, limit: f64, out: &mut [f32], within: &mut bool) {
-            arith_unbounded_coords_kernel::<C, false>(seed, xs, ys, w, limit, out, within)
-        }
-        match level {
-            // SAFETY: the level never exceeds what this CPU has.
-            Level::Avx512 => return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) },
-            Level::Avx2 => return unsafe { avx2(seed, xs, ys, w, limit, out, within) },
-            Level::Baseline => {}
-        }
+    match level {
+        // SAFETY: the level never exceeds what this CPU has.
+        Level::Avx512 => return unsafe { wide::unbounded_coords(seed, xs, ys, w, limit, out, within) },
+        Level::Avx2 => return unsafe { wide8::unbounded_coords(seed, xs, ys, w, limit, out, within) },
+        Level::Baseline => {}
     }
-    arith_unbounded_coords_kernel::<C, false>(seed, xs, ys, w, limit, out, within)
+    arith_unbounded_coords_kernel::<C, PORTABLE>(seed, xs, ys, w, limit, out, within)
 }
+
+/// Which vector form [`arith_unbounded_coords_kernel`] is compiled for.
+const PORTABLE: u8 = 0;
+/// See [`PORTABLE`].
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+const AVX2: u8 = 1;
+/// See [`PORTABLE`].
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+const AVX512: u8 = 2;
 
 /// The AVX-512 form of [`arith_value`], 16 points a step, where LLVM's own vectorization of it
 /// does not reach: each gradient is one in-register table lookup (`vpermps` over the 16
@@ -222,7 +230,7 @@ mod wide {
         out: &mut [f32],
         within: &mut bool,
     ) {
-        arith_unbounded_coords_kernel::<C, true>(seed, xs, ys, w, limit, out, within)
+        arith_unbounded_coords_kernel::<C, { super::AVX512 }>(seed, xs, ys, w, limit, out, within)
     }
 
     /// `lattice_hash(x, y, 0, seed) >> 28` in each lane (`(h ^ h >> 16) >> 28` is `h >> 28`).
@@ -378,6 +386,199 @@ mod wide {
         n
     }
 }
+
+/// The AVX2 form of [`arith_value`], 8 points a step. Each gradient is an in-register table
+/// lookup as in [`wide`], over 8 entries: the x component of [`hash_gradient`] depends on the
+/// index's low 3 bits only, and so does y up to its sign, which is the index's bit 3 (the
+/// hash's bit 31), so one `vpermps` gives x and one `vpermps` and a sign flip give y, where
+/// LLVM's vectorization of [`hash_gradient`] selects on each bit. The same IEEE operations in
+/// the same order (no fused multiply-adds; a flipped sign bit is an exact negation), so the
+/// same bits.
+#[cfg(target_arch = "x86_64")]
+mod wide8 {
+    use super::super::hash_gradient;
+    use super::{arith_unbounded_coords_kernel, Lane};
+    use std::arch::x86_64::*;
+
+    /// [`arith_unbounded_coords_kernel`] compiled for AVX2 with the 8-lane values.
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn unbounded_coords<C: Lane>(
+        seed: u32,
+        xs: &[C],
+        ys: &[C],
+        w: f64,
+        limit: f64,
+        out: &mut [f32],
+        within: &mut bool,
+    ) {
+        arith_unbounded_coords_kernel::<C, { super::AVX2 }>(seed, xs, ys, w, limit, out, within)
+    }
+
+    /// `lattice_hash(x, y, 0, seed)` in each lane, less its last xor-shift (which changes
+    /// neither bit 31 nor `>> 28`, all that the gradient takes).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn hash(x: __m256i, y: __m256i, seed: __m256i) -> __m256i {
+        let h = _mm256_xor_si256(
+            _mm256_xor_si256(
+                _mm256_mullo_epi32(x, _mm256_set1_epi32(0x8da6_b343u32 as i32)),
+                _mm256_mullo_epi32(y, _mm256_set1_epi32(0xd816_3841u32 as i32)),
+            ),
+            seed,
+        );
+        let h = _mm256_xor_si256(h, _mm256_srli_epi32::<16>(h));
+        let h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x85eb_ca6bu32 as i32));
+        let h = _mm256_xor_si256(h, _mm256_srli_epi32::<13>(h));
+        _mm256_mullo_epi32(h, _mm256_set1_epi32(0xc2b2_ae35u32 as i32))
+    }
+
+    /// [`hash_gradient`] of indices 0 to 7, x and y components, one register each.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn gradient_tables() -> (__m256, __m256) {
+        let (mut tx, mut ty) = ([0f32; 8], [0f32; 8]);
+        for k in 0..8 {
+            [tx[k], ty[k]] = hash_gradient(k as u32);
+        }
+        // SAFETY: 8 f32s each.
+        unsafe { (_mm256_loadu_ps(tx.as_ptr()), _mm256_loadu_ps(ty.as_ptr())) }
+    }
+
+    /// The gradient at keys `(a, b)` in each lane: `hash_gradient(h >> 28)` by the tables.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn gradient(a: __m256i, b: __m256i, seed: __m256i, t: (__m256, __m256)) -> (__m256, __m256) {
+        let h = hash(a, b, seed);
+        let index = _mm256_srli_epi32::<28>(h);
+        let sign = _mm256_castsi256_ps(_mm256_and_si256(h, _mm256_set1_epi32(i32::MIN)));
+        (_mm256_permutevar8x32_ps(t.0, index), _mm256_xor_ps(_mm256_permutevar8x32_ps(t.1, index), sign))
+    }
+
+    /// [`super::interpolate`] of the corners' gradients `g` (in `CORNERS`' order) at offsets
+    /// `(x, y)`, operation for operation as `wide::value`.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn value(g: [(__m256, __m256); 4], x: __m256, y: __m256) -> __m256 {
+        let (f1, f6, f15, f10) = (_mm256_set1_ps(1.0), _mm256_set1_ps(6.0), _mm256_set1_ps(15.0), _mm256_set1_ps(10.0));
+        let fade = |t: __m256| {
+            // t * t * t * (t * (t * 6 - 15) + 10)
+            let inner = _mm256_add_ps(_mm256_mul_ps(t, _mm256_sub_ps(_mm256_mul_ps(t, f6), f15)), f10);
+            _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(t, t), t), inner)
+        };
+        let [(gx0, gy0), (gx1, gy1), (gx2, gy2), (gx3, gy3)] = g;
+        let (u, v) = (fade(x), fade(y));
+        let x1 = _mm256_sub_ps(x, f1);
+        let (b0, b1) = (_mm256_mul_ps(gx0, x), _mm256_mul_ps(gx1, x1));
+        let t0 = _mm256_sub_ps(_mm256_mul_ps(gx2, x), gy2);
+        let t1 = _mm256_sub_ps(_mm256_mul_ps(gx3, x1), gy3);
+        let lerp = |a: __m256, b: __m256| _mm256_add_ps(a, _mm256_mul_ps(u, _mm256_sub_ps(b, a)));
+        let (pb, qb, pt, qt) = (lerp(b0, b1), lerp(gy0, gy1), lerp(t0, t1), lerp(gy2, gy3));
+        let (c2, c3) = (_mm256_sub_ps(pt, pb), _mm256_sub_ps(qt, qb));
+        let bottom = _mm256_add_ps(pb, _mm256_mul_ps(qb, y));
+        _mm256_add_ps(bottom, _mm256_mul_ps(v, _mm256_add_ps(c2, _mm256_mul_ps(c3, y))))
+    }
+
+    /// `out[k] = arith_value(seed, corner_keys(i[k], j[k]), fx[k], fy[k])` for the first
+    /// multiple of 8 points; returns how many.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) fn values(seed: u32, i: &[i32], j: &[i32], fx: &[f32], fy: &[f32], out: &mut [f32]) -> usize {
+        let n = out.len() / 8 * 8;
+        let (i, j, fx, fy) = (&i[..n], &j[..n], &fx[..n], &fy[..n]);
+        let t = gradient_tables();
+        let (seed, one) = (_mm256_set1_epi32(seed as i32), _mm256_set1_epi32(1));
+        for k in (0..n).step_by(8) {
+            // SAFETY: k + 8 <= n for every slice.
+            let (ci, cj, x, y) = unsafe {
+                (
+                    _mm256_loadu_si256(i.as_ptr().add(k).cast()),
+                    _mm256_loadu_si256(j.as_ptr().add(k).cast()),
+                    _mm256_loadu_ps(fx.as_ptr().add(k)),
+                    _mm256_loadu_ps(fy.as_ptr().add(k)),
+                )
+            };
+            let (ci1, cj1) = (_mm256_add_epi32(ci, one), _mm256_add_epi32(cj, one));
+            let g = |a, b| gradient(a, b, seed, t);
+            let value = value([g(ci, cj), g(ci1, cj), g(ci, cj1), g(ci1, cj1)], x, y);
+            // SAFETY: k + 8 <= n.
+            unsafe { _mm256_storeu_ps(out.as_mut_ptr().add(k), value) };
+        }
+        n
+    }
+
+    /// One axis of [`super::tile_relative_key`] at tile-local index `l` (offset included), as
+    /// lane masks: whether it is in the far edge zone, whether in a zone at all, and its
+    /// offset in the zone.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn axis(l: __m256i, c: __m256i, lo: __m256i, c_hi_1: __m256i) -> (__m256i, __m256i, __m256i) {
+        let far = _mm256_cmpgt_epi32(l, c_hi_1);
+        let zone = _mm256_or_si256(_mm256_cmpgt_epi32(lo, l), far);
+        let d = _mm256_sub_epi32(l, _mm256_and_si256(far, c));
+        let m = _mm256_add_epi32(d, _mm256_and_si256(_mm256_srai_epi32::<31>(d), c));
+        (far, zone, m)
+    }
+
+    /// `mask ? b : a` in each lane (`mask` all ones or all zeros per lane).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    fn select(mask: __m256i, a: __m256i, b: __m256i) -> __m256i {
+        _mm256_blendv_epi8(a, b, mask)
+    }
+
+    /// [`super::arith_tiles_kernel`] for the first multiple of 8 points, as `wide::tile_values`
+    /// with lane masks in registers for the mask registers. Returns how many.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) fn tile_values(seed: u32, tb: super::TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32]) -> usize {
+        let n = out.len() / 8 * 8;
+        let (lx, ly, packed, fx, fy) = (&tb.lx[..n], &tb.ly[..n], &tb.packed[..n], &fx[..n], &fy[..n]);
+        let [c, lo, hi] = tb.band;
+        let t = gradient_tables();
+        let (seed, one) = (_mm256_set1_epi32(seed as i32), _mm256_set1_epi32(1));
+        // `l >= c - hi` as `l > c - hi - 1` (AVX2 compares by greater-than only).
+        let (vc, vlo, vc_hi_1) =
+            (_mm256_set1_epi32(c), _mm256_set1_epi32(lo), _mm256_set1_epi32(c.wrapping_sub(hi).wrapping_sub(1)));
+        let (m4, m8) = (_mm256_set1_epi32(15), _mm256_set1_epi32(255));
+        for k in (0..n).step_by(8) {
+            // SAFETY: k + 8 <= n for every slice.
+            let (ix, iy, p, x, y) = unsafe {
+                (
+                    _mm256_loadu_si256(lx.as_ptr().add(k).cast()),
+                    _mm256_loadu_si256(ly.as_ptr().add(k).cast()),
+                    _mm256_loadu_si256(packed.as_ptr().add(k).cast()),
+                    _mm256_loadu_ps(fx.as_ptr().add(k)),
+                    _mm256_loadu_ps(fy.as_ptr().add(k)),
+                )
+            };
+            // The tile's edge colors and map position, each times c where a key takes it so.
+            let field = |v: __m256i, mask: __m256i| _mm256_mullo_epi32(_mm256_and_si256(v, mask), vc);
+            let (wc, ec) = (field(p, m4), field(_mm256_srli_epi32::<4>(p), m4));
+            let (nc, sc) = (field(_mm256_srli_epi32::<8>(p), m4), field(_mm256_srli_epi32::<12>(p), m4));
+            let (colc, rowc) = (field(_mm256_srli_epi32::<16>(p), m8), field(_mm256_srli_epi32::<24>(p), m8));
+            let (ix1, iy1) = (_mm256_add_epi32(ix, one), _mm256_add_epi32(iy, one));
+            let (xa, ya) = ([ix, ix1], [iy, iy1]);
+            let ax = [axis(ix, vc, vlo, vc_hi_1), axis(ix1, vc, vlo, vc_hi_1)];
+            let ay = [axis(iy, vc, vlo, vc_hi_1), axis(iy1, vc, vlo, vc_hi_1)];
+            // hcol * c along y offset b, vcol * c along x offset a.
+            let hc = [0, 1].map(|b| select(ay[b].0, nc, sc));
+            let vcc = [0, 1].map(|a| select(ax[a].0, wc, ec));
+            let key = |a: usize, b: usize| {
+                let ((_, zx, mx), (_, zy, my)) = (ax[a], ay[b]);
+                // x: zx ? mx : zy ? hcol c + lx : col c + lx, and y likewise.
+                let inner_x = _mm256_add_epi32(select(zy, colc, hc[b]), xa[a]);
+                let inner_y = _mm256_add_epi32(select(zx, rowc, vcc[a]), ya[b]);
+                (select(zx, inner_x, mx), select(zy, inner_y, my))
+            };
+            let g = |(a, b): (__m256i, __m256i)| gradient(a, b, seed, t);
+            let value = value([g(key(0, 0)), g(key(1, 0)), g(key(0, 1)), g(key(1, 1))], x, y);
+            // SAFETY: k + 8 <= n.
+            unsafe { _mm256_storeu_ps(out.as_mut_ptr().add(k), value) };
+        }
+        n
+    }
+}
 /// `perlin-hash` on Wang addressing in one pass over the points' tile-relative form
 /// ([`TileBatch`]): each corner's key ([`tile_relative_key`]), its hash and gradient, and the
 /// interpolation, lane-wise with nothing stored between them.
@@ -404,12 +605,19 @@ crate::multiversion!(fn arith_tiles_portable => arith_tiles_kernel(
 ));
 
 /// [`arith_tiles_kernel`] at `level`; on AVX-512 16 points a step by [`wide::tile_values`]
-/// (in-register gradient lookups), the remainder portable.
+/// (in-register gradient lookups), on AVX2 8 by [`wide8::tile_values`], the remainder portable.
 pub(super) fn arith_tiles(level: Level, seed: u32, t: TileBatch<'_>, fx: &[f32], fy: &[f32], out: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     if level == Level::Avx512 {
         // SAFETY: the level never exceeds what this CPU has.
         let done = unsafe { wide::tile_values(seed, t, fx, fy, out) };
+        let rest = TileBatch { lx: &t.lx[done..], ly: &t.ly[done..], packed: &t.packed[done..], band: t.band };
+        return arith_tiles_portable(level, seed, rest, &fx[done..], &fy[done..], &mut out[done..]);
+    }
+    #[cfg(target_arch = "x86_64")]
+    if level == Level::Avx2 {
+        // SAFETY: the level never exceeds what this CPU has.
+        let done = unsafe { wide8::tile_values(seed, t, fx, fy, out) };
         let rest = TileBatch { lx: &t.lx[done..], ly: &t.ly[done..], packed: &t.packed[done..], band: t.band };
         return arith_tiles_portable(level, seed, rest, &fx[done..], &fy[done..], &mut out[done..]);
     }
