@@ -798,14 +798,23 @@ struct Lanes {
     most: Vec<u32>,
     active: Vec<u32>,
     next: Vec<u32>,
-    /// The groups with a cell not in `counts`.
-    missed: Vec<u32>,
+    /// The lanes whose cell was not in `counts`, and their counts computed.
+    miss: Missed,
     /// Whether each lane's cell was in `counts`.
     hit: Vec<u32>,
     /// The compacted lanes of `wide::nearest`.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     tail: Tail,
     counts: CountCache,
+}
+
+/// Lanes whose cell missed the count cache, compacted: lane index, then as [`Lanes`].
+#[derive(Debug, Default)]
+struct Missed {
+    lane: Vec<u32>,
+    state: Vec<u32>,
+    product: Vec<f32>,
+    count: Vec<u32>,
 }
 
 /// Lanes compacted by `wide::nearest`: state, count, point, offsets.
@@ -884,6 +893,61 @@ fn group<T>(v: &mut [T], g: usize) -> &mut [T; LANES] {
     (&mut v[g * LANES..(g + 1) * LANES]).try_into().unwrap()
 }
 
+/// Each lane's Poisson count and its generator's state after the count, for the cell
+/// `key(i)` of lane `i` (`state.len()` lanes, whole groups): the cell's hash, then rounds of
+/// draws in groups of [`LANES`], each group for as many rounds as its largest count, and a
+/// group goes on only while one of its lanes does (the multiplied uniforms still above `g`,
+/// `e^-mean`), at most 1024 points a cell.
+#[inline(always)]
+fn poisson_counts(
+    key: impl Fn(usize) -> (i32, i32),
+    seed: u32,
+    g: f32,
+    state: &mut [u32],
+    product: &mut [f32],
+    count: &mut [u32],
+    [active, next]: [&mut Vec<u32>; 2],
+) {
+    active.clear();
+    for gi in 0..state.len() / LANES {
+        let key: [(i32, i32); LANES] = std::array::from_fn(|l| key(gi * LANES + l));
+        let (st, pr, ct) = (group(state, gi), group(product, gi), group(count, gi));
+        let mut any = false;
+        for l in 0..LANES {
+            let s1 = lcg(pcg3d([key[l].0 as u32, key[l].1 as u32, seed])[0]);
+            st[l] = s1;
+            pr[l] = unit24(rxs_m_xs(s1));
+            ct[l] = 0;
+            any |= pr[l] > g;
+        }
+        if any {
+            active.push(gi as u32);
+        }
+    }
+    while !active.is_empty() {
+        // Branch-free appends: whether a group goes on is data, not a branch to mispredict.
+        next.resize(active.len(), 0);
+        let mut len = 0;
+        for &gi in active.iter() {
+            let (st, pr, ct) = (group(state, gi as usize), group(product, gi as usize), group(count, gi as usize));
+            let mut any = false;
+            for l in 0..LANES {
+                let go = (pr[l] > g) & (ct[l] < 1024);
+                let s1 = lcg(st[l]);
+                let t = pr[l] * unit24(rxs_m_xs(s1));
+                st[l] = if go { s1 } else { st[l] };
+                pr[l] = if go { t } else { pr[l] };
+                ct[l] += go as u32;
+                any |= (pr[l] > g) & (ct[l] < 1024);
+            }
+            next[len] = gi;
+            len += any as usize;
+        }
+        next.truncate(len);
+        std::mem::swap(active, next);
+    }
+}
+
 /// The least distance of every point `k` (offsets `fx, fy`) to the feature points of its
 /// cells at `offsets` (the cell at `offsets[o]` keyed at `o * n + k`; `n` a whole number of
 /// groups of [`LANES`]) folded into `acc[k]`, with `eval`'s arithmetic. Lane `o * n + k` is
@@ -947,83 +1011,77 @@ fn f1_points_kernel(
             s.most.fill(p.count);
         }
         Some(g) => {
-            let (product, count) = (&mut s.product[..total], &mut s.count[..total]);
+            let lane_key = |i: usize| group_key(i / LANES, i % LANES);
             let cached = s.counts.begin(p.seed, g);
-            s.missed.clear();
             if cached {
                 let t = s.counts.slots();
                 for o in 0..offsets.len() {
                     let (xs, ys, d) = keys.of_offset(o, n, offsets);
                     let r = o * n..(o + 1) * n;
-                    probe_counts(t, xs, ys, d, &mut s.hit[r.clone()], &mut count[r.clone()], &mut state[r]);
+                    probe_counts(t, xs, ys, d, &mut s.hit[r.clone()], &mut s.count[r.clone()], &mut state[r]);
                 }
+                // The lanes that missed, compacted (branch-free appends) and padded to whole
+                // groups with copies of the last: only they run the hash and the Poisson rounds,
+                // so a few misses (keys that share a slot) no longer cost their whole groups.
                 let hit = &mut s.hit[..total];
-                s.missed.resize(groups, 0);
+                s.miss.lane.resize(total, 0);
                 let mut missed = 0;
                 for gi in 0..groups {
-                    s.missed[missed] = gi as u32;
-                    missed += (group(hit, gi).iter().fold(1, |a, &h| a & h) == 0) as usize;
-                }
-                s.missed.truncate(missed);
-            } else {
-                s.missed.extend(0..groups as u32);
-            }
-            s.active.clear();
-            for &gi in &s.missed {
-                let gi = gi as usize;
-                let key: [(i32, i32); LANES] = std::array::from_fn(|l| group_key(gi, l));
-                let (st, pr, ct) = (group(state, gi), group(product, gi), group(count, gi));
-                let mut any = false;
-                for l in 0..LANES {
-                    let s1 = lcg(pcg3d([key[l].0 as u32, key[l].1 as u32, p.seed])[0]);
-                    st[l] = s1;
-                    pr[l] = unit24(rxs_m_xs(s1));
-                    ct[l] = 0;
-                    any |= pr[l] > g;
-                }
-                if any {
-                    s.active.push(gi as u32);
-                }
-            }
-            while !s.active.is_empty() {
-                // Branch-free appends: whether a group goes on is data, not a branch to mispredict.
-                s.next.resize(s.active.len(), 0);
-                let mut len = 0;
-                for &gi in &s.active {
-                    let (st, pr, ct) =
-                        (group(state, gi as usize), group(product, gi as usize), group(count, gi as usize));
-                    let mut any = false;
-                    for l in 0..LANES {
-                        let go = (pr[l] > g) & (ct[l] < 1024);
-                        let s1 = lcg(st[l]);
-                        let t = pr[l] * unit24(rxs_m_xs(s1));
-                        st[l] = if go { s1 } else { st[l] };
-                        pr[l] = if go { t } else { pr[l] };
-                        ct[l] += go as u32;
-                        any |= (pr[l] > g) & (ct[l] < 1024);
+                    // Most groups hit in every lane: one test each.
+                    if group(hit, gi).iter().fold(1, |a, &h| a & h) == 1 {
+                        continue;
                     }
-                    s.next[len] = gi;
-                    len += any as usize;
+                    for (l, &h) in group(hit, gi).iter().enumerate() {
+                        s.miss.lane[missed] = (gi * LANES + l) as u32;
+                        missed += (h == 0) as usize;
+                    }
                 }
-                s.next.truncate(len);
-                std::mem::swap(&mut s.active, &mut s.next);
-            }
-            if cached && s.missed.len() * 2 > groups {
-                s.counts.skip = SKIP_AFTER_MISSES + 1;
-            }
-            let t = s.counts.slots();
-            for &gi in if cached { &s.missed[..] } else { &[] } {
-                let gi = gi as usize;
-                let (st, ct) = (group(state, gi), group(count, gi));
-                for l in 0..LANES {
-                    let (x, y) = group_key(gi, l);
+                let padded = missed.div_ceil(LANES) * LANES;
+                s.miss.lane.truncate(missed);
+                if let Some(&last) = s.miss.lane.last() {
+                    s.miss.lane.resize(padded, last);
+                }
+                let m = &mut s.miss;
+                for v in [&mut m.state, &mut m.count] {
+                    v.resize(padded, 0);
+                }
+                m.product.resize(padded, 0.0);
+                let lanes = &m.lane;
+                poisson_counts(
+                    |i| lane_key(lanes[i] as usize),
+                    p.seed,
+                    g,
+                    &mut m.state,
+                    &mut m.product,
+                    &mut m.count,
+                    [&mut s.active, &mut s.next],
+                );
+                let (count, t) = (&mut s.count[..total], s.counts.slots());
+                for j in 0..missed {
+                    let i = m.lane[j] as usize;
+                    (state[i], count[i]) = (m.state[j], m.count[j]);
+                    let (x, y) = lane_key(i);
                     let (k, tag) = slot(x, y);
                     // Far keys are not stored: their tag would name a near key's slot.
                     if tag < NO_TAG {
-                        t[k] = (tag | ct[l] << TAG_BITS) as u64 | (st[l] as u64) << 32;
+                        t[k] = (tag | count[i] << TAG_BITS) as u64 | (state[i] as u64) << 32;
                     }
                 }
+                if missed * 2 > total {
+                    s.counts.skip = SKIP_AFTER_MISSES + 1;
+                }
+            } else {
+                poisson_counts(
+                    lane_key,
+                    p.seed,
+                    g,
+                    state,
+                    &mut s.product[..total],
+                    &mut s.count[..total],
+                    [&mut s.active, &mut s.next],
+                );
             }
+            let count = &mut s.count[..total];
             for gi in 0..groups {
                 s.most[gi] = group(count, gi).iter().fold(0, |m, &c| m.max(c));
             }
