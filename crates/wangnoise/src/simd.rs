@@ -141,6 +141,9 @@ macro_rules! multiversion {
                     $crate::simd::Level::Baseline => {}
                 }
             }
+            // Elsewhere (wasm32) every level runs the kernel as compiled.
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = level;
             $kernel($($arg),*)
         }
     };

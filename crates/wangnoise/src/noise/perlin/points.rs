@@ -196,6 +196,9 @@ pub(super) fn arith_unbounded_coords<C: Lane>(
         Level::Avx2 => return unsafe { wide8::unbounded_coords(seed, xs, ys, w, limit, out, within) },
         Level::Baseline => {}
     }
+    // Elsewhere (wasm32) every level runs the portable kernel.
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = level;
     arith_unbounded_coords_kernel::<C, PORTABLE>(seed, xs, ys, w, limit, out, within)
 }
 
