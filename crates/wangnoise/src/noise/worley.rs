@@ -838,8 +838,8 @@ const TAG_MASK: u32 = (1 << TAG_BITS) - 1;
 /// The tag of an empty slot, which no key has ([`slot`]).
 const NO_TAG: u32 = 1 << 20;
 
-/// Batches that skip [`CountCache`] after one that missed in most groups: sparse points share
-/// few cells, and there the probe and the stores cost more than the hits save.
+/// Batches that skip [`CountCache`] after one that missed in most of its lanes: sparse points
+/// share few cells, and there the probe and the stores cost more than the hits save.
 const SKIP_AFTER_MISSES: u32 = 15;
 
 /// Poisson counts by cell key, per thread: each slot holds a key's tag, its cell's count and
@@ -1024,7 +1024,11 @@ fn f1_points_kernel(
                 // groups with copies of the last: only they run the hash and the Poisson rounds,
                 // so a few misses (keys that share a slot) no longer cost their whole groups.
                 let hit = &mut s.hit[..total];
-                s.miss.lane.resize(total, 0);
+                // Room for every lane and a group of padding; kept, not cleared, between batches.
+                let m = &mut s.miss;
+                if m.lane.len() < total + LANES {
+                    m.lane.resize(total + LANES, 0);
+                }
                 let mut missed = 0;
                 for gi in 0..groups {
                     // Most groups hit in every lane: one test each.
@@ -1032,28 +1036,28 @@ fn f1_points_kernel(
                         continue;
                     }
                     for (l, &h) in group(hit, gi).iter().enumerate() {
-                        s.miss.lane[missed] = (gi * LANES + l) as u32;
+                        m.lane[missed] = (gi * LANES + l) as u32;
                         missed += (h == 0) as usize;
                     }
                 }
                 let padded = missed.div_ceil(LANES) * LANES;
-                s.miss.lane.truncate(missed);
-                if let Some(&last) = s.miss.lane.last() {
-                    s.miss.lane.resize(padded, last);
+                if missed > 0 {
+                    let last = m.lane[missed - 1];
+                    m.lane[missed..padded].fill(last);
                 }
-                let m = &mut s.miss;
-                for v in [&mut m.state, &mut m.count] {
-                    v.resize(padded, 0);
+                if m.state.len() < padded {
+                    m.state.resize(padded, 0);
+                    m.count.resize(padded, 0);
+                    m.product.resize(padded, 0.0);
                 }
-                m.product.resize(padded, 0.0);
-                let lanes = &m.lane;
+                let lanes = &m.lane[..padded];
                 poisson_counts(
                     |i| lane_key(lanes[i] as usize),
                     p.seed,
                     g,
-                    &mut m.state,
-                    &mut m.product,
-                    &mut m.count,
+                    &mut m.state[..padded],
+                    &mut m.product[..padded],
+                    &mut m.count[..padded],
                     [&mut s.active, &mut s.next],
                 );
                 let (count, t) = (&mut s.count[..total], s.counts.slots());
