@@ -268,8 +268,9 @@ const MAX_KEPT_CELL: u32 = 64;
 /// took a quarter longer).
 #[derive(Default)]
 struct RowTables {
+    /// The level and cell size whose tables are kept, one a place; `None`: one table, computed
+    /// for each row.
     key: Option<(crate::simd::Level, u32)>,
-    keep: bool,
     /// Floats per place's table: `32 n`, rounded up to whole 64-byte lines.
     stride: usize,
     wd: AlignedVec,
@@ -281,11 +282,10 @@ impl RowTables {
     /// Sets up for rows of cells of `cell` pixels whose tables have `n` slots.
     fn prepare(&mut self, level: crate::simd::Level, cell: u32, n: usize, by_place: bool) {
         let keep = by_place && cell <= MAX_KEPT_CELL;
-        if keep && self.keep && self.key == Some((level, cell)) {
+        if keep && self.key == Some((level, cell)) {
             return;
         }
         self.key = keep.then_some((level, cell));
-        self.keep = keep;
         let tables = if keep { cell as usize } else { 1 };
         self.stride = (32 * n).next_multiple_of(16);
         self.wd.resize_zeroed(self.stride * tables);
@@ -296,10 +296,11 @@ impl RowTables {
     /// The tables of a row at `place` in its cell, at y offset `fy`, and the corner terms it skips.
     fn row(&mut self, level: crate::simd::Level, places: &[f32], place: usize, fy: f32) -> (&[f32], Skip) {
         let n = places.len();
-        let t = if self.keep { place } else { 0 };
+        let keep = self.key.is_some();
+        let t = if keep { place } else { 0 };
         let at = self.stride * t;
         let skip = match self.done[t] {
-            Some(skip) if self.keep => skip,
+            Some(skip) if keep => skip,
             _ => {
                 let wd = &mut self.wd[at..at + 32 * n];
                 weighted_offsets(level, places, fy, wd);
