@@ -15,7 +15,7 @@ use std::sync::Arc;
 use wangnoise::field::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
 use wangnoise::hash::SplitMix64;
 use wangnoise::noise::{WorleyMetric, WorleyOutput};
-use wangnoise::raster::{alloc_output, render_map, render_region, render_region_into, sample_points, WangSampler};
+use wangnoise::raster::{render_map, render_region, render_region_into, sample_points, WangSampler};
 use wangnoise::tiling::{MappingSpec, TileMapping};
 
 /// The seed of every noise in the suite.
@@ -303,13 +303,20 @@ fn plane_from_map(s: &Setup, spec: &NoiseSpec) -> Group {
         }),
     ));
     let src = source.clone();
-    // Like the assembled plane: a buffer from `alloc_output`, rows copied in parallel.
+    // Like the assembled plane (and `to_vec`): a new buffer left uninitialised, rows copied in
+    // parallel.
     cases.push(ours_case(
         "copy into a fresh buffer".into(),
         n * n,
         Box::new(move |out| {
-            let mut fresh = alloc_output(n * n);
-            fresh.par_chunks_mut(n).zip(src.par_chunks(n)).for_each(|(d, s)| d.copy_from_slice(s));
+            let mut fresh = Vec::with_capacity(n * n);
+            fresh.spare_capacity_mut()[..n * n].par_chunks_mut(n).zip(src.par_chunks(n)).for_each(|(d, s)| {
+                d.iter_mut().zip(s).for_each(|(d, &s)| {
+                    d.write(s);
+                })
+            });
+            // SAFETY: the rows above wrote all `n * n` samples.
+            unsafe { fresh.set_len(n * n) };
             *out = fresh;
         }),
     ));

@@ -4,7 +4,8 @@
 //! octaves of fBm, `:cellN` for cells of N px, `:unbounded` for the unbounded plane); prints ns a sample
 //! (median, minimum) and each noise's ratio to the first one's minimum.
 //! `cargo run --release -p wangnoise --example map_prof -- [reps] [noise ...]`; `THREADS=n` sets
-//! the thread count, `FRESH=1` renders into a fresh buffer every round.
+//! the thread count, `FRESH=1` renders into a fresh buffer every round, `SIZE=n` makes the map
+//! `n^2` (tiles of `n / 4`).
 use std::time::Instant;
 use wangnoise::raster::{render_region, render_region_into};
 use wangnoise::{Addressing, Field, Fractal, FractalMode, NoiseKind, NoiseSpec, RenderPath, TilingSpec};
@@ -14,8 +15,8 @@ fn main() -> wangnoise::Result<()> {
     let reps: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(30);
     let names: Vec<String> =
         if args.len() > 2 { args[2..].to_vec() } else { vec!["perlin".into(), "better-gradient".into()] };
-    let size = 2048;
-    let tiling = TilingSpec { colors: 2, tile_size: 512, ..TilingSpec::default() };
+    let size: usize = std::env::var("SIZE").ok().and_then(|v| v.parse().ok()).unwrap_or(2048);
+    let tiling = TilingSpec { colors: 2, tile_size: size as u32 / 4, ..TilingSpec::default() };
     let threads: usize = std::env::var("THREADS").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
     let fresh = std::env::var_os("FRESH").is_some();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();

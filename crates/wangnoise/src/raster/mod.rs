@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::field::{Coordinate, Field, RenderPath, TilingSpec};
 use crate::tiling::{Placement, TileMapping};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 pub mod mips;
 pub use mips::{mip_level_count, ChainSampler, MipChain};
@@ -81,8 +82,23 @@ pub fn render_region(
     path: RenderPath,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Vec<f32> {
-    let mut out = alloc_output(width * height);
-    render_region_into(field, x0, y0, width, &mut out, path, progress);
+    let len = width * height;
+    if width == 0 || len * 4 < STREAM_BYTES {
+        let mut out = alloc_output(len);
+        render_region_into(field, x0, y0, width, &mut out, path, progress);
+        return out;
+    }
+    // Large images are streamed out of a cached block anyway, so the output need not be zeroed
+    // first: left uninitialised, a buffer the allocator hands back from an earlier free is
+    // reused as it is, where `calloc` would clear it again (that clearing, or the kernel's
+    // zeroing of new pages, is what made a fresh buffer cost up to twice a reused one).
+    let mut out = Vec::with_capacity(len);
+    let spare = &mut out.spare_capacity_mut()[..len];
+    advise_huge_pages(spare.as_mut_ptr() as usize, std::mem::size_of_val(spare));
+    render_streamed(field, x0, y0, width, spare, path, progress);
+    // SAFETY: `render_streamed` wrote all `len` samples (its blocks cover the slice and each
+    // block's stream copy writes every sample of it).
+    unsafe { out.set_len(len) };
     out
 }
 
@@ -92,26 +108,26 @@ pub fn render_region(
 pub fn alloc_output(len: usize) -> Vec<f32> {
     // Calloc'd memory of this size is fresh, untouched zero pages from mmap.
     let mut out = vec![0.0f32; len];
-    advise_huge_pages(&mut out);
+    advise_huge_pages(out.as_mut_ptr() as usize, std::mem::size_of_val(&out[..]));
     out
 }
 
+/// Advise the whole 2 MiB pages inside `bytes` bytes from `start` as transparent huge pages.
 #[cfg(target_os = "linux")]
-fn advise_huge_pages(buf: &mut [f32]) {
+fn advise_huge_pages(start: usize, bytes: usize) {
     const HUGE: usize = 2 << 20;
-    let start = buf.as_mut_ptr() as usize;
-    let end = start + std::mem::size_of_val(buf);
+    let end = start + bytes;
     let first = start.next_multiple_of(HUGE);
     if end >= first + HUGE {
         let len = (end - first) / HUGE * HUGE;
-        // SAFETY: the range lies inside `buf`'s allocation; MADV_HUGEPAGE changes only how the
-        // kernel backs it, never its contents. A refusal (THP disabled) is harmless.
+        // SAFETY: the range lies inside the caller's allocation; MADV_HUGEPAGE changes only how
+        // the kernel backs it, never its contents. A refusal (THP disabled) is harmless.
         unsafe { libc::madvise(first as *mut libc::c_void, len, libc::MADV_HUGEPAGE) };
     }
 }
 
 #[cfg(not(target_os = "linux"))]
-fn advise_huge_pages(_buf: &mut [f32]) {}
+fn advise_huge_pages(_start: usize, _bytes: usize) {}
 
 /// [`render_region`] into a caller's buffer of `width * rows` samples (a reused buffer skips
 /// the page faults of fresh memory, which cost more than the noise on this machine).
@@ -130,36 +146,61 @@ pub fn render_region_into(
     // Large images leave the cache anyway: render each block into a per-thread buffer that stays
     // in L2, then write it out with streaming stores, which skip reading the destination's
     // cache lines first (half the memory traffic). Same values either way.
-    let stream = std::mem::size_of_val(out) >= STREAM_BYTES;
+    if std::mem::size_of_val(out) >= STREAM_BYTES {
+        render_streamed(field, x0, y0, width, as_uninit(out), path, progress);
+        return;
+    }
     out.par_chunks_mut(width * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
-        let y = y0 + (b * BLOCK_ROWS) as i64;
-        if stream {
-            thread_local!(static BLOCK: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) });
-            BLOCK.with_borrow_mut(|scratch| {
-                scratch.resize(block.len(), 0.0);
-                field.fill_rows(x0, width, y, scratch, path);
-                stream_copy(block, scratch);
-            });
-        } else {
-            field.fill_rows(x0, width, y, block, path);
-        }
+        field.fill_rows(x0, width, y0 + (b * BLOCK_ROWS) as i64, block, path);
         if let Some(p) = progress {
             p((block.len() / width) as u64);
         }
     });
 }
 
+/// The blocks of [`render_region_into`] for large images: each rendered into a per-thread
+/// buffer in L2 and stream-copied out, so `out` may start uninitialised; all of it is written.
+fn render_streamed(
+    field: &Field,
+    x0: i64,
+    y0: i64,
+    width: usize,
+    out: &mut [MaybeUninit<f32>],
+    path: RenderPath,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) {
+    out.par_chunks_mut(width * BLOCK_ROWS).enumerate().for_each(|(b, block)| {
+        thread_local!(static BLOCK: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) });
+        BLOCK.with_borrow_mut(|scratch| {
+            scratch.resize(block.len(), 0.0);
+            field.fill_rows(x0, width, y0 + (b * BLOCK_ROWS) as i64, scratch, path);
+            stream_copy(block, scratch);
+        });
+        if let Some(p) = progress {
+            p((block.len() / width) as u64);
+        }
+    });
+}
+
+/// `out` seen as possibly uninitialised samples, for the writers that accept either.
+fn as_uninit(out: &mut [f32]) -> &mut [MaybeUninit<f32>] {
+    // SAFETY: same layout; the writers given this slice store only initialised f32 values, so
+    // `out` stays initialised.
+    unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr().cast(), out.len()) }
+}
+
 /// Images from this size on are written with streaming stores (see [`render_region_into`]).
 const STREAM_BYTES: usize = 8 << 20;
 
 /// `dst.copy_from_slice(src)` with non-temporal stores where the CPU has them, fenced.
-fn stream_copy(dst: &mut [f32], src: &[f32]) {
+fn stream_copy(dst: &mut [MaybeUninit<f32>], src: &[f32]) {
     stream_copy_unfenced(dst, src);
     store_fence();
 }
 
-/// [`stream_copy`] without the fence: several copies may share one [`store_fence`].
-fn stream_copy_unfenced(dst: &mut [f32], src: &[f32]) {
+/// [`stream_copy`] without the fence: several copies may share one [`store_fence`]. Writes all
+/// of `dst`, which may start uninitialised.
+fn stream_copy_unfenced(dst: &mut [MaybeUninit<f32>], src: &[f32]) {
     assert_eq!(dst.len(), src.len());
     #[cfg(target_arch = "x86_64")]
     {
@@ -167,16 +208,23 @@ fn stream_copy_unfenced(dst: &mut [f32], src: &[f32]) {
         // Unaligned head and tail by plain stores, the 16-byte aligned middle streamed.
         let head = dst.as_ptr().align_offset(16).min(dst.len());
         let body = (dst.len() - head) / 4 * 4;
-        dst[..head].copy_from_slice(&src[..head]);
+        copy_plain(&mut dst[..head], &src[..head]);
         for k in (head..head + body).step_by(4) {
             // SAFETY: `k + 4 <= dst.len() == src.len()`, `dst[k]` is 16-byte aligned, and SSE
             // is part of the x86_64 baseline.
-            unsafe { _mm_stream_ps(dst.as_mut_ptr().add(k), _mm_loadu_ps(src.as_ptr().add(k))) };
+            unsafe { _mm_stream_ps(dst.as_mut_ptr().add(k).cast(), _mm_loadu_ps(src.as_ptr().add(k))) };
         }
-        dst[head + body..].copy_from_slice(&src[head + body..]);
+        copy_plain(&mut dst[head + body..], &src[head + body..]);
     }
     #[cfg(not(target_arch = "x86_64"))]
-    dst.copy_from_slice(src);
+    copy_plain(dst, src);
+}
+
+/// `dst.copy_from_slice(src)` for a destination that may start uninitialised.
+fn copy_plain(dst: &mut [MaybeUninit<f32>], src: &[f32]) {
+    assert_eq!(dst.len(), src.len());
+    // SAFETY: equal lengths, and a `&mut` destination cannot overlap the shared source.
+    unsafe { std::ptr::copy_nonoverlapping(src.as_ptr(), dst.as_mut_ptr().cast(), src.len()) };
 }
 
 /// Streaming stores are weakly ordered: fence before another thread may read what they wrote.
@@ -308,8 +356,16 @@ impl<'a> WangSampler<'a> {
     /// A `width x height` region of the plane with top-left pixel `(x0, y0)`, nearest, all
     /// channels (into a fresh buffer; [`WangSampler::region_into`] fills a caller's).
     pub fn region(&self, x0: i64, y0: i64, width: usize, height: usize) -> Vec<f32> {
-        let mut out = alloc_output(width * height * self.channels);
-        self.copy_runs(x0, y0, width, &mut out, false);
+        let len = width * height * self.channels;
+        // Every sample is copied from the map, so the buffer need not be zeroed first (see
+        // `render_region`): an allocation the allocator reuses is then not cleared again.
+        let mut out = Vec::with_capacity(len);
+        let spare = &mut out.spare_capacity_mut()[..len];
+        advise_huge_pages(spare.as_mut_ptr() as usize, std::mem::size_of_val(spare));
+        self.copy_runs(x0, y0, width, spare, false);
+        // SAFETY: `copy_runs` wrote all `len` samples: its rows cover the buffer, and each row's
+        // runs cover the row.
+        unsafe { out.set_len(len) };
         out
     }
 
@@ -326,12 +382,14 @@ impl<'a> WangSampler<'a> {
             out.len(),
             self.channels
         );
-        self.copy_runs(x0, y0, width, out, std::mem::size_of_val(out) >= STREAM_BYTES);
+        let stream = std::mem::size_of_val(out) >= STREAM_BYTES;
+        self.copy_runs(x0, y0, width, as_uninit(out), stream);
     }
 
     /// The runs of [`WangSampler::region_into`], with streaming stores or without (`region`'s
-    /// fresh buffer keeps plain stores, as before `region_into`).
-    fn copy_runs(&self, x0: i64, y0: i64, width: usize, out: &mut [f32], stream: bool) {
+    /// fresh buffer keeps plain stores, as before `region_into`). Writes all of `out`, which
+    /// may start uninitialised.
+    fn copy_runs(&self, x0: i64, y0: i64, width: usize, out: &mut [MaybeUninit<f32>], stream: bool) {
         let ch = self.channels;
         if width == 0 {
             return;
@@ -349,7 +407,7 @@ impl<'a> WangSampler<'a> {
                     if stream {
                         stream_copy_unfenced(dst, src);
                     } else {
-                        dst.copy_from_slice(src);
+                        copy_plain(dst, src);
                     }
                     c += run;
                 }
@@ -403,6 +461,9 @@ mod tests {
             Field::new(&NoiseSpec::new(NoiseKind::by_name("perlin").unwrap(), 16, 3), &Addressing::WangMap(t)).unwrap();
         let (w, h) = (1537, 1400);
         assert!(w * h * 4 >= STREAM_BYTES);
+        // `render_region` leaves large buffers uninitialised: free one of NaNs first, which the
+        // allocator likely hands back, so a sample left unwritten would show as a NaN.
+        drop(std::hint::black_box(vec![f32::NAN; w * h]));
         let whole = render_region(&f, -5, 3, w, h, RenderPath::Optimized, None);
         let strips = 4;
         for s in 0..strips {
@@ -447,6 +508,8 @@ mod tests {
         let sampler = WangSampler::new(&map, 1, &t, &mapping).unwrap();
         let (w, h) = (1537, 1400);
         assert!(w * h * 4 >= STREAM_BYTES);
+        // As in `streamed_regions_equal_cached_ones`: freed NaNs would show unwritten samples.
+        drop(std::hint::black_box(vec![f32::NAN; w * h]));
         let fresh = sampler.region(-7, 11, w, h);
         let mut reused = vec![f32::NAN; w * h];
         sampler.region_into(-7, 11, w, &mut reused);
@@ -462,7 +525,7 @@ mod tests {
         for start in 0..5 {
             for len in 0..40 {
                 let mut dst = vec![f32::NAN; 100];
-                stream_copy(&mut dst[start..start + len], &src[start..start + len]);
+                stream_copy(as_uninit(&mut dst[start..start + len]), &src[start..start + len]);
                 assert_eq!(&dst[start..start + len], &src[start..start + len]);
                 assert!(dst[..start].iter().chain(&dst[start + len..]).all(|v| v.is_nan()));
             }
