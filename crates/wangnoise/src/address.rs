@@ -815,7 +815,25 @@ struct TileCache {
     tag_x: [i32; 64],
     tag_y: [i32; 64],
     packed: [u32; 64],
+    window: TileWindow,
 }
+
+/// The contexts of a rectangle of tiles, `w x h` from tile `(x0, y0)`, tile `(x0 + a, y0 + b)`
+/// at `packed[a + (b << shift)]` (rows a power of two apart, at most [`WINDOW_TILES`] entries
+/// in all; empty, `w = 0`, until a batch fits one).
+struct TileWindow {
+    x0: i32,
+    y0: i32,
+    w: i32,
+    h: i32,
+    shift: u32,
+    packed: [u32; WINDOW_TILES],
+}
+
+/// The entries of a [`TileWindow`]: two AVX2 registers, so a lookup is two in-register
+/// permutes and a select. A batch that leaves the window makes it anew from the cache, one
+/// lookup a tile, few enough that this stays cheap when batches alternate between windows.
+const WINDOW_TILES: usize = 16;
 
 /// The slot of tile `(tx, ty)` in a [`TileCache`].
 #[inline(always)]
@@ -829,7 +847,49 @@ impl TileCache {
         for (s, t) in tag_x.iter_mut().enumerate() {
             *t = (0..).find(|&t| tile_slot(t, 0) != s).expect("some tile maps elsewhere");
         }
-        TileCache { tag_x, tag_y, packed: [0; 64] }
+        let window = TileWindow { x0: 0, y0: 0, w: 0, h: 0, shift: 0, packed: [0; WINDOW_TILES] };
+        TileCache { tag_x, tag_y, packed: [0; 64], window }
+    }
+
+    /// Every point's packed context from the window of tiles, where the batch's tiles fit in
+    /// one (points near each other, the usual case): one lookup a point, with no tag to compare
+    /// (the probe of the cache takes 3 gathers and a compare). The window is kept while
+    /// batches fall inside it and made anew for one that does not but fits in
+    /// [`WINDOW_TILES`]; false (nothing written) for a batch spread wider.
+    fn window_contexts<C: EdgeColors>(
+        &mut self,
+        level: crate::simd::Level,
+        tx: &[i32],
+        ty: &[i32],
+        packed: &mut [u32],
+        colors: &C,
+    ) -> bool {
+        let mut b = [0; 4];
+        tile_bounds(level, tx, ty, &mut b);
+        let [x0, x1, y0, y1] = b.map(i64::from);
+        let w = &self.window;
+        let inside =
+            x0 >= w.x0 as i64 && y0 >= w.y0 as i64 && x1 < w.x0 as i64 + w.w as i64 && y1 < w.y0 as i64 + w.h as i64;
+        if !inside {
+            let (wd, ht) = (x1 - x0 + 1, y1 - y0 + 1);
+            if wd > WINDOW_TILES as i64 {
+                return false;
+            }
+            let shift = (wd as u64).next_power_of_two().trailing_zeros();
+            if ht << shift > WINDOW_TILES as i64 {
+                return false;
+            }
+            let mut table = [0; WINDOW_TILES];
+            for b in 0..ht {
+                for a in 0..wd {
+                    table[(a + (b << shift)) as usize] = self.get((x0 + a) as i32, (y0 + b) as i32, colors);
+                }
+            }
+            let (x0, y0, w, h) = (x0 as i32, y0 as i32, wd as i32, ht as i32);
+            self.window = TileWindow { x0, y0, w, h, shift, packed: table };
+        }
+        window_lookup(level, &self.window, tx, ty, packed);
+        true
     }
 
     /// [`pack_context`] of tile `(tx, ty)`.
@@ -842,6 +902,75 @@ impl TileCache {
         }
         self.packed[s]
     }
+}
+
+/// The least and largest tile of the batch along each axis: `[x0, x1, y0, y1]` (for no points,
+/// an empty range: `x0 > x1`).
+#[inline(always)]
+fn tile_bounds_kernel(tx: &[i32], ty: &[i32], bounds: &mut [i32; 4]) {
+    let ty = &ty[..tx.len()];
+    let (mut x0, mut x1, mut y0, mut y1) = (i32::MAX, i32::MIN, i32::MAX, i32::MIN);
+    for k in 0..tx.len() {
+        (x0, x1, y0, y1) = (x0.min(tx[k]), x1.max(tx[k]), y0.min(ty[k]), y1.max(ty[k]));
+    }
+    *bounds = [x0, x1, y0, y1];
+}
+
+crate::multiversion!(fn tile_bounds => tile_bounds_kernel(tx: &[i32], ty: &[i32], bounds: &mut [i32; 4]));
+
+/// `packed[k]` is the context of tile `(tx[k], ty[k])` from window `w`'s table, every tile
+/// inside the window (so the mask, which keeps the index in bounds, changes none).
+#[inline(always)]
+fn window_lookup_kernel(w: &TileWindow, tx: &[i32], ty: &[i32], packed: &mut [u32]) {
+    let n = packed.len();
+    let (tx, ty) = (&tx[..n], &ty[..n]);
+    for k in 0..n {
+        let at = tx[k].wrapping_sub(w.x0) + (ty[k].wrapping_sub(w.y0) << w.shift);
+        packed[k] = w.packed[at as usize & (WINDOW_TILES - 1)];
+    }
+}
+
+crate::multiversion!(fn window_lookup_portable => window_lookup_kernel(
+    w: &TileWindow, tx: &[i32], ty: &[i32], packed: &mut [u32],
+));
+
+/// [`window_lookup_kernel`] at `level`: on AVX2 and AVX-512 the table is two registers and each
+/// lookup two `vpermd` and a select by the index's bit 3 (LLVM's form loads lane by lane).
+fn window_lookup(level: crate::simd::Level, w: &TileWindow, tx: &[i32], ty: &[i32], packed: &mut [u32]) {
+    #[cfg(target_arch = "x86_64")]
+    if level >= crate::simd::Level::Avx2 {
+        // SAFETY: AVX2 is part of both levels, which never exceed what this CPU has.
+        let done = unsafe { window_lookup_avx2(w, tx, ty, packed) };
+        return window_lookup_portable(level, w, &tx[done..], &ty[done..], &mut packed[done..]);
+    }
+    window_lookup_portable(level, w, tx, ty, packed)
+}
+
+/// The first multiple of 8 points of [`window_lookup_kernel`] in AVX2; returns how many.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn window_lookup_avx2(w: &TileWindow, tx: &[i32], ty: &[i32], packed: &mut [u32]) -> usize {
+    use std::arch::x86_64::*;
+    let n = packed.len() / 8 * 8;
+    let (tx, ty) = (&tx[..n], &ty[..n]);
+    // SAFETY: 8 entries each, and `k + 8 <= n` for every slice below.
+    unsafe {
+        let (lo, hi) =
+            (_mm256_loadu_si256(w.packed.as_ptr().cast()), _mm256_loadu_si256(w.packed[8..].as_ptr().cast()));
+        let (x0, y0) = (_mm256_set1_epi32(w.x0), _mm256_set1_epi32(w.y0));
+        let count = _mm_cvtsi32_si128(w.shift as i32);
+        for k in (0..n).step_by(8) {
+            let a = _mm256_sub_epi32(_mm256_loadu_si256(tx.as_ptr().add(k).cast()), x0);
+            let b = _mm256_sub_epi32(_mm256_loadu_si256(ty.as_ptr().add(k).cast()), y0);
+            let at = _mm256_add_epi32(a, _mm256_sll_epi32(b, count));
+            let (l, h) = (_mm256_permutevar8x32_epi32(lo, at), _mm256_permutevar8x32_epi32(hi, at));
+            // Bit 3 of the index into the sign bit, which `blendv` selects by.
+            let upper = _mm256_castsi256_ps(_mm256_slli_epi32::<28>(at));
+            let v = _mm256_blendv_ps(_mm256_castsi256_ps(l), _mm256_castsi256_ps(h), upper);
+            _mm256_storeu_si256(packed.as_mut_ptr().add(k).cast(), _mm256_castps_si256(v));
+        }
+    }
+    n
 }
 
 /// Every point's packed context from the cache as it is (gathers), and whether all were in it
@@ -949,11 +1078,13 @@ impl<C: EdgeColors> Address2 for Wang<C> {
             split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
             // Batches of points mostly meet the tiles of the batch before: keep the cache.
             let cache = tile_cache(&mut t.caches, self.cache_id);
-            let mut all = true;
-            probe_tiles(level, cache, &t.tx, &t.ty, &mut t.packed, &mut all);
-            if !all {
-                for k in 0..n {
-                    t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
+            if !cache.window_contexts(level, &t.tx, &t.ty, &mut t.packed, &self.colors) {
+                let mut all = true;
+                probe_tiles(level, cache, &t.tx, &t.ty, &mut t.packed, &mut all);
+                if !all {
+                    for k in 0..n {
+                        t.packed[k] = cache.get(t.tx[k], t.ty[k], &self.colors);
+                    }
                 }
             }
             f(TileBatch { lx: &t.lx, ly: &t.ly, packed: &t.packed, band: [c, lo, hi] });
@@ -1225,26 +1356,38 @@ mod tests {
                         let plane2 = Wang::new(PlaneColors::new(m2), c, band, reach).unwrap();
                         let clone = plane.clone();
                         let n = 300;
-                        let i: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
-                        let j: Vec<i32> = (0..n).map(|_| rng.below(2000) as i32 - 1000).collect();
-                        // Lattice noise reaches offsets -1..=2 with band >= 1; cells -1..=1.
-                        let offs: Vec<[i32; 2]> = match reach {
-                            Reach::Lattice { rows: 0 } => vec![[0, 0], [1, 0], [0, 1], [1, 1]],
-                            Reach::Lattice { .. } => offsets.clone(),
-                            Reach::Cells { .. } => offsets.iter().copied().filter(|d| d[0] < 2 && d[1] < 2).collect(),
-                        };
-                        // Offsets beyond the band take the per-point path: still key()'s keys.
-                        let mut beyond = offs.clone();
-                        beyond.push([3, -(band as i32) - 2]);
-                        let mut got = BatchKeys::default();
-                        for offs in [&offs, &beyond] {
-                            for w in [&plane as &dyn Address2Dyn, &map, &plane2, &plane, &clone, &plane2] {
-                                w.keys_around_dyn(&i, &j, offs, &mut got);
-                                for (o, d) in offs.iter().enumerate() {
-                                    for p in 0..n {
-                                        let want = w.key_dyn(i[p] + d[0], j[p] + d[1]);
-                                        let at = [got.x[o * n + p], got.y[o * n + p]];
-                                        assert_eq!(at, want, "K={k} c={c} band={band}");
+                        // Points spread over many tiles (the cache's probe), then in a few tiles
+                        // (a window of contexts: 4 x 4, 16 x 1 and 1 x 16 tiles, a window inside
+                        // the last, one that leaves it, and one too big at 5 x 4 tiles).
+                        let spans = [(2000, 2000, -1000, -1000), (4, 4, -2, 1), (16, 1, 3, -7), (1, 16, -9, 0)];
+                        let spans = spans.into_iter().chain([(1, 3, -9, 4), (2, 2, 40, 40), (5, 4, 0, 0)]);
+                        for (wx, wy, tx0, ty0) in spans {
+                            // Spans in tiles of c points, or (the first) in points.
+                            let unit = if wx == 2000 { 1 } else { c as i64 };
+                            let mut pick = |w: i64, t0: i64| (rng.below((w * unit) as u32) as i64 + t0 * unit) as i32;
+                            let i: Vec<i32> = (0..n).map(|_| pick(wx, tx0)).collect();
+                            let j: Vec<i32> = (0..n).map(|_| pick(wy, ty0)).collect();
+                            // Lattice noise reaches offsets -1..=2 with band >= 1; cells -1..=1.
+                            let offs: Vec<[i32; 2]> = match reach {
+                                Reach::Lattice { rows: 0 } => vec![[0, 0], [1, 0], [0, 1], [1, 1]],
+                                Reach::Lattice { .. } => offsets.clone(),
+                                Reach::Cells { .. } => {
+                                    offsets.iter().copied().filter(|d| d[0] < 2 && d[1] < 2).collect()
+                                }
+                            };
+                            // Offsets beyond the band take the per-point path: still key()'s keys.
+                            let mut beyond = offs.clone();
+                            beyond.push([3, -(band as i32) - 2]);
+                            let mut got = BatchKeys::default();
+                            for offs in [&offs, &beyond] {
+                                for w in [&plane as &dyn Address2Dyn, &map, &plane2, &plane, &clone, &plane2] {
+                                    w.keys_around_dyn(&i, &j, offs, &mut got);
+                                    for (o, d) in offs.iter().enumerate() {
+                                        for p in 0..n {
+                                            let want = w.key_dyn(i[p] + d[0], j[p] + d[1]);
+                                            let at = [got.x[o * n + p], got.y[o * n + p]];
+                                            assert_eq!(at, want, "K={k} c={c} band={band} span {wx}x{wy}");
+                                        }
                                     }
                                 }
                             }
