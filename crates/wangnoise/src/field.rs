@@ -755,12 +755,24 @@ impl Field {
         let mut points = Points::default();
         let mut values = [0.0f32; BATCH];
         let (all_xs, all_ys) = (xs, ys);
+        let step = self.octave(0);
+        let single = self.layers.len() == 1 && !step.abs && step.amp == 1.0 && step.norm.is_none_or(|n| n == 1.0);
         for (b, ((out, xs), ys)) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)).enumerate() {
             // The next batch's coordinates, while this one computes (they come from memory).
             let next = ((b + 1) * BATCH).min(all_xs.len());
             let end = (next + BATCH).min(all_xs.len());
             crate::simd::prefetch(&all_xs[next..end]);
             crate::simd::prefetch(&all_ys[next..end]);
+            if single {
+                // One layer of amplitude 1, not folded: `Octave::apply` is `0 + v` (times 1),
+                // which is `v` but for the sign of zero, so the noise writes `out` itself.
+                let (l, c) = (&self.layers[0], Coords { xs, ys, cell: self.layers[0].cell as f64, limit });
+                if !with_address!(&l.addr, a => l.noise.eval_coords(a, c, &mut points, out)) {
+                    return Ok(false);
+                }
+                out.iter_mut().for_each(|v| *v += 0.0);
+                continue;
+            }
             for (o, l) in self.layers.iter().enumerate() {
                 let values = &mut values[..out.len()];
                 let limit = if o == 0 { limit } else { f64::INFINITY };
@@ -979,7 +991,14 @@ mod tests {
                 _ => rng.below(1 << 20) as f64 / 977.0 - 500.0,
             })
             .collect();
-        let ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
+        let mut ys: Vec<f64> = (0..n).map(|_| (rng.below(1 << 24) as f64 - 8e6) / 256.0).collect();
+        // Every fifth point a lattice corner of the first octave (cells of 16 px), where noises
+        // give zeros of either sign; a single layer of amplitude 1 writes its noise straight
+        // out, so this checks that it turns -0 into `sample`'s +0.
+        let mut xs = xs;
+        for k in (4..n).step_by(5) {
+            (xs[k], ys[k]) = (16.0 * (rng.below(512) as f64 - 256.0), 16.0 * (rng.below(512) as f64 - 256.0));
+        }
         let tiling = TilingSpec { colors: 3, tile_size: 96, band: None, ..TilingSpec::default() };
         let mapping = TileMapping::new(&MappingSpec::Md5, 3, 5).unwrap();
         for name in NoiseKind::NAMES {
