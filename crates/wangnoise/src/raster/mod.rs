@@ -402,7 +402,14 @@ impl<'a> WangSampler<'a> {
                     let x = x0 + c as i64;
                     let run = ((self.tile - x.rem_euclid(self.tile)) as usize).min(width - c);
                     let (mx, my) = self.map_pixel(x, y);
-                    let src = &self.map[((my * self.width + mx) as usize) * ch..][..run * ch];
+                    let at = ((my * self.width + mx) as usize) * ch;
+                    let src = &self.map[at..][..run * ch];
+                    // The run below in the map (the next row's, inside the same tile), a row
+                    // ahead: the hardware prefetcher does not follow a jump to another tile's
+                    // run, and on the AVX2 host the copy waited on it (1.3-1.8x a memcpy).
+                    if let Some(next) = self.map.get(at + self.width as usize * ch..) {
+                        crate::simd::prefetch(&next[..next.len().min(run * ch)]);
+                    }
                     let dst = &mut row[c * ch..(c + run) * ch];
                     if stream {
                         stream_copy_unfenced(dst, src);
