@@ -726,30 +726,34 @@ fn pack_context(ctx: [i32; 6]) -> u32 {
     w | e << 4 | n << 8 | s << 12 | col << 16 | row << 24
 }
 
-/// Tile and local index of each point along both axes.
+/// Tile and local index of each point along both axes (`[tx, ty, lx, ly]`), and the least and
+/// largest tile along each (`[x0, x1, y0, y1]`; for no points an empty range, `x0 > x1`).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn split_tiles_kernel(i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32]) {
+fn split_tiles_kernel(i: &[i32], j: &[i32], c: i32, [tx, ty, lx, ly]: [&mut [i32]; 4], bounds: &mut [i32; 4]) {
     let n = i.len();
     let (j, tx, ty, lx, ly) = (&j[..n], &mut tx[..n], &mut ty[..n], &mut lx[..n], &mut ly[..n]);
+    let (mut x0, mut x1, mut y0, mut y1) = (i32::MAX, i32::MIN, i32::MAX, i32::MIN);
     if (c as u32).is_power_of_two() {
         // Floor division by a power of two is an arithmetic shift, its remainder a mask: at
         // the full 32-bit width (the reciprocal below runs in f64, at half of it).
         let (shift, mask) = (c.trailing_zeros(), c - 1);
         for k in 0..n {
             (tx[k], ty[k], lx[k], ly[k]) = (i[k] >> shift, j[k] >> shift, i[k] & mask, j[k] & mask);
+            (x0, x1, y0, y1) = (x0.min(tx[k]), x1.max(tx[k]), y0.min(ty[k]), y1.max(ty[k]));
         }
-        return;
+    } else {
+        let div = Divisor::new(c as u32);
+        for k in 0..n {
+            let ((a, la), (b, lb)) = (div.div_rem(i[k]), div.div_rem(j[k]));
+            (tx[k], ty[k], lx[k], ly[k]) = (a, b, la, lb);
+            (x0, x1, y0, y1) = (x0.min(a), x1.max(a), y0.min(b), y1.max(b));
+        }
     }
-    let div = Divisor::new(c as u32);
-    for k in 0..n {
-        let ((a, la), (b, lb)) = (div.div_rem(i[k]), div.div_rem(j[k]));
-        (tx[k], ty[k], lx[k], ly[k]) = (a, b, la, lb);
-    }
+    *bounds = [x0, x1, y0, y1];
 }
 
 crate::multiversion!(fn split_tiles => split_tiles_kernel(
-    i: &[i32], j: &[i32], c: i32, tx: &mut [i32], ty: &mut [i32], lx: &mut [i32], ly: &mut [i32],
+    i: &[i32], j: &[i32], c: i32, tiles: [&mut [i32]; 4], bounds: &mut [i32; 4],
 ));
 
 /// Keys at offset `d` from points at tile-local indices `(lx, ly)` of tiles with context
@@ -855,18 +859,17 @@ impl TileCache {
     /// one (points near each other, the usual case): one lookup a point, with no tag to compare
     /// (the probe of the cache takes 3 gathers and a compare). The window is kept while
     /// batches fall inside it and made anew for one that does not but fits in
-    /// [`WINDOW_TILES`]; false (nothing written) for a batch spread wider.
+    /// [`WINDOW_TILES`]; false (nothing written) for a batch spread wider. `bounds` are the
+    /// batch's tiles' (`split_tiles`).
     fn window_contexts<C: EdgeColors>(
         &mut self,
         level: crate::simd::Level,
-        tx: &[i32],
-        ty: &[i32],
+        [tx, ty]: [&[i32]; 2],
+        bounds: [i32; 4],
         packed: &mut [u32],
         colors: &C,
     ) -> bool {
-        let mut b = [0; 4];
-        tile_bounds(level, tx, ty, &mut b);
-        let [x0, x1, y0, y1] = b.map(i64::from);
+        let [x0, x1, y0, y1] = bounds.map(i64::from);
         let w = &self.window;
         let inside =
             x0 >= w.x0 as i64 && y0 >= w.y0 as i64 && x1 < w.x0 as i64 + w.w as i64 && y1 < w.y0 as i64 + w.h as i64;
@@ -903,20 +906,6 @@ impl TileCache {
         self.packed[s]
     }
 }
-
-/// The least and largest tile of the batch along each axis: `[x0, x1, y0, y1]` (for no points,
-/// an empty range: `x0 > x1`).
-#[inline(always)]
-fn tile_bounds_kernel(tx: &[i32], ty: &[i32], bounds: &mut [i32; 4]) {
-    let ty = &ty[..tx.len()];
-    let (mut x0, mut x1, mut y0, mut y1) = (i32::MAX, i32::MIN, i32::MAX, i32::MIN);
-    for k in 0..tx.len() {
-        (x0, x1, y0, y1) = (x0.min(tx[k]), x1.max(tx[k]), y0.min(ty[k]), y1.max(ty[k]));
-    }
-    *bounds = [x0, x1, y0, y1];
-}
-
-crate::multiversion!(fn tile_bounds => tile_bounds_kernel(tx: &[i32], ty: &[i32], bounds: &mut [i32; 4]));
 
 /// `packed[k]` is the context of tile `(tx[k], ty[k])` from window `w`'s table, every tile
 /// inside the window (so the mask, which keeps the index in bounds, changes none).
@@ -1075,10 +1064,11 @@ impl<C: EdgeColors> Address2 for Wang<C> {
         SCRATCH.with_borrow_mut(|t| {
             t.resize(n);
             let level = crate::simd::level();
-            split_tiles(level, i, j, c, &mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly);
+            let mut bounds = [0; 4];
+            split_tiles(level, i, j, c, [&mut t.tx, &mut t.ty, &mut t.lx, &mut t.ly], &mut bounds);
             // Batches of points mostly meet the tiles of the batch before: keep the cache.
             let cache = tile_cache(&mut t.caches, self.cache_id);
-            if !cache.window_contexts(level, &t.tx, &t.ty, &mut t.packed, &self.colors) {
+            if !cache.window_contexts(level, [&t.tx, &t.ty], bounds, &mut t.packed, &self.colors) {
                 let mut all = true;
                 probe_tiles(level, cache, &t.tx, &t.ty, &mut t.packed, &mut all);
                 if !all {

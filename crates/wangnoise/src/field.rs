@@ -713,6 +713,13 @@ impl Field {
         }
     }
 
+    /// Whether the field is one layer whose octave step ([`Octave::apply`]) is `0 + 1 v`,
+    /// times 1: its values are the noise's own, up to the sign of zero (`0 + -0` is `+0`).
+    fn lone_layer(&self) -> bool {
+        let step = self.octave(0);
+        self.layers.len() == 1 && !step.abs && step.amp == 1.0 && step.norm.is_none_or(|n| n == 1.0)
+    }
+
     /// Value at plane pixel coordinates `(x, y)` (pixel centres are at `+0.5`).
     pub fn sample(&self, x: f64, y: f64) -> f32 {
         let mut acc = 0.0f32;
@@ -755,8 +762,7 @@ impl Field {
         let mut points = Points::default();
         let mut values = [0.0f32; BATCH];
         let (all_xs, all_ys) = (xs, ys);
-        let step = self.octave(0);
-        let single = self.layers.len() == 1 && !step.abs && step.amp == 1.0 && step.norm.is_none_or(|n| n == 1.0);
+        let single = self.lone_layer();
         for (b, ((out, xs), ys)) in out.chunks_mut(BATCH).zip(xs.chunks(BATCH)).zip(ys.chunks(BATCH)).enumerate() {
             // The next batch's coordinates, while this one computes (they come from memory).
             let next = ((b + 1) * BATCH).min(all_xs.len());
@@ -764,9 +770,9 @@ impl Field {
             crate::simd::prefetch(&all_xs[next..end]);
             crate::simd::prefetch(&all_ys[next..end]);
             if single {
-                // One layer of amplitude 1, not folded: `Octave::apply` is `0 + v` (times 1),
-                // which is `v` but for the sign of zero, so the noise writes `out` itself.
-                let (l, c) = (&self.layers[0], Coords { xs, ys, cell: self.layers[0].cell as f64, limit });
+                // The noise writes `out` itself; `+ 0.0` gives `sample`'s +0 for its -0.
+                let l = &self.layers[0];
+                let c = Coords { xs, ys, cell: l.cell as f64, limit };
                 if !with_address!(&l.addr, a => l.noise.eval_coords(a, c, &mut points, out)) {
                     return Ok(false);
                 }
@@ -795,8 +801,7 @@ impl Field {
                 RenderPath::Optimized => l.noise.fill_rows(a, &grid, y, target),
             });
         };
-        if self.layers.len() == 1 && self.mode != FractalMode::Turbulence {
-            // amp 1 and norm 1: the value itself (0 + 1 * v, times 1, is v up to the sign of zero).
+        if self.lone_layer() {
             return render(&self.layers[0], out);
         }
         // One scratch block per thread, reused: a fresh one per call costs page faults.
